@@ -1,0 +1,33 @@
+#pragma once
+/// @file
+/// The robopack command-line tool: one file per subcommand, each a thin layer over the
+/// library. A subcommand's callback throws robopack::Error on bad input; `run()` turns it
+/// into "robopack: error: ..." on stderr and exit code 1.
+
+#include <CLI/CLI.hpp>
+
+#include <iosfwd>
+
+namespace robopack::cli {
+
+/// Streams the subcommands write to (tests pass string streams).
+struct Io {
+  std::ostream& out;  ///< Results (tables, JSON).
+  std::ostream& err;  ///< Progress and diagnostics.
+};
+
+void add_plan_command(CLI::App& app, Io& io);      // robopack plan ORDER -o PLAN
+void add_evaluate_command(CLI::App& app, Io& io);  // robopack evaluate ORDER PLAN [--json]
+void add_pack_command(CLI::App& app, Io& io);      // robopack pack ORDER -o DIR (the main job)
+void add_table7_command(CLI::App& app, Io& io);    // robopack table7 (paper's Table 7)
+void add_generate_command(CLI::App& app, Io& io);  // robopack generate --items N --seed S
+void add_bench_command(CLI::App& app, Io& io);     // robopack bench
+void add_batch_command(CLI::App& app, Io& io);     // robopack batch IN.jsonl -o OUT.jsonl
+void add_verify_command(CLI::App& app, Io& io);    // robopack verify ORDER PLAN (MuJoCo)
+void add_motion_command(CLI::App& app, Io& io);    // robopack motion ORDER PLAN -o TRAJ
+void add_report_command(CLI::App& app, Io& io);    // robopack report ORDER PLAN -o report.html
+
+/// Run the tool with `args` (args[0] is the program name). Returns the exit code.
+int run(int argc, const char* const* argv, Io& io);
+
+}  // namespace robopack::cli

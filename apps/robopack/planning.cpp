@@ -1,0 +1,58 @@
+#include "planning.hpp"
+
+#include "robopack/arrange/planner.hpp"
+#include "robopack/arrange/pso.hpp"
+#include "robopack/core/error.hpp"
+
+#include <cmath>
+#include <ostream>
+
+namespace robopack::cli {
+
+void add_planning_options(CLI::App& cmd, PlanningArgs& args) {
+  cmd.add_option("--planner", args.planner, "Planner: robopack (default), pso, pso-compared")
+      ->check(CLI::IsMember({"robopack", "pso", "pso-compared"}));
+  cmd.add_option("--seed", args.seed, "Random seed (same seed, same plan)");
+  cmd.add_option("--time-limit", args.time_limit_s, "Planning time budget [s]");
+  cmd.add_option("--particles", args.particles, "PSO: swarm size");
+  cmd.add_option("--iterations", args.iterations, "PSO: iterations");
+  cmd.add_flag("--quiet,-q", args.quiet, "Do not show progress");
+}
+
+namespace {
+/// Progress on one stderr line, updated every whole percent.
+arrange::ProgressFn progress_printer(std::ostream& err, const std::string& what) {
+  auto last = std::make_shared<int>(-1);
+  return [&err, what, last](double fraction) {
+    const int pct = static_cast<int>(std::floor(100.0 * fraction));
+    if (pct == *last) return;
+    *last = pct;
+    err << "\r" << what << ": " << pct << " %" << (pct >= 100 ? "\n" : "") << std::flush;
+  };
+}
+}  // namespace
+
+Plan run_planner(const Order& order, const PlanningArgs& args, std::ostream& err) {
+  if (args.planner == "robopack") {
+    arrange::PlannerOptions o;
+    o.seed = args.seed;
+    if (args.time_limit_s >= 0) o.time_limit_s = args.time_limit_s;
+    if (!args.quiet) o.progress = progress_printer(err, "planning (robopack)");
+    o.validate();
+    return arrange::plan_robopack(order, o);
+  }
+  if (args.planner == "pso" || args.planner == "pso-compared") {
+    arrange::PsoOptions o;
+    o.seed = args.seed;
+    o.compared = args.planner == "pso-compared";
+    if (args.time_limit_s >= 0) o.time_limit_s = args.time_limit_s;
+    if (args.particles >= 0) o.particles = args.particles;
+    if (args.iterations >= 0) o.iterations = args.iterations;
+    if (!args.quiet) o.progress = progress_printer(err, "planning (" + args.planner + ")");
+    o.validate();
+    return arrange::plan_pso(order, o);
+  }
+  throw Error("--planner: unknown planner '" + args.planner + "'");
+}
+
+}  // namespace robopack::cli

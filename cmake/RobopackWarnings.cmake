@@ -1,0 +1,35 @@
+# robopack_set_warnings(<target>): the project's warning set, applied per target.
+add_library(robopack_options INTERFACE)
+add_library(robopack::options ALIAS robopack_options)
+target_compile_options(robopack_options INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual -Wnull-dereference
+  $<$<BOOL:${ROBOPACK_WARNINGS_AS_ERRORS}>:-Werror>)
+if(ROBOPACK_SANITIZE)
+  target_compile_options(robopack_options INTERFACE
+    -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(robopack_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+# robopack_add_module(<name> SOURCES ... DEPS ...): a static library robopack_<name>,
+# aliased robopack::<name>, with the public include folder and the warning set.
+function(robopack_add_module name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(robopack_${name} STATIC ${ARG_SOURCES})
+  add_library(robopack::${name} ALIAS robopack_${name})
+  target_include_directories(robopack_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+  target_link_libraries(robopack_${name} PUBLIC ${ARG_DEPS} PRIVATE robopack::options ${ARG_PRIVATE_DEPS})
+  set_target_properties(robopack_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+
+# robopack_add_test(<name> SOURCES ... DEPS ...): a GoogleTest executable registered with CTest.
+function(robopack_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main robopack::options)
+  target_compile_definitions(${name} PRIVATE
+    ROBOPACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    ROBOPACK_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()

@@ -1,0 +1,3 @@
+robopack_add_module(arrange
+  SOURCES metrics.cpp pso.cpp planner.cpp sequence.cpp
+  DEPS robopack::core robopack::rules)

@@ -1,0 +1,1 @@
+#include "robopack/arrange/metrics.hpp"

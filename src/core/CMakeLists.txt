@@ -1,0 +1,3 @@
+robopack_add_module(core
+  SOURCES geometry.cpp orientation.cpp item.cpp rule.cpp order.cpp
+  DEPS Eigen3::Eigen)

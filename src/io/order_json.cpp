@@ -1,0 +1,1 @@
+#include "robopack/io/order_json.hpp"

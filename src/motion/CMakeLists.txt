@@ -1,0 +1,1 @@
+# Module 'motion': see the issue that builds it. Nothing here yet.

@@ -1,0 +1,1 @@
+# Module 'robot': see the issue that builds it. Nothing here yet.

@@ -1,0 +1,1 @@
+robopack_add_module(rules SOURCES engine.cpp DEPS robopack::core)

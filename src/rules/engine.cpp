@@ -1,0 +1,2 @@
+#include "robopack/rules/engine.hpp"
+// Implementation lands with the rule-engine work.

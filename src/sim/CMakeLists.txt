@@ -1,0 +1,1 @@
+# Module 'sim': see the issue that builds it. Nothing here yet.
