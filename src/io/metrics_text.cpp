@@ -1,0 +1,1 @@
+#include "robopack/io/plan_json.hpp"
