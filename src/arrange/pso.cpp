@@ -175,14 +175,16 @@ PaperTerms PaperObjective::evaluate(std::span<const Vec3> centres,
       const double base = (hi[3 * i] - lo[3 * i]) * (hi[3 * i + 1] - lo[3 * i + 1]);
       const double bottom = lo[3 * i + 2];
       if (std::abs(bottom) <= tol) continue;  // on the floor: s_i = 0
+      // Supporters: bottom within the tolerance of their top, footprints overlapping by
+      // more than min_overlap along x and y (as metrics.cpp); the largest ol_x·ol_y counts.
       double best = 0.0;
       for (int j = 0; j < n; ++j) {
         if (j == i || std::abs(bottom - hi[3 * j + 2]) > tol) continue;
-        const double a = ol_interval(lo[3 * i], hi[3 * i], lo[3 * j], hi[3 * j]) *
-                         ol_interval(lo[3 * i + 1], hi[3 * i + 1], lo[3 * j + 1], hi[3 * j + 1]);
-        best = std::max(best, a);
+        const double ox = ol_interval(lo[3 * i], hi[3 * i], lo[3 * j], hi[3 * j]);
+        const double oy = ol_interval(lo[3 * i + 1], hi[3 * i + 1], lo[3 * j + 1], hi[3 * j + 1]);
+        if (ox > min_ol && oy > min_ol) best = std::max(best, ox * oy);
       }
-      t.s_contact += base - best;
+      t.s_contact += std::max(0.0, base - best);
     }
 
     // C: rule penalties, once per (rule, subject item).

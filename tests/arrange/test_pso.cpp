@@ -89,9 +89,12 @@ PaperTerms reference_terms(const Order& order, const Plan& plan, const MetricsOp
   for (int i = 0; i < n; ++i) {
     if (std::abs(box[i].min.z()) <= mo.contact_tolerance) continue;
     double best = 0;
-    for (int j = 0; j < n; ++j)
-      if (j != i && std::abs(box[i].min.z() - box[j].max.z()) <= mo.contact_tolerance)
-        best = std::max(best, footprint_intersection(box[i], box[j]).area());
+    for (int j = 0; j < n; ++j) {
+      const Rect f = footprint_intersection(box[i], box[j]);
+      if (j != i && std::abs(box[i].min.z() - box[j].max.z()) <= mo.contact_tolerance &&
+          f.max.x() - f.min.x() > mo.min_overlap && f.max.y() - f.min.y() > mo.min_overlap)
+        best = std::max(best, f.area());
+    }
     t.s_contact += footprint(box[i]).area() - best;
   }
   t.c = rules::penalty_sum(order, rules::find_violations(order, plan, mo.rule_options()));
@@ -189,6 +192,7 @@ TEST(PaperObjective, MatchesReferenceOnRandomArrangements) {
       const PaperTerms fast = obj.evaluate(c, orient, ws);
       const PaperTerms ref = reference_terms(o, plan, MetricsOptions{}, full);
       expect_terms_near(fast, ref);
+      expect_terms_near(fast, paper_terms(o, plan, MetricsOptions{}, full));  // metrics.cpp
       with_contact += ref.s_contact < 0.95 * 0.3 ? 1 : 0;
       with_rules += ref.c > 0 ? 1 : 0;
       with_overlap += ref.v_overlap > 0 ? 1 : 0;
