@@ -1,3 +1,3 @@
 robopack_add_module(arrange
-  SOURCES metrics.cpp pso.cpp planner.cpp sequence.cpp
+  SOURCES metrics.cpp pso.cpp planner.cpp sequence.cpp generate.cpp
   DEPS robopack::core robopack::rules)

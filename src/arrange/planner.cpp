@@ -1,1 +1,837 @@
+// robopack's arrangement planner: drop placement at height-field corner points, a
+// deepest-bottom-left scoring rule, and a biased random-key genetic algorithm over item
+// order, preferred orientation and centre attraction. See planner.hpp and docs/planner.md.
 #include "robopack/arrange/planner.hpp"
+
+#include "robopack/arrange/sequence.hpp"
+#include "robopack/core/error.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <random>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace robopack::arrange {
+
+void PlannerOptions::validate() const {
+  auto bad = [](const std::string& field, double v, const std::string& what) {
+    throw Error("PlannerOptions." + field + ": " + std::to_string(v) + " " + what);
+  };
+  if (!(time_limit_s >= 0.0) || !std::isfinite(time_limit_s)) bad("time_limit_s", time_limit_s, "must be >= 0");
+  if (max_generations < 0) bad("max_generations", max_generations, "must be >= 0");
+  if (stall_generations < 1) bad("stall_generations", stall_generations, "must be >= 1");
+  if (population < 4) bad("population", population, "must be >= 4");
+  if (!(elite_fraction > 0.0 && elite_fraction < 1.0)) bad("elite_fraction", elite_fraction, "must be in (0, 1)");
+  if (!(mutant_fraction >= 0.0 && mutant_fraction < 1.0))
+    bad("mutant_fraction", mutant_fraction, "must be in [0, 1)");
+  if (!(elite_bias >= 0.0 && elite_bias <= 1.0)) bad("elite_bias", elite_bias, "must be in [0, 1]");
+  if (!(min_support >= 0.0 && min_support <= 1.0)) bad("min_support", min_support, "must be in [0, 1]");
+  if (!(contact_tolerance >= 0.0 && contact_tolerance < 0.1))
+    bad("contact_tolerance", contact_tolerance, "must be in [0, 0.1) m");
+  if (max_local_moves < 0) bad("max_local_moves", max_local_moves, "must be >= 0");
+  if (max_grid_candidates < 1) bad("max_grid_candidates", max_grid_candidates, "must be >= 1");
+}
+
+namespace {
+
+constexpr double kGeomEps = 1e-9;     // Slack for "inside" and coordinate de-duplication [m].
+constexpr double kTouchEps = 1e-12;   // Footprint overlaps up to this are mere touching [m].
+constexpr double kMinOverlap = 1e-6;  // Rule engine's min_overlap [m] (rules/engine.hpp).
+constexpr double kPenaltyWeight = 1e3;  // Score weight of a new soft-rule penalty.
+
+using Clock = std::chrono::steady_clock;
+
+/// One distinct oriented shape of an item.
+struct Shape {
+  Vec3 size;
+  Orientation orientation;
+};
+
+/// Cost of a decoded arrangement, compared lexicographically.
+struct Cost {
+  double primary = 0;    // PackAll: unpacked count + 1e-3 * unpacked volume share; MaxVolume: -utilisation.
+  double penalty = 0;    // Σ soft-rule penalties.
+  double secondary = 0;  // Weighted COG height, COG offset, fill height, unsupported area.
+
+  bool better_than(const Cost& o) const {
+    if (std::abs(primary - o.primary) > 1e-9) return primary < o.primary;
+    if (std::abs(penalty - o.penalty) > 1e-9) return penalty < o.penalty;
+    return secondary < o.secondary - 1e-12;
+  }
+};
+
+/// Why a placement was rejected, furthest check reached first.
+enum class Fail : int { None = 0, Height = 1, Support = 2, Stability = 3, HardRule = 4 };
+
+/// The fixed description: shapes, rule matches, sizes. Built once per plan_robopack() call.
+struct Problem {
+  const Order* order = nullptr;
+  const PlannerOptions* opt = nullptr;
+  int n = 0, nrules = 0;
+  Vec3 box = Vec3::Zero();
+  std::vector<std::vector<Shape>> shapes;  // Per item: distinct allowed oriented sizes that fit.
+  std::vector<int> kind;                   // Identical items share a kind.
+  std::vector<std::uint8_t> subj, obj;     // [r * n + i]: item i matches rule r's subject / object.
+  std::vector<std::uint8_t> rule_active;   // Some item matches the subject and some the object.
+  std::vector<std::uint8_t> closed_top;    // A rule forbids items on top of / under it (or around):
+                                           // its floor area is scarce, keep its footprint small.
+  double half_diag = 1;
+};
+
+Problem make_problem(const Order& order, const PlannerOptions& opt) {
+  Problem p;
+  p.order = &order;
+  p.opt = &opt;
+  p.n = static_cast<int>(order.items.size());
+  p.nrules = static_cast<int>(order.rules.size());
+  p.box = order.container.size;
+  if (!(p.box.array() > 0.0).all()) throw Error("order.container.size: must be > 0 in every axis");
+  p.half_diag = 0.5 * std::hypot(p.box.x(), p.box.y());
+  p.shapes.resize(p.n);
+  p.kind.assign(p.n, -1);
+  for (int i = 0; i < p.n; ++i) {
+    const Item& it = order.items[i];
+    for (Orientation o : kAllOrientations) {
+      if (!it.orientations.contains(o)) continue;
+      const Vec3 s = oriented_size(it.size, o);
+      if (!((s.array() <= p.box.array() + kGeomEps).all())) continue;
+      bool dup = false;
+      for (const Shape& q : p.shapes[i]) dup = dup || (q.size - s).cwiseAbs().maxCoeff() < kGeomEps;
+      if (!dup) p.shapes[i].push_back({s, o});
+    }
+    // Flattest first: the most promising shapes are tried first and prune the rest.
+    std::stable_sort(p.shapes[i].begin(), p.shapes[i].end(),
+                     [](const Shape& a, const Shape& b) { return a.size.z() < b.size.z(); });
+    for (int j = 0; j < i && p.kind[i] < 0; ++j) {
+      const Item& jt = order.items[j];
+      if ((jt.size - it.size).cwiseAbs().maxCoeff() < kGeomEps && jt.types == it.types &&
+          jt.orientations == it.orientations && jt.graspable_from_top == it.graspable_from_top &&
+          std::abs(jt.mass - it.mass) < 1e-12)
+        p.kind[i] = p.kind[j];
+    }
+    if (p.kind[i] < 0) p.kind[i] = i;
+  }
+  p.subj.assign(static_cast<std::size_t>(p.nrules) * p.n, 0);
+  p.obj.assign(static_cast<std::size_t>(p.nrules) * p.n, 0);
+  p.rule_active.assign(p.nrules, 0);
+  for (int r = 0; r < p.nrules; ++r) {
+    bool any_s = false, any_o = false;
+    for (int i = 0; i < p.n; ++i) {
+      const bool s = order.items[i].types.intersects(order.rules[r].subject);
+      const bool o = order.items[i].types.intersects(order.rules[r].object);
+      p.subj[static_cast<std::size_t>(r) * p.n + i] = s ? 1 : 0;
+      p.obj[static_cast<std::size_t>(r) * p.n + i] = o ? 1 : 0;
+      any_s = any_s || s;
+      any_o = any_o || o;
+    }
+    p.rule_active[r] = (any_s && any_o) ? 1 : 0;
+  }
+  p.closed_top.assign(p.n, 0);
+  for (int r = 0; r < p.nrules; ++r) {
+    if (!p.rule_active[r]) continue;
+    for (int i = 0; i < p.n; ++i)
+      if (p.subj[static_cast<std::size_t>(r) * p.n + i]) p.closed_top[i] = 1;
+  }
+  return p;
+}
+
+/// The mutable workspace of one decode, reused across decodes.
+struct State {
+  std::vector<Aabb> box;                // Per item (valid when packed).
+  std::vector<std::uint8_t> packed;     // Per item.
+  std::vector<Orientation> orient;      // Per item.
+  std::vector<int> placed;              // Items in placement order.
+  std::vector<std::uint8_t> below;      // [k * n + j]: j lies below k (through a stack).
+  std::vector<std::uint8_t> violated;   // [r * n + i]: item i breaks rule r.
+  std::vector<Fail> fail;               // Per unpacked item: furthest check reached.
+  std::vector<int> fail_rule;           // Per unpacked item: the hard rule that stopped it.
+  double penalty = 0;
+  double unsupported_area = 0;
+  // Scratch.
+  std::vector<double> xs, ys;
+  std::vector<Rect> patches;
+  std::vector<std::uint8_t> cand_below;
+  std::vector<std::pair<int, int>> cand_viol;
+  std::vector<int> order;
+  std::vector<int> failed_kind_at;
+
+  void reset(const Problem& p) {
+    box.assign(p.n, Aabb{});
+    packed.assign(p.n, 0);
+    orient.assign(p.n, Orientation::WDH);
+    placed.clear();
+    below.assign(static_cast<std::size_t>(p.n) * p.n, 0);
+    violated.assign(static_cast<std::size_t>(p.nrules) * p.n, 0);
+    fail.assign(p.n, Fail::None);
+    fail_rule.assign(p.n, -1);
+    cand_below.assign(p.n, 0);
+    failed_kind_at.assign(p.n, -1);
+    penalty = 0;
+    unsupported_area = 0;
+  }
+};
+
+bool footprints_overlap(const Aabb& a, const Aabb& b, double min_len) {
+  return std::min(a.max.x(), b.max.x()) - std::max(a.min.x(), b.min.x()) > min_len &&
+         std::min(a.max.y(), b.max.y()) - std::max(a.min.y(), b.min.y()) > min_len;
+}
+
+bool grown_intersect(const Aabb& a, const Aabb& b, double margin) {
+  for (int k = 0; k < 3; ++k)
+    if (interval_overlap(a.min[k] - margin, a.max[k] + margin, b.min[k] - margin, b.max[k] + margin) <=
+        kMinOverlap)
+      return false;
+  return true;
+}
+
+void sort_unique(std::vector<double>& v) {
+  std::sort(v.begin(), v.end());
+  std::size_t w = 0;
+  for (std::size_t r = 0; r < v.size(); ++r)
+    if (w == 0 || v[r] - v[w - 1] > kGeomEps) v[w++] = v[r];
+  v.resize(w);
+}
+
+/// Rule check of candidate box `b` for item `k` against the placed items. Fills st.cand_below
+/// (the items below b, through stacks) and st.cand_viol (new (rule, subject) pairs). Returns
+/// the index of a hard rule broken, or -1; `new_penalty` gets the added soft penalty.
+int check_rules(const Problem& p, State& st, int k, const Aabb& b, double& new_penalty) {
+  const Order& order = *p.order;
+  // Count as touching whatever the rule engine might count (a gap up to just above the
+  // tolerance), so that no rule break escapes the check.
+  const double tol = 1.001 * p.opt->contact_tolerance + 1e-12;
+  const int n = p.n;
+  new_penalty = 0;
+  st.cand_viol.clear();
+  // Items below b: those under its footprint (all lower, as b was dropped), and what lies
+  // below them.
+  std::fill(st.cand_below.begin(), st.cand_below.end(), std::uint8_t{0});
+  for (int j : st.placed) {
+    if (!footprints_overlap(st.box[j], b, kMinOverlap)) continue;
+    st.cand_below[j] = 1;
+    const std::uint8_t* bj = &st.below[static_cast<std::size_t>(j) * n];
+    for (int i = 0; i < n; ++i) st.cand_below[i] = static_cast<std::uint8_t>(st.cand_below[i] | bj[i]);
+  }
+  if (p.nrules == 0) return -1;
+  auto add = [&](int r, int subject) -> bool {
+    if (st.violated[static_cast<std::size_t>(r) * n + subject]) return false;
+    for (const auto& v : st.cand_viol)
+      if (v.first == r && v.second == subject) return false;
+    st.cand_viol.emplace_back(r, subject);
+    return true;
+  };
+  for (int r = 0; r < p.nrules; ++r) {
+    if (!p.rule_active[r]) continue;
+    const Rule& rule = order.rules[r];
+    const std::uint8_t* sj = &p.subj[static_cast<std::size_t>(r) * n];
+    const std::uint8_t* oj = &p.obj[static_cast<std::size_t>(r) * n];
+    if (!sj[k] && !oj[k]) continue;
+    for (int j : st.placed) {
+      const Aabb& a = st.box[j];
+      bool k_breaks = false, j_breaks = false;  // (r, k) or (r, j) violated.
+      switch (rule.relation) {
+        case Relation::Around:
+          if (((sj[k] && oj[j]) || (sj[j] && oj[k])) && grown_intersect(a, b, rule.margin)) {
+            k_breaks = sj[k] && oj[j];
+            j_breaks = sj[j] && oj[k];
+          }
+          break;
+        case Relation::OnTopOf: {  // Other rests directly on the subject.
+          const bool ov = footprints_overlap(a, b, kMinOverlap);
+          if (ov && sj[j] && oj[k] && std::abs(b.min.z() - a.max.z()) <= tol) j_breaks = true;
+          if (ov && sj[k] && oj[j] && std::abs(a.min.z() - b.max.z()) <= tol) k_breaks = true;
+          break;
+        }
+        case Relation::Under: {  // The subject rests directly on the other.
+          const bool ov = footprints_overlap(a, b, kMinOverlap);
+          if (ov && sj[k] && oj[j] && std::abs(b.min.z() - a.max.z()) <= tol) k_breaks = true;
+          if (ov && sj[j] && oj[k] && std::abs(a.min.z() - b.max.z()) <= tol) j_breaks = true;
+          break;
+        }
+        case Relation::Above:  // b is above everything in cand_below.
+          if (st.cand_below[j] && sj[j] && oj[k]) j_breaks = true;
+          break;
+        case Relation::Below:
+          if (st.cand_below[j] && sj[k] && oj[j]) k_breaks = true;
+          break;
+      }
+      if (k_breaks) {
+        if (rule.hard) return r;
+        if (add(r, k)) new_penalty += rule.penalty;
+      }
+      if (j_breaks) {
+        if (rule.hard) return r;
+        if (add(r, j)) new_penalty += rule.penalty;
+      }
+    }
+  }
+  return -1;
+}
+
+/// Candidate footprint corners for a footprint of size (w, d).
+void candidates(const Problem& p, State& st, double w, double d) {
+  const double W = p.box.x(), D = p.box.y();
+  st.xs.clear();
+  st.ys.clear();
+  st.xs.push_back(0.0);
+  st.ys.push_back(0.0);
+  st.xs.push_back(W - w);
+  st.ys.push_back(D - d);
+  st.xs.push_back(0.5 * (W - w));
+  st.ys.push_back(0.5 * (D - d));
+  for (int j : st.placed) {
+    const Aabb& a = st.box[j];
+    st.xs.push_back(a.max.x());
+    st.xs.push_back(a.min.x() - w);
+    st.ys.push_back(a.max.y());
+    st.ys.push_back(a.min.y() - d);
+  }
+  auto clip = [](std::vector<double>& v, double hi) {
+    std::size_t k = 0;
+    for (double x : v)
+      if (x >= -kGeomEps && x <= hi + kGeomEps) v[k++] = std::clamp(x, 0.0, std::max(0.0, hi));
+    v.resize(k);
+    sort_unique(v);
+  };
+  clip(st.xs, W - w);
+  clip(st.ys, D - d);
+}
+
+struct Best {
+  double score = std::numeric_limits<double>::infinity();
+  Aabb box;
+  int shape = -1;
+  double penalty = 0;
+  double support_area = 0;
+};
+
+/// Try item k at footprint corner (x, y) with shape s; update `best` if better.
+/// Weights of the placement score, read from the chromosome.
+struct ScoreWeights {
+  double centre = 0;      // Attraction of the item towards the floor centre.
+  double closed_top = 0;  // Cost of the footprint of an item nothing may be put on.
+};
+
+void try_position(const Problem& p, State& st, int k, int s, double x, double y, const ScoreWeights& sw,
+                  int pref, Best& best, Fail& furthest, int& fail_rule) {
+  const Shape& sh = p.shapes[k][s];
+  const double w = sh.size.x(), d = sh.size.y(), h = sh.size.z();
+  const double H = p.box.z();
+  // Score lower bound without the rule penalty: low top, low bottom, centre attraction,
+  // preferred shape, small footprint for closed tops; a deepest-bottom-left tie-break.
+  const double cx = x + 0.5 * w - 0.5 * p.box.x(), cy = y + 0.5 * d - 0.5 * p.box.y();
+  const double shape_part = (s == pref ? 0.0 : 0.04) +
+                            (p.closed_top[k] ? sw.closed_top * w * d / (p.box.x() * p.box.y()) : 0.0);
+  const double fixed = shape_part + 1e-3 * (x / p.box.x() + y / p.box.y()) +
+                       (sw.centre > 0 ? 0.3 * sw.centre * std::sqrt(cx * cx + cy * cy) / p.half_diag : 0.0);
+  if (h / H + fixed >= best.score) return;
+  // Drop: rest on the highest thing under the footprint; give up as soon as the score
+  // bound (1.5 z + h) / H + fixed cannot beat the best.
+  double z = 0;
+  const double x1 = x + w, y1 = y + d;
+  const double z_cut = (best.score - fixed - h / H) * H / 1.5;
+  for (int j : st.placed) {
+    const Aabb& a = st.box[j];
+    if (a.max.z() > z && std::min(a.max.x(), x1) - std::max(a.min.x(), x) > kTouchEps &&
+        std::min(a.max.y(), y1) - std::max(a.min.y(), y) > kTouchEps) {
+      z = a.max.z();
+      if (z >= z_cut) return;
+    }
+  }
+  if (z + h > p.box.z() + kGeomEps) {
+    furthest = std::max(furthest, Fail::Height);
+    return;
+  }
+  double score = (z + h) / H + 0.5 * z / H + fixed;
+  if (score >= best.score) return;
+  const Aabb b{Vec3(x, y, z), Vec3(x1, y1, z + h)};
+  // Support: the union of the contact patches, and the centre of mass over their hull.
+  double support = w * d;
+  if (z > p.opt->contact_tolerance) {
+    st.patches.clear();
+    for (int j : st.placed) {
+      const Aabb& a = st.box[j];
+      // Count as support only what the metrics surely count (a gap safely below tolerance).
+      if (a.max.z() < z - 0.999 * p.opt->contact_tolerance) continue;
+      if (!footprints_overlap(a, b, kMinOverlap)) continue;
+      st.patches.push_back(footprint_intersection(a, b));
+    }
+    support = union_area(st.patches);
+    if (support < p.opt->min_support * w * d - 1e-12) {
+      furthest = std::max(furthest, Fail::Support);
+      return;
+    }
+    if (!inside_convex_hull(st.patches, Vec2(x + 0.5 * w, y + 0.5 * d), 0.0)) {
+      furthest = std::max(furthest, Fail::Stability);
+      return;
+    }
+  }
+  double pen = 0;
+  const int hard = check_rules(p, st, k, b, pen);
+  if (hard >= 0) {
+    if (furthest < Fail::HardRule) fail_rule = hard;
+    furthest = Fail::HardRule;
+    return;
+  }
+  score += kPenaltyWeight * pen + 2.0 * (1.0 - support / (w * d));
+  if (score >= best.score) return;
+  best.score = score;
+  best.box = b;
+  best.shape = s;
+  best.penalty = pen;
+  best.support_area = support;
+}
+
+/// Place item k at `best` and update the workspace (the rule check is repeated to refresh
+/// the scratch sets for this box).
+void commit(const Problem& p, State& st, int k, const Best& best) {
+  double pen = 0;
+  check_rules(p, st, k, best.box, pen);
+  const int n = p.n;
+  std::copy(st.cand_below.begin(), st.cand_below.end(), st.below.begin() + static_cast<std::ptrdiff_t>(k) * n);
+  for (const auto& v : st.cand_viol) st.violated[static_cast<std::size_t>(v.first) * n + v.second] = 1;
+  st.penalty += pen;
+  const Vec3 sz = best.box.size();
+  st.unsupported_area += std::max(0.0, sz.x() * sz.y() - best.support_area);
+  st.box[k] = best.box;
+  st.packed[k] = 1;
+  st.orient[k] = p.shapes[k][best.shape].orientation;
+  st.placed.push_back(k);
+}
+
+/// The x/y shift that brings the packing's centre of gravity closest to the floor centre
+/// while keeping everything inside.
+Vec2 centring_shift(const Problem& p, const State& st) {
+  if (st.placed.empty()) return Vec2::Zero();
+  Vec2 lo(std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity());
+  Vec2 hi = -lo;
+  Vec2 g = Vec2::Zero();
+  double m = 0;
+  for (int j : st.placed) {
+    lo = lo.cwiseMin(st.box[j].min.head<2>());
+    hi = hi.cwiseMax(st.box[j].max.head<2>());
+    const double mj = p.order->items[j].mass;
+    g += mj * st.box[j].centre().head<2>();
+    m += mj;
+  }
+  g /= m;
+  Vec2 shift;
+  for (int a = 0; a < 2; ++a)
+    shift[a] = std::clamp(0.5 * p.box[a] - g[a], -lo[a], std::max(-lo[a], p.box[a] - hi[a]));
+  return shift;
+}
+
+/// Decode `keys` into st and return its cost.
+Cost decode(const Problem& p, State& st, const std::vector<double>& keys) {
+  const int n = p.n;
+  const Order& order = *p.order;
+  st.reset(p);
+  // Placement order: items not graspable from above first (the paper packs them early),
+  // then by key.
+  st.order.resize(n);
+  std::iota(st.order.begin(), st.order.end(), 0);
+  std::sort(st.order.begin(), st.order.end(), [&](int a, int b) {
+    const bool ga = order.items[a].graspable_from_top, gb = order.items[b].graspable_from_top;
+    if (ga != gb) return !ga;
+    if (keys[a] != keys[b]) return keys[a] < keys[b];
+    return a < b;
+  });
+  const ScoreWeights sw{keys[2 * n], 3.0 * keys[2 * n + 1]};
+  for (int k : st.order) {
+    const auto& shapes = p.shapes[k];
+    if (shapes.empty()) continue;
+    if (st.failed_kind_at[p.kind[k]] == static_cast<int>(st.placed.size())) {
+      st.fail[k] = st.fail[p.kind[k]];
+      st.fail_rule[k] = st.fail_rule[p.kind[k]];
+      continue;
+    }
+    const int pref = std::min(static_cast<int>(keys[n + k] * static_cast<double>(shapes.size())),
+                              static_cast<int>(shapes.size()) - 1);
+    Best best;
+    Fail furthest = Fail::None;
+    int fail_rule = -1;
+    for (int s = 0; s < static_cast<int>(shapes.size()); ++s) {
+      const double w = shapes[s].size.x(), d = shapes[s].size.y();
+      // No position of this shape can beat the best: skip it.
+      const double shape_bound = shapes[s].size.z() / p.box.z() + (s == pref ? 0.0 : 0.04) +
+                                 (p.closed_top[k] ? sw.closed_top * w * d / (p.box.x() * p.box.y()) : 0.0);
+      if (shape_bound >= best.score) continue;
+      candidates(p, st, w, d);
+      const std::size_t grid = st.xs.size() * st.ys.size();
+      if (grid <= static_cast<std::size_t>(p.opt->max_grid_candidates)) {
+        for (double x : st.xs)
+          for (double y : st.ys) try_position(p, st, k, s, x, y, sw, pref, best, furthest, fail_rule);
+      } else {
+        // Extreme points only: the corners next to, behind and on top of each placed item.
+        const double W = p.box.x(), D = p.box.y();
+        auto tryp = [&](double x, double y) {
+          if (x < -kGeomEps || y < -kGeomEps || x > W - w + kGeomEps || y > D - d + kGeomEps) return;
+          try_position(p, st, k, s, std::clamp(x, 0.0, W - w), std::clamp(y, 0.0, D - d), sw, pref, best,
+                       furthest, fail_rule);
+        };
+        tryp(0, 0);
+        tryp(W - w, 0);
+        tryp(0, D - d);
+        tryp(W - w, D - d);
+        for (int j : st.placed) {
+          const Aabb& a = st.box[j];
+          tryp(a.max.x(), a.min.y());
+          tryp(a.min.x(), a.max.y());
+          tryp(a.min.x(), a.min.y());
+          tryp(a.max.x(), 0);
+          tryp(0, a.max.y());
+          tryp(a.min.x() - w, a.min.y());
+          tryp(a.min.x(), a.min.y() - d);
+        }
+      }
+    }
+    if (best.shape < 0) {
+      st.fail[k] = furthest;
+      st.fail_rule[k] = fail_rule;
+      st.failed_kind_at[p.kind[k]] = static_cast<int>(st.placed.size());
+      if (p.kind[k] != k) {
+        st.fail[p.kind[k]] = furthest;
+        st.fail_rule[p.kind[k]] = fail_rule;
+      }
+      continue;
+    }
+    commit(p, st, k, best);
+  }
+  // Cost.
+  Cost c;
+  int unpacked = 0;
+  double vol = 0, unpacked_vol = 0, mass = 0, fill = 0;
+  Vec3 g = Vec3::Zero();
+  for (int i = 0; i < n; ++i) {
+    if (!st.packed[i]) {
+      ++unpacked;
+      unpacked_vol += order.items[i].volume();
+      continue;
+    }
+    vol += order.items[i].volume();
+    mass += order.items[i].mass;
+    g += order.items[i].mass * st.box[i].centre();
+    fill = std::max(fill, st.box[i].max.z());
+  }
+  const double cvol = p.box.prod();
+  if (p.opt->goal == PlannerGoal::MaxVolume)
+    c.primary = -vol / cvol;
+  else
+    c.primary = unpacked + 1e-3 * unpacked_vol / cvol;
+  c.penalty = st.penalty;
+  if (mass > 0) {
+    g /= mass;
+    double offset = std::hypot(g.x() - 0.5 * p.box.x(), g.y() - 0.5 * p.box.y());
+    if (p.opt->center_cog) {
+      const Vec2 sh = centring_shift(p, st);
+      offset = std::hypot(g.x() + sh.x() - 0.5 * p.box.x(), g.y() + sh.y() - 0.5 * p.box.y());
+    }
+    c.secondary = g.z() / p.box.z() + offset / p.half_diag + 0.5 * fill / p.box.z() +
+                  5.0 * st.unsupported_area / (p.box.x() * p.box.y());
+  }
+  return c;
+}
+
+/// Random keys that sort the items like `order` (first gets the smallest key).
+std::vector<double> keys_from_order(const std::vector<int>& order, int n, std::mt19937_64& rng, double centre,
+                                    double closed_top) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<double> keys(2 * static_cast<std::size_t>(n) + 2);
+  for (int r = 0; r < n; ++r) keys[order[r]] = (r + 0.5) / n;
+  for (int i = 0; i < n; ++i) keys[n + i] = u(rng);
+  keys[2 * n] = centre;
+  keys[2 * n + 1] = closed_top;
+  return keys;
+}
+
+/// Classic sort orders for the initial population.
+std::vector<std::vector<int>> seed_orders(const Order& order) {
+  const int n = static_cast<int>(order.items.size());
+  std::vector<int> idx(n);
+  std::iota(idx.begin(), idx.end(), 0);
+  auto sorted = [&](auto key) {
+    std::vector<int> v = idx;
+    std::stable_sort(v.begin(), v.end(), [&](int a, int b) { return key(a) > key(b); });
+    return v;
+  };
+  auto vol = [&](int i) { return order.items[i].volume(); };
+  auto maxface = [&](int i) {
+    const Vec3& s = order.items[i].size;
+    return std::max({s.x() * s.y(), s.x() * s.z(), s.y() * s.z()});
+  };
+  auto maxdim = [&](int i) { return order.items[i].size.maxCoeff(); };
+  // Rule-driven: rigid first (nothing may lie under it), deformable last (nothing on it),
+  // breakable late; larger first within a class. And the floor-needing first: rigid and
+  // deformable before the rest.
+  auto klass = [&](int i) {
+    const TypeSet t = order.items[i].types;
+    if (t.contains(HandlingType::Rigid)) return 3.0;
+    if (t.contains(HandlingType::Deformable)) return 0.0;
+    if (t.contains(HandlingType::Breakable)) return 1.0;
+    return 2.0;
+  };
+  auto floor_first = [&](int i) {
+    const TypeSet t = order.items[i].types;
+    return (t.contains(HandlingType::Rigid) || t.contains(HandlingType::Deformable)) ? 1.0 : 0.0;
+  };
+  std::vector<std::vector<int>> out;
+  out.push_back(sorted([&](int i) { return floor_first(i) * 1e6 + vol(i); }));
+  out.push_back(sorted(vol));
+  out.push_back(sorted(maxface));
+  out.push_back(sorted(maxdim));
+  out.push_back(sorted([&](int i) { return klass(i) * 1e6 + vol(i); }));
+  out.push_back(sorted([&](int i) { return klass(i) * 1e6 + maxface(i); }));
+  out.push_back(sorted([&](int i) { return klass(i) * 1e6 + order.items[i].mass; }));
+  return out;
+}
+
+}  // namespace
+
+Plan plan_robopack(const Order& order, const PlannerOptions& options) {
+  options.validate();
+  const auto t0 = Clock::now();
+  const Problem p = make_problem(order, options);
+  const int n = p.n;
+  // Keys: n for the order, n for the preferred shapes, 2 for the score weights.
+  const std::size_t nkeys = 2 * static_cast<std::size_t>(n) + 2;
+  std::mt19937_64 rng(options.seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  State st;
+  std::int64_t evaluations = 0;
+  auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  auto out_of_time = [&] { return options.time_limit_s > 0 && elapsed() >= options.time_limit_s; };
+
+  // Initial population: classic sort orders (with and without centre attraction), the rest
+  // random.
+  const int P = options.population;
+  std::vector<std::vector<double>> pop;
+  for (const auto& o : seed_orders(order)) {
+    if (static_cast<int>(pop.size()) >= P) break;
+    pop.push_back(keys_from_order(o, n, rng, 0.0, 0.3));
+    if (static_cast<int>(pop.size()) < P) pop.push_back(keys_from_order(o, n, rng, 0.3, 0.6));
+  }
+  while (static_cast<int>(pop.size()) < P) {
+    std::vector<double> k(nkeys);
+    for (double& x : k) x = u(rng);
+    pop.push_back(std::move(k));
+  }
+  std::vector<Cost> cost(P);
+  std::vector<double> best_keys = pop[0];
+  Cost best_cost;
+  bool have_best = false;
+  for (int i = 0; i < P; ++i) {
+    if (i > 0 && out_of_time()) {
+      pop.resize(i);
+      cost.resize(i);
+      break;
+    }
+    cost[i] = decode(p, st, pop[i]);
+    ++evaluations;
+    if (!have_best || cost[i].better_than(best_cost)) {
+      best_cost = cost[i];
+      best_keys = pop[i];
+      have_best = true;
+    }
+  }
+
+  // BRKGA generations.
+  const int pe = std::max(1, static_cast<int>(std::lround(options.elite_fraction * P)));
+  const int pm = static_cast<int>(std::lround(options.mutant_fraction * P));
+  std::int64_t generation = 0;
+  int stall = 0;
+  std::vector<int> rank(P);
+  auto perfect = [&] { return best_cost.primary < 1e-12 && best_cost.penalty < 1e-12; };
+  while (static_cast<int>(pop.size()) == P && generation < options.max_generations && !out_of_time()) {
+    if (perfect() && stall >= options.stall_generations) break;
+    if (options.goal == PlannerGoal::MaxVolume && stall >= 4 * options.stall_generations) break;
+    std::iota(rank.begin(), rank.end(), 0);
+    std::stable_sort(rank.begin(), rank.end(), [&](int a, int b) { return cost[a].better_than(cost[b]); });
+    std::vector<std::vector<double>> next;
+    std::vector<Cost> next_cost;
+    next.reserve(P);
+    for (int e = 0; e < pe; ++e) {
+      next.push_back(pop[rank[e]]);
+      next_cost.push_back(cost[rank[e]]);
+    }
+    const Cost before = best_cost;
+    bool stopped = false;
+    while (static_cast<int>(next.size()) < P) {
+      std::vector<double> child(nkeys);
+      if (static_cast<int>(next.size()) >= P - pm) {
+        for (double& x : child) x = u(rng);
+      } else {
+        const auto& elite = pop[rank[static_cast<std::size_t>(u(rng) * pe) % pe]];
+        const auto& other = pop[rank[pe + static_cast<std::size_t>(u(rng) * (P - pe)) % (P - pe)]];
+        for (std::size_t g = 0; g < nkeys; ++g) child[g] = u(rng) < options.elite_bias ? elite[g] : other[g];
+      }
+      if (out_of_time()) {
+        stopped = true;
+        break;
+      }
+      const Cost c = decode(p, st, child);
+      ++evaluations;
+      if (c.better_than(best_cost)) {
+        best_cost = c;
+        best_keys = child;
+      }
+      next.push_back(std::move(child));
+      next_cost.push_back(c);
+    }
+    ++generation;
+    stall = before.better_than(best_cost) || best_cost.better_than(before) ? 0 : stall + 1;
+    if (stopped) break;
+    pop = std::move(next);
+    cost = std::move(next_cost);
+    if (options.progress) {
+      double f = static_cast<double>(generation) / std::max(1, options.max_generations);
+      if (options.time_limit_s > 0) f = std::max(f, elapsed() / options.time_limit_s);
+      options.progress(std::min(1.0, f));
+    }
+  }
+
+  // Local search on the best chromosome while it still leaves items out or breaks soft
+  // rules: swap the order keys of two items, or move an item's preferred shape; keep any
+  // improvement (first improvement, pass after pass).
+  std::int64_t moves = 0;
+  const std::int64_t max_moves = options.max_local_moves;
+  bool improved = !perfect();
+  while (improved && !perfect() && moves < max_moves && !out_of_time()) {
+    improved = false;
+    for (int a = 0; a < n && !improved && moves < max_moves; ++a) {
+      for (int b = a + 1; b <= n && !improved && moves < max_moves; ++b) {
+        std::vector<double> k = best_keys;
+        if (b < n) {
+          std::swap(k[a], k[b]);
+        } else {
+          k[n + a] = std::fmod(k[n + a] + 1.0 / static_cast<double>(std::max<std::size_t>(1, p.shapes[a].size())), 1.0);
+        }
+        if (out_of_time()) break;
+        const Cost c = decode(p, st, k);
+        ++evaluations;
+        ++moves;
+        if (c.better_than(best_cost)) {
+          best_cost = c;
+          best_keys = std::move(k);
+          improved = true;
+        }
+      }
+    }
+  }
+
+  // The best arrangement, centred, with its reasons and packing order.
+  decode(p, st, best_keys);
+  const Vec2 shift = options.center_cog ? centring_shift(p, st) : Vec2::Zero();
+  Plan plan;
+  plan.placements.resize(n);
+  for (int i = 0; i < n; ++i) {
+    Placement& pl = plan.placements[i];
+    if (st.packed[i]) {
+      pl.packed = true;
+      pl.orientation = st.orient[i];
+      pl.position = st.box[i].centre() + Vec3(shift.x(), shift.y(), 0.0);
+      continue;
+    }
+    pl.packed = false;
+    if (p.shapes[i].empty()) {
+      pl.reason = "does not fit the container in any allowed orientation";
+      continue;
+    }
+    switch (st.fail[i]) {
+      case Fail::None:
+      case Fail::Height:
+        pl.reason = "no room left: every free position is too low under the container top";
+        break;
+      case Fail::Support:
+        pl.reason = "no free position with at least " + std::to_string(static_cast<int>(std::lround(100 * options.min_support))) +
+                    " % of its base supported";
+        break;
+      case Fail::Stability:
+        pl.reason = "no free position with its centre of mass over its support";
+        break;
+      case Fail::HardRule:
+        pl.reason = "every supported free position breaks hard rule '" +
+                    (st.fail_rule[i] >= 0 ? order.rules[st.fail_rule[i]].id : std::string("?")) + "'";
+        break;
+    }
+  }
+  plan.sequence = bottom_up_sequence(order, plan);
+  plan.summary.planner = "robopack";
+  plan.summary.seed = options.seed;
+  plan.summary.iterations = generation;
+  plan.summary.evaluations = evaluations;
+  plan.summary.success = true;
+  plan.summary.message = "packed " + std::to_string(plan.packed_count()) + " of " + std::to_string(n) +
+                         " items, soft-rule penalty " + std::to_string(st.penalty) + ", " +
+                         std::to_string(generation) + " generations";
+  plan.summary.time_s = elapsed();
+  if (options.progress) options.progress(1.0);
+  return plan;
+}
+
+MultiPlan plan_multi(const Order& order, const PlannerOptions& options, int max_boxes) {
+  if (max_boxes < 1) throw Error("max_boxes: " + std::to_string(max_boxes) + " must be >= 1");
+  MultiPlan mp;
+  std::vector<int> left(order.items.size());
+  std::iota(left.begin(), left.end(), 0);
+  // Items that no empty box can take are out from the start.
+  {
+    std::vector<int> keep;
+    for (int i : left) (fits_somehow(order.items[i], order.container) ? keep : mp.unpacked).push_back(i);
+    left = std::move(keep);
+  }
+  while (!left.empty() && static_cast<int>(mp.plans.size()) < max_boxes) {
+    Order sub;
+    sub.name = order.name + " (box " + std::to_string(mp.plans.size() + 1) + ")";
+    sub.container = order.container;
+    sub.rules = order.rules;
+    for (int i : left) sub.items.push_back(order.items[i]);
+    PlannerOptions o = options;
+    o.goal = PlannerGoal::MaxVolume;
+    Plan plan = plan_robopack(sub, o);
+    if (plan.packed_count() == 0) break;  // Nothing more can be placed (e.g. hard rules).
+    std::vector<int> rest;
+    for (std::size_t k = 0; k < left.size(); ++k)
+      if (!plan.placements[k].packed) rest.push_back(left[k]);
+    mp.orders.push_back(std::move(sub));
+    mp.item_index.push_back(left);
+    mp.plans.push_back(std::move(plan));
+    left = std::move(rest);
+  }
+  mp.unpacked.insert(mp.unpacked.end(), left.begin(), left.end());
+  std::sort(mp.unpacked.begin(), mp.unpacked.end());
+  return mp;
+}
+
+BoxChoice plan_smallest_box(const Order& order, const std::vector<Vec3>& sizes, const PlannerOptions& options) {
+  if (sizes.empty()) throw Error("sizes: the list of boxes is empty");
+  for (std::size_t k = 0; k < sizes.size(); ++k)
+    if (!(sizes[k].array() > 0.0).all())
+      throw Error("sizes[" + std::to_string(k) + "]: every dimension must be > 0");
+  std::vector<int> idx(sizes.size());
+  std::iota(idx.begin(), idx.end(), 0);
+  std::stable_sort(idx.begin(), idx.end(), [&](int a, int b) { return sizes[a].prod() < sizes[b].prod(); });
+  BoxChoice choice;
+  for (int k : idx) {
+    if (sizes[k].prod() < order.items_volume()) continue;
+    Order o = order;
+    o.container.size = sizes[k];
+    Plan plan = plan_robopack(o, options);
+    if (plan.packed_count() == static_cast<int>(order.items.size())) {
+      choice.box = k;
+      choice.plan = std::move(plan);
+      return choice;
+    }
+  }
+  Order o = order;
+  o.container.size = sizes[idx.back()];
+  choice.plan = plan_robopack(o, options);
+  return choice;
+}
+
+}  // namespace robopack::arrange

@@ -1,27 +1,97 @@
 #pragma once
 /// @file
 /// robopack's own arrangement planner (see docs/planner.md).
+///
+/// Plans hold by construction: every item is *dropped* straight down at a candidate
+/// footprint position, so it rests on the highest thing below its footprint; nothing overlaps,
+/// nothing sticks out, every item is lowered into free space in the packing order, and a
+/// placement is accepted only if its base is supported at least `min_support` (union of the
+/// contact patches), its centre of mass lies over the convex hull of those patches, and it
+/// breaks no hard rule. Soft-rule penalties are minimised.
+///
+/// - Candidate positions: the corner points of the 2.5-D height field — every combination of
+///   the container walls and the placed items' faces in x and in y (the projection of the
+///   extreme points of Crainic, Perboli & Tadei 2008, "Extreme point-based heuristics for
+///   three-dimensional bin packing", INFORMS J. Computing 20(3)), plus the centred position;
+///   for large instances the per-item extreme points only.
+/// - Constructive placement: items in the order given by a chromosome, each at the candidate
+///   (position, orientation) of least score (new soft-rule penalty, then top height, contact,
+///   centre attraction), a deepest-bottom-left-fill rule.
+/// - Improvement: a biased random-key genetic algorithm (Gonçalves & Resende 2011,
+///   "Biased random-key genetic algorithms for combinatorial optimization", J. Heuristics
+///   17(5); decoder as in Gonçalves & Resende 2013, "A biased random key genetic algorithm
+///   for 2D and 3D bin packing problems", IJPE 145) over item order, preferred orientation
+///   and the weight of the centre attraction; the population is seeded with classic sort
+///   orders (volume, base area, height, rule-driven).
 
 #include "robopack/arrange/pso.hpp"
 #include "robopack/core/order.hpp"
 #include "robopack/core/plan.hpp"
 
 #include <cstdint>
+#include <string>
+#include <vector>
 
 namespace robopack::arrange {
 
+/// What the planner optimises first.
+enum class PlannerGoal : std::uint8_t {
+  PackAll,    ///< Fewest unpacked items, then least soft-rule penalty, then the secondary goals.
+  MaxVolume,  ///< Most packed volume (container loading), then penalty, then secondary goals.
+};
+
 struct PlannerOptions {
-  std::uint64_t seed = 1;         ///< Random seed; same seed, same plan.
-  double time_limit_s = 0.1;      ///< Wall-time budget [s]; the best plan so far is returned.
-  double min_support = 0.75;      ///< Minimum supported fraction of every item's base.
+  std::uint64_t seed = 1;         ///< Random seed; same seed, same plan (see time_limit_s).
+  double time_limit_s = 0.1;      ///< Wall-time budget [s]; 0: none. The best plan so far is
+                                  ///< returned. Stopping on time breaks determinism: for a
+                                  ///< reproducible plan set 0 and bound max_generations.
+  int max_generations = 40;       ///< Iteration budget: BRKGA generations (>= 0).
+  int stall_generations = 5;      ///< Stop after this many generations without improvement once
+                                  ///< every item is packed with no penalty (>= 1).
+  int population = 20;            ///< BRKGA population size (>= 4).
+  int max_local_moves = 300;      ///< Iteration budget of the final local search (>= 0): swaps
+                                  ///< of two items' order, changes of a preferred shape.
+  double elite_fraction = 0.2;    ///< Share of elite individuals, in (0, 1).
+  double mutant_fraction = 0.15;  ///< Share of fresh random individuals per generation, [0, 1).
+  double elite_bias = 0.7;        ///< Probability a child inherits a key from its elite parent.
+  double min_support = 0.75;      ///< Minimum supported fraction of every item's base, [0, 1].
   double contact_tolerance = 0.001;  ///< Gap still counted as touching [m].
-  ProgressFn progress;            ///< Optional progress callback.
+  PlannerGoal goal = PlannerGoal::PackAll;  ///< What to optimise first.
+  bool center_cog = true;         ///< Shift the finished packing in x/y towards the floor centre.
+  int max_grid_candidates = 3000; ///< Above this many corner points, use extreme points only.
+  ProgressFn progress;            ///< Optional progress callback (fraction of the budget used).
 
   /// Throws robopack::Error naming the bad field.
   void validate() const;
 };
 
-/// Plan `order` with robopack's planner.
+/// Plan `order` with robopack's planner. Every item not packed has Placement::reason set;
+/// summary.iterations counts generations, summary.evaluations decoded arrangements.
 Plan plan_robopack(const Order& order, const PlannerOptions& options);
+
+/// A plan split over several boxes.
+struct MultiPlan {
+  std::vector<Order> orders;  ///< One sub-order per box used (its items are a subset).
+  std::vector<std::vector<int>> item_index;  ///< For each box, original item index of each item.
+  std::vector<Plan> plans;    ///< One plan per box, for orders[k].
+  std::vector<int> unpacked;  ///< Original indices of items no box can take.
+};
+
+/// Split `order` over as few boxes of its container's size as possible, at most `max_boxes`
+/// (>= 1): plan the first box, then the left-over items in the next, and so on. Items that do
+/// not fit an empty box are listed in MultiPlan::unpacked.
+MultiPlan plan_multi(const Order& order, const PlannerOptions& options, int max_boxes = 16);
+
+/// Result of choosing a box.
+struct BoxChoice {
+  int box = -1;   ///< Index into the offered sizes of the chosen box; -1 if none takes all.
+  Plan plan;      ///< The plan in the chosen box (or in the largest one if none takes all).
+};
+
+/// Choose the smallest box (by volume) from `sizes` [m] in which the planner packs every item
+/// of `order`; boxes are tried in increasing volume. Throws robopack::Error if `sizes` is
+/// empty or a size is not positive.
+BoxChoice plan_smallest_box(const Order& order, const std::vector<Vec3>& sizes,
+                            const PlannerOptions& options);
 
 }  // namespace robopack::arrange

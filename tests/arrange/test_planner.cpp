@@ -1,0 +1,251 @@
+// Tests of robopack's arrangement planner: its invariants over many seeded generated
+// orders, the paper order, determinism, orientation restrictions and unpacked reasons.
+#include "robopack/arrange/generate.hpp"
+#include "robopack/arrange/metrics.hpp"
+#include "robopack/arrange/planner.hpp"
+#include "robopack/arrange/sequence.hpp"
+#include "robopack/core/error.hpp"
+#include "robopack/rules/engine.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace robopack::arrange {
+namespace {
+
+/// A small, reproducible budget: iterations only, no wall clock.
+PlannerOptions quick(std::uint64_t seed, int population = 8, int generations = 3, int moves = 20) {
+  PlannerOptions o;
+  o.max_local_moves = moves;
+  o.seed = seed;
+  o.time_limit_s = 0;
+  o.population = population;
+  o.max_generations = generations;
+  return o;
+}
+
+/// Every invariant a robopack plan must hold by construction.
+void expect_valid(const Order& order, const Plan& plan, double min_support, const std::string& what) {
+  SCOPED_TRACE(what);
+  ASSERT_EQ(plan.placements.size(), order.items.size());
+  const Metrics m = evaluate(order, plan);
+  EXPECT_LE(m.overlap_volume, 1e-12);
+  EXPECT_LE(m.outside_volume, 1e-12);
+  EXPECT_EQ(m.unstable_items, 0);
+  EXPECT_GE(m.min_support_ratio, min_support - 1e-9);
+  EXPECT_TRUE(m.valid(order, min_support));
+  for (const rules::Violation& v : rules::find_violations(order, plan))
+    EXPECT_FALSE(order.rules[v.rule].hard) << "hard rule " << order.rules[v.rule].id << " broken";
+  EXPECT_EQ(static_cast<int>(plan.sequence.size()), plan.packed_count());
+  EXPECT_TRUE(insertable_from_above(order, plan, plan.sequence));
+  EXPECT_TRUE(supporters_first(order, plan, plan.sequence));
+  for (std::size_t i = 0; i < plan.placements.size(); ++i) {
+    const Placement& p = plan.placements[i];
+    EXPECT_TRUE(order.items[i].orientations.contains(p.orientation));
+    if (p.packed) {
+      EXPECT_TRUE(p.reason.empty());
+    } else {
+      EXPECT_FALSE(p.reason.empty()) << "item " << i << " unpacked without a reason";
+    }
+  }
+}
+
+TEST(Planner, PaperOrderAllPackedWithoutViolations) {
+  const Order order = paper_order();
+  PlannerOptions o;  // The defaults, on an iteration budget only.
+  o.seed = 2;
+  o.time_limit_s = 0;
+  const Plan plan = plan_robopack(order, o);
+  expect_valid(order, plan, o.min_support, "paper");
+  EXPECT_EQ(plan.packed_count(), 11);
+  const Metrics m = evaluate(order, plan);
+  EXPECT_EQ(m.rule_violations, 0);
+  EXPECT_LE(m.unsupported_area, 0.005);
+  EXPECT_EQ(plan.summary.planner, "robopack");
+  EXPECT_GT(plan.summary.evaluations, 0);
+}
+
+TEST(Planner, InvariantsOverGeneratedOrders) {
+  int fully = 0;
+  for (std::uint64_t seed = 1; seed <= 120; ++seed) {
+    GeneratorOptions g;
+    g.seed = seed;
+    g.items = 5 + static_cast<int>(seed % 21);
+    Order order = generate_order(g);
+    // Every third order makes the rules hard; every fifth asks for full support.
+    if (seed % 3 == 0)
+      for (Rule& r : order.rules) r.hard = true;
+    PlannerOptions o = quick(seed, 6, 2, 4);
+    if (seed % 5 == 0) o.min_support = 1.0;
+    const Plan plan = plan_robopack(order, o);
+    expect_valid(order, plan, o.min_support, "seed " + std::to_string(seed));
+    fully += plan.packed_count() == static_cast<int>(order.items.size()) ? 1 : 0;
+  }
+  EXPECT_GE(fully, 60);  // The generator leaves room; most orders pack completely.
+}
+
+TEST(Planner, DeterministicForASeed) {
+  GeneratorOptions g;
+  g.seed = 7;
+  g.items = 18;
+  const Order order = generate_order(g);
+  const Plan a = plan_robopack(order, quick(3, 10, 5));
+  const Plan b = plan_robopack(order, quick(3, 10, 5));
+  ASSERT_EQ(a.placements.size(), b.placements.size());
+  for (std::size_t i = 0; i < a.placements.size(); ++i) {
+    EXPECT_EQ(a.placements[i].packed, b.placements[i].packed);
+    EXPECT_EQ(a.placements[i].orientation, b.placements[i].orientation);
+    EXPECT_EQ(a.placements[i].position, b.placements[i].position);
+  }
+  EXPECT_EQ(a.sequence, b.sequence);
+  EXPECT_EQ(a.summary.evaluations, b.summary.evaluations);
+}
+
+TEST(Planner, RespectsThisSideUp) {
+  Order order = paper_order();
+  for (Item& it : order.items) it.orientations = OrientationSet::keeping_vertical(2);
+  const Plan plan = plan_robopack(order, quick(2));
+  expect_valid(order, plan, 0.75, "upright");
+  for (const Placement& p : plan.placements)
+    if (p.packed) {
+      EXPECT_EQ(vertical_dimension(p.orientation), 2);
+    }
+}
+
+TEST(Planner, UnpackedItemsCarryTheirReason) {
+  Order order;
+  order.container.size = Vec3(0.3, 0.2, 0.2);
+  Item big;
+  big.id = "big";
+  big.size = Vec3(0.4, 0.1, 0.1);  // Longer than every container side.
+  big.mass = 1;
+  order.items.push_back(big);
+  for (int k = 0; k < 6; ++k) {
+    Item it;
+    it.id = "c" + std::to_string(k);
+    it.size = Vec3(0.15, 0.2, 0.1);  // Four fill the box exactly; two are left over.
+    it.mass = 1;
+    order.items.push_back(it);
+  }
+  const Plan plan = plan_robopack(order, quick(1));
+  expect_valid(order, plan, 0.75, "reasons");
+  EXPECT_FALSE(plan.placements[0].packed);
+  EXPECT_NE(plan.placements[0].reason.find("does not fit"), std::string::npos) << plan.placements[0].reason;
+  EXPECT_EQ(plan.packed_count(), 4);
+  for (std::size_t i = 1; i < plan.placements.size(); ++i)
+    if (!plan.placements[i].packed) {
+      EXPECT_NE(plan.placements[i].reason.find("no room"), std::string::npos) << plan.placements[i].reason;
+    }
+}
+
+TEST(Planner, HardRuleKeepsRigidItemsOffOthers) {
+  // Nothing under a rigid item, hard: rigid items go to the floor only; one 0.2 x 0.2 floor
+  // holds four 0.1 x 0.1 bases, so of six rigid cubes two stay out, blamed on the rule.
+  Order order;
+  order.container.size = Vec3(0.2, 0.2, 0.3);
+  Rule r = paper_rules()[0];
+  r.hard = true;
+  order.rules = {r};
+  for (int k = 0; k < 6; ++k) {
+    Item it;
+    it.id = "r" + std::to_string(k);
+    it.size = Vec3(0.1, 0.1, 0.1);
+    it.mass = 1;
+    it.types = TypeSet::of(HandlingType::Rigid);
+    order.items.push_back(it);
+  }
+  const Plan plan = plan_robopack(order, quick(1));
+  expect_valid(order, plan, 0.75, "hard rigid");
+  EXPECT_EQ(plan.packed_count(), 4);
+  for (const Placement& p : plan.placements) {
+    if (p.packed) {
+      EXPECT_NEAR(p.position.z(), 0.05, 1e-12);
+    } else {
+      EXPECT_NE(p.reason.find("nothing-under-rigid"), std::string::npos) << p.reason;
+    }
+  }
+}
+
+TEST(Planner, SoftRulesAvoidedWhenRoomAllows) {
+  // A deformable and a rigid item: room on the floor for both, so neither is stacked.
+  Order order = paper_order();
+  const Plan plan = plan_robopack(order, quick(5, 20, 40, 300));
+  EXPECT_EQ(rules::find_violations(order, plan).size(), 0U);
+}
+
+TEST(Planner, NotGraspableFromAbovePackedFirst) {
+  Order order = paper_order();
+  order.items[6].graspable_from_top = false;  // Baby wipes.
+  const Plan plan = plan_robopack(order, quick(1));
+  expect_valid(order, plan, 0.75, "grasp");
+  ASSERT_FALSE(plan.sequence.empty());
+  EXPECT_EQ(plan.sequence.front(), 6);
+}
+
+TEST(Planner, MaxVolumeFillsTheBoxBest) {
+  // 0.3 x 0.2 x 0.2 box; items 0.2 x 0.2 x 0.2 (one fits) and 0.1 x 0.2 x 0.2 (two fit):
+  // the most volume is the big one plus one small one, a full box.
+  Order order;
+  order.container.size = Vec3(0.3, 0.2, 0.2);
+  for (int k = 0; k < 2; ++k) {
+    Item it;
+    it.id = "big" + std::to_string(k);
+    it.size = Vec3(0.2, 0.2, 0.2);
+    it.mass = 1;
+    order.items.push_back(it);
+  }
+  for (int k = 0; k < 2; ++k) {
+    Item it;
+    it.id = "small" + std::to_string(k);
+    it.size = Vec3(0.1, 0.2, 0.2);
+    it.mass = 1;
+    order.items.push_back(it);
+  }
+  PlannerOptions o = quick(1, 10, 10);
+  o.goal = PlannerGoal::MaxVolume;
+  o.min_support = 1.0;
+  const Plan plan = plan_robopack(order, o);
+  expect_valid(order, plan, 1.0, "max volume");
+  EXPECT_NEAR(evaluate(order, plan).utilization, 1.0, 1e-9);
+}
+
+TEST(Planner, MultiBoxAndSmallestBox) {
+  GeneratorOptions g;
+  g.seed = 11;
+  g.items = 25;
+  g.paper_box = true;
+  const Order order = generate_order(g);
+  const MultiPlan mp = plan_multi(order, quick(1, 6, 2));
+  ASSERT_GE(mp.plans.size(), 1U);
+  std::size_t total = mp.unpacked.size();
+  for (std::size_t k = 0; k < mp.plans.size(); ++k) {
+    expect_valid(mp.orders[k], mp.plans[k], 0.75, "box " + std::to_string(k));
+    total += static_cast<std::size_t>(mp.plans[k].packed_count());
+  }
+  EXPECT_EQ(total, order.items.size());
+
+  const Order paper = paper_order();
+  const BoxChoice c = plan_smallest_box(
+      paper, {Vec3(0.6, 0.5, 0.5), Vec3(0.1, 0.1, 0.1), Vec3(0.32, 0.27, 0.36)}, quick(1, 12, 10));
+  EXPECT_EQ(c.box, 2);
+  EXPECT_EQ(c.plan.packed_count(), 11);
+  EXPECT_THROW(plan_smallest_box(paper, {}, quick(1)), Error);
+}
+
+TEST(Planner, OptionsAreValidated) {
+  PlannerOptions o;
+  o.min_support = 1.5;
+  EXPECT_THROW(o.validate(), Error);
+  try {
+    o.validate();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("min_support"), std::string::npos);
+  }
+  o = PlannerOptions{};
+  o.population = 2;
+  EXPECT_THROW(plan_robopack(paper_order(), o), Error);
+}
+
+}  // namespace
+}  // namespace robopack::arrange
