@@ -217,6 +217,7 @@ Model attach_tool(const Model& arm, const Model& tool, const VecX& q_tool) {
     last.mass += tool.links[i].mass;
     for (Shape s : tool.links[i].shapes) {
       s.X_link_shape = arm.X_last_tip * tool_data.X_base_link[i] * s.X_link_shape;
+      s.from_tool = true;
       last.shapes.push_back(s);
     }
   }

@@ -29,6 +29,7 @@ struct Shape {
   Vec3 size = Vec3::Zero();  ///< Sphere: (r, 0, 0); cylinder/capsule: (r, length, 0); box: full sizes [m].
   Pose X_link_shape = Pose::Identity();  ///< Pose of the shape in its link's frame.
   std::string name;          ///< The URDF collision element's name (may be empty).
+  bool from_tool = false;    ///< Added by attach_tool() (an end-effector shape).
 };
 
 /// A movable (revolute) joint.

@@ -1,0 +1,53 @@
+#pragma once
+/// @file
+/// The robot cell: where the robot, the container and the pick station stand, and the
+/// other obstacles. Read from JSON by robopack/io/cell_json.hpp (`data/cells/default.json`).
+///
+/// World frame: z up. The container frame is the order's container frame (origin at the
+/// inner floor's corner, x along W, y along D). Items arrive one at a time at the pick
+/// station standing as they will stand in the box: the item's bottom-face centre at the
+/// pick frame's origin, its oriented axes along the pick frame's axes.
+
+#include "robopack/robot/model.hpp"
+#include "robopack/robot/srs_ik.hpp"
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace robopack::motion {
+
+using robot::Pose;
+using robot::Vec3;
+using robot::VecX;
+
+/// A box obstacle (a table, a wall) in the world.
+struct BoxObstacle {
+  std::string name;                  ///< Shown in collision reports.
+  Pose X_world_box = Pose::Identity();  ///< Pose of the box centre.
+  Vec3 size = Vec3::Zero();          ///< Full sizes [m].
+};
+
+/// The fixed description of the cell.
+struct Cell {
+  std::filesystem::path robot_urdf;  ///< The arm's URDF.
+  std::filesystem::path tool_urdf;   ///< The end effector's URDF (its joints held at 0).
+  Pose X_world_base = Pose::Identity();       ///< Robot base in the world.
+  Pose X_world_container = Pose::Identity();  ///< Container frame in the world (z must be up).
+  Pose X_world_pick = Pose::Identity();       ///< Pick station frame in the world (z must be up).
+  VecX home;                          ///< Start configuration of the arm [rad].
+  std::vector<BoxObstacle> obstacles; ///< Tables and other fixed obstacles.
+};
+
+/// A cell with its robot loaded: the arm with the tool attached and its analytical solver.
+struct RobotCell {
+  Cell cell;                  ///< The description.
+  robot::Model model;         ///< Arm + tool, tip = tool centre point.
+  robot::SrsKinematics kin;   ///< Analytical IK of `model`.
+};
+
+/// Load the robot and tool of `cell` and check the cell (home within limits, frames with z
+/// up). Throws robopack::Error naming the bad field.
+RobotCell load_robot_cell(const Cell& cell);
+
+}  // namespace robopack::motion

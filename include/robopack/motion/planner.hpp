@@ -1,0 +1,133 @@
+#pragma once
+/// @file
+/// Per-item motion planning for packing with a suction gripper, after the paper's motion
+/// generation: grasp at the top-face centre with the cup axis along the face normal; poses
+/// pick, pre-place (above the target, clearing the rim and the placed items) and place
+/// (target plus a release gap); IK at all of them; an approach (joint-space RRT-Connect,
+/// J. J. Kuffner, S. M. LaValle, "RRT-Connect: an efficient approach to single-query path
+/// planning", ICRA 2000, via OMPL) to above the pick; a straight descent to the pick and the
+/// straight lift; RRT-Connect to pre-place; a straight descent to place, checked in fine
+/// steps; the retreat (the descent reversed, without the item). The cup rotation θz is tried
+/// in discrete steps until a collision-free motion exists; the box's symmetry (a cuboid looks
+/// the same turned by π, a square footprint by π/2) lets the tool's yaw at the pick differ from
+/// that at the place by those turns. Paths are shortcut and time-parameterised (timing.hpp).
+///
+/// Determinism: OMPL's own generator is not used for sampling; the planner's state sampler
+/// draws from a std::mt19937_64 seeded from MotionOptions::seed and the item index, and nearest
+/// neighbours are found by linear search, so results repeat for a seed unless a planning
+/// time budget runs out. OMPL's logger is silenced (a process-wide OMPL setting) because
+/// library code does not print.
+
+#include "robopack/core/order.hpp"
+#include "robopack/core/plan.hpp"
+#include "robopack/motion/cell.hpp"
+#include "robopack/motion/collision.hpp"
+#include "robopack/motion/reachability.hpp"
+#include "robopack/motion/timing.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace robopack::motion {
+
+/// Options of plan_motions().
+struct MotionOptions {
+  CollisionOptions collision;          ///< Margins.
+  double release_gap = 0.005;          ///< Place pose: item this far above its target [m].
+  double clearance = 0.03;             ///< Pre-place: item bottom this far above the rim and placed items [m].
+  double lift_height = 0.10;           ///< Pre-pick: tool this far above the pick [m].
+  int theta_steps = 8;                 ///< Cup rotations tried, k 2π / theta_steps.
+  double planning_time = 0.5;          ///< Budget of one RRT-Connect query [s].
+  double motion_resolution = 0.01;     ///< Planner checks: no robot point moves more than this between checks [m].
+  double cartesian_step = 0.005;       ///< Straight moves: tool step between IK solutions [m].
+  double max_joint_jump = 0.1;         ///< Straight moves: largest joint change between steps [rad].
+  int shortcut_attempts = 60;          ///< Random shortcuts tried per planned path.
+  double acceleration_ratio = 2.0;     ///< Joint acceleration limit = ratio × velocity limit [1/s].
+  double velocity_scale = 1.0;         ///< Fraction of the velocity limits used, in (0, 1].
+  double sample_dt = 0.02;             ///< Trajectory sampling period [s].
+  std::uint64_t seed = 1;              ///< Seed of the planners' samplers.
+
+  /// Throws robopack::Error naming the bad field.
+  void validate() const;
+};
+
+/// Outcome of one item's motion.
+enum class MotionStatus {
+  Success,
+  NotPacked,          ///< The plan leaves the item out.
+  Unreachable,        ///< The reachability map rejects the target.
+  NoIk,               ///< No inverse kinematics at a key pose for any θz.
+  CollisionInDescent, ///< Every θz collides on a straight move (or at a key pose).
+  PlanningTimeout,    ///< RRT-Connect found no path within its budget for any θz.
+};
+
+/// "success", "not-packed", "unreachable", "no-ik", "collision-in-descent", "planning-timeout".
+std::string_view to_string(MotionStatus s);
+
+/// A named configuration along the motion.
+struct Waypoint {
+  std::string name;  ///< "start", "pre-pick", "pick", "pre-place", "place", "retreat".
+  VecX q;            ///< [rad].
+};
+
+/// One piece of the motion: a joint-space polyline.
+struct Segment {
+  std::string name;          ///< "approach", "pick-descent", "lift", "transfer", "descent", "retreat".
+  bool with_item = false;    ///< Whether the item is held.
+  bool planned = false;      ///< Planned by RRT-Connect (else a straight Cartesian move).
+  std::vector<VecX> path;    ///< Vertices [rad].
+};
+
+/// The motion of one item.
+struct ItemMotion {
+  int item = -1;                  ///< Index in the order.
+  std::string item_id;            ///< The item's id.
+  MotionStatus status = MotionStatus::NotPacked;
+  std::string message;            ///< Why it failed (empty on success).
+  double theta_z = 0.0;           ///< Chosen cup rotation at the place [rad].
+  double theta_z_pick = 0.0;      ///< Cup rotation at the pick [rad] (θz plus a symmetry turn).
+  int theta_tried = 0;            ///< Rotations tried.
+  Pose X_world_tip_pick = Pose::Identity();       ///< Key tool poses.
+  Pose X_world_tip_preplace = Pose::Identity();
+  Pose X_world_tip_place = Pose::Identity();
+  std::vector<Waypoint> waypoints;             ///< Key configurations.
+  std::vector<Segment> segments;               ///< The geometric motion.
+  std::vector<TrajectoryPoint> trajectory;     ///< Timed, from t = 0.
+  double planning_time_s = 0.0;                ///< Wall time spent on this item [s].
+};
+
+/// The motions of a whole plan.
+struct MotionResult {
+  std::vector<ItemMotion> items;  ///< In packing sequence order.
+  int succeeded = 0;              ///< Items with status Success.
+  int attempted = 0;              ///< Packed items tried.
+  double time_s = 0.0;            ///< Wall time [s].
+  long collision_checks = 0;      ///< Collision queries.
+};
+
+/// Progress: called after each item.
+using MotionProgress = std::function<void(const ItemMotion&)>;
+
+/// Plan the motion of every packed item of `plan`, in its sequence. Items whose motion fails
+/// are not placed (later items plan without them) and keep their failure status. `reach`
+/// (optional) rejects unreachable targets before planning.
+MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan& plan,
+                          const MotionOptions& options = {}, const ReachabilityMap* reach = nullptr,
+                          const MotionProgress& progress = {});
+
+/// Independent check of one item's motion: its segments re-validated densely (steps of at
+/// most 5 mm of conservative robot travel and 0.005 rad) against a fresh collision world with
+/// the given placed boxes and no safety margins, plus joint position and velocity limits of the
+/// trajectory. Returns an empty string if valid, else what is wrong.
+std::string validate_item_motion(const RobotCell& cell, const Order& order, const Plan& plan,
+                                 const ItemMotion& motion, const std::vector<int>& placed_before,
+                                 const MotionOptions& options = {});
+
+/// validate_item_motion() over a whole result (items placed in turn). Empty if all valid.
+std::string validate_motions(const RobotCell& cell, const Order& order, const Plan& plan,
+                             const MotionResult& result, const MotionOptions& options = {});
+
+}  // namespace robopack::motion

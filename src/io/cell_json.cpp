@@ -1,0 +1,104 @@
+#include "robopack/io/cell_json.hpp"
+
+#include "robopack/core/error.hpp"
+#include "robopack/io/order_json.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace robopack::io {
+namespace {
+
+using motion::Pose;
+using motion::Vec3;
+
+struct Reader {
+  std::string source;
+
+  [[noreturn]] void fail(const std::string& path, const std::string& what) const {
+    throw Error(source + ": " + path + ": " + what);
+  }
+  const nlohmann::json& member(const nlohmann::json& j, const std::string& path, const char* key) const {
+    if (!j.is_object() || !j.contains(key)) fail(path.empty() ? key : path + "." + key, "missing");
+    return j.at(key);
+  }
+  double number(const nlohmann::json& j, const std::string& path) const {
+    if (!j.is_number()) fail(path, "must be a number");
+    const double v = j.get<double>();
+    if (!std::isfinite(v)) fail(path, "must be finite");
+    return v;
+  }
+  Vec3 vec3(const nlohmann::json& j, const std::string& path) const {
+    if (!j.is_array() || j.size() != 3) fail(path, "must be an array of 3 numbers");
+    return {number(j[0], path + "[0]"), number(j[1], path + "[1]"), number(j[2], path + "[2]")};
+  }
+  std::string text(const nlohmann::json& j, const std::string& path) const {
+    if (!j.is_string()) fail(path, "must be a string");
+    return j.get<std::string>();
+  }
+  // {"xyz": [m], "rpy_deg": [deg]} (rpy optional)
+  Pose pose(const nlohmann::json& j, const std::string& path) const {
+    if (!j.is_object()) fail(path, "must be an object with xyz and rpy_deg");
+    Pose X = Pose::Identity();
+    X.translation() = vec3(member(j, path, "xyz"), path + ".xyz");
+    if (j.contains("rpy_deg")) {
+      const Vec3 r = vec3(j.at("rpy_deg"), path + ".rpy_deg") * (std::numbers::pi / 180.0);
+      X.linear() = (Eigen::AngleAxisd(r.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(r.y(), Vec3::UnitY()) *
+                    Eigen::AngleAxisd(r.x(), Vec3::UnitX()))
+                       .toRotationMatrix();
+    }
+    return X;
+  }
+};
+
+}  // namespace
+
+motion::Cell parse_cell(const nlohmann::json& j, const std::filesystem::path& base_dir, const std::string& source) {
+  const Reader r{source};
+  if (!j.is_object()) r.fail("(root)", "must be an object");
+  if (j.contains("format") && j.at("format") != "robopack.cell/1") r.fail("format", "must be \"robopack.cell/1\"");
+  if (j.contains("units") && j.at("units") != "m") r.fail("units", "must be \"m\"");
+  motion::Cell cell;
+  const auto& robot = r.member(j, "", "robot");
+  auto resolve = [&](const std::string& p) {
+    const std::filesystem::path path(p);
+    return path.is_absolute() ? path : base_dir / path;
+  };
+  cell.robot_urdf = resolve(r.text(r.member(robot, "robot", "urdf"), "robot.urdf"));
+  cell.tool_urdf = resolve(r.text(r.member(robot, "robot", "tool_urdf"), "robot.tool_urdf"));
+  if (robot.contains("base")) cell.X_world_base = r.pose(robot.at("base"), "robot.base");
+  if (robot.contains("home_deg")) {
+    const auto& h = robot.at("home_deg");
+    if (!h.is_array() || h.empty()) r.fail("robot.home_deg", "must be an array of numbers");
+    cell.home.resize(static_cast<Eigen::Index>(h.size()));
+    for (std::size_t k = 0; k < h.size(); ++k) {
+      cell.home(static_cast<Eigen::Index>(k)) =
+          r.number(h[k], "robot.home_deg[" + std::to_string(k) + "]") * std::numbers::pi / 180.0;
+    }
+  }
+  cell.X_world_container = r.pose(r.member(j, "", "container"), "container");
+  cell.X_world_pick = r.pose(r.member(j, "", "pick_station"), "pick_station");
+  if (j.contains("obstacles")) {
+    const auto& obs = j.at("obstacles");
+    if (!obs.is_array()) r.fail("obstacles", "must be an array");
+    for (std::size_t k = 0; k < obs.size(); ++k) {
+      const std::string path = "obstacles[" + std::to_string(k) + "]";
+      motion::BoxObstacle b;
+      b.name = obs[k].contains("name") ? r.text(obs[k].at("name"), path + ".name") : path;
+      b.X_world_box = r.pose(obs[k], path);
+      b.size = r.vec3(r.member(obs[k], path, "size"), path + ".size");
+      if (!(b.size.minCoeff() > 0)) r.fail(path + ".size", "every size must be > 0");
+      cell.obstacles.push_back(b);
+    }
+  }
+  return cell;
+}
+
+motion::Cell read_cell_file(const std::filesystem::path& path) {
+  const nlohmann::json j = parse_json_text(read_text_file(path), path.string());
+  return parse_cell(j, path.parent_path(), path.string());
+}
+
+std::filesystem::path default_cell_path() { return std::filesystem::path(ROBOPACK_DATA_DIR) / "cells" / "default.json"; }
+
+}  // namespace robopack::io

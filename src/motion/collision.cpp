@@ -1,0 +1,227 @@
+#include "robopack/motion/collision.hpp"
+
+#include "robopack/core/error.hpp"
+#include "robopack/robot/kinematics.hpp"
+
+#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/geometry/shape/box.h>
+#include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/cylinder.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/collision.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <deque>
+
+namespace robopack::motion {
+namespace {
+
+// What an FCL object stands for; its address is the object's user data.
+struct ObjectInfo {
+  int link = -1;        // robot link index; -1 for world boxes
+  std::string name;
+};
+
+struct RobotObject {
+  int link = 0;
+  Pose X_link_shape = Pose::Identity();
+  std::unique_ptr<fcl::CollisionObjectd> object;
+  std::unique_ptr<ObjectInfo> info;
+};
+
+std::shared_ptr<fcl::CollisionGeometryd> make_geometry(const robot::Shape& s, double margin) {
+  switch (s.kind) {
+    case robot::Shape::Kind::Sphere:
+      return std::make_shared<fcl::Sphered>(s.size.x() + margin);
+    case robot::Shape::Kind::Cylinder:
+      return std::make_shared<fcl::Cylinderd>(s.size.x() + margin, s.size.y() + 2 * margin);
+    case robot::Shape::Kind::Capsule:
+      return std::make_shared<fcl::Capsuled>(s.size.x() + margin, s.size.y());
+    case robot::Shape::Kind::Box:
+      return std::make_shared<fcl::Boxd>(s.size + Vec3::Constant(2 * margin));
+  }
+  return nullptr;
+}
+
+}  // namespace
+
+void CollisionOptions::validate() const {
+  if (!(link_margin >= 0)) throw Error("collision.link_margin: must be >= 0, got " + std::to_string(link_margin));
+  if (!(tool_margin >= 0)) throw Error("collision.tool_margin: must be >= 0, got " + std::to_string(tool_margin));
+  if (!(held_item_shrink >= 0 && held_item_shrink < 0.01)) {
+    throw Error("collision.held_item_shrink: must be in [0, 0.01), got " + std::to_string(held_item_shrink));
+  }
+  if (self_collision_skip < 1) {
+    throw Error("collision.self_collision_skip: must be >= 1, got " + std::to_string(self_collision_skip));
+  }
+}
+
+struct CollisionWorld::Impl {
+  const RobotCell* cell = nullptr;
+  CollisionOptions options;
+  robot::Data data;
+  std::vector<RobotObject> robot;
+  std::optional<RobotObject> held;
+  Pose X_tip_item = Pose::Identity();
+  std::deque<std::unique_ptr<fcl::CollisionObjectd>> boxes;
+  std::deque<std::unique_ptr<ObjectInfo>> box_info;
+  fcl::DynamicAABBTreeCollisionManagerd world_manager;
+  fcl::DynamicAABBTreeCollisionManagerd robot_manager;
+  long queries = 0;
+  int held_link = 0;  // link index given to a held item
+
+  struct Query {
+    const Impl* impl;
+    bool collided = false;
+    std::string* what = nullptr;
+  };
+
+  bool pair_checked(int a, int b) const {
+    if (a < 0 && b < 0) return false;  // world vs world
+    if (a < 0 || b < 0) return std::max(a, b) != 0;  // the base link is fixed to the world
+    return std::abs(a - b) > options.self_collision_skip;
+  }
+
+  static bool callback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* cdata) {
+    auto* q = static_cast<Query*>(cdata);
+    const auto* i1 = static_cast<const ObjectInfo*>(o1->getUserData());
+    const auto* i2 = static_cast<const ObjectInfo*>(o2->getUserData());
+    if (!q->impl->pair_checked(i1->link, i2->link)) return false;
+    fcl::CollisionRequestd request;
+    fcl::CollisionResultd result;
+    if (fcl::collide(o1, o2, request, result) == 0) return false;
+    q->collided = true;
+    if (q->what) *q->what = i1->name + " vs " + i2->name;
+    return true;  // stop
+  }
+};
+
+CollisionWorld::CollisionWorld(const RobotCell& cell, const CollisionOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  options.validate();
+  impl_->cell = &cell;
+  impl_->options = options;
+  impl_->data = robot::make_data(cell.model);
+  const int nlinks = static_cast<int>(cell.model.links.size());
+  impl_->held_link = nlinks;  // one past the last link
+  for (int l = 0; l < nlinks; ++l) {
+    const auto& link = cell.model.links[l];
+    for (std::size_t s = 0; s < link.shapes.size(); ++s) {
+      const bool tool = link.shapes[s].from_tool;
+      RobotObject r;
+      r.link = l;
+      r.X_link_shape = link.shapes[s].X_link_shape;
+      r.object = std::make_unique<fcl::CollisionObjectd>(
+          make_geometry(link.shapes[s], tool ? options.tool_margin : options.link_margin));
+      r.info = std::make_unique<ObjectInfo>(ObjectInfo{
+          l, (tool ? "tool " : "link ") + link.name + (link.shapes[s].name.empty() ? "" : "/" + link.shapes[s].name)});
+      r.object->setUserData(r.info.get());
+      impl_->robot_manager.registerObject(r.object.get());
+      impl_->robot.push_back(std::move(r));
+    }
+  }
+  impl_->robot_manager.setup();
+  for (const BoxObstacle& b : cell.cell.obstacles) add_box(b);
+}
+
+CollisionWorld::~CollisionWorld() = default;
+
+int CollisionWorld::add_box(const BoxObstacle& box) {
+  if (!(box.size.minCoeff() > 0)) throw Error("obstacle '" + box.name + "': size must be > 0");
+  auto obj = std::make_unique<fcl::CollisionObjectd>(std::make_shared<fcl::Boxd>(box.size), box.X_world_box);
+  obj->computeAABB();
+  impl_->box_info.push_back(std::make_unique<ObjectInfo>(ObjectInfo{-1, box.name}));
+  obj->setUserData(impl_->box_info.back().get());
+  impl_->world_manager.registerObject(obj.get());
+  impl_->boxes.push_back(std::move(obj));
+  impl_->world_manager.setup();
+  return static_cast<int>(impl_->boxes.size()) - 1;
+}
+
+void CollisionWorld::truncate_boxes(int count) {
+  while (static_cast<int>(impl_->boxes.size()) > std::max(count, 0)) {
+    impl_->world_manager.unregisterObject(impl_->boxes.back().get());
+    impl_->boxes.pop_back();
+    impl_->box_info.pop_back();
+  }
+  impl_->world_manager.setup();
+}
+
+int CollisionWorld::box_count() const { return static_cast<int>(impl_->boxes.size()); }
+
+void CollisionWorld::add_container(const Vec3& s, double t) {
+  if (!(s.minCoeff() > 0)) throw Error("container.size: must be > 0");
+  if (!(t > 0)) throw Error("container.wall_thickness: must be > 0, got " + std::to_string(t));
+  const Pose& X = impl_->cell->cell.X_world_container;
+  auto box = [&](const std::string& name, const Vec3& centre, const Vec3& size) {
+    BoxObstacle b;
+    b.name = name;
+    b.X_world_box = X * Eigen::Translation3d(centre);
+    b.size = size;
+    add_box(b);
+  };
+  box("container floor", {s.x() / 2, s.y() / 2, -t / 2}, {s.x() + 2 * t, s.y() + 2 * t, t});
+  box("container wall x-", {-t / 2, s.y() / 2, s.z() / 2}, {t, s.y() + 2 * t, s.z()});
+  box("container wall x+", {s.x() + t / 2, s.y() / 2, s.z() / 2}, {t, s.y() + 2 * t, s.z()});
+  box("container wall y-", {s.x() / 2, -t / 2, s.z() / 2}, {s.x(), t, s.z()});
+  box("container wall y+", {s.x() / 2, s.y() + t / 2, s.z() / 2}, {s.x(), t, s.z()});
+}
+
+void CollisionWorld::set_held_item(const std::optional<HeldItem>& item) {
+  if (impl_->held) {
+    impl_->robot_manager.unregisterObject(impl_->held->object.get());
+    impl_->held.reset();
+  }
+  if (item) {
+    const Vec3 size = item->size - Vec3::Constant(2 * impl_->options.held_item_shrink);
+    if (!(size.minCoeff() > 0)) throw Error("held item '" + item->name + "': size must be > 0");
+    RobotObject r;
+    r.link = impl_->held_link;
+    r.X_link_shape = item->X_tip_item;
+    r.object = std::make_unique<fcl::CollisionObjectd>(std::make_shared<fcl::Boxd>(size));
+    r.info = std::make_unique<ObjectInfo>(ObjectInfo{impl_->held_link, "held item '" + item->name + "'"});
+    r.object->setUserData(r.info.get());
+    impl_->robot_manager.registerObject(r.object.get());
+    impl_->held = std::move(r);
+  }
+  impl_->robot_manager.setup();
+}
+
+bool CollisionWorld::in_collision(const VecX& q, std::string* what) {
+  Impl& m = *impl_;
+  ++m.queries;
+  const auto& model = m.cell->model;
+  robot::forward_kinematics(model, m.data, q);
+  const Pose& X_wb = m.cell->cell.X_world_base;
+  for (auto& r : m.robot) {
+    r.object->setTransform(X_wb * m.data.X_base_link[r.link] * r.X_link_shape);
+    r.object->computeAABB();
+  }
+  if (m.held) {
+    m.held->object->setTransform(X_wb * m.data.X_base_tip * m.held->X_link_shape);
+    m.held->object->computeAABB();
+  }
+  m.robot_manager.update();
+  Impl::Query query{&m, false, what};
+  m.robot_manager.collide(&query, &Impl::callback);
+  if (query.collided) return true;
+  m.world_manager.collide(&m.robot_manager, &query, &Impl::callback);
+  return query.collided;
+}
+
+long CollisionWorld::queries() const { return impl_->queries; }
+
+VecX CollisionWorld::travel_bound(double reach_extra) const {
+  const auto& model = impl_->cell->model;
+  const int n = model.nq();
+  VecX r = VecX::Zero(n);
+  double beyond = model.X_last_tip.translation().norm() + reach_extra;
+  for (int k = n - 1; k >= 0; --k) {
+    r(k) = beyond;
+    beyond += model.joints[k].X_parent_joint.translation().norm();
+  }
+  return r;
+}
+
+}  // namespace robopack::motion

@@ -1,0 +1,599 @@
+#include "robopack/motion/planner.hpp"
+
+#include "robopack/core/error.hpp"
+#include "robopack/robot/kinematics.hpp"
+
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/StateSampler.h>
+#include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/datastructures/NearestNeighborsLinear.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/planners/rrt/RRTConnect.h>
+#include <ompl/util/Console.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <sstream>
+
+namespace robopack::motion {
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kIkLimitMargin = 0.01;  // [rad] keep key poses off the joint limits
+
+Pose top_down(const Vec3& p, double yaw) {
+  Pose X = Pose::Identity();
+  X.linear() = (Eigen::AngleAxisd(yaw, Vec3::UnitZ()) * Eigen::AngleAxisd(kPi, Vec3::UnitX())).toRotationMatrix();
+  X.translation() = p;
+  return X;
+}
+
+double yaw_of(const Pose& X) { return std::atan2(X.linear()(1, 0), X.linear()(0, 0)); }
+
+std::string format_q(const VecX& q) {
+  std::ostringstream s;
+  s.precision(4);
+  s << q.transpose();
+  return s.str();
+}
+
+// Uniform sampling within the joint bounds from our own seeded generator (OMPL's RNG is
+// seeded process-wide; this keeps planning repeatable per call).
+class SeededSampler : public ob::StateSampler {
+ public:
+  SeededSampler(const ob::StateSpace* space, std::uint64_t seed) : ob::StateSampler(space), gen_(seed) {
+    bounds_ = space->as<ob::RealVectorStateSpace>()->getBounds();
+  }
+  void sampleUniform(ob::State* state) override {
+    auto* s = state->as<ob::RealVectorStateSpace::StateType>();
+    for (std::size_t k = 0; k < bounds_.low.size(); ++k) {
+      s->values[k] = std::uniform_real_distribution<double>(bounds_.low[k], bounds_.high[k])(gen_);
+    }
+  }
+  void sampleUniformNear(ob::State* state, const ob::State* near, double distance) override {
+    auto* s = state->as<ob::RealVectorStateSpace::StateType>();
+    const auto* n = near->as<ob::RealVectorStateSpace::StateType>();
+    for (std::size_t k = 0; k < bounds_.low.size(); ++k) {
+      const double lo = std::max(bounds_.low[k], n->values[k] - distance);
+      const double hi = std::min(bounds_.high[k], n->values[k] + distance);
+      s->values[k] = std::uniform_real_distribution<double>(lo, hi)(gen_);
+    }
+  }
+  void sampleGaussian(ob::State* state, const ob::State* mean, double stdDev) override {
+    auto* s = state->as<ob::RealVectorStateSpace::StateType>();
+    const auto* m = mean->as<ob::RealVectorStateSpace::StateType>();
+    for (std::size_t k = 0; k < bounds_.low.size(); ++k) {
+      s->values[k] = std::clamp(m->values[k] + std::normal_distribution<double>(0.0, stdDev)(gen_), bounds_.low[k],
+                                bounds_.high[k]);
+    }
+  }
+
+ private:
+  ob::RealVectorBounds bounds_{0};
+  std::mt19937_64 gen_;
+};
+
+// Checks a straight joint-space motion in steps small enough that no robot point moves more
+// than `resolution` between checks (conservative travel bound).
+struct MotionChecker {
+  CollisionWorld* world = nullptr;
+  VecX bound;            // [m/rad] per joint
+  double resolution = 0.01;
+  double max_joint_step = 1.0;  // [rad]
+
+  int steps(const VecX& a, const VecX& b) const {
+    const VecX d = (b - a).cwiseAbs();
+    const double travel = bound.dot(d);
+    return std::max({1, static_cast<int>(std::ceil(travel / resolution)),
+                      static_cast<int>(std::ceil(d.maxCoeff() / max_joint_step))});
+  }
+  // Whether every configuration on the segment (excluding a, including b) is free.
+  bool free(const VecX& a, const VecX& b, std::string* what = nullptr, VecX* last_valid = nullptr,
+            double* fraction = nullptr) const {
+    const int n = steps(a, b);
+    VecX q(a.size());
+    for (int i = 1; i <= n; ++i) {
+      q = a + (static_cast<double>(i) / n) * (b - a);
+      if (world->in_collision(q, what)) {
+        if (last_valid) *last_valid = a + (static_cast<double>(i - 1) / n) * (b - a);
+        if (fraction) *fraction = static_cast<double>(i - 1) / n;
+        return false;
+      }
+    }
+    return true;
+  }
+};
+
+class FineMotionValidator : public ob::MotionValidator {
+ public:
+  FineMotionValidator(const ob::SpaceInformationPtr& si, const MotionChecker& checker)
+      : ob::MotionValidator(si), checker_(checker), n_(static_cast<int>(checker.bound.size())) {}
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    const bool ok = checker_.free(to_vec(s1), to_vec(s2));
+    ok ? ++valid_ : ++invalid_;
+    return ok;
+  }
+  bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last) const override {
+    VecX lv;
+    double f = 0;
+    const VecX a = to_vec(s1);
+    const bool ok = checker_.free(a, to_vec(s2), nullptr, &lv, &f);
+    if (!ok) {
+      if (last.first) {
+        auto* st = last.first->as<ob::RealVectorStateSpace::StateType>();
+        for (int k = 0; k < n_; ++k) st->values[k] = lv(k);
+      }
+      last.second = f;
+    }
+    ok ? ++valid_ : ++invalid_;
+    return ok;
+  }
+  VecX to_vec(const ob::State* s) const {
+    const auto* st = s->as<ob::RealVectorStateSpace::StateType>();
+    return Eigen::Map<const VecX>(st->values, n_);
+  }
+
+ private:
+  MotionChecker checker_;
+  int n_;
+};
+
+// Random shortcuts: replace the stretch between two random points of the path by a straight
+// segment when it is free.
+void shortcut(std::vector<VecX>& path, const MotionChecker& checker, int attempts, std::mt19937_64& gen) {
+  if (path.size() > 2 && checker.free(path.front(), path.back())) {
+    path = {path.front(), path.back()};
+    return;
+  }
+  for (int a = 0; a < attempts && path.size() > 2; ++a) {
+    std::uniform_int_distribution<std::size_t> pick(0, path.size() - 1);
+    std::size_t i = pick(gen), j = pick(gen);
+    if (i > j) std::swap(i, j);
+    if (j < i + 2) continue;
+    if (checker.free(path[i], path[j])) path.erase(path.begin() + static_cast<std::ptrdiff_t>(i) + 1,
+                                                   path.begin() + static_cast<std::ptrdiff_t>(j));
+  }
+}
+
+enum class PlanOutcome { Found, Timeout, StartInCollision, GoalInCollision };
+
+PlanOutcome plan_rrt(const RobotCell& cell, CollisionWorld& world, const MotionChecker& checker, const VecX& from,
+                     const VecX& to, const MotionOptions& options, std::uint64_t seed, std::vector<VecX>& path,
+                     std::string& why) {
+  if (world.in_collision(from, &why)) return PlanOutcome::StartInCollision;
+  if (world.in_collision(to, &why)) return PlanOutcome::GoalInCollision;
+  if (checker.free(from, to)) {
+    path = {from, to};
+    return PlanOutcome::Found;
+  }
+  const int n = cell.model.nq();
+  auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(n));
+  ob::RealVectorBounds bounds(static_cast<unsigned>(n));
+  for (int k = 0; k < n; ++k) {
+    bounds.setLow(static_cast<unsigned>(k), cell.model.joints[k].lower);
+    bounds.setHigh(static_cast<unsigned>(k), cell.model.joints[k].upper);
+  }
+  space->setBounds(bounds);
+  std::uint64_t sampler_seed = seed;
+  space->setStateSamplerAllocator([&sampler_seed](const ob::StateSpace* s) -> ob::StateSamplerPtr {
+    return std::make_shared<SeededSampler>(s, sampler_seed++);
+  });
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker([&world, n](const ob::State* s) {
+    const auto* st = s->as<ob::RealVectorStateSpace::StateType>();
+    return !world.in_collision(Eigen::Map<const VecX>(st->values, n));
+  });
+  si->setMotionValidator(std::make_shared<FineMotionValidator>(si, checker));
+  si->setup();
+  ob::ScopedState<> start(space), goal(space);
+  for (int k = 0; k < n; ++k) {
+    start[static_cast<unsigned>(k)] = from(k);
+    goal[static_cast<unsigned>(k)] = to(k);
+  }
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  pdef->setStartAndGoalStates(start, goal);
+  auto planner = std::make_shared<og::RRTConnect>(si);
+  planner->setNearestNeighbors<ompl::NearestNeighborsLinear>();
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+  const ob::PlannerStatus status = planner->solve(ob::timedPlannerTerminationCondition(options.planning_time));
+  if (status != ob::PlannerStatus::EXACT_SOLUTION) {
+    why = "no path within " + std::to_string(options.planning_time) + " s";
+    return PlanOutcome::Timeout;
+  }
+  const auto* gp = pdef->getSolutionPath()->as<og::PathGeometric>();
+  path.clear();
+  for (unsigned i = 0; i < static_cast<unsigned>(gp->getStateCount()); ++i) {
+    const auto* st = gp->getState(i)->as<ob::RealVectorStateSpace::StateType>();
+    path.emplace_back(Eigen::Map<const VecX>(st->values, n));
+  }
+  path.front() = from;
+  path.back() = to;
+  std::mt19937_64 gen(seed ^ 0x9E3779B97F4A7C15ULL);
+  shortcut(path, checker, options.shortcut_attempts, gen);
+  return PlanOutcome::Found;
+}
+
+bool ik_world(const RobotCell& cell, const Pose& X_world_tip, const VecX& seed, VecX& q) {
+  robot::SrsIkOptions o;
+  o.limit_margin = kIkLimitMargin;
+  return robot::srs_ik(cell.kin, cell.cell.X_world_base.inverse() * X_world_tip, seed, q, o);
+}
+
+// A straight tool move from X_from (at q_from) to the same orientation at p_to, IK every
+// `cartesian_step`, each configuration collision-checked. path starts with q_from.
+bool cartesian_line(const RobotCell& cell, CollisionWorld& world, const Pose& X_from, const Vec3& p_to,
+                    const VecX& q_from, const MotionOptions& options, std::vector<VecX>& path, std::string& why) {
+  path = {q_from};
+  const Vec3 p0 = X_from.translation();
+  const int n = std::max(1, static_cast<int>(std::ceil((p_to - p0).norm() / options.cartesian_step)));
+  Pose X = X_from;
+  VecX q(q_from.size());
+  robot::SrsIkOptions o;
+  o.coarse_samples = 36;
+  o.fine_samples = 360;
+  for (int i = 1; i <= n; ++i) {
+    X.translation() = p0 + (static_cast<double>(i) / n) * (p_to - p0);
+    if (!robot::srs_ik(cell.kin, cell.cell.X_world_base.inverse() * X, path.back(), q, o)) {
+      why = "no IK on the straight move at step " + std::to_string(i) + " of " + std::to_string(n);
+      return false;
+    }
+    if ((q - path.back()).cwiseAbs().maxCoeff() > options.max_joint_jump) {
+      why = "the straight move needs a joint jump at step " + std::to_string(i) + " of " + std::to_string(n);
+      return false;
+    }
+    if (world.in_collision(q, &why)) {
+      why = "collision at step " + std::to_string(i) + " of " + std::to_string(n) + ": " + why;
+      return false;
+    }
+    path.push_back(q);
+  }
+  return true;
+}
+
+BoxObstacle placed_box(const RobotCell& cell, const Order& order, const Plan& plan, int i) {
+  BoxObstacle b;
+  b.name = "placed item '" + order.items[i].id + "'";
+  b.X_world_box = cell.cell.X_world_container * Eigen::Translation3d(plan.placements[i].position);
+  b.size = plan.placed_size(order, i);
+  return b;
+}
+
+// The symmetry turns of an item's footprint: π always, π/2 too when it is square.
+std::vector<double> symmetry_turns(const Vec3& size) {
+  if (std::abs(size.x() - size.y()) < 1e-6) return {0.0, kPi / 2, kPi, -kPi / 2};
+  return {0.0, kPi};
+}
+
+int failure_rank(MotionStatus s) {
+  switch (s) {
+    case MotionStatus::NoIk: return 1;
+    case MotionStatus::CollisionInDescent: return 2;
+    case MotionStatus::PlanningTimeout: return 3;
+    default: return 0;
+  }
+}
+
+}  // namespace
+
+std::string_view to_string(MotionStatus s) {
+  switch (s) {
+    case MotionStatus::Success: return "success";
+    case MotionStatus::NotPacked: return "not-packed";
+    case MotionStatus::Unreachable: return "unreachable";
+    case MotionStatus::NoIk: return "no-ik";
+    case MotionStatus::CollisionInDescent: return "collision-in-descent";
+    case MotionStatus::PlanningTimeout: return "planning-timeout";
+  }
+  return "?";
+}
+
+void MotionOptions::validate() const {
+  collision.validate();
+  auto positive = [](double v, const char* field) {
+    if (!(v > 0)) throw Error(std::string("motion.") + field + ": must be > 0, got " + std::to_string(v));
+  };
+  if (!(release_gap >= 0)) throw Error("motion.release_gap: must be >= 0, got " + std::to_string(release_gap));
+  if (!(clearance >= 0)) throw Error("motion.clearance: must be >= 0, got " + std::to_string(clearance));
+  positive(lift_height, "lift_height");
+  positive(planning_time, "planning_time");
+  positive(motion_resolution, "motion_resolution");
+  positive(cartesian_step, "cartesian_step");
+  positive(max_joint_jump, "max_joint_jump");
+  positive(acceleration_ratio, "acceleration_ratio");
+  positive(sample_dt, "sample_dt");
+  if (theta_steps < 1 || theta_steps > 360) {
+    throw Error("motion.theta_steps: must be in [1, 360], got " + std::to_string(theta_steps));
+  }
+  if (shortcut_attempts < 0) throw Error("motion.shortcut_attempts: must be >= 0");
+  if (!(velocity_scale > 0 && velocity_scale <= 1)) {
+    throw Error("motion.velocity_scale: must be in (0, 1], got " + std::to_string(velocity_scale));
+  }
+}
+
+MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan& plan, const MotionOptions& options,
+                          const ReachabilityMap* reach, const MotionProgress& progress) {
+  options.validate();
+  if (plan.placements.size() != order.items.size()) {
+    throw Error("plan: has " + std::to_string(plan.placements.size()) + " placements for " +
+                std::to_string(order.items.size()) + " items");
+  }
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  const auto t_start = std::chrono::steady_clock::now();
+  MotionResult result;
+  CollisionWorld world(cell, options.collision);
+  world.add_container(order.container.size, order.container.wall_thickness);
+  {
+    std::string why;
+    if (world.in_collision(cell.cell.home, &why)) throw Error("cell: robot.home: in collision: " + why);
+  }
+  const VecX v_max = cell.model.velocity_limits() * options.velocity_scale;
+  const VecX a_max = cell.model.velocity_limits() * options.acceleration_ratio;
+  const double yaw_container = yaw_of(cell.cell.X_world_container);
+  const double yaw_pick = yaw_of(cell.cell.X_world_pick);
+  const double rim_z = (cell.cell.X_world_container * Vec3(0, 0, order.container.size.z())).z();
+  double placed_top = -1e9;
+  VecX q_current = cell.cell.home;
+
+  // Items in the plan's sequence, then any packed item the sequence misses.
+  std::vector<int> sequence = plan.sequence;
+  for (int i = 0; i < static_cast<int>(order.items.size()); ++i) {
+    if (plan.placements[i].packed && std::find(sequence.begin(), sequence.end(), i) == sequence.end()) {
+      sequence.push_back(i);
+    }
+  }
+  for (const int i : sequence) {
+    if (i < 0 || i >= static_cast<int>(order.items.size())) {
+      throw Error("plan: sequence: item index " + std::to_string(i) + " out of range");
+    }
+    const auto t_item = std::chrono::steady_clock::now();
+    ItemMotion m;
+    m.item = i;
+    m.item_id = order.items[i].id;
+    if (!plan.placements[i].packed) {
+      m.status = MotionStatus::NotPacked;
+      m.message = "the plan leaves it out";
+      result.items.push_back(m);
+      if (progress) progress(m);
+      continue;
+    }
+    ++result.attempted;
+    const Vec3 size = plan.placed_size(order, i);
+    const double h = size.z();
+    const Vec3 p_target = cell.cell.X_world_container * plan.placements[i].position;
+    const Vec3 p_place = p_target + Vec3(0, 0, h / 2 + options.release_gap);
+    const Vec3 p_preplace(p_place.x(), p_place.y(),
+                          std::max(p_place.z(), std::max(rim_z, placed_top) + options.clearance + h));
+    const Vec3 p_pick = cell.cell.X_world_pick * Vec3(0, 0, h);
+    const Vec3 p_prepick = p_pick + Vec3(0, 0, options.lift_height);
+    const Pose X_world_item_pick = cell.cell.X_world_pick * Eigen::Translation3d(Vec3(0, 0, h / 2));
+
+    // Reachability: reject before planning.
+    std::uint32_t place_bits = ~0U, pick_bits = ~0U;
+    if (reach) {
+      place_bits = reach->query(p_place) & reach->query(p_preplace);
+      pick_bits = reach->query(p_pick) & reach->query(p_prepick);
+      if (place_bits == 0 || pick_bits == 0) {
+        m.status = MotionStatus::Unreachable;
+        m.message = std::string("the reachability map rejects the ") + (place_bits == 0 ? "place" : "pick") +
+                    " poses for every cup rotation";
+        m.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_item).count();
+        result.items.push_back(m);
+        if (progress) progress(m);
+        continue;
+      }
+    }
+
+    // Candidate rotations, those the map calls reachable first.
+    std::vector<double> thetas;
+    for (int pass = 0; pass < 2; ++pass) {
+      for (int k = 0; k < options.theta_steps; ++k) {
+        const double theta = 2 * kPi * k / options.theta_steps;
+        const bool ok = !reach || reach->reachable(p_place, yaw_container + theta);
+        if (ok == (pass == 0)) thetas.push_back(theta);
+      }
+    }
+    MotionStatus worst = MotionStatus::NoIk;
+    m.message = "no IK at the pre-place pose for any cup rotation";
+    auto fail = [&](MotionStatus s, const std::string& msg) {
+      if (failure_rank(s) >= failure_rank(worst)) {
+        worst = s;
+        m.message = msg;
+      }
+    };
+    std::mt19937_64 item_gen(options.seed * 1000003ULL + static_cast<std::uint64_t>(i));
+    bool done = false;
+    for (const double theta : thetas) {
+      if (done) break;
+      ++m.theta_tried;
+      const std::string tag = "θz " + std::to_string(static_cast<int>(std::lround(theta * 180 / kPi))) + "°";
+      const Pose X_place = top_down(p_place, yaw_container + theta);
+      const Pose X_preplace = top_down(p_preplace, yaw_container + theta);
+      VecX q_preplace(7);
+      if (!ik_world(cell, X_preplace, cell.cell.home, q_preplace)) {
+        fail(MotionStatus::NoIk, tag + ": no IK at the pre-place pose");
+        continue;
+      }
+      for (const double turn : symmetry_turns(size)) {
+        const double yaw_tool_pick = yaw_pick + theta + turn;
+        const Pose X_pick = top_down(p_pick, yaw_tool_pick);
+        const Pose X_prepick = top_down(p_prepick, yaw_tool_pick);
+        HeldItem held;
+        held.X_tip_item = X_pick.inverse() * X_world_item_pick;
+        held.size = size;
+        held.name = order.items[i].id;
+        std::string why;
+        // Descent to the place with the item (the retreat, without it, is that path reversed).
+        world.set_held_item(held);
+        std::vector<VecX> descent;
+        if (world.in_collision(q_preplace, &why)) {
+          fail(MotionStatus::CollisionInDescent, tag + ": pre-place pose in collision: " + why);
+          world.set_held_item(std::nullopt);
+          break;  // independent of the turn
+        }
+        if (!cartesian_line(cell, world, X_preplace, p_place, q_preplace, options, descent, why)) {
+          fail(MotionStatus::CollisionInDescent, tag + ": descent to the place: " + why);
+          world.set_held_item(std::nullopt);
+          break;
+        }
+        // Pick: IK above it, the straight move down (checked with the item: it covers the
+        // way down without it too), lifted back along the same path.
+        VecX q_prepick(7);
+        if (!ik_world(cell, X_prepick, q_preplace, q_prepick)) {
+          world.set_held_item(std::nullopt);
+          fail(MotionStatus::NoIk, tag + ": no IK at the pre-pick pose");
+          continue;
+        }
+        std::vector<VecX> pick_down;
+        if (world.in_collision(q_prepick, &why) ||
+            !cartesian_line(cell, world, X_prepick, p_pick, q_prepick, options, pick_down, why)) {
+          world.set_held_item(std::nullopt);
+          fail(MotionStatus::CollisionInDescent, tag + ": straight move at the pick: " + why);
+          continue;
+        }
+        // Transfer with the item.
+        MotionChecker checker{&world, world.travel_bound(size.norm() + 0.1), options.motion_resolution, 0.05};
+        std::vector<VecX> transfer;
+        const std::uint64_t s1 = item_gen();
+        const PlanOutcome o1 = plan_rrt(cell, world, checker, q_prepick, q_preplace, options, s1, transfer, why);
+        world.set_held_item(std::nullopt);
+        if (o1 != PlanOutcome::Found) {
+          fail(MotionStatus::PlanningTimeout, tag + ": transfer: " + why);
+          continue;
+        }
+        // Approach without the item.
+        MotionChecker free_checker{&world, world.travel_bound(0.1), options.motion_resolution, 0.05};
+        std::vector<VecX> approach;
+        const std::uint64_t s2 = item_gen();
+        const PlanOutcome o2 = plan_rrt(cell, world, free_checker, q_current, q_prepick, options, s2, approach, why);
+        if (o2 != PlanOutcome::Found) {
+          fail(MotionStatus::PlanningTimeout, tag + ": approach: " + why);
+          continue;
+        }
+        // Success: assemble.
+        m.status = MotionStatus::Success;
+        m.message.clear();
+        m.theta_z = theta;
+        m.theta_z_pick = std::remainder(theta + turn + yaw_pick - yaw_container, 2 * kPi);
+        m.X_world_tip_pick = X_pick;
+        m.X_world_tip_preplace = X_preplace;
+        m.X_world_tip_place = X_place;
+        std::vector<VecX> lift(pick_down.rbegin(), pick_down.rend());
+        std::vector<VecX> retreat(descent.rbegin(), descent.rend());
+        m.segments = {{"approach", false, true, approach},  {"pick-descent", false, false, pick_down},
+                      {"lift", true, false, lift},           {"transfer", true, true, transfer},
+                      {"descent", true, false, descent},     {"retreat", false, false, retreat}};
+        m.waypoints = {{"start", q_current},       {"pre-pick", q_prepick},   {"pick", pick_down.back()},
+                       {"pre-place", q_preplace},  {"place", descent.back()}, {"retreat", q_preplace}};
+        double t = 0;
+        for (const Segment& seg : m.segments) {
+          t += time_parameterize(seg.path, v_max, a_max, seg.planned, t, options.sample_dt, m.trajectory);
+        }
+        done = true;
+        break;
+      }
+    }
+    if (done) {
+      world.add_box(placed_box(cell, order, plan, i));
+      placed_top = std::max(placed_top, p_target.z() + h / 2);
+      q_current = m.waypoints.back().q;
+      ++result.succeeded;
+    } else {
+      m.status = worst;
+    }
+    m.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_item).count();
+    result.items.push_back(std::move(m));
+    if (progress) progress(result.items.back());
+  }
+  result.collision_checks = world.queries();
+  result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  return result;
+}
+
+std::string validate_item_motion(const RobotCell& cell, const Order& order, const Plan& plan, const ItemMotion& m,
+                                 const std::vector<int>& placed_before, const MotionOptions& options) {
+  if (m.status != MotionStatus::Success) return "";
+  std::ostringstream err;
+  const std::string who = "item '" + m.item_id + "': ";
+  CollisionOptions exact = options.collision;
+  exact.link_margin = 0;
+  exact.tool_margin = 0;
+  CollisionWorld world(cell, exact);
+  world.add_container(order.container.size, order.container.wall_thickness);
+  for (int j : placed_before) world.add_box(placed_box(cell, order, plan, j));
+  const Vec3 size = plan.placed_size(order, m.item);
+  robot::Data data = robot::make_data(cell.model);
+  // The held item, from the pick configuration (not from the planner's bookkeeping).
+  const VecX& q_pick = m.waypoints.at(2).q;
+  const Pose X_world_tip_pick = cell.cell.X_world_base * robot::forward_kinematics(cell.model, data, q_pick);
+  const Pose X_world_item_pick = cell.cell.X_world_pick * Eigen::Translation3d(Vec3(0, 0, size.z() / 2));
+  if ((X_world_tip_pick.translation() - cell.cell.X_world_pick * Vec3(0, 0, size.z())).norm() > 1e-3) {
+    return who + "the pick configuration does not put the cup on the item's top face";
+  }
+  HeldItem held{X_world_tip_pick.inverse() * X_world_item_pick, size, m.item_id};
+  // Where the place configuration puts the item.
+  {
+    const VecX& q_place = m.waypoints.at(4).q;
+    const Pose X_item = cell.cell.X_world_base * robot::forward_kinematics(cell.model, data, q_place) * held.X_tip_item;
+    const Vec3 want = cell.cell.X_world_container * plan.placements[m.item].position + Vec3(0, 0, options.release_gap);
+    if ((X_item.translation() - want).norm() > 1e-3) return who + "the place configuration misses the target";
+    const double dyaw = std::remainder(yaw_of(X_item) - yaw_of(cell.cell.X_world_container), kPi / 2);
+    if (std::abs(dyaw) > 1e-3 || !X_item.linear().col(2).isApprox(Vec3::UnitZ(), 1e-6)) {
+      return who + "the place configuration turns the item off the container's axes";
+    }
+    if (std::abs(std::remainder(yaw_of(X_item) - yaw_of(cell.cell.X_world_container), kPi)) > 1e-3) {
+      // A quarter turn is fine only when the footprint is square.
+      if (std::abs(size.x() - size.y()) > 1e-6) return who + "the place configuration turns the item by 90°";
+    }
+  }
+  MotionChecker checker{&world, world.travel_bound(size.norm() + 0.1), 0.005, 0.005};
+  const VecX* prev = nullptr;
+  for (const Segment& seg : m.segments) {
+    if (seg.path.empty()) return who + "segment '" + seg.name + "' is empty";
+    if (prev && (seg.path.front() - *prev).norm() > 1e-9) return who + "segment '" + seg.name + "' does not start where the last ended";
+    world.set_held_item(seg.with_item ? std::optional<HeldItem>(held) : std::nullopt);
+    for (std::size_t k = 0; k < seg.path.size(); ++k) {
+      if (!cell.model.within_limits(seg.path[k], 1e-9)) {
+        return who + "segment '" + seg.name + "' leaves the joint limits at " + format_q(seg.path[k]);
+      }
+      std::string what;
+      if (k + 1 < seg.path.size() && !checker.free(seg.path[k], seg.path[k + 1], &what)) {
+        // The item rests on the pick table at the pick and on its support at the place: the
+        // shrink of the held item covers those contacts; anything else is a collision.
+        return who + "segment '" + seg.name + "' collides: " + what;
+      }
+    }
+    prev = &seg.path.back();
+  }
+  const VecX v = cell.model.velocity_limits();
+  for (const TrajectoryPoint& p : m.trajectory) {
+    if (!cell.model.within_limits(p.q, 1e-9)) return who + "trajectory leaves the joint limits at t = " + std::to_string(p.t);
+    if (((p.qd.cwiseAbs() - v).array() > 1e-9).any()) return who + "trajectory exceeds a velocity limit at t = " + std::to_string(p.t);
+  }
+  for (std::size_t k = 1; k < m.trajectory.size(); ++k) {
+    if (!(m.trajectory[k].t > m.trajectory[k - 1].t)) return who + "trajectory time does not increase";
+  }
+  return err.str();
+}
+
+std::string validate_motions(const RobotCell& cell, const Order& order, const Plan& plan, const MotionResult& result,
+                             const MotionOptions& options) {
+  std::vector<int> placed;
+  std::string all;
+  for (const ItemMotion& m : result.items) {
+    const std::string e = validate_item_motion(cell, order, plan, m, placed, options);
+    if (!e.empty()) all += (all.empty() ? "" : "; ") + e;
+    if (m.status == MotionStatus::Success) placed.push_back(m.item);
+  }
+  return all;
+}
+
+}  // namespace robopack::motion

@@ -1,0 +1,49 @@
+#pragma once
+// Shared test fixtures: the default cell and small hand-built orders and plans.
+#include "robopack/core/order.hpp"
+#include "robopack/core/plan.hpp"
+#include "robopack/io/cell_json.hpp"
+#include "robopack/motion/cell.hpp"
+
+#include <string>
+#include <vector>
+
+namespace robopack::motion::testing {
+
+inline const RobotCell& default_cell() {
+  static const RobotCell cell = load_robot_cell(io::read_cell_file(ROBOPACK_SOURCE_DIR "/data/cells/default.json"));
+  return cell;
+}
+
+inline Item make_item(const std::string& id, Vec3 size, double mass = 0.3) {
+  Item it;
+  it.id = id;
+  it.name = id;
+  it.size = size;
+  it.mass = mass;
+  return it;
+}
+
+// The paper's container with the given items placed (WDH) with their bottom-face centres at xy, z.
+struct Placed {
+  std::string id;
+  Vec3 size;
+  Vec3 centre;
+};
+
+inline void build(const std::vector<Placed>& items, Order& order, Plan& plan) {
+  order = Order{};
+  order.name = "test";
+  order.container.size = Vec3(0.32, 0.27, 0.36);
+  plan = Plan{};
+  for (std::size_t i = 0; i < items.size(); ++i) {
+    order.items.push_back(make_item(items[i].id, items[i].size));
+    Placement p;
+    p.packed = true;
+    p.position = items[i].centre;
+    plan.placements.push_back(p);
+    plan.sequence.push_back(static_cast<int>(i));
+  }
+}
+
+}  // namespace robopack::motion::testing
