@@ -48,10 +48,12 @@ struct PsoOptions {
   double inertia = 0.7298;        ///< w (Clerc–Kennedy constriction χ), in [0, 1).
   double cognitive = 1.49618;     ///< c1, attraction to the particle's own best, >= 0.
   double social = 1.49618;        ///< c2, attraction to the swarm's best, >= 0.
-  double max_velocity = 0.5;      ///< Velocity clamp per iteration, fraction of a dimension's range, in (0, 1].
+  /// Velocity clamp per iteration, as a fraction of a dimension's range, in (0, 1]; 1 is
+  /// Eberhart & Shi's v_max = x_max recommended with constriction.
+  double max_velocity = 1.0;
   /// Restart the swarm (keeping the best plan found) after this many iterations without
   /// improvement of the swarm's best F; 0: never restart (plain PSO).
-  int stall_iterations = 0;
+  int stall_iterations = 200;
   double overlap_tolerance = 1e-9;  ///< V_overlap above this [m^3] makes the plan a failure.
 
   /// Throws robopack::Error naming the bad field and its value.
