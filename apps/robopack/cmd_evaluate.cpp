@@ -1,13 +1,37 @@
 #include "commands.hpp"
 
-#include "robopack/core/error.hpp"
+#include "robopack/arrange/metrics.hpp"
+#include "robopack/io/order_json.hpp"
+#include "robopack/io/plan_json.hpp"
+
+#include <memory>
+#include <ostream>
+#include <string>
 
 namespace robopack::cli {
 
-// Placeholder until its issue lands; it refuses to run rather than pretend.
-void add_evaluate_command(CLI::App& app, Io& /*io*/) {
-  auto* cmd = app.add_subcommand("evaluate", "(not available yet)");
-  cmd->callback([] { throw Error("'evaluate' is not implemented yet"); });
+// robopack evaluate ORDER PLAN [--json]: every metric of a plan (the paper's terms and
+// robopack's precise measures) as a table, or as JSON (docs/formats.md, "Metrics").
+void add_evaluate_command(CLI::App& app, Io& io) {
+  struct Args {
+    std::string order, plan;
+    bool json = false;
+  };
+  auto args = std::make_shared<Args>();
+  auto* cmd =
+      app.add_subcommand("evaluate", "Measure a plan: the paper's terms and robopack's metrics");
+  cmd->add_option("ORDER", args->order, "Order file (JSON)")->required();
+  cmd->add_option("PLAN", args->plan, "Plan file (JSON)")->required();
+  cmd->add_flag("--json", args->json, "Print the metrics as JSON");
+  cmd->callback([args, &io] {
+    const Order order = io::read_order_file(args->order);
+    const Plan plan = io::read_plan_file(args->plan, order);
+    const arrange::Metrics metrics = arrange::evaluate(order, plan);
+    if (args->json)
+      io.out << io::metrics_to_json(order, metrics).dump(2) << "\n";
+    else
+      io.out << io::metrics_table(order, metrics);
+  });
 }
 
 }  // namespace robopack::cli

@@ -37,12 +37,36 @@ PackedBoxes packed_boxes(const Order& order, const Plan& plan) {
   return pb;
 }
 
-/// The paper's v_ij (its Eq. 2 along each axis, multiplied).
-double paper_overlap_volume(const Aabb& a, const Aabb& b) {
+/// The paper's v_ij (its Eq. 2 along each axis, multiplied); an overlap length up to
+/// `min_overlap` counts as touching (0).
+double paper_overlap_volume(const Aabb& a, const Aabb& b, double min_overlap) {
   const Vec3 ca = a.centre(), cb = b.centre(), sa = a.size(), sb = b.size();
   double v = 1.0;
-  for (int k = 0; k < 3 && v > 0.0; ++k) v *= paper_overlap_length(ca[k], sa[k], cb[k], sb[k]);
+  for (int k = 0; k < 3; ++k) {
+    const double l = paper_overlap_length(ca[k], sa[k], cb[k], sb[k]);
+    if (l <= min_overlap) return 0.0;
+    v *= l;
+  }
   return v;
+}
+
+/// The exact intersection volume, with the same treatment of touching.
+double overlap_volume(const Aabb& a, const Aabb& b, double min_overlap) {
+  double v = 1.0;
+  for (int k = 0; k < 3; ++k) {
+    const double l = interval_overlap(a.min[k], a.max[k], b.min[k], b.max[k]);
+    if (l <= min_overlap) return 0.0;
+    v *= l;
+  }
+  return v;
+}
+
+/// Volume of `box` outside the container; protrusions up to `min_overlap` count as inside.
+double outside_volume(const Aabb& box, const Vec3& container, double min_overlap) {
+  if ((box.min.array() >= -min_overlap).all() &&
+      (box.max.array() <= container.array() + min_overlap).all())
+    return 0.0;
+  return volume_outside(box, container);
 }
 
 /// The paper's ol_x·ol_y of two footprints.
@@ -81,9 +105,12 @@ ItemMetrics item_support(const PackedBoxes& pb, int i, const MetricsOptions& o, 
     if (precise) patches.push_back(footprint_intersection(b, pb.box[j]));
   }
   // The paper's s_i: floor, resting on items, or touching nothing below.
-  if (m.on_floor) m.paper_unsupported_area = 0.0;
-  else if (!m.supporters.empty()) m.paper_unsupported_area = std::max(0.0, base_area - best);
-  else m.paper_unsupported_area = base_area;
+  if (m.on_floor)
+    m.paper_unsupported_area = 0.0;
+  else if (!m.supporters.empty())
+    m.paper_unsupported_area = std::max(0.0, base_area - best);
+  else
+    m.paper_unsupported_area = base_area;
   if (!precise) return m;
   // robopack's: union of the patches (the whole base on the floor), COM inside their hull.
   if (m.on_floor) {
@@ -92,8 +119,8 @@ ItemMetrics item_support(const PackedBoxes& pb, int i, const MetricsOptions& o, 
   const double supported = m.on_floor ? base_area : std::min(base_area, union_area(patches));
   m.support_ratio = base_area > 0.0 ? supported / base_area : 0.0;
   m.unsupported_area = std::max(0.0, base_area - supported);
-  m.stable = !patches.empty() &&
-             inside_convex_hull(patches, b.centre().head<2>(), o.stability_tolerance);
+  m.stable =
+      !patches.empty() && inside_convex_hull(patches, b.centre().head<2>(), o.stability_tolerance);
   return m;
 }
 
@@ -139,10 +166,12 @@ PaperTerms paper_terms(const Order& order, const Plan& plan, const MetricsOption
   const std::size_t n = pb.packed.size();
   for (std::size_t a = 0; a < n; ++a)
     for (std::size_t b = a + 1; b < n; ++b)
-      t.v_overlap += paper_overlap_volume(pb.box[pb.packed[a]], pb.box[pb.packed[b]]);
+      t.v_overlap +=
+          paper_overlap_volume(pb.box[pb.packed[a]], pb.box[pb.packed[b]], options.min_overlap);
   t.d_cog = (centre_of_gravity(order, pb) - order.container.floor_centre()).norm();
   std::vector<Rect> scratch;
-  for (int i : pb.packed) t.s_contact += item_support(pb, i, options, false, scratch).paper_unsupported_area;
+  for (int i : pb.packed)
+    t.s_contact += item_support(pb, i, options, false, scratch).paper_unsupported_area;
   if (!order.rules.empty())
     t.c = rules::penalty_sum(order, rules::find_violations(order, plan, options.rule_options()));
   fill_objective(t, options.paper, contact_and_type);
@@ -161,11 +190,12 @@ Metrics evaluate(const Order& order, const Plan& plan, const MetricsOptions& opt
   for (std::size_t a = 0; a < n; ++a) {
     const Aabb& box = pb.box[pb.packed[a]];
     packed_volume += box.volume();
-    m.outside_volume += volume_outside(box, order.container.size);
+    m.outside_volume += outside_volume(box, order.container.size, options.min_overlap);
     m.fill_height = std::max(m.fill_height, box.max.z());
     for (std::size_t b = a + 1; b < n; ++b) {
-      m.overlap_volume += intersection_volume(box, pb.box[pb.packed[b]]);
-      m.paper.v_overlap += paper_overlap_volume(box, pb.box[pb.packed[b]]);
+      const Aabb& other = pb.box[pb.packed[b]];
+      m.overlap_volume += overlap_volume(box, other, options.min_overlap);
+      m.paper.v_overlap += paper_overlap_volume(box, other, options.min_overlap);
     }
   }
   const double container_volume = order.container.volume();

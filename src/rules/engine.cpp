@@ -52,11 +52,16 @@ void check_plan(const Order& order, const Plan& plan) {
 bool relation_holds_directly(Relation relation, const Aabb& subject, const Aabb& other,
                              double margin, const RuleOptions& options) {
   switch (relation) {
-    case Relation::OnTopOf: return rests_on(other, subject, options);
-    case Relation::Under: return rests_on(subject, other, options);
-    case Relation::Above: return directly_above(subject, other, options);
-    case Relation::Below: return directly_above(other, subject, options);
-    case Relation::Around: return grown_intersect(subject, other, margin, options.min_overlap);
+    case Relation::OnTopOf:
+      return rests_on(other, subject, options);
+    case Relation::Under:
+      return rests_on(subject, other, options);
+    case Relation::Above:
+      return directly_above(subject, other, options);
+    case Relation::Below:
+      return directly_above(other, subject, options);
+    case Relation::Around:
+      return grown_intersect(subject, other, margin, options.min_overlap);
   }
   throw Error("relation: unknown value " + std::to_string(static_cast<int>(relation)));
 }

@@ -84,6 +84,20 @@ TEST(Metrics, OverlapContainedAndDisjoint) {
   EXPECT_NEAR(m.overlap_volume, 0.04 * 0.02 * 0.06, 1e-15);
 }
 
+TEST(Metrics, RoundingIsNotOverlap) {
+  Scene sc;
+  sc.cube({0.05, 0.05, 0.05});
+  sc.cube({0.05, 0.05, 0.15});       // 0.15 - 0.05 = 0.09999999999999999: a 1e-17 m sliver.
+  sc.cube({0.1499995, 0.05, 0.05});  // Into the first by 0.5 µm: still touching.
+  sc.cube({0.249998, 0.05, 0.05});   // Into the previous one by 1.5 µm: overlap.
+  sc.cube({0.3500005, 0.05, 0.05});  // 0.5 µm through the wall x = 0.4.
+  const Metrics m = sc.metrics();
+  EXPECT_NEAR(m.overlap_volume, 1.5e-6 * 0.01, 1e-15);
+  EXPECT_NEAR(m.paper.v_overlap, 1.5e-6 * 0.01, 1e-15);
+  EXPECT_EQ(m.outside_volume, 0.0);
+  EXPECT_EQ(m.per_item[1].supporters, std::vector<int>{0});
+}
+
 TEST(Metrics, CentreOfGravity) {
   Scene sc(Vec3(0.4, 0.3, 0.3));
   sc.cube({0.05, 0.05, 0.05}, 1.0);
@@ -150,9 +164,9 @@ TEST(Metrics, OverhangBeyondTheCentreIsUnstable) {
 
 TEST(Metrics, ContactTolerance) {
   Scene sc;
-  sc.cube({0.05, 0.05, 0.0505});   // 0.5 mm above the floor: on it.
-  sc.cube({0.25, 0.05, 0.052});    // 2 mm above the floor: hovering.
-  sc.cube({0.05, 0.05, 0.151});    // Bottom 0.101, 0.5 mm above the first one's top.
+  sc.cube({0.05, 0.05, 0.0505});  // 0.5 mm above the floor: on it.
+  sc.cube({0.25, 0.05, 0.052});   // 2 mm above the floor: hovering.
+  sc.cube({0.05, 0.05, 0.151});   // Bottom 0.101, 0.5 mm above the first one's top.
   const Metrics m = sc.metrics();
   EXPECT_TRUE(m.per_item[0].on_floor);
   EXPECT_FALSE(m.per_item[1].on_floor);
@@ -176,7 +190,7 @@ TEST(Metrics, TwoSupportersUnionVersusSingleBest) {
   const ItemMetrics& t = m.per_item[top];
   EXPECT_EQ(t.supporters, (std::vector<int>{0, 1}));
   EXPECT_NEAR(t.paper_unsupported_area, 0.015 - 0.0065, 1e-12);  // Paper: best single one.
-  EXPECT_NEAR(t.unsupported_area, 0.015 - 0.011, 1e-12);        // Union of both.
+  EXPECT_NEAR(t.unsupported_area, 0.015 - 0.011, 1e-12);         // Union of both.
   EXPECT_NEAR(t.support_ratio, 0.011 / 0.015, 1e-12);
   EXPECT_TRUE(t.stable);  // Centre x = 0.09 lies in the gap, inside the hull of both patches.
   EXPECT_NEAR(m.paper.s_contact, 0.0085, 1e-12);

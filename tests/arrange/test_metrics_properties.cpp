@@ -64,15 +64,20 @@ TEST_F(MetricsProperties, PaperOverlapEqualsExactAndIsZeroIffDisjoint) {
     const Scene sc = random_scene(rng, 2 + k % 14);
     const Metrics m = evaluate(sc.order, sc.plan);
     ASSERT_NEAR(m.paper.v_overlap, m.overlap_volume, 1e-12);
-    // Disjoint up to rounding (stacked items touch, their computed boxes may share 1e-20 m^3).
+    // Disjoint: no pair overlaps by more than the 1 µm touching tolerance along all axes.
     bool disjoint = true;
     for (std::size_t i = 0; i < sc.order.items.size(); ++i)
-      for (std::size_t j = i + 1; j < sc.order.items.size(); ++j)
-        if (sc.plan.placements[i].packed && sc.plan.placements[j].packed &&
-            intersection_volume(sc.plan.box(sc.order, static_cast<int>(i)),
-                                sc.plan.box(sc.order, static_cast<int>(j))) > 1e-15)
-          disjoint = false;
-    ASSERT_EQ(m.paper.v_overlap <= 1e-15, disjoint);
+      for (std::size_t j = i + 1; j < sc.order.items.size(); ++j) {
+        if (!sc.plan.placements[i].packed || !sc.plan.placements[j].packed) continue;
+        const Aabb a = sc.plan.box(sc.order, static_cast<int>(i));
+        const Aabb b = sc.plan.box(sc.order, static_cast<int>(j));
+        bool all = true;
+        for (int ax = 0; ax < 3; ++ax)
+          all = all && interval_overlap(a.min[ax], a.max[ax], b.min[ax], b.max[ax]) > 1e-6;
+        if (all) disjoint = false;
+      }
+    ASSERT_EQ(m.paper.v_overlap == 0.0, disjoint);
+    ASSERT_EQ(m.overlap_volume == 0.0, disjoint);
   }
 }
 
@@ -270,7 +275,8 @@ TEST_F(MetricsProperties, ExactColumnsAreValid) {
         }
       }
     const Metrics m = evaluate(sc.order, sc.plan);
-    ASSERT_LE(m.overlap_volume, 1e-15);  // Rounding of the stacked centres only.
+    ASSERT_EQ(m.overlap_volume, 0.0);  // Rounding of the stacked centres is not overlap.
+    ASSERT_EQ(m.paper.v_overlap, 0.0);
     ASSERT_EQ(m.outside_volume, 0.0);
     ASSERT_EQ(m.unstable_items, 0);
     ASSERT_TRUE(m.valid(sc.order, 1.0));

@@ -148,8 +148,7 @@ TEST(VolumeOutside, HandComputed) {
   EXPECT_NEAR(volume_outside(Aabb::from_centre({0.3, 0.1, 0.1}, {0.1, 0.1, 0.1}), c), 0.0005,
               1e-15);
   // Entirely outside (above the open top).
-  EXPECT_NEAR(volume_outside(Aabb::from_centre({0.1, 0.1, 0.5}, {0.1, 0.1, 0.1}), c), 0.001,
-              1e-15);
+  EXPECT_NEAR(volume_outside(Aabb::from_centre({0.1, 0.1, 0.5}, {0.1, 0.1, 0.1}), c), 0.001, 1e-15);
 }
 
 }  // namespace

@@ -42,8 +42,8 @@ struct Scene {
     return static_cast<int>(order.items.size()) - 1;
   }
   /// A 0.1 m cube whose bottom face is at height `z0`, centred at (x, y).
-  int cube(const std::string& id, double x, double y, double z0, std::initializer_list<HT> types = {},
-           bool packed = true) {
+  int cube(const std::string& id, double x, double y, double z0,
+           std::initializer_list<HT> types = {}, bool packed = true) {
     return add(id, Vec3(0.1, 0.1, 0.1), Vec3(x, y, z0 + 0.05), types, packed);
   }
   int rule(const std::string& id, TypeSet subject, Relation r, TypeSet object, double penalty = 1.0,
@@ -76,9 +76,9 @@ TEST(RelationDirect, OnTopOfAndUnderNeedContact) {
 
 TEST(RelationDirect, AboveAndBelowIgnoreTheGap) {
   const Aabb s = Aabb::from_centre({0.05, 0.05, 0.05}, {0.1, 0.1, 0.1});
-  const Aabb high = Aabb::from_centre({0.09, 0.09, 0.3}, {0.1, 0.1, 0.1});   // Overlaps 1 x 1 cm.
-  const Aabb aside = Aabb::from_centre({0.2, 0.05, 0.3}, {0.1, 0.1, 0.1});   // No footprint overlap.
-  const Aabb level = Aabb::from_centre({0.09, 0.05, 0.12}, {0.1, 0.1, 0.1}); // Interpenetrating.
+  const Aabb high = Aabb::from_centre({0.09, 0.09, 0.3}, {0.1, 0.1, 0.1});  // Overlaps 1 x 1 cm.
+  const Aabb aside = Aabb::from_centre({0.2, 0.05, 0.3}, {0.1, 0.1, 0.1});  // No footprint overlap.
+  const Aabb level = Aabb::from_centre({0.09, 0.05, 0.12}, {0.1, 0.1, 0.1});  // Interpenetrating.
   EXPECT_TRUE(relation_holds_directly(Relation::Above, s, high, 0.0));
   EXPECT_FALSE(relation_holds_directly(Relation::Above, s, aside, 0.0));
   EXPECT_FALSE(relation_holds_directly(Relation::Above, s, level, 0.0));
@@ -109,9 +109,9 @@ TEST(RelationDirect, AroundUsesTheMarginOnBothBoxes) {
 TEST(FindViolations, AboveIsTransitiveThroughAStack) {
   Scene sc;
   const int s = sc.cube("soft", 0.05, 0.05, 0.0, {HT::Deformable});
-  const int x = sc.cube("bridge", 0.12, 0.05, 0.1);   // Rests on soft (x 0.07..0.17).
-  const int o = sc.cube("top", 0.2, 0.05, 0.2);       // Rests on bridge only (x 0.15..0.25).
-  sc.cube("floor", 0.3, 0.3, 0.0);                     // Unrelated.
+  const int x = sc.cube("bridge", 0.12, 0.05, 0.1);  // Rests on soft (x 0.07..0.17).
+  const int o = sc.cube("top", 0.2, 0.05, 0.2);      // Rests on bridge only (x 0.15..0.25).
+  sc.cube("floor", 0.3, 0.3, 0.0);                   // Unrelated.
   sc.rule("nothing-above-soft", of(HT::Deformable), Relation::Above, TypeSet::any());
   EXPECT_FALSE(relation_holds_directly(Relation::Above, sc.plan.box(sc.order, s),
                                        sc.plan.box(sc.order, o), 0.0));
@@ -165,9 +165,10 @@ TEST(FindViolations, SnackBMatchesBothOfItsTypes) {
   // Snack B (breakable + deformable) lying on the floor, a rigid can 5 mm beside it and an
   // eraser (other) on top of it.
   Scene sc;
-  const int snack =
-      sc.add("snack-b", Vec3(0.17, 0.052, 0.25), Vec3(0.085, 0.026, 0.125), {HT::Breakable, HT::Deformable});
-  const int can = sc.add("can", Vec3(0.077, 0.077, 0.196), Vec3(0.0385, 0.057 + 0.0385, 0.098), {HT::Rigid});
+  const int snack = sc.add("snack-b", Vec3(0.17, 0.052, 0.25), Vec3(0.085, 0.026, 0.125),
+                           {HT::Breakable, HT::Deformable});
+  const int can =
+      sc.add("can", Vec3(0.077, 0.077, 0.196), Vec3(0.0385, 0.057 + 0.0385, 0.098), {HT::Rigid});
   const int eraser = sc.add("eraser", Vec3(0.135, 0.055, 0.035), Vec3(0.0675, 0.0275, 0.2675), {});
   sc.order.rules = paper_rules();
   ASSERT_TRUE(sc.order.items[snack].types.contains(HT::Breakable));
@@ -193,7 +194,7 @@ TEST(FindViolations, SnackBMatchesBothOfItsTypes) {
 TEST(FindViolations, PaperRulesOnASmallScene) {
   Scene sc;
   const int pouch = sc.cube("pouch", 0.05, 0.05, 0.0, {HT::Deformable});
-  const int can = sc.cube("can", 0.05, 0.05, 0.1, {HT::Rigid});   // On the pouch.
+  const int can = sc.cube("can", 0.05, 0.05, 0.1, {HT::Rigid});  // On the pouch.
   const int snack = sc.cube("snack", 0.3, 0.3, 0.0, {HT::Breakable});
   sc.cube("wipes", 0.3, 0.15, 0.0);  // 5 cm from the snack: not around.
   sc.order.rules = paper_rules();

@@ -7,6 +7,10 @@
 /// Conventions (only packed items count, everywhere):
 /// - The paper's overlap: V_overlap = Σ_{i<j} ol_x·ol_y·ol_z with ol from its Eq. 2
 ///   (geometry.hpp paper_overlap_length()); F_overlap = 1 / (V_overlap + ε_overlap).
+///   [choice] An overlap length up to MetricsOptions::min_overlap (1 µm) counts as 0, here
+///   and in overlap_volume, so that items stacked exactly (whose computed faces interpenetrate
+///   by rounding, ~1e-17 m) are not reported as overlapping; likewise protrusions through
+///   the container's walls up to min_overlap count as inside.
 /// - The paper's COG: G = Σ m_i p_i / Σ m_i, C the centre of the container's floor,
 ///   d_COG = ‖G − C‖ (3-D); F_COG = 1 / (d_COG + ε_COG). With no item packed, G = C.
 /// - The paper's support, "single supporting item" as the paper writes it: s_i = 0 when
@@ -33,10 +37,10 @@ namespace robopack::arrange {
 
 /// The paper's constants and weights (method.md, "Arrangement objective").
 struct PaperConstants {
-  double eps_overlap = 1e-6;  ///< ε_overlap [m^3].
-  double eps_cog = 1e-3;      ///< ε_COG [m].
-  double eps_contact = 1e-3;  ///< ε_contact [m^2].
-  double eps_type = 1.0;      ///< ε_type.
+  double eps_overlap = 1e-6;        ///< ε_overlap [m^3].
+  double eps_cog = 1e-3;            ///< ε_COG [m].
+  double eps_contact = 1e-3;        ///< ε_contact [m^2].
+  double eps_type = 1.0;            ///< ε_type.
   double w_overlap = 10'000'000.0;  ///< ω1.
   double w_cog = 800'000.0;         ///< ω2.
   double w_contact = 500'000.0;     ///< ω3.
@@ -45,10 +49,10 @@ struct PaperConstants {
 
 /// Options of the evaluation.
 struct MetricsOptions {
-  double contact_tolerance = 0.001;  ///< Gap still counted as touching [m].
-  double stability_tolerance = 1e-6; ///< Slack when testing the COM against the support hull [m].
-  double min_overlap = 1e-6;         ///< Footprint overlaps up to this count as mere touching [m].
-  PaperConstants paper;              ///< The paper's constants and weights.
+  double contact_tolerance = 0.001;   ///< Gap still counted as touching [m].
+  double stability_tolerance = 1e-6;  ///< Slack when testing the COM against the support hull [m].
+  double min_overlap = 1e-6;          ///< Overlap lengths up to this count as mere touching [m].
+  PaperConstants paper;               ///< The paper's constants and weights.
 
   /// The rule engine's options implied by these.
   rules::RuleOptions rule_options() const { return {contact_tolerance, min_overlap}; }
@@ -71,28 +75,28 @@ struct PaperTerms {
 
 /// Per packed item.
 struct ItemMetrics {
-  int item = -1;                    ///< Item index.
-  bool on_floor = false;            ///< Bottom within tolerance of the floor.
-  std::vector<int> supporters;      ///< Items whose top faces touch its bottom face, ascending.
-  double support_ratio = 0;         ///< Supported fraction of its base (union of patches).
-  double unsupported_area = 0;      ///< Base area minus union of contact patches [m^2].
+  int item = -1;                      ///< Item index.
+  bool on_floor = false;              ///< Bottom within tolerance of the floor.
+  std::vector<int> supporters;        ///< Items whose top faces touch its bottom face, ascending.
+  double support_ratio = 0;           ///< Supported fraction of its base (union of patches).
+  double unsupported_area = 0;        ///< Base area minus union of contact patches [m^2].
   double paper_unsupported_area = 0;  ///< The paper's s_i (single best supporter) [m^2].
-  bool stable = false;              ///< Its centre of mass is inside its support's convex hull.
+  bool stable = false;                ///< Its centre of mass is inside its support's convex hull.
 };
 
 /// Everything measured about one plan.
 struct Metrics {
-  int items_total = 0;                ///< Items in the order.
-  int items_packed = 0;               ///< Items the plan packs.
-  PaperTerms paper;                   ///< The paper's terms, all four summed.
-  double overlap_volume = 0;          ///< Σ pairwise intersection volumes [m^3].
-  double outside_volume = 0;          ///< Item volume outside the container [m^3].
-  double unsupported_area = 0;        ///< Σ union-based unsupported base area [m^2].
-  double paper_unsupported_area = 0;  ///< = paper.s_contact [m^2].
+  int items_total = 0;                       ///< Items in the order.
+  int items_packed = 0;                      ///< Items the plan packs.
+  PaperTerms paper;                          ///< The paper's terms, all four summed.
+  double overlap_volume = 0;                 ///< Σ pairwise intersection volumes [m^3].
+  double outside_volume = 0;                 ///< Item volume outside the container [m^3].
+  double unsupported_area = 0;               ///< Σ union-based unsupported base area [m^2].
+  double paper_unsupported_area = 0;         ///< = paper.s_contact [m^2].
   std::vector<rules::Violation> violations;  ///< Every broken (rule, item, other), sorted.
-  int rule_violations = 0;            ///< Distinct (rule, item) pairs.
-  Vec3 cog = Vec3::Zero();            ///< Centre of gravity of packed items [m] (C if none).
-  double cog_height = 0;              ///< G.z [m].
+  int rule_violations = 0;                   ///< Distinct (rule, item) pairs.
+  Vec3 cog = Vec3::Zero();                   ///< Centre of gravity of packed items [m] (C if none).
+  double cog_height = 0;                     ///< G.z [m].
   double cog_offset = 0;              ///< Horizontal distance of G from the floor centre [m].
   double min_support_ratio = 1;       ///< Over packed items (1 if none).
   int unstable_items = 0;             ///< Packed items whose COM is outside their support hull.

@@ -31,7 +31,7 @@ namespace robopack::rules {
 /// Options of the rule engine.
 struct RuleOptions {
   double contact_tolerance = 0.001;  ///< Gap still counted as touching [m].
-  double min_overlap = 1e-6;  ///< Overlap lengths up to this count as mere touching [m].
+  double min_overlap = 1e-6;         ///< Overlap lengths up to this count as mere touching [m].
 };
 
 /// One broken rule: item `other` stands in the rule's relation to subject item `item`.
