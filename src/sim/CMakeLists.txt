@@ -9,3 +9,4 @@ robopack_add_module(sim
   SOURCES options.cpp scene.cpp verify.cpp mujoco_support.cpp renderer.cpp
   DEPS robopack::core robopack::arrange
   PRIVATE_DEPS mujoco::mujoco OpenGL::EGL PkgConfig::STB)
+include(${CMAKE_CURRENT_SOURCE_DIR}/execute.cmake)

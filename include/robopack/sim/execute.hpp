@@ -1,0 +1,231 @@
+#pragma once
+/// @file
+/// Execution of a whole packing plan by the simulated robot in MuJoCo (issue 7): the arm,
+/// built from its URDF, follows the timed joint trajectories of the motion planner under
+/// joint servos (computed-torque feed-forward plus PD feedback, torques saturated at the
+/// URDF effort limits); the suction cup is a weld constraint switched on when the cup seals
+/// on the item's top face and broken when the load exceeds the cup's holding force
+/// (cup area × vacuum; default a 40 mm cup at −60 kPa, about 75 N). Items appear one at a
+/// time at the pick station as in the paper (Tanaka et al., method.md: the robot picks each
+/// item at a fixed station and places it in the packing order); after the last item the
+/// container is moved with the physics check's transport profile (robopack/sim/verify.hpp)
+/// and every item is compared with the plan.
+///
+/// Frames: the model's world frame is the container frame at the start (as in
+/// robopack/sim/scene.hpp); the cell's poses are given in the cell's world frame and are
+/// transformed. The container, the items and the transport come from the physics check's
+/// scene (build_scene()).
+///
+/// Suction-cup load model (a simplification of vacuum-gripper catalogue practice): from
+/// the item's Newton–Euler equations the wrench the cup exerts on it is found each step
+/// (item mass × acceleration minus gravity and all other contact forces); with n the cup
+/// axis, the cup lets go when the pull T = −F·n plus the tilting moment 2|M⊥|/r exceeds the
+/// holding force, or when the shear |F⊥| exceeds μ_cup·(F_hold − T), held for longer than
+/// SuctionOptions::breakaway_time.
+
+#include "robopack/core/order.hpp"
+#include "robopack/core/plan.hpp"
+#include "robopack/sim/options.hpp"
+#include "robopack/sim/verify.hpp"
+
+#include <Eigen/Geometry>
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace robopack::sim {
+
+using Pose3 = Eigen::Isometry3d;  ///< A rigid transform (pose of B in A is named X_AB).
+
+/// A fixed box in the cell (a table, the robot's pedestal, the floor).
+struct CellBox {
+  std::string name;                    ///< Used in contact reports ("pick table").
+  Pose3 X_world_box = Pose3::Identity();  ///< Pose of the box centre in the cell's world.
+  Vec3 size = Vec3::Zero();            ///< Full sizes [m], > 0.
+};
+
+/// The cell as the executor needs it (the same content as robopack::motion::Cell).
+struct ExecutionCell {
+  std::filesystem::path robot_urdf;    ///< The arm's URDF.
+  std::filesystem::path tool_urdf;     ///< The tool's URDF, mounted at the arm's leaf link; its joints held at 0.
+  Pose3 X_world_base = Pose3::Identity();       ///< Robot base in the cell's world.
+  Pose3 X_world_container = Pose3::Identity();  ///< Container frame (z up).
+  Pose3 X_world_pick = Pose3::Identity();       ///< Pick station frame (z up): an item's bottom-face centre.
+  std::vector<CellBox> obstacles;      ///< Fixed boxes; the one under the pick frame supports the items there.
+  std::string tcp_link = "tcp";        ///< The tool link whose origin is the cup's lip centre, z along the cup axis.
+};
+
+/// One timed joint trajectory of one item: pick, carry, place, retreat. Times are relative
+/// to the start of this item's motion.
+struct ItemTrajectory {
+  int item = -1;                 ///< Index in Order::items.
+  std::vector<double> t;         ///< Sample times [s], strictly increasing, t[0] = 0.
+  std::vector<Eigen::VectorXd> q;   ///< Joint positions [rad] (the arm's actuated joints).
+  std::vector<Eigen::VectorXd> qd;  ///< Joint velocities [rad/s].
+  double t_grasp = 0.0;          ///< Vacuum on (the cup is at the pick) [s].
+  double t_release = 0.0;        ///< Vacuum off (the item is at its place pose) [s], > t_grasp.
+  /// Named phases, each ending at `end` [s], in order ("approach", "pick-descent", "lift",
+  /// "transfer", "descent", "retreat"); used to say when something happened.
+  std::vector<std::pair<std::string, double>> phases;
+
+  /// Duration [s].
+  double duration() const { return t.empty() ? 0.0 : t.back(); }
+};
+
+/// Find the grasp/release times and the phases of a trajectory from its key configurations
+/// in order of passage (pre-pick, pick, pre-pick, pre-place, place, retreat: the motion
+/// planner's waypoints): each is matched to the closest sample after the previous match.
+/// Throws robopack::Error if a key configuration is not passed within `tolerance` [rad].
+void mark_phases(ItemTrajectory& trajectory, const std::vector<Eigen::VectorXd>& pre_pick_pick_pre_place_place,
+                 double tolerance = 1e-3);
+
+/// The suction cup.
+struct SuctionOptions {
+  double cup_diameter = 0.040;  ///< Cup lip diameter [m], > 0.
+  double vacuum = 60e3;         ///< Vacuum (pressure below ambient) [Pa], > 0.
+  double shear_friction = 0.5;  ///< μ_cup: shear capacity per unit of remaining holding force [-], > 0.
+  double seal_distance = 0.004; ///< The cup seals if its lip is within this of the top face [m], > 0 (cup compliance).
+  double seal_tilt = 0.17;      ///< ... and its axis within this of the face normal [rad], > 0.
+  double breakaway_time = 0.006;  ///< An overload must last this long to break the seal [s], >= 0.
+
+  /// Holding force: vacuum × cup area [N].
+  double holding_force() const;
+};
+
+/// The joint servos.
+struct ServoOptions {
+  double bandwidth_hz = 8.0;   ///< Closed-loop natural frequency of each joint [Hz], > 0.
+  double damping_ratio = 1.0;  ///< [-], > 0.
+  double armature = 0.1;       ///< Reflected rotor inertia added to every joint [kg m^2], >= 0.
+  double joint_damping = 0.5;  ///< Viscous joint friction [N m s/rad], >= 0.
+  bool feed_forward = true;    ///< Inverse-dynamics feed-forward (else PD plus gravity only).
+};
+
+/// Errors the real robot meets, all off by default (`enabled`); sigmas of zero-mean normal
+/// distributions, drawn once per item (pick, size) or per run (servo offsets).
+struct NoiseOptions {
+  bool enabled = false;              ///< Apply the noise below.
+  double pick_position = 0.002;      ///< Item position at the pick station, along x and y [m].
+  double pick_yaw = 0.0175;          ///< Item yaw at the pick station [rad] (1°).
+  double size = 0.001;               ///< Each item size (the real item vs the order's) [m].
+  double joint_offset = 0.0002;      ///< Servo tracking: constant offset of each joint [rad].
+  double gain_scale = 0.1;           ///< Servo tracking: relative spread of each joint's gains [-].
+  std::uint64_t seed = 1;            ///< Seed of the noise.
+};
+
+/// Which pictures to take. Off by default.
+struct ExecuteRenderOptions {
+  bool keyframes = false;          ///< At each grasp, release and the end.
+  double frame_period = 0.0;       ///< > 0: also a frame every this much simulated time [s] (animation).
+  int width = 640;                 ///< [px]
+  int height = 480;                ///< [px]
+
+  bool enabled() const { return keyframes || frame_period > 0.0; }
+};
+
+/// How the execution is simulated and judged.
+struct ExecuteOptions {
+  VerifyOptions physics;           ///< Time step, friction, transport, tolerances (the physics check's).
+  SuctionOptions suction;          ///< The cup.
+  ServoOptions servo;              ///< The joint servos.
+  NoiseOptions noise;              ///< Errors of the real robot.
+  ExecuteRenderOptions render;     ///< Pictures.
+  double release_gap = 0.005;      ///< Planned height of the item above its target at release [m] (the motion planner's).
+  double release_height_tolerance = 0.003;  ///< "Released at the intended height" within this [m], > 0.
+  double contact_force_threshold = 0.2;     ///< Contacts below this normal force are ignored [N], >= 0.
+  double appear_gap = 0.0005;      ///< Items appear this far above the pick station [m], >= 0.
+  double settle_time = 0.5;        ///< Simulated after the last item before the transport [s], >= 0.
+
+  /// Throws robopack::Error naming the first bad field and its value.
+  void validate() const;
+};
+
+/// One unintended contact: the arm or the held item touched something.
+struct ContactEvent {
+  int item = -1;            ///< Order index of the item being handled.
+  std::string subject;      ///< "item 8 (tissue box)" or "the arm (iiwa_link_6)".
+  std::string other;        ///< What was touched: "item 5 (snack)", "the container wall", "pick table".
+  std::string phase;        ///< "approach", "transfer", "descent", ..., "transport".
+  double time = 0.0;        ///< Simulated time of the peak [s].
+  double peak_force = 0.0;  ///< Peak normal force [N].
+};
+
+/// What happened to one item.
+struct ItemExecution {
+  int order_index = -1;          ///< Index in Order::items.
+  std::string id;                ///< Item id.
+  std::string name;              ///< Item name.
+  bool has_trajectory = false;   ///< The motion planner gave it a trajectory.
+  bool picked = false;           ///< The cup sealed and the item left the pick station.
+  bool dropped = false;          ///< The seal broke before the release.
+  double drop_time = 0.0;        ///< When it dropped [s].
+  std::string drop_phase;        ///< During which phase.
+  bool released_at_height = false;  ///< Released within release_height_tolerance of the intended height.
+  double release_height_error = 0.0;  ///< Item height at release minus the intended height [m].
+  double peak_suction_load = 0.0;  ///< Largest load / holding force while held [-].
+  int unintended_contacts = 0;   ///< Contact events while this item was handled.
+  double peak_contact_force = 0.0;  ///< Largest of their forces [N].
+  Vec3 final_position = Vec3::Zero();  ///< Centre after the transport, container frame [m].
+  double position_error = 0.0;   ///< |final − planned| [m].
+  double orientation_error = 0.0;  ///< Rotation angle from the planned orientation [rad].
+  double tilt = 0.0;             ///< Tilt of its planned-vertical axis [rad].
+  bool tipped = false;           ///< Tilt above physics.topple_tilt.
+  bool placed_ok = false;        ///< Within the position and orientation tolerance at the end.
+  std::string explanation;       ///< Empty if placed_ok and no contact; else why, in words.
+};
+
+/// The outcome of an execution.
+struct ExecutionResult {
+  std::vector<ItemExecution> items;    ///< Packed items in packing order.
+  std::vector<ContactEvent> contacts;  ///< Unintended contacts, in time order.
+  int items_total = 0;                 ///< Packed items.
+  int items_placed_ok = 0;             ///< Within 5 mm and 3° (the tolerances) after transport.
+  int collisions = 0;                  ///< Unintended contact events.
+  int dropped = 0;                     ///< Items that fell from the cup.
+  int not_picked = 0;                  ///< Items the cup did not seal on, or without trajectory.
+  double max_pose_error = 0.0;         ///< Largest position error of a packed item [m].
+  double max_orientation_error = 0.0;  ///< Largest orientation error [rad].
+  double max_tracking_error = 0.0;     ///< Largest joint tracking error [rad].
+  bool success = false;                ///< All placed ok, no unintended contact, no drop.
+  bool simulation_ok = true;           ///< False if MuJoCo reported instability.
+  std::vector<std::string> failures;   ///< Each failure in words.
+  std::string message;                 ///< One-line verdict.
+  double simulated_time = 0.0;         ///< [s]
+  double robot_time = 0.0;             ///< Duration of the robot's motions [s].
+  double wall_time = 0.0;              ///< [s], pictures excluded.
+  double real_time_factor = 0.0;       ///< simulated_time / wall_time.
+  std::int64_t steps = 0;              ///< Simulation steps.
+};
+
+/// Progress: `stage` "item" (done of total items) or "transport" or "render".
+using ExecuteProgressFn = std::function<void(std::string_view stage, int done, int total)>;
+
+/// Execute `plan` of `order` in `cell` along `trajectories` (one per packed item that has a
+/// motion; items without are reported as not picked). With options.render enabled, the
+/// pictures are appended to `images` (then not null). Throws robopack::Error on bad
+/// options, files or MuJoCo errors; failures of the execution are results.
+ExecutionResult execute(const Order& order, const Plan& plan, const ExecutionCell& cell,
+                        const std::vector<ItemTrajectory>& trajectories, const ExecuteOptions& options,
+                        std::vector<Image>* images = nullptr, const ExecuteProgressFn& progress = {});
+
+/// Monte-Carlo summary: the execution repeated with noise over K seeds.
+struct MonteCarloResult {
+  int runs = 0;                         ///< K.
+  std::vector<int> order_index;         ///< Packed items in packing order.
+  std::vector<double> item_success_rate;  ///< Share of runs in which each was placed ok.
+  double placed_ok_share = 0.0;         ///< Placed-ok items over all items of all runs.
+  int successful_runs = 0;              ///< Runs with every item placed ok and no contact.
+  std::vector<std::string> failures;    ///< "seed 3: ..." for each failure.
+  double wall_time = 0.0;               ///< [s]
+};
+
+/// Run execute() `runs` times with noise enabled and seeds options.noise.seed + k.
+MonteCarloResult monte_carlo(const Order& order, const Plan& plan, const ExecutionCell& cell,
+                             const std::vector<ItemTrajectory>& trajectories, const ExecuteOptions& options,
+                             int runs, const ExecuteProgressFn& progress = {});
+
+}  // namespace robopack::sim

@@ -1,0 +1,62 @@
+#pragma once
+/// @file
+/// The arm and its tool as MJCF, written from their URDFs (urdfdom): one body per link
+/// (fixed joints become nested bodies without a joint), the links' masses and full inertia
+/// tensors, hinge joints with their position limits, motors limited to the URDF efforts,
+/// and the collision primitives (box, cylinder, sphere) as geoms. MJCF angles are written
+/// in radians (the model must use `<compiler angle="radian"/>`).
+
+#include <Eigen/Geometry>
+
+#include <string>
+#include <vector>
+
+namespace robopack::sim {
+
+/// Collision classes of the execution model (MuJoCo contype/conaffinity bits): robot geoms
+/// touch items, the container and fixed boxes but not each other; the container does not
+/// touch the fixed boxes (it is moved kinematically).
+struct CollisionBits {
+  static constexpr int robot_type = 2, robot_affinity = 0;
+  static constexpr int item_type = 1, item_affinity = 7;
+  static constexpr int container_type = 1, container_affinity = 3;
+  static constexpr int fixed_type = 4, fixed_affinity = 2;
+};
+
+/// One actuated joint of the MJCF arm.
+struct RobotJoint {
+  std::string name;      ///< The URDF joint name (also the MJCF joint and motor name).
+  double lower = 0.0;    ///< [rad]
+  double upper = 0.0;    ///< [rad]
+  double velocity = 0.0; ///< Velocity limit [rad/s].
+  double effort = 0.0;   ///< Torque limit [N m].
+};
+
+/// The arm as MJCF fragments.
+struct RobotMjcf {
+  std::string bodies;            ///< `<body>` tree to put in `<worldbody>`.
+  std::string actuators;         ///< `<motor>` elements to put in `<actuator>`.
+  std::vector<RobotJoint> joints;  ///< Actuated joints, root to tip.
+  std::vector<std::string> geoms;  ///< Names of all robot geoms.
+  std::vector<std::string> tool_geoms;  ///< Names of the tool's geoms (the cup end).
+  std::string root_body;         ///< MJCF name of the arm's root link body.
+  double mass = 0.0;             ///< Total mass [kg].
+};
+
+/// Options of the MJCF arm.
+struct RobotMjcfOptions {
+  double armature = 0.1;       ///< Added to every actuated joint [kg m^2].
+  double joint_damping = 0.5;  ///< [N m s/rad]
+  double friction = 0.5;       ///< Geom sliding friction [-].
+};
+
+/// Write the arm of `arm_urdf` (URDF text; its chain from the root link to its only leaf)
+/// with the tool of `tool_urdf` mounted at the leaf (tool root frame = leaf frame; tool
+/// joints fixed at 0), its root at `X_world_base`. Revolute joints become hinges; fixed
+/// joints nested bodies; other joint types, meshes and branching chains throw
+/// robopack::Error naming them. `source` names the texts in errors.
+RobotMjcf robot_mjcf(const std::string& arm_urdf, const std::string& tool_urdf,
+                     const Eigen::Isometry3d& X_world_base, const RobotMjcfOptions& options = {},
+                     const std::string& source = "urdf");
+
+}  // namespace robopack::sim

@@ -1,0 +1,9 @@
+# The execution of a whole plan by the simulated robot (issue 7): part of robopack::sim.
+# The arm's MJCF is written from its URDF with urdfdom; the tests build trajectories with
+# the robot module's IK, so robopack::robot is a public dependency.
+find_package(urdfdom REQUIRED)
+target_sources(robopack_sim PRIVATE
+  ${CMAKE_CURRENT_LIST_DIR}/execute.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/execute_io.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/robot_mjcf.cpp)
+target_link_libraries(robopack_sim PUBLIC robopack::robot PRIVATE urdfdom::urdfdom_model nlohmann_json::nlohmann_json)

@@ -1,0 +1,924 @@
+#include "robopack/sim/execute.hpp"
+
+#include "mujoco_support.hpp"
+#include "renderer.hpp"
+
+#include "robopack/core/error.hpp"
+#include "robopack/sim/execute_robot.hpp"
+#include "robopack/sim/scene.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <limits>
+#include <locale>
+#include <map>
+#include <numbers>
+#include <optional>
+#include <random>
+#include <sstream>
+#include <tuple>
+
+namespace robopack::sim {
+
+using Eigen::VectorXd;
+
+double SuctionOptions::holding_force() const {
+  return vacuum * std::numbers::pi * 0.25 * cup_diameter * cup_diameter;
+}
+
+namespace {
+
+std::string num(double v, int decimals = 1) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.*f", decimals, v);
+  return b;
+}
+
+void require(bool ok, const std::string& field, double value, const char* rule) {
+  if (!ok) throw Error("execute options: " + field + " = " + std::to_string(value) + ", must be " + rule);
+}
+
+std::string read_file(const std::filesystem::path& path, const char* what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(std::string("execute: cannot read the ") + what + " '" + path.string() + "'");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string pose_attrs(const Pose3& X) {
+  std::ostringstream s;
+  s.imbue(std::locale::classic());
+  s.precision(9);
+  const Eigen::Quaterniond q(X.linear());
+  const Vec3 t = X.translation();
+  s << "pos=\"" << t.x() << ' ' << t.y() << ' ' << t.z() << "\" quat=\"" << q.w() << ' ' << q.x() << ' ' << q.y() << ' '
+    << q.z() << "\"";
+  return s.str();
+}
+
+/// Cubic Hermite interpolation of a sampled trajectory with a moving cursor.
+class Reference {
+ public:
+  explicit Reference(const ItemTrajectory* traj) : traj_(traj) {}
+
+  /// q, q̇, q̈ at time t (held at the ends).
+  void at(double t, VectorXd& q, VectorXd& qd, VectorXd& qdd) {
+    const auto& T = traj_->t;
+    const std::size_t n = T.size();
+    if (t <= T.front() || n == 1) {
+      q = traj_->q.front();
+      qd.setZero(q.size());
+      qdd.setZero(q.size());
+      if (n > 1 && t > T.front()) qd = traj_->qd.front();
+      return;
+    }
+    if (t >= T.back()) {
+      q = traj_->q.back();
+      qd.setZero(q.size());
+      qdd.setZero(q.size());
+      return;
+    }
+    while (cursor_ + 1 < n && T[cursor_ + 1] <= t) ++cursor_;
+    while (cursor_ > 0 && T[cursor_] > t) --cursor_;
+    const std::size_t k = cursor_;
+    const double h = T[k + 1] - T[k];
+    const double s = (t - T[k]) / h;
+    const VectorXd& p0 = traj_->q[k];
+    const VectorXd& p1 = traj_->q[k + 1];
+    const VectorXd m0 = traj_->qd[k] * h;
+    const VectorXd m1 = traj_->qd[k + 1] * h;
+    const double s2 = s * s, s3 = s2 * s;
+    q = (2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * m0 + (-2 * s3 + 3 * s2) * p1 + (s3 - s2) * m1;
+    qd = ((6 * s2 - 6 * s) * p0 + (3 * s2 - 4 * s + 1) * m0 + (-6 * s2 + 6 * s) * p1 + (3 * s2 - 2 * s) * m1) / h;
+    qdd = ((12 * s - 6) * p0 + (6 * s - 4) * m0 + (-12 * s + 6) * p1 + (6 * s - 2) * m1) / (h * h);
+  }
+
+ private:
+  const ItemTrajectory* traj_;
+  std::size_t cursor_ = 0;
+};
+
+/// A smooth rest-to-rest joint move (quintic blend) from a to b, sampled every dt.
+ItemTrajectory transition(const VectorXd& a, const VectorXd& b, const VectorXd& v_max, double dt) {
+  double duration = 0.2;
+  for (Eigen::Index j = 0; j < a.size(); ++j) {
+    const double v = v_max(j) > 0.0 ? 0.5 * v_max(j) : 0.5;
+    duration = std::max(duration, 1.875 * std::abs(b(j) - a(j)) / v);  // peak speed of the quintic
+  }
+  ItemTrajectory tr;
+  const int n = std::max(2, static_cast<int>(std::ceil(duration / dt)) + 1);
+  for (int i = 0; i < n; ++i) {
+    const double t = duration * i / (n - 1);
+    const double s = t / duration;
+    const double p = s * s * s * (10 - 15 * s + 6 * s * s);
+    const double dp = 30 * s * s * (1 - s) * (1 - s) / duration;
+    tr.t.push_back(t);
+    tr.q.push_back(a + p * (b - a));
+    tr.qd.push_back(dp * (b - a));
+  }
+  tr.t_grasp = tr.t_release = duration;
+  return tr;
+}
+
+/// What a geom belongs to.
+struct GeomOwner {
+  enum class Kind { Other, Robot, Tool, Item, Container, Fixed } kind = Kind::Other;
+  int index = -1;  // item slot or fixed box
+  std::string label;
+};
+
+struct ItemSlot {
+  int body = 0, qpos = 0, dof = 0, geom = 0, eq = 0;
+};
+
+/// Suction state of the item being handled.
+enum class Cup { Idle, Held, Released, NotSealed, Dropped };
+
+struct EventKey {
+  int item;
+  std::string subject, other, phase;
+  bool operator<(const EventKey& o) const {
+    return std::tie(item, subject, other, phase) < std::tie(o.item, o.subject, o.other, o.phase);
+  }
+};
+
+class Executor {
+ public:
+  Executor(const Order& order, const Plan& plan, const ExecutionCell& cell, const ExecuteOptions& options)
+      : order_(order), plan_(plan), cell_(cell), opt_(options) {
+    VerifyOptions physics = options.physics;
+    physics.render.width = std::max(physics.render.width, options.render.width);
+    physics.render.height = std::max(physics.render.height, options.render.height);
+    scene_ = build_scene(order, plan, physics);
+    build_model();
+  }
+
+  ExecutionResult run(const std::vector<ItemTrajectory>& trajectories, std::vector<Image>* images,
+                      const ExecuteProgressFn& progress);
+
+ private:
+  void build_model();
+  std::string item_label(int slot) const {
+    const Item& it = order_.items[scene_.items[slot].order_index];
+    return "item " + std::to_string(scene_.items[slot].order_index + 1) + " (" + it.name + ")";
+  }
+  void park(int slot) {
+    const ItemSlot& s = slots_[slot];
+    mjtNum* q = d_->qpos + s.qpos;
+    const Vec3 p = scene_.items[slot].park_position;
+    q[0] = p.x(), q[1] = p.y(), q[2] = p.z(), q[3] = 1, q[4] = q[5] = q[6] = 0;
+    for (int j = 0; j < 6; ++j) d_->qvel[s.dof + j] = 0;
+  }
+  void appear(int slot, std::mt19937_64& rng);
+  void control(double t_item, Reference& ref);
+  void step(double t_item, Reference& ref) {
+    for (std::size_t k = 0; k < slots_.size(); ++k)
+      if (parked_[k]) park(static_cast<int>(k));
+    mj_step1(m_.get(), d_.get());
+    control(t_item, ref);
+    mj_step2(m_.get(), d_.get());
+    ++steps_;
+  }
+  std::string phase_at(const ItemTrajectory& tr, double t) const {
+    for (const auto& [name, end] : tr.phases)
+      if (t <= end + 1e-9) return name;
+    return tr.phases.empty() ? "motion" : "after the motion";
+  }
+  /// Check the cup seal on item `slot`; empty if it seals, else why not.
+  std::string seal(int slot) const;
+  /// The cup's load on the held item / the holding force.
+  double suction_load(int slot) const;
+  void record_contacts(int slot, Cup cup, double t_item, const std::string& phase, bool intended_support,
+                       bool after_release);
+  Image render(const std::string& name);
+
+  const Order& order_;
+  const Plan& plan_;
+  const ExecutionCell& cell_;
+  const ExecuteOptions& opt_;
+  Scene scene_;
+  RobotMjcf robot_;
+  detail::ModelPtr m_;
+  detail::DataPtr d_;
+  std::vector<ItemSlot> slots_;
+  std::vector<char> parked_;
+  std::vector<GeomOwner> owner_;
+  std::vector<int> arm_qpos_, arm_dof_;
+  VectorXd kp_, kd_, q_offset_, v_max_, effort_;
+  int tcp_body_ = 0, container_body_ = 0, pick_support_ = -1;
+  int cx_ = 0, cy_ = 0, vx_ = 0, vy_ = 0;
+  Pose3 X_c_pick_ = Pose3::Identity();
+  std::int64_t steps_ = 0;
+  double time_ = 0.0;
+  double max_tracking_ = 0.0;
+  std::map<EventKey, int> event_index_;
+  std::vector<ContactEvent> events_;
+  std::vector<double> mass_;
+  std::optional<detail::Renderer> renderer_;
+  VectorXd scratch_a_, scratch_b_;
+  std::vector<mjtNum> jacp_;
+  int held_slot_ = -1;  // the item on the cup: its weight is compensated (the payload is known)
+};
+
+void Executor::build_model() {
+  const Pose3 X_c_w = cell_.X_world_container.inverse();
+  RobotMjcfOptions ro;
+  ro.armature = opt_.servo.armature;
+  ro.joint_damping = opt_.servo.joint_damping;
+  ro.friction = opt_.physics.friction;
+  robot_ = robot_mjcf(read_file(cell_.robot_urdf, "robot URDF"),
+                      cell_.tool_urdf.empty() ? std::string() : read_file(cell_.tool_urdf, "tool URDF"),
+                      X_c_w * cell_.X_world_base, ro, cell_.robot_urdf.filename().string());
+  X_c_pick_ = X_c_w * cell_.X_world_pick;
+  if (X_c_pick_.linear().col(2).z() < 1.0 - 1e-6) throw Error("execute: cell pick station: its z axis must point up");
+
+  std::ostringstream w;
+  w.imbue(std::locale::classic());
+  w.precision(9);
+  for (std::size_t k = 0; k < cell_.obstacles.size(); ++k) {
+    const CellBox& b = cell_.obstacles[k];
+    if (!(b.size.minCoeff() > 0.0)) throw Error("execute: cell obstacle '" + b.name + "': size must be > 0");
+    const Vec3 h = 0.5 * b.size;
+    w << "    <geom name=\"fixed_" << k << "\" type=\"box\" " << pose_attrs(X_c_w * b.X_world_box) << " size=\"" << h.x()
+      << ' ' << h.y() << ' ' << h.z() << "\" rgba=\"0.55 0.57 0.6 1\" friction=\"" << opt_.physics.friction
+      << " 0.005 0.0001\" contype=\"" << CollisionBits::fixed_type << "\" conaffinity=\"" << CollisionBits::fixed_affinity
+      << "\"/>\n";
+  }
+  w << robot_.bodies;
+  std::ostringstream tail;
+  tail.imbue(std::locale::classic());
+  tail << "  <equality>\n";
+  for (const SceneItem& item : scene_.items)
+    tail << "    <weld name=\"suction_" << item.body << "\" body1=\"" << cell_.tcp_link << "\" body2=\"" << item.body
+         << "\" active=\"false\" solref=\"" << std::max(0.004, 2.0 * opt_.physics.timestep) << " 1\"/>\n";
+  tail << "  </equality>\n  <actuator>\n" << robot_.actuators << "  </actuator>\n";
+
+  std::string mjcf = scene_.mjcf;
+  const std::string end_world = "  </worldbody>\n";
+  const std::size_t at = mjcf.rfind(end_world);
+  if (at == std::string::npos) throw Error("execute: the physics-check scene has no </worldbody>");
+  mjcf.insert(at + end_world.size(), tail.str());
+  mjcf.insert(at, w.str());
+
+  m_ = detail::load_model(mjcf);
+  d_.reset(mj_makeData(m_.get()));
+  const mjModel* m = m_.get();
+
+  // Geom owners and collision classes.
+  owner_.assign(static_cast<std::size_t>(m->ngeom), GeomOwner{});
+  container_body_ = detail::object_id(m, mjOBJ_BODY, "container");
+  for (int g = 0; g < m->ngeom; ++g)
+    if (m->geom_bodyid[g] == container_body_) {
+      owner_[g] = {GeomOwner::Kind::Container, -1, "the container"};
+      m_->geom_contype[g] = CollisionBits::container_type;
+      m_->geom_conaffinity[g] = CollisionBits::container_affinity;
+      const char* name = mj_id2name(m, mjOBJ_GEOM, g);
+      if (name != nullptr && std::string(name) == "floor") owner_[g].label = "the container floor";
+      else if (name != nullptr) owner_[g].label = std::string("the container wall (") + name + ")";
+    }
+  for (const std::string& name : robot_.geoms) {
+    const int g = detail::object_id(m, mjOBJ_GEOM, name);
+    const bool tool = std::find(robot_.tool_geoms.begin(), robot_.tool_geoms.end(), name) != robot_.tool_geoms.end();
+    owner_[g] = {tool ? GeomOwner::Kind::Tool : GeomOwner::Kind::Robot, -1,
+                 std::string(tool ? "the tool (" : "the arm (") + name.substr(0, name.find('/')) + ")"};
+  }
+  // The fixed box under the pick frame supports the items there.
+  const Vec3 pick = X_c_pick_.translation();
+  double best = 0.05;
+  for (std::size_t k = 0; k < cell_.obstacles.size(); ++k) {
+    const int g = detail::object_id(m, mjOBJ_GEOM, "fixed_" + std::to_string(k));
+    owner_[g] = {GeomOwner::Kind::Fixed, static_cast<int>(k), "the " + cell_.obstacles[k].name};
+    const CellBox& b = cell_.obstacles[k];
+    const Pose3 X = X_c_w * b.X_world_box;
+    const Vec3 local = X.inverse() * pick;
+    const double top_gap = std::abs(local.z() - 0.5 * b.size.z());
+    if (std::abs(local.x()) <= 0.5 * b.size.x() && std::abs(local.y()) <= 0.5 * b.size.y() && top_gap < best) {
+      best = top_gap;
+      pick_support_ = g;
+    }
+  }
+  for (std::size_t k = 0; k < scene_.items.size(); ++k) {
+    const SceneItem& item = scene_.items[k];
+    ItemSlot s;
+    s.body = detail::object_id(m, mjOBJ_BODY, item.body);
+    const int joint = detail::object_id(m, mjOBJ_JOINT, item.body + "_joint");
+    s.qpos = m->jnt_qposadr[joint];
+    s.dof = m->jnt_dofadr[joint];
+    s.geom = detail::object_id(m, mjOBJ_GEOM, item.body + "_geom");
+    s.eq = detail::object_id(m, mjOBJ_EQUALITY, "suction_" + item.body);
+    owner_[s.geom] = {GeomOwner::Kind::Item, static_cast<int>(k), item_label(static_cast<int>(k))};
+    slots_.push_back(s);
+    mass_.push_back(m->body_mass[s.body]);
+  }
+  parked_.assign(slots_.size(), 1);
+  tcp_body_ = detail::object_id(m, mjOBJ_BODY, cell_.tcp_link);
+  const int jx = detail::object_id(m, mjOBJ_JOINT, "container_x");
+  const int jy = detail::object_id(m, mjOBJ_JOINT, "container_y");
+  cx_ = m->jnt_qposadr[jx], cy_ = m->jnt_qposadr[jy], vx_ = m->jnt_dofadr[jx], vy_ = m->jnt_dofadr[jy];
+
+  const int n = static_cast<int>(robot_.joints.size());
+  arm_qpos_.resize(static_cast<std::size_t>(n));
+  arm_dof_.resize(static_cast<std::size_t>(n));
+  v_max_.resize(n);
+  effort_.resize(n);
+  for (int j = 0; j < n; ++j) {
+    const int id = detail::object_id(m, mjOBJ_JOINT, robot_.joints[j].name);
+    arm_qpos_[j] = m->jnt_qposadr[id];
+    arm_dof_[j] = m->jnt_dofadr[id];
+    v_max_(j) = robot_.joints[j].velocity;
+    effort_(j) = robot_.joints[j].effort;
+    if (detail::object_id(m, mjOBJ_ACTUATOR, robot_.joints[j].name) != j)
+      throw Error("execute: motor order differs from joint order");
+  }
+  const double w_n = 2.0 * std::numbers::pi * opt_.servo.bandwidth_hz;
+  kp_ = VectorXd::Constant(n, w_n * w_n);
+  kd_ = VectorXd::Constant(n, 2.0 * opt_.servo.damping_ratio * w_n);
+  q_offset_ = VectorXd::Zero(n);
+  scratch_a_ = VectorXd::Zero(m->nv);
+  scratch_b_ = VectorXd::Zero(m->nv);
+  jacp_.assign(static_cast<std::size_t>(3 * m->nv), 0.0);
+}
+
+void Executor::appear(int slot, std::mt19937_64& rng) {
+  const ItemSlot& s = slots_[slot];
+  Vec3 half = 0.5 * scene_.items[slot].size;
+  double dx = 0, dy = 0, yaw = 0;
+  if (opt_.noise.enabled) {
+    std::normal_distribution<double> pos(0.0, opt_.noise.pick_position), ang(0.0, opt_.noise.pick_yaw),
+        size(0.0, opt_.noise.size);
+    dx = pos(rng), dy = pos(rng), yaw = ang(rng);
+    for (int a = 0; a < 3; ++a) half(a) = std::max(0.25 * half(a), half(a) + 0.5 * size(rng));
+  }
+  for (int a = 0; a < 3; ++a) m_->geom_size[3 * s.geom + a] = half(a);
+  m_->geom_rbound[s.geom] = half.norm();
+  const Vec3 p = X_c_pick_ * Vec3(dx, dy, half.z() + opt_.appear_gap);
+  const Eigen::Quaterniond q(X_c_pick_.linear() * Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix());
+  mjtNum* qp = d_->qpos + s.qpos;
+  qp[0] = p.x(), qp[1] = p.y(), qp[2] = p.z(), qp[3] = q.w(), qp[4] = q.x(), qp[5] = q.y(), qp[6] = q.z();
+  for (int j = 0; j < 6; ++j) d_->qvel[s.dof + j] = 0;
+  m_->geom_contype[s.geom] = CollisionBits::item_type;
+  m_->geom_conaffinity[s.geom] = CollisionBits::item_affinity;
+  parked_[slot] = 0;
+}
+
+void Executor::control(double t_item, Reference& ref) {
+  const int n = static_cast<int>(arm_qpos_.size());
+  VectorXd q, qd, qdd;
+  ref.at(t_item, q, qd, qdd);
+  q += q_offset_;
+  VectorXd acc(n);
+  for (int j = 0; j < n; ++j) {
+    const double e = q(j) - d_->qpos[arm_qpos_[j]];
+    const double ed = qd(j) - d_->qvel[arm_dof_[j]];
+    max_tracking_ = std::max(max_tracking_, std::abs(e - q_offset_(j)));
+    acc(j) = (opt_.servo.feed_forward ? qdd(j) : 0.0) + kp_(j) * e + kd_(j) * ed;
+  }
+  // τ = M(q) a + c(q, q̇) + g(q): M a by mj_mulM on a vector nonzero at the arm's dofs only
+  // (the arm is its own kinematic tree, so the product's arm rows are the arm block's).
+  scratch_a_.setZero();
+  for (int j = 0; j < n; ++j) scratch_a_(arm_dof_[j]) = acc(j);
+  mj_mulM(m_.get(), d_.get(), scratch_b_.data(), scratch_a_.data());
+  VectorXd payload = VectorXd::Zero(n);
+  if (held_slot_ >= 0) {  // payload gravity: τ += −Jᵀ m g at the item's centre
+    const int body = slots_[held_slot_].body;
+    mj_jac(m_.get(), d_.get(), jacp_.data(), nullptr, d_->xipos + 3 * body, tcp_body_);
+    const int nv = m_->nv;
+    for (int j = 0; j < n; ++j)
+      for (int r = 0; r < 3; ++r)
+        payload(j) -= jacp_[static_cast<std::size_t>(r * nv + arm_dof_[j])] * mass_[held_slot_] * m_->opt.gravity[r];
+  }
+  for (int j = 0; j < n; ++j) {
+    const int dof = arm_dof_[j];
+    double tau = d_->qfrc_bias[dof];
+    tau += opt_.servo.feed_forward ? scratch_b_(dof) : d_->qM[m_->dof_Madr[dof]] * acc(j);
+    tau += payload(j);
+    // the joint's own viscous friction is compensated as a real drive would
+    tau += opt_.servo.joint_damping * d_->qvel[dof];
+    d_->ctrl[j] = std::clamp(tau, -effort_(j), effort_(j));
+  }
+}
+
+std::string Executor::seal(int slot) const {
+  const ItemSlot& s = slots_[slot];
+  const mjtNum* R = d_->xmat + 9 * s.body;  // row-major
+  const Eigen::Matrix3d Ri = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(R);
+  const Vec3 c(d_->xpos[3 * s.body], d_->xpos[3 * s.body + 1], d_->xpos[3 * s.body + 2]);
+  const Vec3 half(m_->geom_size[3 * s.geom], m_->geom_size[3 * s.geom + 1], m_->geom_size[3 * s.geom + 2]);
+  const Eigen::Matrix3d Rt =
+      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d_->xmat + 9 * tcp_body_);
+  const Vec3 p(d_->xpos[3 * tcp_body_], d_->xpos[3 * tcp_body_ + 1], d_->xpos[3 * tcp_body_ + 2]);
+  const Vec3 n = Rt.col(2);  // cup axis, out of the tool
+  // The face the cup meets: the item face whose outward normal is most opposed to n.
+  int axis = 0;
+  double best = 0;
+  for (int a = 0; a < 3; ++a)
+    if (std::abs(Ri.col(a).dot(n)) > best) best = std::abs(Ri.col(a).dot(n)), axis = a;
+  const double sign = Ri.col(axis).dot(n) < 0 ? 1.0 : -1.0;
+  const Vec3 normal = sign * Ri.col(axis);
+  const Vec3 local = Ri.transpose() * (p - c);
+  const double gap = local(axis) * sign - half(axis);
+  const double tilt = std::acos(std::clamp(-normal.dot(n), -1.0, 1.0));
+  const double r = 0.5 * opt_.suction.cup_diameter;
+  double outside = 0;
+  for (int a = 0; a < 3; ++a)
+    if (a != axis) outside = std::max(outside, std::abs(local(a)) + r - half(a));
+  std::string why;
+  if (std::abs(gap) > opt_.suction.seal_distance)
+    why += "the cup lip is " + num(1000 * gap) + " mm " + (gap > 0 ? "above" : "into") + " the face";
+  if (tilt > opt_.suction.seal_tilt)
+    why += (why.empty() ? "" : ", ") + std::string("the cup is tilted ") + num(tilt * 180 / std::numbers::pi) + "°";
+  if (outside > 1e-4)
+    why += (why.empty() ? "" : ", ") + std::string("the cup overhangs the face edge by ") + num(1000 * outside) + " mm";
+  return why;
+}
+
+double Executor::suction_load(int slot) const {
+  const ItemSlot& s = slots_[slot];
+  const mjModel* m = m_.get();
+  const mjData* d = d_.get();
+  const double mass = mass_[slot];
+  const Vec3 c(d->xipos[3 * s.body], d->xipos[3 * s.body + 1], d->xipos[3 * s.body + 2]);
+  const Vec3 a(d->qacc[s.dof], d->qacc[s.dof + 1], d->qacc[s.dof + 2]);
+  const Vec3 g(m->opt.gravity[0], m->opt.gravity[1], m->opt.gravity[2]);
+  Vec3 F = mass * (a - g);
+  // Moment about the centre: I α + ω × I ω (body frame), to world.
+  const Eigen::Matrix3d Rb = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * s.body);
+  const Eigen::Quaterniond iq(m->body_iquat[4 * s.body], m->body_iquat[4 * s.body + 1], m->body_iquat[4 * s.body + 2],
+                              m->body_iquat[4 * s.body + 3]);
+  const Eigen::Matrix3d Ri = iq.toRotationMatrix();
+  const Eigen::Matrix3d I =
+      Ri * Vec3(m->body_inertia[3 * s.body], m->body_inertia[3 * s.body + 1], m->body_inertia[3 * s.body + 2]).asDiagonal() *
+      Ri.transpose();
+  const Vec3 alpha(d->qacc[s.dof + 3], d->qacc[s.dof + 4], d->qacc[s.dof + 5]);
+  const Vec3 omega(d->qvel[s.dof + 3], d->qvel[s.dof + 4], d->qvel[s.dof + 5]);
+  Vec3 M = Rb * (I * alpha + omega.cross(I * omega));
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& con = d->contact[i];
+    if (con.geom1 != s.geom && con.geom2 != s.geom) continue;
+    const int other = con.geom1 == s.geom ? con.geom2 : con.geom1;
+    if (owner_[other].kind == GeomOwner::Kind::Tool) continue;  // part of the cup's wrench
+    mjtNum f[6];
+    mj_contactForce(m, d, i, f);
+    const Eigen::Matrix3d Fr = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(con.frame);
+    Vec3 fw = Fr.transpose() * Vec3(f[0], f[1], f[2]);  // on geom2
+    if (con.geom1 == s.geom) fw = -fw;
+    const Vec3 x(con.pos[0], con.pos[1], con.pos[2]);
+    F -= fw;
+    M -= (x - c).cross(fw);
+  }
+  const Eigen::Matrix3d Rt = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * tcp_body_);
+  const Vec3 p(d->xpos[3 * tcp_body_], d->xpos[3 * tcp_body_ + 1], d->xpos[3 * tcp_body_ + 2]);
+  const Vec3 n = Rt.col(2);
+  M -= (p - c).cross(F);  // the cup's moment about its lip centre
+  const double hold = opt_.suction.holding_force();
+  const double r = 0.5 * opt_.suction.cup_diameter;
+  const double pull = -F.dot(n);
+  const double shear = (F - F.dot(n) * n).norm();
+  const double bend = (M - M.dot(n) * n).norm();
+  const double torsion = std::abs(M.dot(n));
+  const double pull_ratio = (pull + 2.0 * bend / r) / hold;
+  const double spare = opt_.suction.shear_friction * (hold - std::max(0.0, pull));
+  const double shear_ratio = spare > 0 ? std::max(shear, 1.5 * torsion / r) / spare : 1e9;
+  return std::max(pull_ratio, shear_ratio);
+}
+
+void Executor::record_contacts(int slot, Cup cup, double t_item, const std::string& phase, bool intended_support,
+                               bool after_release) {
+  const mjData* d = d_.get();
+  const int held_geom = cup == Cup::Held ? slots_[slot].geom : -1;
+  const int current_geom = slot >= 0 ? slots_[slot].geom : -1;
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& con = d->contact[i];
+    int a = con.geom1, b = con.geom2;
+    const auto kind = [&](int g) { return owner_[g].kind; };
+    const auto robotic = [&](int g) { return kind(g) == GeomOwner::Kind::Robot || kind(g) == GeomOwner::Kind::Tool; };
+    // subject: the arm or the held item
+    if (robotic(b) || b == held_geom) std::swap(a, b);
+    if (!robotic(a) && a != held_geom) continue;
+    if (robotic(a) && robotic(b)) continue;
+    if (a == held_geom && kind(b) == GeomOwner::Kind::Tool) continue;
+    if (robotic(a) && b == held_geom && kind(a) == GeomOwner::Kind::Tool) continue;
+    // the cup at the item it picks or has just released
+    if (kind(a) == GeomOwner::Kind::Tool && b == current_geom && (cup != Cup::Released || !after_release)) continue;
+    if (a == held_geom && b == pick_support_ && intended_support) continue;
+    mjtNum f[6];
+    mj_contactForce(m_.get(), d, i, f);
+    const double force = std::abs(f[0]);
+    if (force < opt_.contact_force_threshold) continue;
+    const std::string subject = a == held_geom ? item_label(slot) : owner_[a].label;
+    const EventKey key{slot >= 0 ? scene_.items[slot].order_index : -1, subject, owner_[b].label, phase};
+    auto it = event_index_.find(key);
+    if (it == event_index_.end()) {
+      it = event_index_.emplace(key, static_cast<int>(events_.size())).first;
+      events_.push_back({key.item, subject, owner_[b].label, phase, time_, force});
+    } else if (force > events_[it->second].peak_force) {
+      events_[it->second].peak_force = force;
+      events_[it->second].time = time_;
+    }
+    (void)t_item;
+  }
+}
+
+Image Executor::render(const std::string& name) {
+  if (!renderer_) renderer_.emplace(m_.get(), opt_.render.width, opt_.render.height);
+  const Vec3 base = (cell_.X_world_container.inverse() * cell_.X_world_base).translation();
+  const Vec3 box = Vec3(0.5 * scene_.container_size.x(), 0.5 * scene_.container_size.y(), 0.0);
+  const Vec3 lookat = (base + box + X_c_pick_.translation()) / 3.0 + Vec3(0, 0, 0.1);
+  mj_forward(m_.get(), d_.get());
+  detail::View v{name, 200.0, -32.0, 2.3, lookat};
+  return renderer_->render(m_.get(), d_.get(), v);
+}
+
+ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, std::vector<Image>* images,
+                              const ExecuteProgressFn& progress) {
+  const int n_joints = static_cast<int>(arm_qpos_.size());
+  const double dt = opt_.physics.timestep;
+  std::mt19937_64 rng(opt_.noise.seed);
+  if (opt_.noise.enabled) {
+    std::normal_distribution<double> off(0.0, opt_.noise.joint_offset), gain(0.0, opt_.noise.gain_scale);
+    for (int j = 0; j < n_joints; ++j) {
+      q_offset_(j) = off(rng);
+      const double s = std::clamp(1.0 + gain(rng), 0.5, 1.5);
+      kp_(j) *= s * s;
+      kd_(j) *= s;
+    }
+  }
+  // Trajectories by order index, checked.
+  std::map<int, const ItemTrajectory*> by_item;
+  for (const ItemTrajectory& tr : trajectories) {
+    const std::string who = "trajectory of item " + std::to_string(tr.item);
+    if (tr.item < 0 || tr.item >= static_cast<int>(order_.items.size())) throw Error(who + ": no such item");
+    if (tr.t.size() < 2 || tr.q.size() != tr.t.size() || tr.qd.size() != tr.t.size())
+      throw Error(who + ": needs at least 2 samples with t, q and qd each");
+    for (std::size_t k = 0; k < tr.t.size(); ++k) {
+      if (tr.q[k].size() != n_joints || tr.qd[k].size() != n_joints)
+        throw Error(who + ": sample " + std::to_string(k) + " has " + std::to_string(tr.q[k].size()) +
+                    " joints, the robot has " + std::to_string(n_joints));
+      if (k > 0 && !(tr.t[k] > tr.t[k - 1])) throw Error(who + ": time does not increase at sample " + std::to_string(k));
+    }
+    if (!(tr.t_grasp > 0.0 && tr.t_release > tr.t_grasp && tr.t_release <= tr.t.back() + 1e-9))
+      throw Error(who + ": needs 0 < t_grasp < t_release <= duration");
+    by_item[tr.item] = &tr;
+  }
+
+  ExecutionResult result;
+  const int n_items = static_cast<int>(slots_.size());
+  result.items.resize(static_cast<std::size_t>(n_items));
+  // Start: the arm at the first trajectory's start, at rest.
+  VectorXd q_now = VectorXd::Zero(n_joints);
+  for (const SceneItem& item : scene_.items)
+    if (by_item.count(item.order_index)) {
+      q_now = by_item[item.order_index]->q.front();
+      break;
+    }
+  for (int j = 0; j < n_joints; ++j) d_->qpos[arm_qpos_[j]] = q_now(j);
+  mj_forward(m_.get(), d_.get());
+
+  const auto start = std::chrono::steady_clock::now();
+  double render_wall = 0.0;
+  double next_frame = 0.0;
+  int frame = 0;
+  const auto maybe_frame = [&]() {
+    if (opt_.render.frame_period > 0.0 && time_ + 1e-9 >= next_frame) {
+      const auto r0 = std::chrono::steady_clock::now();
+      char name[32];
+      std::snprintf(name, sizeof name, "frame-%05d", frame++);
+      images->push_back(render(name));
+      next_frame += opt_.render.frame_period;
+      render_wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
+    }
+  };
+  const auto keyframe = [&](const std::string& name) {
+    if (!opt_.render.keyframes) return;
+    const auto r0 = std::chrono::steady_clock::now();
+    images->push_back(render(name));
+    render_wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
+  };
+  const auto advance = [&](const ItemTrajectory& tr, double duration, Reference& ref, auto&& each_step) {
+    const int steps = static_cast<int>(std::ceil(duration / dt - 1e-9));
+    for (int s = 0; s < steps; ++s) {
+      const double t_item = (s + 1) * dt;
+      step(t_item, ref);
+      time_ += dt;
+      each_step(t_item);
+      maybe_frame();
+    }
+    (void)tr;
+  };
+
+  for (int k = 0; k < n_items; ++k) {
+    const int oi = scene_.items[k].order_index;
+    ItemExecution& ex = result.items[k];
+    ex.order_index = oi;
+    ex.id = order_.items[oi].id;
+    ex.name = order_.items[oi].name;
+    const auto found = by_item.find(oi);
+    if (found == by_item.end()) {
+      ex.explanation = item_label(k) + " was not handled: the motion planner gave no trajectory";
+      if (progress) progress("item", k + 1, n_items);
+      continue;
+    }
+    ex.has_trajectory = true;
+    const ItemTrajectory& tr = *found->second;
+    // Join smoothly if the arm is not where this motion starts.
+    if ((tr.q.front() - q_now).cwiseAbs().maxCoeff() > 1e-3) {
+      const ItemTrajectory join = transition(q_now, tr.q.front(), v_max_, 0.02);
+      Reference jr(&join);
+      advance(join, join.duration(), jr, [](double) {});
+    }
+    appear(k, rng);
+    mj_forward(m_.get(), d_.get());
+    Reference ref(&tr);
+    Cup cup = Cup::Idle;
+    double overload_since = -1.0;
+    double lift_end = tr.t_grasp;
+    for (const auto& [name, end] : tr.phases)
+      if (name == "lift") lift_end = end;
+    const Vec3 planned = scene_.items[k].planned_position;
+    bool grasp_checked = false, release_done = false;
+    const double dwell = 0.2;
+    advance(tr, tr.duration() + dwell, ref, [&](double t) {
+      const std::string phase = phase_at(tr, t);
+      if (!grasp_checked && t + 0.5 * dt >= tr.t_grasp) {
+        grasp_checked = true;
+        const std::string why = seal(k);
+        if (why.empty()) {
+          // Weld at the current relative pose: relpos = R_tcp^T (x_item − x_tcp), relquat = q_tcp⁻¹ q_item.
+          const int eq = slots_[k].eq;
+          mjtNum* data = m_->eq_data + mjNEQDATA * eq;
+          mjtNum dp[3], rq[4], qi[4];
+          for (int a = 0; a < 3; ++a) dp[a] = d_->xpos[3 * slots_[k].body + a] - d_->xpos[3 * tcp_body_ + a];
+          for (int a = 0; a < 3; ++a) data[a] = 0.0;  // anchor
+          mju_rotVecMatT(data + 3, dp, d_->xmat + 9 * tcp_body_);
+          mju_negQuat(qi, d_->xquat + 4 * tcp_body_);
+          mju_mulQuat(rq, qi, d_->xquat + 4 * slots_[k].body);
+          for (int a = 0; a < 4; ++a) data[6 + a] = rq[a];
+          data[10] = 1.0;
+          m_->eq_active[eq] = 1;
+          cup = Cup::Held;
+          held_slot_ = k;
+          ex.picked = true;
+          keyframe("key-" + std::to_string(k + 1) + "-grasp");
+        } else {
+          cup = Cup::NotSealed;
+          ex.explanation = item_label(k) + " was not picked: the cup did not seal (" + why + ")";
+        }
+      }
+      if (cup == Cup::Held) {
+        const double load = suction_load(k);
+        // The first steps after the switch-on settle the weld: not judged.
+        if (t > tr.t_grasp + 0.02) {
+          ex.peak_suction_load = std::max(ex.peak_suction_load, load);
+          if (load > 1.0) {
+            if (overload_since < 0) overload_since = t;
+            if (t - overload_since + dt >= opt_.suction.breakaway_time - 1e-12) {
+              m_->eq_active[slots_[k].eq] = 0;
+              cup = Cup::Dropped;
+              held_slot_ = -1;
+              ex.dropped = true;
+              ex.drop_time = time_;
+              ex.drop_phase = phase;
+              ex.explanation = item_label(k) + " dropped from the cup during " + phase + " at t = " + num(time_) +
+                               " s: suction load " + num(load, 2) + " × the " + num(opt_.suction.holding_force(), 0) +
+                               " N holding force";
+            }
+          } else {
+            overload_since = -1.0;
+          }
+        }
+      }
+      if (!release_done && t + 0.5 * dt >= tr.t_release) {
+        release_done = true;
+        if (cup == Cup::Held) {
+          const Vec3 c(d_->xpos[3 * slots_[k].body], d_->xpos[3 * slots_[k].body + 1], d_->xpos[3 * slots_[k].body + 2]);
+          const double bottom = c.z() - m_->geom_size[3 * slots_[k].geom + 2];
+          const double intended = planned.z() - 0.5 * scene_.items[k].size.z() + opt_.release_gap;
+          ex.release_height_error = bottom - intended;
+          ex.released_at_height = std::abs(ex.release_height_error) <= opt_.release_height_tolerance;
+          m_->eq_active[slots_[k].eq] = 0;
+          cup = Cup::Released;
+          held_slot_ = -1;
+          keyframe("key-" + std::to_string(k + 1) + "-release");
+        }
+      }
+      record_contacts(k, cup, t, phase, t <= lift_end + 1e-9, t > tr.t_release + 0.3);
+    });
+    if (cup == Cup::NotSealed || cup == Cup::Idle) {  // the operator takes it away
+      m_->geom_contype[slots_[k].geom] = 0;
+      m_->geom_conaffinity[slots_[k].geom] = 0;
+      parked_[k] = 1;
+    }
+    q_now = tr.q.back();
+    if (progress) progress("item", k + 1, n_items);
+  }
+  // Settle, then transport (the physics check's profile, an exact discrete integration).
+  ItemTrajectory hold;
+  hold.t = {0.0, 1.0};
+  hold.q = {q_now, q_now};
+  hold.qd = {VectorXd::Zero(n_joints), VectorXd::Zero(n_joints)};
+  hold.phases = {{"settling", 1e30}};
+  Reference href(&hold);
+  const auto hold_steps = [&](int steps, const std::string& phase, const Vec2* x, const Vec2* v) {
+    for (int s = 0; s < steps; ++s) {
+      if (x != nullptr) {
+        d_->qpos[cx_] = x->x(), d_->qpos[cy_] = x->y(), d_->qvel[vx_] = v->x(), d_->qvel[vy_] = v->y();
+      }
+      step(1.0, href);
+      time_ += dt;
+      record_contacts(-1, Cup::Idle, 0.0, phase, false, true);
+      maybe_frame();
+    }
+  };
+  result.robot_time = time_;
+  const Vec2 zero = Vec2::Zero();
+  hold_steps(static_cast<int>(std::lround(opt_.settle_time / dt)), "settling", &zero, &zero);
+  Vec2 x = Vec2::Zero(), v = Vec2::Zero();
+  for (std::size_t p = 0; p < opt_.physics.transport.size(); ++p) {
+    const TransportPhase& phase = opt_.physics.transport[p];
+    const int steps = std::max(1, static_cast<int>(std::lround(phase.duration / dt)));
+    const Vec2 a = phase.acceleration * (phase.duration / (steps * dt));
+    for (int s = 0; s < steps; ++s) {
+      v += a * dt;
+      x += v * dt;
+      hold_steps(1, "transport", &x, &v);
+    }
+    if (progress) progress("transport", static_cast<int>(p + 1), static_cast<int>(opt_.physics.transport.size()));
+  }
+  v = Vec2::Zero();
+  hold_steps(static_cast<int>(std::lround(opt_.physics.final_settle_time / dt)), "transport", &x, &v);
+  mj_forward(m_.get(), d_.get());
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - render_wall;
+  keyframe("final");
+
+  // Judge.
+  const Vec3 container(d_->xpos[3 * container_body_], d_->xpos[3 * container_body_ + 1], d_->xpos[3 * container_body_ + 2]);
+  for (int k = 0; k < n_items; ++k) {
+    ItemExecution& ex = result.items[k];
+    const ItemSlot& s = slots_[k];
+    if (parked_[k]) {
+      ex.position_error = std::numeric_limits<double>::infinity();
+      if (ex.explanation.empty()) ex.explanation = item_label(k) + " was not placed";
+      continue;
+    }
+    const Vec3 c(d_->xpos[3 * s.body], d_->xpos[3 * s.body + 1], d_->xpos[3 * s.body + 2]);
+    ex.final_position = c - container;
+    ex.position_error = (ex.final_position - scene_.items[k].planned_position).norm();
+    const mjtNum* q = d_->qpos + s.qpos + 3;
+    ex.orientation_error = 2.0 * std::atan2(std::sqrt(q[1] * q[1] + q[2] * q[2] + q[3] * q[3]), std::abs(q[0]));
+    ex.tilt = std::acos(std::clamp(d_->xmat[9 * s.body + 8], -1.0, 1.0));
+    ex.tipped = ex.tilt > opt_.physics.topple_tilt;
+    ex.placed_ok = ex.picked && !ex.dropped &&
+                   ex.position_error <= opt_.physics.position_tolerance &&
+                   ex.orientation_error <= opt_.physics.orientation_tolerance;
+    if (!ex.placed_ok && ex.explanation.empty())
+      ex.explanation = item_label(k) + " ends " + num(1000 * ex.position_error) + " mm and " +
+                       num(ex.orientation_error * 180 / std::numbers::pi) + "° from its planned pose after transport" +
+                       (ex.tipped ? " (tipped)" : "") +
+                       (ex.released_at_height ? "" : ", released " + num(1000 * ex.release_height_error) + " mm off the intended height");
+  }
+  std::sort(events_.begin(), events_.end(), [](const ContactEvent& a, const ContactEvent& b) { return a.time < b.time; });
+  result.contacts = events_;
+  for (const ContactEvent& e : events_) {
+    for (ItemExecution& ex : result.items)
+      if (ex.order_index == e.item) {
+        ++ex.unintended_contacts;
+        ex.peak_contact_force = std::max(ex.peak_contact_force, e.peak_force);
+      }
+  }
+  result.items_total = n_items;
+  for (const ItemExecution& ex : result.items) {
+    result.items_placed_ok += ex.placed_ok ? 1 : 0;
+    result.dropped += ex.dropped ? 1 : 0;
+    result.not_picked += ex.picked ? 0 : 1;
+    if (std::isfinite(ex.position_error)) result.max_pose_error = std::max(result.max_pose_error, ex.position_error);
+    else result.max_pose_error = std::numeric_limits<double>::infinity();
+    result.max_orientation_error = std::max(result.max_orientation_error, ex.orientation_error);
+    if (!ex.explanation.empty()) result.failures.push_back(ex.explanation);
+  }
+  for (const ContactEvent& e : events_)
+    result.failures.push_back(e.subject + " touched " + e.other + " during " + e.phase + " at t = " + num(e.time) +
+                              " s, " + num(e.peak_force) + " N");
+  result.collisions = static_cast<int>(events_.size());
+  result.max_tracking_error = max_tracking_;
+  result.simulation_ok = d_->warning[mjWARN_BADQACC].number == 0 && d_->warning[mjWARN_BADQPOS].number == 0 &&
+                         d_->warning[mjWARN_BADQVEL].number == 0 && d_->warning[mjWARN_CONTACTFULL].number == 0 &&
+                         d_->warning[mjWARN_CNSTRFULL].number == 0;
+  result.success = result.simulation_ok && result.items_placed_ok == n_items && result.collisions == 0;
+  result.steps = steps_;
+  result.simulated_time = time_;
+  result.wall_time = wall;
+  result.real_time_factor = wall > 0 ? time_ / wall : 0.0;
+  result.message = std::string(result.success ? "OK" : "FAILED") + ": " + std::to_string(result.items_placed_ok) + " of " +
+                   std::to_string(n_items) + " items placed within tolerance after transport, " +
+                   std::to_string(result.collisions) + " unintended contacts, " + std::to_string(result.dropped) +
+                   " dropped" + (result.simulation_ok ? "" : " (MuJoCo reported instability)");
+  return result;
+}
+
+}  // namespace
+
+void ExecuteOptions::validate() const {
+  physics.validate();
+  require(suction.cup_diameter > 0, "suction.cup_diameter", suction.cup_diameter, "> 0");
+  require(suction.vacuum > 0, "suction.vacuum", suction.vacuum, "> 0");
+  require(suction.shear_friction > 0, "suction.shear_friction", suction.shear_friction, "> 0");
+  require(suction.seal_distance > 0, "suction.seal_distance", suction.seal_distance, "> 0");
+  require(suction.seal_tilt > 0, "suction.seal_tilt", suction.seal_tilt, "> 0");
+  require(suction.breakaway_time >= 0, "suction.breakaway_time", suction.breakaway_time, ">= 0");
+  require(servo.bandwidth_hz > 0 && servo.bandwidth_hz * physics.timestep < 0.1, "servo.bandwidth_hz", servo.bandwidth_hz,
+          "> 0 and below 0.1 / timestep");
+  require(servo.damping_ratio > 0, "servo.damping_ratio", servo.damping_ratio, "> 0");
+  require(servo.armature >= 0, "servo.armature", servo.armature, ">= 0");
+  require(servo.joint_damping >= 0, "servo.joint_damping", servo.joint_damping, ">= 0");
+  require(noise.pick_position >= 0, "noise.pick_position", noise.pick_position, ">= 0");
+  require(noise.pick_yaw >= 0, "noise.pick_yaw", noise.pick_yaw, ">= 0");
+  require(noise.size >= 0, "noise.size", noise.size, ">= 0");
+  require(noise.joint_offset >= 0, "noise.joint_offset", noise.joint_offset, ">= 0");
+  require(noise.gain_scale >= 0 && noise.gain_scale < 0.5, "noise.gain_scale", noise.gain_scale, "in [0, 0.5)");
+  require(render.width >= 16 && render.width <= 4096, "render.width", render.width, "in [16, 4096]");
+  require(render.height >= 16 && render.height <= 4096, "render.height", render.height, "in [16, 4096]");
+  require(render.frame_period >= 0, "render.frame_period", render.frame_period, ">= 0");
+  require(release_gap >= 0, "release_gap", release_gap, ">= 0");
+  require(release_height_tolerance > 0, "release_height_tolerance", release_height_tolerance, "> 0");
+  require(contact_force_threshold >= 0, "contact_force_threshold", contact_force_threshold, ">= 0");
+  require(appear_gap >= 0, "appear_gap", appear_gap, ">= 0");
+  require(settle_time >= 0, "settle_time", settle_time, ">= 0");
+}
+
+void mark_phases(ItemTrajectory& tr, const std::vector<Eigen::VectorXd>& keys, double tolerance) {
+  if (keys.size() != 4) throw Error("mark_phases: needs the pre-pick, pick, pre-place and place configurations");
+  // Passage order: pre-pick, pick, pre-pick (after the lift), pre-place, place.
+  const std::vector<std::pair<std::string, const VectorXd*>> passes = {
+      {"approach", &keys[0]}, {"pick-descent", &keys[1]}, {"lift", &keys[0]}, {"transfer", &keys[2]}, {"descent", &keys[3]}};
+  tr.phases.clear();
+  std::size_t from = 0;
+  for (const auto& [name, q] : passes) {
+    std::size_t best = tr.t.size();
+    double best_d = tolerance;
+    for (std::size_t k = from; k < tr.q.size(); ++k) {
+      if (tr.q[k].size() != q->size()) throw Error("mark_phases: joint count mismatch");
+      const double dist = (tr.q[k] - *q).cwiseAbs().maxCoeff();
+      if (dist <= best_d) {
+        best_d = dist;
+        best = k;
+        if (dist < 1e-7) break;  // the exact vertex: the first passage
+      } else if (best < tr.t.size() && dist > 10 * tolerance) {
+        break;  // left the neighbourhood of the first passage
+      }
+    }
+    if (best == tr.t.size())
+      throw Error("trajectory of item " + std::to_string(tr.item) + ": the " + name + " does not reach its key configuration");
+    tr.phases.emplace_back(name, tr.t[best]);
+    from = best + 1;
+  }
+  tr.phases.emplace_back("retreat", tr.t.back());
+  tr.t_grasp = tr.phases[1].second;
+  tr.t_release = tr.phases[4].second;
+}
+
+ExecutionResult execute(const Order& order, const Plan& plan, const ExecutionCell& cell,
+                        const std::vector<ItemTrajectory>& trajectories, const ExecuteOptions& options,
+                        std::vector<Image>* images, const ExecuteProgressFn& progress) {
+  options.validate();
+  if (options.render.enabled() && images == nullptr) throw Error("execute: render options enabled but no image list given");
+  detail::MujocoScope mujoco;
+  Executor ex(order, plan, cell, options);
+  return ex.run(trajectories, images, progress);
+}
+
+MonteCarloResult monte_carlo(const Order& order, const Plan& plan, const ExecutionCell& cell,
+                             const std::vector<ItemTrajectory>& trajectories, const ExecuteOptions& options, int runs,
+                             const ExecuteProgressFn& progress) {
+  if (runs < 1) throw Error("monte_carlo: runs = " + std::to_string(runs) + ", must be >= 1");
+  const auto start = std::chrono::steady_clock::now();
+  MonteCarloResult mc;
+  mc.runs = runs;
+  ExecuteOptions o = options;
+  o.noise.enabled = true;
+  o.render = ExecuteRenderOptions{};
+  int ok = 0, total = 0;
+  for (int r = 0; r < runs; ++r) {
+    o.noise.seed = options.noise.seed + static_cast<std::uint64_t>(r);
+    const ExecutionResult res = execute(order, plan, cell, trajectories, o);
+    if (mc.order_index.empty()) {
+      for (const ItemExecution& ex : res.items) mc.order_index.push_back(ex.order_index);
+      mc.item_success_rate.assign(res.items.size(), 0.0);
+    }
+    for (std::size_t k = 0; k < res.items.size(); ++k) mc.item_success_rate[k] += res.items[k].placed_ok ? 1.0 : 0.0;
+    ok += res.items_placed_ok;
+    total += res.items_total;
+    mc.successful_runs += res.success ? 1 : 0;
+    for (const std::string& f : res.failures) mc.failures.push_back("seed " + std::to_string(o.noise.seed) + ": " + f);
+    if (progress) progress("run", r + 1, runs);
+  }
+  for (double& s : mc.item_success_rate) s /= runs;
+  mc.placed_ok_share = total > 0 ? static_cast<double>(ok) / total : 0.0;
+  mc.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return mc;
+}
+
+}  // namespace robopack::sim

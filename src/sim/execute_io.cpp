@@ -1,0 +1,155 @@
+#include "robopack/sim/execute_io.hpp"
+
+#include "robopack/core/error.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <sstream>
+
+namespace robopack::sim {
+
+namespace {
+
+using nlohmann::json;
+
+std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path.string() + ": cannot read the file");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+json parse_text(const std::string& text, const std::string& source) {
+  try {
+    return json::parse(text);
+  } catch (const json::exception& e) {
+    throw Error(source + ": not valid JSON: " + e.what());
+  }
+}
+
+const json& at(const json& j, const std::string& key, const std::string& where, const std::string& source) {
+  if (!j.is_object() || !j.contains(key)) throw Error(source + ": " + where + ": missing '" + key + "'");
+  return j.at(key);
+}
+
+Eigen::VectorXd vec(const json& j, const std::string& where, const std::string& source) {
+  if (!j.is_array()) throw Error(source + ": " + where + ": must be an array of numbers");
+  Eigen::VectorXd v(static_cast<Eigen::Index>(j.size()));
+  for (std::size_t k = 0; k < j.size(); ++k) {
+    if (!j[k].is_number()) throw Error(source + ": " + where + "[" + std::to_string(k) + "]: must be a number");
+    v(static_cast<Eigen::Index>(k)) = j[k].get<double>();
+    if (!std::isfinite(v(static_cast<Eigen::Index>(k)))) throw Error(source + ": " + where + ": not finite");
+  }
+  return v;
+}
+
+Vec3 vec3(const json& j, const std::string& where, const std::string& source) {
+  const Eigen::VectorXd v = vec(j, where, source);
+  if (v.size() != 3) throw Error(source + ": " + where + ": must have 3 numbers");
+  return {v(0), v(1), v(2)};
+}
+
+Pose3 pose(const json& j, const std::string& where, const std::string& source) {
+  Pose3 X = Pose3::Identity();
+  X.translation() = vec3(at(j, "xyz", where, source), where + ".xyz", source);
+  if (j.contains("rpy_deg")) {
+    const Vec3 r = vec3(j.at("rpy_deg"), where + ".rpy_deg", source) * (std::numbers::pi / 180.0);
+    X.linear() = (Eigen::AngleAxisd(r.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(r.y(), Vec3::UnitY()) *
+                  Eigen::AngleAxisd(r.x(), Vec3::UnitX()))
+                     .toRotationMatrix();
+  }
+  return X;
+}
+
+}  // namespace
+
+std::vector<ItemTrajectory> parse_trajectories(const std::string& json_text, const Order& order,
+                                               const std::string& source) {
+  const json j = parse_text(json_text, source);
+  if (!j.is_object() || j.value("format", "") != "robopack.trajectory/1")
+    throw Error(source + ": format: expected \"robopack.trajectory/1\"");
+  const json& items = at(j, "items", "$", source);
+  if (!items.is_array()) throw Error(source + ": items: must be an array");
+  std::vector<ItemTrajectory> out;
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    const std::string where = "items[" + std::to_string(k) + "]";
+    const json& it = items[k];
+    if (!it.value("success", false)) continue;
+    ItemTrajectory tr;
+    tr.item = at(it, "index", where, source).get<int>();
+    if (tr.item < 0 || tr.item >= static_cast<int>(order.items.size()))
+      throw Error(source + ": " + where + ".index: " + std::to_string(tr.item) + " is not an item of the order");
+    const std::string id = it.value("id", "");
+    if (id != order.items[tr.item].id)
+      throw Error(source + ": " + where + ".id: '" + id + "', the order's item " + std::to_string(tr.item) + " is '" +
+                  order.items[tr.item].id + "'");
+    const json& traj = at(it, "trajectory", where, source);
+    const json& t = at(traj, "t", where + ".trajectory", source);
+    const json& q = at(traj, "q", where + ".trajectory", source);
+    const json& qd = at(traj, "qd", where + ".trajectory", source);
+    if (!t.is_array() || !q.is_array() || !qd.is_array() || q.size() != t.size() || qd.size() != t.size())
+      throw Error(source + ": " + where + ".trajectory: t, q and qd must be arrays of the same length");
+    for (std::size_t s = 0; s < t.size(); ++s) {
+      tr.t.push_back(t[s].get<double>());
+      tr.q.push_back(vec(q[s], where + ".trajectory.q[" + std::to_string(s) + "]", source));
+      tr.qd.push_back(vec(qd[s], where + ".trajectory.qd[" + std::to_string(s) + "]", source));
+    }
+    std::map<std::string, Eigen::VectorXd> wp;
+    for (const json& w : at(it, "waypoints", where, source))
+      wp[w.value("name", "")] = vec(at(w, "q", where + ".waypoints", source), where + ".waypoints.q", source);
+    for (const char* name : {"pre-pick", "pick", "pre-place", "place"})
+      if (!wp.count(name)) throw Error(source + ": " + where + ".waypoints: missing '" + name + "'");
+    // The file keeps 6 decimals: match within 1e-4 rad.
+    mark_phases(tr, {wp["pre-pick"], wp["pick"], wp["pre-place"], wp["place"]}, 1e-4);
+    out.push_back(std::move(tr));
+  }
+  return out;
+}
+
+std::vector<ItemTrajectory> read_trajectory_file(const std::filesystem::path& path, const Order& order) {
+  return parse_trajectories(read_text(path), order, path.string());
+}
+
+ExecutionCell parse_execution_cell(const std::string& json_text, const std::filesystem::path& base_dir,
+                                   const std::string& source) {
+  const json j = parse_text(json_text, source);
+  if (!j.is_object() || j.value("format", "") != "robopack.cell/1")
+    throw Error(source + ": format: expected \"robopack.cell/1\"");
+  if (j.value("units", "m") != "m" || j.value("angle_units", "deg") != "deg")
+    throw Error(source + ": units: expected \"m\" and angle_units \"deg\"");
+  ExecutionCell cell;
+  const json& robot = at(j, "robot", "$", source);
+  const auto path = [&](const std::string& key) {
+    const std::filesystem::path p = at(robot, key, "robot", source).get<std::string>();
+    return p.is_absolute() ? p : base_dir / p;
+  };
+  cell.robot_urdf = path("urdf");
+  if (robot.contains("tool_urdf")) cell.tool_urdf = path("tool_urdf");
+  if (robot.contains("base")) cell.X_world_base = pose(robot.at("base"), "robot.base", source);
+  cell.X_world_container = pose(at(j, "container", "$", source), "container", source);
+  cell.X_world_pick = pose(at(j, "pick_station", "$", source), "pick_station", source);
+  if (j.contains("obstacles")) {
+    const json& obs = j.at("obstacles");
+    for (std::size_t k = 0; k < obs.size(); ++k) {
+      const std::string where = "obstacles[" + std::to_string(k) + "]";
+      CellBox b;
+      b.name = obs[k].value("name", where);
+      b.X_world_box = pose(obs[k], where, source);
+      b.size = vec3(at(obs[k], "size", where, source), where + ".size", source);
+      if (!(b.size.minCoeff() > 0.0)) throw Error(source + ": " + where + ".size: must be > 0");
+      cell.obstacles.push_back(b);
+    }
+  }
+  return cell;
+}
+
+ExecutionCell read_execution_cell(const std::filesystem::path& path) {
+  return parse_execution_cell(read_text(path), path.parent_path(), path.string());
+}
+
+}  // namespace robopack::sim

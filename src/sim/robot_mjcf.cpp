@@ -1,0 +1,171 @@
+#include "robopack/sim/execute_robot.hpp"
+
+#include "robopack/core/error.hpp"
+
+#include <urdf_parser/urdf_parser.h>
+
+#include <locale>
+#include <sstream>
+
+namespace robopack::sim {
+
+namespace {
+
+/// Number formatting independent of the global locale.
+std::ostringstream make_stream() {
+  std::ostringstream s;
+  s.imbue(std::locale::classic());
+  s.precision(9);
+  return s;
+}
+
+/// MJCF pos="..." quat="..." of a URDF pose.
+std::string pose_attrs(const urdf::Pose& p) {
+  std::ostringstream s = make_stream();
+  double w = 1, x = 0, y = 0, z = 0;
+  p.rotation.getQuaternion(x, y, z, w);
+  s << "pos=\"" << p.position.x << ' ' << p.position.y << ' ' << p.position.z << "\" quat=\"" << w << ' ' << x << ' '
+    << y << ' ' << z << "\"";
+  return s.str();
+}
+
+std::string pose_attrs(const Eigen::Isometry3d& X) {
+  std::ostringstream s = make_stream();
+  const Eigen::Quaterniond q(X.linear());
+  const Eigen::Vector3d t = X.translation();
+  s << "pos=\"" << t.x() << ' ' << t.y() << ' ' << t.z() << "\" quat=\"" << q.w() << ' ' << q.x() << ' ' << q.y()
+    << ' ' << q.z() << "\"";
+  return s.str();
+}
+
+class Writer {
+ public:
+  Writer(RobotMjcf& out, const RobotMjcfOptions& options, std::string source)
+      : out_(out), options_(options), source_(std::move(source)) {}
+
+  /// Write link `link` and its chain below; `tool` continues at the arm's leaf.
+  void link(const urdf::LinkConstSharedPtr& link, const urdf::ModelInterface* tool, bool in_tool, int depth,
+            std::ostringstream& s) {
+    const std::string indent(static_cast<std::size_t>(2 * depth), ' ');
+    // Inertia: mass and full tensor about the inertial frame.
+    if (link->inertial && link->inertial->mass > 0.0) {
+      const urdf::Inertial& in = *link->inertial;
+      // MJCF's fullinertia is in the body frame (no orientation allowed): I_body = R I Rᵀ.
+      Eigen::Matrix3d I;
+      I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+      double qx = 0, qy = 0, qz = 0, qw = 1;
+      in.origin.rotation.getQuaternion(qx, qy, qz, qw);
+      const Eigen::Matrix3d R = Eigen::Quaterniond(qw, qx, qy, qz).normalized().toRotationMatrix();
+      const Eigen::Matrix3d Ib = R * I * R.transpose();
+      s << indent << "  <inertial pos=\"" << in.origin.position.x << ' ' << in.origin.position.y << ' '
+        << in.origin.position.z << "\" mass=\"" << in.mass << "\" fullinertia=\"" << Ib(0, 0) << ' ' << Ib(1, 1) << ' '
+        << Ib(2, 2) << ' ' << Ib(0, 1) << ' ' << Ib(0, 2) << ' ' << Ib(1, 2) << "\"/>\n";
+      out_.mass += in.mass;
+    }
+    int k = 0;
+    for (const urdf::CollisionSharedPtr& c : link->collision_array) {
+      const std::string name = link->name + "/" + (c->name.empty() ? std::to_string(k) : c->name);
+      ++k;
+      s << indent << "  <geom name=\"" << name << "\" " << pose_attrs(c->origin) << ' ';
+      switch (c->geometry ? c->geometry->type : urdf::Geometry::MESH) {
+        case urdf::Geometry::BOX: {
+          const auto& b = dynamic_cast<const urdf::Box&>(*c->geometry);
+          s << "type=\"box\" size=\"" << 0.5 * b.dim.x << ' ' << 0.5 * b.dim.y << ' ' << 0.5 * b.dim.z << "\"";
+          break;
+        }
+        case urdf::Geometry::CYLINDER: {
+          const auto& cy = dynamic_cast<const urdf::Cylinder&>(*c->geometry);
+          s << "type=\"cylinder\" size=\"" << cy.radius << ' ' << 0.5 * cy.length << "\"";
+          break;
+        }
+        case urdf::Geometry::SPHERE: {
+          const auto& sp = dynamic_cast<const urdf::Sphere&>(*c->geometry);
+          s << "type=\"sphere\" size=\"" << sp.radius << "\"";
+          break;
+        }
+        default:
+          throw Error(source_ + ": link '" + link->name + "' collision '" + name +
+                      "': only box, cylinder and sphere collisions are supported");
+      }
+      // Mass comes from <inertial>; geoms are massless. Grey arm, dark tool.
+      s << " mass=\"0\" friction=\"" << options_.friction << " 0.005 0.0001\" contype=\"" << CollisionBits::robot_type
+        << "\" conaffinity=\"" << CollisionBits::robot_affinity << "\" rgba=\""
+        << (in_tool ? "0.25 0.25 0.28 1" : "0.85 0.55 0.20 1") << "\"/>\n";
+      out_.geoms.push_back(name);
+      if (in_tool) out_.tool_geoms.push_back(name);
+    }
+    std::vector<urdf::JointSharedPtr> children = link->child_joints;
+    if (children.size() > 1) throw Error(source_ + ": link '" + link->name + "' branches: only serial chains are supported");
+    if (children.empty()) {
+      if (tool == nullptr) return;
+      // The tool's root at this leaf, identity mount.
+      const urdf::LinkConstSharedPtr root = tool->getRoot();
+      s << indent << "  <body name=\"" << root->name << "\">\n";
+      this->link(root, nullptr, true, depth + 1, s);
+      s << indent << "  </body>\n";
+      return;
+    }
+    const urdf::Joint& j = *children.front();
+    const urdf::LinkConstSharedPtr child = link->child_links.front();
+    s << indent << "  <body name=\"" << child->name << "\" " << pose_attrs(j.parent_to_joint_origin_transform) << ">\n";
+    if (!in_tool && (j.type == urdf::Joint::REVOLUTE || j.type == urdf::Joint::CONTINUOUS)) {
+      RobotJoint rj;
+      rj.name = j.name;
+      if (j.type == urdf::Joint::REVOLUTE && j.limits) {
+        rj.lower = j.limits->lower;
+        rj.upper = j.limits->upper;
+      } else {
+        rj.lower = -3.14159265358979;
+        rj.upper = 3.14159265358979;
+      }
+      rj.velocity = j.limits ? j.limits->velocity : 0.0;
+      rj.effort = j.limits ? j.limits->effort : 0.0;
+      if (!(rj.effort > 0.0)) throw Error(source_ + ": joint '" + j.name + "': effort limit must be > 0");
+      s << indent << "    <joint name=\"" << j.name << "\" type=\"hinge\" axis=\"" << j.axis.x << ' ' << j.axis.y << ' '
+        << j.axis.z << "\" range=\"" << rj.lower << ' ' << rj.upper << "\" limited=\"true\" armature=\""
+        << options_.armature << "\" damping=\"" << options_.joint_damping << "\"/>\n";
+      std::ostringstream a = make_stream();
+      a << "    <motor name=\"" << j.name << "\" joint=\"" << j.name << "\" ctrllimited=\"true\" ctrlrange=\""
+        << -rj.effort << ' ' << rj.effort << "\"/>\n";
+      out_.actuators += a.str();
+      out_.joints.push_back(rj);
+    } else if (j.type != urdf::Joint::FIXED && !(in_tool && j.type == urdf::Joint::REVOLUTE)) {
+      throw Error(source_ + ": joint '" + j.name + "': only revolute, continuous and fixed joints are supported");
+    }
+    this->link(child, tool, in_tool, depth + 1, s);
+    s << indent << "  </body>\n";
+  }
+
+ private:
+  RobotMjcf& out_;
+  const RobotMjcfOptions& options_;
+  std::string source_;
+};
+
+}  // namespace
+
+RobotMjcf robot_mjcf(const std::string& arm_urdf, const std::string& tool_urdf, const Eigen::Isometry3d& X_world_base,
+                     const RobotMjcfOptions& options, const std::string& source) {
+  if (!(options.armature >= 0.0)) throw Error("robot_mjcf: armature must be >= 0");
+  if (!(options.joint_damping >= 0.0)) throw Error("robot_mjcf: joint_damping must be >= 0");
+  const urdf::ModelInterfaceSharedPtr arm = urdf::parseURDF(arm_urdf);
+  if (!arm) throw Error(source + ": the arm URDF cannot be parsed");
+  urdf::ModelInterfaceSharedPtr tool;
+  if (!tool_urdf.empty()) {
+    tool = urdf::parseURDF(tool_urdf);
+    if (!tool) throw Error(source + ": the tool URDF cannot be parsed");
+  }
+  RobotMjcf out;
+  const urdf::LinkConstSharedPtr root = arm->getRoot();
+  out.root_body = root->name;
+  std::ostringstream s = make_stream();
+  s << "    <body name=\"" << root->name << "\" " << pose_attrs(X_world_base) << ">\n";
+  Writer w(out, options, source);
+  w.link(root, tool.get(), false, 2, s);
+  s << "    </body>\n";
+  out.bodies = s.str();
+  if (out.joints.empty()) throw Error(source + ": the arm has no revolute joint");
+  return out;
+}
+
+}  // namespace robopack::sim

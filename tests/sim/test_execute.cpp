@@ -1,0 +1,438 @@
+// Execution of a plan by the simulated robot (issue 7), on hand-built joint trajectories:
+// straight Cartesian moves solved with the analytical IK, joint-space moves in between,
+// each segment a rest-to-rest quintic in time. Small scenes, a few simulated seconds.
+#include "robopack/sim/execute.hpp"
+#include "robopack/sim/execute_io.hpp"
+#include "robopack/sim/execute_robot.hpp"
+
+#include "robopack/core/error.hpp"
+#include "robopack/robot/kinematics.hpp"
+#include "robopack/robot/model.hpp"
+#include "robopack/robot/srs_ik.hpp"
+
+#include <gtest/gtest.h>
+#include <mujoco/mujoco.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+#include <random>
+#include <sstream>
+
+namespace robopack::sim {
+namespace {
+
+using Eigen::VectorXd;
+
+const std::string kArm = ROBOPACK_SOURCE_DIR "/data/robots/iiwa14.urdf";
+const std::string kTool = ROBOPACK_SOURCE_DIR "/data/robots/suction_tool.urdf";
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+Pose3 at(double x, double y, double z) {
+  Pose3 X = Pose3::Identity();
+  X.translation() = Vec3(x, y, z);
+  return X;
+}
+
+/// The default cell's numbers (data/cells/default.json).
+ExecutionCell test_cell() {
+  ExecutionCell c;
+  c.robot_urdf = kArm;
+  c.tool_urdf = kTool;
+  c.X_world_container = at(0.40, -0.135, -0.20);
+  c.X_world_pick = at(0.05, 0.55, -0.10);
+  c.obstacles = {{"robot pedestal", at(0, 0, -0.4005), Vec3(0.3, 0.3, 0.8)},
+                 {"container table", at(0.56, 0, -0.505), Vec3(0.6, 0.6, 0.6)},
+                 {"pick table", at(0.05, 0.55, -0.35), Vec3(0.3, 0.3, 0.5)},
+                 {"floor", at(0, 0, -0.82), Vec3(3, 3, 0.04)}};
+  return c;
+}
+
+Order one_item_order(double mass) {
+  Order o;
+  o.name = "one";
+  o.container.size = Vec3(0.30, 0.25, 0.20);
+  o.container.wall_thickness = 0.005;
+  Item it;
+  it.id = "box";
+  it.name = "test box";
+  it.size = Vec3(0.10, 0.08, 0.06);
+  it.mass = mass;
+  o.items.push_back(it);
+  return o;
+}
+
+Plan one_item_plan() {
+  Plan p;
+  Placement pl;
+  pl.packed = true;
+  pl.position = Vec3(0.15, 0.125, 0.03);
+  p.placements.push_back(pl);
+  p.sequence = {0};
+  return p;
+}
+
+/// The arm + tool kinematics (as the motion planner builds them).
+struct Kinematics {
+  robot::Model model;
+  robot::SrsKinematics kin;
+  robot::Data data;
+  Kinematics() {
+    const robot::Model tool = robot::load_urdf(kTool);
+    model = robot::attach_tool(robot::load_urdf(kArm), tool, VectorXd::Zero(tool.nq()));
+    kin = robot::make_srs_kinematics(model);
+    data = robot::make_data(model);
+  }
+  /// Tool pointing down at `p` (world = base frame here), cup rotated by `yaw`.
+  VectorXd ik(const Vec3& p, const VectorXd& seed, double yaw = 0.0) {
+    Pose3 X = Pose3::Identity();
+    X.linear() = (Eigen::AngleAxisd(yaw, Vec3::UnitZ()) * Eigen::AngleAxisd(std::numbers::pi, Vec3::UnitX())).toRotationMatrix();
+    X.translation() = p;
+    VectorXd q;
+    EXPECT_TRUE(robot::srs_ik(kin, X, seed, q)) << "no IK at " << p.transpose();
+    return q;
+  }
+  std::vector<VectorXd> line(const Vec3& a, const Vec3& b, const VectorXd& seed, int steps = 10) {
+    std::vector<VectorXd> out;
+    VectorXd q = seed;
+    for (int s = 0; s <= steps; ++s) {
+      q = ik(a + (b - a) * (static_cast<double>(s) / steps), q);
+      out.push_back(q);
+    }
+    return out;
+  }
+};
+
+/// Append a rest-to-rest quintic along polyline `path` lasting `duration`.
+void segment(ItemTrajectory& tr, const std::vector<VectorXd>& path, double duration, const std::string& name) {
+  std::vector<double> s{0.0};
+  for (std::size_t k = 1; k < path.size(); ++k) s.push_back(s.back() + (path[k] - path[k - 1]).norm());
+  const double L = s.back();
+  const double t0 = tr.t.empty() ? 0.0 : tr.t.back();
+  const int n = std::max(2, static_cast<int>(std::ceil(duration / 0.01)));
+  for (int i = tr.t.empty() ? 0 : 1; i <= n; ++i) {
+    const double u = static_cast<double>(i) / n;
+    const double sigma = u * u * u * (10 - 15 * u + 6 * u * u) * L;
+    const double dsigma = 30 * u * u * (1 - u) * (1 - u) / duration * L;
+    std::size_t k = 1;
+    while (k + 1 < s.size() && s[k] < sigma) ++k;
+    const double piece = s[k] - s[k - 1];
+    const double f = piece > 0 ? std::clamp((sigma - s[k - 1]) / piece, 0.0, 1.0) : 1.0;
+    tr.t.push_back(t0 + u * duration);
+    tr.q.push_back(path[k - 1] + f * (path[k] - path[k - 1]));
+    tr.qd.push_back(piece > 0 ? VectorXd((path[k] - path[k - 1]) / piece * dsigma) : VectorXd::Zero(path[0].size()));
+  }
+  tr.phases.emplace_back(name, tr.t.back());
+}
+
+struct Motion {
+  ItemTrajectory tr;
+  Vec3 prepick, pick, preplace, place;
+};
+
+/// Pick the item of one_item_order() at the cell's pick station, place it at its plan.
+/// `lift_time` sets how hard the item is accelerated upwards.
+Motion pick_and_place(Kinematics& k, const ExecutionCell& cell, const Order& order, const Plan& plan,
+                      double lift_time = 0.6, bool place = true) {
+  Motion m;
+  const double h = order.items[0].size.z();
+  m.pick = cell.X_world_pick * Vec3(0, 0, h);
+  m.prepick = m.pick + Vec3(0, 0, 0.15);
+  m.place = cell.X_world_container * (plan.placements[0].position + Vec3(0, 0, 0.5 * h + 0.005));
+  m.preplace = m.place + Vec3(0, 0, 0.25);
+  VectorXd home(7);
+  home << 0, 0.35, 0, -1.6, 0, 1.1, 0;
+  const VectorXd q_prepick = k.ik(m.prepick, home);
+  const auto down = k.line(m.prepick, m.pick, q_prepick);
+  std::vector<VectorXd> up(down.rbegin(), down.rend());
+  const VectorXd q_preplace = k.ik(m.preplace, up.back());
+  const auto descent = k.line(m.preplace, m.place, q_preplace);
+  std::vector<VectorXd> retreat(descent.rbegin(), descent.rend());
+  ItemTrajectory& tr = m.tr;
+  tr.item = 0;
+  segment(tr, {home, q_prepick}, 1.2, "approach");
+  segment(tr, down, 0.6, "pick-descent");
+  tr.t_grasp = tr.t.back();
+  segment(tr, up, lift_time, "lift");
+  if (place) {
+    segment(tr, {up.back(), q_preplace}, 1.6, "transfer");
+    segment(tr, descent, 0.6, "descent");
+    tr.t_release = tr.t.back();
+    segment(tr, retreat, 0.5, "retreat");
+  } else {
+    segment(tr, {up.back(), up.back()}, 0.4, "hold");
+    tr.t_release = tr.t.back();
+  }
+  return m;
+}
+
+ExecuteOptions quick_options() {
+  ExecuteOptions o;
+  o.physics.transport.clear();  // tested by the physics check; keep these short
+  o.physics.final_settle_time = 0.2;
+  o.settle_time = 0.2;
+  return o;
+}
+
+TEST(RobotMjcf, JointsLimitsMassesFromTheUrdf) {
+  const RobotMjcf r = robot_mjcf(slurp(kArm), slurp(kTool), Pose3::Identity());
+  ASSERT_EQ(r.joints.size(), 7U);
+  EXPECT_EQ(r.joints[0].name, "iiwa_joint_1");
+  EXPECT_NEAR(r.joints[0].upper, 2.967060, 1e-9);
+  EXPECT_NEAR(r.joints[3].effort, 176.0, 1e-9);
+  EXPECT_NEAR(r.joints[6].velocity, 2.356194, 1e-9);
+  // Link masses of the URDF: 5 + 5.76 + 6.35 + 3.5 * 3 + 1.8 + 1.2, tool 0.6 + 0.25.
+  EXPECT_NEAR(r.mass, 5 + 5.76 + 6.35 + 10.5 + 1.8 + 1.2 + 0.85, 1e-9);
+  EXPECT_FALSE(r.tool_geoms.empty());
+  EXPECT_NE(r.bodies.find("fullinertia"), std::string::npos);
+  EXPECT_THROW(robot_mjcf("<robot name='x'><link name='a'/></robot>", "", Pose3::Identity()), Error);
+}
+
+TEST(RobotMjcf, TcpMatchesTheKinematicsModel) {
+  // MuJoCo's forward kinematics of the written MJCF against robopack::robot's at random q.
+  const RobotMjcf r = robot_mjcf(slurp(kArm), slurp(kTool), Pose3::Identity());
+  const std::string xml = "<mujoco><compiler angle=\"radian\"/><worldbody>" + r.bodies +
+                          "</worldbody><actuator>" + r.actuators + "</actuator></mujoco>";
+  const std::string path = ::testing::TempDir() + "/h7_arm.xml";
+  std::ofstream(path) << xml;
+  char error[512] = "";
+  mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof error);
+  ASSERT_NE(m, nullptr) << error;
+  mjData* d = mj_makeData(m);
+  Kinematics k;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  const int tcp = mj_name2id(m, mjOBJ_BODY, "tcp");
+  ASSERT_GE(tcp, 0);
+  for (int trial = 0; trial < 5; ++trial) {
+    VectorXd q(7);
+    for (int j = 0; j < 7; ++j) q(j) = u(rng);
+    for (int j = 0; j < 7; ++j) d->qpos[m->jnt_qposadr[j]] = q(j);
+    mj_forward(m, d);
+    const Pose3 X = robot::forward_kinematics(k.model, k.data, q);
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(d->xpos[3 * tcp + a], X.translation()(a), 1e-9);
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) EXPECT_NEAR(d->xmat[9 * tcp + 3 * a + b], X.linear()(a, b), 1e-9);
+  }
+  mj_deleteData(d);
+  mj_deleteModel(m);
+}
+
+TEST(Execute, OneItemPickedCarriedAndPlacedOnPlan) {
+  const ExecutionCell cell = test_cell();
+  const Order order = one_item_order(0.3);
+  const Plan plan = one_item_plan();
+  Kinematics k;
+  const Motion m = pick_and_place(k, cell, order, plan);
+  const ExecutionResult r = execute(order, plan, cell, {m.tr}, quick_options());
+  ASSERT_EQ(r.items.size(), 1U);
+  const ItemExecution& it = r.items[0];
+  EXPECT_TRUE(r.simulation_ok);
+  EXPECT_TRUE(it.picked);
+  EXPECT_FALSE(it.dropped);
+  EXPECT_TRUE(it.released_at_height) << it.release_height_error;
+  EXPECT_LT(it.position_error, 0.005);
+  EXPECT_LT(it.orientation_error, 0.05);
+  EXPECT_FALSE(it.tipped);
+  EXPECT_TRUE(it.placed_ok) << it.explanation;
+  std::string all;
+  for (const std::string& f : r.failures) all += f + "\n";
+  EXPECT_EQ(r.collisions, 0) << all;
+  EXPECT_TRUE(r.success) << r.message;
+  EXPECT_EQ(r.items_placed_ok, 1);
+  // 0.3 kg hanging: load about 2.9 N of 75 N, more while accelerating, far from the limit.
+  EXPECT_GT(it.peak_suction_load, 0.03);
+  EXPECT_LT(it.peak_suction_load, 0.3);
+  EXPECT_LT(r.max_tracking_error, 0.01);
+  EXPECT_NEAR(r.simulated_time, m.tr.duration() + 0.2 + 0.2 + 0.2, 0.02);
+  EXPECT_GT(r.real_time_factor, 0.0);
+}
+
+TEST(Execute, HeavyItemAcceleratedHardDropsButHoldsWhenLiftedGently) {
+  const ExecutionCell cell = test_cell();
+  const Order order = one_item_order(6.0);  // 58.9 N of the 75.4 N holding force
+  const Plan plan = one_item_plan();
+  Kinematics k;
+  ExecuteOptions o = quick_options();
+  EXPECT_NEAR(o.suction.holding_force(), 60e3 * std::numbers::pi * 0.02 * 0.02, 1e-9);
+  const Motion gentle = pick_and_place(k, cell, order, plan, 2.0, false);
+  const ExecutionResult held = execute(order, plan, cell, {gentle.tr}, o);
+  EXPECT_TRUE(held.items[0].picked);
+  EXPECT_FALSE(held.items[0].dropped) << held.items[0].explanation;
+  EXPECT_GT(held.items[0].peak_suction_load, 0.75);
+  const Motion hard = pick_and_place(k, cell, order, plan, 0.3, false);  // peak 9.6 m/s^2 up
+  const ExecutionResult fell = execute(order, plan, cell, {hard.tr}, o);
+  EXPECT_TRUE(fell.items[0].picked);
+  EXPECT_TRUE(fell.items[0].dropped);
+  EXPECT_EQ(fell.items[0].drop_phase, "lift");
+  EXPECT_EQ(fell.dropped, 1);
+  EXPECT_FALSE(fell.items[0].placed_ok);
+  EXPECT_NE(fell.items[0].explanation.find("dropped from the cup during lift"), std::string::npos)
+      << fell.items[0].explanation;
+  // A 60 mm cup (170 N) holds it.
+  o.suction.cup_diameter = 0.060;
+  EXPECT_FALSE(execute(order, plan, cell, {hard.tr}, o).items[0].dropped);
+}
+
+TEST(Execute, ItemOffTheExpectedPickPoseIsNotPicked) {
+  ExecutionCell cell = test_cell();
+  const Order order = one_item_order(0.3);
+  const Plan plan = one_item_plan();
+  Kinematics k;
+  const Motion m = pick_and_place(k, cell, order, plan);
+  cell.X_world_pick.translation().x() += 0.045;  // the cup (r = 20 mm) overhangs the 50 mm half width
+  const ExecutionResult r = execute(order, plan, cell, {m.tr}, quick_options());
+  EXPECT_FALSE(r.items[0].picked);
+  EXPECT_EQ(r.not_picked, 1);
+  EXPECT_EQ(r.items_placed_ok, 0);
+  EXPECT_NE(r.items[0].explanation.find("did not seal"), std::string::npos) << r.items[0].explanation;
+  EXPECT_NE(r.items[0].explanation.find("overhangs the face edge by 15.0 mm"), std::string::npos) << r.items[0].explanation;
+}
+
+TEST(Execute, ObstacleInTheWayIsReportedWithPhaseAndForce) {
+  ExecutionCell cell = test_cell();
+  const Order order = one_item_order(0.3);
+  const Plan plan = one_item_plan();
+  Kinematics k;
+  const Motion m = pick_and_place(k, cell, order, plan);
+  // A post where the held item passes halfway through the transfer.
+  double t_mid = 0;
+  for (const auto& [name, end] : m.tr.phases) {
+    if (name == "lift") t_mid = end;
+    if (name == "transfer") t_mid = 0.5 * (t_mid + end);
+  }
+  std::size_t s = 0;
+  while (m.tr.t[s] < t_mid) ++s;
+  const Vec3 tcp = robot::forward_kinematics(k.model, k.data, m.tr.q[s]).translation();
+  cell.obstacles.push_back({"test post", at(tcp.x(), tcp.y(), tcp.z() - 0.06 - 0.15), Vec3(0.04, 0.04, 0.32)});
+  const ExecutionResult r = execute(order, plan, cell, {m.tr}, quick_options());
+  ASSERT_GE(r.collisions, 1);
+  bool found = false;
+  for (const ContactEvent& e : r.contacts)
+    if (e.subject == "item 1 (test box)" && e.other == "the test post" && e.phase == "transfer") {
+      found = true;
+      EXPECT_GT(e.peak_force, 0.2);
+    }
+  EXPECT_TRUE(found);
+  EXPECT_FALSE(r.success);
+  bool worded = false;
+  for (const std::string& f : r.failures)
+    worded = worded || f.find("item 1 (test box) touched the test post during transfer at t = ") == 0;
+  EXPECT_TRUE(worded);
+}
+
+TEST(Execute, NoiseIsSeededAndMonteCarloCountsPerItem) {
+  const ExecutionCell cell = test_cell();
+  const Order order = one_item_order(0.3);
+  const Plan plan = one_item_plan();
+  Kinematics k;
+  const Motion m = pick_and_place(k, cell, order, plan);
+  ExecuteOptions o = quick_options();
+  o.noise.enabled = true;
+  o.noise.seed = 5;
+  const ExecutionResult a = execute(order, plan, cell, {m.tr}, o);
+  const ExecutionResult b = execute(order, plan, cell, {m.tr}, o);
+  EXPECT_EQ(a.items[0].position_error, b.items[0].position_error);
+  o.noise.seed = 6;
+  const ExecutionResult c = execute(order, plan, cell, {m.tr}, o);
+  EXPECT_NE(a.items[0].position_error, c.items[0].position_error);
+  // Large pick noise: some runs miss the face or land off target.
+  o.noise.pick_position = 0.02;
+  const MonteCarloResult mc = monte_carlo(order, plan, cell, {m.tr}, o, 3);
+  EXPECT_EQ(mc.runs, 3);
+  ASSERT_EQ(mc.item_success_rate.size(), 1U);
+  EXPECT_LT(mc.item_success_rate[0], 1.0);
+  EXPECT_DOUBLE_EQ(mc.placed_ok_share, mc.item_success_rate[0]);
+  EXPECT_FALSE(mc.failures.empty());
+}
+
+TEST(Execute, BadInputThrowsNamingTheField) {
+  const ExecutionCell cell = test_cell();
+  const Order order = one_item_order(0.3);
+  const Plan plan = one_item_plan();
+  ExecuteOptions o;
+  o.suction.vacuum = -1;
+  try {
+    execute(order, plan, cell, {}, o);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("suction.vacuum"), std::string::npos) << e.what();
+  }
+  ItemTrajectory bad;
+  bad.item = 0;
+  bad.t = {0.0, 1.0};
+  bad.q = {VectorXd::Zero(6), VectorXd::Zero(6)};
+  bad.qd = bad.q;
+  bad.t_grasp = 0.3, bad.t_release = 0.6;
+  EXPECT_THROW(execute(order, plan, cell, {bad}, ExecuteOptions{}), Error);
+  ExecutionCell missing = cell;
+  missing.robot_urdf = "/no/such.urdf";
+  EXPECT_THROW(execute(order, plan, missing, {}, ExecuteOptions{}), Error);
+}
+
+TEST(Execute, MarkPhasesFindsTheKeyConfigurations) {
+  // A 1-joint trajectory 0 -> 1 (pre-pick) -> 0.5 (pick) -> 1 -> 2 (pre-place) -> 1.5 (place) -> 2.
+  ItemTrajectory tr;
+  tr.item = 0;
+  const std::vector<double> knots{0, 1, 0.5, 1, 2, 1.5, 2};
+  for (std::size_t k = 0; k + 1 < knots.size(); ++k)
+    for (int i = (k == 0 ? 0 : 1); i <= 10; ++i) {
+      tr.t.push_back(static_cast<double>(k) + 0.1 * i);
+      tr.q.push_back(VectorXd::Constant(1, knots[k] + (knots[k + 1] - knots[k]) * 0.1 * i));
+      tr.qd.push_back(VectorXd::Zero(1));
+    }
+  mark_phases(tr, {VectorXd::Constant(1, 1.0), VectorXd::Constant(1, 0.5), VectorXd::Constant(1, 2.0),
+                   VectorXd::Constant(1, 1.5)});
+  ASSERT_EQ(tr.phases.size(), 6U);
+  EXPECT_NEAR(tr.phases[0].second, 1.0, 1e-9);  // approach ends at the pre-pick
+  EXPECT_NEAR(tr.t_grasp, 2.0, 1e-9);
+  EXPECT_NEAR(tr.phases[2].second, 3.0, 1e-9);  // lift back to the pre-pick
+  EXPECT_NEAR(tr.t_release, 5.0, 1e-9);
+  EXPECT_EQ(tr.phases[5].first, "retreat");
+  EXPECT_THROW(mark_phases(tr, {VectorXd::Constant(1, 9.0), VectorXd::Constant(1, 0.5), VectorXd::Constant(1, 2.0),
+                                VectorXd::Constant(1, 1.5)}),
+               Error);
+}
+
+TEST(ExecuteIo, ReadsTrajectoriesAndCells) {
+  Order order = one_item_order(0.3);
+  const std::string traj = R"({"format": "robopack.trajectory/1", "items": [
+    {"id": "box", "index": 0, "success": true,
+     "waypoints": [{"name": "start", "q": [0]}, {"name": "pre-pick", "q": [1]}, {"name": "pick", "q": [0.5]},
+                   {"name": "pre-place", "q": [2]}, {"name": "place", "q": [1.5]}, {"name": "retreat", "q": [2]}],
+     "trajectory": {"t": [0, 1, 2, 3, 4, 5, 6], "q": [[0], [1], [0.5], [1], [2], [1.5], [2]],
+                    "qd": [[0], [0], [0], [0], [0], [0], [0]]}},
+    {"id": "box", "index": 0, "success": false}]})";
+  const auto trs = parse_trajectories(traj, order);
+  ASSERT_EQ(trs.size(), 1U);
+  EXPECT_NEAR(trs[0].t_grasp, 2.0, 1e-9);
+  EXPECT_NEAR(trs[0].t_release, 5.0, 1e-9);
+  try {
+    parse_trajectories(R"({"format": "robopack.trajectory/1", "items": [{"id": "other", "index": 0, "success": true}]})",
+                       order, "t.json");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("t.json: items[0].id"), std::string::npos) << e.what();
+  }
+  const ExecutionCell c = parse_execution_cell(R"({"format": "robopack.cell/1", "units": "m", "angle_units": "deg",
+    "robot": {"urdf": "arm.urdf", "tool_urdf": "/abs/tool.urdf", "base": {"xyz": [0, 0, 0]}},
+    "container": {"xyz": [0.4, -0.1, -0.2], "rpy_deg": [0, 0, 90]}, "pick_station": {"xyz": [0, 0.5, -0.1]},
+    "obstacles": [{"name": "table", "xyz": [0, 0, -0.5], "size": [1, 1, 0.1]}]})",
+                                               "/cells");
+  EXPECT_EQ(c.robot_urdf, std::filesystem::path("/cells/arm.urdf"));
+  EXPECT_EQ(c.tool_urdf, std::filesystem::path("/abs/tool.urdf"));
+  EXPECT_NEAR(c.X_world_container.linear()(1, 0), 1.0, 1e-12);  // x axis turned onto y
+  ASSERT_EQ(c.obstacles.size(), 1U);
+  EXPECT_EQ(c.obstacles[0].name, "table");
+  EXPECT_THROW(parse_execution_cell(R"({"format": "robopack.cell/1", "robot": {}})", "/"), Error);
+}
+
+}  // namespace
+}  // namespace robopack::sim
