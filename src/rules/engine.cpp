@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <utility>
 
@@ -84,50 +85,41 @@ std::vector<Violation> find_violations(const Order& order, const Plan& plan,
     box[i] = plan.box(order, i);
   }
 
-  // The "directly above" graph, built only if some rule needs it: up[i] lists the items
-  // directly above i, down[i] those directly below it.
+  // "Above, directly or through a stack", built only if some rule needs it: bit j of row i
+  // is set when item j is above item i. Direct relation first, then its transitive closure
+  // (Warshall's algorithm on bit rows: O(n^3 / 64)).
   const bool need_stack = std::any_of(order.rules.begin(), order.rules.end(), [](const Rule& r) {
     return r.relation == Relation::Above || r.relation == Relation::Below;
   });
-  std::vector<std::vector<int>> up, down;
+  const std::size_t words = (order.items.size() + 63) / 64;
+  std::vector<std::uint64_t> above;
+  auto row = [&](int i) { return above.data() + static_cast<std::size_t>(i) * words; };
+  auto test = [&](int i, int j) { return ((row(i)[j / 64] >> (j % 64)) & 1U) != 0; };
   if (need_stack) {
-    up.resize(order.items.size());
-    down.resize(order.items.size());
+    above.assign(order.items.size() * words, 0);
     for (int i : packed)
       for (int j : packed)
-        if (i != j && directly_above(box[i], box[j], options)) {
-          up[i].push_back(j);
-          down[j].push_back(i);
-        }
+        if (i != j && directly_above(box[i], box[j], options))
+          row(i)[j / 64] |= std::uint64_t{1} << (j % 64);
+    for (int k : packed)
+      for (int i : packed)
+        if (test(i, k))
+          for (std::size_t w = 0; w < words; ++w) row(i)[w] |= row(k)[w];
   }
-
-  // Items reachable from `start` along `graph` (excluding `start` itself unless on a cycle).
-  std::vector<char> seen(order.items.size());
-  std::vector<int> stack;
-  auto reach = [&](int start, const std::vector<std::vector<int>>& graph) {
-    std::fill(seen.begin(), seen.end(), 0);
-    stack.assign(graph[start].begin(), graph[start].end());
-    while (!stack.empty()) {
-      const int v = stack.back();
-      stack.pop_back();
-      if (seen[v]) continue;
-      seen[v] = 1;
-      for (int w : graph[v])
-        if (!seen[w]) stack.push_back(w);
-    }
-  };
 
   for (int k = 0; k < static_cast<int>(order.rules.size()); ++k) {
     const Rule& rule = order.rules[k];
     for (int i : packed) {
       if (!types[i].intersects(rule.subject)) continue;
-      const bool stacked = rule.relation == Relation::Above || rule.relation == Relation::Below;
-      if (stacked) reach(i, rule.relation == Relation::Above ? up : down);
       for (int j : packed) {
         if (j == i || !types[j].intersects(rule.object)) continue;
-        const bool holds =
-            stacked ? seen[j] != 0
-                    : relation_holds_directly(rule.relation, box[i], box[j], rule.margin, options);
+        bool holds = false;
+        if (rule.relation == Relation::Above)
+          holds = test(i, j);
+        else if (rule.relation == Relation::Below)
+          holds = test(j, i);
+        else
+          holds = relation_holds_directly(rule.relation, box[i], box[j], rule.margin, options);
         if (holds) out.push_back({k, i, j});
       }
     }
