@@ -152,9 +152,13 @@ PaperTerms PaperObjective::evaluate(std::span<const Vec3> centres,
           lj_hi[1] <= li_lo[1] || li_hi[2] <= lj_lo[2] || lj_hi[2] <= li_lo[2])
         continue;
       const Vec3& cj = centres[j];
+      // An overlap length up to min_overlap counts as touching (metrics.hpp [choice]).
       const double ox = ol_paper(ci.x(), li_hi[0] - li_lo[0], cj.x(), lj_hi[0] - lj_lo[0]);
+      if (ox <= min_ol) continue;
       const double oy = ol_paper(ci.y(), li_hi[1] - li_lo[1], cj.y(), lj_hi[1] - lj_lo[1]);
+      if (oy <= min_ol) continue;
       const double oz = ol_paper(ci.z(), li_hi[2] - li_lo[2], cj.z(), lj_hi[2] - lj_lo[2]);
+      if (oz <= min_ol) continue;
       t.v_overlap += ox * oy * oz;
     }
   }

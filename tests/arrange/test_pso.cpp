@@ -73,9 +73,11 @@ PaperTerms reference_terms(const Order& order, const Plan& plan, const MetricsOp
   for (int i = 0; i < n; ++i)
     for (int j = i + 1; j < n; ++j) {
       double v = 1;
-      for (int a = 0; a < 3; ++a)
-        v *= paper_overlap_length(plan.placements[i].position[a], box[i].size()[a],
-                                  plan.placements[j].position[a], box[j].size()[a]);
+      for (int a = 0; a < 3; ++a) {
+        const double l = paper_overlap_length(plan.placements[i].position[a], box[i].size()[a],
+                                              plan.placements[j].position[a], box[j].size()[a]);
+        v *= l > mo.min_overlap ? l : 0.0;  // slivers up to min_overlap are touching
+      }
       t.v_overlap += v;
     }
   Vec3 g = Vec3::Zero();
@@ -202,6 +204,23 @@ TEST(PaperObjective, MatchesReferenceOnRandomArrangements) {
     EXPECT_GT(with_rules, 50);
     EXPECT_GT(with_overlap, 50);
   }
+}
+
+// Overlap lengths up to min_overlap (1 µm) are touching, as in metrics.cpp.
+TEST(PaperObjective, SliversAreTouching) {
+  Order o;
+  o.container.size = Vec3(0.3, 0.1, 0.1);
+  o.items = {make_item("a", {0.1, 0.1, 0.1}, 1.0), make_item("b", {0.1, 0.1, 0.1}, 1.0)};
+  const PaperObjective obj(o, MetricsOptions{});
+  auto ws = obj.make_workspace();
+  const std::vector<Orientation> orient(2, Orientation::WDH);
+  // 0.5 µm interpenetration along x: not overlap.
+  std::vector<Vec3> c = {{0.05, 0.05, 0.05}, {0.15 - 0.5e-6, 0.05, 0.05}};
+  EXPECT_EQ(obj.evaluate(c, orient, ws).v_overlap, 0.0);
+  EXPECT_EQ(paper_terms(o, plan_of(c, orient)).v_overlap, 0.0);
+  // 2 µm: overlap of 2e-6 · 0.1 · 0.1 m^3.
+  c[1].x() = 0.15 - 2e-6;
+  EXPECT_NEAR(obj.evaluate(c, orient, ws).v_overlap, 2e-8, 1e-15);
 }
 
 TEST(PaperObjective, RejectsMismatchedInput) {
