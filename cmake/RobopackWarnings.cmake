@@ -4,6 +4,9 @@ add_library(robopack::options ALIAS robopack_options)
 target_compile_options(robopack_options INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
   -Wnon-virtual-dtor -Wold-style-cast -Woverloaded-virtual -Wnull-dereference
+  # GCC 12 reports impossible memcpy overlaps inside libstdc++'s std::string at -O2/-O3
+  # (GCC bugs 105329 and 105651, false positives); the warning stays on for other compilers.
+  $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-restrict>
   $<$<BOOL:${ROBOPACK_WARNINGS_AS_ERRORS}>:-Werror>)
 if(ROBOPACK_SANITIZE)
   target_compile_options(robopack_options INTERFACE
