@@ -1,13 +1,86 @@
 #include "commands.hpp"
 
 #include "robopack/core/error.hpp"
+#include "robopack/io/cell_json.hpp"
+#include "robopack/io/order_json.hpp"
+#include "robopack/io/plan_json.hpp"
+#include "robopack/io/trajectory_json.hpp"
+#include "robopack/motion/planner.hpp"
+#include "robopack/motion/reachability.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <memory>
+#include <numbers>
+#include <optional>
+#include <ostream>
 
 namespace robopack::cli {
 
-// Placeholder until its issue lands; it refuses to run rather than pretend.
-void add_motion_command(CLI::App& app, Io& /*io*/) {
-  auto* cmd = app.add_subcommand("motion", "(not available yet)");
-  cmd->callback([] { throw Error("'motion' is not implemented yet"); });
+// robopack motion ORDER PLAN [--cell CELL] -o TRAJ: the robot's motion for every packed item.
+void add_motion_command(CLI::App& app, Io& io) {
+  struct Args {
+    std::string order, plan, cell, output, reach_cache;
+    motion::MotionOptions options;
+    bool no_reach = false, validate = false, quiet = false;
+  };
+  auto args = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand("motion", "Plan the robot's motion (iiwa + suction) for every packed item of a plan");
+  cmd->add_option("ORDER", args->order, "Order file (JSON)")->required();
+  cmd->add_option("PLAN", args->plan, "Plan file (JSON)")->required();
+  cmd->add_option("-o,--output", args->output, "Trajectory file to write (JSON)")->required();
+  cmd->add_option("--cell", args->cell, "Cell file (JSON); default: the bundled data/cells/default.json");
+  cmd->add_option("--seed", args->options.seed, "Seed of the planners' samplers")->capture_default_str();
+  cmd->add_option("--planning-time", args->options.planning_time, "Budget of one RRT-Connect query [s]")
+      ->capture_default_str();
+  cmd->add_option("--theta-steps", args->options.theta_steps, "Cup rotations tried per item")->capture_default_str();
+  cmd->add_option("--margin", args->options.collision.link_margin, "Safety margin of the arm's links [m]")
+      ->capture_default_str();
+  cmd->add_option("--reach-cache", args->reach_cache,
+                  "Reachability map cache file; default: robopack-reachability.bin in the temporary folder");
+  cmd->add_flag("--no-reachability", args->no_reach, "Do not use the reachability map");
+  cmd->add_flag("--validate", args->validate, "Re-validate every trajectory densely (5 mm / 0.005 rad steps)");
+  cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
+  cmd->callback([args, &io] {
+    const Order order = io::read_order_file(args->order);
+    const Plan plan = io::read_plan_file(args->plan, order);
+    const std::filesystem::path cell_path = args->cell.empty() ? io::default_cell_path() : std::filesystem::path(args->cell);
+    const motion::RobotCell cell = motion::load_robot_cell(io::read_cell_file(cell_path));
+    std::optional<motion::ReachabilityMap> reach;
+    if (!args->no_reach) {
+      const std::filesystem::path cache = args->reach_cache.empty()
+                                              ? std::filesystem::temp_directory_path() / "robopack-reachability.bin"
+                                              : std::filesystem::path(args->reach_cache);
+      bool cached = false;
+      reach = motion::ReachabilityMap::load_or_compute(
+          cell, motion::default_reachability_grid(cell.cell, order.container.size), cache, &cached);
+      if (!args->quiet) io.err << "reachability map: " << (cached ? "read from " : "computed and cached in ") << cache << "\n";
+    }
+    const auto progress = [&](const motion::ItemMotion& m) {
+      if (args->quiet) return;
+      io.err << "  " << std::left << std::setw(20) << m.item_id << std::setw(22) << motion::to_string(m.status);
+      if (m.status == motion::MotionStatus::Success) {
+        io.err << "θz " << std::lround(m.theta_z * 180 / std::numbers::pi) << "°, " << std::fixed
+               << std::setprecision(1) << m.trajectory.back().t << " s of motion";
+      } else {
+        io.err << m.message;
+      }
+      io.err << " (" << std::fixed << std::setprecision(1) << 1000 * m.planning_time_s << " ms)\n"
+             << std::defaultfloat;
+    };
+    const motion::MotionResult result =
+        motion::plan_motions(cell, order, plan, args->options, reach ? &*reach : nullptr, progress);
+    io::write_text_file(args->output, io::motion_to_json(order, cell, result).dump(1) + "\n");
+    io.out << "motion: " << result.succeeded << " of " << result.attempted << " packed items with valid motions in "
+           << result.time_s << " s; wrote " << args->output << "\n";
+    if (args->validate) {
+      const std::string problems = motion::validate_motions(cell, order, plan, result, args->options);
+      io.out << "validation: " << (problems.empty() ? "every trajectory is collision-free and within limits" : problems)
+             << "\n";
+      if (!problems.empty()) throw Error("validation failed: " + problems);
+    }
+  });
 }
 
 }  // namespace robopack::cli

@@ -52,6 +52,9 @@ void CollisionOptions::validate() const {
   if (!(held_item_shrink >= 0 && held_item_shrink < 0.01)) {
     throw Error("collision.held_item_shrink: must be in [0, 0.01), got " + std::to_string(held_item_shrink));
   }
+  if (!(held_item_margin >= 0)) {
+    throw Error("collision.held_item_margin: must be >= 0, got " + std::to_string(held_item_margin));
+  }
   if (self_collision_skip < 1) {
     throw Error("collision.self_collision_skip: must be >= 1, got " + std::to_string(self_collision_skip));
   }
@@ -168,13 +171,14 @@ void CollisionWorld::add_container(const Vec3& s, double t) {
   box("container wall y+", {s.x() / 2, s.y() + t / 2, s.z() / 2}, {s.x(), t, s.z()});
 }
 
-void CollisionWorld::set_held_item(const std::optional<HeldItem>& item) {
+void CollisionWorld::set_held_item(const std::optional<HeldItem>& item, bool free_space) {
   if (impl_->held) {
     impl_->robot_manager.unregisterObject(impl_->held->object.get());
     impl_->held.reset();
   }
   if (item) {
-    const Vec3 size = item->size - Vec3::Constant(2 * impl_->options.held_item_shrink);
+    const double pad = free_space ? impl_->options.held_item_margin : -impl_->options.held_item_shrink;
+    const Vec3 size = item->size + Vec3::Constant(2 * pad);
     if (!(size.minCoeff() > 0)) throw Error("held item '" + item->name + "': size must be > 0");
     RobotObject r;
     r.link = impl_->held_link;

@@ -273,6 +273,14 @@ std::vector<double> symmetry_turns(const Vec3& size) {
   return {0.0, kPi};
 }
 
+// The map's θ step nearest the tool yaw `yaw`.
+int reach_step(const ReachabilityMap& map, double yaw) {
+  const int n = map.grid().theta_steps;
+  double t = std::fmod(yaw, 2 * kPi);
+  if (t < 0) t += 2 * kPi;
+  return static_cast<int>(std::lround(t / (2 * kPi / n))) % n;
+}
+
 int failure_rank(MotionStatus s) {
   switch (s) {
     case MotionStatus::NoIk: return 1;
@@ -305,6 +313,7 @@ void MotionOptions::validate() const {
   if (!(clearance >= 0)) throw Error("motion.clearance: must be >= 0, got " + std::to_string(clearance));
   positive(lift_height, "lift_height");
   positive(planning_time, "planning_time");
+  positive(item_time_limit, "item_time_limit");
   positive(motion_resolution, "motion_resolution");
   positive(cartesian_step, "cartesian_step");
   positive(max_joint_jump, "max_joint_jump");
@@ -343,11 +352,13 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
   double placed_top = -1e9;
   VecX q_current = cell.cell.home;
 
-  // Items in the plan's sequence, then any packed item the sequence misses.
+  // Items in the plan's sequence, then any item the sequence misses (packed ones first).
   std::vector<int> sequence = plan.sequence;
-  for (int i = 0; i < static_cast<int>(order.items.size()); ++i) {
-    if (plan.placements[i].packed && std::find(sequence.begin(), sequence.end(), i) == sequence.end()) {
-      sequence.push_back(i);
+  for (const bool packed : {true, false}) {
+    for (int i = 0; i < static_cast<int>(order.items.size()); ++i) {
+      if (plan.placements[i].packed == packed && std::find(sequence.begin(), sequence.end(), i) == sequence.end()) {
+        sequence.push_back(i);
+      }
     }
   }
   for (const int i : sequence) {
@@ -376,19 +387,27 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
     const Vec3 p_prepick = p_pick + Vec3(0, 0, options.lift_height);
     const Pose X_world_item_pick = cell.cell.X_world_pick * Eigen::Translation3d(Vec3(0, 0, h / 2));
 
-    // Reachability: reject before planning.
-    std::uint32_t place_bits = ~0U, pick_bits = ~0U;
-    if (reach) {
+    // Reachability: the map rejects quickly; an exact IK check over every rotation confirms
+    // (the map samples cell centres, so it may miss a reachable point near its border).
+    std::uint32_t place_bits = ~0U;
+    if (reach && reach->covers(p_place) && reach->covers(p_preplace)) {
       place_bits = reach->query(p_place) & reach->query(p_preplace);
-      pick_bits = reach->query(p_pick) & reach->query(p_prepick);
-      if (place_bits == 0 || pick_bits == 0) {
-        m.status = MotionStatus::Unreachable;
-        m.message = std::string("the reachability map rejects the ") + (place_bits == 0 ? "place" : "pick") +
-                    " poses for every cup rotation";
-        m.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_item).count();
-        result.items.push_back(m);
-        if (progress) progress(m);
-        continue;
+      if (place_bits == 0) {
+        bool any = false;
+        VecX q_probe(7);
+        for (int k = 0; k < options.theta_steps && !any; ++k) {
+          const double yaw = yaw_container + 2 * kPi * k / options.theta_steps;
+          any = ik_world(cell, top_down(p_place, yaw), cell.cell.home, q_probe) &&
+                ik_world(cell, top_down(p_preplace, yaw), cell.cell.home, q_probe);
+        }
+        if (!any) {
+          m.status = MotionStatus::Unreachable;
+          m.message = "the reachability map and IK reject the place and pre-place poses for every cup rotation";
+          m.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_item).count();
+          result.items.push_back(m);
+          if (progress) progress(m);
+          continue;
+        }
       }
     }
 
@@ -397,7 +416,7 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
     for (int pass = 0; pass < 2; ++pass) {
       for (int k = 0; k < options.theta_steps; ++k) {
         const double theta = 2 * kPi * k / options.theta_steps;
-        const bool ok = !reach || reach->reachable(p_place, yaw_container + theta);
+        const bool ok = place_bits == ~0U || ((place_bits >> (reach ? reach_step(*reach, yaw_container + theta) : 0)) & 1U);
         if (ok == (pass == 0)) thetas.push_back(theta);
       }
     }
@@ -413,13 +432,18 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
     bool done = false;
     for (const double theta : thetas) {
       if (done) break;
+      if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t_item).count() > options.item_time_limit) {
+        fail(MotionStatus::PlanningTimeout, "item time limit spent after " + std::to_string(m.theta_tried) +
+                                                " cup rotations; last: " + m.message);
+        break;
+      }
       ++m.theta_tried;
       const std::string tag = "θz " + std::to_string(static_cast<int>(std::lround(theta * 180 / kPi))) + "°";
       const Pose X_place = top_down(p_place, yaw_container + theta);
       const Pose X_preplace = top_down(p_preplace, yaw_container + theta);
       VecX q_preplace(7);
       if (!ik_world(cell, X_preplace, cell.cell.home, q_preplace)) {
-        fail(MotionStatus::NoIk, tag + ": no IK at the pre-place pose");
+        fail(MotionStatus::NoIk, tag + ": no IK at the pre-place pose " + format_q(p_preplace));
         continue;
       }
       for (const double turn : symmetry_turns(size)) {
@@ -459,7 +483,8 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
           fail(MotionStatus::CollisionInDescent, tag + ": straight move at the pick: " + why);
           continue;
         }
-        // Transfer with the item.
+        // Transfer with the item (grown by its margin: it moves through free space).
+        world.set_held_item(held, true);
         MotionChecker checker{&world, world.travel_bound(size.norm() + 0.1), options.motion_resolution, 0.05};
         std::vector<VecX> transfer;
         const std::uint64_t s1 = item_gen();

@@ -56,10 +56,9 @@ ReachabilityGrid default_reachability_grid(const Cell& cell, const Vec3& s) {
     }
   };
   grow(cell.X_world_container, Vec3::Zero(), Vec3(s.x(), s.y(), s.z() + 0.4));
-  grow(cell.X_world_pick, Vec3(-0.15, -0.15, 0.0), Vec3(0.15, 0.15, 0.5));
   ReachabilityGrid g;
-  g.min = lo - Vec3::Constant(0.05);
-  g.max = hi + Vec3::Constant(0.05);
+  g.min = lo - Vec3::Constant(0.02);
+  g.max = hi + Vec3::Constant(0.02);
   return g;
 }
 
@@ -102,6 +101,11 @@ std::uint32_t ReachabilityMap::query(const Vec3& p) const {
   const int ix = static_cast<int>(f.x()), iy = static_cast<int>(f.y()), iz = static_cast<int>(f.z());
   if (ix >= nx_ || iy >= ny_ || iz >= nz_) return 0;
   return bits_[(static_cast<std::size_t>(iz) * ny_ + iy) * nx_ + ix];
+}
+
+bool ReachabilityMap::covers(const Vec3& p) const {
+  const Vec3 f = (p - grid_.min) / grid_.resolution;
+  return f.minCoeff() >= 0 && f.x() < nx_ && f.y() < ny_ && f.z() < nz_;
 }
 
 bool ReachabilityMap::reachable(const Vec3& p, double theta) const {

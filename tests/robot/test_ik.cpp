@@ -36,7 +36,7 @@ TEST(SrsIk, StructureOfTheIiwa) {
   EXPECT_NEAR(kin.d_se, 0.42, 1e-12);
   EXPECT_NEAR(kin.d_ew, 0.40, 1e-12);
   EXPECT_NEAR(kin.d_w7, 0.081, 1e-12);
-  EXPECT_NEAR(kin.X_7_tip.translation().z(), 0.045 + 0.33, 1e-12);
+  EXPECT_NEAR(kin.X_7_tip.translation().z(), 0.045 + 0.39, 1e-12);
   EXPECT_EQ(kin.sign[3], -1.0);
   EXPECT_EQ(kin.sign[1], 1.0);
   // A 1-joint tool is not an S-R-S arm.

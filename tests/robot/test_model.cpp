@@ -71,7 +71,7 @@ TEST(Kinematics, ToolAddsItsLengthAndShapes) {
   EXPECT_EQ(m.nq(), 7);
   EXPECT_EQ(m.links.back().shapes.size(), arm.links.back().shapes.size() + 4);
   Data d = make_data(m);
-  EXPECT_TRUE(forward_kinematics(m, d, VecX::Zero(7)).translation().isApprox(Vec3(0, 0, 1.636), 1e-12));
+  EXPECT_TRUE(forward_kinematics(m, d, VecX::Zero(7)).translation().isApprox(Vec3(0, 0, 1.696), 1e-12));
   EXPECT_THROW(attach_tool(arm, t, VecX::Zero(2)), Error);
 }
 

@@ -23,6 +23,7 @@ struct CollisionOptions {
   double tool_margin = 0.005;       ///< Growth of the tool's shapes [m].
   double held_item_shrink = 0.001;  ///< The held item is checked this much smaller per side [m], so
                                     ///< that touching neighbours (plans put items face to face) do not count.
+  double held_item_margin = 0.01;   ///< Growth of the held item on free-space moves (set_held_item(.., true)) [m].
   int self_collision_skip = 2;      ///< Link pairs at most this far apart along the chain are not checked.
 
   /// Throws robopack::Error naming the bad field.
@@ -55,8 +56,9 @@ class CollisionWorld {
   /// height) at the cell's container pose.
   void add_container(const Vec3& inner_size, double wall_thickness);
 
-  /// Attach an item to the tool, or detach it (nullopt).
-  void set_held_item(const std::optional<HeldItem>& item);
+  /// Attach an item to the tool, or detach it (nullopt). The item is checked shrunk by
+  /// held_item_shrink, or, with `free_space` (moves far from other items), grown by held_item_margin.
+  void set_held_item(const std::optional<HeldItem>& item, bool free_space = false);
 
   /// Whether configuration q collides (with the world or itself). When `what` is given and
   /// there is a collision, it receives "<object> vs <object>".

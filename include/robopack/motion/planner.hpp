@@ -41,6 +41,7 @@ struct MotionOptions {
   double lift_height = 0.10;           ///< Pre-pick: tool this far above the pick [m].
   int theta_steps = 8;                 ///< Cup rotations tried, k 2π / theta_steps.
   double planning_time = 0.5;          ///< Budget of one RRT-Connect query [s].
+  double item_time_limit = 3.0;        ///< No further cup rotation is tried after this long on one item [s].
   double motion_resolution = 0.01;     ///< Planner checks: no robot point moves more than this between checks [m].
   double cartesian_step = 0.005;       ///< Straight moves: tool step between IK solutions [m].
   double max_joint_jump = 0.1;         ///< Straight moves: largest joint change between steps [rad].

@@ -33,7 +33,7 @@ struct ReachabilityGrid {
 };
 
 /// The default grid for a cell and container: the container's inside up to 0.4 m above its
-/// rim plus the pick station's surroundings, grown by 5 cm.
+/// rim, grown by 2 cm (the place and pre-place poses; the pick is checked by IK).
 ReachabilityGrid default_reachability_grid(const Cell& cell, const Vec3& container_size);
 
 /// The map.
@@ -49,6 +49,8 @@ class ReachabilityMap {
 
   /// Bitmask of the reachable θz steps at world point p; 0 outside the grid.
   std::uint32_t query(const Vec3& p_world) const;
+  /// Whether p lies inside the grid.
+  bool covers(const Vec3& p_world) const;
   /// Whether the step nearest θz [rad] is reachable at p.
   bool reachable(const Vec3& p_world, double theta_z) const;
   /// The grid.

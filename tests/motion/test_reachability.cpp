@@ -1,0 +1,55 @@
+#include "fixtures.hpp"
+
+#include "robopack/core/error.hpp"
+#include "robopack/motion/reachability.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace robopack::motion {
+namespace {
+
+using testing::default_cell;
+
+ReachabilityGrid small_grid() {
+  ReachabilityGrid g;
+  g.min = Vec3(0.3, -0.2, -0.2);
+  g.max = Vec3(1.5, 0.2, 0.2);
+  g.resolution = 0.1;
+  g.theta_steps = 4;
+  return g;
+}
+
+TEST(Reachability, NearIsReachableFarIsNot) {
+  const ReachabilityMap m = ReachabilityMap::compute(default_cell(), small_grid());
+  // Above the container's middle: every rotation reachable; 1.4 m away: none (reach ~1.2 m with the tool).
+  EXPECT_EQ(m.query({0.55, 0.0, 0.0}), 0xFU);
+  EXPECT_TRUE(m.reachable({0.55, 0.0, 0.0}, 0.0));
+  EXPECT_EQ(m.query({1.45, 0.0, 0.0}), 0U);
+  EXPECT_EQ(m.query({5.0, 0.0, 0.0}), 0U);  // outside the grid
+  EXPECT_GT(m.reachable_fraction(), 0.2);
+  EXPECT_LT(m.reachable_fraction(), 0.9);
+}
+
+TEST(Reachability, CachedOnDisk) {
+  const auto path = std::filesystem::temp_directory_path() / "robopack-test-reach.bin";
+  std::filesystem::remove(path);
+  bool cached = true;
+  const ReachabilityMap a = ReachabilityMap::load_or_compute(default_cell(), small_grid(), path, &cached);
+  EXPECT_FALSE(cached);
+  const ReachabilityMap b = ReachabilityMap::load_or_compute(default_cell(), small_grid(), path, &cached);
+  EXPECT_TRUE(cached);
+  for (double x = 0.3; x < 1.5; x += 0.05) EXPECT_EQ(a.query({x, 0.01, 0.01}), b.query({x, 0.01, 0.01}));
+  // A different grid does not reuse the file.
+  ReachabilityGrid g = small_grid();
+  g.theta_steps = 2;
+  ReachabilityMap::load_or_compute(default_cell(), g, path, &cached);
+  EXPECT_FALSE(cached);
+  std::filesystem::remove(path);
+  g.resolution = 0;
+  EXPECT_THROW(ReachabilityMap::compute(default_cell(), g), Error);
+}
+
+}  // namespace
+}  // namespace robopack::motion
