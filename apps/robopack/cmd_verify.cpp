@@ -1,13 +1,168 @@
 #include "commands.hpp"
 
 #include "robopack/core/error.hpp"
+#include "robopack/io/order_json.hpp"
+#include "robopack/io/plan_json.hpp"
+#include "robopack/sim/verify.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <ostream>
+#include <string>
 
 namespace robopack::cli {
 
-// Placeholder until its issue lands; it refuses to run rather than pretend.
-void add_verify_command(CLI::App& app, Io& /*io*/) {
-  auto* cmd = app.add_subcommand("verify", "(not available yet)");
-  cmd->callback([] { throw Error("'verify' is not implemented yet"); });
+namespace {
+
+nlohmann::json vec(const Vec3& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+
+nlohmann::json result_to_json(const sim::VerifyResult& r, const sim::VerifyOptions& o,
+                              const std::vector<std::string>& pictures) {
+  nlohmann::json items = nlohmann::json::array();
+  for (const sim::ItemCheck& c : r.items) {
+    items.push_back({{"id", c.id},
+                     {"index", c.order_index},
+                     {"planned_position_m", vec(c.planned_position)},
+                     {"final_position_m", vec(c.final_position)},
+                     {"position_error_m", c.position_error},
+                     {"orientation_error_rad", c.orientation_error},
+                     {"tilt_rad", c.tilt},
+                     {"settled_position_error_m", c.settled_position_error},
+                     {"settled_orientation_error_rad", c.settled_orientation_error},
+                     {"final_speed_m_s", c.final_speed},
+                     {"final_angular_speed_rad_s", c.final_angular_speed},
+                     {"at_rest", c.at_rest},
+                     {"toppled", c.toppled},
+                     {"settled_within_tolerance", c.settled_within_tolerance},
+                     {"within_tolerance", c.within_tolerance}});
+  }
+  nlohmann::json transport = nlohmann::json::array();
+  for (const sim::TransportPhase& p : o.transport)
+    transport.push_back({{"acceleration_m_s2", {p.acceleration.x(), p.acceleration.y()}}, {"duration_s", p.duration}});
+  return {{"items_checked", r.items_checked},
+          {"items_within_tolerance", r.items_within_tolerance},
+          {"items_settled_within_tolerance", r.items_settled_within_tolerance},
+          {"share_within_tolerance",
+           r.items_checked > 0 ? static_cast<double>(r.items_within_tolerance) / r.items_checked : 1.0},
+          {"max_displacement_m", r.max_displacement},
+          {"max_tilt_rad", r.max_tilt},
+          {"toppled_items", r.toppled_items},
+          {"items_not_at_rest", r.items_not_at_rest},
+          {"stable", r.stable},
+          {"simulation_ok", r.simulation_ok},
+          {"message", r.message},
+          {"simulated_time_s", r.simulated_time},
+          {"steps", r.steps},
+          {"wall_time_s", r.wall_time},
+          {"options",
+           {{"timestep_s", o.timestep},
+            {"friction", o.friction},
+            {"release_gap_m", o.release_gap},
+            {"transport", transport},
+            {"position_tolerance_m", o.position_tolerance},
+            {"orientation_tolerance_rad", o.orientation_tolerance},
+            {"topple_tilt_rad", o.topple_tilt},
+            {"stable_displacement_m", o.stable_displacement}}},
+          {"pictures", pictures},
+          {"items", items}};
+}
+
+std::string fixed(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+}  // namespace
+
+// robopack verify ORDER PLAN [--json] [--render DIR]: the physics check in MuJoCo
+// (docs/physics.md).
+void add_verify_command(CLI::App& app, Io& io) {
+  struct Args {
+    std::string order, plan, render_dir, mjcf;
+    bool json = false, render_steps = false, quiet = false, no_transport = false;
+    double acceleration = 3.0;
+    int width = 800, height = 600;
+    sim::VerifyOptions options;
+  };
+  auto args = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand("verify", "Check a plan in physics simulation (MuJoCo): place, settle, transport");
+  cmd->add_option("ORDER", args->order, "Order file (JSON)")->required();
+  cmd->add_option("PLAN", args->plan, "Plan file (JSON)")->required();
+  cmd->add_flag("--json", args->json, "Print the result as JSON");
+  cmd->add_option("--render", args->render_dir, "Write PNG pictures of the final state to this folder");
+  cmd->add_flag("--render-steps", args->render_steps, "With --render: also one picture per packing step");
+  cmd->add_option("--width", args->width, "Picture width [px]")->capture_default_str();
+  cmd->add_option("--height", args->height, "Picture height [px]")->capture_default_str();
+  cmd->add_option("--mjcf", args->mjcf, "Also write the MuJoCo model (MJCF) to this file");
+  cmd->add_option("--friction", args->options.friction, "Friction coefficient")->capture_default_str();
+  cmd->add_option("--timestep", args->options.timestep, "Simulation time step [s]")->capture_default_str();
+  cmd->add_option("--release-gap", args->options.release_gap, "Release height above the planned pose [m]")
+      ->capture_default_str();
+  cmd->add_option("--acceleration", args->acceleration,
+                  "Transport acceleration [m/s^2]: +a then -a along x, then along y, 0.3 s each")
+      ->capture_default_str();
+  cmd->add_flag("--no-transport", args->no_transport, "Only place and settle, no transport");
+  cmd->add_option("--tolerance", args->options.position_tolerance, "Position tolerance [m]")->capture_default_str();
+  cmd->add_option("--angle-tolerance", args->options.orientation_tolerance, "Orientation tolerance [rad]")
+      ->capture_default_str();
+  cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
+  cmd->callback([args, &io] {
+    const Order order = io::read_order_file(args->order);
+    const Plan plan = io::read_plan_file(args->plan, order);
+    sim::VerifyOptions options = args->options;
+    options.transport.clear();
+    if (!args->no_transport) {
+      const double a = args->acceleration;
+      if (!(a >= 0.0)) throw Error("--acceleration: " + std::to_string(a) + " m/s^2, must be >= 0");
+      if (a > 0.0)
+        options.transport = {{Vec2(a, 0.0), 0.3}, {Vec2(-a, 0.0), 0.3}, {Vec2(0.0, a), 0.3}, {Vec2(0.0, -a), 0.3}};
+    }
+    if (!args->render_dir.empty()) {
+      options.render.final_views = true;
+      options.render.per_step = args->render_steps;
+    } else if (args->render_steps) {
+      throw Error("--render-steps needs --render DIR");
+    }
+    options.render.width = args->width;
+    options.render.height = args->height;
+    options.validate();
+    if (!args->mjcf.empty()) io::write_text_file(args->mjcf, sim::build_scene(order, plan, options).mjcf);
+
+    std::vector<sim::Image> images;
+    const auto progress = [&io, quiet = args->quiet](std::string_view stage, int done, int total) {
+      if (!quiet) io.err << "verify: " << stage << " " << done << "/" << total << "\n";
+    };
+    const sim::VerifyResult r = sim::verify(order, plan, options, &images, progress);
+
+    std::vector<std::string> pictures;
+    if (!args->render_dir.empty()) {
+      std::filesystem::create_directories(args->render_dir);
+      for (const sim::Image& im : images) {
+        const std::string path = (std::filesystem::path(args->render_dir) / (im.name + ".png")).string();
+        sim::write_png(path, im);
+        pictures.push_back(path);
+      }
+    }
+    if (args->json) {
+      io.out << result_to_json(r, options, pictures).dump(2) << "\n";
+      return;
+    }
+    io.out << "item                     pos.err[mm] angle[deg] tilt[deg] rest  ok\n";
+    for (const sim::ItemCheck& c : r.items) {
+      std::string id = c.id.substr(0, 24);
+      id.resize(24, ' ');
+      io.out << id << " " << fixed(1000.0 * c.position_error, 1) << "\t" << fixed(c.orientation_error * 57.29578, 2)
+             << "\t" << fixed(c.tilt * 57.29578, 2) << "\t" << (c.at_rest ? "yes" : "NO") << "\t"
+             << (c.toppled ? "TOPPLED" : c.within_tolerance ? "yes" : "no") << "\n";
+    }
+    io.out << r.message << " (simulated " << fixed(r.simulated_time, 2) << " s in " << r.steps << " steps, "
+           << fixed(r.wall_time, 2) << " s wall)\n";
+    for (const std::string& p : pictures) io.out << "wrote " << p << "\n";
+  });
 }
 
 }  // namespace robopack::cli

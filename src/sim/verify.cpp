@@ -66,15 +66,17 @@ class Run {
     model_->geom_conaffinity[s.geom] = 1;
   }
 
-  /// One step with the container at (position, velocity) in the plane.
-  void step(const Vec2& position, const Vec2& velocity) {
+  /// One step, the container driven along the reference (position, velocity,
+  /// acceleration) in the plane: its joints get the force of the reference acceleration
+  /// plus a stiff PD correction (the items' reaction on the heavy container is small).
+  void step(const Vec2& position, const Vec2& velocity, const Vec2& acceleration) {
     mjData* d = data_.get();
     for (std::size_t k = static_cast<std::size_t>(released_); k < slots_.size(); ++k)
       set_pose(slots_[k], scene_.items[k].park_position);
-    d->qpos[cx_] = position.x();
-    d->qpos[cy_] = position.y();
-    d->qvel[vx_] = velocity.x();
-    d->qvel[vy_] = velocity.y();
+    const double mass = options_.container_mass;
+    const double kp = 2500.0, kv = 100.0;  // [1/s^2], [1/s]: critically damped, 0.02 s
+    d->qfrc_applied[vx_] = mass * (acceleration.x() + kp * (position.x() - d->qpos[cx_]) + kv * (velocity.x() - d->qvel[vx_]));
+    d->qfrc_applied[vy_] = mass * (acceleration.y() + kp * (position.y() - d->qpos[cy_]) + kv * (velocity.y() - d->qvel[vy_]));
     mj_step(model_.get(), d);
     ++steps_;
   }
@@ -189,7 +191,7 @@ VerifyResult verify(const Order& order, const Plan& plan, const VerifyOptions& o
   for (int k = 0; k < n; ++k) {
     run.release_next();
     for (int s = 0; s < max_steps; ++s) {
-      run.step(rest, rest);
+      run.step(rest, rest, rest);
       if (s + 1 >= min_steps && run.released_at_rest()) break;
     }
     report("place", k + 1, n);
@@ -219,14 +221,19 @@ VerifyResult verify(const Order& order, const Plan& plan, const VerifyOptions& o
     // The same velocity change as asked, over a whole number of steps.
     const Vec2 a = phase.acceleration * (phase.duration / (steps * dt));
     for (int s = 0; s < steps; ++s) {
+      run.step(x, v, a);  // the reference at the start of the step
+      x += v * dt + 0.5 * a * dt * dt;
       v += a * dt;
-      x += v * dt;
-      run.step(x, v);
     }
     report("transport", p + 1, phases);
   }
   v = Vec2::Zero();
-  for (int s = 0; s < steps_for(options.final_settle_time, dt); ++s) run.step(x, v);
+  // Settle: at least final_settle_time, then until at rest, at most settle_max_time more.
+  const int final_steps = steps_for(options.final_settle_time, dt);
+  for (int s = 0; s < final_steps + max_steps; ++s) {
+    run.step(x, v, rest);
+    if (s + 1 >= final_steps && run.released_at_rest()) break;
+  }
   mj_forward(run.model(), run.data());
 
   // 3. Compare with the plan.

@@ -50,7 +50,7 @@ struct VerifyOptions {
 
   // --- transport
   std::vector<TransportPhase> transport = default_transport();  ///< Acceleration profile; may be empty.
-  double final_settle_time = 0.5;  ///< Time simulated after the transport [s], >= 0.
+  double final_settle_time = 0.5;  ///< Time simulated after the transport [s], >= 0; then up to settle_max_time more until all items are at rest.
 
   // --- verdict
   double position_tolerance = 0.005;       ///< "Within tolerance": position error at most this [m], > 0.
