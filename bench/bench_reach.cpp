@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <filesystem>
 #include <random>
@@ -72,15 +73,22 @@ void paper_motion_report() {
   po.time_limit_s = 0;
   po.max_generations = 8;
   const Plan plan = arrange::plan_robopack(order, po);
+  const std::clock_t c0 = std::clock();
   const motion::MotionResult r = motion::plan_motions(cell(), order, plan, {}, &map());
+  const double cpu_s = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+  for (const auto& m : r.items) {
+    if (m.status != motion::MotionStatus::Success) {
+      std::printf("  %s: %s: %s\n", m.item_id.c_str(), std::string(motion::to_string(m.status)).c_str(), m.message.c_str());
+    }
+  }
   std::vector<double> t;
   for (const auto& m : r.items) t.push_back(1000 * m.planning_time_s);
   std::sort(t.begin(), t.end());
   const double median = t.empty() ? 0 : (t.size() % 2 ? t[t.size() / 2] : 0.5 * (t[t.size() / 2 - 1] + t[t.size() / 2]));
   const std::string problems = motion::validate_motions(cell(), order, plan, r);
   std::printf("paper order motion: %d of %d items with valid motions; per item median %.1f ms, max %.1f ms; "
-              "whole order %.3f s; %ld collision checks; dense re-validation: %s\n",
-              r.succeeded, r.attempted, median, t.empty() ? 0 : t.back(), r.time_s, r.collision_checks,
+              "whole order %.3f s wall, %.3f s CPU; %ld collision checks; dense re-validation: %s\n",
+              r.succeeded, r.attempted, median, t.empty() ? 0 : t.back(), r.time_s, cpu_s, r.collision_checks,
               problems.empty() ? "all valid" : problems.c_str());
 }
 

@@ -17,9 +17,9 @@
   <link name="cup_link">
     <inertial><origin xyz="0 0 0.15"/><mass value="0.25"/><inertia ixx="0.0012" ixy="0" ixz="0" iyy="0.0012" iyz="0" izz="0.00003"/></inertial>
     <!-- tube -->
-    <collision name="tube"><origin xyz="0 0 0.15"/><geometry><cylinder radius="0.012" length="0.30"/></geometry></collision>
+    <collision name="tube"><origin xyz="0 0 0.15"/><geometry><cylinder radius="0.010" length="0.30"/></geometry></collision>
     <!-- suction cup -->
-    <collision name="cup"><origin xyz="0 0 0.315"/><geometry><cylinder radius="0.016" length="0.03"/></geometry></collision>
+    <collision name="cup"><origin xyz="0 0 0.315"/><geometry><cylinder radius="0.012" length="0.03"/></geometry></collision>
   </link>
   <link name="tcp"/>
   <joint name="cup_joint" type="revolute">
