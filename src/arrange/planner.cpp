@@ -81,6 +81,8 @@ struct Problem {
   std::vector<std::uint8_t> rule_active;   // Some item matches the subject and some the object.
   std::vector<std::uint8_t> closed_top;    // A rule forbids items on top of / under it (or around):
                                            // its floor area is scarce, keep its footprint small.
+  std::vector<int> klass;                  // Placement class: 0 not graspable from above, 1 needs
+                                           // the floor (nothing may be under it), 2 the rest.
   double half_diag = 1;
 };
 
@@ -137,6 +139,19 @@ Problem make_problem(const Order& order, const PlannerOptions& opt) {
     if (!p.rule_active[r]) continue;
     for (int i = 0; i < p.n; ++i)
       if (p.subj[static_cast<std::size_t>(r) * p.n + i]) p.closed_top[i] = 1;
+  }
+  p.klass.assign(p.n, 2);
+  for (int i = 0; i < p.n; ++i) {
+    if (!order.items[i].graspable_from_top) {
+      p.klass[i] = 0;
+      continue;
+    }
+    for (int r = 0; r < p.nrules; ++r) {
+      const Relation rel = order.rules[r].relation;
+      if (p.rule_active[r] && (rel == Relation::Below || rel == Relation::Under) &&
+          p.subj[static_cast<std::size_t>(r) * p.n + i])
+        p.klass[i] = 1;
+    }
   }
   return p;
 }
@@ -379,7 +394,7 @@ void try_position(const Problem& p, State& st, int k, int s, double x, double y,
     furthest = Fail::HardRule;
     return;
   }
-  score += kPenaltyWeight * pen + 2.0 * (1.0 - support / (w * d));
+  score += kPenaltyWeight * pen + 6.0 * (1.0 - support / (w * d));
   if (score >= best.score) return;
   best.score = score;
   best.box = b;
@@ -433,12 +448,12 @@ Cost decode(const Problem& p, State& st, const std::vector<double>& keys) {
   const Order& order = *p.order;
   st.reset(p);
   // Placement order: items not graspable from above first (the paper packs them early),
-  // then by key.
+  // then the items nothing may be under (they need the floor, and anything placed later over
+  // them lands above them), then by key.
   st.order.resize(n);
   std::iota(st.order.begin(), st.order.end(), 0);
   std::sort(st.order.begin(), st.order.end(), [&](int a, int b) {
-    const bool ga = order.items[a].graspable_from_top, gb = order.items[b].graspable_from_top;
-    if (ga != gb) return !ga;
+    if (p.klass[a] != p.klass[b]) return p.klass[a] < p.klass[b];
     if (keys[a] != keys[b]) return keys[a] < keys[b];
     return a < b;
   });
@@ -533,18 +548,27 @@ Cost decode(const Problem& p, State& st, const std::vector<double>& keys) {
       offset = std::hypot(g.x() + sh.x() - 0.5 * p.box.x(), g.y() + sh.y() - 0.5 * p.box.y());
     }
     c.secondary = g.z() / p.box.z() + offset / p.half_diag + 0.5 * fill / p.box.z() +
-                  5.0 * st.unsupported_area / (p.box.x() * p.box.y());
+                  20.0 * st.unsupported_area / (p.box.x() * p.box.y());
   }
   return c;
 }
 
 /// Random keys that sort the items like `order` (first gets the smallest key).
-std::vector<double> keys_from_order(const std::vector<int>& order, int n, std::mt19937_64& rng, double centre,
+/// Preferred shapes: the smallest footprint for items whose floor area is scarce, the
+/// flattest for the rest (shapes are sorted flattest first).
+std::vector<double> keys_from_order(const Problem& p, const std::vector<int>& order, double centre,
                                     double closed_top) {
-  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const int n = p.n;
   std::vector<double> keys(2 * static_cast<std::size_t>(n) + 2);
   for (int r = 0; r < n; ++r) keys[order[r]] = (r + 0.5) / n;
-  for (int i = 0; i < n; ++i) keys[n + i] = u(rng);
+  for (int i = 0; i < n; ++i) {
+    const auto& sh = p.shapes[i];
+    int best = 0;
+    if (p.closed_top[i])
+      for (int s = 1; s < static_cast<int>(sh.size()); ++s)
+        if (sh[s].size.x() * sh[s].size.y() < sh[best].size.x() * sh[best].size.y() - 1e-12) best = s;
+    keys[n + i] = (best + 0.5) / static_cast<double>(std::max<std::size_t>(1, sh.size()));
+  }
   keys[2 * n] = centre;
   keys[2 * n + 1] = closed_top;
   return keys;
@@ -613,8 +637,8 @@ Plan plan_robopack(const Order& order, const PlannerOptions& options) {
   std::vector<std::vector<double>> pop;
   for (const auto& o : seed_orders(order)) {
     if (static_cast<int>(pop.size()) >= P) break;
-    pop.push_back(keys_from_order(o, n, rng, 0.0, 0.3));
-    if (static_cast<int>(pop.size()) < P) pop.push_back(keys_from_order(o, n, rng, 0.3, 0.6));
+    pop.push_back(keys_from_order(p, o, 0.0, 0.3));
+    if (static_cast<int>(pop.size()) < P) pop.push_back(keys_from_order(p, o, 0.3, 0.6));
   }
   while (static_cast<int>(pop.size()) < P) {
     std::vector<double> k(nkeys);

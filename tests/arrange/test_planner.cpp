@@ -53,8 +53,7 @@ void expect_valid(const Order& order, const Plan& plan, double min_support, cons
 
 TEST(Planner, PaperOrderAllPackedWithoutViolations) {
   const Order order = paper_order();
-  PlannerOptions o;  // The defaults, on an iteration budget only.
-  o.seed = 2;
+  PlannerOptions o;  // The defaults (seed 1), on an iteration budget only.
   o.time_limit_s = 0;
   const Plan plan = plan_robopack(order, o);
   expect_valid(order, plan, o.min_support, "paper");

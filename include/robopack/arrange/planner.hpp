@@ -42,7 +42,7 @@ enum class PlannerGoal : std::uint8_t {
 
 struct PlannerOptions {
   std::uint64_t seed = 1;         ///< Random seed; same seed, same plan (see time_limit_s).
-  double time_limit_s = 0.1;      ///< Wall-time budget [s]; 0: none. The best plan so far is
+  double time_limit_s = 1.0;      ///< Wall-time cap [s]; 0: none. The best plan so far is
                                   ///< returned. Stopping on time breaks determinism: for a
                                   ///< reproducible plan set 0 and bound max_generations.
   int max_generations = 40;       ///< Iteration budget: BRKGA generations (>= 0).
