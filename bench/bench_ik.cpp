@@ -9,6 +9,7 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <random>
 #include <vector>
@@ -55,8 +56,10 @@ void report(const char* name, Solve&& solve) {
   VecX q(7);
   int solved = 0;
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
   std::vector<char> ok(f.poses.size());
   for (std::size_t i = 0; i < f.poses.size(); ++i) ok[i] = solve(f.poses[i], q) ? 1 : 0;
+  const std::clock_t c1 = std::clock();
   const auto t1 = std::chrono::steady_clock::now();
   // Verify separately so the timing holds only the solver.
   for (std::size_t i = 0; i < f.poses.size(); ++i) {
@@ -64,7 +67,8 @@ void report(const char* name, Solve&& solve) {
   }
   const double n = static_cast<double>(f.poses.size());
   const double mean_us = std::chrono::duration<double, std::micro>(t1 - t0).count() / n;
-  std::printf("%-24s %8.2f %% %10.2f us\n", name, 100.0 * solved / n, mean_us);
+  const double cpu_us = 1e6 * static_cast<double>(c1 - c0) / CLOCKS_PER_SEC / n;
+  std::printf("%-24s %8.2f %% %10.2f us %10.2f us\n", name, 100.0 * solved / n, mean_us, cpu_us);
 }
 
 void BM_SrsIk(benchmark::State& state) {
@@ -104,7 +108,7 @@ int main(int argc, char** argv) {
   const Fixture& f = fixture();
   std::printf("IK over %zu random reachable poses (iiwa14 + suction tool, seed 2026, solved from q = 0)\n",
               f.poses.size());
-  std::printf("%-24s %10s %13s\n", "solver", "solve rate", "mean time");
+  std::printf("%-24s %10s %13s %13s\n", "solver", "solve rate", "mean (wall)", "mean (CPU)");
   const VecX seed = VecX::Zero(7);
   report("analytical S-R-S (psi)", [&](const Pose& X, VecX& q) { return srs_ik(f.kin, X, seed, q); });
   DlsIkWorkspace ws = make_dls_workspace(f.model, 1);
