@@ -74,7 +74,14 @@ void paper_motion_report() {
   po.max_generations = 8;
   const Plan plan = arrange::plan_robopack(order, po);
   const std::clock_t c0 = std::clock();
-  const motion::MotionResult r = motion::plan_motions(cell(), order, plan, {}, &map());
+  std::clock_t last = c0;
+  std::vector<double> cpu_ms;  // per item, from the progress callback
+  const motion::MotionResult r = motion::plan_motions(cell(), order, plan, {}, &map(), [&](const motion::ItemMotion&) {
+    const std::clock_t now = std::clock();
+    cpu_ms.push_back(1000.0 * static_cast<double>(now - last) / CLOCKS_PER_SEC);
+    last = now;
+  });
+  std::sort(cpu_ms.begin(), cpu_ms.end());
   const double cpu_s = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   for (const auto& m : r.items) {
     if (m.status != motion::MotionStatus::Success) {
@@ -86,7 +93,11 @@ void paper_motion_report() {
   std::sort(t.begin(), t.end());
   const double median = t.empty() ? 0 : (t.size() % 2 ? t[t.size() / 2] : 0.5 * (t[t.size() / 2 - 1] + t[t.size() / 2]));
   const std::string problems = motion::validate_motions(cell(), order, plan, r);
-  std::printf("paper order motion: %d of %d items with valid motions; per item median %.1f ms, max %.1f ms; "
+  if (!cpu_ms.empty()) {
+    std::printf("paper order motion, CPU per item: median %.1f ms, max %.1f ms\n", cpu_ms[cpu_ms.size() / 2],
+                cpu_ms.back());
+  }
+  std::printf("paper order motion: %d of %d items with valid motions; per item median %.1f ms, max %.1f ms (wall); "
               "whole order %.3f s wall, %.3f s CPU; %ld collision checks; dense re-validation: %s\n",
               r.succeeded, r.attempted, median, t.empty() ? 0 : t.back(), r.time_s, cpu_s, r.collision_checks,
               problems.empty() ? "all valid" : problems.c_str());
