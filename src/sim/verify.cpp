@@ -147,7 +147,7 @@ class Run {
 std::vector<detail::View> views(const Scene& scene, const Vec3& container_origin, bool all) {
   const Vec3 s = scene.container_size;
   const Vec3 lookat = container_origin + Vec3(0.5 * s.x(), 0.5 * s.y(), 0.35 * s.z());
-  const double distance = 2.1 * s.norm();
+  const double distance = 1.45 * s.norm();
   std::vector<detail::View> v;
   v.push_back({"iso", 225.0 - 180.0, -40.0, distance, lookat});
   if (!all) return v;
