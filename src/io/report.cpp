@@ -52,11 +52,20 @@ std::string html_escape(std::string_view text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -75,11 +84,13 @@ nlohmann::json report_data(const Order& order, const Plan& plan, const arrange::
   j["metrics"] = j["plan"]["metrics"];
   if (options.trajectories) j["trajectories"] = *options.trajectories;
   if (options.verify) j["verify"] = *options.verify;
+  if (options.robot) j["robot"] = *options.robot;
   return j;
 }
 
 std::string report_html(const nlohmann::json& data, std::string_view viewer_js) {
-  if (viewer_js.empty()) throw Error("report_html: viewer_js is empty (no viewer script to inline)");
+  if (viewer_js.empty())
+    throw Error("report_html: viewer_js is empty (no viewer script to inline)");
   // '<' occurs in JSON only inside strings, where \u003c means the same: nothing in the
   // data can then close the script element. The script gets "</script" escaped as
   // "<\/script", which means the same inside the strings and regular expressions where
@@ -109,10 +120,12 @@ std::string_view embedded_viewer_js() { return {detail::kViewerJs, detail::kView
 
 nlohmann::json report_data_from_html(std::string_view html, const std::string& source) {
   const std::size_t open = html.find(kDataOpen);
-  if (open == std::string_view::npos) throw Error(source + ": no robopack-data script element in the page");
+  if (open == std::string_view::npos)
+    throw Error(source + ": no robopack-data script element in the page");
   const std::size_t begin = open + kDataOpen.size();
   const std::size_t end = html.find("</script>", begin);
-  if (end == std::string_view::npos) throw Error(source + ": the robopack-data element is not closed");
+  if (end == std::string_view::npos)
+    throw Error(source + ": the robopack-data element is not closed");
   return parse_json_text(std::string(html.substr(begin, end - begin)), source + ": robopack-data");
 }
 
@@ -120,8 +133,9 @@ void write_report(const std::filesystem::path& path, const Order& order, const P
                   const ReportOptions& options, std::string_view viewer_js) {
   const std::string_view js = viewer_js.empty() ? embedded_viewer_js() : viewer_js;
   if (js.empty())
-    throw Error("report: this robopack was built without the viewer (ROBOPACK_BUILD_VIEWER=OFF); "
-                "build it with Node.js and npm, or pass the viewer script (viewer/dist/viewer.js)");
+    throw Error(
+        "report: this robopack was built without the viewer (ROBOPACK_BUILD_VIEWER=OFF); "
+        "build it with Node.js and npm, or pass the viewer script (viewer/dist/viewer.js)");
   const arrange::Metrics metrics = arrange::evaluate(order, plan);
   write_text_file(path, report_html(report_data(order, plan, metrics, options), js));
 }

@@ -1,5 +1,5 @@
 # Module 'report': the self-contained HTML report (include/robopack/io/report.hpp,
-# src/io/report.cpp) with the viewer of viewer/ embedded at build time.
+# src/io/report.cpp; the arm: report_robot.hpp/.cpp) with the viewer of viewer/ embedded at build time.
 #
 # With ROBOPACK_BUILD_VIEWER (default ON when npm is found):
 #   1. `npm ci` in viewer/, only when viewer/node_modules is missing or older than the
@@ -64,7 +64,7 @@ add_custom_command(
 set_source_files_properties(${_bundle_cpp} PROPERTIES COMPILE_OPTIONS -Wno-overlength-strings)
 
 robopack_add_module(report
-  SOURCES ${PROJECT_SOURCE_DIR}/src/io/report.cpp ${_bundle_cpp}
-  DEPS robopack::core robopack::arrange robopack::io nlohmann_json::nlohmann_json)
+  SOURCES ${PROJECT_SOURCE_DIR}/src/io/report.cpp ${PROJECT_SOURCE_DIR}/src/io/report_robot.cpp ${_bundle_cpp}
+  DEPS robopack::core robopack::arrange robopack::io robopack::robot robopack::motion nlohmann_json::nlohmann_json)
 target_compile_definitions(robopack_report PUBLIC
   ROBOPACK_HAS_VIEWER=$<BOOL:${ROBOPACK_BUILD_VIEWER}>)

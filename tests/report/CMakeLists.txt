@@ -4,7 +4,7 @@
 file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(_src ${_tests})
   get_filename_component(_name ${_src} NAME_WE)
-  robopack_add_test(report_${_name} SOURCES ${_src} DEPS robopack::report robopack_cli robopack::io)
+  robopack_add_test(report_${_name} SOURCES ${_src} DEPS robopack::report robopack_cli robopack::io robopack::io_motion robopack::motion)
 endforeach()
 
 if(ROBOPACK_BUILD_VIEWER)

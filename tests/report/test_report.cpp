@@ -60,7 +60,8 @@ Plan small_plan() {
 /// Occurrences of `needle` in `hay`, ignoring ASCII case.
 int count_nocase(std::string hay, std::string needle) {
   auto lower = [](std::string s) {
-    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    std::transform(s.begin(), s.end(), s.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     return s;
   };
   hay = lower(hay);

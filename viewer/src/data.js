@@ -215,6 +215,7 @@ export function readReport(raw) {
     problems,
     verify: readVerify(raw.verify, byId, warnings),
     trajectories: readTrajectories(raw.trajectories, byId, warnings),
+    robot: readRobot(raw.robot, byId, warnings),
     warnings,
   };
 }
@@ -263,40 +264,71 @@ export function readVerify(raw, byId, warnings) {
   return { entries, summary };
 }
 
+/** A pose [x, y, z, qw, qx, qy, qz], or null. */
+function pose7(p) {
+  if (!Array.isArray(p) || p.length !== 7) return null;
+  const v = p.map((e) => num(e, NaN));
+  return v.some(Number.isNaN) ? null : v;
+}
+
 /**
- * Robot trajectories: an object with "joint_names" and an array "trajectories" (or
- * "segments"), each with "item" (id), and "points" [{ "t": s, "q": [rad...] }] or parallel
- * arrays "times" and "positions". Only timing and joint values are read; the arm's
- * drawing needs link poses ("link_poses": per point a list of {name, position, quaternion})
- * which are shown when present.
+ * The arm (written by robopack's report from the trajectory file and the cell, see
+ * io/report_robot.hpp): its links' shapes and, per item, the links' poses every `dt`.
+ */
+export function readRobot(raw, byId, warnings) {
+  if (raw === undefined || raw === null) return null;
+  if (!Array.isArray(raw.links) || !Array.isArray(raw.items)) {
+    warnings.push('robot: needs "links" and "items"; not drawn');
+    return null;
+  }
+  const links = raw.links.map((l) => ({
+    name: String(l && l.name),
+    shapes: (l && Array.isArray(l.shapes) ? l.shapes : [])
+      .map((sh) => ({ kind: String(sh.kind), size: vec3(sh.size), pose: pose7(sh.pose) }))
+      .filter((sh) => sh.size && sh.pose),
+  }));
+  const obstacles = (Array.isArray(raw.obstacles) ? raw.obstacles : [])
+    .map((o) => ({ name: String(o.name), size: vec3(o.size), pose: pose7(o.pose) }))
+    .filter((o) => o.size && o.pose);
+  const segments = new Map();
+  for (const [k, it] of raw.items.entries()) {
+    const item = byId.get(String(it && it.id));
+    const frames = it && Array.isArray(it.frames) ? it.frames : [];
+    const ok = frames.length > 0 && frames.every((f) => Array.isArray(f) && f.length === links.length && f.every(pose7));
+    if (!item || !ok) {
+      warnings.push(`robot: items[${k}] ('${it && it.id}'): no usable frames; skipped`);
+      continue;
+    }
+    segments.set(item.index, { frames, duration: num(it.duration_s, frames.length * num(raw.dt, 0.1)) });
+  }
+  return { name: String(raw.name || 'robot'), dt: num(raw.dt, 0.1), links, obstacles, segments };
+}
+
+/**
+ * Robot trajectories ("robopack.trajectory/1", `robopack motion`): "joints" and "items", each
+ * with "id", "status", "success", "message", "duration_s" and "trajectory" {t, q, qd}. Only
+ * what the table needs is read here; the arm's animation comes precomputed in "robot".
  */
 export function readTrajectories(raw, byId, warnings) {
   if (raw === undefined || raw === null) return null;
-  const list = Array.isArray(raw.trajectories) ? raw.trajectories
-    : Array.isArray(raw.segments) ? raw.segments : Array.isArray(raw) ? raw : null;
-  if (!list) {
-    warnings.push('trajectories: no "trajectories" list; not shown');
+  if (!raw || !Array.isArray(raw.items)) {
+    warnings.push('trajectories: no "items" list; not shown');
     return null;
   }
   const segments = [];
-  for (const [k, s] of list.entries()) {
-    if (!s || typeof s !== 'object') continue;
-    const item = byId.get(String(s.item ?? s.item_id ?? s.id));
-    let times = [];
-    let count = 0;
-    if (Array.isArray(s.points)) {
-      times = s.points.map((p) => num(p && (p.t ?? p.time), NaN));
-      count = s.points.length;
-    } else if (Array.isArray(s.times)) {
-      times = s.times.map((t) => num(t, NaN));
-      count = times.length;
-    }
-    if (!count || times.some(Number.isNaN)) {
-      warnings.push(`trajectories[${k}]: no timed points; skipped`);
-      continue;
-    }
-    segments.push({ item: item ? item.index : -1, label: typeof s.phase === 'string' ? s.phase : '',
-      duration: Math.max(0, times[times.length - 1] - times[0]), points: count });
+  for (const it of raw.items) {
+    if (!it || typeof it !== 'object') continue;
+    const item = byId.get(String(it.id));
+    const t = it.trajectory && Array.isArray(it.trajectory.t) ? it.trajectory.t : [];
+    segments.push({
+      item: item ? item.index : -1,
+      label: String(it.id),
+      status: typeof it.status === 'string' ? it.status : '',
+      success: it.success !== false,
+      message: typeof it.message === 'string' ? it.message : '',
+      points: t.length,
+      duration: num(it.duration_s, t.length ? num(t[t.length - 1], 0) - num(t[0], 0) : 0),
+    });
   }
-  return { jointNames: Array.isArray(raw.joint_names) ? raw.joint_names : [], segments };
+  return { jointNames: Array.isArray(raw.joints) ? raw.joints.map((j) => String(j && (j.name ?? j))) : [], segments };
 }

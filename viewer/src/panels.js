@@ -191,10 +191,12 @@ export function buildPanels(aside, report, viewer) {
     const tr = report.trajectories;
     const total = tr.segments.reduce((a, x) => a + x.duration, 0);
     const trows = tr.segments.map((x) => [x.item >= 0 ? report.items[x.item].name : x.label || '–',
-      x.points, x.duration.toFixed(2)]);
-    const tt = table(trows, ['item', 'points', 'time [s]']);
+      x.status || (x.success ? 'ok' : 'failed'), x.points, x.duration.toFixed(2)]);
+    const tt = table(trows, ['item', 'status', 'points', 'time [s]']);
     tt.id = 'rp-trajectories';
     aside.appendChild(tt);
+    for (const x of tr.segments.filter((y) => !y.success && y.message))
+      aside.appendChild(el('div', { class: 'rp-warnings' }, `${x.label}: ${x.message}`));
     aside.appendChild(el('div', { class: 'rp-muted' },
       `${tr.segments.length} segments, ${total.toFixed(1)} s in all${tr.jointNames.length ? `, ${tr.jointNames.length} joints` : ''}.`));
   }

@@ -7,7 +7,7 @@
 // y depth, z up, metres); the group is turned so that z points up on screen.
 
 import {
-  AmbientLight, BoxGeometry, Color, DirectionalLight, EdgesGeometry, GridHelper, Group,
+  AmbientLight, BoxGeometry, CapsuleGeometry, Color, CylinderGeometry, SphereGeometry, DirectionalLight, EdgesGeometry, GridHelper, Group,
   HemisphereLight, LineBasicMaterial, LineSegments, Mesh, MeshLambertMaterial,
   PerspectiveCamera, Quaternion, Raycaster, Scene, Vector2, Vector3, WebGLRenderer,
 } from 'three';
@@ -48,6 +48,7 @@ export class Viewer {
     this.settled = [];        // outline objects of the physics check
     this.showSettled = false;
     this.dropSeconds = DROP_S;  // time to lower one item during play [s]
+    this.robotSpeed = 2;        // with the arm: playback speed (1 = real time)
 
     this.scene = new Scene();
     this.scene.background = new Color(0xf6f7f9);
@@ -73,6 +74,7 @@ export class Viewer {
     this.buildContainer();
     this.buildItems();
     this.buildSettled();
+    this.buildRobot();
     this.buildToolbar();
     this.buildLegend();
     this.tip = el('div', { id: 'rp-tip' });
@@ -178,6 +180,62 @@ export class Viewer {
     }
   }
 
+  buildRobot() {
+    const r = this.report.robot;
+    this.robotLinks = [];
+    if (!r) return;
+    const linkMat = new MeshLambertMaterial({ color: 0xe8862a });
+    const baseMat = new MeshLambertMaterial({ color: 0x5b6068 });
+    const obstacleMat = new MeshLambertMaterial({ color: 0x9aa3ad, transparent: true, opacity: 0.35,
+      depthWrite: false });
+    const place = (obj, p) => {
+      obj.position.set(p[0], p[1], p[2]);
+      obj.quaternion.set(p[4], p[5], p[6], p[3]);
+    };
+    for (const [k, link] of r.links.entries()) {
+      const g = new Group();
+      g.userData.role = 'robot';
+      for (const sh of link.shapes) {
+        let geo;
+        const [a, b, c] = sh.size;
+        if (sh.kind === 'box') geo = new BoxGeometry(a, b, c);
+        else if (sh.kind === 'cylinder') geo = new CylinderGeometry(a, a, b, 20).rotateX(Math.PI / 2);
+        else if (sh.kind === 'capsule') geo = new CapsuleGeometry(a, b, 4, 14).rotateX(Math.PI / 2);
+        else geo = new SphereGeometry(a, 16, 12);
+        const m = new Mesh(geo, k === 0 ? baseMat : linkMat);
+        m.userData.role = 'robot';
+        place(m, sh.pose);
+        g.add(m);
+      }
+      this.world.add(g);
+      this.robotLinks.push(g);
+    }
+    for (const o of r.obstacles) {
+      const m = new Mesh(new BoxGeometry(...o.size), obstacleMat);
+      m.userData.role = 'obstacle';
+      place(m, o.pose);
+      this.world.add(m);
+    }
+    this.placeLink = place;
+  }
+
+  /** Pose the arm at frame `f` of item `idx`'s trajectory (clamped); false if it has none. */
+  poseRobot(idx, f) {
+    const seg = this.report.robot && this.report.robot.segments.get(idx);
+    if (!seg) return false;
+    const frame = seg.frames[Math.max(0, Math.min(seg.frames.length - 1, f))];
+    for (const [k, g] of this.robotLinks.entries()) this.placeLink(g, frame[k]);
+    return true;
+  }
+
+  /** Pose the arm as it is after the last shown step (or before the first). */
+  poseRobotForStep() {
+    if (!this.robotLinks.length) return;
+    const seq = this.report.sequence;
+    for (let k = this.step - 1; k >= 0; --k) if (this.poseRobot(seq[k], Infinity)) return;
+    for (const idx of seq) if (this.poseRobot(idx, 0)) return;
+  }
+
   buildToolbar() {
     const bar = el('div', { id: 'rp-toolbar' });
     this.playButton = el('button', { id: 'rp-play', type: 'button', title: 'Lower the items in packing order' }, '▶ Play');
@@ -253,6 +311,10 @@ export class Viewer {
     return { x: r.left + ((p.x + 1) / 2) * r.width, y: r.top + ((1 - p.y) / 2) * r.height };
   }
 
+  robotShown() {
+    return this.robotLinks.filter((g) => g.visible).length;
+  }
+
   settledShown() {
     return this.settled.filter((o) => o.visible).length;
   }
@@ -264,6 +326,7 @@ export class Viewer {
     this.slider.value = String(this.step);
     for (const mesh of this.meshes.values()) mesh.position.z = this.report.items[mesh.userData.item].position[2];
     this.applyVisibility();
+    if (!this.playing) this.poseRobotForStep();
     const last = this.step > 0 ? this.report.items[this.report.sequence[this.step - 1]] : null;
     this.stepLabel.textContent = last ? `Step ${this.step} / ${n}: ${last.name}` : `Step 0 / ${n}: empty box`;
     this.render();
@@ -343,7 +406,9 @@ export class Viewer {
     const tick = () => {
       if (!this.playing) return;
       const now = performance.now();
-      let u = (now - start) / 1000 / this.dropSeconds;
+      const seg = this.report.robot && this.report.robot.segments.get(this.report.sequence[k]);
+      const seconds = seg ? Math.max(0.05, seg.duration / this.robotSpeed) : this.dropSeconds;
+      let u = (now - start) / 1000 / seconds;
       if (u >= 1 && this.step === k + 1) {
         k += 1;
         start = now;
@@ -361,8 +426,15 @@ export class Viewer {
         this.playLog.push(this.step);
       }
       const top = H + it.size[2] / 2 + 0.12;
-      const ease = 1 - (1 - Math.min(1, u)) ** 3;
-      this.meshes.get(idx).position.z = top + (it.position[2] - top) * ease;
+      const mesh = this.meshes.get(idx);
+      // With the arm: it moves along the item's trajectory, and the item drops into place
+      // over the segment's last 30 %.
+      const seg2 = this.report.robot && this.report.robot.segments.get(idx);
+      if (seg2) this.poseRobot(idx, Math.floor(Math.min(1, u) * (seg2.frames.length - 1)));
+      const v = seg2 ? Math.max(0, (Math.min(1, u) - 0.7) / 0.3) : Math.min(1, u);
+      mesh.visible = !seg2 || u >= 0.7;
+      const ease = 1 - (1 - v) ** 3;
+      mesh.position.z = top + (it.position[2] - top) * ease;
       this.render();
       requestAnimationFrame(tick);
     };
@@ -381,7 +453,7 @@ export class Viewer {
   resetCamera() {
     if (!this.controls) return;
     const [W, D, H] = this.report.container.size;
-    const span = Math.max(W, D, H);
+    const span = Math.max(W, D, H) * (this.robotLinks && this.robotLinks.length ? 2.6 : 1);
     this.world.updateMatrixWorld(true);
     const target = this.world.localToWorld(new Vector3(W / 2, D / 2, H * 0.35));
     const eye = this.world.localToWorld(new Vector3(W / 2 + 1.1 * span, D / 2 - 1.7 * span, H * 0.35 + 1.45 * span));

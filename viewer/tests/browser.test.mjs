@@ -1,6 +1,7 @@
 // Browser test of robopack's HTML report (issue 6), run by CTest (tests/report) or by hand:
 //
 //   node viewer/tests/browser.test.mjs --robopack build/robopack --out /tmp/report-test
+//        [--viewer-js viewer/dist/viewer.js] [--chromium /usr/bin/chromium]
 //
 // It writes reports with `robopack report` from the fixtures beside this file, opens them
 // from file:// in headless Debian Chromium (playwright-core, executablePath
@@ -29,6 +30,8 @@ const arg = (name, fallback) => {
 const robopack = path.resolve(arg('--robopack', path.join(repo, 'build', 'robopack')));
 const outDir = path.resolve(arg('--out', fs.mkdtempSync(path.join(os.tmpdir(), 'robopack-report-test-'))));
 const chromiumPath = arg('--chromium', '/usr/bin/chromium');
+// A viewer script to inline instead of the one built into robopack (e.g. viewer/dist/viewer.js).
+const viewerJs = arg('--viewer-js', '');
 const order = path.join(repo, 'examples', 'paper', 'order.json');
 const fixture = (name) => path.join(here, 'fixtures', name);
 
@@ -38,7 +41,8 @@ const offNetwork = [];  // every request that was not file: or data:
 
 function writeReport(name, planFile, extra = []) {
   const out = path.join(outDir, `${name}.html`);
-  execFileSync(robopack, ['report', order, planFile, ...extra, '-o', out], { stdio: 'pipe' });
+  const js = viewerJs ? ['--viewer-js', path.resolve(viewerJs)] : [];
+  execFileSync(robopack, ['report', order, planFile, ...extra, ...js, '-o', out], { stdio: 'pipe' });
   return out;
 }
 
@@ -198,6 +202,31 @@ test('a physics check shows planned versus settled poses', async () => {
   assert.equal(await hook(page, () => window.__robopack.settledShown()), n);
   await hook(page, () => window.__robopack.setStep(2));
   assert.equal(await hook(page, () => window.__robopack.settledShown()), 2);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test('trajectories: the arm is drawn and moves item by item', async () => {
+  const file = writeReport('robot', fixture('paper-plan.json'),
+    ['--trajectories', fixture('paper-trajectories.json')]);
+  const { page, errors } = await open(file);
+  const robot = await hook(page, () => window.__robopack.report.robot);
+  assert.ok(robot && robot.links.length >= 8, 'no arm in the report');
+  assert.equal(await hook(page, () => window.__robopack.robotLinks()), robot.links.length);
+  assert.equal(await page.locator('#rp-trajectories tr').count(), 1 + 4);
+  // One link's pose at step 0 and after the first item's trajectory differ.
+  const last = robot.links.length - 1;
+  await hook(page, () => window.__robopack.setStep(0));
+  const p0 = await hook(page, (k) => window.__robopack.linkPosition(k), last);
+  await hook(page, () => window.__robopack.setStep(2));
+  const p2 = await hook(page, (k) => window.__robopack.linkPosition(k), last);
+  assert.ok(Math.hypot(p0[0] - p2[0], p0[1] - p2[1], p0[2] - p2[2]) < 1e-6,
+    'the arm should be back home after the first trajectory');
+  await hook(page, (n) => { window.__robopack.setRobotSpeed(8); window.__robopack.setStep(n); }, 10);
+  await page.locator('#rp-play').click();
+  await page.waitForFunction(() => !window.__robopack.isPlaying(), null, { timeout: 60000 });
+  assert.deepEqual(await hook(page, () => window.__robopack.playLog()), Array.from({ length: 10 }, (_, k) => k + 1));
+  await page.screenshot({ path: path.join(outDir, 'robot-page.png') });
   assert.deepEqual(errors, []);
   await page.close();
 });

@@ -21,15 +21,19 @@ namespace robopack::io {
 
 /// What goes into a report besides the order, the plan and its metrics.
 struct ReportOptions {
-  std::string title;                           ///< Page title; empty: "robopack report: <order name>".
-  std::string generator = "robopack 0.1.0";    ///< Who wrote the report, shown in the page.
-  std::optional<nlohmann::json> trajectories;  ///< Robot trajectories (motion's JSON), shown if given.
-  std::optional<nlohmann::json> verify;        ///< Physics check (verify's JSON), shown if given.
+  std::string title;  ///< Page title; empty: "robopack report: <order name>".
+  std::string generator = "robopack 0.1.0";  ///< Who wrote the report, shown in the page.
+  std::optional<nlohmann::json>
+      trajectories;                      ///< Robot trajectories (motion's JSON), shown if given.
+  std::optional<nlohmann::json> verify;  ///< Physics check (verify's JSON), shown if given.
+  std::optional<nlohmann::json>
+      robot;  ///< The arm's drawing and animation (robot_animation_json()).
 };
 
 /// The data blob the viewer reads ("format": "robopack.report/1"): "title", "generator",
 /// "order" (order_to_json), "plan" (plan_to_json with its "metrics"), "metrics"
-/// (metrics_to_json), and "trajectories" / "verify" copied as given when present. SI units.
+/// (metrics_to_json), and "trajectories" / "verify" / "robot" copied as given when present.
+/// SI units.
 /// Throws robopack::Error if the plan does not have one placement per order item.
 nlohmann::json report_data(const Order& order, const Plan& plan, const arrange::Metrics& metrics,
                            const ReportOptions& options = {});
