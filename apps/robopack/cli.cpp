@@ -20,6 +20,7 @@ int run(int argc, const char* const* argv, Io& io) {
   add_bench_command(app, io);
   add_batch_command(app, io);
   add_verify_command(app, io);
+  add_execute_command(app, io);
   add_motion_command(app, io);
   add_report_command(app, io);
   try {

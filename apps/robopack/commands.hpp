@@ -24,6 +24,7 @@ void add_generate_command(CLI::App& app, Io& io);  // robopack generate --items 
 void add_bench_command(CLI::App& app, Io& io);     // robopack bench
 void add_batch_command(CLI::App& app, Io& io);     // robopack batch IN.jsonl -o OUT.jsonl
 void add_verify_command(CLI::App& app, Io& io);    // robopack verify ORDER PLAN (MuJoCo)
+void add_execute_command(CLI::App& app, Io& io);   // robopack execute ORDER PLAN TRAJ (MuJoCo robot)
 void add_motion_command(CLI::App& app, Io& io);    // robopack motion ORDER PLAN -o TRAJ
 void add_report_command(CLI::App& app, Io& io);    // robopack report ORDER PLAN -o report.html
 

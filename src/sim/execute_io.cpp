@@ -152,4 +152,8 @@ ExecutionCell read_execution_cell(const std::filesystem::path& path) {
   return parse_execution_cell(read_text(path), path.parent_path(), path.string());
 }
 
+std::filesystem::path default_execution_cell_path() {
+  return std::filesystem::path(ROBOPACK_EXECUTE_DATA_DIR) / "cells" / "default.json";
+}
+
 }  // namespace robopack::sim

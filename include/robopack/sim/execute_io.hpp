@@ -29,4 +29,7 @@ ExecutionCell parse_execution_cell(const std::string& json_text, const std::file
 /// Read a cell file (see parse_execution_cell()).
 ExecutionCell read_execution_cell(const std::filesystem::path& path);
 
+/// The bundled default cell (`data/cells/default.json` of the source tree).
+std::filesystem::path default_execution_cell_path();
+
 }  // namespace robopack::sim

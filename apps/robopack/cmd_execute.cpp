@@ -1,0 +1,193 @@
+#include "commands.hpp"
+
+#include "robopack/core/error.hpp"
+#include "robopack/io/order_json.hpp"
+#include "robopack/io/plan_json.hpp"
+#include "robopack/sim/execute.hpp"
+#include "robopack/sim/execute_io.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <numbers>
+#include <ostream>
+#include <string>
+
+namespace robopack::cli {
+
+namespace {
+
+nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json result_to_json(const sim::ExecutionResult& r, const std::vector<std::string>& pictures) {
+  nlohmann::json items = nlohmann::json::array();
+  for (const sim::ItemExecution& e : r.items) {
+    items.push_back({{"id", e.id},
+                     {"index", e.order_index},
+                     {"name", e.name},
+                     {"has_trajectory", e.has_trajectory},
+                     {"picked", e.picked},
+                     {"dropped", e.dropped},
+                     {"released_at_height", e.released_at_height},
+                     {"release_height_error_m", e.release_height_error},
+                     {"peak_suction_load", e.peak_suction_load},
+                     {"unintended_contacts", e.unintended_contacts},
+                     {"peak_contact_force_n", e.peak_contact_force},
+                     {"final_position_m", {e.final_position.x(), e.final_position.y(), e.final_position.z()}},
+                     {"position_error_m", finite_or_null(e.position_error)},
+                     {"orientation_error_rad", e.orientation_error},
+                     {"tilt_rad", e.tilt},
+                     {"tipped", e.tipped},
+                     {"placed_ok", e.placed_ok},
+                     {"explanation", e.explanation}});
+  }
+  nlohmann::json contacts = nlohmann::json::array();
+  for (const sim::ContactEvent& c : r.contacts)
+    contacts.push_back({{"item", c.item}, {"subject", c.subject}, {"other", c.other}, {"phase", c.phase},
+                        {"time_s", c.time}, {"peak_force_n", c.peak_force}});
+  return {{"items_total", r.items_total},
+          {"items_placed_ok", r.items_placed_ok},
+          {"collisions", r.collisions},
+          {"dropped", r.dropped},
+          {"not_picked", r.not_picked},
+          {"max_pose_error_m", finite_or_null(r.max_pose_error)},
+          {"max_orientation_error_rad", r.max_orientation_error},
+          {"max_tracking_error_rad", r.max_tracking_error},
+          {"success", r.success},
+          {"simulation_ok", r.simulation_ok},
+          {"message", r.message},
+          {"failures", r.failures},
+          {"simulated_time_s", r.simulated_time},
+          {"robot_time_s", r.robot_time},
+          {"wall_time_s", r.wall_time},
+          {"real_time_factor", r.real_time_factor},
+          {"steps", r.steps},
+          {"pictures", pictures},
+          {"contacts", contacts},
+          {"items", items}};
+}
+
+std::string fixed(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+}  // namespace
+
+// robopack execute ORDER PLAN TRAJ [--cell CELL] [--json] [--render DIR]: the whole plan
+// executed by the simulated robot in MuJoCo (docs/execute.md).
+void add_execute_command(CLI::App& app, Io& io) {
+  struct Args {
+    std::string order, plan, trajectory, cell = sim::default_execution_cell_path().string(), render_dir;
+    bool json = false, quiet = false, noise = false, no_transport = false, keyframes = false;
+    int monte_carlo = 0;
+    double frame_period = 0.0;
+    double cup_mm = 40.0, vacuum_kpa = 60.0;
+    sim::ExecuteOptions options;
+  };
+  auto args = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand("execute", "Execute a plan with the simulated robot (MuJoCo): pick, carry, place, transport");
+  cmd->add_option("ORDER", args->order, "Order file (JSON)")->required();
+  cmd->add_option("PLAN", args->plan, "Plan file (JSON)")->required();
+  cmd->add_option("TRAJ", args->trajectory, "Trajectory file of `robopack motion` (JSON)")->required();
+  cmd->add_option("--cell", args->cell, "Cell file (JSON)")->capture_default_str();
+  cmd->add_flag("--json", args->json, "Print the result as JSON");
+  cmd->add_option("--render", args->render_dir, "Write PNG keyframes (and with --frame-period an image sequence) here");
+  cmd->add_option("--frame-period", args->frame_period, "With --render: one frame every this many simulated seconds");
+  cmd->add_option("--width", args->options.render.width, "Picture width [px]")->capture_default_str();
+  cmd->add_option("--height", args->options.render.height, "Picture height [px]")->capture_default_str();
+  cmd->add_option("--cup-diameter", args->cup_mm, "Suction cup diameter [mm]")->capture_default_str();
+  cmd->add_option("--vacuum", args->vacuum_kpa, "Vacuum below ambient [kPa]")->capture_default_str();
+  cmd->add_option("--servo-bandwidth", args->options.servo.bandwidth_hz, "Joint servo bandwidth [Hz]")
+      ->capture_default_str();
+  cmd->add_flag("--noise", args->noise, "Add the real robot's errors (pick pose, sizes, servo tracking)");
+  cmd->add_option("--noise-pick-position", args->options.noise.pick_position, "Sigma of the pick position [m]")
+      ->capture_default_str();
+  cmd->add_option("--noise-pick-yaw", args->options.noise.pick_yaw, "Sigma of the pick yaw [rad]")->capture_default_str();
+  cmd->add_option("--noise-size", args->options.noise.size, "Sigma of each item size [m]")->capture_default_str();
+  cmd->add_option("--noise-joint", args->options.noise.joint_offset, "Sigma of the servo joint offsets [rad]")
+      ->capture_default_str();
+  cmd->add_option("--seed", args->options.noise.seed, "Seed of the noise")->capture_default_str();
+  cmd->add_option("--monte-carlo", args->monte_carlo, "Run K seeds with noise and report success rates per item");
+  cmd->add_flag("--no-transport", args->no_transport, "No transport after the last item");
+  cmd->add_option("--tolerance", args->options.physics.position_tolerance, "Position tolerance [m]")->capture_default_str();
+  cmd->add_option("--angle-tolerance", args->options.physics.orientation_tolerance, "Orientation tolerance [rad]")
+      ->capture_default_str();
+  cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
+  cmd->callback([args, &io] {
+    const Order order = io::read_order_file(args->order);
+    const Plan plan = io::read_plan_file(args->plan, order);
+    const sim::ExecutionCell cell = sim::read_execution_cell(args->cell);
+    const std::vector<sim::ItemTrajectory> trajectories = sim::read_trajectory_file(args->trajectory, order);
+    sim::ExecuteOptions options = args->options;
+    options.suction.cup_diameter = args->cup_mm / 1000.0;
+    options.suction.vacuum = args->vacuum_kpa * 1000.0;
+    options.noise.enabled = args->noise;
+    if (args->no_transport) options.physics.transport.clear();
+    const auto progress = [&](std::string_view stage, int done, int total) {
+      if (!args->quiet) io.err << "\r" << stage << " " << done << "/" << total << std::flush;
+    };
+    if (args->monte_carlo > 0) {
+      const sim::MonteCarloResult mc = sim::monte_carlo(order, plan, cell, trajectories, options, args->monte_carlo, progress);
+      if (!args->quiet) io.err << "\n";
+      if (args->json) {
+        nlohmann::json items = nlohmann::json::array();
+        for (std::size_t k = 0; k < mc.order_index.size(); ++k)
+          items.push_back({{"index", mc.order_index[k]}, {"id", order.items[mc.order_index[k]].id},
+                           {"success_rate", mc.item_success_rate[k]}});
+        io.out << nlohmann::json{{"runs", mc.runs}, {"placed_ok_share", mc.placed_ok_share},
+                                 {"successful_runs", mc.successful_runs}, {"failures", mc.failures},
+                                 {"wall_time_s", mc.wall_time}, {"items", items}}
+                      .dump(2)
+               << "\n";
+      } else {
+        io.out << "Monte Carlo over " << mc.runs << " seeds: " << fixed(100 * mc.placed_ok_share, 1)
+               << " % of items placed within tolerance, " << mc.successful_runs << " runs fully successful\n";
+        for (std::size_t k = 0; k < mc.order_index.size(); ++k)
+          io.out << "  item " << mc.order_index[k] + 1 << " " << order.items[mc.order_index[k]].id << ": "
+                 << fixed(100 * mc.item_success_rate[k], 1) << " %\n";
+        for (const std::string& f : mc.failures) io.out << "  " << f << "\n";
+      }
+      return;
+    }
+    std::vector<sim::Image> images;
+    std::vector<std::string> pictures;
+    if (!args->render_dir.empty()) {
+      options.render.keyframes = true;
+      options.render.frame_period = args->frame_period;
+    }
+    const sim::ExecutionResult r = sim::execute(order, plan, cell, trajectories, options,
+                                                options.render.enabled() ? &images : nullptr, progress);
+    if (!args->quiet) io.err << "\n";
+    if (!args->render_dir.empty()) {
+      std::filesystem::create_directories(args->render_dir);
+      for (const sim::Image& im : images) {
+        const std::string path = (std::filesystem::path(args->render_dir) / (im.name + ".png")).string();
+        sim::write_png(path, im);
+        pictures.push_back(path);
+      }
+    }
+    if (args->json) {
+      io.out << result_to_json(r, pictures).dump(2) << "\n";
+      return;
+    }
+    io.out << r.message << "\n";
+    for (const sim::ItemExecution& e : r.items)
+      io.out << "  item " << e.order_index + 1 << " " << e.id << ": " << (e.placed_ok ? "ok" : "FAILED")
+             << (e.picked ? "" : ", not picked") << (e.dropped ? ", dropped" : "")
+             << ", error " << (std::isfinite(e.position_error) ? fixed(1000 * e.position_error, 1) : std::string("-"))
+             << " mm " << fixed(e.orientation_error * 180 / std::numbers::pi, 1) << " deg, suction load "
+             << fixed(100 * e.peak_suction_load, 0) << " %, " << e.unintended_contacts << " contacts"
+             << (e.tipped ? ", tipped" : "") << "\n";
+    for (const std::string& f : r.failures) io.out << "  - " << f << "\n";
+    io.out << "simulated " << fixed(r.simulated_time, 1) << " s (robot motion " << fixed(r.robot_time, 1) << " s) in "
+           << fixed(r.wall_time, 2) << " s wall: real-time factor " << fixed(r.real_time_factor, 1) << "\n";
+    for (const std::string& p : pictures) io.out << "wrote " << p << "\n";
+  });
+}
+
+}  // namespace robopack::cli
