@@ -45,7 +45,7 @@ struct MotionOptions {
   double motion_resolution = 0.01;     ///< Planner checks: no robot point moves more than this between checks [m].
   double cartesian_step = 0.005;       ///< Straight moves: tool step between IK solutions [m].
   double max_joint_jump = 0.1;         ///< Straight moves: largest joint change between steps [rad].
-  int shortcut_attempts = 60;          ///< Random shortcuts tried per planned path.
+  int shortcut_attempts = 25;          ///< Random shortcuts tried per planned path.
   double acceleration_ratio = 2.0;     ///< Joint acceleration limit = ratio × velocity limit [1/s].
   double velocity_scale = 1.0;         ///< Fraction of the velocity limits used, in (0, 1].
   double sample_dt = 0.02;             ///< Trajectory sampling period [s].
