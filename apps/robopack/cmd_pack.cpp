@@ -2,40 +2,155 @@
 #include "planning.hpp"
 
 #include "robopack/arrange/metrics.hpp"
+#include "robopack/core/error.hpp"
 #include "robopack/io/order_json.hpp"
 #include "robopack/io/plan_json.hpp"
 
+#include <nlohmann/json.hpp>
+
+#include <chrono>
 #include <filesystem>
 #include <memory>
 #include <ostream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 namespace robopack::cli {
 
-// The main job: plan the order, evaluate the plan, write the run folder.
+namespace {
+
+/// Run one stage as the subcommand a user would type, in-process. Its results go to `out`,
+/// its diagnostics to the caller's stderr. Throws if the stage fails.
+void run_stage(const std::string& name, std::vector<std::string> args, std::ostream& out,
+               std::ostream& err) {
+  args.insert(args.begin(), "robopack");
+  std::vector<const char*> argv;
+  for (const std::string& a : args) argv.push_back(a.c_str());
+  Io io{out, err};
+  const int code = run(static_cast<int>(argv.size()), argv.data(), io);
+  if (code != 0) throw Error("pack: the " + name + " stage failed (exit code " + std::to_string(code) + ")");
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+// The main job: plan the order, evaluate the plan, plan the robot's motions, check the plan
+// in physics, execute it with the simulated robot, and write the run folder with a report.
 void add_pack_command(CLI::App& app, Io& io) {
   struct Args {
     std::string order, output = "out";
     PlanningArgs planning;
+    std::string cell;
+    bool no_motion = false, no_verify = false, no_execute = false, no_report = false;
   };
   auto args = std::make_shared<Args>();
-  auto* cmd = app.add_subcommand("pack", "Plan an order end to end and write a run folder");
+  auto* cmd = app.add_subcommand(
+      "pack", "The whole job on one order: plan, evaluate, robot motion, physics check, "
+              "simulated execution and an HTML report, all in one run folder");
   cmd->add_option("ORDER", args->order, "Order file (JSON)")->required();
   cmd->add_option("-o,--output", args->output, "Run folder to write")->capture_default_str();
+  cmd->add_option("--cell", args->cell, "Robot cell file (JSON); default: the bundled one");
+  cmd->add_flag("--no-motion", args->no_motion, "Skip the robot motion (and so the execution)");
+  cmd->add_flag("--no-verify", args->no_verify, "Skip the physics check");
+  cmd->add_flag("--no-execute", args->no_execute, "Skip the execution with the simulated robot");
+  cmd->add_flag("--no-report", args->no_report, "Skip the HTML report");
   add_planning_options(*cmd, args->planning);
   cmd->callback([args, &io] {
     namespace fs = std::filesystem;
+    // Read and check everything before writing anything.
     const Order order = io::read_order_file(args->order);
+    const fs::path dir = args->output;
+    const std::string plan_path = (dir / "plan.json").string();
+    const std::string traj_path = (dir / "trajectories.json").string();
+    const std::string verify_path = (dir / "verify.json").string();
+    const std::string execute_path = (dir / "execute.json").string();
+    const std::string report_path = (dir / "report.html").string();
+    const bool motion = !args->no_motion;
+    const bool execute = motion && !args->no_execute;
+    const int stages = 1 + (motion ? 1 : 0) + (args->no_verify ? 0 : 1) + (execute ? 1 : 0) +
+                       (args->no_report ? 0 : 1);
+    int stage = 0;
+    auto announce = [&](const std::string& what) {
+      ++stage;
+      if (args->planning.quiet) return;
+      io.err << "[" << stage << "/" << stages << "] " << what << "\n" << std::flush;
+    };
+    std::vector<std::string> cell_args;
+    if (!args->cell.empty()) cell_args = {"--cell", args->cell};
+
+    // 1. Arrange.
+    announce("planning the arrangement (" + args->planning.planner + ")");
     const Plan plan = run_planner(order, args->planning, io.err);
     const arrange::Metrics metrics = arrange::evaluate(order, plan);
-    const fs::path dir = args->output;
-    io::write_text_file(dir / "plan.json", io::plan_to_json(order, plan, &metrics).dump(2) + "\n");
+    io::write_text_file(plan_path, io::plan_to_json(order, plan, &metrics).dump(2) + "\n");
     io::write_text_file(dir / "metrics.json", io::metrics_to_json(order, metrics).dump(2) + "\n");
     io.out << "order: " << (order.name.empty() ? args->order : order.name) << " ("
            << order.items.size() << " items)\n"
            << "planner: " << plan.summary.planner << ", seed " << plan.summary.seed << ", "
            << plan.summary.time_s << " s\n\n"
-           << io::metrics_table(order, metrics) << "\nwrote " << (dir / "plan.json").string()
-           << " and " << (dir / "metrics.json").string() << "\n";
+           << io::metrics_table(order, metrics) << "\n";
+
+    // 2. Robot motion.
+    if (motion) {
+      announce("planning the robot's motions");
+      std::vector<std::string> a = {"motion", args->order, plan_path, "-o", traj_path};
+      a.insert(a.end(), cell_args.begin(), cell_args.end());
+      if (args->planning.quiet) a.push_back("--quiet");
+      run_stage("motion", a, io.out, io.err);
+    }
+
+    // 3. Physics check of the arrangement.
+    if (!args->no_verify) {
+      announce("checking the arrangement in physics (MuJoCo)");
+      const auto t0 = std::chrono::steady_clock::now();
+      std::ostringstream json;
+      std::vector<std::string> a = {"verify", args->order, plan_path, "--json", "--render",
+                                    (dir / "pictures").string()};
+      if (args->planning.quiet) a.push_back("--quiet");
+      run_stage("verify", a, json, io.err);
+      io::write_text_file(verify_path, json.str());
+      const auto v = nlohmann::json::parse(json.str());
+      io.out << "physics check: " << v.value("items_within_tolerance", 0) << " of "
+             << v.value("items_checked", 0) << " items within tolerance after settling and transport"
+             << (v.value("stable", false) ? " (stable)" : " (NOT stable)") << ", "
+             << seconds_since(t0) << " s\n";
+    }
+
+    // 4. Execution with the simulated robot.
+    if (execute) {
+      announce("executing the plan with the simulated robot (MuJoCo)");
+      const auto t0 = std::chrono::steady_clock::now();
+      std::ostringstream json;
+      std::vector<std::string> a = {"execute", args->order, plan_path, traj_path, "--json"};
+      a.insert(a.end(), cell_args.begin(), cell_args.end());
+      if (args->planning.quiet) a.push_back("--quiet");
+      run_stage("execute", a, json, io.err);
+      io::write_text_file(execute_path, json.str());
+      const auto e = nlohmann::json::parse(json.str());
+      io.out << "execution: " << e.value("items_placed_ok", 0) << " of " << e.value("items_total", 0)
+             << " items placed within tolerance, " << e.value("collisions", 0) << " collisions, "
+             << e.value("dropped", 0) << " dropped, " << seconds_since(t0) << " s\n";
+    }
+
+    // 5. Report.
+    if (!args->no_report) {
+      announce("writing the HTML report");
+      std::vector<std::string> a = {"report", args->order, plan_path, "-o", report_path};
+      if (motion) {
+        a.insert(a.end(), {"--trajectories", traj_path});
+        a.insert(a.end(), cell_args.begin(), cell_args.end());
+      }
+      if (!args->no_verify) a.insert(a.end(), {"--verify", verify_path});
+      std::ostringstream ignored;
+      run_stage("report", a, ignored, io.err);
+    }
+    io.out << "\nrun folder: " << dir.string() << "\n";
+    for (const auto& entry : fs::directory_iterator(dir))
+      if (entry.is_regular_file()) io.out << "  " << entry.path().filename().string() << "\n";
   });
 }
 

@@ -64,7 +64,7 @@ TEST(Cli, EveryKindOfBadOrderIsRefusedAndNothingIsWritten) {
   const fs::path tmp = temp_dir("bad-orders");
   for (const auto& c : cases) {
     const fs::path order = dir / c["file"].get<std::string>();
-    for (const std::string& cmd : {"plan", "pack"}) {
+    for (const std::string cmd : {"plan", "pack"}) {
       const fs::path out = tmp / (cmd == "plan" ? "plan.json" : "run");
       const Result r = run({cmd, order.string(), "-o", out.string(), "--quiet"});
       EXPECT_EQ(r.code, 1) << cmd << " " << order;
@@ -107,11 +107,22 @@ TEST(Cli, PlanThenEvaluatePrintsTheKeysScriptsRelyOn) {
 }
 
 TEST(Cli, PackWritesTheRunFolderAndPrintsTheMetricsTable) {
+  // The whole job but the (slow) simulated execution, which tests/sim covers.
   const fs::path tmp = temp_dir("pack");
+  const fs::path run_dir = tmp / "run";
   const Result r = run({"pack", (kSource / "examples/paper/order.json").string(), "-o",
-                        (tmp / "run").string(), "--quiet"});
+                        run_dir.string(), "--no-execute"});
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_TRUE(fs::exists(tmp / "run" / "plan.json"));
-  EXPECT_TRUE(fs::exists(tmp / "run" / "metrics.json"));
+  for (const char* f : {"plan.json", "metrics.json", "trajectories.json", "verify.json", "report.html"})
+    EXPECT_TRUE(fs::exists(run_dir / f)) << f;
+  EXPECT_FALSE(fs::exists(run_dir / "execute.json"));
   EXPECT_NE(r.out.find("planner: robopack"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("physics check: "), std::string::npos) << r.out;
+  // Stages are announced on stderr, numbered.
+  EXPECT_NE(r.err.find("[1/4] planning the arrangement"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("[4/4] writing the HTML report"), std::string::npos) << r.err;
+  const json plan = json::parse(robopack::io::read_text_file(run_dir / "plan.json"));
+  EXPECT_EQ(plan["metrics"]["items_packed"], 11);
+  const json verify = json::parse(robopack::io::read_text_file(run_dir / "verify.json"));
+  EXPECT_EQ(verify["items_checked"], 11);
 }
