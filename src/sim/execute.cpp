@@ -178,6 +178,8 @@ class Executor {
   void step(double t_item, Reference& ref) {
     for (std::size_t k = 0; k < slots_.size(); ++k)
       if (parked_[k]) park(static_cast<int>(k));
+    // The container is moved kinematically (at rest until the transport), as in verify().
+    d_->qpos[cx_] = box_x_.x(), d_->qpos[cy_] = box_x_.y(), d_->qvel[vx_] = box_v_.x(), d_->qvel[vy_] = box_v_.y();
     mj_step1(m_.get(), d_.get());
     control(t_item, ref);
     mj_step2(m_.get(), d_.get());
@@ -221,7 +223,8 @@ class Executor {
   std::optional<detail::Renderer> renderer_;
   VectorXd scratch_a_, scratch_b_;
   std::vector<mjtNum> jacp_;
-  int held_slot_ = -1;  // the item on the cup: its weight is compensated (the payload is known)
+  int held_slot_ = -1;
+  Vec2 box_x_ = Vec2::Zero(), box_v_ = Vec2::Zero();  // container position and velocity  // the item on the cup: its weight is compensated (the payload is known)
 };
 
 void Executor::build_model() {
@@ -725,7 +728,7 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
   const auto hold_steps = [&](int steps, const std::string& phase, const Vec2* x, const Vec2* v) {
     for (int s = 0; s < steps; ++s) {
       if (x != nullptr) {
-        d_->qpos[cx_] = x->x(), d_->qpos[cy_] = x->y(), d_->qvel[vx_] = v->x(), d_->qvel[vy_] = v->y();
+        box_x_ = *x, box_v_ = *v;
       }
       step(1.0, href);
       time_ += dt;
