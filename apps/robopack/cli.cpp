@@ -41,4 +41,10 @@ int run(int argc, const char* const* argv, Io& io) {
   return 0;
 }
 
+int run(const std::vector<std::string>& args, Io& io) {
+  std::vector<const char*> argv = {"robopack"};
+  for (const std::string& a : args) argv.push_back(a.c_str());
+  return run(static_cast<int>(argv.size()), argv.data(), io);
+}
+
 }  // namespace robopack::cli

@@ -22,13 +22,10 @@ namespace {
 
 /// Run one stage as the subcommand a user would type, in-process. Its results go to `out`,
 /// its diagnostics to the caller's stderr. Throws if the stage fails.
-void run_stage(const std::string& name, std::vector<std::string> args, std::ostream& out,
+void run_stage(const std::string& name, const std::vector<std::string>& args, std::ostream& out,
                std::ostream& err) {
-  args.insert(args.begin(), "robopack");
-  std::vector<const char*> argv;
-  for (const std::string& a : args) argv.push_back(a.c_str());
   Io io{out, err};
-  const int code = run(static_cast<int>(argv.size()), argv.data(), io);
+  const int code = run(args, io);
   if (code != 0) throw Error("pack: the " + name + " stage failed (exit code " + std::to_string(code) + ")");
 }
 

@@ -7,6 +7,8 @@
 #include <CLI/CLI.hpp>
 
 #include <iosfwd>
+#include <string>
+#include <vector>
 
 namespace robopack::cli {
 
@@ -30,5 +32,8 @@ void add_report_command(CLI::App& app, Io& io);    // robopack report ORDER PLAN
 
 /// Run the tool with `args` (args[0] is the program name). Returns the exit code.
 int run(int argc, const char* const* argv, Io& io);
+
+/// Run the tool with `args` (without the program name), as if typed on the command line.
+int run(const std::vector<std::string>& args, Io& io);
 
 }  // namespace robopack::cli

@@ -1,5 +1,5 @@
 // The command-line tool end to end, driven in-process.
-#include "commands.hpp"
+#include "cli_runner.hpp"
 
 #include "robopack/io/order_json.hpp"
 
@@ -17,20 +17,8 @@ using nlohmann::json;
 namespace {
 const fs::path kSource = ROBOPACK_SOURCE_DIR;
 
-struct Result {
-  int code;
-  std::string out, err;
-};
-
-Result run(std::vector<std::string> args) {
-  args.insert(args.begin(), "robopack");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  std::ostringstream out, err;
-  robopack::cli::Io io{out, err};
-  const int code = robopack::cli::run(static_cast<int>(argv.size()), argv.data(), io);
-  return {code, out.str(), err.str()};
-}
+using Result = robopack::test::CliResult;
+Result run(const std::vector<std::string>& args) { return robopack::test::run_cli(args); }
 
 fs::path temp_dir(const std::string& name) {
   const fs::path d = fs::path(ROBOPACK_BINARY_DIR) / "test-tmp" / name;

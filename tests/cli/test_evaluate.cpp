@@ -1,6 +1,6 @@
 // `robopack evaluate ORDER PLAN [--json]` end to end, in-process, on a hand-built plan with
 // hand-computed metrics.
-#include "commands.hpp"
+#include "cli_runner.hpp"
 
 #include "robopack/io/order_json.hpp"
 
@@ -18,20 +18,8 @@ using nlohmann::json;
 
 namespace {
 
-struct Result {
-  int code;
-  std::string out, err;
-};
-
-Result run(std::vector<std::string> args) {
-  args.insert(args.begin(), "robopack");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  std::ostringstream out, err;
-  robopack::cli::Io io{out, err};
-  const int code = robopack::cli::run(static_cast<int>(argv.size()), argv.data(), io);
-  return {code, out.str(), err.str()};
-}
+using Result = robopack::test::CliResult;
+Result run(const std::vector<std::string>& args) { return robopack::test::run_cli(args); }
 
 /// A temporary folder with an order (3 items, the paper's rules) and a plan: a rigid can
 /// standing on a deformable pouch, and a box hovering 0.2 m above the floor.

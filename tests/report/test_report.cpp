@@ -1,6 +1,6 @@
 // The HTML report: its data blob, the escaping that keeps the page well formed, the
 // embedded viewer, and `robopack report` end to end (in-process).
-#include "commands.hpp"
+#include "../cli/cli_runner.hpp"
 
 #include "robopack/core/error.hpp"
 #include "robopack/io/order_json.hpp"
@@ -71,20 +71,8 @@ int count_nocase(std::string hay, std::string needle) {
   return n;
 }
 
-struct Result {
-  int code;
-  std::string out, err;
-};
-
-Result run(std::vector<std::string> args) {
-  args.insert(args.begin(), "robopack");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  std::ostringstream out, err;
-  cli::Io io{out, err};
-  const int code = cli::run(static_cast<int>(argv.size()), argv.data(), io);
-  return {code, out.str(), err.str()};
-}
+using Result = robopack::test::CliResult;
+Result run(const std::vector<std::string>& args) { return robopack::test::run_cli(args); }
 
 fs::path temp_dir(const std::string& name) {
   const fs::path d = fs::path(ROBOPACK_BINARY_DIR) / "test-tmp" / "report" / name;
