@@ -67,7 +67,7 @@ struct Cost {
 };
 
 /// Why a placement was rejected, furthest check reached first.
-enum class Fail : int { None = 0, Height = 1, Support = 2, Stability = 3, HardRule = 4 };
+enum class Fail : int { None = 0, Height = 1, Support = 2, Stability = 3, HardRule = 4, Rejected = 5 };
 
 /// The fixed description: shapes, rule matches, sizes. Built once per plan_robopack() call.
 struct Problem {
@@ -391,11 +391,15 @@ void try_position(const Problem& p, State& st, int k, int s, double x, double y,
   const int hard = check_rules(p, st, k, b, pen);
   if (hard >= 0) {
     if (furthest < Fail::HardRule) fail_rule = hard;
-    furthest = Fail::HardRule;
+    furthest = std::max(furthest, Fail::HardRule);
     return;
   }
   score += kPenaltyWeight * pen + 6.0 * (1.0 - support / (w * d));
   if (score >= best.score) return;
+  if (p.opt->accept && !p.opt->accept(k, b)) {
+    furthest = Fail::Rejected;
+    return;
+  }
   best.score = score;
   best.box = b;
   best.shape = s;
@@ -750,7 +754,15 @@ Plan plan_robopack(const Order& order, const PlannerOptions& options) {
 
   // The best arrangement, centred, with its reasons and packing order.
   decode(p, st, best_keys);
-  const Vec2 shift = options.center_cog ? centring_shift(p, st) : Vec2::Zero();
+  Vec2 shift = options.center_cog ? centring_shift(p, st) : Vec2::Zero();
+  if (options.accept && shift != Vec2::Zero()) {
+    const Vec3 s3(shift.x(), shift.y(), 0.0);
+    for (int j : st.placed)
+      if (!options.accept(j, Aabb{st.box[j].min + s3, st.box[j].max + s3})) {
+        shift = Vec2::Zero();
+        break;
+      }
+  }
   Plan plan;
   plan.placements.resize(n);
   for (int i = 0; i < n; ++i) {
@@ -781,6 +793,10 @@ Plan plan_robopack(const Order& order, const PlannerOptions& options) {
       case Fail::HardRule:
         pl.reason = "every supported free position breaks hard rule '" +
                     (st.fail_rule[i] >= 0 ? order.rules[st.fail_rule[i]].id : std::string("?")) + "'";
+        break;
+      case Fail::Rejected:
+        pl.reason = "every valid free position was rejected by the placement filter "
+                    "(e.g. unreachable for the robot)";
         break;
     }
   }

@@ -246,5 +246,39 @@ TEST(Planner, OptionsAreValidated) {
   EXPECT_THROW(plan_robopack(paper_order(), o), Error);
 }
 
+TEST(Planner, PlacementFilterKeepsItemsOutOfVetoedRegions) {
+  const Order order = paper_order();
+  // Forbid floor positions within 5 cm of the left wall for every item (as if the robot could
+  // not reach them), and item 0 anywhere touching the right wall.
+  const auto allowed = [&](int item, const Aabb& b) {
+    if (b.min.z() < 1e-9 && b.min.x() < 0.05) return false;
+    if (item == 0 && b.max.x() > order.container.size.x() - 1e-6) return false;
+    return true;
+  };
+  PlannerOptions o = quick(1);
+  int calls = 0;
+  o.accept = [&](int item, const Aabb& b) {
+    ++calls;
+    return allowed(item, b);
+  };
+  const Plan plan = plan_robopack(order, o);
+  expect_valid(order, plan, 0.75, "filtered");
+  EXPECT_GT(calls, 0);
+  for (int i = 0; i < static_cast<int>(order.items.size()); ++i)
+    if (plan.placements[static_cast<std::size_t>(i)].packed) {
+      EXPECT_TRUE(allowed(i, plan.box(order, i))) << "item " << i;
+    }
+}
+
+TEST(Planner, PlacementFilterRejectingEverythingGivesAReason) {
+  const Order order = paper_order();
+  PlannerOptions o = quick(1);
+  o.accept = [](int item, const Aabb&) { return item != 3; };
+  const Plan plan = plan_robopack(order, o);
+  EXPECT_FALSE(plan.placements[3].packed);
+  EXPECT_NE(plan.placements[3].reason.find("placement filter"), std::string::npos) << plan.placements[3].reason;
+  EXPECT_EQ(plan.packed_count(), 10);
+}
+
 }  // namespace
 }  // namespace robopack::arrange

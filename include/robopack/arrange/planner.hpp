@@ -29,6 +29,7 @@
 #include "robopack/core/plan.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,9 @@ enum class PlannerGoal : std::uint8_t {
   PackAll,    ///< Fewest unpacked items, then least soft-rule penalty, then the secondary goals.
   MaxVolume,  ///< Most packed volume (container loading), then penalty, then secondary goals.
 };
+
+/// Veto on a placement: item index and the box it would occupy [m]; false forbids it.
+using PlacementFilter = std::function<bool(int item, const Aabb& box)>;
 
 struct PlannerOptions {
   std::uint64_t seed = 1;         ///< Random seed; same seed, same plan (see time_limit_s).
@@ -60,6 +64,12 @@ struct PlannerOptions {
   bool center_cog = true;         ///< Shift the finished packing in x/y towards the floor centre.
   int max_grid_candidates = 3000; ///< Above this many corner points, use extreme points only.
   ProgressFn progress;            ///< Optional progress callback (fraction of the budget used).
+  /// Optional veto on placements: called with an item index and the box it would occupy
+  /// (container frame, as in Plan::box) once the placement passed every other check; return
+  /// false to forbid it (e.g. a target the robot cannot reach, or one where its motion
+  /// failed). The final centring shift is dropped if it would move an item into a vetoed box.
+  /// Must be deterministic for the plan to be.
+  PlacementFilter accept;
 
   /// Throws robopack::Error naming the bad field.
   void validate() const;
