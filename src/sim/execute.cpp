@@ -131,8 +131,8 @@ struct GeomOwner {
   std::string label;
 };
 
-struct ItemSlot {
-  int body = 0, qpos = 0, dof = 0, geom = 0, eq = 0;
+struct ItemSlot : detail::ItemIds {
+  int eq = 0;  // the suction weld
 };
 
 /// Suction state of the item being handled.
@@ -178,8 +178,12 @@ class Executor {
   void step(double t_item, Reference& ref) {
     for (std::size_t k = 0; k < slots_.size(); ++k)
       if (parked_[k]) park(static_cast<int>(k));
-    // The container is moved kinematically (at rest until the transport), as in verify().
-    d_->qpos[cx_] = box_x_.x(), d_->qpos[cy_] = box_x_.y(), d_->qvel[vx_] = box_v_.x(), d_->qvel[vy_] = box_v_.y();
+    if (box_driven_) {  // the transport: driven dynamically, as in verify()
+      detail::drive_container(d_.get(), box_, opt_.physics.container_mass, box_x_.data(), box_v_.data(), box_a_.data());
+    } else {  // clamped on its table while the robot works
+      d_->qpos[box_.qpos_x] = d_->qpos[box_.qpos_y] = 0.0;
+      d_->qvel[box_.dof_x] = d_->qvel[box_.dof_y] = 0.0;
+    }
     mj_step1(m_.get(), d_.get());
     control(t_item, ref);
     mj_step2(m_.get(), d_.get());
@@ -211,8 +215,8 @@ class Executor {
   std::vector<GeomOwner> owner_;
   std::vector<int> arm_qpos_, arm_dof_;
   VectorXd kp_, kd_, q_offset_, v_max_, effort_;
-  int tcp_body_ = 0, container_body_ = 0, pick_support_ = -1;
-  int cx_ = 0, cy_ = 0, vx_ = 0, vy_ = 0;
+  int tcp_body_ = 0, pick_support_ = -1;
+  detail::ContainerIds box_;
   Pose3 X_c_pick_ = Pose3::Identity();
   std::int64_t steps_ = 0;
   double time_ = 0.0;
@@ -224,7 +228,9 @@ class Executor {
   VectorXd scratch_a_, scratch_b_;
   std::vector<mjtNum> jacp_;
   int held_slot_ = -1;
-  Vec2 box_x_ = Vec2::Zero(), box_v_ = Vec2::Zero();  // container position and velocity  // the item on the cup: its weight is compensated (the payload is known)
+  // The container's reference during the transport (position, velocity, acceleration).
+  bool box_driven_ = false;
+  Vec2 box_x_ = Vec2::Zero(), box_v_ = Vec2::Zero(), box_a_ = Vec2::Zero();
 };
 
 void Executor::build_model() {
@@ -273,9 +279,9 @@ void Executor::build_model() {
 
   // Geom owners and collision classes.
   owner_.assign(static_cast<std::size_t>(m->ngeom), GeomOwner{});
-  container_body_ = detail::object_id(m, mjOBJ_BODY, "container");
+  const int container_body = detail::object_id(m, mjOBJ_BODY, "container");
   for (int g = 0; g < m->ngeom; ++g)
-    if (m->geom_bodyid[g] == container_body_) {
+    if (m->geom_bodyid[g] == container_body) {
       owner_[g] = {GeomOwner::Kind::Container, -1, "the container"};
       m_->geom_contype[g] = CollisionBits::container_type;
       m_->geom_conaffinity[g] = CollisionBits::container_affinity;
@@ -307,11 +313,7 @@ void Executor::build_model() {
   for (std::size_t k = 0; k < scene_.items.size(); ++k) {
     const SceneItem& item = scene_.items[k];
     ItemSlot s;
-    s.body = detail::object_id(m, mjOBJ_BODY, item.body);
-    const int joint = detail::object_id(m, mjOBJ_JOINT, item.body + "_joint");
-    s.qpos = m->jnt_qposadr[joint];
-    s.dof = m->jnt_dofadr[joint];
-    s.geom = detail::object_id(m, mjOBJ_GEOM, item.body + "_geom");
+    static_cast<detail::ItemIds&>(s) = detail::item_ids(m, item.body);
     s.eq = detail::object_id(m, mjOBJ_EQUALITY, "suction_" + item.body);
     owner_[s.geom] = {GeomOwner::Kind::Item, static_cast<int>(k), item_label(static_cast<int>(k))};
     slots_.push_back(s);
@@ -319,9 +321,7 @@ void Executor::build_model() {
   }
   parked_.assign(slots_.size(), 1);
   tcp_body_ = detail::object_id(m, mjOBJ_BODY, cell_.tcp_link);
-  const int jx = detail::object_id(m, mjOBJ_JOINT, "container_x");
-  const int jy = detail::object_id(m, mjOBJ_JOINT, "container_y");
-  cx_ = m->jnt_qposadr[jx], cy_ = m->jnt_qposadr[jy], vx_ = m->jnt_dofadr[jx], vy_ = m->jnt_dofadr[jy];
+  box_ = detail::container_ids(m);
 
   const int n = static_cast<int>(robot_.joints.size());
   arm_qpos_.resize(static_cast<std::size_t>(n));
@@ -725,11 +725,8 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
   hold.qd = {VectorXd::Zero(n_joints), VectorXd::Zero(n_joints)};
   hold.phases = {{"settling", 1e30}};
   Reference href(&hold);
-  const auto hold_steps = [&](int steps, const std::string& phase, const Vec2* x, const Vec2* v) {
+  const auto hold_steps = [&](int steps, const std::string& phase) {
     for (int s = 0; s < steps; ++s) {
-      if (x != nullptr) {
-        box_x_ = *x, box_v_ = *v;
-      }
       step(1.0, href);
       time_ += dt;
       record_contacts(-1, Cup::Idle, 0.0, phase, false, true);
@@ -737,28 +734,29 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
     }
   };
   result.robot_time = time_;
-  const Vec2 zero = Vec2::Zero();
-  hold_steps(static_cast<int>(std::lround(opt_.settle_time / dt)), "settling", &zero, &zero);
-  Vec2 x = Vec2::Zero(), v = Vec2::Zero();
+  hold_steps(static_cast<int>(std::lround(opt_.settle_time / dt)), "settling");
+  box_driven_ = true;
+  box_x_ = box_v_ = box_a_ = Vec2::Zero();
   for (std::size_t p = 0; p < opt_.physics.transport.size(); ++p) {
     const TransportPhase& phase = opt_.physics.transport[p];
     const int steps = std::max(1, static_cast<int>(std::lround(phase.duration / dt)));
-    const Vec2 a = phase.acceleration * (phase.duration / (steps * dt));
+    // The same velocity change as asked, over a whole number of steps (exact: ends at rest).
+    box_a_ = phase.acceleration * (phase.duration / (steps * dt));
     for (int s = 0; s < steps; ++s) {
-      v += a * dt;
-      x += v * dt;
-      hold_steps(1, "transport", &x, &v);
+      hold_steps(1, "transport");  // the reference at the start of the step
+      box_x_ += box_v_ * dt + 0.5 * box_a_ * dt * dt;
+      box_v_ += box_a_ * dt;
     }
     if (progress) progress("transport", static_cast<int>(p + 1), static_cast<int>(opt_.physics.transport.size()));
   }
-  v = Vec2::Zero();
-  hold_steps(static_cast<int>(std::lround(opt_.physics.final_settle_time / dt)), "transport", &x, &v);
+  box_v_ = box_a_ = Vec2::Zero();
+  hold_steps(static_cast<int>(std::lround(opt_.physics.final_settle_time / dt)), "transport");
   mj_forward(m_.get(), d_.get());
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - render_wall;
   keyframe("final");
 
   // Judge.
-  const Vec3 container(d_->xpos[3 * container_body_], d_->xpos[3 * container_body_ + 1], d_->xpos[3 * container_body_ + 2]);
+  const Vec3 container(d_->xpos[3 * box_.body], d_->xpos[3 * box_.body + 1], d_->xpos[3 * box_.body + 2]);
   for (int k = 0; k < n_items; ++k) {
     ItemExecution& ex = result.items[k];
     const ItemSlot& s = slots_[k];

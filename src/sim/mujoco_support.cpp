@@ -63,4 +63,35 @@ int object_id(const mjModel* m, mjtObj type, const std::string& name) {
   return id;
 }
 
+ItemIds item_ids(const mjModel* m, const std::string& body) {
+  ItemIds s;
+  s.body = object_id(m, mjOBJ_BODY, body);
+  s.joint = object_id(m, mjOBJ_JOINT, body + "_joint");
+  s.qpos = m->jnt_qposadr[s.joint];
+  s.dof = m->jnt_dofadr[s.joint];
+  s.geom = object_id(m, mjOBJ_GEOM, body + "_geom");
+  return s;
+}
+
+ContainerIds container_ids(const mjModel* m) {
+  ContainerIds c;
+  c.body = object_id(m, mjOBJ_BODY, "container");
+  const int jx = object_id(m, mjOBJ_JOINT, "container_x");
+  const int jy = object_id(m, mjOBJ_JOINT, "container_y");
+  c.qpos_x = m->jnt_qposadr[jx];
+  c.qpos_y = m->jnt_qposadr[jy];
+  c.dof_x = m->jnt_dofadr[jx];
+  c.dof_y = m->jnt_dofadr[jy];
+  return c;
+}
+
+void drive_container(mjData* d, const ContainerIds& c, double mass, const double position[2], const double velocity[2],
+                     const double acceleration[2]) {
+  const double kp = 2500.0, kv = 100.0;  // [1/s^2], [1/s]
+  d->qfrc_applied[c.dof_x] =
+      mass * (acceleration[0] + kp * (position[0] - d->qpos[c.qpos_x]) + kv * (velocity[0] - d->qvel[c.dof_x]));
+  d->qfrc_applied[c.dof_y] =
+      mass * (acceleration[1] + kp * (position[1] - d->qpos[c.qpos_y]) + kv * (velocity[1] - d->qvel[c.dof_y]));
+}
+
 }  // namespace robopack::sim::detail

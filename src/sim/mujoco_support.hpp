@@ -48,4 +48,36 @@ ModelPtr load_model(const std::string& mjcf);
 /// Id of the MuJoCo object `name` of type `type`; throws if missing.
 int object_id(const mjModel* m, mjtObj type, const std::string& name);
 
+/// Addresses of one item of a scene (robopack/sim/scene.hpp: body `B`, free joint
+/// `B_joint`, box geom `B_geom`) in mjModel/mjData.
+struct ItemIds {
+  int body = 0;
+  int joint = 0;
+  int qpos = 0;  ///< Free joint: 3 position + 4 quaternion.
+  int dof = 0;   ///< Free joint: 3 linear (world) + 3 angular (body).
+  int geom = 0;
+};
+
+/// Look up the item whose body is named `body`; throws if a part is missing.
+ItemIds item_ids(const mjModel* m, const std::string& body);
+
+/// The container's slide joints `container_x`, `container_y` of a scene.
+struct ContainerIds {
+  int body = 0;
+  int qpos_x = 0, qpos_y = 0;
+  int dof_x = 0, dof_y = 0;
+};
+
+/// Look up the container; throws if a part is missing.
+ContainerIds container_ids(const mjModel* m);
+
+/// Drive the container dynamically along a reference (position, velocity, acceleration in
+/// the plane) for the next step: its joints get the force M (a + kp (x − q) + kv (v − q̇)),
+/// kp = 2500 /s², kv = 100 /s (critically damped, 0.02 s), so that MuJoCo integrates it
+/// consistently with the items on it. (Setting its position and velocity every step, a
+/// kinematic "teleport", makes items touching a wall creep by about 9 mm per 1 m/s of
+/// peak speed: an artefact, not physics.)
+void drive_container(mjData* d, const ContainerIds& c, double mass, const double position[2], const double velocity[2],
+                     const double acceleration[2]);
+
 }  // namespace robopack::sim::detail

@@ -20,13 +20,7 @@ namespace {
 using detail::DataPtr;
 using detail::ModelPtr;
 
-/// Addresses of one item in mjModel/mjData.
-struct ItemSlot {
-  int body = 0;
-  int qpos = 0;  // free joint: 3 position + 4 quaternion
-  int dof = 0;   // free joint: 3 linear (world) + 3 angular (body)
-  int geom = 0;
-};
+using ItemSlot = detail::ItemIds;
 
 /// The run: a model, its data and the kinematic container state.
 class Run {
@@ -34,20 +28,8 @@ class Run {
   Run(const Scene& scene, const VerifyOptions& options)
       : scene_(scene), options_(options), model_(detail::load_model(scene.mjcf)), data_(mj_makeData(model_.get())) {
     const mjModel* m = model_.get();
-    cx_ = m->jnt_qposadr[detail::object_id(m, mjOBJ_JOINT, "container_x")];
-    cy_ = m->jnt_qposadr[detail::object_id(m, mjOBJ_JOINT, "container_y")];
-    vx_ = m->jnt_dofadr[detail::object_id(m, mjOBJ_JOINT, "container_x")];
-    vy_ = m->jnt_dofadr[detail::object_id(m, mjOBJ_JOINT, "container_y")];
-    container_body_ = detail::object_id(m, mjOBJ_BODY, "container");
-    for (const SceneItem& item : scene.items) {
-      ItemSlot s;
-      s.body = detail::object_id(m, mjOBJ_BODY, item.body);
-      const int joint = detail::object_id(m, mjOBJ_JOINT, item.body + "_joint");
-      s.qpos = m->jnt_qposadr[joint];
-      s.dof = m->jnt_dofadr[joint];
-      s.geom = detail::object_id(m, mjOBJ_GEOM, item.body + "_geom");
-      slots_.push_back(s);
-    }
+    box_ = detail::container_ids(m);
+    for (const SceneItem& item : scene.items) slots_.push_back(detail::item_ids(m, item.body));
     mj_forward(model_.get(), data_.get());
   }
 
@@ -73,16 +55,13 @@ class Run {
     mjData* d = data_.get();
     for (std::size_t k = static_cast<std::size_t>(released_); k < slots_.size(); ++k)
       set_pose(slots_[k], scene_.items[k].park_position);
-    const double mass = options_.container_mass;
-    const double kp = 2500.0, kv = 100.0;  // [1/s^2], [1/s]: critically damped, 0.02 s
-    d->qfrc_applied[vx_] = mass * (acceleration.x() + kp * (position.x() - d->qpos[cx_]) + kv * (velocity.x() - d->qvel[vx_]));
-    d->qfrc_applied[vy_] = mass * (acceleration.y() + kp * (position.y() - d->qpos[cy_]) + kv * (velocity.y() - d->qvel[vy_]));
+    detail::drive_container(d, box_, options_.container_mass, position.data(), velocity.data(), acceleration.data());
     mj_step(model_.get(), d);
     ++steps_;
   }
 
   Vec3 container_position() const {
-    const mjtNum* x = data_->xpos + 3 * container_body_;
+    const mjtNum* x = data_->xpos + 3 * box_.body;
     return {x[0], x[1], x[2]};
   }
   Vec3 item_position(int k) const {
@@ -102,7 +81,7 @@ class Run {
   }
   double item_speed(int k) const {
     const mjtNum* v = data_->qvel + slots_[k].dof;
-    const Vec3 container_v(data_->qvel[vx_], data_->qvel[vy_], 0.0);
+    const Vec3 container_v(data_->qvel[box_.dof_x], data_->qvel[box_.dof_y], 0.0);
     return (Vec3(v[0], v[1], v[2]) - container_v).norm();
   }
   double item_angular_speed(int k) const {
@@ -138,7 +117,7 @@ class Run {
   ModelPtr model_;
   DataPtr data_;
   std::vector<ItemSlot> slots_;
-  int cx_ = 0, cy_ = 0, vx_ = 0, vy_ = 0, container_body_ = 0;
+  detail::ContainerIds box_;
   int released_ = 0;
   std::int64_t steps_ = 0;
 };
