@@ -3,7 +3,8 @@
 #include "robopack/core/error.hpp"
 #include "robopack/robot/kinematics.hpp"
 
-#include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>
+#include <fcl/math/bv/AABB.h>
+#include <fcl/narrowphase/collision_object.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
 #include <fcl/geometry/shape/cylinder.h>
@@ -69,16 +70,22 @@ struct CollisionWorld::Impl {
   Pose X_tip_item = Pose::Identity();
   std::deque<std::unique_ptr<fcl::CollisionObjectd>> boxes;
   std::deque<std::unique_ptr<ObjectInfo>> box_info;
-  fcl::DynamicAABBTreeCollisionManagerd world_manager;
-  fcl::DynamicAABBTreeCollisionManagerd robot_manager;
   long queries = 0;
   int held_link = 0;  // link index given to a held item
 
-  struct Query {
-    const Impl* impl;
-    bool collided = false;
-    std::string* what = nullptr;
+  // The broad phase. The scene is small (tens of robot shapes, tens of boxes) and the world is
+  // static between queries, so instead of FCL's dynamic AABB trees (whose per-query refit
+  // dominated the cost) the candidate pairs are fixed lists, culled by inline AABB tests:
+  // `moving` are the robot shapes that move (not on the fixed base link) plus a held item;
+  // `self_pairs` the pairs of them checked for self-collision; boxes' AABBs are computed once.
+  struct Moving {
+    fcl::CollisionObjectd* object = nullptr;
+    const ObjectInfo* info = nullptr;
+    int link = 0;
   };
+  std::vector<Moving> moving;
+  std::vector<std::pair<int, int>> self_pairs;  // indices into `self_all`
+  std::vector<fcl::AABBd> box_aabb;
 
   bool pair_checked(int a, int b) const {
     if (a < 0 && b < 0) return false;  // world vs world
@@ -86,17 +93,77 @@ struct CollisionWorld::Impl {
     return std::abs(a - b) > options.self_collision_skip;
   }
 
-  static bool callback(fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* cdata) {
-    auto* q = static_cast<Query*>(cdata);
-    const auto* i1 = static_cast<const ObjectInfo*>(o1->getUserData());
-    const auto* i2 = static_cast<const ObjectInfo*>(o2->getUserData());
-    if (!q->impl->pair_checked(i1->link, i2->link)) return false;
+  void rebuild_pairs() {
+    moving.clear();
+    for (const RobotObject& r : robot)
+      if (r.link != 0) moving.push_back({r.object.get(), r.info.get(), r.link});
+    if (held) moving.push_back({held->object.get(), held->info.get(), held->link});
+    self_pairs.clear();
+    // Self pairs between any robot shapes (the fixed base link's included: the arm can hit it).
+    std::vector<Moving> all;
+    for (const RobotObject& r : robot) all.push_back({r.object.get(), r.info.get(), r.link});
+    if (held) all.push_back({held->object.get(), held->info.get(), held->link});
+    self_all = all;
+    for (int i = 0; i < static_cast<int>(all.size()); ++i)
+      for (int j = i + 1; j < static_cast<int>(all.size()); ++j)
+        if (pair_checked(all[i].link, all[j].link)) self_pairs.emplace_back(i, j);
+  }
+  std::vector<Moving> self_all;  // every robot shape (+ held item), indexed by self_pairs
+
+  static bool overlap(const fcl::AABBd& a, const fcl::AABBd& b) {
+    return a.min_.x() <= b.max_.x() && b.min_.x() <= a.max_.x() && a.min_.y() <= b.max_.y() &&
+           b.min_.y() <= a.max_.y() && a.min_.z() <= b.max_.z() && b.min_.z() <= a.max_.z();
+  }
+
+  static bool narrow(const fcl::CollisionObjectd* o1, const fcl::CollisionObjectd* o2) {
     fcl::CollisionRequestd request;
     fcl::CollisionResultd result;
-    if (fcl::collide(o1, o2, request, result) == 0) return false;
-    q->collided = true;
-    if (q->what) *q->what = i1->name + " vs " + i2->name;
-    return true;  // stop
+    return fcl::collide(o1, o2, request, result) != 0;
+  }
+
+  // Whether any checked pair collides; with `cull` false every pair goes to the narrow phase
+  // (the exhaustive reference of the tests).
+  bool collide(std::string* what, bool cull) const {
+    for (const auto& [i, j] : self_pairs) {
+      const Moving& a = self_all[static_cast<std::size_t>(i)];
+      const Moving& b = self_all[static_cast<std::size_t>(j)];
+      if (cull && !overlap(a.object->getAABB(), b.object->getAABB())) continue;
+      if (narrow(a.object, b.object)) {
+        if (what) *what = a.info->name + " vs " + b.info->name;
+        return true;
+      }
+    }
+    for (const Moving& a : moving) {
+      const fcl::AABBd& ab = a.object->getAABB();
+      for (std::size_t k = 0; k < boxes.size(); ++k) {
+        if (cull && !overlap(ab, box_aabb[k])) continue;
+        if (narrow(a.object, boxes[k].get())) {
+          if (what) *what = a.info->name + " vs " + box_info[k]->name;
+          return true;
+        }
+      }
+    }
+    return false;
+  }
+
+  void pose_robot(const VecX& q) {
+    const auto& model = cell->model;
+    robot::forward_kinematics(model, data, q);
+    const Pose& X_wb = cell->cell.X_world_base;
+    int last_link = -1;
+    Pose X_world_link = Pose::Identity();
+    for (auto& r : robot) {
+      if (r.link != last_link) {
+        X_world_link = X_wb * data.X_base_link[r.link];
+        last_link = r.link;
+      }
+      r.object->setTransform(X_world_link * r.X_link_shape);
+      r.object->computeAABB();
+    }
+    if (held) {
+      held->object->setTransform(X_wb * data.X_base_tip * held->X_link_shape);
+      held->object->computeAABB();
+    }
   }
 };
 
@@ -120,11 +187,10 @@ CollisionWorld::CollisionWorld(const RobotCell& cell, const CollisionOptions& op
       r.info = std::make_unique<ObjectInfo>(ObjectInfo{
           l, (tool ? "tool " : "link ") + link.name + (link.shapes[s].name.empty() ? "" : "/" + link.shapes[s].name)});
       r.object->setUserData(r.info.get());
-      impl_->robot_manager.registerObject(r.object.get());
       impl_->robot.push_back(std::move(r));
     }
   }
-  impl_->robot_manager.setup();
+  impl_->rebuild_pairs();
   for (const BoxObstacle& b : cell.cell.obstacles) add_box(b);
 }
 
@@ -136,19 +202,17 @@ int CollisionWorld::add_box(const BoxObstacle& box) {
   obj->computeAABB();
   impl_->box_info.push_back(std::make_unique<ObjectInfo>(ObjectInfo{-1, box.name}));
   obj->setUserData(impl_->box_info.back().get());
-  impl_->world_manager.registerObject(obj.get());
+  impl_->box_aabb.push_back(obj->getAABB());
   impl_->boxes.push_back(std::move(obj));
-  impl_->world_manager.setup();
   return static_cast<int>(impl_->boxes.size()) - 1;
 }
 
 void CollisionWorld::truncate_boxes(int count) {
   while (static_cast<int>(impl_->boxes.size()) > std::max(count, 0)) {
-    impl_->world_manager.unregisterObject(impl_->boxes.back().get());
     impl_->boxes.pop_back();
     impl_->box_info.pop_back();
+    impl_->box_aabb.pop_back();
   }
-  impl_->world_manager.setup();
 }
 
 int CollisionWorld::box_count() const { return static_cast<int>(impl_->boxes.size()); }
@@ -172,10 +236,7 @@ void CollisionWorld::add_container(const Vec3& s, double t) {
 }
 
 void CollisionWorld::set_held_item(const std::optional<HeldItem>& item, bool free_space) {
-  if (impl_->held) {
-    impl_->robot_manager.unregisterObject(impl_->held->object.get());
-    impl_->held.reset();
-  }
+  impl_->held.reset();
   if (item) {
     const double pad = free_space ? impl_->options.held_item_margin : -impl_->options.held_item_shrink;
     const Vec3 size = item->size + Vec3::Constant(2 * pad);
@@ -186,32 +247,20 @@ void CollisionWorld::set_held_item(const std::optional<HeldItem>& item, bool fre
     r.object = std::make_unique<fcl::CollisionObjectd>(std::make_shared<fcl::Boxd>(size));
     r.info = std::make_unique<ObjectInfo>(ObjectInfo{impl_->held_link, "held item '" + item->name + "'"});
     r.object->setUserData(r.info.get());
-    impl_->robot_manager.registerObject(r.object.get());
     impl_->held = std::move(r);
   }
-  impl_->robot_manager.setup();
+  impl_->rebuild_pairs();
 }
 
 bool CollisionWorld::in_collision(const VecX& q, std::string* what) {
-  Impl& m = *impl_;
-  ++m.queries;
-  const auto& model = m.cell->model;
-  robot::forward_kinematics(model, m.data, q);
-  const Pose& X_wb = m.cell->cell.X_world_base;
-  for (auto& r : m.robot) {
-    r.object->setTransform(X_wb * m.data.X_base_link[r.link] * r.X_link_shape);
-    r.object->computeAABB();
-  }
-  if (m.held) {
-    m.held->object->setTransform(X_wb * m.data.X_base_tip * m.held->X_link_shape);
-    m.held->object->computeAABB();
-  }
-  m.robot_manager.update();
-  Impl::Query query{&m, false, what};
-  m.robot_manager.collide(&query, &Impl::callback);
-  if (query.collided) return true;
-  m.world_manager.collide(&m.robot_manager, &query, &Impl::callback);
-  return query.collided;
+  ++impl_->queries;
+  impl_->pose_robot(q);
+  return impl_->collide(what, true);
+}
+
+bool CollisionWorld::in_collision_exhaustive(const VecX& q, std::string* what) {
+  impl_->pose_robot(q);
+  return impl_->collide(what, false);
 }
 
 long CollisionWorld::queries() const { return impl_->queries; }

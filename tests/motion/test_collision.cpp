@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <numbers>
+#include <random>
 
 namespace robopack::motion {
 namespace {
@@ -73,6 +74,32 @@ TEST(Collision, ToolMarginIsHonoured) {
   CollisionOptions bad;
   bad.link_margin = -1;
   EXPECT_THROW(CollisionWorld(cell, bad), Error);
+}
+
+// The broad phase must never hide a collision: over random configurations (some of them
+// touching the container, the tables, placed boxes or the arm itself) the culled answer equals
+// the exhaustive one that sends every checked pair to the narrow phase (about 3 % collide).
+TEST(Collision, BroadPhaseAgreesWithTheExhaustiveCheck) {
+  const RobotCell& cell = default_cell();
+  CollisionWorld world(cell);
+  world.add_container({0.32, 0.27, 0.36}, 0.005);
+  world.add_box({"placed", cell.cell.X_world_container * Eigen::Translation3d(0.1, 0.1, 0.05), {0.1, 0.12, 0.1}});
+  std::mt19937_64 gen(5);
+  int collisions = 0;
+  for (int k = 0; k < 3000; ++k) {
+    if (k == 1000) world.set_held_item(HeldItem{Pose(Eigen::Translation3d(0, 0, 0.08)), {0.12, 0.1, 0.16}, "item"});
+    if (k == 2000) world.set_held_item(HeldItem{Pose(Eigen::Translation3d(0, 0, 0.08)), {0.12, 0.1, 0.16}, "item"}, true);
+    VecX q(7);
+    for (int j = 0; j < 7; ++j) {
+      q(j) = std::uniform_real_distribution<double>(cell.model.joints[j].lower, cell.model.joints[j].upper)(gen);
+    }
+    const bool fast = world.in_collision(q);
+    EXPECT_EQ(fast, world.in_collision_exhaustive(q)) << "configuration " << k;
+    collisions += fast ? 1 : 0;
+  }
+  // Both outcomes occur often enough for the comparison to mean something.
+  EXPECT_GT(collisions, 50);
+  EXPECT_LT(collisions, 2950);
 }
 
 TEST(Collision, TravelBoundCoversTheTool) {

@@ -2,9 +2,12 @@
 /// @file
 /// The collision world (FCL): the robot's links and tool as their URDF primitives grown by a
 /// safety margin, an item held by the tool, and box obstacles (tables, the container's walls
-/// and floor, items already placed). Robot-versus-world pairs go through FCL's dynamic AABB
-/// tree broad phase; self-collision skips link pairs fewer than `self_collision_skip` + 1
-/// apart along the chain (adjacent links always).
+/// and floor, items already placed). Broad phase: fixed lists of candidate pairs (robot shapes
+/// against boxes, robot shape pairs for self-collision) culled by axis-aligned bounding boxes,
+/// the boxes' computed once (the scene is small and static between queries; FCL's dynamic AABB
+/// trees spent more on their per-query refit than the narrow phase cost); narrow phase FCL's
+/// GJK. Self-collision skips link pairs fewer than `self_collision_skip` + 1 apart along the
+/// chain (adjacent links always).
 ///
 /// Source: J. Pan, S. Chitta, D. Manocha, "FCL: A general purpose library for collision and
 /// proximity queries", ICRA 2012.
@@ -63,6 +66,10 @@ class CollisionWorld {
   /// Whether configuration q collides (with the world or itself). When `what` is given and
   /// there is a collision, it receives "<object> vs <object>".
   bool in_collision(const VecX& q, std::string* what = nullptr);
+
+  /// The same answer as in_collision() without the broad phase: every checked pair goes through
+  /// the narrow phase (a slow reference for tests; not counted in queries()).
+  bool in_collision_exhaustive(const VecX& q, std::string* what = nullptr);
 
   /// Number of in_collision() queries so far.
   long queries() const;

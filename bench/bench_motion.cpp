@@ -1,0 +1,124 @@
+// Motion-planning benchmark (issue 5): the paper order (robopack arrangement, default cell and
+// options, cached reachability map) planned with motion seeds 1..R (R = 5, or the first
+// argument). Prints per-item CPU time (this thread's CPU clock, so the figures do not depend on
+// the machine's load): median, 90th percentile and max over all items of all runs; the whole
+// order's CPU time per run (median, max); collision checks per item; items with valid motions
+// and the dense re-validation. Then the Google Benchmark loop of one whole-order run.
+#include "robopack/arrange/generate.hpp"
+#include "robopack/arrange/planner.hpp"
+#include "robopack/io/cell_json.hpp"
+#include "robopack/motion/planner.hpp"
+#include "robopack/motion/reachability.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace robopack;
+
+double thread_cpu_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+const motion::RobotCell& cell() {
+  static const motion::RobotCell c = motion::load_robot_cell(io::read_cell_file(io::default_cell_path()));
+  return c;
+}
+
+const Order& order() {
+  static const Order o = arrange::paper_order();
+  return o;
+}
+
+const Plan& plan() {
+  static const Plan p = [] {
+    arrange::PlannerOptions po;
+    po.time_limit_s = 0;
+    po.max_generations = 8;
+    return arrange::plan_robopack(order(), po);
+  }();
+  return p;
+}
+
+const motion::ReachabilityMap& map() {
+  static const motion::ReachabilityMap m = motion::ReachabilityMap::load_or_compute(
+      cell(), motion::default_reachability_grid(cell().cell, order().container.size),
+      std::filesystem::temp_directory_path() / "robopack-bench-motion-reach.bin");
+  return m;
+}
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
+  return v[std::min(k, v.size() - 1)];
+}
+
+void report(int runs) {
+  std::vector<double> item_ms, order_s, checks;
+  int ok = 0, attempted = 0;
+  std::string problems;
+  for (int run = 1; run <= runs; ++run) {
+    motion::MotionOptions o;
+    o.seed = static_cast<std::uint64_t>(run);
+    double last = thread_cpu_s();
+    const double t0 = last;
+    const motion::MotionResult r = motion::plan_motions(cell(), order(), plan(), o, &map(), [&](const motion::ItemMotion&) {
+      const double now = thread_cpu_s();
+      item_ms.push_back(1000 * (now - last));
+      last = now;
+    });
+    order_s.push_back(thread_cpu_s() - t0);
+    checks.push_back(static_cast<double>(r.collision_checks) / std::max(1, r.attempted));
+    ok += r.succeeded;
+    attempted += r.attempted;
+    for (const auto& m : r.items) {
+      if (m.status != motion::MotionStatus::Success) {
+        std::printf("  seed %d: %s: %s: %s\n", run, m.item_id.c_str(), std::string(motion::to_string(m.status)).c_str(),
+                    m.message.c_str());
+      }
+    }
+    const std::string p = motion::validate_motions(cell(), order(), plan(), r, o);
+    if (!p.empty()) problems += "seed " + std::to_string(run) + ": " + p + "; ";
+  }
+  std::printf("paper order motion, %d runs (motion seeds 1..%d): %d of %d items with valid motions\n", runs, runs, ok,
+              attempted);
+  std::printf("  per item CPU: median %.1f ms, p90 %.1f ms, max %.1f ms; collision checks per item: median %.0f\n",
+              quantile(item_ms, 0.5), quantile(item_ms, 0.9), quantile(item_ms, 1.0), quantile(checks, 0.5));
+  std::printf("  whole order CPU: median %.3f s, max %.3f s\n", quantile(order_s, 0.5), quantile(order_s, 1.0));
+  std::printf("  dense re-validation: %s\n", problems.empty() ? "all valid" : problems.c_str());
+}
+
+void BM_PaperOrderMotion(benchmark::State& state) {
+  motion::MotionOptions o;
+  for (auto _ : state) benchmark::DoNotOptimize(motion::plan_motions(cell(), order(), plan(), o, &map()));
+}
+BENCHMARK(BM_PaperOrderMotion)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime();
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int runs = 5;
+  if (argc > 1 && argv[1][0] != '-') {
+    runs = std::max(1, std::atoi(argv[1]));
+    argv[1] = argv[0];
+    --argc;
+    ++argv;
+  }
+  map();
+  report(runs);
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
