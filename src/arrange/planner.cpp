@@ -625,6 +625,9 @@ Plan plan_robopack(const Order& order, const PlannerOptions& options) {
   options.validate();
   const auto t0 = Clock::now();
   const Problem p = make_problem(order, options);
+  if (options.goal == PlannerGoal::MaxVolume &&
+      std::none_of(p.rule_active.begin(), p.rule_active.end(), [](std::uint8_t a) { return a != 0; }))
+    return plan_blocks(order, options);
   const int n = p.n;
   // Keys: n for the order, n for the preferred shapes, 2 for the score weights.
   const std::size_t nkeys = 2 * static_cast<std::size_t>(n) + 2;

@@ -77,7 +77,22 @@ struct PlannerOptions {
 
 /// Plan `order` with robopack's planner. Every item not packed has Placement::reason set;
 /// summary.iterations counts generations, summary.evaluations decoded arrangements.
+/// With PlannerGoal::MaxVolume and no rule that applies to the order's items, this is
+/// plan_blocks() (container loading).
 Plan plan_robopack(const Order& order, const PlannerOptions& options);
+
+/// Container loading by block building: the most packed volume, every item fully supported.
+/// Blocks of identical items (nx x ny x nz in one allowed orientation, so a block on a
+/// supported base is fully supported) are put into the maximal rectangles of the equal-height
+/// regions of the top surface (the full-support form of the maximal spaces of Parreño et al.
+/// 2008, "A maximal-space algorithm for the container loading problem", INFORMS J. Computing
+/// 20(3)), at the corner nearest a container corner; the space nearest a container corner is
+/// filled first. A greedy construction, then a seeded GRASP (random choice among the best
+/// blocks, two space rules, volume or best-fit value) for at most
+/// max_generations x population constructions or time_limit_s. Rules are not checked (use it
+/// for orders without rules); `accept`, `center_cog` and `seed` are honoured; insertable from
+/// above in the returned sequence; min_support holds as every item is fully supported.
+Plan plan_blocks(const Order& order, const PlannerOptions& options);
 
 /// A plan split over several boxes.
 struct MultiPlan {
