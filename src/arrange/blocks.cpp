@@ -268,109 +268,158 @@ struct Policy {
   double fit = 0;       // Weight of the best-fit term against volume.
 };
 
-/// One greedy-randomised construction.
-void construct(const Problem& p, Build& b, const Policy& pol, std::mt19937_64& rng) {
+void start(const Problem& p, Build& b) {
   b = Build{};
   b.left.resize(p.kinds.size());
   for (std::size_t k = 0; k < p.kinds.size(); ++k) b.left[k] = static_cast<int>(p.kinds[k].items.size());
   const int l0 = level_of(b, 0.0);
   b.faces.push_back({{0, 0, p.box.x(), p.box.y()}, l0});
+}
+
+/// The live space to fill next (level, index), or {-1, -1} when none is left.
+std::pair<int, int> select_space(const Problem& p, Build& b, const Policy& pol) {
   const double L = p.box.x(), W = p.box.y(), H = p.box.z();
-  struct Cand {
-    int block;
-    double value;
-  };
-  std::vector<Cand> cands;
+  for (std::size_t lv = 0; lv < b.levels.size(); ++lv)
+    if (b.dirty[lv]) {
+      recompute(b, static_cast<int>(lv), b.spaces[lv]);
+      b.dirty[lv] = 0;
+    }
+  // The live space nearest a container corner (sorted distance vector), larger first.
+  int best_lv = -1, best_s = -1;
+  std::array<double, 3> best_key{};
+  double best_vol = 0;
+  for (std::size_t lv = 0; lv < b.levels.size(); ++lv) {
+    const double z = b.levels[lv];
+    if (H - z < p.min_height - kEps) continue;
+    for (std::size_t s = 0; s < b.spaces[lv].size(); ++s) {
+      const R2& r = b.spaces[lv][s];
+      if (r.w() < p.min_side - kEps || r.d() < p.min_side - kEps) continue;
+      bool is_dead = false;
+      for (const R2& dr : b.dead[lv]) is_dead = is_dead || dr.contains(r);
+      if (is_dead) continue;
+      std::array<double, 3> key{std::min(r.x0, L - r.x1), std::min(r.y0, W - r.y1), z};
+      if (pol.space_rule == 0) {
+        std::sort(key.begin(), key.end());
+      } else {
+        key = {z, std::min(r.x0, L - r.x1), std::min(r.y0, W - r.y1)};
+      }
+      const double vol = r.w() * r.d() * (H - z);
+      bool better = best_lv < 0;
+      if (!better) {
+        for (int a = 0; a < 3 && !better; ++a) {
+          if (key[a] < best_key[a] - kEps) better = true;
+          else if (key[a] > best_key[a] + kEps) break;
+          else if (a == 2 && vol > best_vol + 1e-15) better = true;
+        }
+      }
+      if (better) {
+        best_lv = static_cast<int>(lv);
+        best_s = static_cast<int>(s);
+        best_key = key;
+        best_vol = vol;
+      }
+    }
+  }
+  return {best_lv, best_s};
+}
+
+struct Cand {
+  int block = 0;
+  double value = 0;
+  Vec3 at = Vec3::Zero();
+};
+
+/// Up to `max` feasible, accepted blocks for space (lv, s), best value first, each at the
+/// space's corner nearest a container corner.
+void candidates(const Problem& p, const Build& b, int lv, int s, const Policy& pol, int max,
+                std::vector<Cand>& cands) {
+  const double L = p.box.x(), W = p.box.y(), H = p.box.z();
+  const R2 sp = b.spaces[lv][s];
+  const double z = b.levels[lv];
+  const double sh = H - z;
+  cands.clear();
+  for (int k = 0; k < static_cast<int>(p.blocks.size()); ++k) {
+    const Block& bl = p.blocks[k];
+    if (bl.count() > b.left[bl.kind]) continue;
+    if (bl.size.x() > sp.w() + kEps || bl.size.y() > sp.d() + kEps || bl.size.z() > sh + kEps) continue;
+    double value = bl.volume;
+    if (pol.fit > 0) {
+      // Best fit: penalise the slack left in the space's footprint sides (relative).
+      const double sx = (sp.w() - bl.size.x()) / sp.w(), sy = (sp.d() - bl.size.y()) / sp.d();
+      value *= 1.0 - pol.fit * std::min(sx, sy);
+    }
+    Vec3 at(sp.x0 <= L - sp.x1 ? sp.x0 : sp.x1 - bl.size.x(), sp.y0 <= W - sp.y1 ? sp.y0 : sp.y1 - bl.size.y(), z);
+    if (!accepted(p, b, bl, at)) continue;
+    cands.push_back({k, value, at});
+    if (pol.fit <= 0 && static_cast<int>(cands.size()) >= max) break;  // Sorted by volume.
+  }
+  std::stable_sort(cands.begin(), cands.end(), [](const Cand& a, const Cand& c) { return a.value > c.value; });
+  if (static_cast<int>(cands.size()) > max) cands.resize(static_cast<std::size_t>(max));
+}
+
+void apply(const Problem& p, Build& b, int lv, const Cand& c) {
+  const Block& bl = p.blocks[c.block];
+  const R2 f{c.at.x(), c.at.y(), c.at.x() + bl.size.x(), c.at.y() + bl.size.y()};
+  subtract(b, lv, f);
+  b.dirty[lv] = 1;
+  const int top = level_of(b, b.levels[lv] + bl.size.z());
+  b.faces.push_back({f, top});
+  b.dirty[top] = 1;
+  b.left[bl.kind] -= bl.count();
+  b.placed.push_back({c.block, c.at});
+  b.volume += bl.volume;
+}
+
+/// Complete `b` greedily-randomised with `pol`.
+void complete(const Problem& p, Build& b, const Policy& pol, std::mt19937_64& rng, std::vector<Cand>& cands) {
   for (;;) {
-    for (std::size_t lv = 0; lv < b.levels.size(); ++lv)
-      if (b.dirty[lv]) {
-        recompute(b, static_cast<int>(lv), b.spaces[lv]);
-        b.dirty[lv] = 0;
-      }
-    // The live space nearest a container corner (sorted distance vector), larger first.
-    int best_lv = -1, best_s = -1;
-    std::array<double, 3> best_key{};
-    double best_vol = 0;
-    for (std::size_t lv = 0; lv < b.levels.size(); ++lv) {
-      const double z = b.levels[lv];
-      if (H - z < p.min_height - kEps) continue;
-      for (std::size_t s = 0; s < b.spaces[lv].size(); ++s) {
-        const R2& r = b.spaces[lv][s];
-        if (r.w() < p.min_side - kEps || r.d() < p.min_side - kEps) continue;
-        bool is_dead = false;
-        for (const R2& dr : b.dead[lv]) is_dead = is_dead || dr.contains(r);
-        if (is_dead) continue;
-        std::array<double, 3> key{std::min(r.x0, L - r.x1), std::min(r.y0, W - r.y1), z};
-        if (pol.space_rule == 0) {
-          std::sort(key.begin(), key.end());
-        } else {
-          key = {z, std::min(r.x0, L - r.x1), std::min(r.y0, W - r.y1)};
-        }
-        const double vol = r.w() * r.d() * (H - z);
-        bool better = best_lv < 0;
-        if (!better) {
-          for (int a = 0; a < 3 && !better; ++a) {
-            if (key[a] < best_key[a] - kEps) better = true;
-            else if (key[a] > best_key[a] + kEps) break;
-            else if (a == 2 && vol > best_vol + 1e-15) better = true;
-          }
-        }
-        if (better) {
-          best_lv = static_cast<int>(lv);
-          best_s = static_cast<int>(s);
-          best_key = key;
-          best_vol = vol;
-        }
-      }
-    }
-    if (best_lv < 0) break;
-    const R2 sp = b.spaces[best_lv][best_s];
-    const double z = b.levels[best_lv];
-    const double sh = H - z;
-    // Feasible blocks, best first.
-    cands.clear();
-    for (int k = 0; k < static_cast<int>(p.blocks.size()); ++k) {
-      const Block& bl = p.blocks[k];
-      if (bl.count() > b.left[bl.kind]) continue;
-      if (bl.size.x() > sp.w() + kEps || bl.size.y() > sp.d() + kEps || bl.size.z() > sh + kEps) continue;
-      double value = bl.volume;
-      if (pol.fit > 0) {
-        // Best fit: penalise the slack left in the space's footprint sides (relative).
-        const double sx = (sp.w() - bl.size.x()) / sp.w(), sy = (sp.d() - bl.size.y()) / sp.d();
-        value *= 1.0 - pol.fit * std::min(sx, sy);
-      }
-      cands.push_back({k, value});
-      if (pol.fit <= 0 && static_cast<int>(cands.size()) >= pol.rcl) break;  // Sorted by volume.
-    }
-    // Place at the space's corner nearest a container corner.
-    Vec3 at(0, 0, z);
-    int chosen = -1;
-    if (!cands.empty()) {
-      std::stable_sort(cands.begin(), cands.end(), [](const Cand& a, const Cand& c) { return a.value > c.value; });
-      const int m = std::min<int>(pol.rcl, static_cast<int>(cands.size()));
-      for (int tries = 0; tries < static_cast<int>(cands.size()) && chosen < 0; ++tries) {
-        const int pick = tries == 0 ? static_cast<int>(rng() % static_cast<std::uint64_t>(m)) : tries;
-        const Block& bl = p.blocks[cands[static_cast<std::size_t>(pick)].block];
-        at.x() = (sp.x0 <= L - sp.x1) ? sp.x0 : sp.x1 - bl.size.x();
-        at.y() = (sp.y0 <= W - sp.y1) ? sp.y0 : sp.y1 - bl.size.y();
-        if (accepted(p, b, bl, at)) chosen = cands[static_cast<std::size_t>(pick)].block;
-      }
-    }
-    if (chosen < 0) {
-      b.dead[best_lv].push_back(sp);
+    const auto [lv, s] = select_space(p, b, pol);
+    if (lv < 0) break;
+    candidates(p, b, lv, s, pol, pol.rcl, cands);
+    if (cands.empty()) {
+      b.dead[lv].push_back(b.spaces[lv][s]);
       continue;
     }
-    const Block& bl = p.blocks[chosen];
-    const R2 f{at.x(), at.y(), at.x() + bl.size.x(), at.y() + bl.size.y()};
-    subtract(b, best_lv, f);
-    b.dirty[best_lv] = 1;
-    const int top = level_of(b, z + bl.size.z());
-    b.faces.push_back({f, top});
-    b.dirty[top] = 1;
-    b.left[bl.kind] -= bl.count();
-    b.placed.push_back({chosen, at});
-    b.volume += bl.volume;
+    const std::size_t pick = pol.rcl > 1 ? static_cast<std::size_t>(rng() % cands.size()) : 0;
+    apply(p, b, lv, cands[pick]);
   }
+}
+
+/// A pilot construction: at each step, each of the best `width` blocks is tried and the
+/// packing completed greedily with `rollout`; the block whose completion packs the most
+/// volume is placed. The best completion seen is kept in `best_seen`.
+template <class OutOfTime>
+void pilot(const Problem& p, Build& b, const Policy& pol, const Policy& rollout, int width, std::mt19937_64& rng,
+           Build& best_seen, const OutOfTime& out_of_time, std::int64_t& evaluations) {
+  start(p, b);
+  std::vector<Cand> cands, scratch;
+  Build trial;
+  for (;;) {
+    const auto [lv, s] = select_space(p, b, pol);
+    if (lv < 0) break;
+    candidates(p, b, lv, s, pol, width, cands);
+    if (cands.empty()) {
+      b.dead[lv].push_back(b.spaces[lv][s]);
+      continue;
+    }
+    std::size_t pick = 0;
+    if (cands.size() > 1 && !out_of_time()) {
+      double best_v = -1;
+      for (std::size_t c = 0; c < cands.size(); ++c) {
+        trial = b;
+        apply(p, trial, lv, cands[c]);
+        complete(p, trial, rollout, rng, scratch);
+        ++evaluations;
+        if (trial.volume > best_seen.volume + 1e-15) best_seen = trial;
+        if (trial.volume > best_v + 1e-15) {
+          best_v = trial.volume;
+          pick = c;
+        }
+      }
+    }
+    apply(p, b, lv, cands[pick]);
+  }
+  if (b.volume > best_seen.volume + 1e-15) best_seen = b;
 }
 
 }  // namespace
@@ -385,30 +434,35 @@ Plan plan_blocks(const Order& order, const PlannerOptions& options) {
       std::max<std::int64_t>(1, static_cast<std::int64_t>(options.max_generations) * options.population);
   Build b, best;
   std::int64_t evaluations = 0;
-  bool have = false;
-  for (std::int64_t it = 0; it < budget; ++it) {
-    if (it > 0 && options.time_limit_s > 0 && elapsed() >= options.time_limit_s) break;
-    Policy pol;
-    if (it < 4) {  // The deterministic greedy variants first.
-      pol.space_rule = static_cast<int>(it % 2);
-      pol.fit = it < 2 ? 0.0 : 0.5;
-    } else {
-      pol.space_rule = static_cast<int>(rng() % 2);
-      pol.rcl = 1 + static_cast<int>(rng() % 4);
-      pol.fit = (rng() % 2) ? 0.0 : 0.25 * static_cast<double>(1 + rng() % 4);
-    }
-    construct(p, b, pol, rng);
+  auto out_of_time = [&] { return options.time_limit_s > 0 && elapsed() >= options.time_limit_s; };
+  const double full = p.box.prod() - 1e-15;
+  std::vector<Cand> cands;
+  start(p, best);
+  // Greedy variants first, then pilot constructions of growing width, then GRASP.
+  const std::array<Policy, 4> greedy{Policy{1, 0, 0.0}, Policy{1, 1, 0.0}, Policy{1, 0, 0.5}, Policy{1, 1, 0.5}};
+  for (const Policy& pol : greedy) {
+    start(p, b);
+    complete(p, b, pol, rng, cands);
     ++evaluations;
-    if (!have || b.volume > best.volume + 1e-15) {
-      best = b;
-      have = true;
+    if (b.volume > best.volume + 1e-15) best = b;
+  }
+  for (int width = 2; width <= 16 && best.volume < full && evaluations < budget && !out_of_time(); width *= 2)
+    for (const Policy& pol : greedy) {
+      if (best.volume >= full || evaluations >= budget || out_of_time()) break;
+      pilot(p, b, pol, pol, width, rng, best, [&] { return out_of_time() || evaluations >= budget; }, evaluations);
+      if (options.progress)
+        options.progress(std::min(1.0, options.time_limit_s > 0 ? elapsed() / options.time_limit_s
+                                                                 : static_cast<double>(evaluations) / static_cast<double>(budget)));
     }
-    if (best.volume >= p.box.prod() - 1e-15) break;
-    if (options.progress && budget > 0) {
-      double f = static_cast<double>(it + 1) / static_cast<double>(budget);
-      if (options.time_limit_s > 0) f = std::max(f, elapsed() / options.time_limit_s);
-      options.progress(std::min(1.0, f));
-    }
+  while (best.volume < full && evaluations < budget && !out_of_time()) {
+    Policy pol;
+    pol.space_rule = static_cast<int>(rng() % 2);
+    pol.rcl = 1 + static_cast<int>(rng() % 4);
+    pol.fit = (rng() % 2) ? 0.0 : 0.25 * static_cast<double>(1 + rng() % 4);
+    start(p, b);
+    complete(p, b, pol, rng, cands);
+    ++evaluations;
+    if (b.volume > best.volume + 1e-15) best = b;
   }
   // The plan: each block's items in a grid, kinds' items in order.
   const int n = static_cast<int>(order.items.size());
