@@ -2,15 +2,21 @@
 #include "planning.hpp"
 
 #include "robopack/arrange/metrics.hpp"
+#include "robopack/arrange/planner.hpp"
 #include "robopack/core/error.hpp"
+#include "robopack/io/cell_json.hpp"
 #include "robopack/io/order_json.hpp"
 #include "robopack/io/plan_json.hpp"
+#include "robopack/io/trajectory_json.hpp"
+#include "robopack/motion/replan.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <filesystem>
+#include <iomanip>
 #include <memory>
+#include <optional>
 #include <ostream>
 #include <sstream>
 #include <string>
@@ -42,6 +48,7 @@ void add_pack_command(CLI::App& app, Io& io) {
     std::string order, output = "out";
     PlanningArgs planning;
     std::string cell;
+    int replan_rounds = 3;
     bool no_motion = false, no_verify = false, no_execute = false, no_report = false;
   };
   auto args = std::make_shared<Args>();
@@ -51,6 +58,11 @@ void add_pack_command(CLI::App& app, Io& io) {
   cmd->add_option("ORDER", args->order, "Order file (JSON)")->required();
   cmd->add_option("-o,--output", args->output, "Run folder to write")->capture_default_str();
   cmd->add_option("--cell", args->cell, "Robot cell file (JSON); default: the bundled one");
+  cmd->add_option("--replan-rounds", args->replan_rounds,
+                  "Arrangement + motion rounds: an item whose motion fails is kept away from that place "
+                  "and the order re-planned (robopack planner only)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--no-motion", args->no_motion, "Skip the robot motion (and so the execution)");
   cmd->add_flag("--no-verify", args->no_verify, "Skip the physics check");
   cmd->add_flag("--no-execute", args->no_execute, "Skip the execution with the simulated robot");
@@ -79,9 +91,54 @@ void add_pack_command(CLI::App& app, Io& io) {
     std::vector<std::string> cell_args;
     if (!args->cell.empty()) cell_args = {"--cell", args->cell};
 
-    // 1. Arrange.
-    announce("planning the arrangement (" + args->planning.planner + ")");
-    const Plan plan = run_planner(order, args->planning, io.err);
+    // 1. Arrange, and plan the robot's motions: with robopack's planner, in rounds that keep
+    // an item away from where its motion failed (motion::plan_with_robot).
+    Plan plan;
+    std::optional<motion::RobotCell> robot_cell;
+    std::optional<motion::MotionResult> motions;
+    motion::MotionOptions motion_options;
+    motion_options.seed = args->planning.seed;
+    if (!motion) {
+      announce("planning the arrangement (" + args->planning.planner + ")");
+      plan = run_planner(order, args->planning, io.err);
+    } else {
+      const fs::path cell_path = args->cell.empty() ? io::default_cell_path() : fs::path(args->cell);
+      robot_cell = motion::load_robot_cell(io::read_cell_file(cell_path));
+      const fs::path cache = fs::temp_directory_path() / "robopack-reachability.bin";
+      const motion::ReachabilityMap reach = motion::ReachabilityMap::load_or_compute(
+          *robot_cell, motion::default_reachability_grid(robot_cell->cell, order.container.size), cache);
+      if (args->planning.planner == "robopack") {
+        announce("planning the arrangement and the robot's motions (robopack, up to " +
+                 std::to_string(args->replan_rounds) + " rounds)");
+        arrange::PlannerOptions po;
+        po.seed = args->planning.seed;
+        if (args->planning.time_limit_s >= 0) po.time_limit_s = args->planning.time_limit_s;
+        motion::ReplanOptions ro;
+        ro.max_rounds = args->replan_rounds;
+        const auto show_round = [&](const motion::ReplanRound& r) {
+          if (args->planning.quiet) return;
+          io.err << "  round " << r.round << ": " << r.packed << " packed, " << r.succeeded << " of " << r.attempted
+                 << " motions valid, out-of-reach placements rejected: " << r.filtered << " (arrangement "
+                 << std::fixed << std::setprecision(2) << r.arrange_time_s << " s, motions " << r.motion_time_s
+                 << " s)\n"
+                 << std::defaultfloat;
+          for (const motion::Veto& v : r.new_vetoes) {
+            io.err << "    " << order.items[static_cast<std::size_t>(v.item)].id << ": " << v.reason
+                   << "; kept away from there in the next round\n";
+          }
+          io.err << std::flush;
+        };
+        motion::RobotPlan rp = motion::plan_with_robot(order, po, *robot_cell, motion_options, &reach, ro, show_round);
+        plan = std::move(rp.plan);
+        motions = std::move(rp.motion);
+        io.out << "re-planning: " << rp.rounds.size() << " round" << (rp.rounds.size() == 1 ? "" : "s")
+               << ", kept round " << rp.chosen_round << ", " << rp.vetoes.size() << " placements vetoed\n";
+      } else {
+        announce("planning the arrangement (" + args->planning.planner + ") and the robot's motions");
+        plan = run_planner(order, args->planning, io.err);
+        motions = motion::plan_motions(*robot_cell, order, plan, motion_options, &reach);
+      }
+    }
     const arrange::Metrics metrics = arrange::evaluate(order, plan);
     io::write_text_file(plan_path, io::plan_to_json(order, plan, &metrics).dump(2) + "\n");
     io::write_text_file(dir / "metrics.json", io::metrics_to_json(order, metrics).dump(2) + "\n");
@@ -91,13 +148,21 @@ void add_pack_command(CLI::App& app, Io& io) {
            << plan.summary.time_s << " s\n\n"
            << io::metrics_table(order, metrics) << "\n";
 
-    // 2. Robot motion.
+    // 2. The robot's motions, written and checked independently (dense re-validation).
     if (motion) {
-      announce("planning the robot's motions");
-      std::vector<std::string> a = {"motion", args->order, plan_path, "-o", traj_path};
-      a.insert(a.end(), cell_args.begin(), cell_args.end());
-      if (args->planning.quiet) a.push_back("--quiet");
-      run_stage("motion", a, io.out, io.err);
+      announce("checking the robot's motions (dense re-validation)");
+      io::write_text_file(traj_path, io::motion_to_json(order, *robot_cell, *motions).dump(1) + "\n");
+      io.out << "motion: " << motions->succeeded << " of " << motions->attempted
+             << " packed items with valid motions in " << motions->time_s << " s; wrote " << traj_path << "\n";
+      for (const motion::ItemMotion& m : motions->items) {
+        if (m.status != motion::MotionStatus::Success && m.status != motion::MotionStatus::NotPacked) {
+          io.out << "  " << m.item_id << ": " << motion::to_string(m.status) << ": " << m.message << "\n";
+        }
+      }
+      const std::string problems = motion::validate_motions(*robot_cell, order, plan, *motions, motion_options);
+      io.out << "motion check: "
+             << (problems.empty() ? "every trajectory is collision-free and within limits" : problems) << "\n";
+      if (!problems.empty()) throw Error("pack: motion validation failed: " + problems);
     }
 
     // 3. Physics check of the arrangement.

@@ -491,7 +491,15 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
         const PlanOutcome o1 = plan_rrt(cell, world, checker, q_prepick, q_preplace, options, s1, transfer, why);
         world.set_held_item(std::nullopt);
         if (o1 != PlanOutcome::Found) {
-          fail(MotionStatus::PlanningTimeout, tag + ": transfer: " + why);
+          // A key pose in collision with the item grown by its free-space margin is a collision,
+          // not a planner timeout.
+          if (o1 == PlanOutcome::Timeout) {
+            fail(MotionStatus::PlanningTimeout, tag + ": transfer: " + why);
+          } else {
+            fail(MotionStatus::CollisionInDescent,
+                 tag + ": transfer: " + (o1 == PlanOutcome::StartInCollision ? "pre-pick" : "pre-place") +
+                     " pose in collision with the held item's free-space margin: " + why);
+          }
           continue;
         }
         // Approach without the item.
@@ -500,7 +508,8 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
         const std::uint64_t s2 = item_gen();
         const PlanOutcome o2 = plan_rrt(cell, world, free_checker, q_current, q_prepick, options, s2, approach, why);
         if (o2 != PlanOutcome::Found) {
-          fail(MotionStatus::PlanningTimeout, tag + ": approach: " + why);
+          fail(o2 == PlanOutcome::Timeout ? MotionStatus::PlanningTimeout : MotionStatus::CollisionInDescent,
+               tag + ": approach: " + why);
           continue;
         }
         // Success: assemble.

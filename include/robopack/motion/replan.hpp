@@ -1,0 +1,93 @@
+#pragma once
+/// @file
+/// Arrangement and robot motion together: the arrangement learns of the motions that fail.
+///
+/// plan_with_robot() plans the arrangement with robopack's planner, plans the robot's motions,
+/// and, while some item's motion fails, forbids that item the region where it failed and plans
+/// again, up to a number of rounds:
+///
+/// 1. Up front, with a reachability map, the arrangement's placement filter
+///    (arrange::PlannerOptions::accept) rejects a placement of a top-grasped item whose grasp
+///    poses are unreachable for every cup rotation: the place pose (tool on the top-face
+///    centre plus the release gap) and the pre-place pose above it (item bottom `clearance`
+///    above the rim), both looked up in the map (a point the map does not cover is accepted;
+///    the motion planner decides). Items grasped from the side are not filtered (the map is of
+///    top-down poses).
+/// 2. Each round: arrangement, then plan_motions(). For every packed item whose motion fails,
+///    a veto: that item may no longer be placed in a box overlapping its failed box grown by
+///    `veto_margin` on every side (overlap with positive volume). Vetoes accumulate over the
+///    rounds and are combined with the user's own filter, if any.
+/// 3. It stops when every packed item has a valid motion, when a round adds no veto, or after
+///    `max_rounds` rounds. The result is the round with the most valid motions (the latest
+///    on a tie), with the log of every round.
+///
+/// Deterministic when the arrangement is (time_limit_s = 0) and no motion time budget runs out.
+
+#include "robopack/arrange/planner.hpp"
+#include "robopack/core/geometry.hpp"
+#include "robopack/motion/planner.hpp"
+#include "robopack/motion/reachability.hpp"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace robopack::motion {
+
+/// Options of plan_with_robot().
+struct ReplanOptions {
+  int max_rounds = 3;            ///< Arrangement + motion rounds, >= 1.
+  double veto_margin = 0.05;     ///< A failed box is grown by this much per side for its veto [m], >= 0.
+  bool reachability_filter = true;  ///< Use the reachability map (when given) as an up-front filter.
+
+  /// Throws robopack::Error naming the bad field.
+  void validate() const;
+};
+
+/// A region forbidden to one item after its motion failed there.
+struct Veto {
+  int item = -1;        ///< Index in the order.
+  Aabb box;             ///< The failed box grown by veto_margin (container frame) [m].
+  int round = 0;        ///< Round whose failure added it (1-based).
+  std::string reason;   ///< The motion's status and message.
+};
+
+/// What one round did.
+struct ReplanRound {
+  int round = 0;                  ///< 1-based.
+  int packed = 0;                 ///< Items the arrangement packed.
+  int attempted = 0;              ///< Packed items whose motion was planned.
+  int succeeded = 0;              ///< Of them with a valid motion.
+  int filtered = 0;               ///< Placements the reachability filter rejected while planning.
+  std::vector<Veto> new_vetoes;   ///< Vetoes this round's failures added.
+  double arrange_time_s = 0.0;    ///< Wall time of the arrangement [s].
+  double motion_time_s = 0.0;     ///< Wall time of the motions [s].
+};
+
+/// The outcome.
+struct RobotPlan {
+  Plan plan;                         ///< The chosen round's arrangement.
+  MotionResult motion;               ///< Its motions.
+  int chosen_round = 0;              ///< Which round (1-based).
+  std::vector<ReplanRound> rounds;   ///< Every round, in order.
+  std::vector<Veto> vetoes;          ///< All vetoes added.
+};
+
+/// Called after each round.
+using ReplanProgress = std::function<void(const ReplanRound&)>;
+
+/// Whether the place and pre-place poses of a top grasp of an item occupying `box` (container
+/// frame) are reachable for some cup rotation according to `map`; true when the map does not
+/// cover them.
+bool top_grasp_reachable(const RobotCell& cell, const Order& order, const ReachabilityMap& map, const Aabb& box,
+                         const MotionOptions& options = {});
+
+/// Arrange `order` and plan the robot's motions, re-arranging around failed motions (see the
+/// file comment). `reach` (optional) is the reachability map for the filter and for
+/// plan_motions(). Throws robopack::Error on bad options.
+RobotPlan plan_with_robot(const Order& order, const arrange::PlannerOptions& planner_options, const RobotCell& cell,
+                          const MotionOptions& motion_options, const ReachabilityMap* reach = nullptr,
+                          const ReplanOptions& options = {}, const ReplanProgress& progress = {},
+                          const MotionProgress& motion_progress = {});
+
+}  // namespace robopack::motion

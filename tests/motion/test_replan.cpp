@@ -1,0 +1,139 @@
+// plan_with_robot(): the arrangement learns of failed motions (vetoes) and of unreachable
+// targets (the reachability map as its placement filter).
+#include "fixtures.hpp"
+
+#include "robopack/arrange/generate.hpp"
+#include "robopack/core/error.hpp"
+#include "robopack/motion/replan.hpp"
+
+#include <gtest/gtest.h>
+
+namespace robopack::motion {
+namespace {
+
+using testing::default_cell;
+using testing::make_item;
+
+arrange::PlannerOptions quick_arrangement() {
+  arrange::PlannerOptions o;
+  o.time_limit_s = 0;  // deterministic
+  o.max_generations = 4;
+  return o;
+}
+
+Order four_items() {
+  Order order;
+  order.name = "four";
+  order.container.size = Vec3(0.32, 0.27, 0.36);
+  order.items = {make_item("a", {0.12, 0.10, 0.10}), make_item("b", {0.10, 0.10, 0.12}),
+                 make_item("c", {0.14, 0.10, 0.08}), make_item("d", {0.10, 0.08, 0.10})};
+  return order;
+}
+
+// The default cell with a bar hanging 5–8 cm above the container's rim over its x- part
+// (container x < `reach_x`): an item placed under it cannot be lowered in.
+RobotCell cell_with_bar(double reach_x) {
+  RobotCell cell = default_cell();
+  const Vec3 lo = cell.cell.X_world_container * Vec3(-0.05, -0.05, 0.36 + 0.05);
+  const Vec3 hi = cell.cell.X_world_container * Vec3(reach_x, 0.32, 0.36 + 0.08);
+  BoxObstacle bar;
+  bar.name = "bar";
+  bar.X_world_box = Pose(Eigen::Translation3d(0.5 * (lo + hi)));
+  bar.size = hi - lo;
+  cell.cell.obstacles.push_back(bar);
+  return cell;
+}
+
+TEST(Replan, FailedMotionMovesTheItemAway) {
+  const RobotCell cell = cell_with_bar(0.10);
+  const Order order = four_items();
+  MotionOptions mo;
+  mo.seed = 2;
+  ReplanOptions ro;
+  ro.max_rounds = 4;
+  int calls = 0;
+  const RobotPlan r = plan_with_robot(order, quick_arrangement(), cell, mo, nullptr, ro, [&](const ReplanRound& log) {
+    ++calls;
+    EXPECT_EQ(log.round, calls);
+  });
+  ASSERT_GE(r.rounds.size(), 2U) << "the first arrangement must put an item under the bar for this test to mean anything";
+  EXPECT_EQ(calls, static_cast<int>(r.rounds.size()));
+  EXPECT_LT(r.rounds[0].succeeded, r.rounds[0].attempted);
+  ASSERT_FALSE(r.rounds[0].new_vetoes.empty());
+  for (const Veto& v : r.rounds[0].new_vetoes) {
+    EXPECT_NE(v.reason.find("bar"), std::string::npos) << v.reason;
+    EXPECT_EQ(v.round, 1);
+  }
+  // The last round: every item packed with a valid motion, no item in a box it was forbidden.
+  EXPECT_EQ(r.chosen_round, static_cast<int>(r.rounds.size()));
+  EXPECT_TRUE(r.rounds.back().new_vetoes.empty());
+  EXPECT_EQ(r.plan.packed_count(), 4);
+  EXPECT_EQ(r.motion.succeeded, 4);
+  for (const Veto& v : r.vetoes) EXPECT_EQ(intersection_volume(v.box, r.plan.box(order, v.item)), 0.0);
+  EXPECT_EQ(validate_motions(cell, order, r.plan, r.motion, mo), "");
+}
+
+TEST(Replan, SameSeedsSameRounds) {
+  const RobotCell cell = cell_with_bar(0.10);
+  const Order order = four_items();
+  MotionOptions mo;
+  mo.seed = 2;
+  const RobotPlan a = plan_with_robot(order, quick_arrangement(), cell, mo);
+  const RobotPlan b = plan_with_robot(order, quick_arrangement(), cell, mo);
+  ASSERT_EQ(a.rounds.size(), b.rounds.size());
+  ASSERT_EQ(a.vetoes.size(), b.vetoes.size());
+  for (std::size_t k = 0; k < a.vetoes.size(); ++k) {
+    EXPECT_EQ(a.vetoes[k].item, b.vetoes[k].item);
+    EXPECT_TRUE(a.vetoes[k].box.min.isApprox(b.vetoes[k].box.min));
+  }
+  for (std::size_t i = 0; i < order.items.size(); ++i) {
+    EXPECT_TRUE(a.plan.placements[i].position.isApprox(b.plan.placements[i].position));
+  }
+  ASSERT_EQ(a.motion.items.size(), b.motion.items.size());
+  for (std::size_t i = 0; i < a.motion.items.size(); ++i) {
+    EXPECT_EQ(a.motion.items[i].status, b.motion.items[i].status);
+    ASSERT_EQ(a.motion.items[i].trajectory.size(), b.motion.items[i].trajectory.size());
+  }
+}
+
+// A container pushed out to the edge of the arm's reach: the map as placement filter keeps
+// the arrangement where the arm can place.
+TEST(Replan, ReachabilityFilterKeepsTargetsReachable) {
+  RobotCell cell = default_cell();
+  cell.cell.X_world_container.translation().x() += 0.12;
+  const Order order = four_items();
+  ReachabilityGrid g = default_reachability_grid(cell.cell, order.container.size);
+  g.resolution = 0.04;
+  const ReachabilityMap map = ReachabilityMap::compute(cell, g);
+  // Some of the box is out of reach, some not.
+  const Aabb near{{0.0, 0.1, 0.0}, {0.1, 0.2, 0.1}};
+  const Aabb far{{0.22, 0.1, 0.0}, {0.32, 0.2, 0.1}};
+  MotionOptions mo;
+  EXPECT_TRUE(top_grasp_reachable(cell, order, map, near, mo));
+  EXPECT_FALSE(top_grasp_reachable(cell, order, map, far, mo));
+  ReplanOptions ro;
+  ro.max_rounds = 1;
+  const RobotPlan r = plan_with_robot(order, quick_arrangement(), cell, mo, &map, ro);
+  ASSERT_EQ(r.rounds.size(), 1U);
+  EXPECT_GT(r.rounds[0].filtered, 0);
+  for (int i = 0; i < 4; ++i) {
+    if (r.plan.placements[static_cast<std::size_t>(i)].packed) {
+      EXPECT_TRUE(top_grasp_reachable(cell, order, map, r.plan.box(order, i), mo)) << i;
+    }
+  }
+  for (const ItemMotion& m : r.motion.items) EXPECT_NE(m.status, MotionStatus::Unreachable) << m.item_id;
+}
+
+TEST(Replan, BadOptionsAreNamed) {
+  ReplanOptions ro;
+  ro.max_rounds = 0;
+  try {
+    ro.validate();
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("max_rounds"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace robopack::motion
