@@ -34,6 +34,7 @@ nlohmann::json result_to_json(const sim::ExecutionResult& r, const std::vector<s
                      {"released_at_height", e.released_at_height},
                      {"release_height_error_m", e.release_height_error},
                      {"peak_suction_load", e.peak_suction_load},
+                     {"max_cup_tilt_rad", e.max_cup_tilt},
                      {"unintended_contacts", e.unintended_contacts},
                      {"peak_contact_force_n", e.peak_contact_force},
                      {"final_position_m", {e.final_position.x(), e.final_position.y(), e.final_position.z()}},
@@ -47,7 +48,8 @@ nlohmann::json result_to_json(const sim::ExecutionResult& r, const std::vector<s
   nlohmann::json contacts = nlohmann::json::array();
   for (const sim::ContactEvent& c : r.contacts)
     contacts.push_back({{"item", c.item}, {"subject", c.subject}, {"other", c.other}, {"phase", c.phase},
-                        {"time_s", c.time}, {"peak_force_n", c.peak_force}});
+                        {"time_s", c.time}, {"peak_force_n", c.peak_force},
+                        {"planned_gap_m", finite_or_null(c.planned_gap)}});
   return {{"items_total", r.items_total},
           {"items_placed_ok", r.items_placed_ok},
           {"collisions", r.collisions},
@@ -64,6 +66,8 @@ nlohmann::json result_to_json(const sim::ExecutionResult& r, const std::vector<s
           {"robot_time_s", r.robot_time},
           {"wall_time_s", r.wall_time},
           {"real_time_factor", r.real_time_factor},
+          {"cup_diameter_m", r.cup_diameter},
+          {"holding_force_n", r.holding_force},
           {"steps", r.steps},
           {"pictures", pictures},
           {"contacts", contacts},
@@ -86,7 +90,7 @@ void add_execute_command(CLI::App& app, Io& io) {
     bool json = false, quiet = false, noise = false, no_transport = false, keyframes = false;
     int monte_carlo = 0;
     double frame_period = 0.0;
-    double cup_mm = 40.0, vacuum_kpa = 60.0;
+    double cup_mm = 0.0, vacuum_kpa = 60.0;
     sim::ExecuteOptions options;
   };
   auto args = std::make_shared<Args>();
@@ -100,7 +104,9 @@ void add_execute_command(CLI::App& app, Io& io) {
   cmd->add_option("--frame-period", args->frame_period, "With --render: one frame every this many simulated seconds");
   cmd->add_option("--width", args->options.render.width, "Picture width [px]")->capture_default_str();
   cmd->add_option("--height", args->options.render.height, "Picture height [px]")->capture_default_str();
-  cmd->add_option("--cup-diameter", args->cup_mm, "Suction cup diameter [mm]")->capture_default_str();
+  cmd->add_option("--cup-diameter", args->cup_mm,
+                  "Suction cup diameter [mm]; 0: the tool URDF's cup (24 mm in the default cell), else 40")
+      ->capture_default_str();
   cmd->add_option("--vacuum", args->vacuum_kpa, "Vacuum below ambient [kPa]")->capture_default_str();
   cmd->add_option("--servo-bandwidth", args->options.servo.bandwidth_hz, "Joint servo bandwidth [Hz]")
       ->capture_default_str();
@@ -175,13 +181,15 @@ void add_execute_command(CLI::App& app, Io& io) {
       io.out << result_to_json(r, pictures).dump(2) << "\n";
       return;
     }
-    io.out << r.message << "\n";
+    io.out << r.message << "\n"
+           << "  cup " << fixed(1000 * r.cup_diameter, 0) << " mm, holding force " << fixed(r.holding_force, 1) << " N\n";
     for (const sim::ItemExecution& e : r.items)
       io.out << "  item " << e.order_index + 1 << " " << e.id << ": " << (e.placed_ok ? "ok" : "FAILED")
              << (e.picked ? "" : ", not picked") << (e.dropped ? ", dropped" : "")
              << ", error " << (std::isfinite(e.position_error) ? fixed(1000 * e.position_error, 1) : std::string("-"))
              << " mm " << fixed(e.orientation_error * 180 / std::numbers::pi, 1) << " deg, suction load "
-             << fixed(100 * e.peak_suction_load, 0) << " %, " << e.unintended_contacts << " contacts"
+             << fixed(100 * e.peak_suction_load, 0) << " % (cup tilt up to "
+             << fixed(e.max_cup_tilt * 180 / std::numbers::pi, 0) << " deg), " << e.unintended_contacts << " contacts"
              << (e.tipped ? ", tipped" : "") << "\n";
     for (const std::string& f : r.failures) io.out << "  - " << f << "\n";
     io.out << "simulated " << fixed(r.simulated_time, 1) << " s (robot motion " << fixed(r.robot_time, 1) << " s) in "

@@ -201,11 +201,30 @@ class Executor {
   void record_contacts(int slot, Cup cup, double t_item, const std::string& phase, bool intended_support,
                        bool after_release);
   Image render(const std::string& name);
+  /// The gap between item `slot` and geom `g` (an item or the container) at their planned
+  /// poses [m]: the largest separation along an axis of their boxes; NaN for other geoms.
+  double planned_gap(int slot, int g) const {
+    const auto box = [&](int geom, Vec3& c, Vec3& h) {
+      const GeomOwner& o = owner_[geom];
+      if (o.kind == GeomOwner::Kind::Item) {
+        c = scene_.items[o.index].planned_position, h = 0.5 * scene_.items[o.index].size;
+      } else if (o.kind == GeomOwner::Kind::Container && m_->geom_type[geom] == mjGEOM_BOX) {
+        c = Vec3(m_->geom_pos[3 * geom], m_->geom_pos[3 * geom + 1], m_->geom_pos[3 * geom + 2]);
+        h = Vec3(m_->geom_size[3 * geom], m_->geom_size[3 * geom + 1], m_->geom_size[3 * geom + 2]);
+      } else {
+        return false;
+      }
+      return true;
+    };
+    Vec3 ca, ha, cb, hb;
+    if (!box(slots_[slot].geom, ca, ha) || !box(g, cb, hb)) return std::numeric_limits<double>::quiet_NaN();
+    return ((ca - cb).cwiseAbs() - ha - hb).maxCoeff();
+  }
 
   const Order& order_;
   const Plan& plan_;
   const ExecutionCell& cell_;
-  const ExecuteOptions& opt_;
+  ExecuteOptions opt_;  // a copy: the cup diameter is resolved from the tool
   Scene scene_;
   RobotMjcf robot_;
   detail::ModelPtr m_;
@@ -242,6 +261,7 @@ void Executor::build_model() {
   robot_ = robot_mjcf(read_file(cell_.robot_urdf, "robot URDF"),
                       cell_.tool_urdf.empty() ? std::string() : read_file(cell_.tool_urdf, "tool URDF"),
                       X_c_w * cell_.X_world_base, ro, cell_.robot_urdf.filename().string());
+  if (!(opt_.suction.cup_diameter > 0.0)) opt_.suction.cup_diameter = robot_.cup_diameter > 0.0 ? robot_.cup_diameter : 0.040;
   X_c_pick_ = X_c_w * cell_.X_world_pick;
   if (X_c_pick_.linear().col(2).z() < 1.0 - 1e-6) throw Error("execute: cell pick station: its z axis must point up");
 
@@ -517,7 +537,8 @@ void Executor::record_contacts(int slot, Cup cup, double t_item, const std::stri
     auto it = event_index_.find(key);
     if (it == event_index_.end()) {
       it = event_index_.emplace(key, static_cast<int>(events_.size())).first;
-      events_.push_back({key.item, subject, owner_[b].label, phase, time_, force});
+      events_.push_back({key.item, subject, owner_[b].label, phase, time_, force,
+                         a == held_geom ? planned_gap(slot, b) : std::numeric_limits<double>::quiet_NaN()});
     } else if (force > events_[it->second].peak_force) {
       events_[it->second].peak_force = force;
       events_[it->second].time = time_;
@@ -673,6 +694,7 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
       }
       if (cup == Cup::Held) {
         const double load = suction_load(k);
+        ex.max_cup_tilt = std::max(ex.max_cup_tilt, std::acos(std::clamp(-d_->xmat[9 * tcp_body_ + 8], -1.0, 1.0)));
         // The first steps after the switch-on settle the weld: not judged.
         if (t > tr.t_grasp + 0.02) {
           ex.peak_suction_load = std::max(ex.peak_suction_load, load);
@@ -687,7 +709,9 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
               ex.drop_phase = phase;
               ex.explanation = item_label(k) + " dropped from the cup during " + phase + " at t = " + num(time_) +
                                " s: suction load " + num(load, 2) + " × the " + num(opt_.suction.holding_force(), 0) +
-                               " N holding force";
+                               " N holding force, the cup axis " +
+                               num(std::acos(std::clamp(-d_->xmat[9 * tcp_body_ + 8], -1.0, 1.0)) * 180 / std::numbers::pi, 0) +
+                               "° from vertical";
             }
           } else {
             overload_since = -1.0;
@@ -802,7 +826,10 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
   }
   for (const ContactEvent& e : events_)
     result.failures.push_back(e.subject + " touched " + e.other + " during " + e.phase + " at t = " + num(e.time) +
-                              " s, " + num(e.peak_force) + " N");
+                              " s, " + num(e.peak_force) + " N" +
+                              (e.planned_gap <= 0.001 ? " (the plan leaves " + num(1000 * std::max(0.0, e.planned_gap)) +
+                                                            " mm between them)"
+                                                      : ""));
   result.collisions = static_cast<int>(events_.size());
   result.max_tracking_error = max_tracking_;
   result.simulation_ok = d_->warning[mjWARN_BADQACC].number == 0 && d_->warning[mjWARN_BADQPOS].number == 0 &&
@@ -812,6 +839,8 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
   result.steps = steps_;
   result.simulated_time = time_;
   result.wall_time = wall;
+  result.cup_diameter = opt_.suction.cup_diameter;
+  result.holding_force = opt_.suction.holding_force();
   result.real_time_factor = wall > 0 ? time_ / wall : 0.0;
   result.message = std::string(result.success ? "OK" : "FAILED") + ": " + std::to_string(result.items_placed_ok) + " of " +
                    std::to_string(n_items) + " items placed within tolerance after transport, " +
@@ -824,7 +853,7 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
 
 void ExecuteOptions::validate() const {
   physics.validate();
-  require(suction.cup_diameter > 0, "suction.cup_diameter", suction.cup_diameter, "> 0");
+  require(suction.cup_diameter >= 0, "suction.cup_diameter", suction.cup_diameter, ">= 0 (0: the tool's cup)");
   require(suction.vacuum > 0, "suction.vacuum", suction.vacuum, "> 0");
   require(suction.shear_friction > 0, "suction.shear_friction", suction.shear_friction, "> 0");
   require(suction.seal_distance > 0, "suction.seal_distance", suction.seal_distance, "> 0");

@@ -76,6 +76,7 @@ class Writer {
         case urdf::Geometry::CYLINDER: {
           const auto& cy = dynamic_cast<const urdf::Cylinder&>(*c->geometry);
           s << "type=\"cylinder\" size=\"" << cy.radius << ' ' << 0.5 * cy.length << "\"";
+          if (in_tool && c->name == "cup") out_.cup_diameter = 2.0 * cy.radius;
           break;
         }
         case urdf::Geometry::SPHERE: {

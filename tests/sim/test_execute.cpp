@@ -178,6 +178,7 @@ ExecuteOptions quick_options() {
   o.physics.transport.clear();  // tested by the physics check; keep these short
   o.physics.final_settle_time = 0.2;
   o.settle_time = 0.2;
+  o.suction.cup_diameter = 0.040;  // these tests are sized for a 40 mm cup (75.4 N)
   return o;
 }
 
@@ -223,6 +224,24 @@ TEST(RobotMjcf, TcpMatchesTheKinematicsModel) {
   }
   mj_deleteData(d);
   mj_deleteModel(m);
+}
+
+TEST(RobotMjcf, CupDiameterIsTheToolsCupCylinder) {
+  // data/robots/suction_tool.urdf: collision "cup", a cylinder of radius 12 mm.
+  EXPECT_NEAR(robot_mjcf(slurp(kArm), slurp(kTool), Pose3::Identity()).cup_diameter, 0.024, 1e-12);
+  EXPECT_EQ(robot_mjcf(slurp(kArm), "", Pose3::Identity()).cup_diameter, 0.0);
+}
+
+TEST(Execute, DefaultCupIsTheToolsAndSetsTheHoldingForce) {
+  const ExecutionCell cell = test_cell();
+  const Order order = one_item_order(0.3);
+  const Plan plan = one_item_plan();
+  ExecuteOptions o = quick_options();
+  o.suction.cup_diameter = 0.0;  // the default: from the tool URDF
+  const ExecutionResult r = execute(order, plan, cell, {}, o);
+  EXPECT_NEAR(r.cup_diameter, 0.024, 1e-12);
+  EXPECT_NEAR(r.holding_force, 60e3 * std::numbers::pi * 0.012 * 0.012, 1e-9);  // 27.1 N
+  EXPECT_EQ(r.not_picked, 1);  // no trajectory given
 }
 
 TEST(Execute, OneItemPickedCarriedAndPlacedOnPlan) {

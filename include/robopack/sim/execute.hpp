@@ -5,7 +5,7 @@
 /// joint servos (computed-torque feed-forward plus PD feedback, torques saturated at the
 /// URDF effort limits); the suction cup is a weld constraint switched on when the cup seals
 /// on the item's top face and broken when the load exceeds the cup's holding force
-/// (cup area × vacuum; default a 40 mm cup at −60 kPa, about 75 N). Items appear one at a
+/// (cup area × vacuum at −60 kPa; the cup's diameter is the tool URDF's, else 40 mm). Items appear one at a
 /// time at the pick station as in the paper (Tanaka et al., method.md: the robot picks each
 /// item at a fixed station and places it in the packing order); after the last item the
 /// container is moved with the physics check's transport profile (robopack/sim/verify.hpp)
@@ -33,6 +33,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -85,14 +86,16 @@ void mark_phases(ItemTrajectory& trajectory, const std::vector<Eigen::VectorXd>&
 
 /// The suction cup.
 struct SuctionOptions {
-  double cup_diameter = 0.040;  ///< Cup lip diameter [m], > 0.
+  /// Cup lip diameter [m], >= 0; 0: the tool URDF's collision cylinder named "cup" (24 mm in
+  /// data/robots/suction_tool.urdf), or 40 mm if the tool has none.
+  double cup_diameter = 0.0;
   double vacuum = 60e3;         ///< Vacuum (pressure below ambient) [Pa], > 0.
   double shear_friction = 0.5;  ///< μ_cup: shear capacity per unit of remaining holding force [-], > 0.
   double seal_distance = 0.004; ///< The cup seals if its lip is within this of the top face [m], > 0 (cup compliance).
   double seal_tilt = 0.17;      ///< ... and its axis within this of the face normal [rad], > 0.
   double breakaway_time = 0.006;  ///< An overload must last this long to break the seal [s], >= 0.
 
-  /// Holding force: vacuum × cup area [N].
+  /// Holding force: vacuum × cup area [N] (0 while cup_diameter is 0, i.e. not yet resolved).
   double holding_force() const;
 };
 
@@ -152,6 +155,10 @@ struct ContactEvent {
   std::string phase;        ///< "approach", "transfer", "descent", ..., "transport".
   double time = 0.0;        ///< Simulated time of the peak [s].
   double peak_force = 0.0;  ///< Peak normal force [N].
+  /// When the held item touched another item or the container: the gap the plan leaves
+  /// between the two at their planned poses [m] (0: face to face, so the descent slides
+  /// along it); NaN otherwise.
+  double planned_gap = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// What happened to one item.
@@ -167,6 +174,7 @@ struct ItemExecution {
   bool released_at_height = false;  ///< Released within release_height_tolerance of the intended height.
   double release_height_error = 0.0;  ///< Item height at release minus the intended height [m].
   double peak_suction_load = 0.0;  ///< Largest load / holding force while held [-].
+  double max_cup_tilt = 0.0;     ///< Largest angle of the cup axis from straight down while held [rad].
   int unintended_contacts = 0;   ///< Contact events while this item was handled.
   double peak_contact_force = 0.0;  ///< Largest of their forces [N].
   Vec3 final_position = Vec3::Zero();  ///< Centre after the transport, container frame [m].
@@ -197,6 +205,8 @@ struct ExecutionResult {
   double simulated_time = 0.0;         ///< [s]
   double robot_time = 0.0;             ///< Duration of the robot's motions [s].
   double wall_time = 0.0;              ///< [s], pictures excluded.
+  double cup_diameter = 0.0;           ///< The cup diameter used [m] (SuctionOptions::cup_diameter resolved).
+  double holding_force = 0.0;          ///< Its holding force [N].
   double real_time_factor = 0.0;       ///< simulated_time / wall_time.
   std::int64_t steps = 0;              ///< Simulation steps.
 };

@@ -40,6 +40,7 @@ struct RobotMjcf {
   std::vector<std::string> geoms;  ///< Names of all robot geoms.
   std::vector<std::string> tool_geoms;  ///< Names of the tool's geoms (the cup end).
   std::string root_body;         ///< MJCF name of the arm's root link body.
+  double cup_diameter = 0.0;     ///< Diameter of the tool's collision cylinder named "cup" [m]; 0 if there is none.
   double mass = 0.0;             ///< Total mass [kg].
 };
 
