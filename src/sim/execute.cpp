@@ -734,7 +734,13 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
       }
       record_contacts(k, cup, t, phase, t <= lift_end + 1e-9, t > tr.t_release + 0.3);
     });
-    if (cup == Cup::NotSealed || cup == Cup::Idle) {  // the operator takes it away
+    // The operator takes away an item the cup did not seal on, and an item that fell outside
+    // the box (so that it does not clutter the pick station for the next ones).
+    const Vec3 at(d_->xpos[3 * slots_[k].body], d_->xpos[3 * slots_[k].body + 1], d_->xpos[3 * slots_[k].body + 2]);
+    const bool outside = at.x() < 0 || at.y() < 0 || at.z() < 0 || at.x() > scene_.container_size.x() ||
+                         at.y() > scene_.container_size.y() || at.z() > scene_.container_size.z();
+    if (cup == Cup::Dropped && outside) ex.explanation += " and fell outside the box (taken away)";
+    if (cup == Cup::NotSealed || cup == Cup::Idle || (cup == Cup::Dropped && outside)) {
       m_->geom_contype[slots_[k].geom] = 0;
       m_->geom_conaffinity[slots_[k].geom] = 0;
       parked_[k] = 1;
