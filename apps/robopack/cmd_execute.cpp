@@ -1,4 +1,5 @@
 #include "commands.hpp"
+#include "physics_options.hpp"
 
 #include "robopack/core/error.hpp"
 #include "robopack/io/order_json.hpp"
@@ -86,8 +87,9 @@ std::string fixed(double v, int digits) {
 // executed by the simulated robot in MuJoCo (docs/execute.md).
 void add_execute_command(CLI::App& app, Io& io) {
   struct Args {
-    std::string order, plan, trajectory, cell = sim::default_execution_cell_path().string(), render_dir;
-    bool json = false, quiet = false, noise = false, no_transport = false, keyframes = false;
+    std::string order, plan, trajectory, cell = sim::default_execution_cell_path().string();
+    bool noise = false;
+    PhysicsArgs shared;
     int monte_carlo = 0;
     double frame_period = 0.0;
     double cup_mm = 0.0, vacuum_kpa = 60.0;
@@ -99,11 +101,9 @@ void add_execute_command(CLI::App& app, Io& io) {
   cmd->add_option("PLAN", args->plan, "Plan file (JSON)")->required();
   cmd->add_option("TRAJ", args->trajectory, "Trajectory file of `robopack motion` (JSON)")->required();
   cmd->add_option("--cell", args->cell, "Cell file (JSON)")->capture_default_str();
-  cmd->add_flag("--json", args->json, "Print the result as JSON");
-  cmd->add_option("--render", args->render_dir, "Write PNG keyframes (and with --frame-period an image sequence) here");
+  add_physics_options(cmd, args->shared, args->options.physics, args->options.render.width, args->options.render.height,
+                      "Write PNG keyframes (and with --frame-period an image sequence) here");
   cmd->add_option("--frame-period", args->frame_period, "With --render: one frame every this many simulated seconds");
-  cmd->add_option("--width", args->options.render.width, "Picture width [px]")->capture_default_str();
-  cmd->add_option("--height", args->options.render.height, "Picture height [px]")->capture_default_str();
   cmd->add_option("--cup-diameter", args->cup_mm,
                   "Suction cup diameter [mm]; 0: the tool URDF's cup (24 mm in the default cell), else 40")
       ->capture_default_str();
@@ -119,11 +119,6 @@ void add_execute_command(CLI::App& app, Io& io) {
       ->capture_default_str();
   cmd->add_option("--seed", args->options.noise.seed, "Seed of the noise")->capture_default_str();
   cmd->add_option("--monte-carlo", args->monte_carlo, "Run K seeds with noise and report success rates per item");
-  cmd->add_flag("--no-transport", args->no_transport, "No transport after the last item");
-  cmd->add_option("--tolerance", args->options.physics.position_tolerance, "Position tolerance [m]")->capture_default_str();
-  cmd->add_option("--angle-tolerance", args->options.physics.orientation_tolerance, "Orientation tolerance [rad]")
-      ->capture_default_str();
-  cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
   cmd->callback([args, &io] {
     const Order order = io::read_order_file(args->order);
     const Plan plan = io::read_plan_file(args->plan, order);
@@ -133,14 +128,14 @@ void add_execute_command(CLI::App& app, Io& io) {
     options.suction.cup_diameter = args->cup_mm / 1000.0;
     options.suction.vacuum = args->vacuum_kpa * 1000.0;
     options.noise.enabled = args->noise;
-    if (args->no_transport) options.physics.transport.clear();
+    apply_transport(args->shared, options.physics);
     const auto progress = [&](std::string_view stage, int done, int total) {
-      if (!args->quiet) io.err << "\r" << stage << " " << done << "/" << total << std::flush;
+      if (!args->shared.quiet) io.err << "\r" << stage << " " << done << "/" << total << std::flush;
     };
     if (args->monte_carlo > 0) {
       const sim::MonteCarloResult mc = sim::monte_carlo(order, plan, cell, trajectories, options, args->monte_carlo, progress);
-      if (!args->quiet) io.err << "\n";
-      if (args->json) {
+      if (!args->shared.quiet) io.err << "\n";
+      if (args->shared.json) {
         nlohmann::json items = nlohmann::json::array();
         for (std::size_t k = 0; k < mc.order_index.size(); ++k)
           items.push_back({{"index", mc.order_index[k]}, {"id", order.items[mc.order_index[k]].id},
@@ -162,22 +157,15 @@ void add_execute_command(CLI::App& app, Io& io) {
     }
     std::vector<sim::Image> images;
     std::vector<std::string> pictures;
-    if (!args->render_dir.empty()) {
+    if (!args->shared.render_dir.empty()) {
       options.render.keyframes = true;
       options.render.frame_period = args->frame_period;
     }
     const sim::ExecutionResult r = sim::execute(order, plan, cell, trajectories, options,
                                                 options.render.enabled() ? &images : nullptr, progress);
-    if (!args->quiet) io.err << "\n";
-    if (!args->render_dir.empty()) {
-      std::filesystem::create_directories(args->render_dir);
-      for (const sim::Image& im : images) {
-        const std::string path = (std::filesystem::path(args->render_dir) / (im.name + ".png")).string();
-        sim::write_png(path, im);
-        pictures.push_back(path);
-      }
-    }
-    if (args->json) {
+    if (!args->shared.quiet) io.err << "\n";
+    if (!args->shared.render_dir.empty()) pictures = write_pictures(args->shared.render_dir, images);
+    if (args->shared.json) {
       io.out << result_to_json(r, pictures).dump(2) << "\n";
       return;
     }

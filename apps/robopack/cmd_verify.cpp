@@ -1,4 +1,5 @@
 #include "commands.hpp"
+#include "physics_options.hpp"
 
 #include "robopack/core/error.hpp"
 #include "robopack/io/order_json.hpp"
@@ -82,46 +83,28 @@ std::string fixed(double v, int digits) {
 // (docs/physics.md).
 void add_verify_command(CLI::App& app, Io& io) {
   struct Args {
-    std::string order, plan, render_dir, mjcf;
-    bool json = false, render_steps = false, quiet = false, no_transport = false;
-    double acceleration = 3.0;
+    std::string order, plan, mjcf;
+    bool render_steps = false;
     int width = 800, height = 600;
+    PhysicsArgs shared;
     sim::VerifyOptions options;
   };
   auto args = std::make_shared<Args>();
   auto* cmd = app.add_subcommand("verify", "Check a plan in physics simulation (MuJoCo): place, settle, transport");
   cmd->add_option("ORDER", args->order, "Order file (JSON)")->required();
   cmd->add_option("PLAN", args->plan, "Plan file (JSON)")->required();
-  cmd->add_flag("--json", args->json, "Print the result as JSON");
-  cmd->add_option("--render", args->render_dir, "Write PNG pictures of the final state to this folder");
+  add_physics_options(cmd, args->shared, args->options, args->width, args->height,
+                      "Write PNG pictures of the final state to this folder");
   cmd->add_flag("--render-steps", args->render_steps, "With --render: also one picture per packing step");
-  cmd->add_option("--width", args->width, "Picture width [px]")->capture_default_str();
-  cmd->add_option("--height", args->height, "Picture height [px]")->capture_default_str();
   cmd->add_option("--mjcf", args->mjcf, "Also write the MuJoCo model (MJCF) to this file");
-  cmd->add_option("--friction", args->options.friction, "Friction coefficient")->capture_default_str();
-  cmd->add_option("--timestep", args->options.timestep, "Simulation time step [s]")->capture_default_str();
   cmd->add_option("--release-gap", args->options.release_gap, "Release height above the planned pose [m]")
       ->capture_default_str();
-  cmd->add_option("--acceleration", args->acceleration,
-                  "Transport acceleration [m/s^2]: +a then -a along x, then along y, 0.3 s each")
-      ->capture_default_str();
-  cmd->add_flag("--no-transport", args->no_transport, "Only place and settle, no transport");
-  cmd->add_option("--tolerance", args->options.position_tolerance, "Position tolerance [m]")->capture_default_str();
-  cmd->add_option("--angle-tolerance", args->options.orientation_tolerance, "Orientation tolerance [rad]")
-      ->capture_default_str();
-  cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
   cmd->callback([args, &io] {
     const Order order = io::read_order_file(args->order);
     const Plan plan = io::read_plan_file(args->plan, order);
     sim::VerifyOptions options = args->options;
-    options.transport.clear();
-    if (!args->no_transport) {
-      const double a = args->acceleration;
-      if (!(a >= 0.0)) throw Error("--acceleration: " + std::to_string(a) + " m/s^2, must be >= 0");
-      if (a > 0.0)
-        options.transport = {{Vec2(a, 0.0), 0.3}, {Vec2(-a, 0.0), 0.3}, {Vec2(0.0, a), 0.3}, {Vec2(0.0, -a), 0.3}};
-    }
-    if (!args->render_dir.empty()) {
+    apply_transport(args->shared, options);
+    if (!args->shared.render_dir.empty()) {
       options.render.final_views = true;
       options.render.per_step = args->render_steps;
     } else if (args->render_steps) {
@@ -133,21 +116,14 @@ void add_verify_command(CLI::App& app, Io& io) {
     if (!args->mjcf.empty()) io::write_text_file(args->mjcf, sim::build_scene(order, plan, options).mjcf);
 
     std::vector<sim::Image> images;
-    const auto progress = [&io, quiet = args->quiet](std::string_view stage, int done, int total) {
+    const auto progress = [&io, quiet = args->shared.quiet](std::string_view stage, int done, int total) {
       if (!quiet) io.err << "verify: " << stage << " " << done << "/" << total << "\n";
     };
     const sim::VerifyResult r = sim::verify(order, plan, options, &images, progress);
 
-    std::vector<std::string> pictures;
-    if (!args->render_dir.empty()) {
-      std::filesystem::create_directories(args->render_dir);
-      for (const sim::Image& im : images) {
-        const std::string path = (std::filesystem::path(args->render_dir) / (im.name + ".png")).string();
-        sim::write_png(path, im);
-        pictures.push_back(path);
-      }
-    }
-    if (args->json) {
+    const std::vector<std::string> pictures =
+        args->shared.render_dir.empty() ? std::vector<std::string>{} : write_pictures(args->shared.render_dir, images);
+    if (args->shared.json) {
       io.out << result_to_json(r, options, pictures).dump(2) << "\n";
       return;
     }

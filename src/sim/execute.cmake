@@ -6,5 +6,5 @@ target_sources(robopack_sim PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/execute.cpp
   ${CMAKE_CURRENT_LIST_DIR}/execute_io.cpp
   ${CMAKE_CURRENT_LIST_DIR}/robot_mjcf.cpp)
-target_link_libraries(robopack_sim PUBLIC robopack::robot PRIVATE urdfdom::urdfdom_model nlohmann_json::nlohmann_json)
-target_compile_definitions(robopack_sim PRIVATE ROBOPACK_EXECUTE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+# The cell file is read with the motion planner's reader (robopack::io_motion).
+target_link_libraries(robopack_sim PUBLIC robopack::robot PRIVATE robopack::io_motion urdfdom::urdfdom_model nlohmann_json::nlohmann_json)

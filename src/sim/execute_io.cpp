@@ -1,13 +1,13 @@
 #include "robopack/sim/execute_io.hpp"
 
 #include "robopack/core/error.hpp"
+#include "robopack/io/cell_json.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <fstream>
 #include <map>
-#include <numbers>
 #include <sstream>
 
 namespace robopack::sim {
@@ -46,24 +46,6 @@ Eigen::VectorXd vec(const json& j, const std::string& where, const std::string& 
     if (!std::isfinite(v(static_cast<Eigen::Index>(k)))) throw Error(source + ": " + where + ": not finite");
   }
   return v;
-}
-
-Vec3 vec3(const json& j, const std::string& where, const std::string& source) {
-  const Eigen::VectorXd v = vec(j, where, source);
-  if (v.size() != 3) throw Error(source + ": " + where + ": must have 3 numbers");
-  return {v(0), v(1), v(2)};
-}
-
-Pose3 pose(const json& j, const std::string& where, const std::string& source) {
-  Pose3 X = Pose3::Identity();
-  X.translation() = vec3(at(j, "xyz", where, source), where + ".xyz", source);
-  if (j.contains("rpy_deg")) {
-    const Vec3 r = vec3(j.at("rpy_deg"), where + ".rpy_deg", source) * (std::numbers::pi / 180.0);
-    X.linear() = (Eigen::AngleAxisd(r.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(r.y(), Vec3::UnitY()) *
-                  Eigen::AngleAxisd(r.x(), Vec3::UnitX()))
-                     .toRotationMatrix();
-  }
-  return X;
 }
 
 }  // namespace
@@ -117,34 +99,16 @@ std::vector<ItemTrajectory> read_trajectory_file(const std::filesystem::path& pa
 
 ExecutionCell parse_execution_cell(const std::string& json_text, const std::filesystem::path& base_dir,
                                    const std::string& source) {
-  const json j = parse_text(json_text, source);
-  if (!j.is_object() || j.value("format", "") != "robopack.cell/1")
-    throw Error(source + ": format: expected \"robopack.cell/1\"");
-  if (j.value("units", "m") != "m" || j.value("angle_units", "deg") != "deg")
-    throw Error(source + ": units: expected \"m\" and angle_units \"deg\"");
+  // The motion planner's reader (validation, units, relative paths); the executor keeps
+  // what it needs.
+  const motion::Cell c = io::parse_cell(parse_text(json_text, source), base_dir, source);
   ExecutionCell cell;
-  const json& robot = at(j, "robot", "$", source);
-  const auto path = [&](const std::string& key) {
-    const std::filesystem::path p = at(robot, key, "robot", source).get<std::string>();
-    return p.is_absolute() ? p : base_dir / p;
-  };
-  cell.robot_urdf = path("urdf");
-  if (robot.contains("tool_urdf")) cell.tool_urdf = path("tool_urdf");
-  if (robot.contains("base")) cell.X_world_base = pose(robot.at("base"), "robot.base", source);
-  cell.X_world_container = pose(at(j, "container", "$", source), "container", source);
-  cell.X_world_pick = pose(at(j, "pick_station", "$", source), "pick_station", source);
-  if (j.contains("obstacles")) {
-    const json& obs = j.at("obstacles");
-    for (std::size_t k = 0; k < obs.size(); ++k) {
-      const std::string where = "obstacles[" + std::to_string(k) + "]";
-      CellBox b;
-      b.name = obs[k].value("name", where);
-      b.X_world_box = pose(obs[k], where, source);
-      b.size = vec3(at(obs[k], "size", where, source), where + ".size", source);
-      if (!(b.size.minCoeff() > 0.0)) throw Error(source + ": " + where + ".size: must be > 0");
-      cell.obstacles.push_back(b);
-    }
-  }
+  cell.robot_urdf = c.robot_urdf;
+  cell.tool_urdf = c.tool_urdf;
+  cell.X_world_base = c.X_world_base;
+  cell.X_world_container = c.X_world_container;
+  cell.X_world_pick = c.X_world_pick;
+  for (const motion::BoxObstacle& b : c.obstacles) cell.obstacles.push_back({b.name, b.X_world_box, b.size});
   return cell;
 }
 
@@ -152,8 +116,6 @@ ExecutionCell read_execution_cell(const std::filesystem::path& path) {
   return parse_execution_cell(read_text(path), path.parent_path(), path.string());
 }
 
-std::filesystem::path default_execution_cell_path() {
-  return std::filesystem::path(ROBOPACK_EXECUTE_DATA_DIR) / "cells" / "default.json";
-}
+std::filesystem::path default_execution_cell_path() { return io::default_cell_path(); }
 
 }  // namespace robopack::sim

@@ -1,0 +1,64 @@
+#pragma once
+/// @file
+/// The options `robopack verify` and `robopack execute` share (the physics check's: time
+/// step, friction, transport, tolerances, pictures, output), and writing their pictures.
+
+#include "robopack/core/error.hpp"
+#include "robopack/sim/verify.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace robopack::cli {
+
+/// Command-line values of the shared options.
+struct PhysicsArgs {
+  bool json = false, quiet = false, no_transport = false;
+  std::string render_dir;
+  double acceleration = 3.0;  ///< Transport acceleration [m/s^2].
+};
+
+/// Add --json, --render, --width/--height (into `width`, `height`), --friction, --timestep,
+/// --acceleration, --no-transport, --tolerance, --angle-tolerance and -q to `cmd`.
+inline void add_physics_options(CLI::App* cmd, PhysicsArgs& a, sim::VerifyOptions& o, int& width, int& height,
+                                const std::string& render_help) {
+  cmd->add_flag("--json", a.json, "Print the result as JSON");
+  cmd->add_option("--render", a.render_dir, render_help);
+  cmd->add_option("--width", width, "Picture width [px]")->capture_default_str();
+  cmd->add_option("--height", height, "Picture height [px]")->capture_default_str();
+  cmd->add_option("--friction", o.friction, "Friction coefficient")->capture_default_str();
+  cmd->add_option("--timestep", o.timestep, "Simulation time step [s]")->capture_default_str();
+  cmd->add_option("--acceleration", a.acceleration,
+                  "Transport acceleration [m/s^2]: +a then -a along x, then along y, 0.3 s each")
+      ->capture_default_str();
+  cmd->add_flag("--no-transport", a.no_transport, "No transport after the last item");
+  cmd->add_option("--tolerance", o.position_tolerance, "Position tolerance [m]")->capture_default_str();
+  cmd->add_option("--angle-tolerance", o.orientation_tolerance, "Orientation tolerance [rad]")->capture_default_str();
+  cmd->add_flag("-q,--quiet", a.quiet, "No progress on stderr");
+}
+
+/// The transport profile of --acceleration and --no-transport.
+inline void apply_transport(const PhysicsArgs& a, sim::VerifyOptions& o) {
+  o.transport.clear();
+  if (a.no_transport) return;
+  if (!(a.acceleration >= 0.0)) throw Error("--acceleration: " + std::to_string(a.acceleration) + " m/s^2, must be >= 0");
+  const double g = a.acceleration;
+  if (g > 0.0) o.transport = {{Vec2(g, 0.0), 0.3}, {Vec2(-g, 0.0), 0.3}, {Vec2(0.0, g), 0.3}, {Vec2(0.0, -g), 0.3}};
+}
+
+/// Write `images` as DIR/NAME.png; returns the paths.
+inline std::vector<std::string> write_pictures(const std::string& dir, const std::vector<sim::Image>& images) {
+  std::vector<std::string> paths;
+  std::filesystem::create_directories(dir);
+  for (const sim::Image& im : images) {
+    const std::string path = (std::filesystem::path(dir) / (im.name + ".png")).string();
+    sim::write_png(path, im);
+    paths.push_back(path);
+  }
+  return paths;
+}
+
+}  // namespace robopack::cli
