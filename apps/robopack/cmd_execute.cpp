@@ -5,6 +5,7 @@
 #include "robopack/io/order_json.hpp"
 #include "robopack/io/plan_json.hpp"
 #include "robopack/sim/execute.hpp"
+#include "robopack/sim/execute_animation.hpp"
 #include "robopack/sim/execute_io.hpp"
 
 #include <nlohmann/json.hpp>
@@ -12,6 +13,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <numbers>
 #include <ostream>
@@ -87,7 +89,9 @@ std::string fixed(double v, int digits) {
 // executed by the simulated robot in MuJoCo (docs/execute.md).
 void add_execute_command(CLI::App& app, Io& io) {
   struct Args {
-    std::string order, plan, trajectory, cell = sim::default_execution_cell_path().string();
+    std::string order, plan, trajectory, cell = sim::default_execution_cell_path().string(), animation;
+    double animation_period = 1.0;
+    int animation_delay_ms = 100;
     bool noise = false;
     PhysicsArgs shared;
     int monte_carlo = 0;
@@ -104,6 +108,12 @@ void add_execute_command(CLI::App& app, Io& io) {
   add_physics_options(cmd, args->shared, args->options.physics, args->options.render.width, args->options.render.height,
                       "Write PNG keyframes (and with --frame-period an image sequence) here");
   cmd->add_option("--frame-period", args->frame_period, "With --render: one frame every this many simulated seconds");
+  cmd->add_option("--animation", args->animation, "Write an animated PNG (APNG) of the execution to this file");
+  cmd->add_option("--animation-period", args->animation_period,
+                  "With --animation: one frame every this many simulated seconds (unless --frame-period)")
+      ->capture_default_str();
+  cmd->add_option("--animation-delay", args->animation_delay_ms, "With --animation: each frame shown this long [ms]")
+      ->capture_default_str();
   cmd->add_option("--cup-diameter", args->cup_mm,
                   "Suction cup diameter [mm]; 0: the tool URDF's cup (24 mm in the default cell), else 40")
       ->capture_default_str();
@@ -161,10 +171,22 @@ void add_execute_command(CLI::App& app, Io& io) {
       options.render.keyframes = true;
       options.render.frame_period = args->frame_period;
     }
+    if (!args->animation.empty())
+      options.render.frame_period = args->frame_period > 0.0 ? args->frame_period : args->animation_period;
     const sim::ExecutionResult r = sim::execute(order, plan, cell, trajectories, options,
                                                 options.render.enabled() ? &images : nullptr, progress);
     if (!args->shared.quiet) io.err << "\n";
     if (!args->shared.render_dir.empty()) pictures = write_pictures(args->shared.render_dir, images);
+    if (!args->animation.empty()) {
+      std::vector<const sim::Image*> frames;
+      for (const sim::Image& im : images)
+        if (im.name.rfind("frame-", 0) == 0) frames.push_back(&im);
+      const std::vector<std::uint8_t> apng = sim::encode_apng(frames, args->animation_delay_ms);
+      std::ofstream f(args->animation, std::ios::binary);
+      f.write(reinterpret_cast<const char*>(apng.data()), static_cast<std::streamsize>(apng.size()));
+      if (!f) throw Error("--animation: cannot write '" + args->animation + "'");
+      pictures.push_back(args->animation);
+    }
     if (args->shared.json) {
       io.out << result_to_json(r, pictures).dump(2) << "\n";
       return;

@@ -2,9 +2,11 @@
 # The arm's MJCF is written from its URDF with urdfdom; the tests build trajectories with
 # the robot module's IK, so robopack::robot is a public dependency.
 find_package(urdfdom REQUIRED)
+find_package(ZLIB REQUIRED)  # the animated PNG (execute_animation.cpp)
 target_sources(robopack_sim PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/execute.cpp
   ${CMAKE_CURRENT_LIST_DIR}/execute_io.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/execute_animation.cpp
   ${CMAKE_CURRENT_LIST_DIR}/robot_mjcf.cpp)
 # The cell file is read with the motion planner's reader (robopack::io_motion).
-target_link_libraries(robopack_sim PUBLIC robopack::robot PRIVATE robopack::io_motion urdfdom::urdfdom_model nlohmann_json::nlohmann_json)
+target_link_libraries(robopack_sim PUBLIC robopack::robot PRIVATE robopack::io_motion ZLIB::ZLIB urdfdom::urdfdom_model nlohmann_json::nlohmann_json)

@@ -2,6 +2,7 @@
 // straight Cartesian moves solved with the analytical IK, joint-space moves in between,
 // each segment a rest-to-rest quintic in time. Small scenes, a few simulated seconds.
 #include "robopack/sim/execute.hpp"
+#include "robopack/sim/execute_animation.hpp"
 #include "robopack/sim/execute_io.hpp"
 #include "robopack/sim/execute_robot.hpp"
 
@@ -12,6 +13,7 @@
 
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
+#include <zlib.h>
 
 #include <cmath>
 #include <cstdio>
@@ -242,6 +244,81 @@ TEST(Execute, DefaultCupIsTheToolsAndSetsTheHoldingForce) {
   EXPECT_NEAR(r.cup_diameter, 0.024, 1e-12);
   EXPECT_NEAR(r.holding_force, 60e3 * std::numbers::pi * 0.012 * 0.012, 1e-9);  // 27.1 N
   EXPECT_EQ(r.not_picked, 1);  // no trajectory given
+}
+
+/// Decode an APNG written by encode_apng (chunk CRCs, sequence numbers, filters None/Sub/Up,
+/// dispose none, blend source) into its full frames.
+std::vector<std::vector<std::uint8_t>> decode_apng(const std::vector<std::uint8_t>& b, int& w, int& h) {
+  const auto u32 = [&](std::size_t i) {
+    return static_cast<std::uint32_t>(b[i]) << 24 | static_cast<std::uint32_t>(b[i + 1]) << 16 |
+           static_cast<std::uint32_t>(b[i + 2]) << 8 | b[i + 3];
+  };
+  EXPECT_EQ(b[1], 'P');
+  std::vector<std::vector<std::uint8_t>> frames;
+  std::vector<std::uint8_t> canvas;
+  std::uint32_t x = 0, y = 0, fw = 0, fh = 0, seq = 0, num_frames = 0;
+  for (std::size_t i = 8; i + 12 <= b.size();) {
+    const std::uint32_t n = u32(i);
+    const std::string type(b.begin() + static_cast<long>(i) + 4, b.begin() + static_cast<long>(i) + 8);
+    const std::uint8_t* data = b.data() + i + 8;
+    EXPECT_EQ(crc32(0L, b.data() + i + 4, n + 4), u32(i + 8 + n)) << type;
+    if (type == "IHDR") {
+      w = static_cast<int>(u32(i + 8)), h = static_cast<int>(u32(i + 12));
+      canvas.assign(static_cast<std::size_t>(w * h * 3), 0);
+    } else if (type == "acTL") {
+      num_frames = u32(i + 8);
+    } else if (type == "fcTL") {
+      EXPECT_EQ(u32(i + 8), seq++);
+      fw = u32(i + 12), fh = u32(i + 16), x = u32(i + 20), y = u32(i + 24);
+    } else if (type == "IDAT" || type == "fdAT") {
+      const std::size_t skip = type == "fdAT" ? 4 : 0;
+      if (skip != 0) {
+        EXPECT_EQ(u32(i + 8), seq++);
+      }
+      const std::size_t row = fw * 3;
+      std::vector<std::uint8_t> raw((row + 1) * fh);
+      uLongf size = static_cast<uLongf>(raw.size());
+      EXPECT_EQ(uncompress(raw.data(), &size, data + skip, n - skip), Z_OK);
+      EXPECT_EQ(size, raw.size());
+      std::vector<std::uint8_t> prev(row, 0), cur(row);
+      for (std::uint32_t r = 0; r < fh; ++r) {
+        const std::uint8_t f = raw[r * (row + 1)];
+        for (std::size_t k = 0; k < row; ++k) {
+          const int pred = f == 0 ? 0 : f == 1 ? (k >= 3 ? cur[k - 3] : 0) : prev[k];
+          cur[k] = static_cast<std::uint8_t>(raw[r * (row + 1) + 1 + k] + pred);
+        }
+        std::copy(cur.begin(), cur.end(), canvas.begin() + static_cast<long>(((y + r) * static_cast<std::uint32_t>(w) + x) * 3));
+        prev = cur;
+      }
+      frames.push_back(canvas);
+    }
+    i += 12 + n;
+  }
+  EXPECT_EQ(num_frames, frames.size());
+  return frames;
+}
+
+TEST(Execute, AnimationIsAnApngOfTheFrames) {
+  std::vector<Image> images(3);
+  for (int k = 0; k < 3; ++k) {
+    images[k].width = 7, images[k].height = 5;
+    images[k].rgb.assign(7 * 5 * 3, 40);
+    for (std::size_t i = 0; i < images[k].rgb.size(); i += 5) images[k].rgb[i] = static_cast<std::uint8_t>(i * 3 + 17);
+  }
+  images[1].rgb[3 * (2 * 7 + 3)] = 255;  // one pixel changes, then another region
+  images[2] = images[1];
+  for (int y = 1; y < 4; ++y) images[2].rgb[3 * (y * 7 + 5) + 1] = static_cast<std::uint8_t>(9 * y);
+  const std::vector<std::uint8_t> apng = encode_apng({&images[0], &images[1], &images[2]}, 120);
+  int w = 0, h = 0;
+  const auto frames = decode_apng(apng, w, h);
+  EXPECT_EQ(w, 7);
+  EXPECT_EQ(h, 5);
+  ASSERT_EQ(frames.size(), 3U);
+  for (int k = 0; k < 3; ++k) EXPECT_EQ(frames[k], images[k].rgb) << "frame " << k;
+  EXPECT_THROW(encode_apng({}, 100), Error);
+  Image odd = images[0];
+  odd.width = 6;
+  EXPECT_THROW(encode_apng({&images[0], &odd}, 100), Error);
 }
 
 TEST(Execute, OneItemPickedCarriedAndPlacedOnPlan) {
