@@ -44,6 +44,8 @@ constexpr double kGeomEps = 1e-9;     // Slack for "inside" and coordinate de-du
 constexpr double kTouchEps = 1e-12;   // Footprint overlaps up to this are mere touching [m].
 constexpr double kMinOverlap = 1e-6;  // Rule engine's min_overlap [m] (rules/engine.hpp).
 constexpr double kPenaltyWeight = 1e3;  // Score weight of a new soft-rule penalty.
+constexpr double kOffsetWeight = 6.0;  // Cost weight of the COG offset (per half floor diagonal).
+constexpr double kFillWeight = 1.0;    // Cost weight of the fill height (per container height).
 
 using Clock = std::chrono::steady_clock;
 
@@ -168,6 +170,9 @@ struct State {
   std::vector<int> fail_rule;           // Per unpacked item: the hard rule that stopped it.
   double penalty = 0;
   double unsupported_area = 0;
+  std::vector<std::array<double, 5>> tops;  // Placed items: x0, y0, x1, y1, top z (for drops).
+  Vec2 moment = Vec2::Zero();  // Σ mass · footprint centre of the placed items [kg m].
+  double mass = 0;             // Σ mass of the placed items [kg].
   // Scratch.
   std::vector<double> xs, ys;
   std::vector<Rect> patches;
@@ -189,6 +194,9 @@ struct State {
     failed_kind_at.assign(p.n, -1);
     penalty = 0;
     unsupported_area = 0;
+    moment = Vec2::Zero();
+    mass = 0;
+    tops.clear();
   }
 };
 
@@ -340,7 +348,11 @@ void try_position(const Problem& p, State& st, int k, int s, double x, double y,
   const double H = p.box.z();
   // Score lower bound without the rule penalty: low top, low bottom, centre attraction,
   // preferred shape, small footprint for closed tops; a deepest-bottom-left tie-break.
-  const double cx = x + 0.5 * w - 0.5 * p.box.x(), cy = y + 0.5 * d - 0.5 * p.box.y();
+  // Balance: the distance from the floor centre of the centre of gravity of the items so far
+  // plus this one (the first item is drawn to the centre, later ones to the lighter side).
+  const double m = p.order->items[k].mass;
+  const double cx = (st.moment.x() + m * (x + 0.5 * w)) / (st.mass + m) - 0.5 * p.box.x();
+  const double cy = (st.moment.y() + m * (y + 0.5 * d)) / (st.mass + m) - 0.5 * p.box.y();
   const double shape_part = (s == pref ? 0.0 : 0.04) +
                             (p.closed_top[k] ? sw.closed_top * w * d / (p.box.x() * p.box.y()) : 0.0);
   const double fixed = shape_part + 1e-3 * (x / p.box.x() + y / p.box.y()) +
@@ -351,11 +363,10 @@ void try_position(const Problem& p, State& st, int k, int s, double x, double y,
   double z = 0;
   const double x1 = x + w, y1 = y + d;
   const double z_cut = (best.score - fixed - h / H) * H / 1.5;
-  for (int j : st.placed) {
-    const Aabb& a = st.box[j];
-    if (a.max.z() > z && std::min(a.max.x(), x1) - std::max(a.min.x(), x) > kTouchEps &&
-        std::min(a.max.y(), y1) - std::max(a.min.y(), y) > kTouchEps) {
-      z = a.max.z();
+  for (const auto& a : st.tops) {
+    if (a[4] > z && std::min(a[2], x1) - std::max(a[0], x) > kTouchEps &&
+        std::min(a[3], y1) - std::max(a[1], y) > kTouchEps) {
+      z = a[4];
       if (z >= z_cut) return;
     }
   }
@@ -377,12 +388,28 @@ void try_position(const Problem& p, State& st, int k, int s, double x, double y,
       if (!footprints_overlap(a, b, kMinOverlap)) continue;
       st.patches.push_back(footprint_intersection(a, b));
     }
-    support = union_area(st.patches);
+    // One or two patches (the common cases) without the general union and hull.
+    if (st.patches.size() == 1) {
+      support = st.patches[0].area();
+    } else if (st.patches.size() == 2) {
+      const Rect& r0 = st.patches[0];
+      const Rect& r1 = st.patches[1];
+      support = r0.area() + r1.area() -
+                std::max(0.0, std::min(r0.max.x(), r1.max.x()) - std::max(r0.min.x(), r1.min.x())) *
+                    std::max(0.0, std::min(r0.max.y(), r1.max.y()) - std::max(r0.min.y(), r1.min.y()));
+    } else {
+      support = union_area(st.patches);
+    }
     if (support < p.opt->min_support * w * d - 1e-12) {
       furthest = std::max(furthest, Fail::Support);
       return;
     }
-    if (!inside_convex_hull(st.patches, Vec2(x + 0.5 * w, y + 0.5 * d), 0.0)) {
+    // The centre of mass over one patch is over the hull of all.
+    const Vec2 com(x + 0.5 * w, y + 0.5 * d);
+    bool over_one = false;
+    for (const Rect& r : st.patches)
+      over_one = over_one || (com.x() >= r.min.x() && com.x() <= r.max.x() && com.y() >= r.min.y() && com.y() <= r.max.y());
+    if (!over_one && !inside_convex_hull(st.patches, com, 0.0)) {
       furthest = std::max(furthest, Fail::Stability);
       return;
     }
@@ -422,6 +449,10 @@ void commit(const Problem& p, State& st, int k, const Best& best) {
   st.packed[k] = 1;
   st.orient[k] = p.shapes[k][best.shape].orientation;
   st.placed.push_back(k);
+  st.tops.push_back({best.box.min.x(), best.box.min.y(), best.box.max.x(), best.box.max.y(), best.box.max.z()});
+  const double m = p.order->items[k].mass;
+  st.moment += m * best.box.centre().head<2>();
+  st.mass += m;
 }
 
 /// The x/y shift that brings the packing's centre of gravity closest to the floor centre
@@ -551,7 +582,7 @@ Cost decode(const Problem& p, State& st, const std::vector<double>& keys) {
       const Vec2 sh = centring_shift(p, st);
       offset = std::hypot(g.x() + sh.x() - 0.5 * p.box.x(), g.y() + sh.y() - 0.5 * p.box.y());
     }
-    c.secondary = g.z() / p.box.z() + offset / p.half_diag + 0.5 * fill / p.box.z() +
+    c.secondary = g.z() / p.box.z() + kOffsetWeight * offset / p.half_diag + kFillWeight * fill / p.box.z() +
                   20.0 * st.unsupported_area / (p.box.x() * p.box.y());
   }
   return c;

@@ -50,7 +50,7 @@ struct PlannerOptions {
                                   ///< returned. Stopping on time breaks determinism: for a
                                   ///< reproducible plan set 0 and bound max_generations.
   int max_generations = 40;       ///< Iteration budget: BRKGA generations (>= 0).
-  int stall_generations = 5;      ///< Stop after this many generations without improvement once
+  int stall_generations = 1;      ///< Stop after this many generations without improvement once
                                   ///< every item is packed with no penalty (>= 1).
   int population = 20;            ///< BRKGA population size (>= 4).
   int max_local_moves = 300;      ///< Iteration budget of the final local search (>= 0): swaps
@@ -62,7 +62,8 @@ struct PlannerOptions {
   double contact_tolerance = 0.001;  ///< Gap still counted as touching [m].
   PlannerGoal goal = PlannerGoal::PackAll;  ///< What to optimise first.
   bool center_cog = true;         ///< Shift the finished packing in x/y towards the floor centre.
-  int max_grid_candidates = 3000; ///< Above this many corner points, use extreme points only.
+  int max_grid_candidates = 1;    ///< Above this many corner points (all x by all y
+                                  ///< combinations), use the extreme points only (default: always).
   ProgressFn progress;            ///< Optional progress callback (fraction of the budget used).
   /// Optional veto on placements: called with an item index and the box it would occupy
   /// (container frame, as in Plan::box) once the placement passed every other check; return
