@@ -348,9 +348,16 @@ void candidates(const Problem& p, const Build& b, int lv, int s, const Policy& p
       const double sx = (sp.w() - bl.size.x()) / sp.w(), sy = (sp.d() - bl.size.y()) / sp.d();
       value *= 1.0 - pol.fit * std::min(sx, sy);
     }
-    Vec3 at(sp.x0 <= L - sp.x1 ? sp.x0 : sp.x1 - bl.size.x(), sp.y0 <= W - sp.y1 ? sp.y0 : sp.y1 - bl.size.y(), z);
-    if (!accepted(p, b, bl, at)) continue;
-    cands.push_back({k, value, at});
+    // The space's corner nearest a container corner; if the filter vetoes it, the others.
+    const bool left = sp.x0 <= L - sp.x1, front = sp.y0 <= W - sp.y1;
+    const double xa = left ? sp.x0 : sp.x1 - bl.size.x(), xb = left ? sp.x1 - bl.size.x() : sp.x0;
+    const double ya = front ? sp.y0 : sp.y1 - bl.size.y(), yb = front ? sp.y1 - bl.size.y() : sp.y0;
+    const std::array<Vec3, 4> corners{Vec3(xa, ya, z), Vec3(xb, ya, z), Vec3(xa, yb, z), Vec3(xb, yb, z)};
+    int ok = -1;
+    for (int c = 0; c < (p.opt->accept ? 4 : 1) && ok < 0; ++c)
+      if (accepted(p, b, bl, corners[static_cast<std::size_t>(c)])) ok = c;
+    if (ok < 0) continue;
+    cands.push_back({k, value, corners[static_cast<std::size_t>(ok)]});
     if (pol.fit <= 0 && static_cast<int>(cands.size()) >= max) break;  // Sorted by volume.
   }
   std::stable_sort(cands.begin(), cands.end(), [](const Cand& a, const Cand& c) { return a.value > c.value; });

@@ -280,5 +280,74 @@ TEST(Planner, PlacementFilterRejectingEverythingGivesAReason) {
   EXPECT_EQ(plan.packed_count(), 10);
 }
 
+// BR1 problem 1 (Bischoff & Ratcliff thpack1.txt): 587 x 233 x 220 cm, 3 box types, 112 boxes.
+const char* kBr1Problem1 =
+    "1\n 1 2502505\n 587 233 220\n 3\n 1 108 0 76 0 30 1 40\n 2 110 0 43 1 25 1 33\n"
+    " 3 92 1 81 1 55 1 39\n";
+
+PlannerOptions loading(std::uint64_t seed, int constructions) {
+  PlannerOptions o;
+  o.goal = PlannerGoal::MaxVolume;
+  o.min_support = 1.0;
+  o.center_cog = false;
+  o.time_limit_s = 0;  // The construction budget only: reproducible.
+  o.population = 4;
+  o.max_generations = constructions / 4;
+  o.seed = seed;
+  return o;
+}
+
+TEST(Blocks, ContainerLoadingIsFullySupportedAndDense) {
+  const Order order = parse_br_text(kBr1Problem1, "br1-1").front();
+  const Plan plan = plan_robopack(order, loading(1, 200));  // MaxVolume without rules: blocks.
+  EXPECT_NE(plan.summary.message.find("blocks"), std::string::npos) << plan.summary.message;
+  expect_valid(order, plan, 1.0, "BR1 problem 1");
+  const Metrics m = evaluate(order, plan);
+  EXPECT_NEAR(m.min_support_ratio, 1.0, 1e-9);
+  EXPECT_GT(m.utilization, 0.85);  // Greedy plus a few pilot steps; BR1's mean is ~92 % at 1 s.
+  for (std::size_t i = 0; i < plan.placements.size(); ++i) {
+    const Placement& p = plan.placements[i];
+    // Vertical flags: only the dimensions flagged may stand vertical.
+    EXPECT_TRUE(order.items[i].orientations.contains(p.orientation));
+  }
+  // Same seed and budget, same plan.
+  const Plan again = plan_robopack(order, loading(1, 200));
+  for (std::size_t i = 0; i < plan.placements.size(); ++i) {
+    EXPECT_EQ(plan.placements[i].packed, again.placements[i].packed);
+    EXPECT_TRUE(plan.placements[i].position.isApprox(again.placements[i].position)) << i;
+  }
+}
+
+TEST(Blocks, RulesUseTheItemPlannerAndFilterIsHonoured) {
+  // With an active rule MaxVolume keeps to the item-by-item planner.
+  GeneratorOptions g;
+  g.seed = 5;
+  g.items = 12;
+  const Order rules_order = generate_order(g);
+  PlannerOptions o = quick(1);
+  o.goal = PlannerGoal::MaxVolume;
+  EXPECT_EQ(plan_robopack(rules_order, o).summary.message.find("blocks"), std::string::npos);
+
+  // The veto holds in block building: nothing in the left 30 cm of the container.
+  const Order order = parse_br_text(kBr1Problem1, "br1-1").front();
+  PlannerOptions f = loading(2, 40);
+  f.center_cog = true;
+  int calls = 0;
+  f.accept = [&](int, const Aabb& b) {
+    ++calls;
+    return b.min.x() >= 0.3 - 1e-9;
+  };
+  const Plan plan = plan_blocks(order, f);
+  expect_valid(order, plan, 1.0, "filtered blocks");
+  EXPECT_GT(calls, 0);
+  EXPECT_GT(plan.packed_count(), 0);
+  for (int i = 0; i < static_cast<int>(order.items.size()); ++i)
+    if (plan.placements[static_cast<std::size_t>(i)].packed) {
+      EXPECT_GE(plan.box(order, i).min.x(), 0.3 - 1e-6) << "item " << i;
+    } else {
+      EXPECT_FALSE(plan.placements[static_cast<std::size_t>(i)].reason.empty());
+    }
+}
+
 }  // namespace
 }  // namespace robopack::arrange
