@@ -38,6 +38,7 @@ nlohmann::json result_to_json(const sim::ExecutionResult& r, const std::vector<s
                      {"release_height_error_m", e.release_height_error},
                      {"peak_suction_load", e.peak_suction_load},
                      {"max_cup_tilt_rad", e.max_cup_tilt},
+                     {"peak_acceleration_m_s2", e.peak_acceleration},
                      {"unintended_contacts", e.unintended_contacts},
                      {"peak_contact_force_n", e.peak_contact_force},
                      {"final_position_m", {e.final_position.x(), e.final_position.y(), e.final_position.z()}},
@@ -199,7 +200,8 @@ void add_execute_command(CLI::App& app, Io& io) {
              << ", error " << (std::isfinite(e.position_error) ? fixed(1000 * e.position_error, 1) : std::string("-"))
              << " mm " << fixed(e.orientation_error * 180 / std::numbers::pi, 1) << " deg, suction load "
              << fixed(100 * e.peak_suction_load, 0) << " % (cup tilt up to "
-             << fixed(e.max_cup_tilt * 180 / std::numbers::pi, 0) << " deg), " << e.unintended_contacts << " contacts"
+             << fixed(e.max_cup_tilt * 180 / std::numbers::pi, 0) << " deg, acceleration up to "
+             << fixed(e.peak_acceleration, 1) << " m/s^2), " << e.unintended_contacts << " contacts"
              << (e.tipped ? ", tipped" : "") << "\n";
     for (const std::string& f : r.failures) io.out << "  - " << f << "\n";
     io.out << "simulated " << fixed(r.simulated_time, 1) << " s (robot motion " << fixed(r.robot_time, 1) << " s) in "

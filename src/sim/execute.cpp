@@ -695,6 +695,10 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
       if (cup == Cup::Held) {
         const double load = suction_load(k);
         ex.max_cup_tilt = std::max(ex.max_cup_tilt, std::acos(std::clamp(-d_->xmat[9 * tcp_body_ + 8], -1.0, 1.0)));
+        if (t > tr.t_grasp + 0.02) {
+          const mjtNum* acc = d_->qacc + slots_[k].dof;
+          ex.peak_acceleration = std::max(ex.peak_acceleration, std::sqrt(acc[0] * acc[0] + acc[1] * acc[1] + acc[2] * acc[2]));
+        }
         // The first steps after the switch-on settle the weld: not judged.
         if (t > tr.t_grasp + 0.02) {
           ex.peak_suction_load = std::max(ex.peak_suction_load, load);

@@ -175,6 +175,7 @@ struct ItemExecution {
   double release_height_error = 0.0;  ///< Item height at release minus the intended height [m].
   double peak_suction_load = 0.0;  ///< Largest load / holding force while held [-].
   double max_cup_tilt = 0.0;     ///< Largest angle of the cup axis from straight down while held [rad].
+  double peak_acceleration = 0.0;  ///< Largest linear acceleration of the item's centre while held [m/s^2].
   int unintended_contacts = 0;   ///< Contact events while this item was handled.
   double peak_contact_force = 0.0;  ///< Largest of their forces [N].
   Vec3 final_position = Vec3::Zero();  ///< Centre after the transport, container frame [m].
