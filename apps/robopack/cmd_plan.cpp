@@ -2,17 +2,93 @@
 #include "planning.hpp"
 
 #include "robopack/arrange/metrics.hpp"
+#include "robopack/arrange/planner.hpp"
+#include "robopack/core/error.hpp"
 #include "robopack/io/order_json.hpp"
 #include "robopack/io/plan_json.hpp"
 
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <memory>
 #include <ostream>
+#include <sstream>
+#include <string>
+#include <vector>
 
 namespace robopack::cli {
 
+namespace {
+
+/// Parse "--boxes": comma-separated W x D x H, in metres or with a unit suffix mm, cm or m
+/// (e.g. "320x270x360mm,0.4x0.3x0.3"). Throws robopack::Error naming the option and entry.
+std::vector<Vec3> parse_box_list(const std::string& text) {
+  std::vector<Vec3> out;
+  std::stringstream ss(text);
+  std::string entry;
+  int k = 0;
+  while (std::getline(ss, entry, ',')) {
+    ++k;
+    const std::string where = "--boxes: box " + std::to_string(k) + " '" + entry + "': ";
+    std::string body = entry;
+    double unit = 1.0;
+    auto ends_with = [&](const std::string& suf) {
+      return body.size() > suf.size() && body.compare(body.size() - suf.size(), suf.size(), suf) == 0;
+    };
+    if (ends_with("mm")) {
+      unit = 1e-3;
+      body.resize(body.size() - 2);
+    } else if (ends_with("cm")) {
+      unit = 1e-2;
+      body.resize(body.size() - 2);
+    } else if (ends_with("m")) {
+      body.resize(body.size() - 1);
+    }
+    Vec3 s;
+    std::stringstream es(body);
+    std::string part;
+    int a = 0;
+    while (std::getline(es, part, 'x')) {
+      if (a >= 3) throw Error(where + "expected W x D x H (three sizes), e.g. 320x270x360mm");
+      std::size_t used = 0;
+      double v = 0;
+      try {
+        v = std::stod(part, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != part.size()) throw Error(where + "'" + part + "' is not a number");
+      if (!(v > 0) || !std::isfinite(v)) throw Error(where + "every size must be > 0");
+      s[a++] = v * unit;
+    }
+    if (a != 3) throw Error(where + "expected W x D x H (three sizes), e.g. 320x270x360mm");
+    out.push_back(s);
+  }
+  if (out.empty()) throw Error("--boxes: no box given (expected e.g. 320x270x360mm,400x300x300mm)");
+  return out;
+}
+
+std::string size_mm(const Vec3& s) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%.0f x %.0f x %.0f mm", 1e3 * s.x(), 1e3 * s.y(), 1e3 * s.z());
+  return buf;
+}
+
+/// PLAN with `suffix` before its extension: plan.json -> plan<suffix>.json.
+std::filesystem::path with_suffix(const std::filesystem::path& plan, const std::string& suffix) {
+  std::filesystem::path p = plan;
+  const std::string ext = p.has_extension() ? p.extension().string() : std::string(".json");
+  p.replace_extension();
+  p += suffix + ext;
+  return p;
+}
+
+}  // namespace
+
 void add_plan_command(CLI::App& app, Io& io) {
   struct Args {
-    std::string order, output;
+    std::string order, output, boxes;
+    int max_boxes = 0;
     PlanningArgs planning;
   };
   auto args = std::make_shared<Args>();
@@ -20,11 +96,74 @@ void add_plan_command(CLI::App& app, Io& io) {
   cmd->add_option("ORDER", args->order, "Order file (JSON)")->required();
   cmd->add_option("-o,--output", args->output, "Plan file to write (JSON)")->required();
   add_planning_options(*cmd, args->planning);
+  auto* boxes = cmd->add_option("--boxes", args->boxes,
+                                "Offered box sizes W x D x H, comma-separated, in m or with a unit suffix "
+                                "(e.g. 320x270x360mm,0.4x0.3x0.3): use the smallest that takes every item; "
+                                "also writes PLAN's order in that box as <PLAN>.order.json");
+  auto* multi = cmd->add_option("--max-boxes", args->max_boxes,
+                                "Split the order over at most N boxes of its container's size; writes "
+                                "<PLAN>-boxK.json and <PLAN>-boxK.order.json for each box K used")
+                    ->check(CLI::Range(1, 1000));
+  boxes->excludes(multi);
   cmd->callback([args, &io] {
     const Order order = io::read_order_file(args->order);
+    const std::filesystem::path out = args->output;
+    if (!args->boxes.empty() || args->max_boxes > 0) {
+      const std::string opt = !args->boxes.empty() ? "--boxes" : "--max-boxes";
+      if (args->planning.planner != "robopack")
+        throw Error(opt + ": works with --planner robopack only (got '" + args->planning.planner + "')");
+    }
+    if (!args->boxes.empty()) {
+      const std::vector<Vec3> sizes = parse_box_list(args->boxes);
+      const arrange::BoxChoice c =
+          arrange::plan_smallest_box(order, sizes, robopack_options(args->planning, io.err));
+      Order chosen = order;
+      if (c.box >= 0) {
+        chosen.container.size = sizes[static_cast<std::size_t>(c.box)];
+      } else {  // The plan is in the largest offered box.
+        chosen.container.size = sizes.front();
+        for (const Vec3& s : sizes)
+          if (s.prod() >= chosen.container.size.prod()) chosen.container.size = s;
+      }
+      const arrange::Metrics m = arrange::evaluate(chosen, c.plan);
+      const std::filesystem::path order_out = with_suffix(out, ".order");
+      io::write_text_file(out, io::plan_to_json(chosen, c.plan, &m).dump(2) + "\n");
+      io::write_text_file(order_out, io::order_to_json(chosen).dump(2) + "\n");
+      if (c.box >= 0)
+        io.out << "box " << c.box + 1 << " of " << sizes.size() << " offered (" << size_mm(chosen.container.size)
+               << ") is the smallest that takes all " << m.items_total << " items";
+      else
+        io.out << "no offered box takes all " << m.items_total << " items; the largest ("
+               << size_mm(chosen.container.size) << ") takes " << m.items_packed;
+      io.out << "; utilisation " << std::lround(100 * m.utilization) << " %; wrote " << out.string() << " and "
+             << order_out.string() << "\n";
+      return;
+    }
+    if (args->max_boxes > 0) {
+      const arrange::MultiPlan mp =
+          arrange::plan_multi(order, robopack_options(args->planning, io.err), args->max_boxes);
+      for (std::size_t k = 0; k < mp.plans.size(); ++k) {
+        const std::string suffix = "-box" + std::to_string(k + 1);
+        const std::filesystem::path plan_out = with_suffix(out, suffix), order_out = with_suffix(out, suffix + ".order");
+        const arrange::Metrics m = arrange::evaluate(mp.orders[k], mp.plans[k]);
+        io::write_text_file(plan_out, io::plan_to_json(mp.orders[k], mp.plans[k], &m).dump(2) + "\n");
+        io::write_text_file(order_out, io::order_to_json(mp.orders[k]).dump(2) + "\n");
+        io.out << "box " << k + 1 << ": " << m.items_packed << " items, utilisation "
+               << std::lround(100 * m.utilization) << " %; wrote " << plan_out.string() << " and "
+               << order_out.string() << "\n";
+      }
+      io.out << mp.plans.size() << " box" << (mp.plans.size() == 1 ? "" : "es") << " used for "
+             << order.items.size() - mp.unpacked.size() << " of " << order.items.size() << " items";
+      if (!mp.unpacked.empty()) {
+        io.out << "; not packed:";
+        for (int i : mp.unpacked) io.out << " " << order.items[static_cast<std::size_t>(i)].id;
+      }
+      io.out << "\n";
+      return;
+    }
     const Plan plan = run_planner(order, args->planning, io.err);
     const arrange::Metrics metrics = arrange::evaluate(order, plan);
-    io::write_text_file(args->output, io::plan_to_json(order, plan, &metrics).dump(2) + "\n");
+    io::write_text_file(out, io::plan_to_json(order, plan, &metrics).dump(2) + "\n");
     io.out << plan.summary.planner << ": packed " << metrics.items_packed << " of "
            << metrics.items_total << " items in " << plan.summary.time_s << " s"
            << (plan.summary.success ? "" : " (FAILED: " + plan.summary.message + ")") << "; wrote "

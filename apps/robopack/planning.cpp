@@ -16,6 +16,9 @@ void add_planning_options(CLI::App& cmd, PlanningArgs& args) {
   cmd.add_option("--time-limit", args.time_limit_s, "Planning time budget [s]");
   cmd.add_option("--particles", args.particles, "PSO: swarm size");
   cmd.add_option("--iterations", args.iterations, "PSO: iterations");
+  cmd.add_option("--min-support", args.min_support,
+                 "robopack: minimum supported fraction of every item's base, 0..1 (default 0.75)")
+      ->check(CLI::Range(0.0, 1.0));
   cmd.add_flag("--quiet,-q", args.quiet, "Do not show progress");
 }
 
@@ -32,16 +35,22 @@ arrange::ProgressFn progress_printer(std::ostream& err, const std::string& what)
 }
 }  // namespace
 
+arrange::PlannerOptions robopack_options(const PlanningArgs& args, std::ostream& err) {
+  if (args.planner != "robopack") throw Error("--planner: '" + args.planner + "' is not robopack's planner");
+  arrange::PlannerOptions o;
+  o.seed = args.seed;
+  if (args.time_limit_s >= 0) o.time_limit_s = args.time_limit_s;
+  if (args.min_support >= 0) o.min_support = args.min_support;
+  if (!args.quiet) o.progress = progress_printer(err, "planning (robopack)");
+  o.validate();
+  return o;
+}
+
 Plan run_planner(const Order& order, const PlanningArgs& args, std::ostream& err) {
-  if (args.planner == "robopack") {
-    arrange::PlannerOptions o;
-    o.seed = args.seed;
-    if (args.time_limit_s >= 0) o.time_limit_s = args.time_limit_s;
-    if (!args.quiet) o.progress = progress_printer(err, "planning (robopack)");
-    o.validate();
-    return arrange::plan_robopack(order, o);
-  }
+  if (args.planner == "robopack") return arrange::plan_robopack(order, robopack_options(args, err));
   if (args.planner == "pso" || args.planner == "pso-compared") {
+    if (args.min_support >= 0)
+      throw Error("--min-support: applies to --planner robopack only (PSO minimises unsupported area instead)");
     arrange::PsoOptions o;
     o.seed = args.seed;
     o.compared = args.planner == "pso-compared";

@@ -114,3 +114,71 @@ TEST(Cli, PackWritesTheRunFolderAndPrintsTheMetricsTable) {
   const json verify = json::parse(robopack::io::read_text_file(run_dir / "verify.json"));
   EXPECT_EQ(verify["items_checked"], 11);
 }
+
+TEST(Cli, PlanMinSupportBoxListAndMultiBox) {
+  const fs::path tmp = temp_dir("plan-boxes");
+  const std::string order = (kSource / "examples/paper/order.json").string();
+  const std::string plan = (tmp / "plan.json").string();
+  // --min-support: every item's base fully supported.
+  Result r = run({"plan", order, "--min-support", "1", "-o", plan, "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  json p = json::parse(robopack::io::read_text_file(plan));
+  EXPECT_GE(p["metrics"]["min_support_ratio"].get<double>(), 1.0 - 1e-9);
+  // --boxes: the smallest offered box that takes all 11 items (sizes in mm and m); its order is
+  // written next to the plan and the pair evaluates.
+  r = run({"plan", order, "--boxes", "600x500x500mm,0.1x0.1x0.1,320x270x360mm", "-o", plan, "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("box 3 of 3 offered (320 x 270 x 360 mm)"), std::string::npos) << r.out;
+  const std::string chosen = (tmp / "plan.order.json").string();
+  ASSERT_TRUE(fs::exists(chosen));
+  p = json::parse(robopack::io::read_text_file(plan));
+  EXPECT_EQ(p["metrics"]["items_packed"], 11);
+  EXPECT_NEAR(p["container"]["size"][0].get<double>(), 0.32, 1e-12);
+  r = run({"evaluate", chosen, plan, "--json"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(json::parse(r.out)["items_packed"], 11);
+  // --max-boxes: a 25-item order split over boxes; every item in exactly one box.
+  const fs::path big = tmp / "big.json";
+  r = run({"generate", "--items", "25", "--seed", "11", "--paper-box", "-o", big.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run({"plan", big.string(), "--max-boxes", "4", "-o", plan, "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("of 25 items"), std::string::npos) << r.out;
+  int total = 0;
+  for (int k = 1; fs::exists(tmp / ("plan-box" + std::to_string(k) + ".json")); ++k) {
+    const fs::path pk = tmp / ("plan-box" + std::to_string(k) + ".json");
+    const fs::path ok = tmp / ("plan-box" + std::to_string(k) + ".order.json");
+    ASSERT_TRUE(fs::exists(ok));
+    r = run({"evaluate", ok.string(), pk.string(), "--json"});
+    ASSERT_EQ(r.code, 0) << r.err;
+    total += json::parse(r.out)["items_packed"].get<int>();
+  }
+  EXPECT_GE(total, 20);
+  EXPECT_LE(total, 25);
+}
+
+TEST(Cli, PlanOptionValuesAreValidated) {
+  const std::string order = (kSource / "examples/paper/order.json").string();
+  const std::string plan = (temp_dir("plan-bad-options") / "plan.json").string();
+  struct Case {
+    std::vector<std::string> args;
+    std::string expect;
+  };
+  const std::vector<Case> cases{
+      {{"--min-support", "1.5"}, "--min-support"},
+      {{"--min-support", "0.5", "--planner", "pso"}, "--min-support: applies to --planner robopack only"},
+      {{"--boxes", "320x270"}, "--boxes: box 1 '320x270': expected W x D x H"},
+      {{"--boxes", "320x270x360mm,0x1x1"}, "--boxes: box 2 '0x1x1': every size must be > 0"},
+      {{"--boxes", "axbxc"}, "is not a number"},
+      {{"--max-boxes", "0"}, "--max-boxes"},
+      {{"--max-boxes", "2", "--boxes", "1x1x1"}, "excludes"},
+      {{"--max-boxes", "2", "--planner", "pso"}, "--max-boxes: works with --planner robopack only"},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> args{"plan", order, "-o", plan, "--quiet"};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    const Result r = run(args);
+    EXPECT_NE(r.code, 0) << c.expect;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.expect << "\n" << r.err;
+  }
+}
