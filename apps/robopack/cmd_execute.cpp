@@ -121,6 +121,9 @@ void add_execute_command(CLI::App& app, Io& io) {
   cmd->add_option("--vacuum", args->vacuum_kpa, "Vacuum below ambient [kPa]")->capture_default_str();
   cmd->add_option("--servo-bandwidth", args->options.servo.bandwidth_hz, "Joint servo bandwidth [Hz]")
       ->capture_default_str();
+  cmd->add_option("--speed-override", args->options.speed_override,
+                  "Controller speed override in (0, 1]: the same paths, slower (accelerations x override^2)")
+      ->capture_default_str();
   cmd->add_flag("--noise", args->noise, "Add the real robot's errors (pick pose, sizes, servo tracking)");
   cmd->add_option("--noise-pick-position", args->options.noise.pick_position, "Sigma of the pick position [m]")
       ->capture_default_str();

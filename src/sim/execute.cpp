@@ -571,9 +571,22 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
       kd_(j) *= s;
     }
   }
+  // The speed override plays every trajectory slower (or faster) along the same path:
+  // times / s, velocities × s (accelerations × s²).
+  std::vector<ItemTrajectory> scaled;
+  if (opt_.speed_override != 1.0) {
+    const double s = opt_.speed_override;
+    scaled = trajectories;
+    for (ItemTrajectory& tr : scaled) {
+      for (double& t : tr.t) t /= s;
+      for (VectorXd& v : tr.qd) v *= s;
+      tr.t_grasp /= s, tr.t_release /= s;
+      for (auto& phase : tr.phases) phase.second /= s;
+    }
+  }
   // Trajectories by order index, checked.
   std::map<int, const ItemTrajectory*> by_item;
-  for (const ItemTrajectory& tr : trajectories) {
+  for (const ItemTrajectory& tr : opt_.speed_override != 1.0 ? scaled : trajectories) {
     const std::string who = "trajectory of item " + std::to_string(tr.item);
     if (tr.item < 0 || tr.item >= static_cast<int>(order_.items.size())) throw Error(who + ": no such item");
     if (tr.t.size() < 2 || tr.q.size() != tr.t.size() || tr.qd.size() != tr.t.size())
@@ -887,6 +900,7 @@ void ExecuteOptions::validate() const {
   require(contact_force_threshold >= 0, "contact_force_threshold", contact_force_threshold, ">= 0");
   require(appear_gap >= 0, "appear_gap", appear_gap, ">= 0");
   require(settle_time >= 0, "settle_time", settle_time, ">= 0");
+  require(speed_override > 0 && speed_override <= 1, "speed_override", speed_override, "in (0, 1]");
 }
 
 void mark_phases(ItemTrajectory& tr, const std::vector<Eigen::VectorXd>& keys, double tolerance) {

@@ -142,6 +142,9 @@ struct ExecuteOptions {
   double contact_force_threshold = 0.2;     ///< Contacts below this normal force are ignored [N], >= 0.
   double appear_gap = 0.0005;      ///< Items appear this far above the pick station [m], >= 0.
   double settle_time = 0.5;        ///< Simulated after the last item before the transport [s], >= 0.
+  /// The robot controller's speed override in (0, 1]: the trajectories are played along the
+  /// same paths s times as fast (accelerations s² times), as a real controller's override does.
+  double speed_override = 1.0;
 
   /// Throws robopack::Error naming the first bad field and its value.
   void validate() const;
