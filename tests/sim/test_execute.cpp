@@ -351,6 +351,21 @@ TEST(Execute, OneItemPickedCarriedAndPlacedOnPlan) {
   EXPECT_GT(r.real_time_factor, 0.0);
 }
 
+TEST(Execute, SpeedOverridePlaysTheSamePathSlower) {
+  const ExecutionCell cell = test_cell();
+  const Order order = one_item_order(0.3);
+  const Plan plan = one_item_plan();
+  Kinematics k;
+  const Motion m = pick_and_place(k, cell, order, plan);
+  ExecuteOptions o = quick_options();
+  o.speed_override = 0.5;
+  const ExecutionResult r = execute(order, plan, cell, {m.tr}, o);
+  EXPECT_NEAR(r.simulated_time, 2 * m.tr.duration() + 0.2 + 0.2 + 0.2, 0.02);
+  EXPECT_TRUE(r.items[0].placed_ok) << r.items[0].explanation;
+  o.speed_override = 1.5;
+  EXPECT_THROW(execute(order, plan, cell, {m.tr}, o), Error);
+}
+
 TEST(Execute, HeavyItemAcceleratedHardDropsButHoldsWhenLiftedGently) {
   const ExecutionCell cell = test_cell();
   const Order order = one_item_order(6.0);  // 58.9 N of the 75.4 N holding force
