@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -38,15 +39,16 @@ struct BenchArgs {
 
 /// Figures of one planner over one set of orders.
 struct Tally {
-  std::vector<double> times;
+  std::vector<double> times, cpu;
   int orders = 0, full = 0, valid = 0, insertable = 0, success = 0;
   long items = 0, packed = 0;
   double violations = 0, unsupported = 0, paper_unsupported = 0, cog_h = 0, cog_off = 0, fill = 0,
          unstable = 0, overlap = 0, util = 0, min_support = 0;
 
-  void add(const Order& order, const Plan& plan, double seconds) {
+  void add(const Order& order, const Plan& plan, double seconds, double cpu_seconds) {
     const arrange::Metrics m = arrange::evaluate(order, plan);
     times.push_back(seconds);
+    cpu.push_back(cpu_seconds);
     ++orders;
     items += m.items_total;
     packed += m.items_packed;
@@ -78,10 +80,11 @@ std::string row(const std::string& set, const std::string& planner, const Tally&
   const double n = std::max(1, t.orders);
   char buf[512];
   std::snprintf(buf, sizeof buf,
-                "%-14s %-13s %4d %9.1f %9.1f %6.1f%% %6.1f%% %6.1f%% %6.1f%% %5.2f %8.5f %8.5f %7.3f %7.4f %6.3f "
+                "%-14s %-13s %4d %9.1f %9.1f %9.2f %6.1f%% %6.1f%% %6.1f%% %6.1f%% %5.2f %8.5f %8.5f %7.3f %7.4f %6.3f "
                 "%5.2f %9.2e %6.1f%% %5.2f",
                 set.c_str(), planner.c_str(), t.orders, 1e3 * median(t.times),
                 1e3 * (t.times.empty() ? 0.0 : *std::max_element(t.times.begin(), t.times.end())),
+                1e3 * median(t.cpu),
                 100.0 * static_cast<double>(t.packed) / static_cast<double>(std::max(1L, t.items)), 100.0 * t.full / n,
                 100.0 * t.valid / n, 100.0 * t.insertable / n, t.violations / n, t.unsupported / n,
                 t.paper_unsupported / n, t.cog_h / n, t.cog_off / n, t.fill / n, t.unstable / n, t.overlap / n,
@@ -90,7 +93,7 @@ std::string row(const std::string& set, const std::string& planner, const Tally&
 }
 
 const char* kHeader =
-    "set            planner        runs  med[ms]   max[ms] packed   full  valid  insert  viol unsup[m2] "
+    "set            planner        runs  med[ms]   max[ms]   cpu[ms] packed   full  valid  insert  viol unsup[m2] "
     "paperS[m2] cogH[m] cogOff[m] fill[m] unst  ovl[m3]   util  minSup";
 
 std::vector<std::string> split(const std::string& s) {
@@ -107,9 +110,13 @@ bool has(const std::vector<std::string>& v, const std::string& x) {
 
 using Clock = std::chrono::steady_clock;
 
+/// CPU time of this process [s] (the bench runs one planner at a time on one thread).
+double cpu_now() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+
 Plan run_one(const Order& order, const std::string& planner, std::uint64_t seed, const BenchArgs& a,
-             bool pso_default, double& seconds) {
+             bool pso_default, double& seconds, double& cpu_seconds) {
   const auto t0 = Clock::now();
+  const double c0 = cpu_now();
   Plan plan;
   if (planner == "robopack") {
     arrange::PlannerOptions o;
@@ -127,6 +134,7 @@ Plan run_one(const Order& order, const std::string& planner, std::uint64_t seed,
     plan = arrange::plan_pso(order, o);
   }
   seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  cpu_seconds = cpu_now() - c0;
   return plan;
 }
 
@@ -160,26 +168,38 @@ void add_bench_command(CLI::App& app, Io& io) {
     for (const auto& s : sets)
       if (s != "paper" && s != "sim" && s != "generated" && s != "br") throw Error("--sets: unknown set '" + s + "'");
     io.out << kHeader << "\n" << std::flush;
+    std::vector<double> paper_robopack, paper_pso_default;  // Median times for the speed-up line.
     auto run_set = [&](const std::string& name, const std::vector<Order>& orders, const std::string& planner,
-                       int seeds, bool pso_default) {
+                       int seeds, bool pso_default) -> Tally {
       Tally t;
       for (const Order& order : orders)
         for (int s = 1; s <= seeds; ++s) {
-          double sec = 0;
-          const Plan plan = run_one(order, planner, static_cast<std::uint64_t>(s), *a, pso_default, sec);
-          t.add(order, plan, sec);
+          double sec = 0, cpu = 0;
+          const Plan plan = run_one(order, planner, static_cast<std::uint64_t>(s), *a, pso_default, sec, cpu);
+          t.add(order, plan, sec, cpu);
         }
       io.out << row(name, planner + (pso_default && planner != "robopack" ? "*" : ""), t) << "\n" << std::flush;
+      return t;
     };
     if (has(sets, "paper")) {
       const std::vector<Order> paper{arrange::paper_order()};
       for (const auto& p : planners) {
-        if (p == "robopack") run_set("paper", paper, p, a->paper_runs, false);
-        else {
+        if (p == "robopack") {
+          paper_robopack.push_back(median(run_set("paper", paper, p, a->paper_runs, false).cpu));
+        } else {
           run_set("paper", paper, p, 1, false);
-          if (a->pso_default_on_paper) run_set("paper", paper, p, 1, true);
+          // At its default budget, as many seeds as robopack: the fair side-by-side.
+          if (a->pso_default_on_paper)
+            paper_pso_default.push_back(median(run_set("paper", paper, p, a->paper_runs, true).cpu));
         }
       }
+      if (!paper_robopack.empty() && !paper_pso_default.empty() && paper_robopack.front() > 0)
+        for (double t : paper_pso_default) {
+          char buf[160];
+          std::snprintf(buf, sizeof buf, "paper order, CPU time: PSO (default budget) median %.1f ms / robopack median %.2f ms = %.0fx\n",
+                        1e3 * t, 1e3 * paper_robopack.front(), t / paper_robopack.front());
+          io.out << buf << std::flush;
+        }
     }
     if (has(sets, "sim")) {
       const std::vector<Order> sim = arrange::simulation_orders(1);
@@ -216,8 +236,9 @@ void add_bench_command(CLI::App& app, Io& io) {
           o.max_generations = 100000;
           o.max_local_moves = 0;
           const auto t0 = Clock::now();
+          const double c0 = cpu_now();
           const Plan plan = arrange::plan_robopack(order, o);
-          t.add(order, plan, std::chrono::duration<double>(Clock::now() - t0).count());
+          t.add(order, plan, std::chrono::duration<double>(Clock::now() - t0).count(), cpu_now() - c0);
         }
         io.out << row("BR" + std::to_string(f), "robopack", t) << "\n" << std::flush;
       }

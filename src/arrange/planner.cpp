@@ -512,8 +512,13 @@ Cost decode(const Problem& p, State& st, const std::vector<double>& keys) {
       const double shape_bound = shapes[s].size.z() / p.box.z() + (s == pref ? 0.0 : 0.04) +
                                  (p.closed_top[k] ? sw.closed_top * w * d / (p.box.x() * p.box.y()) : 0.0);
       if (shape_bound >= best.score) continue;
-      candidates(p, st, w, d);
-      const std::size_t grid = st.xs.size() * st.ys.size();
+      // The grid has at least (placed + 1)^2 points unless coordinates coincide; with a cap of
+      // 1 (the default) the extreme points are used without building it.
+      std::size_t grid = std::numeric_limits<std::size_t>::max();
+      if (p.opt->max_grid_candidates > 1) {
+        candidates(p, st, w, d);
+        grid = st.xs.size() * st.ys.size();
+      }
       if (grid <= static_cast<std::size_t>(p.opt->max_grid_candidates)) {
         for (double x : st.xs)
           for (double y : st.ys) try_position(p, st, k, s, x, y, sw, pref, best, furthest, fail_rule);
