@@ -77,9 +77,17 @@ std::vector<ItemTrajectory> parse_trajectories(const std::string& json_text, con
     if (!t.is_array() || !q.is_array() || !qd.is_array() || q.size() != t.size() || qd.size() != t.size())
       throw Error(source + ": " + where + ".trajectory: t, q and qd must be arrays of the same length");
     for (std::size_t s = 0; s < t.size(); ++s) {
-      tr.t.push_back(t[s].get<double>());
-      tr.q.push_back(vec(q[s], where + ".trajectory.q[" + std::to_string(s) + "]", source));
-      tr.qd.push_back(vec(qd[s], where + ".trajectory.qd[" + std::to_string(s) + "]", source));
+      const double ts = t[s].get<double>();
+      Eigen::VectorXd qs = vec(q[s], where + ".trajectory.q[" + std::to_string(s) + "]", source);
+      Eigen::VectorXd qds = vec(qd[s], where + ".trajectory.qd[" + std::to_string(s) + "]", source);
+      // A repeated sample (the same time and configuration, as the file's 6 decimals can make
+      // of a zero-length piece at a rest vertex) is the same point: kept once.
+      if (!tr.t.empty() && std::abs(ts - tr.t.back()) <= 1e-9 && qs.size() == tr.q.back().size() &&
+          (qs - tr.q.back()).cwiseAbs().maxCoeff() <= 1e-6 && (qds - tr.qd.back()).cwiseAbs().maxCoeff() <= 1e-5)
+        continue;
+      tr.t.push_back(ts);
+      tr.q.push_back(std::move(qs));
+      tr.qd.push_back(std::move(qds));
     }
     std::map<std::string, Eigen::VectorXd> wp;
     for (const json& w : at(it, "waypoints", where, source))

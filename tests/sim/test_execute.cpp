@@ -523,6 +523,14 @@ TEST(ExecuteIo, ReadsTrajectoriesAndCells) {
     {"id": "box", "index": 0, "success": false}]})";
   const auto trs = parse_trajectories(traj, order);
   ASSERT_EQ(trs.size(), 1U);
+  // A repeated sample (same time and configuration) is kept once; a real step back in time is an error.
+  std::string twice = traj;
+  twice.replace(twice.find("[0, 1, 2, 3,"), 12, "[0, 1, 2, 2, 3,");
+  twice.replace(twice.find("[[0], [1], [0.5], [1],"), 22, "[[0], [1], [0.5], [0.5], [1],");
+  twice.replace(twice.find("[[0], [0], [0], [0],"), 20, "[[0], [0], [0], [0], [0],");
+  const auto once = parse_trajectories(twice, order);
+  ASSERT_EQ(once.size(), 1U);
+  EXPECT_EQ(once[0].t.size(), 7U);
   EXPECT_NEAR(trs[0].t_grasp, 2.0, 1e-9);
   EXPECT_NEAR(trs[0].t_release, 5.0, 1e-9);
   try {
