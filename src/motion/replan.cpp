@@ -2,7 +2,10 @@
 
 #include "robopack/core/error.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdint>
 #include <string>
 
 namespace robopack::motion {
@@ -19,8 +22,16 @@ bool top_grasp_reachable(const RobotCell& cell, const Order& order, const Reacha
   const Vec3 p_place = cell.cell.X_world_container * Vec3(c.x(), c.y(), box.max.z() + options.release_gap);
   const double rim_z = (cell.cell.X_world_container * Vec3(0, 0, order.container.size.z())).z();
   const Vec3 p_preplace(p_place.x(), p_place.y(), std::max(p_place.z(), rim_z + options.clearance + h));
-  if (!map.covers(p_place) || !map.covers(p_preplace)) return true;
-  return (map.query(p_place) & map.query(p_preplace)) != 0U;
+  // The place, the pre-place and the straight descent between them (a point every map cell):
+  // one cup rotation must serve them all. Points the map does not cover do not restrict.
+  std::uint32_t bits = ~0U;
+  const double step = map.grid().resolution;
+  const int n = std::max(1, static_cast<int>(std::ceil((p_preplace.z() - p_place.z()) / step)));
+  for (int k = 0; k <= n && bits != 0U; ++k) {
+    const Vec3 p = p_place + (static_cast<double>(k) / n) * (p_preplace - p_place);
+    if (map.covers(p)) bits &= map.query(p);
+  }
+  return bits != 0U;
 }
 
 RobotPlan plan_with_robot(const Order& order, const arrange::PlannerOptions& planner_options, const RobotCell& cell,

@@ -9,9 +9,10 @@
 /// 1. Up front, with a reachability map, the arrangement's placement filter
 ///    (arrange::PlannerOptions::accept) rejects a placement of a top-grasped item whose grasp
 ///    poses are unreachable for every cup rotation: the place pose (tool on the top-face
-///    centre plus the release gap) and the pre-place pose above it (item bottom `clearance`
-///    above the rim), both looked up in the map (a point the map does not cover is accepted;
-///    the motion planner decides). Items grasped from the side are not filtered (the map is of
+///    centre plus the release gap), the pre-place pose above it (item bottom `clearance`
+///    above the rim) and the straight descent between them (a point per map cell) must share
+///    a reachable cup rotation in the map (points the map does not cover do not restrict; the
+///    motion planner decides). Items grasped from the side are not filtered (the map is of
 ///    top-down poses).
 /// 2. Each round: arrangement, then plan_motions(). For every packed item whose motion fails,
 ///    a veto: that item may no longer be placed in a box overlapping its failed box grown by
@@ -77,8 +78,8 @@ struct RobotPlan {
 using ReplanProgress = std::function<void(const ReplanRound&)>;
 
 /// Whether the place and pre-place poses of a top grasp of an item occupying `box` (container
-/// frame) are reachable for some cup rotation according to `map`; true when the map does not
-/// cover them.
+/// frame), and the descent between them, are reachable with one cup rotation according to
+/// `map`; points the map does not cover count as reachable.
 bool top_grasp_reachable(const RobotCell& cell, const Order& order, const ReachabilityMap& map, const Aabb& box,
                          const MotionOptions& options = {});
 
