@@ -46,6 +46,7 @@ nlohmann::json motion_to_json(const Order& order, const motion::RobotCell& cell,
     it["theta_tried"] = m.theta_tried;
     it["planning_time_s"] = m.planning_time_s;
     if (m.status == motion::MotionStatus::Success) {
+      it["grasp_face"] = m.grasp_face;
       it["theta_z_deg"] = round6(m.theta_z * 180 / std::numbers::pi);
       it["theta_z_pick_deg"] = round6(m.theta_z_pick * 180 / std::numbers::pi);
       it["tool_poses"] = {{"pick", pose(m.X_world_tip_pick)},

@@ -246,8 +246,14 @@ bool cartesian_line(const RobotCell& cell, CollisionWorld& world, const Pose& X_
       why = "no IK on the straight move at step " + std::to_string(i) + " of " + std::to_string(n);
       return false;
     }
-    if ((q - path.back()).cwiseAbs().maxCoeff() > options.max_joint_jump) {
-      why = "the straight move needs a joint jump at step " + std::to_string(i) + " of " + std::to_string(n);
+    Eigen::Index worst_joint = 0;
+    const double jump = (q - path.back()).cwiseAbs().maxCoeff(&worst_joint);
+    if (jump > options.max_joint_jump) {
+      std::ostringstream s;
+      s.precision(3);
+      s << "the straight move needs a joint jump (" << jump << " rad at joint " << worst_joint + 1 << ") at step " << i
+        << " of " << n;
+      why = s.str();
       return false;
     }
     if (world.in_collision(q, &why)) {
@@ -281,6 +287,29 @@ int reach_step(const ReachabilityMap& map, double yaw) {
   return static_cast<int>(std::lround(t / (2 * kPi / n))) % n;
 }
 
+// A grasp face of an item: its outward normal in the item's (placed, axis-aligned) frame.
+struct GraspFace {
+  std::string name;  // "top", "+x", "-x", "+y", "-y" (container axes at the place)
+  Vec3 normal;
+  double room = 0;   // free length in front of it, to the container's wall [m]
+};
+
+// The tool pose in the item's frame for a grasp on `face` with cup rotation θ about the cup
+// axis: the cup on the face centre, cup axis (tool z) along the inward normal; at θ = 0 the
+// tool's x axis is the item's x (top face) or points up (side faces).
+Pose grasp_in_item(const GraspFace& face, const Vec3& size, double theta) {
+  Pose X = Pose::Identity();
+  const Vec3 z = -face.normal;
+  const Vec3 x = face.normal.z() > 0.5 ? Vec3::UnitX() : Vec3::UnitZ();
+  Eigen::Matrix3d R;
+  R.col(0) = x;
+  R.col(1) = z.cross(x);
+  R.col(2) = z;
+  X.linear() = R * Eigen::AngleAxisd(theta, Vec3::UnitZ()).toRotationMatrix();
+  X.translation() = 0.5 * face.normal.cwiseProduct(size);
+  return X;
+}
+
 int failure_rank(MotionStatus s) {
   switch (s) {
     case MotionStatus::NoIk: return 1;
@@ -312,6 +341,7 @@ void MotionOptions::validate() const {
   if (!(release_gap >= 0)) throw Error("motion.release_gap: must be >= 0, got " + std::to_string(release_gap));
   if (!(clearance >= 0)) throw Error("motion.clearance: must be >= 0, got " + std::to_string(clearance));
   positive(lift_height, "lift_height");
+  positive(side_standoff, "side_standoff");
   positive(planning_time, "planning_time");
   positive(item_time_limit, "item_time_limit");
   positive(motion_resolution, "motion_resolution");
@@ -379,18 +409,24 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
     ++result.attempted;
     const Vec3 size = plan.placed_size(order, i);
     const double h = size.z();
+    const bool from_top = order.items[i].graspable_from_top;
     const Vec3 p_target = cell.cell.X_world_container * plan.placements[i].position;
-    const Vec3 p_place = p_target + Vec3(0, 0, h / 2 + options.release_gap);
-    const Vec3 p_preplace(p_place.x(), p_place.y(),
-                          std::max(p_place.z(), std::max(rim_z, placed_top) + options.clearance + h));
-    const Vec3 p_pick = cell.cell.X_world_pick * Vec3(0, 0, h);
-    const Vec3 p_prepick = p_pick + Vec3(0, 0, options.lift_height);
+    // The item's frame at the place (container axes, centre on the target plus the release gap)
+    // and at the pick (pick-station axes, bottom-face centre on the station).
+    const Pose X_world_item_place = cell.cell.X_world_container *
+                                    Eigen::Translation3d(plan.placements[i].position + Vec3(0, 0, options.release_gap));
     const Pose X_world_item_pick = cell.cell.X_world_pick * Eigen::Translation3d(Vec3(0, 0, h / 2));
+    // Pre-place: the item's bottom `clearance` above the rim and every placed item.
+    const double raise = std::max(0.0, std::max(rim_z, placed_top) + options.clearance -
+                                           (p_target.z() - h / 2 + options.release_gap));
+    const Vec3 p_place = p_target + Vec3(0, 0, h / 2 + options.release_gap);  // the top grasp's tool point
+    const Vec3 p_preplace = p_place + Vec3(0, 0, raise);
 
-    // Reachability: the map rejects quickly; an exact IK check over every rotation confirms
-    // (the map samples cell centres, so it may miss a reachable point near its border).
+    // Reachability (top grasps; the map is of top-down poses): the map rejects quickly; an exact
+    // IK check over every rotation confirms (the map samples cell centres, so it may miss a
+    // reachable point near its border).
     std::uint32_t place_bits = ~0U;
-    if (reach && reach->covers(p_place) && reach->covers(p_preplace)) {
+    if (from_top && reach && reach->covers(p_place) && reach->covers(p_preplace)) {
       place_bits = reach->query(p_place) & reach->query(p_preplace);
       if (place_bits == 0) {
         bool any = false;
@@ -420,6 +456,18 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
         if (ok == (pass == 0)) thetas.push_back(theta);
       }
     }
+    // Grasp faces: the top, or, for an item not graspable from above, its vertical faces, the
+    // one with the most room in front of it (to the container's wall) first.
+    std::vector<GraspFace> faces;
+    if (from_top) {
+      faces.push_back(GraspFace{"top", Vec3::UnitZ(), 0.0});
+    } else {
+      const Aabb b = plan.box(order, i);
+      const Vec3& s = order.container.size;
+      faces = {GraspFace{"+x", Vec3::UnitX(), s.x() - b.max.x()}, GraspFace{"-x", -Vec3::UnitX(), b.min.x()},
+               GraspFace{"+y", Vec3::UnitY(), s.y() - b.max.y()}, GraspFace{"-y", -Vec3::UnitY(), b.min.y()}};
+      std::stable_sort(faces.begin(), faces.end(), [](const GraspFace& a, const GraspFace& c) { return a.room > c.room; });
+    }
     MotionStatus worst = MotionStatus::NoIk;
     m.message = "no IK at the pre-place pose for any cup rotation";
     auto fail = [&](MotionStatus s, const std::string& msg) {
@@ -428,112 +476,161 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
         m.message = msg;
       }
     };
+    std::string face_reasons;  // side grasps: why each face failed
     std::mt19937_64 item_gen(options.seed * 1000003ULL + static_cast<std::uint64_t>(i));
-    bool done = false;
-    for (const double theta : thetas) {
-      if (done) break;
-      if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t_item).count() > options.item_time_limit) {
-        fail(MotionStatus::PlanningTimeout, "item time limit spent after " + std::to_string(m.theta_tried) +
-                                                " cup rotations; last: " + m.message);
-        break;
+    bool done = false, out_of_time = false;
+    for (const GraspFace& face : faces) {
+      if (done || out_of_time) break;
+      if (!from_top) {
+        worst = MotionStatus::NoIk;
+        m.message = "no IK at the pre-place pose for any cup rotation";
       }
-      ++m.theta_tried;
-      const std::string tag = "θz " + std::to_string(static_cast<int>(std::lround(theta * 180 / kPi))) + "°";
-      const Pose X_place = top_down(p_place, yaw_container + theta);
-      const Pose X_preplace = top_down(p_preplace, yaw_container + theta);
-      VecX q_preplace(7);
-      if (!ik_world(cell, X_preplace, cell.cell.home, q_preplace)) {
-        fail(MotionStatus::NoIk, tag + ": no IK at the pre-place pose " + format_q(p_preplace));
-        continue;
-      }
-      for (const double turn : symmetry_turns(size)) {
-        const double yaw_tool_pick = yaw_pick + theta + turn;
-        const Pose X_pick = top_down(p_pick, yaw_tool_pick);
-        const Pose X_prepick = top_down(p_prepick, yaw_tool_pick);
-        HeldItem held;
-        held.X_tip_item = X_pick.inverse() * X_world_item_pick;
-        held.size = size;
-        held.name = order.items[i].id;
-        std::string why;
-        // Descent to the place with the item (the retreat, without it, is that path reversed).
-        world.set_held_item(held);
-        std::vector<VecX> descent;
-        if (world.in_collision(q_preplace, &why)) {
-          fail(MotionStatus::CollisionInDescent, tag + ": pre-place pose in collision: " + why);
-          world.set_held_item(std::nullopt);
-          break;  // independent of the turn
-        }
-        if (!cartesian_line(cell, world, X_preplace, p_place, q_preplace, options, descent, why)) {
-          fail(MotionStatus::CollisionInDescent, tag + ": descent to the place: " + why);
-          world.set_held_item(std::nullopt);
+      const Vec3 n_place = cell.cell.X_world_container.linear() * face.normal;  // outward, world
+      for (const double theta : thetas) {
+        if (done) break;
+        if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t_item).count() > options.item_time_limit) {
+          fail(MotionStatus::PlanningTimeout, "item time limit spent after " + std::to_string(m.theta_tried) +
+                                                  " cup rotations; last: " + m.message);
+          out_of_time = true;
           break;
         }
-        // Pick: IK above it, the straight move down (checked with the item: it covers the
-        // way down without it too), lifted back along the same path.
-        VecX q_prepick(7);
-        if (!ik_world(cell, X_prepick, q_preplace, q_prepick)) {
-          world.set_held_item(std::nullopt);
-          fail(MotionStatus::NoIk, tag + ": no IK at the pre-pick pose");
+        ++m.theta_tried;
+        const std::string tag = (from_top ? "" : "face " + face.name + ", ") + "θz " +
+                                std::to_string(static_cast<int>(std::lround(theta * 180 / kPi))) + "°";
+        const Pose X_item_tip = grasp_in_item(face, size, theta);
+        const Pose X_place = X_world_item_place * X_item_tip;
+        Pose X_preplace = X_place;
+        X_preplace.translation() += Vec3(0, 0, raise);
+        VecX q_preplace(7);
+        if (!ik_world(cell, X_preplace, cell.cell.home, q_preplace)) {
+          fail(MotionStatus::NoIk, tag + ": no IK at the pre-place pose " + format_q(X_preplace.translation()));
           continue;
         }
-        std::vector<VecX> pick_down;
-        if (world.in_collision(q_prepick, &why) ||
-            !cartesian_line(cell, world, X_prepick, p_pick, q_prepick, options, pick_down, why)) {
-          world.set_held_item(std::nullopt);
-          fail(MotionStatus::CollisionInDescent, tag + ": straight move at the pick: " + why);
-          continue;
-        }
-        // Transfer with the item (grown by its margin: it moves through free space).
-        world.set_held_item(held, true);
-        MotionChecker checker{&world, world.travel_bound(size.norm() + 0.1), options.motion_resolution, 0.05};
-        std::vector<VecX> transfer;
-        const std::uint64_t s1 = item_gen();
-        const PlanOutcome o1 = plan_rrt(cell, world, checker, q_prepick, q_preplace, options, s1, transfer, why);
-        world.set_held_item(std::nullopt);
-        if (o1 != PlanOutcome::Found) {
-          // A key pose in collision with the item grown by its free-space margin is a collision,
-          // not a planner timeout.
-          if (o1 == PlanOutcome::Timeout) {
-            fail(MotionStatus::PlanningTimeout, tag + ": transfer: " + why);
-          } else {
-            fail(MotionStatus::CollisionInDescent,
-                 tag + ": transfer: " + (o1 == PlanOutcome::StartInCollision ? "pre-pick" : "pre-place") +
-                     " pose in collision with the held item's free-space margin: " + why);
+        std::vector<VecX> descent;
+        int descent_state = 0;  // 0: not planned yet, 1: planned, -1: impossible
+        for (const double turn : symmetry_turns(size)) {
+          // At the pick the item may stand turned by a symmetry turn: the same grasp on the
+          // turned item.
+          const Pose X_world_item_pick_turned = X_world_item_pick * Eigen::AngleAxisd(turn, Vec3::UnitZ());
+          const Pose X_pick = X_world_item_pick_turned * X_item_tip;
+          const Vec3 n_pick = X_world_item_pick_turned.linear() * face.normal;
+          // Top grasp: pre-pick above the pick, the straight move down; side grasp: pre-pick
+          // in front of the face, the straight move to it, then a straight lift.
+          Pose X_prepick = X_pick;
+          X_prepick.translation() += (from_top ? options.lift_height : options.side_standoff) * n_pick;
+          HeldItem held;
+          held.X_tip_item = X_pick.inverse() * X_world_item_pick;
+          held.size = size;
+          held.name = order.items[i].id;
+          std::string why;
+          // Pick IK first (cheap): IK at the pre-pick.
+          VecX q_prepick(7);
+          if (!ik_world(cell, X_prepick, q_preplace, q_prepick)) {
+            fail(MotionStatus::NoIk, tag + ": no IK at the pre-pick pose");
+            continue;
           }
-          continue;
+          // Descent to the place with the item, once per rotation (independent of the turn; a
+          // top grasp's retreat, without the item, is that path reversed).
+          world.set_held_item(held);
+          if (descent_state == 0) {
+            descent_state = -1;
+            if (world.in_collision(q_preplace, &why)) {
+              fail(MotionStatus::CollisionInDescent, tag + ": pre-place pose in collision: " + why);
+            } else if (!cartesian_line(cell, world, X_preplace, X_place.translation(), q_preplace, options, descent,
+                                       why)) {
+              fail(MotionStatus::CollisionInDescent, tag + ": descent to the place: " + why);
+            } else {
+              descent_state = 1;
+            }
+          }
+          if (descent_state < 0) {
+            world.set_held_item(std::nullopt);
+            break;
+          }
+          // Pick: the straight move to the pick (checked with the item: it covers the way
+          // without it too), the lift back (top) or up (side).
+          std::vector<VecX> pick_down, lift;
+          if (world.in_collision(q_prepick, &why) ||
+              !cartesian_line(cell, world, X_prepick, X_pick.translation(), q_prepick, options, pick_down, why)) {
+            world.set_held_item(std::nullopt);
+            fail(MotionStatus::CollisionInDescent, tag + ": straight move at the pick: " + why);
+            continue;
+          }
+          if (from_top) {
+            lift.assign(pick_down.rbegin(), pick_down.rend());
+          } else if (!cartesian_line(cell, world, X_pick, X_pick.translation() + Vec3(0, 0, options.lift_height),
+                                     pick_down.back(), options, lift, why)) {
+            world.set_held_item(std::nullopt);
+            fail(MotionStatus::CollisionInDescent, tag + ": lift at the pick: " + why);
+            continue;
+          }
+          // Side grasp: the retreat backs the released cup off the face, without the item.
+          std::vector<VecX> retreat;
+          world.set_held_item(std::nullopt);
+          if (from_top) {
+            retreat.assign(descent.rbegin(), descent.rend());
+          } else if (!cartesian_line(cell, world, X_place, X_place.translation() + options.side_standoff * n_place,
+                                     descent.back(), options, retreat, why)) {
+            fail(MotionStatus::CollisionInDescent, tag + ": retreat from the face: " + why);
+            continue;
+          }
+          // Transfer with the item (grown by its margin: it moves through free space).
+          world.set_held_item(held, true);
+          MotionChecker checker{&world, world.travel_bound(size.norm() + 0.1), options.motion_resolution, 0.05};
+          std::vector<VecX> transfer;
+          const std::uint64_t s1 = item_gen();
+          const PlanOutcome o1 = plan_rrt(cell, world, checker, lift.back(), q_preplace, options, s1, transfer, why);
+          world.set_held_item(std::nullopt);
+          if (o1 != PlanOutcome::Found) {
+            // A key pose in collision with the item grown by its free-space margin is a collision,
+            // not a planner timeout.
+            if (o1 == PlanOutcome::Timeout) {
+              fail(MotionStatus::PlanningTimeout, tag + ": transfer: " + why);
+            } else {
+              fail(MotionStatus::CollisionInDescent,
+                   tag + ": transfer: " + (o1 == PlanOutcome::StartInCollision ? "lifted" : "pre-place") +
+                       " pose in collision with the held item's free-space margin: " + why);
+            }
+            continue;
+          }
+          // Approach without the item.
+          MotionChecker free_checker{&world, world.travel_bound(0.1), options.motion_resolution, 0.05};
+          std::vector<VecX> approach;
+          const std::uint64_t s2 = item_gen();
+          const PlanOutcome o2 = plan_rrt(cell, world, free_checker, q_current, q_prepick, options, s2, approach, why);
+          if (o2 != PlanOutcome::Found) {
+            fail(o2 == PlanOutcome::Timeout ? MotionStatus::PlanningTimeout : MotionStatus::CollisionInDescent,
+                 tag + ": approach: " + why);
+            continue;
+          }
+          // Success: assemble.
+          m.status = MotionStatus::Success;
+          m.message.clear();
+          m.grasp_face = face.name;
+          m.theta_z = theta;
+          m.theta_z_pick = std::remainder(theta + turn + yaw_pick - yaw_container, 2 * kPi);
+          m.X_world_tip_pick = X_pick;
+          m.X_world_tip_preplace = X_preplace;
+          m.X_world_tip_place = X_place;
+          m.segments = {{"approach", false, true, approach},  {"pick-descent", false, false, pick_down},
+                        {"lift", true, false, lift},           {"transfer", true, true, transfer},
+                        {"descent", true, false, descent},     {"retreat", false, false, retreat}};
+          m.waypoints = {{"start", q_current},       {"pre-pick", q_prepick},   {"pick", pick_down.back()},
+                         {"pre-place", q_preplace},  {"place", descent.back()}, {"retreat", retreat.back()}};
+          double t = 0;
+          for (const Segment& seg : m.segments) {
+            t += time_parameterize(seg.path, v_max, a_max, seg.planned, t, options.sample_dt, m.trajectory);
+          }
+          done = true;
+          break;
         }
-        // Approach without the item.
-        MotionChecker free_checker{&world, world.travel_bound(0.1), options.motion_resolution, 0.05};
-        std::vector<VecX> approach;
-        const std::uint64_t s2 = item_gen();
-        const PlanOutcome o2 = plan_rrt(cell, world, free_checker, q_current, q_prepick, options, s2, approach, why);
-        if (o2 != PlanOutcome::Found) {
-          fail(o2 == PlanOutcome::Timeout ? MotionStatus::PlanningTimeout : MotionStatus::CollisionInDescent,
-               tag + ": approach: " + why);
-          continue;
-        }
-        // Success: assemble.
-        m.status = MotionStatus::Success;
-        m.message.clear();
-        m.theta_z = theta;
-        m.theta_z_pick = std::remainder(theta + turn + yaw_pick - yaw_container, 2 * kPi);
-        m.X_world_tip_pick = X_pick;
-        m.X_world_tip_preplace = X_preplace;
-        m.X_world_tip_place = X_place;
-        std::vector<VecX> lift(pick_down.rbegin(), pick_down.rend());
-        std::vector<VecX> retreat(descent.rbegin(), descent.rend());
-        m.segments = {{"approach", false, true, approach},  {"pick-descent", false, false, pick_down},
-                      {"lift", true, false, lift},           {"transfer", true, true, transfer},
-                      {"descent", true, false, descent},     {"retreat", false, false, retreat}};
-        m.waypoints = {{"start", q_current},       {"pre-pick", q_prepick},   {"pick", pick_down.back()},
-                       {"pre-place", q_preplace},  {"place", descent.back()}, {"retreat", q_preplace}};
-        double t = 0;
-        for (const Segment& seg : m.segments) {
-          t += time_parameterize(seg.path, v_max, a_max, seg.planned, t, options.sample_dt, m.trajectory);
-        }
-        done = true;
-        break;
       }
+      if (!from_top && !done) {
+        face_reasons += (face_reasons.empty() ? "" : "; ") + face.name + ": " + m.message;
+      }
+    }
+    if (!from_top && !done) {
+      m.message = "not graspable from above and no free side face (" + face_reasons + ")";
     }
     if (done) {
       world.add_box(placed_box(cell, order, plan, i));
@@ -565,12 +662,27 @@ std::string validate_item_motion(const RobotCell& cell, const Order& order, cons
   for (int j : placed_before) world.add_box(placed_box(cell, order, plan, j));
   const Vec3 size = plan.placed_size(order, m.item);
   robot::Data data = robot::make_data(cell.model);
-  // The held item, from the pick configuration (not from the planner's bookkeeping).
+  // The held item, from the pick configuration (not from the planner's bookkeeping): the cup
+  // must sit on the centre of one of the item's faces at the pick, its axis along the inward
+  // normal; the top face only if the item may be grasped from above.
   const VecX& q_pick = m.waypoints.at(2).q;
   const Pose X_world_tip_pick = cell.cell.X_world_base * robot::forward_kinematics(cell.model, data, q_pick);
   const Pose X_world_item_pick = cell.cell.X_world_pick * Eigen::Translation3d(Vec3(0, 0, size.z() / 2));
-  if ((X_world_tip_pick.translation() - cell.cell.X_world_pick * Vec3(0, 0, size.z())).norm() > 1e-3) {
-    return who + "the pick configuration does not put the cup on the item's top face";
+  {
+    const Pose X_item_tip = X_world_item_pick.inverse() * X_world_tip_pick;
+    bool on_face = false, on_top = false;
+    for (const Vec3& n : {Vec3(Vec3::UnitZ()), Vec3(Vec3::UnitX()), Vec3(-Vec3::UnitX()), Vec3(Vec3::UnitY()),
+                          Vec3(-Vec3::UnitY())}) {
+      if ((X_item_tip.translation() - 0.5 * n.cwiseProduct(size)).norm() <= 1e-3 &&
+          X_item_tip.linear().col(2).isApprox(-n, 1e-6)) {
+        on_face = true;
+        on_top = n.z() > 0.5;
+      }
+    }
+    if (!on_face) return who + "the pick configuration does not put the cup on the centre of a face of the item";
+    if (on_top && !order.items[m.item].graspable_from_top) {
+      return who + "the pick configuration grasps from above an item not graspable from above";
+    }
   }
   HeldItem held{X_world_tip_pick.inverse() * X_world_item_pick, size, m.item_id};
   // Where the place configuration puts the item.

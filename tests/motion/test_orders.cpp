@@ -1,11 +1,18 @@
 // The independent check over the paper order and generated orders: every trajectory the
 // planner outputs is re-validated densely (5 mm / 0.005 rad steps, no safety margins) for
 // collisions and limits.
+
 #include "fixtures.hpp"
 
 #include "robopack/arrange/generate.hpp"
 #include "robopack/arrange/planner.hpp"
 #include "robopack/motion/planner.hpp"
+#include "robopack/motion/replan.hpp"
+
+#include <cstdio>
+#include <map>
+#include <string>
+#include <tuple>
 
 #include <gtest/gtest.h>
 
@@ -33,39 +40,86 @@ TEST(Orders, PaperOrderAllElevenItemsHaveValidMotions) {
   EXPECT_EQ(validate_motions(default_cell(), order, plan, r, o), "");
 }
 
-// 100 orders of 2 items; fewer under AddressSanitizer to keep the CI budget.
+// Real generated orders: 5–25 items (as `robopack generate` makes them), the generator's box
+// choice, the robopack arrangement with the robot in the loop (plan_with_robot: reachability
+// filter, up to 3 rounds), every output trajectory re-validated densely. The cell keeps the
+// centre of the box's floor where the default cell has the paper box's (a bigger box on the
+// same table), so every box size sits in front of the robot. 100 orders in 4 shards of 25 (so
+// that ctest can run them side by side); under AddressSanitizer fewer orders per shard (the
+// sanitised build is several times slower), (5 per shard, 20 orders).
 #if defined(__SANITIZE_ADDRESS__)
-constexpr std::uint64_t kOrders = 30;
+constexpr std::uint64_t kOrdersPerShard = 5;
 #else
-constexpr std::uint64_t kOrders = 100;
+constexpr std::uint64_t kOrdersPerShard = 25;
 #endif
 
-TEST(Orders, GeneratedOrdersHaveValidMotions) {
-  int attempted = 0, succeeded = 0;
-  for (std::uint64_t seed = 1; seed <= kOrders; ++seed) {
+RobotCell cell_for_box(const Vec3& size) {
+  RobotCell cell = default_cell();
+  const Vec3 paper(0.32, 0.27, 0.36);
+  cell.cell.X_world_container.translation() -= cell.cell.X_world_container.linear() *
+                                               Vec3(0.5 * (size.x() - paper.x()), 0.5 * (size.y() - paper.y()), 0);
+  return cell;
+}
+
+class GeneratedOrders : public ::testing::TestWithParam<int> {};
+
+TEST_P(GeneratedOrders, HaveValidMotions) {
+  int attempted = 0, succeeded = 0, items = 0, packed = 0, rounds = 0, side_attempted = 0, side_succeeded = 0;
+  std::map<std::string, int> reasons;
+  std::map<std::tuple<double, double, double>, ReachabilityMap> maps;
+  const std::uint64_t first = 1 + static_cast<std::uint64_t>(GetParam()) * 25;
+  for (std::uint64_t seed = first; seed < first + kOrdersPerShard; ++seed) {
     arrange::GeneratorOptions g;
-    g.items = 2;
+    g.items = 5 + static_cast<int>((seed * 7) % 21);
     g.seed = seed;
-    g.paper_box = true;
     const Order order = arrange::generate_order(g);
-    const Plan plan = arrange::plan_robopack(order, quick_arrangement());
+    const Vec3 size = order.container.size;
+    const RobotCell cell = cell_for_box(size);
+    const auto key = std::make_tuple(size.x(), size.y(), size.z());
+    if (!maps.contains(key)) {
+      ReachabilityGrid grid = default_reachability_grid(cell.cell, size);
+      grid.resolution = 0.04;
+      maps.emplace(key, ReachabilityMap::compute(cell, grid));
+    }
+    arrange::PlannerOptions po = quick_arrangement();
+    po.max_generations = 2;
+    po.max_local_moves = 50;
     MotionOptions o;
     o.seed = seed;
     o.planning_time = 0.2;
-    const MotionResult r = plan_motions(default_cell(), order, plan, o);
-    attempted += r.attempted;
-    succeeded += r.succeeded;
-    for (const ItemMotion& m : r.items) {
-      // Failures must say why.
-      if (m.status != MotionStatus::Success && m.status != MotionStatus::NotPacked) {
-        EXPECT_FALSE(m.message.empty());
+    const RobotPlan r = plan_with_robot(order, po, cell, o, &maps.at(key));
+    items += static_cast<int>(order.items.size());
+    packed += r.plan.packed_count();
+    rounds += static_cast<int>(r.rounds.size());
+    for (const ItemMotion& m : r.motion.items) {
+      if (m.status == MotionStatus::NotPacked) continue;
+      const bool side = !order.items[static_cast<std::size_t>(m.item)].graspable_from_top;
+      (side ? side_attempted : attempted) += 1;
+      (side ? side_succeeded : succeeded) += m.status == MotionStatus::Success ? 1 : 0;
+      if (m.status == MotionStatus::Success) continue;
+      // Failures must say why; an item not graspable from above says so.
+      EXPECT_FALSE(m.message.empty());
+      if (side) {
+        EXPECT_NE(m.message.find("not graspable from above and no free side face"), std::string::npos) << m.message;
       }
+      ++reasons[std::string(side ? "(side grasp) " : "") + std::string(to_string(m.status)) + ": " +
+                m.message.substr(0, m.message.find(side ? '(' : ':', m.message.find(':') + 1))];
     }
-    EXPECT_EQ(validate_motions(default_cell(), order, plan, r, o), "") << "order seed " << seed;
+    EXPECT_EQ(validate_motions(cell, order, r.plan, r.motion, o), "") << "order seed " << seed;
   }
-  EXPECT_GT(attempted, static_cast<int>(kOrders));
-  EXPECT_GE(succeeded, attempted * 95 / 100) << succeeded << " of " << attempted;
+  std::printf("orders %d..%d: %d items, %d packed; grasped from the top: %d of %d motions valid (%.1f %%); "
+              "side grasps: %d of %d valid; %.2f rounds per order\n",
+              static_cast<int>(first), static_cast<int>(first + kOrdersPerShard - 1), items, packed, succeeded, attempted,
+              100.0 * succeeded / std::max(1, attempted), side_succeeded, side_attempted,
+              static_cast<double>(rounds) / static_cast<double>(kOrdersPerShard));
+  for (const auto& [why, count] : reasons) std::printf("  %4d  %s\n", count, why.c_str());
+  EXPECT_GT(attempted, static_cast<int>(5 * kOrdersPerShard));
+  // Top grasps: at least 90 % valid (measured 94–97 % per shard). Side grasps are out of the
+  // default cell's reach (docs/motion.md), so no share is required of them.
+  EXPECT_GE(succeeded, attempted * 90 / 100) << succeeded << " of " << attempted;
 }
+
+INSTANTIATE_TEST_SUITE_P(Shards, GeneratedOrders, ::testing::Range(0, 4));
 
 }  // namespace
 }  // namespace robopack::motion

@@ -1,7 +1,10 @@
 #pragma once
 /// @file
 /// Per-item motion planning for packing with a suction gripper, after the paper's motion
-/// generation: grasp at the top-face centre with the cup axis along the face normal; poses
+/// generation: grasp at the top-face centre with the cup axis along the face normal (items not
+/// graspable from above: at the centre of a vertical face, cup axis along its normal, the
+/// faces with most room first; pre-pick and retreat then back off along the normal and the
+/// lift goes straight up); poses
 /// pick, pre-place (above the target, clearing the rim and the placed items) and place
 /// (target plus a release gap); IK at all of them; an approach (joint-space RRT-Connect,
 /// J. J. Kuffner, S. M. LaValle, "RRT-Connect: an efficient approach to single-query path
@@ -38,7 +41,8 @@ struct MotionOptions {
   CollisionOptions collision;          ///< Margins.
   double release_gap = 0.005;          ///< Place pose: item this far above its target [m].
   double clearance = 0.03;             ///< Pre-place: item bottom this far above the rim and placed items [m].
-  double lift_height = 0.10;           ///< Pre-pick: tool this far above the pick [m].
+  double lift_height = 0.10;           ///< Pre-pick: tool this far above the pick; the side grasp's lift [m].
+  double side_standoff = 0.05;         ///< Side grasps: pre-pick and retreat this far out from the face [m].
   int theta_steps = 8;                 ///< Cup rotations tried, k 2π / theta_steps.
   double planning_time = 0.5;          ///< Budget of one RRT-Connect query [s].
   double item_time_limit = 3.0;        ///< No further cup rotation is tried after this long on one item [s].
@@ -88,7 +92,9 @@ struct ItemMotion {
   std::string item_id;            ///< The item's id.
   MotionStatus status = MotionStatus::NotPacked;
   std::string message;            ///< Why it failed (empty on success).
-  double theta_z = 0.0;           ///< Chosen cup rotation at the place [rad].
+  std::string grasp_face = "top";  ///< Face the cup holds: "top", or for items not graspable
+                                  ///< from above a vertical face "+x", "-x", "+y", "-y" (container axes).
+  double theta_z = 0.0;           ///< Chosen cup rotation at the place [rad] (side grasps: about the horizontal cup axis).
   double theta_z_pick = 0.0;      ///< Cup rotation at the pick [rad] (θz plus a symmetry turn).
   int theta_tried = 0;            ///< Rotations tried.
   Pose X_world_tip_pick = Pose::Identity();       ///< Key tool poses.
