@@ -168,7 +168,8 @@ void add_bench_command(CLI::App& app, Io& io) {
     for (const auto& s : sets)
       if (s != "paper" && s != "sim" && s != "generated" && s != "br") throw Error("--sets: unknown set '" + s + "'");
     io.out << kHeader << "\n" << std::flush;
-    std::vector<double> paper_robopack, paper_pso_default;  // Median times for the speed-up line.
+    std::vector<double> paper_robopack;
+    std::vector<std::pair<std::string, double>> paper_pso_default;  // Median times for the speed-up line.
     auto run_set = [&](const std::string& name, const std::vector<Order>& orders, const std::string& planner,
                        int seeds, bool pso_default) -> Tally {
       Tally t;
@@ -190,14 +191,14 @@ void add_bench_command(CLI::App& app, Io& io) {
           run_set("paper", paper, p, 1, false);
           // At its default budget, as many seeds as robopack: the fair side-by-side.
           if (a->pso_default_on_paper)
-            paper_pso_default.push_back(median(run_set("paper", paper, p, a->paper_runs, true).cpu));
+            paper_pso_default.emplace_back(p, median(run_set("paper", paper, p, a->paper_runs, true).cpu));
         }
       }
       if (!paper_robopack.empty() && !paper_pso_default.empty() && paper_robopack.front() > 0)
-        for (double t : paper_pso_default) {
-          char buf[160];
-          std::snprintf(buf, sizeof buf, "paper order, CPU time: PSO (default budget) median %.1f ms / robopack median %.2f ms = %.0fx\n",
-                        1e3 * t, 1e3 * paper_robopack.front(), t / paper_robopack.front());
+        for (const auto& [name, t] : paper_pso_default) {
+          char buf[200];
+          std::snprintf(buf, sizeof buf, "paper order, CPU time: %s* median %.1f ms / robopack median %.2f ms = %.0fx\n",
+                        name.c_str(), 1e3 * t, 1e3 * paper_robopack.front(), t / paper_robopack.front());
           io.out << buf << std::flush;
         }
     }
