@@ -78,12 +78,6 @@ nlohmann::json result_to_json(const sim::ExecutionResult& r, const std::vector<s
           {"items", items}};
 }
 
-std::string fixed(double v, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
-
 }  // namespace
 
 // robopack execute ORDER PLAN TRAJ [--cell CELL] [--json] [--render DIR]: the whole plan

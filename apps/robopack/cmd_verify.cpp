@@ -71,12 +71,6 @@ nlohmann::json result_to_json(const sim::VerifyResult& r, const sim::VerifyOptio
           {"items", items}};
 }
 
-std::string fixed(double v, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
-
 }  // namespace
 
 // robopack verify ORDER PLAN [--json] [--render DIR]: the physics check in MuJoCo

@@ -8,11 +8,19 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 namespace robopack::cli {
+
+/// `v` with `digits` decimals.
+inline std::string fixed(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
 
 /// Command-line values of the shared options.
 struct PhysicsArgs {

@@ -175,6 +175,21 @@ Motion pick_and_place(Kinematics& k, const ExecutionCell& cell, const Order& ord
   return m;
 }
 
+/// The one-item scene of the test cell with its pick-and-place motion.
+struct OneItemRun {
+  ExecutionCell cell;
+  Order order;
+  Plan plan;
+  Motion m;
+};
+
+OneItemRun one_item_run() {
+  OneItemRun r{test_cell(), one_item_order(0.3), one_item_plan(), {}};
+  Kinematics k;
+  r.m = pick_and_place(k, r.cell, r.order, r.plan);
+  return r;
+}
+
 ExecuteOptions quick_options() {
   ExecuteOptions o;
   o.physics.transport.clear();  // tested by the physics check; keep these short
@@ -322,11 +337,7 @@ TEST(Execute, AnimationIsAnApngOfTheFrames) {
 }
 
 TEST(Execute, OneItemPickedCarriedAndPlacedOnPlan) {
-  const ExecutionCell cell = test_cell();
-  const Order order = one_item_order(0.3);
-  const Plan plan = one_item_plan();
-  Kinematics k;
-  const Motion m = pick_and_place(k, cell, order, plan);
+  const auto [cell, order, plan, m] = one_item_run();
   const ExecutionResult r = execute(order, plan, cell, {m.tr}, quick_options());
   ASSERT_EQ(r.items.size(), 1U);
   const ItemExecution& it = r.items[0];
@@ -352,11 +363,7 @@ TEST(Execute, OneItemPickedCarriedAndPlacedOnPlan) {
 }
 
 TEST(Execute, SpeedOverridePlaysTheSamePathSlower) {
-  const ExecutionCell cell = test_cell();
-  const Order order = one_item_order(0.3);
-  const Plan plan = one_item_plan();
-  Kinematics k;
-  const Motion m = pick_and_place(k, cell, order, plan);
+  const auto [cell, order, plan, m] = one_item_run();
   ExecuteOptions o = quick_options();
   o.speed_override = 0.5;
   const ExecutionResult r = execute(order, plan, cell, {m.tr}, o);
@@ -440,11 +447,7 @@ TEST(Execute, ObstacleInTheWayIsReportedWithPhaseAndForce) {
 }
 
 TEST(Execute, NoiseIsSeededAndMonteCarloCountsPerItem) {
-  const ExecutionCell cell = test_cell();
-  const Order order = one_item_order(0.3);
-  const Plan plan = one_item_plan();
-  Kinematics k;
-  const Motion m = pick_and_place(k, cell, order, plan);
+  const auto [cell, order, plan, m] = one_item_run();
   ExecuteOptions o = quick_options();
   o.noise.enabled = true;
   o.noise.seed = 5;
