@@ -1,5 +1,6 @@
 // Google Benchmark of robopack's planner: one decode-heavy planning run on the paper order
-// and on generated orders of 10 and 25 items, on an iteration budget (reproducible work).
+// and on generated orders of 10 and 25 items, and container loading on BR1 problem 1, on an
+// iteration budget (reproducible work).
 #include "robopack/arrange/generate.hpp"
 #include "robopack/arrange/planner.hpp"
 
@@ -35,6 +36,21 @@ void BM_PlanGenerated(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(arrange::plan_robopack(order, o));
 }
 BENCHMARK(BM_PlanGenerated)->Arg(10)->Arg(25)->Unit(benchmark::kMillisecond);
+
+// Container loading (plan_blocks) on BR1 problem 1, full support, 1000 constructions.
+void BM_PlanBlocksBr1(benchmark::State& state) {
+  const Order order = arrange::parse_br_text(
+      "1\n 1 2502505\n 587 233 220\n 3\n 1 108 0 76 0 30 1 40\n 2 110 0 43 1 25 1 33\n 3 92 1 81 1 55 1 39\n",
+      "br1-1").front();
+  arrange::PlannerOptions o = budget();
+  o.goal = arrange::PlannerGoal::MaxVolume;
+  o.min_support = 1.0;
+  o.center_cog = false;
+  o.population = 10;
+  o.max_generations = 100;
+  for (auto _ : state) benchmark::DoNotOptimize(arrange::plan_blocks(order, o));
+}
+BENCHMARK(BM_PlanBlocksBr1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
