@@ -23,6 +23,7 @@ namespace robopack::arrange {
 namespace {
 
 constexpr double kEps = 1e-9;  // Coordinate equality [m].
+constexpr int kMaxPilotWidth = 1024;  // Pilot widths 2, 4, ... up to this while time lasts.
 
 using Clock = std::chrono::steady_clock;
 
@@ -445,7 +446,8 @@ Plan plan_blocks(const Order& order, const PlannerOptions& options) {
   const double full = p.box.prod() - 1e-15;
   std::vector<Cand> cands;
   start(p, best);
-  // Greedy variants first, then pilot constructions of growing width, then GRASP.
+  // Greedy variants first, then pilot constructions of doubling width (each width with the
+  // four greedy policies) while time and budget last, then GRASP.
   const std::array<Policy, 4> greedy{Policy{1, 0, 0.0}, Policy{1, 1, 0.0}, Policy{1, 0, 0.5}, Policy{1, 1, 0.5}};
   for (const Policy& pol : greedy) {
     start(p, b);
@@ -453,7 +455,7 @@ Plan plan_blocks(const Order& order, const PlannerOptions& options) {
     ++evaluations;
     if (b.volume > best.volume + 1e-15) best = b;
   }
-  for (int width = 2; width <= 16 && best.volume < full && evaluations < budget && !out_of_time(); width *= 2)
+  for (int width = 2; width <= kMaxPilotWidth && best.volume < full && evaluations < budget && !out_of_time(); width *= 2)
     for (const Policy& pol : greedy) {
       if (best.volume >= full || evaluations >= budget || out_of_time()) break;
       pilot(p, b, pol, pol, width, rng, best, [&] { return out_of_time() || evaluations >= budget; }, evaluations);
