@@ -414,6 +414,7 @@ void pilot(const Problem& p, Build& b, const Policy& pol, const Policy& rollout,
     if (cands.size() > 1 && !out_of_time()) {
       double best_v = -1;
       for (std::size_t c = 0; c < cands.size(); ++c) {
+        if (c > 0 && out_of_time()) break;  // Anytime: the best roll-out so far decides.
         trial = b;
         apply(p, trial, lv, cands[c]);
         complete(p, trial, rollout, rng, scratch);
