@@ -46,9 +46,11 @@ TEST(Orders, PaperOrderAllElevenItemsHaveValidMotions) {
 // centre of the box's floor where the default cell has the paper box's (a bigger box on the
 // same table), so every box size sits in front of the robot. 100 orders in 4 shards of 25 (so
 // that ctest can run them side by side); under AddressSanitizer fewer orders per shard (the
-// sanitised build is several times slower), (5 per shard, 20 orders).
+// sanitised build is many times slower): 2 per shard, 8 orders.
 #if defined(__SANITIZE_ADDRESS__)
-constexpr std::uint64_t kOrdersPerShard = 5;
+// 5 per shard took 30–140 s per shard under ASan on the shared 2-core CI machine (IK and
+// the reachability maps of each new box size are slow there): 2 per shard, 8 orders.
+constexpr std::uint64_t kOrdersPerShard = 2;
 #else
 constexpr std::uint64_t kOrdersPerShard = 25;
 #endif
