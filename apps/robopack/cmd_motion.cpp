@@ -42,6 +42,15 @@ void add_motion_command(CLI::App& app, Io& io) {
   cmd->add_flag("--no-reachability", args->no_reach, "Do not use the reachability map");
   cmd->add_flag("--validate", args->validate, "Re-validate every trajectory densely (5 mm / 0.005 rad steps)");
   cmd->add_flag("-q,--quiet", args->quiet, "No progress on stderr");
+  cmd->add_flag_callback("--no-upright", [args] { args->options.upright_transfer = false; },
+                         "Transfer as planned joint-space paths (no upright Cartesian transfer)");
+  cmd->add_flag_callback("--no-payload-timing", [args] { args->options.payload_timing = false; },
+                         "Do not slow held-item segments down to what the suction cup holds");
+  cmd->add_option_function<double>("--max-tilt", [args](double deg) { args->options.max_tilt = deg * 3.14159265358979323846 / 180; },
+                                   "Tilt limit of the held item in the fallback transfer planner [deg] (default 5)");
+  cmd->add_option("--vacuum", args->options.suction.vacuum, "Suction vacuum [Pa]")->capture_default_str();
+  cmd->add_option("--safety-factor", args->options.suction.safety_factor, "Suction safety factor (capacity = F_hold / k)")
+      ->capture_default_str();
   cmd->callback([args, &io] {
     const Order order = io::read_order_file(args->order);
     const Plan plan = io::read_plan_file(args->plan, order);

@@ -47,6 +47,7 @@ nlohmann::json motion_to_json(const Order& order, const motion::RobotCell& cell,
     it["planning_time_s"] = m.planning_time_s;
     if (m.status == motion::MotionStatus::Success) {
       it["grasp_face"] = m.grasp_face;
+      it["transfer_method"] = m.transfer_method;
       it["theta_z_deg"] = round6(m.theta_z * 180 / std::numbers::pi);
       it["theta_z_pick_deg"] = round6(m.theta_z_pick * 180 / std::numbers::pi);
       it["tool_poses"] = {{"pick", pose(m.X_world_tip_pick)},
@@ -59,7 +60,15 @@ nlohmann::json motion_to_json(const Order& order, const motion::RobotCell& cell,
       for (const auto& s : m.segments) {
         nlohmann::json path = nlohmann::json::array();
         for (const auto& q : s.path) path.push_back(vec(q));
-        segs.push_back({{"name", s.name}, {"with_item", s.with_item}, {"planned", s.planned}, {"path", path}});
+        nlohmann::json seg = {{"name", s.name}, {"with_item", s.with_item}, {"planned", s.planned}, {"path", path}};
+        if (s.with_item) {  // optional fields (readers ignore what they do not know)
+          seg["max_tilt_rad"] = round6(s.max_tilt);
+          seg["time_scale"] = round6(s.time_scale);
+          seg["peak_item_acceleration_m_s2"] = round6(s.peak_item_acceleration);
+          seg["peak_suction_load"] = round6(s.peak_suction_load);
+          if (!s.stops.empty()) seg["stops"] = s.stops;
+        }
+        segs.push_back(seg);
       }
       it["segments"] = segs;
       nlohmann::json t = nlohmann::json::array(), q = nlohmann::json::array(), qd = nlohmann::json::array();

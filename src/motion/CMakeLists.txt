@@ -5,7 +5,7 @@ find_package(ompl REQUIRED)
 # packages OMPL does not pull in; libompl.so already depends on the versioned ones.
 find_library(ROBOPACK_OMPL_LIBRARY NAMES ompl PATHS ${OMPL_LIBRARY_DIRS} REQUIRED)
 robopack_add_module(motion
-  SOURCES cell.cpp collision.cpp timing.cpp reachability.cpp planner.cpp replan.cpp
+  SOURCES cell.cpp collision.cpp timing.cpp suction.cpp transfer.cpp reachability.cpp planner.cpp replan.cpp
   DEPS robopack::robot robopack::arrange robopack::core
   PRIVATE_DEPS fcl ${ROBOPACK_OMPL_LIBRARY})
 # OMPL has no target: its headers privately (they are not part of the public headers).

@@ -1,6 +1,7 @@
 #include "robopack/motion/planner.hpp"
 
 #include "robopack/core/error.hpp"
+#include "robopack/motion/transfer.hpp"
 #include "robopack/robot/kinematics.hpp"
 
 #include <ompl/base/MotionValidator.h>
@@ -88,6 +89,7 @@ struct MotionChecker {
   VecX bound;            // [m/rad] per joint
   double resolution = 0.01;
   double max_joint_step = 1.0;  // [rad]
+  const TiltLimit* tilt = nullptr;  // also reject configurations tilting the held item beyond its limit
 
   int steps(const VecX& a, const VecX& b) const {
     const VecX d = (b - a).cwiseAbs();
@@ -102,7 +104,7 @@ struct MotionChecker {
     VecX q(a.size());
     for (int i = 1; i <= n; ++i) {
       q = a + (static_cast<double>(i) / n) * (b - a);
-      if (world->in_collision(q, what)) {
+      if (world->in_collision(q, what) || (tilt && !tilt->ok(q))) {
         if (last_valid) *last_valid = a + (static_cast<double>(i - 1) / n) * (b - a);
         if (fraction) *fraction = static_cast<double>(i - 1) / n;
         return false;
@@ -167,7 +169,8 @@ enum class PlanOutcome { Found, Timeout, StartInCollision, GoalInCollision };
 
 PlanOutcome plan_rrt(const RobotCell& cell, CollisionWorld& world, const MotionChecker& checker, const VecX& from,
                      const VecX& to, const MotionOptions& options, std::uint64_t seed, std::vector<VecX>& path,
-                     std::string& why) {
+                     std::string& why, double time_budget = 0.0) {
+  const double budget = time_budget > 0 ? time_budget : options.planning_time;
   if (world.in_collision(from, &why)) return PlanOutcome::StartInCollision;
   if (world.in_collision(to, &why)) return PlanOutcome::GoalInCollision;
   if (checker.free(from, to)) {
@@ -187,9 +190,10 @@ PlanOutcome plan_rrt(const RobotCell& cell, CollisionWorld& world, const MotionC
     return std::make_shared<SeededSampler>(s, sampler_seed++);
   });
   auto si = std::make_shared<ob::SpaceInformation>(space);
-  si->setStateValidityChecker([&world, n](const ob::State* s) {
+  si->setStateValidityChecker([&world, &checker, n](const ob::State* s) {
     const auto* st = s->as<ob::RealVectorStateSpace::StateType>();
-    return !world.in_collision(Eigen::Map<const VecX>(st->values, n));
+    const Eigen::Map<const VecX> q(st->values, n);
+    return !world.in_collision(q) && (!checker.tilt || checker.tilt->ok(q));
   });
   si->setMotionValidator(std::make_shared<FineMotionValidator>(si, checker));
   si->setup();
@@ -204,9 +208,9 @@ PlanOutcome plan_rrt(const RobotCell& cell, CollisionWorld& world, const MotionC
   planner->setNearestNeighbors<ompl::NearestNeighborsLinear>();
   planner->setProblemDefinition(pdef);
   planner->setup();
-  const ob::PlannerStatus status = planner->solve(ob::timedPlannerTerminationCondition(options.planning_time));
+  const ob::PlannerStatus status = planner->solve(ob::timedPlannerTerminationCondition(budget));
   if (status != ob::PlannerStatus::EXACT_SOLUTION) {
-    why = "no path within " + std::to_string(options.planning_time) + " s";
+    why = "no path within " + std::to_string(budget) + " s";
     return PlanOutcome::Timeout;
   }
   const auto* gp = pdef->getSolutionPath()->as<og::PathGeometric>();
@@ -232,37 +236,9 @@ bool ik_world(const RobotCell& cell, const Pose& X_world_tip, const VecX& seed, 
 // `cartesian_step`, each configuration collision-checked. path starts with q_from.
 bool cartesian_line(const RobotCell& cell, CollisionWorld& world, const Pose& X_from, const Vec3& p_to,
                     const VecX& q_from, const MotionOptions& options, std::vector<VecX>& path, std::string& why) {
-  path = {q_from};
-  const Vec3 p0 = X_from.translation();
-  const int n = std::max(1, static_cast<int>(std::ceil((p_to - p0).norm() / options.cartesian_step)));
-  Pose X = X_from;
-  VecX q(q_from.size());
-  robot::SrsIkOptions o;
-  o.coarse_samples = 36;
-  o.fine_samples = 360;
-  for (int i = 1; i <= n; ++i) {
-    X.translation() = p0 + (static_cast<double>(i) / n) * (p_to - p0);
-    if (!robot::srs_ik(cell.kin, cell.cell.X_world_base.inverse() * X, path.back(), q, o)) {
-      why = "no IK on the straight move at step " + std::to_string(i) + " of " + std::to_string(n);
-      return false;
-    }
-    Eigen::Index worst_joint = 0;
-    const double jump = (q - path.back()).cwiseAbs().maxCoeff(&worst_joint);
-    if (jump > options.max_joint_jump) {
-      std::ostringstream s;
-      s.precision(3);
-      s << "the straight move needs a joint jump (" << jump << " rad at joint " << worst_joint + 1 << ") at step " << i
-        << " of " << n;
-      why = s.str();
-      return false;
-    }
-    if (world.in_collision(q, &why)) {
-      why = "collision at step " + std::to_string(i) + " of " + std::to_string(n) + ": " + why;
-      return false;
-    }
-    path.push_back(q);
-  }
-  return true;
+  return straight_tool_move(cell, world, X_from, p_to, 0.0, q_from,
+                            StraightMoveOptions{options.cartesian_step, options.transfer_yaw_step, options.max_joint_jump},
+                            path, why);
 }
 
 BoxObstacle placed_box(const RobotCell& cell, const Order& order, const Plan& plan, int i) {
@@ -353,6 +329,20 @@ void MotionOptions::validate() const {
     throw Error("motion.theta_steps: must be in [1, 360], got " + std::to_string(theta_steps));
   }
   if (shortcut_attempts < 0) throw Error("motion.shortcut_attempts: must be >= 0");
+  positive(max_tilt, "max_tilt");
+  positive(tilt_planning_time, "tilt_planning_time");
+  positive(transfer_yaw_step, "transfer_yaw_step");
+  if (!(max_time_scale >= 1)) throw Error("motion.max_time_scale: must be >= 1, got " + std::to_string(max_time_scale));
+  if (!(suction.cup_diameter >= 0)) {
+    throw Error("motion.suction.cup_diameter: must be >= 0 (0: the tool's cup), got " + std::to_string(suction.cup_diameter));
+  }
+  try {
+    SuctionModel s = suction;
+    if (!(s.cup_diameter > 0)) s.cup_diameter = 0.040;
+    s.validate();
+  } catch (const Error& e) {
+    throw Error(std::string("motion.") + e.what());
+  }
   if (!(velocity_scale > 0 && velocity_scale <= 1)) {
     throw Error("motion.velocity_scale: must be in (0, 1], got " + std::to_string(velocity_scale));
   }
@@ -376,6 +366,8 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
   }
   const VecX v_max = cell.model.velocity_limits() * options.velocity_scale;
   const VecX a_max = cell.model.velocity_limits() * options.acceleration_ratio;
+  SuctionModel suction = options.suction;
+  if (!(suction.cup_diameter > 0)) suction.cup_diameter = tool_cup_diameter(cell.model);
   const double yaw_container = yaw_of(cell.cell.X_world_container);
   const double yaw_pick = yaw_of(cell.cell.X_world_pick);
   const double rim_z = (cell.cell.X_world_container * Vec3(0, 0, order.container.size.z())).z();
@@ -579,7 +571,31 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
           MotionChecker checker{&world, world.travel_bound(size.norm() + 0.1), options.motion_resolution, 0.05};
           std::vector<VecX> transfer;
           const std::uint64_t s1 = item_gen();
-          const PlanOutcome o1 = plan_rrt(cell, world, checker, lift.back(), q_preplace, options, s1, transfer, why);
+          // Upright first, then tilt-constrained, then unconstrained (transfer.hpp).
+          const HeldPayload payload{held.X_tip_item, order.items[i].mass};
+          std::vector<std::size_t> transfer_stops;
+          PlanOutcome o1 = PlanOutcome::Timeout;
+          if (options.upright_transfer) {
+            TransferOptions to;
+            to.move = {options.cartesian_step, options.transfer_yaw_step, options.max_joint_jump};
+            to.clearance = options.clearance;
+            if (upright_transfer(cell, world, lift.back(), q_preplace, held, to, transfer, transfer_stops, why)) {
+              o1 = PlanOutcome::Found;
+              m.transfer_method = "upright";
+            } else {
+              const TiltLimit tilt(cell, payload, options.max_tilt);
+              MotionChecker tilted = checker;
+              tilted.tilt = &tilt;
+              o1 = plan_rrt(cell, world, tilted, lift.back(), q_preplace, options, s1, transfer, why,
+                            options.tilt_planning_time);
+              m.transfer_method = "tilt-constrained";
+            }
+          }
+          if (o1 != PlanOutcome::Found) {
+            transfer_stops.clear();
+            o1 = plan_rrt(cell, world, checker, lift.back(), q_preplace, options, s1, transfer, why);
+            m.transfer_method = "unconstrained";
+          }
           world.set_held_item(std::nullopt);
           if (o1 != PlanOutcome::Found) {
             // A key pose in collision with the item grown by its free-space margin is a collision,
@@ -612,14 +628,34 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
           m.X_world_tip_pick = X_pick;
           m.X_world_tip_preplace = X_preplace;
           m.X_world_tip_place = X_place;
-          m.segments = {{"approach", false, true, approach},  {"pick-descent", false, false, pick_down},
-                        {"lift", true, false, lift},           {"transfer", true, true, transfer},
-                        {"descent", true, false, descent},     {"retreat", false, false, retreat}};
+          auto segment = [](const char* name, bool with_item, bool planned, std::vector<VecX> path) {
+            Segment sg;
+            sg.name = name;
+            sg.with_item = with_item;
+            sg.planned = planned;
+            sg.path = std::move(path);
+            return sg;
+          };
+          m.segments = {segment("approach", false, true, approach),   segment("pick-descent", false, false, pick_down),
+                        segment("lift", true, false, lift),            segment("transfer", true, m.transfer_method != "upright", transfer),
+                        segment("descent", true, false, descent),      segment("retreat", false, false, retreat)};
           m.waypoints = {{"start", q_current},       {"pre-pick", q_prepick},   {"pick", pick_down.back()},
                          {"pre-place", q_preplace},  {"place", descent.back()}, {"retreat", retreat.back()}};
+          m.segments[3].stops = transfer_stops;
           double t = 0;
-          for (const Segment& seg : m.segments) {
-            t += time_parameterize(seg.path, v_max, a_max, seg.planned, t, options.sample_dt, m.trajectory);
+          for (Segment& seg : m.segments) {
+            if (!seg.with_item) {
+              t += time_parameterize(seg.path, v_max, a_max, seg.planned, t, options.sample_dt, m.trajectory);
+              continue;
+            }
+            const HeldTiming ht = time_parameterize_held(cell.model, cell.cell.X_world_base, seg.path, seg.stops, v_max,
+                                                         a_max, seg.planned, t, options.sample_dt, suction, payload,
+                                                         options.payload_timing ? options.max_time_scale : 1.0, m.trajectory);
+            t += ht.duration;
+            seg.time_scale = ht.time_scale;
+            seg.peak_item_acceleration = ht.peak_acceleration;
+            seg.peak_suction_load = ht.peak_load_ratio;
+            seg.max_tilt = max_item_tilt(cell.model, cell.cell.X_world_base, seg.path, payload);
           }
           done = true;
           break;

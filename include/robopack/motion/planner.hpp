@@ -26,6 +26,7 @@
 #include "robopack/motion/cell.hpp"
 #include "robopack/motion/collision.hpp"
 #include "robopack/motion/reachability.hpp"
+#include "robopack/motion/suction.hpp"
 #include "robopack/motion/timing.hpp"
 
 #include <cstdint>
@@ -54,6 +55,14 @@ struct MotionOptions {
   double velocity_scale = 1.0;         ///< Fraction of the velocity limits used, in (0, 1].
   double sample_dt = 0.02;             ///< Trajectory sampling period [s].
   std::uint64_t seed = 1;              ///< Seed of the planners' samplers.
+  // Held-item motions (transfer.hpp, suction.hpp).
+  bool upright_transfer = true;        ///< Transfer first as the upright Cartesian move (up, across, down).
+  double max_tilt = 0.0872664626;      ///< Fallback transfer planner: held item's tilt limit (5°) [rad].
+  double tilt_planning_time = 0.2;     ///< Budget of the tilt-constrained RRT-Connect [s].
+  double transfer_yaw_step = 0.035;    ///< Upright transfer: largest yaw turn between IK solutions [rad].
+  bool payload_timing = true;          ///< Slow held-item segments down until the cup holds the item.
+  SuctionModel suction{0.0};           ///< The cup (cup_diameter 0: the tool's cylinder named "cup", else 40 mm).
+  double max_time_scale = 20.0;        ///< Payload timing: largest slow-down of a segment.
 
   /// Throws robopack::Error naming the bad field.
   void validate() const;
@@ -84,6 +93,11 @@ struct Segment {
   bool with_item = false;    ///< Whether the item is held.
   bool planned = false;      ///< Planned by RRT-Connect (else a straight Cartesian move).
   std::vector<VecX> path;    ///< Vertices [rad].
+  std::vector<std::size_t> stops;  ///< Inner vertices where the motion rests (the upright transfer's corners).
+  double max_tilt = 0.0;     ///< With the item: largest tilt of the item from upright (top grasp: cup axis from vertical) [rad].
+  double time_scale = 1.0;   ///< With the item: the payload timing's slow-down.
+  double peak_item_acceleration = 0.0;  ///< With the item: peak acceleration of its centre of mass [m/s²].
+  double peak_suction_load = 0.0;       ///< With the item: peak cup load / (F_hold / safety factor).
 };
 
 /// The motion of one item.
@@ -97,6 +111,7 @@ struct ItemMotion {
   double theta_z = 0.0;           ///< Chosen cup rotation at the place [rad] (side grasps: about the horizontal cup axis).
   double theta_z_pick = 0.0;      ///< Cup rotation at the pick [rad] (θz plus a symmetry turn).
   int theta_tried = 0;            ///< Rotations tried.
+  std::string transfer_method;    ///< "upright", "tilt-constrained" or "unconstrained" (the fallbacks).
   Pose X_world_tip_pick = Pose::Identity();       ///< Key tool poses.
   Pose X_world_tip_preplace = Pose::Identity();
   Pose X_world_tip_place = Pose::Identity();

@@ -1,0 +1,105 @@
+#pragma once
+/// @file
+/// What a suction cup can hold, and the payload-aware time scaling of held-item motions.
+///
+/// Model (the same as the MuJoCo executor's, src/sim/execute.cpp): the cup holds with
+/// F_hold = vacuum × lip area (π d² / 4). The cup exerts on the held item the force
+/// F = m (a − g) (a: acceleration of the item's centre of mass); with n the cup axis (pointing
+/// from the cup into the item) it carries the pull T = −F·n, the shear S = |F − (F·n) n| and,
+/// the centre of mass lying on the cup axis at the lever L from the lip, the bending moment
+/// B = L S. The cup lets go when T + 2 B / r > F_hold (r: lip radius) or S > μ (F_hold − T).
+/// With a safety factor k, the capacity used is F_hold / k (industrial practice for vacuum
+/// grippers: k ≥ 1.5 for horizontal and k ≥ 2 for vertical or tilting moves, e.g. Schmalz's
+/// and Festo's gripper sizing guides; default 2).
+///
+/// With the cup vertical and a lateral acceleration a, T = m g and S = m a, so the allowed
+/// lateral acceleration is a = min((F_hold/k − m g) r / (2 m L), μ (F_hold/k − m g) / m).
+/// A tilt θ at rest loads the cup with S = m g sin θ and B = m g L sin θ.
+
+#include "robopack/motion/timing.hpp"
+#include "robopack/robot/model.hpp"
+
+#include <vector>
+
+namespace robopack::motion {
+
+using robot::Pose;
+using robot::Vec3;
+
+/// Standard gravity [m/s²].
+inline constexpr double kGravity = 9.81;
+
+/// A suction cup's capacity.
+struct SuctionModel {
+  double cup_diameter = 0.040;  ///< Lip diameter [m] (see tool_cup_diameter()).
+  double vacuum = 60e3;         ///< Vacuum (pressure difference) [Pa].
+  double friction = 0.5;        ///< Lip friction coefficient μ.
+  double safety_factor = 2.0;   ///< Capacity used = F_hold / safety_factor (≥ 1).
+
+  /// F_hold = vacuum × π d² / 4 [N] (without the safety factor).
+  double holding_force() const;
+  /// Throws robopack::Error naming the bad field ("suction.<field>").
+  void validate() const;
+};
+
+/// The diameter of the tool's collision cylinder named "cup" (2 r) in `model`, or `fallback`
+/// when there is none [m].
+double tool_cup_diameter(const robot::Model& model, double fallback = 0.040);
+
+/// The cup's load as a share of its capacity F_hold / safety_factor (≤ 1 holds) for an item of
+/// `mass` [kg] whose centre of mass lies `lever` [m] from the lip along the cup axis `axis`
+/// (unit, from the cup into the item), accelerating at `acceleration` [m/s², world, z up].
+/// Infinite when the pull alone exceeds the capacity.
+double suction_load_ratio(const SuctionModel& suction, double mass, double lever, const Vec3& axis,
+                          const Vec3& acceleration);
+
+/// The lateral acceleration of the item's centre of mass the cup holds with its axis vertical
+/// (see the file comment) [m/s²]; 0 when the weight alone exceeds the capacity.
+double allowed_acceleration(const SuctionModel& suction, double mass, double lever);
+
+/// The held item, for timing and tilt checks.
+struct HeldPayload {
+  Pose X_tip_com = Pose::Identity();  ///< Pose of the item's centre of mass (box centre) in the tip frame.
+  double mass = 0.0;                  ///< [kg].
+};
+
+/// The angle of the held item's up axis (its z) from the world's up [rad]: for a top grasp
+/// the cup axis's tilt from vertical. `X_world_tip` is the tool pose.
+double item_tilt(const Pose& X_world_tip, const HeldPayload& payload);
+
+/// Largest item_tilt() along a joint-space polyline, checked at the vertices and in between
+/// at joint steps of at most `max_step` [rad].
+double max_item_tilt(const robot::Model& model, const Pose& X_world_base, const std::vector<VecX>& path,
+                     const HeldPayload& payload, double max_step = 0.01);
+
+/// Outcome of time_parameterize_held().
+struct HeldTiming {
+  double duration = 0.0;           ///< [s].
+  double time_scale = 1.0;         ///< Uniform time scaling s applied (accelerations scale by 1/s²).
+  double peak_acceleration = 0.0;  ///< Peak acceleration of the item's centre of mass after scaling [m/s²].
+  double peak_load_ratio = 0.0;    ///< Peak suction_load_ratio() after scaling (≤ 1 holds).
+  double static_load_ratio = 0.0;  ///< Peak load ratio of the poses alone (at rest; from the tilt).
+};
+
+/// time_parameterize() of a segment along which the item is held, slowed down uniformly
+/// until the cup holds it: the trajectory is sampled, the acceleration of the item's centre
+/// of mass is found by finite differences of forward kinematics over the samples, and the
+/// smallest time scale s in [1, max_time_scale] is searched (bisection) for which the peak
+/// suction_load_ratio() of the sampled accelerations divided by s² is at most 1 (or, when the
+/// poses alone overload the cup, at most 1.1 × that static load; the result reports it). The
+/// scaled segment is time_parameterize() with limits v/s and a/s², which is the same profile
+/// s times slower. `stops`: vertices (increasing, inside the path) where the motion comes to
+/// rest, each stretch between them timed on its own. Appends to `out` like time_parameterize().
+HeldTiming time_parameterize_held(const robot::Model& model, const Pose& X_world_base, const std::vector<VecX>& path,
+                                  const std::vector<std::size_t>& stops, const VecX& v_max, const VecX& a_max,
+                                  bool stop_at_vertices, double t0, double dt,
+                                  const SuctionModel& suction, const HeldPayload& payload, double max_time_scale,
+                                  std::vector<TrajectoryPoint>& out);
+
+/// Peak acceleration of the item's centre of mass [m/s²] and peak suction_load_ratio() along a
+/// sampled trajectory (second differences of forward kinematics; non-uniform spacing allowed).
+void measure_held_load(const robot::Model& model, const Pose& X_world_base, const std::vector<TrajectoryPoint>& traj,
+                       const SuctionModel& suction, const HeldPayload& payload, double& peak_acceleration,
+                       double& peak_load_ratio);
+
+}  // namespace robopack::motion

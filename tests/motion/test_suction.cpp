@@ -1,0 +1,172 @@
+// The suction capacity model, the payload-aware time scaling of held-item motions and the
+// upright transfer (straight tool moves turning only about the vertical).
+
+#include "fixtures.hpp"
+
+#include "robopack/core/error.hpp"
+#include "robopack/motion/collision.hpp"
+#include "robopack/motion/suction.hpp"
+#include "robopack/motion/transfer.hpp"
+#include "robopack/robot/kinematics.hpp"
+#include "robopack/robot/srs_ik.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+namespace robopack::motion {
+namespace {
+
+using testing::default_cell;
+constexpr double kDeg = std::numbers::pi / 180;
+
+SuctionModel cup24(double safety = 1.0) {
+  SuctionModel s;
+  s.cup_diameter = 0.024;
+  s.safety_factor = safety;
+  return s;
+}
+
+TEST(Suction, HoldingForceAndTheExecutorsTableValues) {
+  EXPECT_NEAR(cup24().holding_force(), 60e3 * std::numbers::pi * 0.012 * 0.012, 1e-9);
+  EXPECT_NEAR(cup24().holding_force(), 27.14, 0.01);
+  // docs/execute.md: liquid detergent (784 g, 118 mm) holds 1.3 m/s² laterally and about 7.5° of tilt.
+  const double a = allowed_acceleration(cup24(), 0.784, 0.118);
+  EXPECT_NEAR(a, (27.143 - 0.784 * kGravity) * 0.012 / (2 * 0.784 * 0.118), 0.01);
+  EXPECT_NEAR(a, 1.26, 0.02);
+  const Vec3 down(0, 0, -1);
+  EXPECT_NEAR(suction_load_ratio(cup24(), 0.784, 0.118, down, Vec3(a, 0, 0)), 1.0, 1e-9);
+  auto tilted = [](double deg) { return Vec3(std::sin(deg * kDeg), 0, -std::cos(deg * kDeg)); };
+  EXPECT_LT(suction_load_ratio(cup24(), 0.784, 0.118, tilted(7), Vec3::Zero()), 1.0);
+  EXPECT_GT(suction_load_ratio(cup24(), 0.784, 0.118, tilted(8), Vec3::Zero()), 1.0);
+  // The safety factor halves the capacity: less acceleration allowed, none at all for 1.5 kg.
+  EXPECT_LT(allowed_acceleration(cup24(2.0), 0.784, 0.118), 0.5 * a);
+  EXPECT_EQ(allowed_acceleration(cup24(2.0), 1.5, 0.118), 0.0);
+  // Shear bounds it when the lever is short.
+  EXPECT_NEAR(allowed_acceleration(cup24(), 0.2, 0.0), 0.5 * (27.143 - 0.2 * kGravity) / 0.2, 0.01);
+}
+
+TEST(Suction, ToolCupDiameterFromTheToolUrdf) {
+  EXPECT_NEAR(tool_cup_diameter(default_cell().model), 0.024, 1e-12);
+  robot::Model bare = default_cell().model;
+  for (robot::Link& l : bare.links) l.shapes.clear();
+  EXPECT_NEAR(tool_cup_diameter(bare), 0.040, 1e-12);
+}
+
+TEST(Suction, ValidateNamesTheField) {
+  SuctionModel s;
+  s.safety_factor = 0.5;
+  try {
+    s.validate();
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("suction.safety_factor"), std::string::npos);
+  }
+  s = SuctionModel{};
+  s.vacuum = 0;
+  EXPECT_THROW(s.validate(), Error);
+}
+
+// A top-down tool pose (cup axis down) at p with yaw.
+Pose top_down(const Vec3& p, double yaw) {
+  Pose X = Pose::Identity();
+  X.linear() = (Eigen::AngleAxisd(yaw, Vec3::UnitZ()) * Eigen::AngleAxisd(std::numbers::pi, Vec3::UnitX())).toRotationMatrix();
+  X.translation() = p;
+  return X;
+}
+
+VecX ik(const Pose& X) {
+  VecX q(7);
+  EXPECT_TRUE(robot::srs_ik(default_cell().kin, default_cell().cell.X_world_base.inverse() * X, default_cell().cell.home, q));
+  return q;
+}
+
+// An item hanging under the cup (top grasp): its centre `lever` below the lip, its up axis the
+// tool's -z.
+HeldPayload hanging(double mass, double lever) {
+  HeldPayload p;
+  p.mass = mass;
+  p.X_tip_com = Pose::Identity();
+  p.X_tip_com.linear() = Eigen::AngleAxisd(std::numbers::pi, Vec3::UnitX()).toRotationMatrix();
+  p.X_tip_com.translation() = Vec3(0, 0, lever);
+  return p;
+}
+
+// An upright transfer between two top-down poses over the default cell, with a held box.
+std::vector<VecX> upright_path(CollisionWorld& world, const Pose& A, const Pose& B, std::vector<std::size_t>& corners) {
+  HeldItem held;
+  held.X_tip_item = hanging(0.5, 0.1).X_tip_com;
+  held.size = Vec3(0.1, 0.08, 0.2);
+  held.name = "box";
+  world.set_held_item(held, true);
+  std::vector<VecX> path;
+  std::string why;
+  EXPECT_TRUE(upright_transfer(default_cell(), world, ik(A), ik(B), held, TransferOptions{}, path, corners, why)) << why;
+  world.set_held_item(std::nullopt);
+  return path;
+}
+
+TEST(Transfer, UprightTransferKeepsTheCupVerticalAndEndsInTheGoal) {
+  const RobotCell& cell = default_cell();
+  CollisionWorld world(cell);
+  const Pose A = top_down(Vec3(0.05, 0.55, -0.05), 0.3), B = top_down(Vec3(0.56, 0.0, 0.02), 0.3 + 2.0);
+  std::vector<std::size_t> corners;
+  const std::vector<VecX> path = upright_path(world, A, B, corners);
+  ASSERT_EQ(corners.size(), 2U);
+  ASSERT_GT(path.size(), 50U);
+  EXPECT_EQ((path.front() - ik(A)).norm(), 0.0);
+  EXPECT_EQ((path.back() - ik(B)).norm(), 0.0);
+  // Dense: every 0.002 rad between the vertices.
+  EXPECT_LT(max_item_tilt(cell.model, cell.cell.X_world_base, path, hanging(0.5, 0.1), 0.002), 0.5 * kDeg);
+  for (std::size_t k = 1; k < path.size(); ++k) EXPECT_LE((path[k] - path[k - 1]).cwiseAbs().maxCoeff(), 0.1 + 1e-12);
+  // The way up and down is vertical: the highest tool point is above both ends.
+  robot::Data data = robot::make_data(cell.model);
+  double top = -1e9;
+  for (const VecX& q : path) top = std::max(top, (cell.cell.X_world_base * robot::forward_kinematics(cell.model, data, q)).translation().z());
+  EXPECT_GE(top, 0.02 - 1e-9);
+}
+
+TEST(Transfer, PayloadTimingBoundsTheMeasuredLoadAndSlowsHeavyItemsMore) {
+  const RobotCell& cell = default_cell();
+  CollisionWorld world(cell);
+  std::vector<std::size_t> corners;
+  const std::vector<VecX> path =
+      upright_path(world, top_down(Vec3(0.05, 0.55, -0.05), 0.0), top_down(Vec3(0.56, 0.0, 0.02), 1.0), corners);
+  const VecX v = cell.model.velocity_limits(), a = 2.0 * v;
+  const SuctionModel s = cup24(2.0);
+  std::vector<TrajectoryPoint> free_run;
+  double T0 = 0;
+  std::size_t from = 0;
+  for (std::size_t k = 0; k <= corners.size(); ++k) {
+    const std::size_t to = k < corners.size() ? corners[k] : path.size() - 1;
+    T0 += time_parameterize(std::vector<VecX>(path.begin() + static_cast<std::ptrdiff_t>(from),
+                                              path.begin() + static_cast<std::ptrdiff_t>(to) + 1),
+                            v, a, false, T0, 0.02, free_run);
+    from = to;
+  }
+  double peak0 = 0, ratio0 = 0;
+  measure_held_load(cell.model, cell.cell.X_world_base, free_run, s, hanging(0.784, 0.118), peak0, ratio0);
+  ASSERT_GT(ratio0, 1.0) << "the unscaled transfer must overload the cup for this test to mean anything";
+  std::vector<TrajectoryPoint> light_out, heavy_out;
+  const HeldTiming light = time_parameterize_held(cell.model, cell.cell.X_world_base, path, corners, v, a, false, 0.0, 0.02, s,
+                                                  hanging(0.138, 0.125), 20.0, light_out);
+  const HeldTiming heavy = time_parameterize_held(cell.model, cell.cell.X_world_base, path, corners, v, a, false, 0.0, 0.02, s,
+                                                  hanging(0.784, 0.118), 20.0, heavy_out);
+  EXPECT_GT(heavy.time_scale, 1.0);
+  EXPECT_GT(heavy.time_scale, light.time_scale);
+  EXPECT_GT(heavy.duration, light.duration);
+  EXPECT_NEAR(heavy.duration, heavy.time_scale * T0, 1e-6 * T0 + 1e-9);
+  // The scaled trajectory, measured again: within the capacity (2 % for the sampling), and
+  // the 1/s² scaling of the unscaled peak.
+  double peak = 0, ratio = 0;
+  measure_held_load(cell.model, cell.cell.X_world_base, heavy_out, s, hanging(0.784, 0.118), peak, ratio);
+  EXPECT_LE(ratio, 1.02);
+  EXPECT_NEAR(ratio, heavy.peak_load_ratio, 1e-12);
+  EXPECT_NEAR(peak, heavy.peak_acceleration, 1e-12);
+  EXPECT_NEAR(peak, peak0 / (heavy.time_scale * heavy.time_scale), 0.1 * peak);
+  EXPECT_LT((heavy_out.back().q - path.back()).norm(), 1e-9);
+}
+
+}  // namespace
+}  // namespace robopack::motion
