@@ -1,5 +1,7 @@
 #pragma once
 // Shared test fixtures: the default cell and small hand-built orders and plans.
+#include "robopack/arrange/planner.hpp"
+#include "robopack/core/error.hpp"
 #include "robopack/core/order.hpp"
 #include "robopack/core/plan.hpp"
 #include "robopack/io/cell_json.hpp"
@@ -7,6 +9,8 @@
 
 #include <string>
 #include <vector>
+
+#include <gtest/gtest.h>
 
 namespace robopack::motion::testing {
 
@@ -43,6 +47,25 @@ inline void build(const std::vector<Placed>& items, Order& order, Plan& plan) {
     p.position = items[i].centre;
     plan.placements.push_back(p);
     plan.sequence.push_back(static_cast<int>(i));
+  }
+}
+
+/// A deterministic arrangement budget: no wall clock, `generations` BRKGA generations.
+inline arrange::PlannerOptions quick_arrangement(int generations) {
+  arrange::PlannerOptions o;
+  o.time_limit_s = 0;  // deterministic
+  o.max_generations = generations;
+  return o;
+}
+
+/// Expects `f()` to throw robopack::Error whose message names `field`.
+template <class F>
+void expect_error_naming(F&& f, const std::string& field) {
+  try {
+    f();
+    ADD_FAILURE() << "no error naming " << field;
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
   }
 }
 

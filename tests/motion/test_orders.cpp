@@ -20,17 +20,11 @@ namespace robopack::motion {
 namespace {
 
 using testing::default_cell;
-
-arrange::PlannerOptions quick_arrangement() {
-  arrange::PlannerOptions o;
-  o.time_limit_s = 0;  // deterministic
-  o.max_generations = 8;
-  return o;
-}
+using testing::quick_arrangement;
 
 TEST(Orders, PaperOrderAllElevenItemsHaveValidMotions) {
   const Order order = arrange::paper_order();
-  const Plan plan = arrange::plan_robopack(order, quick_arrangement());
+  const Plan plan = arrange::plan_robopack(order, quick_arrangement(8));
   ASSERT_EQ(plan.packed_count(), 11);
   MotionOptions o;
   o.seed = 3;
@@ -83,7 +77,7 @@ TEST_P(GeneratedOrders, HaveValidMotions) {
       grid.resolution = 0.04;
       maps.emplace(key, ReachabilityMap::compute(cell, grid));
     }
-    arrange::PlannerOptions po = quick_arrangement();
+    arrange::PlannerOptions po = quick_arrangement(8);
     po.max_generations = 2;
     po.max_local_moves = 50;
     MotionOptions o;

@@ -94,12 +94,7 @@ TEST(Planner, BadOptionsThrowNamingTheField) {
   testing::build({{"a", {0.10, 0.10, 0.15}, {0.16, 0.13, 0.075}}}, order, plan);
   MotionOptions o;
   o.planning_time = 0;
-  try {
-    plan_motions(testing::default_cell(), order, plan, o);
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("planning_time"), std::string::npos);
-  }
+  testing::expect_error_naming([&] { plan_motions(testing::default_cell(), order, plan, o); }, "planning_time");
 }
 
 }  // namespace

@@ -13,13 +13,7 @@ namespace {
 
 using testing::default_cell;
 using testing::make_item;
-
-arrange::PlannerOptions quick_arrangement() {
-  arrange::PlannerOptions o;
-  o.time_limit_s = 0;  // deterministic
-  o.max_generations = 4;
-  return o;
-}
+using testing::quick_arrangement;
 
 Order four_items() {
   Order order;
@@ -52,7 +46,7 @@ TEST(Replan, FailedMotionMovesTheItemAway) {
   ReplanOptions ro;
   ro.max_rounds = 4;
   int calls = 0;
-  const RobotPlan r = plan_with_robot(order, quick_arrangement(), cell, mo, nullptr, ro, [&](const ReplanRound& log) {
+  const RobotPlan r = plan_with_robot(order, quick_arrangement(4), cell, mo, nullptr, ro, [&](const ReplanRound& log) {
     ++calls;
     EXPECT_EQ(log.round, calls);
   });
@@ -78,8 +72,8 @@ TEST(Replan, SameSeedsSameRounds) {
   const Order order = four_items();
   MotionOptions mo;
   mo.seed = 2;
-  const RobotPlan a = plan_with_robot(order, quick_arrangement(), cell, mo);
-  const RobotPlan b = plan_with_robot(order, quick_arrangement(), cell, mo);
+  const RobotPlan a = plan_with_robot(order, quick_arrangement(4), cell, mo);
+  const RobotPlan b = plan_with_robot(order, quick_arrangement(4), cell, mo);
   ASSERT_EQ(a.rounds.size(), b.rounds.size());
   ASSERT_EQ(a.vetoes.size(), b.vetoes.size());
   for (std::size_t k = 0; k < a.vetoes.size(); ++k) {
@@ -113,7 +107,7 @@ TEST(Replan, ReachabilityFilterKeepsTargetsReachable) {
   EXPECT_FALSE(top_grasp_reachable(cell, order, map, far, mo));
   ReplanOptions ro;
   ro.max_rounds = 1;
-  const RobotPlan r = plan_with_robot(order, quick_arrangement(), cell, mo, &map, ro);
+  const RobotPlan r = plan_with_robot(order, quick_arrangement(4), cell, mo, &map, ro);
   ASSERT_EQ(r.rounds.size(), 1U);
   EXPECT_GT(r.rounds[0].filtered, 0);
   for (int i = 0; i < 4; ++i) {
@@ -127,12 +121,7 @@ TEST(Replan, ReachabilityFilterKeepsTargetsReachable) {
 TEST(Replan, BadOptionsAreNamed) {
   ReplanOptions ro;
   ro.max_rounds = 0;
-  try {
-    ro.validate();
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("max_rounds"), std::string::npos);
-  }
+  testing::expect_error_naming([&] { ro.validate(); }, "max_rounds");
 }
 
 }  // namespace

@@ -57,12 +57,7 @@ TEST(Suction, ToolCupDiameterFromTheToolUrdf) {
 TEST(Suction, ValidateNamesTheField) {
   SuctionModel s;
   s.safety_factor = 0.5;
-  try {
-    s.validate();
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("suction.safety_factor"), std::string::npos);
-  }
+  testing::expect_error_naming([&] { s.validate(); }, "suction.safety_factor");
   s = SuctionModel{};
   s.vacuum = 0;
   EXPECT_THROW(s.validate(), Error);

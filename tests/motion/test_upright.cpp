@@ -85,12 +85,7 @@ TEST(Upright, OptionsAreValidated) {
   EXPECT_THROW(o.validate(), Error);
   o = MotionOptions{};
   o.suction.safety_factor = 0.5;
-  try {
-    o.validate();
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("motion.suction.safety_factor"), std::string::npos);
-  }
+  testing::expect_error_naming([&] { o.validate(); }, "motion.suction.safety_factor");
 }
 
 }  // namespace
