@@ -1,6 +1,7 @@
 # The execution of a whole plan by the simulated robot (issue 7): part of robopack::sim.
 # The arm's MJCF is written from its URDF with urdfdom; the tests build trajectories with
-# the robot module's IK, so robopack::robot is a public dependency.
+# the robot module's IK, so robopack::robot is a public dependency; the cup's capacity model
+# and its lookup in the tool are the motion planner's (robopack::motion, public: execute.hpp).
 find_package(urdfdom REQUIRED)
 find_package(ZLIB REQUIRED)  # the animated PNG (execute_animation.cpp)
 target_sources(robopack_sim PRIVATE
@@ -9,4 +10,4 @@ target_sources(robopack_sim PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/execute_animation.cpp
   ${CMAKE_CURRENT_LIST_DIR}/robot_mjcf.cpp)
 # The cell file is read with the motion planner's reader (robopack::io_motion).
-target_link_libraries(robopack_sim PUBLIC robopack::robot PRIVATE robopack::io_motion ZLIB::ZLIB urdfdom::urdfdom_model nlohmann_json::nlohmann_json)
+target_link_libraries(robopack_sim PUBLIC robopack::robot robopack::motion PRIVATE robopack::io_motion ZLIB::ZLIB urdfdom::urdfdom_model nlohmann_json::nlohmann_json)

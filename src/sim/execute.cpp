@@ -4,6 +4,7 @@
 #include "renderer.hpp"
 
 #include "robopack/core/error.hpp"
+#include "robopack/motion/suction.hpp"
 #include "robopack/sim/execute_robot.hpp"
 #include "robopack/sim/scene.hpp"
 
@@ -25,9 +26,16 @@ namespace robopack::sim {
 
 using Eigen::VectorXd;
 
-double SuctionOptions::holding_force() const {
-  return vacuum * std::numbers::pi * 0.25 * cup_diameter * cup_diameter;
+motion::SuctionModel SuctionOptions::capacity() const {
+  motion::SuctionModel m;
+  m.cup_diameter = cup_diameter;
+  m.vacuum = vacuum;
+  m.friction = shear_friction;
+  m.safety_factor = 1.0;  // the simulated cup fails at its physical capacity
+  return m;
 }
+
+double SuctionOptions::holding_force() const { return capacity().holding_force(); }
 
 namespace {
 
@@ -193,6 +201,16 @@ class Executor {
     for (const auto& [name, end] : tr.phases)
       if (t <= end + 1e-9) return name;
     return tr.phases.empty() ? "motion" : "after the motion";
+  }
+  /// Position and orientation error of item `slot` against its plan now [m], [rad] (the
+  /// container's displacement removed).
+  std::pair<double, double> pose_error(int slot) const {
+    const ItemSlot& s = slots_[slot];
+    const Vec3 c(d_->xpos[3 * s.body], d_->xpos[3 * s.body + 1], d_->xpos[3 * s.body + 2]);
+    const Vec3 box(d_->xpos[3 * box_.body], d_->xpos[3 * box_.body + 1], d_->xpos[3 * box_.body + 2]);
+    const mjtNum* q = d_->qpos + s.qpos + 3;
+    return {(c - box - scene_.items[slot].planned_position).norm(),
+            2.0 * std::atan2(std::sqrt(q[1] * q[1] + q[2] * q[2] + q[3] * q[3]), std::abs(q[0]))};
   }
   /// Check the cup seal on item `slot`; empty if it seals, else why not.
   std::string seal(int slot) const;
@@ -762,6 +780,7 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
       m_->geom_conaffinity[slots_[k].geom] = 0;
       parked_[k] = 1;
     }
+    if (!parked_[k]) std::tie(ex.placed_position_error, ex.placed_orientation_error) = pose_error(k);
     q_now = tr.q.back();
     if (progress) progress("item", k + 1, n_items);
   }
@@ -782,6 +801,9 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
   };
   result.robot_time = time_;
   hold_steps(static_cast<int>(std::lround(opt_.settle_time / dt)), "settling");
+  mj_forward(m_.get(), d_.get());
+  for (int k = 0; k < n_items; ++k)
+    if (!parked_[k]) std::tie(result.items[k].settled_position_error, result.items[k].settled_orientation_error) = pose_error(k);
   box_driven_ = true;
   box_x_ = box_v_ = box_a_ = Vec2::Zero();
   for (std::size_t p = 0; p < opt_.physics.transport.size(); ++p) {
@@ -814,19 +836,34 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
     }
     const Vec3 c(d_->xpos[3 * s.body], d_->xpos[3 * s.body + 1], d_->xpos[3 * s.body + 2]);
     ex.final_position = c - container;
-    ex.position_error = (ex.final_position - scene_.items[k].planned_position).norm();
-    const mjtNum* q = d_->qpos + s.qpos + 3;
-    ex.orientation_error = 2.0 * std::atan2(std::sqrt(q[1] * q[1] + q[2] * q[2] + q[3] * q[3]), std::abs(q[0]));
+    std::tie(ex.position_error, ex.orientation_error) = pose_error(k);
     ex.tilt = std::acos(std::clamp(d_->xmat[9 * s.body + 8], -1.0, 1.0));
     ex.tipped = ex.tilt > opt_.physics.topple_tilt;
     ex.placed_ok = ex.picked && !ex.dropped &&
                    ex.position_error <= opt_.physics.position_tolerance &&
                    ex.orientation_error <= opt_.physics.orientation_tolerance;
-    if (!ex.placed_ok && ex.explanation.empty())
+    if (!ex.placed_ok && ex.explanation.empty()) {
+      // When it went off: at its own placement (pushed in the descent, or released off height),
+      // while the later items were placed, or in the transport.
+      const auto off = [&](double p, double a) {
+        return p > opt_.physics.position_tolerance || a > opt_.physics.orientation_tolerance;
+      };
+      const auto deg = [](double a) { return num(a * 180 / std::numbers::pi); };
+      std::string when;
+      if (off(ex.placed_position_error, ex.placed_orientation_error))
+        when = "already at its own placement (" + num(1000 * ex.placed_position_error) + " mm, " +
+               deg(ex.placed_orientation_error) + "°)";
+      else if (off(ex.settled_position_error, ex.settled_orientation_error))
+        when = "moved while later items were placed (" + num(1000 * ex.settled_position_error) + " mm, " +
+               deg(ex.settled_orientation_error) + "° before the transport)";
+      else
+        when = "moved in the transport (" + num(1000 * ex.settled_position_error) + " mm, " +
+               deg(ex.settled_orientation_error) + "° before it)";
       ex.explanation = item_label(k) + " ends " + num(1000 * ex.position_error) + " mm and " +
-                       num(ex.orientation_error * 180 / std::numbers::pi) + "° from its planned pose after transport" +
-                       (ex.tipped ? " (tipped)" : "") +
+                       deg(ex.orientation_error) + "° from its planned pose after transport" +
+                       (ex.tipped ? " (tipped)" : "") + ": " + when +
                        (ex.released_at_height ? "" : ", released " + num(1000 * ex.release_height_error) + " mm off the intended height");
+    }
   }
   std::sort(events_.begin(), events_.end(), [](const ContactEvent& a, const ContactEvent& b) { return a.time < b.time; });
   result.contacts = events_;

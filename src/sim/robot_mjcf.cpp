@@ -1,6 +1,8 @@
 #include "robopack/sim/execute_robot.hpp"
 
 #include "robopack/core/error.hpp"
+#include "robopack/motion/suction.hpp"
+#include "robopack/robot/model.hpp"
 
 #include <urdf_parser/urdf_parser.h>
 
@@ -76,7 +78,6 @@ class Writer {
         case urdf::Geometry::CYLINDER: {
           const auto& cy = dynamic_cast<const urdf::Cylinder&>(*c->geometry);
           s << "type=\"cylinder\" size=\"" << cy.radius << ' ' << 0.5 * cy.length << "\"";
-          if (in_tool && c->name == "cup") out_.cup_diameter = 2.0 * cy.radius;
           break;
         }
         case urdf::Geometry::SPHERE: {
@@ -166,6 +167,13 @@ RobotMjcf robot_mjcf(const std::string& arm_urdf, const std::string& tool_urdf, 
   s << "    </body>\n";
   out.bodies = s.str();
   if (out.joints.empty()) throw Error(source + ": the arm has no revolute joint");
+  // The cup as the motion planner finds it: the tool's collision cylinder named "cup".
+  if (tool) {
+    const robot::Model arm_model = robot::parse_urdf(arm_urdf, "", "", source);
+    const robot::Model tool_model = robot::parse_urdf(tool_urdf, "", "", source);
+    out.cup_diameter = motion::tool_cup_diameter(
+        robot::attach_tool(arm_model, tool_model, robot::VecX::Zero(tool_model.nq())), 0.0);
+  }
   return out;
 }
 

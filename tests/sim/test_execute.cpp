@@ -347,6 +347,12 @@ TEST(Execute, OneItemPickedCarriedAndPlacedOnPlan) {
   EXPECT_TRUE(it.released_at_height) << it.release_height_error;
   EXPECT_LT(it.position_error, 0.005);
   EXPECT_LT(it.orientation_error, 0.05);
+  // On plan already at its own placement and before the transport too.
+  EXPECT_LT(it.placed_position_error, 0.005);
+  EXPECT_LT(it.placed_orientation_error, 0.05);
+  EXPECT_LT(it.settled_position_error, 0.005);
+  EXPECT_LT(it.settled_orientation_error, 0.05);
+  EXPECT_GT(it.placed_position_error + it.settled_position_error, 0.0);  // measured, not left at 0
   EXPECT_FALSE(it.tipped);
   EXPECT_TRUE(it.placed_ok) << it.explanation;
   std::string all;

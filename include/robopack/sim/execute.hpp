@@ -25,6 +25,7 @@
 
 #include "robopack/core/order.hpp"
 #include "robopack/core/plan.hpp"
+#include "robopack/motion/suction.hpp"
 #include "robopack/sim/options.hpp"
 #include "robopack/sim/verify.hpp"
 
@@ -95,7 +96,11 @@ struct SuctionOptions {
   double seal_tilt = 0.17;      ///< ... and its axis within this of the face normal [rad], > 0.
   double breakaway_time = 0.006;  ///< An overload must last this long to break the seal [s], >= 0.
 
-  /// Holding force: vacuum × cup area [N] (0 while cup_diameter is 0, i.e. not yet resolved).
+  /// The motion planner's capacity model of this cup (robopack/motion/suction.hpp) without a
+  /// safety factor: the simulated cup fails at its physical capacity.
+  motion::SuctionModel capacity() const;
+  /// Holding force: vacuum × cup area [N], capacity().holding_force() (0 while cup_diameter
+  /// is 0, i.e. not yet resolved).
   double holding_force() const;
 };
 
@@ -181,6 +186,10 @@ struct ItemExecution {
   double peak_acceleration = 0.0;  ///< Largest linear acceleration of the item's centre while held [m/s^2].
   int unintended_contacts = 0;   ///< Contact events while this item was handled.
   double peak_contact_force = 0.0;  ///< Largest of their forces [N].
+  double placed_position_error = 0.0;     ///< |position − planned| at the end of its own motion [m].
+  double placed_orientation_error = 0.0;  ///< ... orientation error then [rad].
+  double settled_position_error = 0.0;    ///< |position − planned| after the last item, before the transport [m].
+  double settled_orientation_error = 0.0; ///< ... orientation error then [rad].
   Vec3 final_position = Vec3::Zero();  ///< Centre after the transport, container frame [m].
   double position_error = 0.0;   ///< |final − planned| [m].
   double orientation_error = 0.0;  ///< Rotation angle from the planned orientation [rad].
