@@ -1,4 +1,5 @@
 #include "commands.hpp"
+#include "planning.hpp"
 
 #include "robopack/arrange/generate.hpp"
 #include "robopack/arrange/metrics.hpp"
@@ -35,6 +36,8 @@ struct BenchArgs {
   int br_problems = 100;         // Problems per BR file.
   double br_time = 1.0;          // robopack's budget per BR problem [s].
   double time_limit = -1;        // robopack's budget elsewhere [s]; < 0: its default.
+  std::string clearance = "0";   // robopack's gap per side on paper/sim/generated (not BR).
+  double clearance_m = 0;        // Parsed.
 };
 
 /// Figures of one planner over one set of orders.
@@ -122,6 +125,7 @@ Plan run_one(const Order& order, const std::string& planner, std::uint64_t seed,
     arrange::PlannerOptions o;
     o.seed = seed;
     if (a.time_limit >= 0) o.time_limit_s = a.time_limit;
+    o.clearance = a.clearance_m;
     plan = arrange::plan_robopack(order, o);
   } else {
     arrange::PsoOptions o;
@@ -160,7 +164,11 @@ void add_bench_command(CLI::App& app, Io& io) {
   cmd->add_option("--br-problems", a->br_problems, "Problems per BR set (first N)")->check(CLI::Range(1, 100));
   cmd->add_option("--br-time", a->br_time, "robopack budget per BR problem [s]")->check(CLI::Range(0.001, 600.0));
   cmd->add_option("--time-limit", a->time_limit, "robopack budget on the other sets [s] (default: its own)");
+  cmd->add_option("--clearance", a->clearance,
+                  "robopack's gap per side on the paper, sim and generated sets, in m or with mm/cm/m "
+                  "(default 0: the library's, as PSO has none; BR is always 0)");
   cmd->callback([a, &io] {
+    a->clearance_m = parse_length(a->clearance, "--clearance");
     const auto sets = split(a->sets);
     const auto planners = split(a->planners);
     for (const auto& p : planners)

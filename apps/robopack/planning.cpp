@@ -5,7 +5,10 @@
 #include "robopack/core/error.hpp"
 
 #include <cmath>
+#include <exception>
+#include <memory>
 #include <ostream>
+#include <string>
 
 namespace robopack::cli {
 
@@ -19,7 +22,38 @@ void add_planning_options(CLI::App& cmd, PlanningArgs& args) {
   cmd.add_option("--min-support", args.min_support,
                  "robopack: minimum supported fraction of every item's base, 0..1 (default 0.75)")
       ->check(CLI::Range(0.0, 1.0));
+  cmd.add_option("--clearance", args.clearance,
+                 "robopack: gap kept per side between items and to the walls, in m or with a unit suffix "
+                 "mm, cm or m (default 1mm; 0 for plain container loading)");
   cmd.add_flag("--quiet,-q", args.quiet, "Do not show progress");
+}
+
+double parse_length(const std::string& text, const std::string& option) {
+  std::string body = text;
+  double unit = 1.0;
+  auto ends_with = [&](const std::string& suf) {
+    return body.size() > suf.size() && body.compare(body.size() - suf.size(), suf.size(), suf) == 0;
+  };
+  if (ends_with("mm")) {
+    unit = 1e-3;
+    body.resize(body.size() - 2);
+  } else if (ends_with("cm")) {
+    unit = 1e-2;
+    body.resize(body.size() - 2);
+  } else if (ends_with("m")) {
+    body.resize(body.size() - 1);
+  }
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(body, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != body.size() || !std::isfinite(v))
+    throw Error(option + ": '" + text + "' is not a length (expected e.g. 1mm, 0.1cm or 0.001)");
+  if (v < 0) throw Error(option + ": '" + text + "' must be >= 0");
+  return v * unit;
 }
 
 namespace {
@@ -41,6 +75,8 @@ arrange::PlannerOptions robopack_options(const PlanningArgs& args, std::ostream&
   o.seed = args.seed;
   if (args.time_limit_s >= 0) o.time_limit_s = args.time_limit_s;
   if (args.min_support >= 0) o.min_support = args.min_support;
+  o.clearance = args.clearance.empty() ? kDefaultClearance : parse_length(args.clearance, "--clearance");
+  if (!(o.clearance < 0.1)) throw Error("--clearance: '" + args.clearance + "' must be below 0.1 m");
   if (!args.quiet) o.progress = progress_printer(err, "planning (robopack)");
   o.validate();
   return o;
@@ -51,6 +87,7 @@ Plan run_planner(const Order& order, const PlanningArgs& args, std::ostream& err
   if (args.planner == "pso" || args.planner == "pso-compared") {
     if (args.min_support >= 0)
       throw Error("--min-support: applies to --planner robopack only (PSO minimises unsupported area instead)");
+    if (!args.clearance.empty()) throw Error("--clearance: applies to --planner robopack only");
     arrange::PsoOptions o;
     o.seed = args.seed;
     o.compared = args.planner == "pso-compared";

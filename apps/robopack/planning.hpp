@@ -22,11 +22,21 @@ struct PlanningArgs {
   int particles = -1;                ///< PSO swarm size; < 0: default.
   int iterations = -1;               ///< PSO iterations; < 0: default.
   double min_support = -1;           ///< robopack: minimum supported base fraction; < 0: default.
+  std::string clearance;             ///< robopack: gap per side, e.g. "1mm"; empty: kDefaultClearance.
   bool quiet = false;                ///< No progress on stderr.
 };
 
-/// Add --planner, --seed, --time-limit, --particles, --iterations, --min-support, --quiet to
-/// `cmd`.
+/// robopack's clearance per side on the command line when --clearance is not given [m]: a
+/// robot lowers items into the gaps (the library's default is 0, plain container loading).
+inline constexpr double kDefaultClearance = 0.001;
+
+/// Parse a length for `option`: a number in metres or with a unit suffix mm, cm or m (e.g.
+/// "1mm", "0.1cm", "0.001"). Throws robopack::Error naming the option if it is not a finite
+/// number >= 0.
+double parse_length(const std::string& text, const std::string& option);
+
+/// Add --planner, --seed, --time-limit, --particles, --iterations, --min-support, --clearance,
+/// --quiet to `cmd`.
 void add_planning_options(CLI::App& cmd, PlanningArgs& args);
 
 /// robopack's planner options from `args` (progress on `err` unless quiet). Throws

@@ -65,7 +65,12 @@ struct Face {
 struct Problem {
   const Order* order = nullptr;
   const PlannerOptions* opt = nullptr;
-  Vec3 box = Vec3::Zero();
+  // With a clearance c every item takes a cell c larger in x and y, and the cells fill a
+  // floor c smaller: item = cell shifted by (c, c) less its far c, so items keep c apart
+  // from each other and from every wall.
+  Vec3 box = Vec3::Zero();       // The cells' container: the real one less c in x and y.
+  Vec3 container = Vec3::Zero(); // The real container.
+  double gap = 0;                // PlannerOptions::clearance [m].
   std::vector<Kind> kinds;
   std::vector<Block> blocks;  // Sorted by volume, largest first.
   double min_side = 0, min_height = 0;  // Over all shapes.
@@ -187,8 +192,10 @@ Problem make_problem(const Order& order, const PlannerOptions& opt) {
   Problem p;
   p.order = &order;
   p.opt = &opt;
-  p.box = order.container.size;
-  if (!(p.box.array() > 0.0).all()) throw Error("order.container.size: must be > 0 in every axis");
+  p.container = order.container.size;
+  if (!(p.container.array() > 0.0).all()) throw Error("order.container.size: must be > 0 in every axis");
+  p.gap = opt.clearance;
+  p.box = p.container - Vec3(p.gap, p.gap, 0.0);
   const int n = static_cast<int>(order.items.size());
   std::vector<int> kind_of(n, -1);
   for (int i = 0; i < n; ++i) {
@@ -204,7 +211,7 @@ Problem make_problem(const Order& order, const PlannerOptions& opt) {
       for (Orientation o : kAllOrientations) {
         if (!it.orientations.contains(o)) continue;
         const Vec3 s = oriented_size(it.size, o);
-        if (!((s.array() <= p.box.array() + kEps).all())) continue;
+        if (!((s + Vec3(p.gap, p.gap, 0.0)).array() <= p.box.array() + kEps).all()) continue;
         bool dup = false;
         for (const Vec3& q : kd.shapes) dup = dup || (q - s).cwiseAbs().maxCoeff() < kEps;
         if (dup) continue;
@@ -221,7 +228,7 @@ Problem make_problem(const Order& order, const PlannerOptions& opt) {
     const Kind& kd = p.kinds[k];
     const int cnt = static_cast<int>(kd.items.size());
     for (int s = 0; s < static_cast<int>(kd.shapes.size()); ++s) {
-      const Vec3 a = kd.shapes[s];
+      const Vec3 a = kd.shapes[s] + Vec3(p.gap, p.gap, 0.0);  // The cell.
       p.min_side = std::min({p.min_side, a.x(), a.y()});
       p.min_height = std::min(p.min_height, a.z());
       const int mx = static_cast<int>(std::floor(p.box.x() / a.x() + 1e-9));
@@ -237,7 +244,7 @@ Problem make_problem(const Order& order, const PlannerOptions& opt) {
             bl.ny = ny;
             bl.nz = nz;
             bl.size = Vec3(nx * a.x(), ny * a.y(), nz * a.z());
-            bl.volume = bl.size.prod();
+            bl.volume = nx * ny * nz * kd.shapes[s].prod();  // Of the items, not the cells.
             p.blocks.push_back(bl);
           }
     }
@@ -252,13 +259,50 @@ bool accepted(const Problem& p, const Build& b, const Block& bl, const Vec3& at)
   if (!p.opt->accept) return true;
   const Kind& kd = p.kinds[bl.kind];
   const Vec3 a = kd.shapes[bl.shape];
+  const Vec3 cell = a + Vec3(p.gap, p.gap, 0.0);
   int used = static_cast<int>(kd.items.size()) - b.left[bl.kind];
   for (int iz = 0; iz < bl.nz; ++iz)
     for (int iy = 0; iy < bl.ny; ++iy)
       for (int ix = 0; ix < bl.nx; ++ix) {
-        const Vec3 lo = at + Vec3(ix * a.x(), iy * a.y(), iz * a.z());
+        const Vec3 lo = at + Vec3(ix * cell.x() + p.gap, iy * cell.y() + p.gap, iz * cell.z());
         if (!p.opt->accept(kd.items[used++], Aabb{lo, lo + a})) return false;
       }
+  return true;
+}
+
+/// With a clearance, the cells of a block top are full but its items are not (gaps of c
+/// between them): every item of the block's bottom layer at `at` must still rest on at least
+/// min_support of its base, the centre of its base over the hull of its patches. Always true
+/// without a clearance or on the floor.
+bool gap_supported(const Problem& p, const Build& b, const Block& bl, const Vec3& at) {
+  if (p.gap <= 0 || at.z() < kEps) return true;
+  const Vec3 cell = p.kinds[bl.kind].shapes[bl.shape] + Vec3(p.gap, p.gap, 0.0);
+  const Vec3 a = cell - Vec3(p.gap, p.gap, 0.0);
+  std::vector<Aabb> below;  // Real boxes of the items whose top is at at.z().
+  for (const Placed& pb : b.placed) {
+    const Block& q = p.blocks[pb.block];
+    if (std::abs(pb.at.z() + q.size.z() - at.z()) > kEps) continue;
+    const Vec3 qa = p.kinds[q.kind].shapes[q.shape];
+    const Vec3 qc = qa + Vec3(p.gap, p.gap, 0.0);
+    for (int iy = 0; iy < q.ny; ++iy)
+      for (int ix = 0; ix < q.nx; ++ix) {
+        const Vec3 lo = pb.at + Vec3(ix * qc.x() + p.gap, iy * qc.y() + p.gap, (q.nz - 1) * qc.z());
+        below.push_back(Aabb{lo, lo + qa});
+      }
+  }
+  std::vector<Rect> patches;
+  for (int iy = 0; iy < bl.ny; ++iy)
+    for (int ix = 0; ix < bl.nx; ++ix) {
+      const Vec3 lo = at + Vec3(ix * cell.x() + p.gap, iy * cell.y() + p.gap, 0.0);
+      const Aabb it{lo, lo + a};
+      patches.clear();
+      for (const Aabb& q : below) {
+        const Rect r = footprint_intersection(q, it);
+        if (r.max.x() - r.min.x() > kEps && r.max.y() - r.min.y() > kEps) patches.push_back(r);
+      }
+      if (union_area(patches) < p.opt->min_support * a.x() * a.y() - 1e-12) return false;
+      if (!inside_convex_hull(patches, Vec2(lo.x() + 0.5 * a.x(), lo.y() + 0.5 * a.y()), 0.0)) return false;
+    }
   return true;
 }
 
@@ -355,8 +399,10 @@ void candidates(const Problem& p, const Build& b, int lv, int s, const Policy& p
     const double ya = front ? sp.y0 : sp.y1 - bl.size.y(), yb = front ? sp.y1 - bl.size.y() : sp.y0;
     const std::array<Vec3, 4> corners{Vec3(xa, ya, z), Vec3(xb, ya, z), Vec3(xa, yb, z), Vec3(xb, yb, z)};
     int ok = -1;
-    for (int c = 0; c < (p.opt->accept ? 4 : 1) && ok < 0; ++c)
-      if (accepted(p, b, bl, corners[static_cast<std::size_t>(c)])) ok = c;
+    for (int c = 0; c < (p.opt->accept || p.gap > 0 ? 4 : 1) && ok < 0; ++c)
+      if (gap_supported(p, b, bl, corners[static_cast<std::size_t>(c)]) &&
+          accepted(p, b, bl, corners[static_cast<std::size_t>(c)]))
+        ok = c;
     if (ok < 0) continue;
     cands.push_back({k, value, corners[static_cast<std::size_t>(ok)]});
     if (pol.fit <= 0 && static_cast<int>(cands.size()) >= max) break;  // Sorted by volume.
@@ -444,7 +490,7 @@ Plan plan_blocks(const Order& order, const PlannerOptions& options) {
   Build b, best;
   std::int64_t evaluations = 0;
   auto out_of_time = [&] { return options.time_limit_s > 0 && elapsed() >= options.time_limit_s; };
-  const double full = p.box.prod() - 1e-15;
+  const double full = p.container.prod() - 1e-15;
   std::vector<Cand> cands;
   start(p, best);
   // Greedy variants first, then pilot constructions of doubling width (each width with the
@@ -485,11 +531,12 @@ Plan plan_blocks(const Order& order, const PlannerOptions& options) {
     const Block& bl = p.blocks[pb.block];
     const Kind& kd = p.kinds[bl.kind];
     const Vec3 a = kd.shapes[bl.shape];
+    const Vec3 cell = a + Vec3(p.gap, p.gap, 0.0);
     for (int iz = 0; iz < bl.nz; ++iz)
       for (int iy = 0; iy < bl.ny; ++iy)
         for (int ix = 0; ix < bl.nx; ++ix) {
           const int item = kd.items[static_cast<std::size_t>(used[bl.kind]++)];
-          const Vec3 lo = pb.at + Vec3(ix * a.x(), iy * a.y(), iz * a.z());
+          const Vec3 lo = pb.at + Vec3(ix * cell.x() + p.gap, iy * cell.y() + p.gap, iz * cell.z());
           Placement& pl = plan.placements[static_cast<std::size_t>(item)];
           pl.packed = true;
           pl.orientation = kd.orient[bl.shape];
@@ -515,7 +562,8 @@ Plan plan_blocks(const Order& order, const PlannerOptions& options) {
     if (m > 0) {
       g /= m;
       for (int a = 0; a < 2; ++a)
-        shift[a] = std::clamp(0.5 * p.box[a] - g[a], -lo[a], std::max(-lo[a], p.box[a] - hi[a]));
+        shift[a] = std::clamp(0.5 * p.container[a] - g[a], p.gap - lo[a],
+                              std::max(p.gap - lo[a], p.container[a] - p.gap - hi[a]));
     }
     if (options.accept && shift != Vec3::Zero())
       for (std::size_t k = 0; k < boxes.size(); ++k)
@@ -541,7 +589,7 @@ Plan plan_blocks(const Order& order, const PlannerOptions& options) {
   plan.summary.evaluations = evaluations;
   plan.summary.success = true;
   plan.summary.message = "blocks: packed " + std::to_string(plan.packed_count()) + " of " + std::to_string(n) +
-                         " items, utilisation " + std::to_string(best.volume / p.box.prod()) + ", " +
+                         " items, utilisation " + std::to_string(best.volume / p.container.prod()) + ", " +
                          std::to_string(evaluations) + " constructions";
   plan.summary.time_s = elapsed();
   if (options.progress) options.progress(1.0);

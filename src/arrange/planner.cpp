@@ -34,6 +34,7 @@ void PlannerOptions::validate() const {
   if (!(min_support >= 0.0 && min_support <= 1.0)) bad("min_support", min_support, "must be in [0, 1]");
   if (!(contact_tolerance >= 0.0 && contact_tolerance < 0.1))
     bad("contact_tolerance", contact_tolerance, "must be in [0, 0.1) m");
+  if (!(clearance >= 0.0 && clearance < 0.1)) bad("clearance", clearance, "must be in [0, 0.1) m");
   if (max_local_moves < 0) bad("max_local_moves", max_local_moves, "must be >= 0");
   if (max_grid_candidates < 1) bad("max_grid_candidates", max_grid_candidates, "must be >= 1");
 }
@@ -86,6 +87,7 @@ struct Problem {
   std::vector<int> klass;                  // Placement class: 0 not graspable from above, 1 needs
                                            // the floor (nothing may be under it), 2 the rest.
   double half_diag = 1;
+  double gap = 0;  // PlannerOptions::clearance [m].
 };
 
 Problem make_problem(const Order& order, const PlannerOptions& opt) {
@@ -97,6 +99,7 @@ Problem make_problem(const Order& order, const PlannerOptions& opt) {
   p.box = order.container.size;
   if (!(p.box.array() > 0.0).all()) throw Error("order.container.size: must be > 0 in every axis");
   p.half_diag = 0.5 * std::hypot(p.box.x(), p.box.y());
+  p.gap = opt.clearance;
   p.shapes.resize(p.n);
   p.kind.assign(p.n, -1);
   for (int i = 0; i < p.n; ++i) {
@@ -105,6 +108,7 @@ Problem make_problem(const Order& order, const PlannerOptions& opt) {
       if (!it.orientations.contains(o)) continue;
       const Vec3 s = oriented_size(it.size, o);
       if (!((s.array() <= p.box.array() + kGeomEps).all())) continue;
+      if (s.x() + 2 * p.gap > p.box.x() + kGeomEps || s.y() + 2 * p.gap > p.box.y() + kGeomEps) continue;
       bool dup = false;
       for (const Shape& q : p.shapes[i]) dup = dup || (q.size - s).cwiseAbs().maxCoeff() < kGeomEps;
       if (!dup) p.shapes[i].push_back({s, o});
@@ -299,31 +303,36 @@ int check_rules(const Problem& p, State& st, int k, const Aabb& b, double& new_p
 
 /// Candidate footprint corners for a footprint of size (w, d).
 void candidates(const Problem& p, State& st, double w, double d) {
-  const double W = p.box.x(), D = p.box.y();
+  // With a clearance c the walls are c further in and a neighbour's face c further out.
+  const double W = p.box.x(), D = p.box.y(), c = p.gap;
   st.xs.clear();
   st.ys.clear();
-  st.xs.push_back(0.0);
-  st.ys.push_back(0.0);
-  st.xs.push_back(W - w);
-  st.ys.push_back(D - d);
+  st.xs.push_back(c);
+  st.ys.push_back(c);
+  st.xs.push_back(W - w - c);
+  st.ys.push_back(D - d - c);
   st.xs.push_back(0.5 * (W - w));
   st.ys.push_back(0.5 * (D - d));
   for (int j : st.placed) {
     const Aabb& a = st.box[j];
-    st.xs.push_back(a.max.x());
-    st.xs.push_back(a.min.x() - w);
-    st.ys.push_back(a.max.y());
-    st.ys.push_back(a.min.y() - d);
+    st.xs.push_back(a.max.x() + c);
+    st.xs.push_back(a.min.x() - w - c);
+    st.ys.push_back(a.max.y() + c);
+    st.ys.push_back(a.min.y() - d - c);
+    if (c > 0) {  // On top of it, flush with its sides.
+      st.xs.push_back(a.min.x());
+      st.ys.push_back(a.min.y());
+    }
   }
-  auto clip = [](std::vector<double>& v, double hi) {
+  auto clip = [c](std::vector<double>& v, double hi) {
     std::size_t k = 0;
     for (double x : v)
-      if (x >= -kGeomEps && x <= hi + kGeomEps) v[k++] = std::clamp(x, 0.0, std::max(0.0, hi));
+      if (x >= c - kGeomEps && x <= hi + kGeomEps) v[k++] = std::clamp(x, c, std::max(c, hi));
     v.resize(k);
     sort_unique(v);
   };
-  clip(st.xs, W - w);
-  clip(st.ys, D - d);
+  clip(st.xs, W - w - c);
+  clip(st.ys, D - d - c);
 }
 
 struct Best {
@@ -358,14 +367,17 @@ void try_position(const Problem& p, State& st, int k, int s, double x, double y,
   const double fixed = shape_part + 1e-3 * (x / p.box.x() + y / p.box.y()) +
                        (sw.centre > 0 ? 0.3 * sw.centre * std::sqrt(cx * cx + cy * cy) / p.half_diag : 0.0);
   if (h / H + fixed >= best.score) return;
-  // Drop: rest on the highest thing under the footprint; give up as soon as the score
-  // bound (1.5 z + h) / H + fixed cannot beat the best.
+  // Drop: rest on the highest thing under the footprint grown by the clearance (so nothing
+  // beside it at its height is nearer than that); give up as soon as the score bound
+  // (1.5 z + h) / H + fixed cannot beat the best. Support is then taken from the real
+  // footprint: an item beside it within the clearance but taller leaves it unsupported.
   double z = 0;
   const double x1 = x + w, y1 = y + d;
+  const double gx0 = x - p.gap, gy0 = y - p.gap, gx1 = x1 + p.gap, gy1 = y1 + p.gap;
   const double z_cut = (best.score - fixed - h / H) * H / 1.5;
   for (const auto& a : st.tops) {
-    if (a[4] > z && std::min(a[2], x1) - std::max(a[0], x) > kTouchEps &&
-        std::min(a[3], y1) - std::max(a[1], y) > kTouchEps) {
+    if (a[4] > z && std::min(a[2], gx1) - std::max(a[0], gx0) > kTouchEps &&
+        std::min(a[3], gy1) - std::max(a[1], gy0) > kTouchEps) {
       z = a[4];
       if (z >= z_cut) return;
     }
@@ -473,7 +485,7 @@ Vec2 centring_shift(const Problem& p, const State& st) {
   g /= m;
   Vec2 shift;
   for (int a = 0; a < 2; ++a)
-    shift[a] = std::clamp(0.5 * p.box[a] - g[a], -lo[a], std::max(-lo[a], p.box[a] - hi[a]));
+    shift[a] = std::clamp(0.5 * p.box[a] - g[a], p.gap - lo[a], std::max(p.gap - lo[a], p.box[a] - p.gap - hi[a]));
   return shift;
 }
 
@@ -524,25 +536,27 @@ Cost decode(const Problem& p, State& st, const std::vector<double>& keys) {
           for (double y : st.ys) try_position(p, st, k, s, x, y, sw, pref, best, furthest, fail_rule);
       } else {
         // Extreme points only: the corners next to, behind and on top of each placed item.
-        const double W = p.box.x(), D = p.box.y();
+        // With a clearance c: the walls c further in, the neighbours' faces c further out.
+        const double W = p.box.x(), D = p.box.y(), c = p.gap;
+        const double x_hi = W - w - c, y_hi = D - d - c;
         auto tryp = [&](double x, double y) {
-          if (x < -kGeomEps || y < -kGeomEps || x > W - w + kGeomEps || y > D - d + kGeomEps) return;
-          try_position(p, st, k, s, std::clamp(x, 0.0, W - w), std::clamp(y, 0.0, D - d), sw, pref, best,
-                       furthest, fail_rule);
+          if (x < c - kGeomEps || y < c - kGeomEps || x > x_hi + kGeomEps || y > y_hi + kGeomEps) return;
+          try_position(p, st, k, s, std::clamp(x, c, x_hi), std::clamp(y, c, y_hi), sw, pref, best, furthest,
+                       fail_rule);
         };
-        tryp(0, 0);
-        tryp(W - w, 0);
-        tryp(0, D - d);
-        tryp(W - w, D - d);
+        tryp(c, c);
+        tryp(x_hi, c);
+        tryp(c, y_hi);
+        tryp(x_hi, y_hi);
         for (int j : st.placed) {
           const Aabb& a = st.box[j];
-          tryp(a.max.x(), a.min.y());
-          tryp(a.min.x(), a.max.y());
+          tryp(a.max.x() + c, a.min.y());
+          tryp(a.min.x(), a.max.y() + c);
           tryp(a.min.x(), a.min.y());
-          tryp(a.max.x(), 0);
-          tryp(0, a.max.y());
-          tryp(a.min.x() - w, a.min.y());
-          tryp(a.min.x(), a.min.y() - d);
+          tryp(a.max.x() + c, c);
+          tryp(c, a.max.y() + c);
+          tryp(a.min.x() - w - c, a.min.y());
+          tryp(a.min.x(), a.min.y() - d - c);
         }
       }
     }

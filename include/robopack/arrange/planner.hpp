@@ -60,6 +60,12 @@ struct PlannerOptions {
   double elite_bias = 0.7;        ///< Probability a child inherits a key from its elite parent.
   double min_support = 0.75;      ///< Minimum supported fraction of every item's base, [0, 1].
   double contact_tolerance = 0.001;  ///< Gap still counted as touching [m].
+  /// Horizontal gap kept between an item and every other item beside it and the container
+  /// walls, per side [m], [0, 0.1): the robot lowers an item without flush faces rubbing.
+  /// Only the no-overlap and inside-the-container checks use the shapes grown by it; an item
+  /// still rests on what is under its real base, and its support is the real overlap of the
+  /// footprints. 0 (the default): plain container loading.
+  double clearance = 0.0;
   PlannerGoal goal = PlannerGoal::PackAll;  ///< What to optimise first.
   bool center_cog = true;         ///< Shift the finished packing in x/y towards the floor centre.
   int max_grid_candidates = 1;    ///< Above this many corner points (all x by all y

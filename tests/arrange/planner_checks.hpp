@@ -1,0 +1,53 @@
+#pragma once
+// Shared by the planner tests: a reproducible budget and the invariants every robopack plan
+// holds by construction.
+#include "robopack/arrange/metrics.hpp"
+#include "robopack/arrange/planner.hpp"
+#include "robopack/arrange/sequence.hpp"
+#include "robopack/rules/engine.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <string>
+
+namespace robopack::arrange {
+
+/// A small, reproducible budget: iterations only, no wall clock.
+inline PlannerOptions quick(std::uint64_t seed, int population = 8, int generations = 3, int moves = 20) {
+  PlannerOptions o;
+  o.max_local_moves = moves;
+  o.seed = seed;
+  o.time_limit_s = 0;
+  o.population = population;
+  o.max_generations = generations;
+  return o;
+}
+
+/// Every invariant a robopack plan must hold by construction.
+inline void expect_valid(const Order& order, const Plan& plan, double min_support, const std::string& what) {
+  SCOPED_TRACE(what);
+  ASSERT_EQ(plan.placements.size(), order.items.size());
+  const Metrics m = evaluate(order, plan);
+  EXPECT_LE(m.overlap_volume, 1e-12);
+  EXPECT_LE(m.outside_volume, 1e-12);
+  EXPECT_EQ(m.unstable_items, 0);
+  EXPECT_GE(m.min_support_ratio, min_support - 1e-9);
+  EXPECT_TRUE(m.valid(order, min_support));
+  for (const rules::Violation& v : rules::find_violations(order, plan))
+    EXPECT_FALSE(order.rules[v.rule].hard) << "hard rule " << order.rules[v.rule].id << " broken";
+  EXPECT_EQ(static_cast<int>(plan.sequence.size()), plan.packed_count());
+  EXPECT_TRUE(insertable_from_above(order, plan, plan.sequence));
+  EXPECT_TRUE(supporters_first(order, plan, plan.sequence));
+  for (std::size_t i = 0; i < plan.placements.size(); ++i) {
+    const Placement& p = plan.placements[i];
+    EXPECT_TRUE(order.items[i].orientations.contains(p.orientation));
+    if (p.packed) {
+      EXPECT_TRUE(p.reason.empty());
+    } else {
+      EXPECT_FALSE(p.reason.empty()) << "item " << i << " unpacked without a reason";
+    }
+  }
+}
+
+}  // namespace robopack::arrange
