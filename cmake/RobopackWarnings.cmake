@@ -1,4 +1,5 @@
 # robopack_set_warnings(<target>): the project's warning set, applied per target.
+include(${CMAKE_CURRENT_LIST_DIR}/RobopackBuildSpeed.cmake)
 add_library(robopack_options INTERFACE)
 add_library(robopack::options ALIAS robopack_options)
 target_compile_options(robopack_options INTERFACE
@@ -11,6 +12,9 @@ target_compile_options(robopack_options INTERFACE
 if(ROBOPACK_SANITIZE)
   target_compile_options(robopack_options INTERFACE
     -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  if(ROBOPACK_SANITIZE_OPT)
+    target_compile_options(robopack_options INTERFACE "$<$<NOT:$<CONFIG:Debug>>:${ROBOPACK_SANITIZE_OPT}>")
+  endif()
   target_link_options(robopack_options INTERFACE -fsanitize=address,undefined)
 endif()
 
@@ -24,12 +28,20 @@ function(robopack_add_module name)
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
   target_link_libraries(robopack_${name} PUBLIC ${ARG_DEPS} PRIVATE robopack::options ${ARG_PRIVATE_DEPS})
   set_target_properties(robopack_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  robopack_pch_group(lib PIC HEADERS <Eigen/Core> <Eigen/Geometry> <nlohmann/json.hpp>
+                     LINK Eigen3::Eigen nlohmann_json::nlohmann_json)
+  robopack_use_pch(robopack_${name} lib)
 endfunction()
 
 # robopack_add_test(<name> SOURCES ... DEPS ...): a GoogleTest executable registered with CTest.
 function(robopack_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
+  robopack_pch_group(test HEADERS <gtest/gtest.h> <Eigen/Core> <Eigen/Geometry> <nlohmann/json.hpp>
+                     LINK GTest::gtest Eigen3::Eigen nlohmann_json::nlohmann_json
+                     DEFINITIONS ROBOPACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                 ROBOPACK_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  robopack_use_pch(${name} test)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main robopack::options)
   target_compile_definitions(${name} PRIVATE
     ROBOPACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -11,3 +11,12 @@ target_link_libraries(robopack_cli
 add_executable(robopack main.cpp)
 target_link_libraries(robopack PRIVATE robopack_cli robopack::options)
 set_target_properties(robopack PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# Precompiled Eigen, nlohmann/json and CLI11 for the subcommands and main.cpp (docs/build.md).
+robopack_pch_group(cli HEADERS <Eigen/Core> <Eigen/Geometry> <nlohmann/json.hpp> <CLI/CLI.hpp>
+                   LINK Eigen3::Eigen nlohmann_json::nlohmann_json CLI11::CLI11)
+robopack_use_pch(robopack_cli cli)
+robopack_use_pch(robopack cli)
+# The subcommands compiled as two unity batches: they instantiate the same CLI11 and JSON code,
+# which one batch compiles once instead of thirteen times (ROBOPACK_UNITY=OFF: one unit each).
+set_target_properties(robopack_cli PROPERTIES UNITY_BUILD ${ROBOPACK_UNITY} UNITY_BUILD_BATCH_SIZE 7)
