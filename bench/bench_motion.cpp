@@ -3,7 +3,8 @@
 // argument). Prints per-item CPU time (this thread's CPU clock, so the figures do not depend on
 // the machine's load): median, 90th percentile and max over all items of all runs; the whole
 // order's CPU time per run (median, max); collision checks per item; items with valid motions
-// and the dense re-validation. Then the Google Benchmark loop of one whole-order run.
+// and the dense re-validation; transfers by method; per item of the first run its transfer
+// method, the peak acceleration of the held item and the peak cup load. Then the Google Benchmark loop of one whole-order run.
 #include "robopack/arrange/generate.hpp"
 #include "robopack/arrange/planner.hpp"
 #include "robopack/io/cell_json.hpp"
@@ -17,6 +18,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -68,6 +70,8 @@ void report(int runs) {
   std::vector<double> item_ms, order_s, checks;
   int ok = 0, attempted = 0;
   std::string problems;
+  std::map<std::string, int> methods;
+  double worst_load = 0;
   for (int run = 1; run <= runs; ++run) {
     motion::MotionOptions o;
     o.seed = static_cast<std::uint64_t>(run);
@@ -83,6 +87,21 @@ void report(int runs) {
     ok += r.succeeded;
     attempted += r.attempted;
     for (const auto& m : r.items) {
+      if (m.status == motion::MotionStatus::Success) ++methods[m.transfer_method];
+      double peak_a = 0, load = 0;
+      for (const auto& seg : m.segments) {
+        if (!seg.with_item) continue;
+        peak_a = std::max(peak_a, seg.peak_item_acceleration);
+        load = std::max(load, seg.peak_suction_load);
+      }
+      worst_load = std::max(worst_load, load);
+      if (run == 1 && m.status == motion::MotionStatus::Success) {
+        std::printf("  seed 1: %-22s transfer %-16s peak item acceleration %5.2f m/s^2, peak cup load %.2f of F_hold/k\n",
+                    m.item_id.c_str(), m.transfer_method.c_str(), peak_a, load);
+      }
+      if (run == 1 && m.status == motion::MotionStatus::Success && m.transfer_method != "upright") {
+        std::printf("    (upright transfer not taken: %s)\n", m.upright_failure.c_str());
+      }
       if (m.status != motion::MotionStatus::Success) {
         std::printf("  seed %d: %s: %s: %s\n", run, m.item_id.c_str(), std::string(motion::to_string(m.status)).c_str(),
                     m.message.c_str());
@@ -96,6 +115,9 @@ void report(int runs) {
   std::printf("  per item CPU: median %.1f ms, p90 %.1f ms, max %.1f ms; collision checks per item: median %.0f\n",
               quantile(item_ms, 0.5), quantile(item_ms, 0.9), quantile(item_ms, 1.0), quantile(checks, 0.5));
   std::printf("  whole order CPU: median %.3f s, max %.3f s\n", quantile(order_s, 0.5), quantile(order_s, 1.0));
+  std::printf("  transfers:");
+  for (const auto& [name, count] : methods) std::printf(" %s %d", name.c_str(), count);
+  std::printf("; largest held-segment cup load %.2f of F_hold/k\n", worst_load);
   std::printf("  dense re-validation: %s\n", problems.empty() ? "all valid" : problems.c_str());
 }
 

@@ -331,6 +331,7 @@ void MotionOptions::validate() const {
   if (shortcut_attempts < 0) throw Error("motion.shortcut_attempts: must be >= 0");
   positive(max_tilt, "max_tilt");
   positive(tilt_planning_time, "tilt_planning_time");
+  if (upright_attempts < 1) throw Error("motion.upright_attempts: must be >= 1, got " + std::to_string(upright_attempts));
   positive(transfer_yaw_step, "transfer_yaw_step");
   if (!(max_time_scale >= 1)) throw Error("motion.max_time_scale: must be >= 1, got " + std::to_string(max_time_scale));
   if (!(suction.cup_diameter >= 0)) {
@@ -478,15 +479,24 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
         m.message = "no IK at the pre-place pose for any cup rotation";
       }
       const Vec3 n_place = cell.cell.X_world_container.linear() * face.normal;  // outward, world
-      for (const double theta : thetas) {
+      // With the upright transfer: first every rotation and turn with an upright transfer only,
+      // then (none found) again with the fallback planners.
+      std::vector<std::pair<int, double>> attempts;
+      for (int pass = 0; pass < (options.upright_transfer ? 2 : 1); ++pass) {
+        for (const double theta : thetas) attempts.emplace_back(pass, theta);
+      }
+      int upright_failures = 0;
+      for (const auto& [pass, theta] : attempts) {
         if (done) break;
+        const bool upright_pass = options.upright_transfer && pass == 0;
+        if (upright_pass && upright_failures >= options.upright_attempts) continue;
         if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t_item).count() > options.item_time_limit) {
           fail(MotionStatus::PlanningTimeout, "item time limit spent after " + std::to_string(m.theta_tried) +
                                                   " cup rotations; last: " + m.message);
           out_of_time = true;
           break;
         }
-        ++m.theta_tried;
+        if (pass == 0) ++m.theta_tried;
         const std::string tag = (from_top ? "" : "face " + face.name + ", ") + "θz " +
                                 std::to_string(static_cast<int>(std::lround(theta * 180 / kPi))) + "°";
         const Pose X_item_tip = grasp_in_item(face, size, theta);
@@ -575,21 +585,50 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
           const HeldPayload payload{held.X_tip_item, order.items[i].mass};
           std::vector<std::size_t> transfer_stops;
           PlanOutcome o1 = PlanOutcome::Timeout;
-          if (options.upright_transfer) {
+          if (upright_pass) {
             TransferOptions to;
             to.move = {options.cartesian_step, options.transfer_yaw_step, options.max_joint_jump};
             to.clearance = options.clearance;
-            if (upright_transfer(cell, world, lift.back(), q_preplace, held, to, transfer, transfer_stops, why)) {
-              o1 = PlanOutcome::Found;
-              m.transfer_method = "upright";
-            } else {
-              const TiltLimit tilt(cell, payload, options.max_tilt);
-              MotionChecker tilted = checker;
-              tilted.tilt = &tilt;
-              o1 = plan_rrt(cell, world, tilted, lift.back(), q_preplace, options, s1, transfer, why,
-                            options.tilt_planning_time);
-              m.transfer_method = "tilt-constrained";
+            to.allow_other_end = true;
+            bool upright = upright_transfer(cell, world, lift.back(), q_preplace, held, to, transfer, transfer_stops, why);
+            if (upright && (transfer.back() - q_preplace).cwiseAbs().maxCoeff() > 0) {
+              // The way ends in another configuration at the pre-place pose: the descent (and
+              // the retreat) from there instead.
+              std::vector<VecX> other_descent, other_retreat;
+              world.set_held_item(held);
+              upright = cartesian_line(cell, world, X_preplace, X_place.translation(), transfer.back(), options,
+                                       other_descent, why);
+              if (!upright) why = "the way ends in another pre-place configuration, whose descent fails: " + why;
+              world.set_held_item(std::nullopt);
+              if (upright && from_top) {
+                other_retreat.assign(other_descent.rbegin(), other_descent.rend());
+              } else if (upright) {
+                upright = cartesian_line(cell, world, X_place, X_place.translation() + options.side_standoff * n_place,
+                                         other_descent.back(), options, other_retreat, why);
+              }
+              world.set_held_item(held, true);
+              if (upright) {
+                q_preplace = transfer.back();
+                descent = std::move(other_descent);
+                retreat = std::move(other_retreat);
+              }
             }
+            if (!upright) {
+              m.upright_failure = why;
+              ++upright_failures;
+              world.set_held_item(std::nullopt);
+              continue;
+            }
+            o1 = PlanOutcome::Found;
+            m.transfer_method = "upright";
+            m.upright_failure.clear();
+          } else if (options.upright_transfer) {
+            const TiltLimit tilt(cell, payload, options.max_tilt);
+            MotionChecker tilted = checker;
+            tilted.tilt = &tilt;
+            o1 = plan_rrt(cell, world, tilted, lift.back(), q_preplace, options, s1, transfer, why,
+                          options.tilt_planning_time);
+            m.transfer_method = "tilt-constrained";
           }
           if (o1 != PlanOutcome::Found) {
             transfer_stops.clear();

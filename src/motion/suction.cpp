@@ -174,13 +174,22 @@ HeldTiming time_parameterize_held(const robot::Model& model, const Pose& X_world
       s = hi;
     }
   }
-  r.time_scale = s;
+  // Time with the scale and measure what was appended (with the point before it, where the
+  // segment starts at rest). The 1/s² law holds where the speed changes smoothly; where the
+  // path's joint velocity turns at a vertex, the sampled acceleration falls only as 1/s, so
+  // the measured load may still be over the target: then slower again, in steps of 15 %.
   const std::size_t first = out.size();
-  r.duration = timed(VecX(v_max / s), VecX(a_max / (s * s)), t0, out);
-  // Measure what was appended (with the point before it, where the segment starts at rest).
   const bool joined = first > 0 && std::abs(out[first - 1].t - t0) <= 1e-12;
-  const std::vector<TrajectoryPoint> seg(out.begin() + static_cast<std::ptrdiff_t>(joined ? first - 1 : first), out.end());
-  measure_held_load(model, X_world_base, seg, suction, payload, r.peak_acceleration, r.peak_load_ratio);
+  for (int it = 0;; ++it) {
+    r.time_scale = s;
+    r.duration = timed(VecX(v_max / s), VecX(a_max / (s * s)), t0, out);
+    const std::vector<TrajectoryPoint> seg(out.begin() + static_cast<std::ptrdiff_t>(joined ? first - 1 : first),
+                                           out.end());
+    measure_held_load(model, X_world_base, seg, suction, payload, r.peak_acceleration, r.peak_load_ratio);
+    if (r.peak_load_ratio <= 1.01 * target || s >= max_time_scale || it >= 20) break;
+    s = std::min(max_time_scale, 1.15 * s);
+    out.resize(first);
+  }
   return r;
 }
 

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <numbers>
 #include <sstream>
 
@@ -13,53 +15,25 @@ namespace robopack::motion {
 
 bool straight_tool_move(const RobotCell& cell, CollisionWorld& world, const Pose& X_from, const Vec3& p_to, double yaw,
                         const VecX& q_from, const StraightMoveOptions& options, std::vector<VecX>& path,
-                        std::string& why, const VecX* steer, bool end_at_steer) {
+                        std::string& why) {
   path = {q_from};
   const Vec3 p0 = X_from.translation();
-  const double psi_turn =
-      steer ? std::remainder(robot::arm_angle(cell.kin, *steer) - robot::arm_angle(cell.kin, q_from), 2 * std::numbers::pi)
-            : 0.0;
   const int n = std::max({1, static_cast<int>(std::ceil((p_to - p0).norm() / options.step)),
-                          static_cast<int>(std::ceil(std::abs(yaw) / options.yaw_step)),
-                          static_cast<int>(std::ceil(std::abs(psi_turn) / options.yaw_step))});
+                          static_cast<int>(std::ceil(std::abs(yaw) / options.yaw_step))});
   const Pose X_base_world = cell.cell.X_world_base.inverse();
   Pose X = X_from;
   VecX q(q_from.size());
   robot::SrsIkOptions o;
   o.coarse_samples = 36;
   o.fine_samples = 360;
-  const double psi_goal = steer ? robot::arm_angle(cell.kin, *steer) : 0.0;
-  std::array<std::array<double, 7>, 8> sols{};
-  std::array<bool, 8> valid{};
   for (int i = 1; i <= n; ++i) {
     const double f = static_cast<double>(i) / n;
     if (yaw != 0.0) X.linear() = Eigen::AngleAxisd(f * yaw, Vec3::UnitZ()).toRotationMatrix() * X_from.linear();
     X.translation() = p0 + f * (p_to - p0);
-    const Pose X_base_tip = X_base_world * X;
-    bool found = false;
-    if (steer) {
-      // The arm angle a share of the way to the goal's; the solution nearest the last step.
-      const double psi_prev = robot::arm_angle(cell.kin, path.back());
-      const double psi = psi_prev + std::remainder(psi_goal - psi_prev, 2 * std::numbers::pi) / (n - i + 1);
-      if (robot::srs_ik_at_arm_angle(cell.kin, X_base_tip, psi, sols, valid) > 0) {
-        double best = 1e300;
-        for (std::size_t c = 0; c < sols.size(); ++c) {
-          if (!valid[c]) continue;
-          double d = 0;
-          for (int k = 0; k < 7; ++k) d = std::max(d, std::abs(sols[c][static_cast<std::size_t>(k)] - path.back()(k)));
-          if (d < best) {
-            best = d;
-            for (int k = 0; k < 7; ++k) q(k) = sols[c][static_cast<std::size_t>(k)];
-          }
-        }
-        found = best <= options.max_joint_jump;
-      }
-    }
-    if (!found && !robot::srs_ik(cell.kin, X_base_tip, path.back(), q, o)) {
+    if (!robot::srs_ik(cell.kin, X_base_world * X, path.back(), q, o)) {
       why = "no IK on the straight move at step " + std::to_string(i) + " of " + std::to_string(n);
       return false;
     }
-    if (i == n && end_at_steer && (q - *steer).cwiseAbs().maxCoeff() <= options.max_joint_jump) q = *steer;
     Eigen::Index worst_joint = 0;
     const double jump = (q - path.back()).cwiseAbs().maxCoeff(&worst_joint);
     if (jump > options.max_joint_jump) {
@@ -76,15 +50,257 @@ bool straight_tool_move(const RobotCell& cell, CollisionWorld& world, const Pose
     }
     path.push_back(q);
   }
-  if (end_at_steer && (path.back() - *steer).cwiseAbs().maxCoeff() > 0) {
-    std::ostringstream s;
-    s.precision(3);
-    s << "the move ends in another arm configuration (" << (path.back() - *steer).cwiseAbs().maxCoeff()
-      << " rad from the goal)";
-    why = s.str();
-    return false;
-  }
   return true;
+}
+
+namespace {
+
+using Solutions = std::array<std::array<double, 7>, 8>;
+
+// Largest joint difference between a and b, or +inf as soon as one exceeds `limit`.
+double joint_gap(const std::array<double, 7>& a, const double* b, double limit, double& l2) {
+  double worst = 0, sum = 0;
+  for (int k = 0; k < 7; ++k) {
+    const double d = std::abs(a[static_cast<std::size_t>(k)] - b[k]);
+    if (d > limit) return std::numeric_limits<double>::infinity();
+    worst = std::max(worst, d);
+    sum += d * d;
+  }
+  l2 = std::sqrt(sum);
+  return worst;
+}
+
+// The grid path's arm angle is a staircase (one grid step at some poses, none at others): the
+// joint velocity direction changes at each stair, and a segment timed along its joint-space
+// arc length makes the tool's speed jump there. A moving average of the (unwrapped) arm angle
+// over `smoothing_window` poses, solved again on the same global configurations, keeps the
+// path within the jump limit and the joint limits, or the grid path is kept.
+void smooth_arm_angle(const RobotCell& cell, const std::vector<Pose>& X_base, const std::vector<int>& nodes,
+                      const std::vector<double>& psi_grid, int last, const VecX* q_to, const IkPathOptions& options,
+                      std::vector<VecX>& path) {
+  if (options.smoothing_window < 1 || last < 1) return;
+  const int M = static_cast<int>(psi_grid.size());
+  const double step = 2 * std::numbers::pi / M;
+  // Unwrapped arm angles of path[0 .. last + 1] (path[0] = q_from at grid index 0).
+  std::vector<double> psi(static_cast<std::size_t>(last) + 2, psi_grid[0]);
+  int j_prev = 0;
+  for (int i = 0; i <= last; ++i) {
+    const int j = nodes[static_cast<std::size_t>(i)] / 8;
+    const int dj = (j - j_prev + M + 1) % M - 1;
+    psi[static_cast<std::size_t>(i) + 1] = psi[static_cast<std::size_t>(i)] + dj * step;
+    j_prev = j;
+  }
+  const std::size_t n = psi.size();
+  if (q_to) {
+    const double psi_goal = robot::arm_angle(cell.kin, *q_to);
+    psi.push_back(psi[n - 1] + std::remainder(psi_goal - psi[n - 1], 2 * std::numbers::pi));
+  }
+  const int count = static_cast<int>(psi.size());
+  std::vector<VecX> smooth(path.size(), path.front());
+  for (int h = options.smoothing_window; h >= 1; h /= 2) {
+    bool ok = true;
+    Solutions one{};
+    std::array<bool, 8> valid{};
+    for (int i = 1; i <= last + 1 && ok; ++i) {
+      double sum = 0;
+      for (int k = i - h; k <= i + h; ++k) sum += psi[static_cast<std::size_t>(std::clamp(k, 0, count - 1))];
+      const double p = sum / (2 * h + 1);
+      const int nd = nodes[static_cast<std::size_t>(i) - 1];
+      robot::srs_ik_at_arm_angles(cell.kin, X_base[static_cast<std::size_t>(i) - 1], &p, 1, &one, &valid);
+      if (!valid[static_cast<std::size_t>(nd % 8)]) {
+        ok = false;
+        break;
+      }
+      VecX& q = smooth[static_cast<std::size_t>(i)];
+      q.resize(7);
+      for (int k = 0; k < 7; ++k) q(k) = one[static_cast<std::size_t>(nd % 8)][static_cast<std::size_t>(k)];
+      ok = (q - smooth[static_cast<std::size_t>(i) - 1]).cwiseAbs().maxCoeff() <= options.max_joint_jump;
+    }
+    if (!ok) continue;
+    if (q_to) {
+      smooth.back() = *q_to;
+      if ((smooth.back() - smooth[smooth.size() - 2]).cwiseAbs().maxCoeff() > options.max_joint_jump) continue;
+    }
+    path = std::move(smooth);
+    return;
+  }
+}
+
+}  // namespace
+
+IkPathResult ik_path(const RobotCell& cell, CollisionWorld& world, const std::vector<Pose>& X_world_tips,
+                     const VecX& q_from, const VecX* q_to, const IkPathOptions& options, std::vector<VecX>& path,
+                     std::string& why) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  path = {q_from};
+  const int N = static_cast<int>(X_world_tips.size());
+  if (N == 0) return q_to && (*q_to - q_from).cwiseAbs().maxCoeff() == 0 ? IkPathResult::AtGoal : IkPathResult::Elsewhere;
+  const int M = std::max(3, options.arm_angle_samples);
+  const int K = M * 8;  // nodes per pose: arm angle j, global configuration b -> j * 8 + b
+  const double jump = options.max_joint_jump;
+  const Pose X_base_world = cell.cell.X_world_base.inverse();
+  const double psi0 = robot::arm_angle(cell.kin, q_from);
+  std::vector<double> psi_grid(static_cast<std::size_t>(M));
+  for (int j = 0; j < M; ++j) psi_grid[static_cast<std::size_t>(j)] = psi0 + 2 * std::numbers::pi * j / M;
+  std::vector<Pose> X_base(X_world_tips.size());
+  for (std::size_t i = 0; i < X_base.size(); ++i) X_base[i] = X_base_world * X_world_tips[i];
+  // parent[i * K + node]: the node at pose i - 1 (-1: q_from, before pose 0).
+  std::vector<std::int16_t> parent(static_cast<std::size_t>(N) * static_cast<std::size_t>(K), -1);
+  std::vector<std::uint8_t> blocked(parent.size(), 0);
+  std::vector<Solutions> sol_prev(static_cast<std::size_t>(M)), sol_cur(static_cast<std::size_t>(M)), sol_tmp;
+  std::vector<std::array<bool, 8>> val_tmp;
+  std::vector<double> cost_prev(static_cast<std::size_t>(K), kInf), cost_cur(static_cast<std::size_t>(K), kInf);
+  std::vector<std::uint8_t> want(static_cast<std::size_t>(M));
+  std::vector<int> js;
+  std::vector<double> psis;
+  for (int attempt = 0; attempt <= options.collision_retries; ++attempt) {
+    double goal_cost = kInf;
+    int goal_parent = -1;
+    bool dead = false;
+    for (int i = 0; i < N && !dead; ++i) {
+      // Arm angles next to the ones reached at the last pose.
+      std::fill(want.begin(), want.end(), std::uint8_t{0});
+      if (i == 0) {
+        want[0] = want[1] = want[static_cast<std::size_t>(M - 1)] = 1;
+      } else {
+        for (int j = 0; j < M; ++j) {
+          bool any = false;
+          for (int b = 0; b < 8 && !any; ++b) any = cost_prev[static_cast<std::size_t>(j * 8 + b)] < kInf;
+          if (!any) continue;
+          want[static_cast<std::size_t>((j + M - 1) % M)] = want[static_cast<std::size_t>(j)] =
+              want[static_cast<std::size_t>((j + 1) % M)] = 1;
+        }
+      }
+      js.clear();
+      psis.clear();
+      for (int j = 0; j < M; ++j) {
+        if (!want[static_cast<std::size_t>(j)]) continue;
+        js.push_back(j);
+        psis.push_back(psi_grid[static_cast<std::size_t>(j)]);
+      }
+      sol_tmp.resize(js.size());
+      val_tmp.resize(js.size());
+      std::fill(cost_cur.begin(), cost_cur.end(), kInf);
+      bool reached = false;
+      if (robot::srs_ik_at_arm_angles(cell.kin, X_base[static_cast<std::size_t>(i)], psis.data(),
+                                      static_cast<int>(psis.size()), sol_tmp.data(), val_tmp.data())) {
+        for (std::size_t t = 0; t < js.size(); ++t) {
+          const int j = js[t];
+          sol_cur[static_cast<std::size_t>(j)] = sol_tmp[t];
+          for (int b = 0; b < 8; ++b) {
+            const std::size_t node = static_cast<std::size_t>(j * 8 + b);
+            if (!val_tmp[t][static_cast<std::size_t>(b)] ||
+                blocked[static_cast<std::size_t>(i) * static_cast<std::size_t>(K) + node]) {
+              continue;
+            }
+            const std::array<double, 7>& q = sol_tmp[t][static_cast<std::size_t>(b)];
+            double best = kInf, l2 = 0;
+            int from = -1;
+            if (i == 0) {
+              if (joint_gap(q, q_from.data(), jump, l2) < kInf) best = l2;
+            } else {
+              for (int dj = -1; dj <= 1; ++dj) {
+                const int jp = (j + dj + M) % M;
+                for (int bp = 0; bp < 8; ++bp) {
+                  const double c = cost_prev[static_cast<std::size_t>(jp * 8 + bp)];
+                  if (!(c < best)) continue;
+                  if (joint_gap(q, sol_prev[static_cast<std::size_t>(jp)][static_cast<std::size_t>(bp)].data(), jump, l2) ==
+                          kInf ||
+                      !(c + l2 < best)) {
+                    continue;
+                  }
+                  best = c + l2;
+                  from = jp * 8 + bp;
+                }
+              }
+            }
+            if (best < kInf) {
+              cost_cur[node] = best;
+              parent[static_cast<std::size_t>(i) * static_cast<std::size_t>(K) + node] = static_cast<std::int16_t>(from);
+              reached = true;
+            }
+          }
+        }
+      }
+      // The goal configuration at the last pose, from any node of the pose before.
+      if (i == N - 1 && q_to) {
+        std::array<double, 7> g{};
+        for (int k = 0; k < 7; ++k) g[static_cast<std::size_t>(k)] = (*q_to)(k);
+        double l2 = 0;
+        if (N == 1) {
+          if (joint_gap(g, q_from.data(), jump, l2) < kInf) goal_cost = l2;
+        } else {
+          for (int node = 0; node < K; ++node) {
+            const double c = cost_prev[static_cast<std::size_t>(node)];
+            if (!(c < goal_cost)) continue;
+            if (joint_gap(g, sol_prev[static_cast<std::size_t>(node / 8)][static_cast<std::size_t>(node % 8)].data(), jump,
+                          l2) == kInf ||
+                !(c + l2 < goal_cost)) {
+              continue;
+            }
+            goal_cost = c + l2;
+            goal_parent = node;
+          }
+        }
+      }
+      if (!reached && !(goal_cost < kInf)) {
+        std::ostringstream s;
+        s << "no IK solution within " << jump << " rad of the step before at step " << i + 1 << " of " << N;
+        why = s.str();
+        dead = true;
+        break;
+      }
+      std::swap(cost_prev, cost_cur);
+      std::swap(sol_prev, sol_cur);
+    }
+    if (dead) return IkPathResult::None;
+    // The end: q_to when it was reached, else the cheapest node at the last pose.
+    const bool at_goal = goal_cost < kInf;
+    int node = goal_parent;
+    if (!at_goal) {
+      double best = kInf;
+      for (int k = 0; k < K; ++k) {
+        if (cost_prev[static_cast<std::size_t>(k)] < best) {
+          best = cost_prev[static_cast<std::size_t>(k)];
+          node = k;
+        }
+      }
+    }
+    // Back along the parents; the configurations solved again.
+    std::vector<int> nodes(static_cast<std::size_t>(N), -1);
+    int last = at_goal ? N - 2 : N - 1;
+    for (int i = last; i >= 0; --i) {
+      nodes[static_cast<std::size_t>(i)] = node;
+      node = parent[static_cast<std::size_t>(i) * static_cast<std::size_t>(K) + static_cast<std::size_t>(node)];
+    }
+    path.assign(1, q_from);
+    VecX q(7);
+    Solutions one{};
+    std::array<bool, 8> ok{};
+    for (int i = 0; i <= last; ++i) {
+      const int nd = nodes[static_cast<std::size_t>(i)];
+      robot::srs_ik_at_arm_angles(cell.kin, X_base[static_cast<std::size_t>(i)], &psi_grid[static_cast<std::size_t>(nd / 8)],
+                                  1, &one, &ok);
+      for (int k = 0; k < 7; ++k) q(k) = one[static_cast<std::size_t>(nd % 8)][static_cast<std::size_t>(k)];
+      path.push_back(q);
+    }
+    if (at_goal) path.push_back(*q_to);
+    smooth_arm_angle(cell, X_base, nodes, psi_grid, last, at_goal ? q_to : nullptr, options, path);
+    // Collision checks; a colliding configuration is excluded and the search repeated.
+    bool clear = true;
+    for (int i = 1; i <= N; ++i) {
+      std::string what;
+      if (!world.in_collision(path[static_cast<std::size_t>(i)], &what)) continue;
+      why = "collision at step " + std::to_string(i) + " of " + std::to_string(N) + ": " + what;
+      clear = false;
+      if (at_goal && i == N) return IkPathResult::None;
+      blocked[static_cast<std::size_t>(i - 1) * static_cast<std::size_t>(K) +
+              static_cast<std::size_t>(nodes[static_cast<std::size_t>(i - 1)])] = 1;
+      break;
+    }
+    if (clear) return at_goal ? IkPathResult::AtGoal : IkPathResult::Elsewhere;
+  }
+  return IkPathResult::Collision;
 }
 
 bool upright_transfer(const RobotCell& cell, CollisionWorld& world, const VecX& q_from, const VecX& q_to,
@@ -126,39 +342,73 @@ bool upright_transfer(const RobotCell& cell, CollisionWorld& world, const VecX& 
   }
   std::vector<double> yaws = {yaw_short};
   if (std::abs(yaw_short) > 1e-9) yaws.push_back(yaw_short - std::copysign(2 * std::numbers::pi, yaw_short));
+  const StraightMoveOptions& mv = options.move;
+  IkPathOptions po;
+  po.arm_angle_samples = options.arm_angle_samples;
+  po.max_joint_jump = mv.max_joint_jump;
+  po.collision_retries = options.collision_retries;
   std::string first_why;
+  std::vector<VecX> elsewhere;  // the first path found that ends in another configuration
+  std::vector<std::size_t> elsewhere_corners;
+  std::vector<Pose> poses;
   for (int t = 0; t <= options.raise_tries; ++t) {
     const double zt = z + t * options.raise_step;
-    std::vector<VecX> up, across, down;
-    Pose X_top = X_from;
-    X_top.translation().z() = zt;
-    if (!straight_tool_move(cell, world, X_from, X_top.translation(), 0.0, q_from, options.move, up, why)) {
-      why = "up to the transfer height: " + why;
-      if (first_why.empty()) first_why = why;
-      continue;
+    bool collided = false;
+    // Where no way within the jump limit exists at all (the arm passes near a singularity,
+    // where the joints turn fast per millimetre), the poses are taken again twice as dense.
+    for (int refine = 0; refine <= options.refine_tries; ++refine) {
+      const double step = mv.step / (1 << refine), yaw_step = mv.yaw_step / (1 << refine);
+      bool only_none = true;
+      for (const double yaw : yaws) {
+        // The way as tool poses: up, across (turning by yaw), down; the last is X_to itself.
+        poses.clear();
+        const Vec3 p_top(p0.x(), p0.y(), zt), p_over(p1.x(), p1.y(), zt);
+        const int n_up = std::max(1, static_cast<int>(std::ceil((p_top - p0).norm() / step)));
+        const int n_across = std::max({1, static_cast<int>(std::ceil((p_over - p_top).norm() / step)),
+                                       static_cast<int>(std::ceil(std::abs(yaw) / yaw_step))});
+        const int n_down = std::max(1, static_cast<int>(std::ceil((p1 - p_over).norm() / step)));
+        Pose X = X_from;
+        for (int i = 1; i <= n_up; ++i) {
+          X.translation() = p0 + (static_cast<double>(i) / n_up) * (p_top - p0);
+          poses.push_back(X);
+        }
+        for (int i = 1; i <= n_across; ++i) {
+          const double f = static_cast<double>(i) / n_across;
+          X.linear() = Eigen::AngleAxisd(f * yaw, Vec3::UnitZ()).toRotationMatrix() * X_from.linear();
+          X.translation() = p_top + f * (p_over - p_top);
+          poses.push_back(X);
+        }
+        for (int i = 1; i < n_down; ++i) {
+          X.translation() = p_over + (static_cast<double>(i) / n_down) * (p1 - p_over);
+          poses.push_back(X);
+        }
+        poses.push_back(X_to);
+        std::vector<VecX> p;
+        const IkPathResult r = ik_path(cell, world, poses, q_from, &q_to, po, p, why);
+        if (r == IkPathResult::AtGoal) {
+          path = std::move(p);
+          corners = {static_cast<std::size_t>(n_up), static_cast<std::size_t>(n_up + n_across)};
+          return true;
+        }
+        if (r == IkPathResult::Elsewhere) {
+          if (elsewhere.empty() && options.allow_other_end) {
+            elsewhere = std::move(p);
+            elsewhere_corners = {static_cast<std::size_t>(n_up), static_cast<std::size_t>(n_up + n_across)};
+          }
+          why = "the continuous IK path does not end in the pre-place configuration";
+        }
+        collided = collided || r == IkPathResult::Collision;
+        only_none = only_none && r == IkPathResult::None;
+        if (first_why.empty()) first_why = why;
+      }
+      if (!only_none || collided) break;
     }
-    for (const double yaw : yaws) {
-      const Vec3 p_over(p1.x(), p1.y(), zt);
-      if (!straight_tool_move(cell, world, X_top, p_over, yaw, up.back(), options.move, across, why)) {
-        why = "across at the transfer height: " + why;
-        if (first_why.empty()) first_why = why;
-        continue;
-      }
-      Pose X_over = X_top;
-      X_over.linear() = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix() * X_top.linear();
-      X_over.translation() = p_over;
-      if (!straight_tool_move(cell, world, X_over, p1, 0.0, across.back(), options.move, down, why, &q_to, true)) {
-        why = "down to pre-place: " + why;
-        if (first_why.empty()) first_why = why;
-        continue;
-      }
-      path = up;
-      corners = {path.size() - 1};
-      path.insert(path.end(), across.begin() + 1, across.end());
-      corners.push_back(path.size() - 1);
-      path.insert(path.end(), down.begin() + 1, down.end());
+    if (!elsewhere.empty()) {
+      path = std::move(elsewhere);
+      corners = elsewhere_corners;
       return true;
     }
+    if (!collided) break;  // higher does not help a way that has no IK
   }
   why = first_why;
   return false;

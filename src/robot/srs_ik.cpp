@@ -32,17 +32,28 @@ Mat3 skew(const Vec3& u) {
   return K;
 }
 
-// Z-Y-Z Euler angles of M = Rz(a) Ry(b) Rz(c) on the branch sign(b) = g.
-void zyz(const Mat3& M, double g, double& a, double& b, double& c) {
+// Z-Y-Z Euler angles of M = Rz(a) Ry(b) Rz(c) on both branches: index 0 with b >= 0, index 1
+// with b <= 0 (a and c turned by π, b negated).
+struct Zyz {
+  double a[2], b[2], c[2];
+};
+
+double turned(double x) { return x > 0 ? x - std::numbers::pi : x + std::numbers::pi; }
+
+void zyz(const Mat3& M, Zyz& z) {
   const double cb = std::clamp(M(2, 2), -1.0, 1.0);
   const double sb = std::sqrt(std::max(0.0, 1.0 - cb * cb));
-  b = g * std::atan2(sb, cb);
+  const double b = std::atan2(sb, cb);
+  z.b[0] = b;
+  z.b[1] = -b;
   if (sb > 1e-10) {
-    a = std::atan2(g * M(1, 2), g * M(0, 2));
-    c = std::atan2(g * M(2, 1), -g * M(2, 0));
+    z.a[0] = std::atan2(M(1, 2), M(0, 2));
+    z.c[0] = std::atan2(M(2, 1), -M(2, 0));
+    z.a[1] = turned(z.a[0]);
+    z.c[1] = turned(z.c[0]);
   } else {  // b = 0 or π: only a ± c is defined; put it all on c
-    a = 0.0;
-    c = std::atan2(M(1, 0), M(0, 0)) * (cb > 0 ? 1.0 : -1.0);
+    z.a[0] = z.a[1] = 0.0;
+    z.c[0] = z.c[1] = std::atan2(M(1, 0), M(0, 0)) * (cb > 0 ? 1.0 : -1.0);
   }
 }
 
@@ -105,14 +116,13 @@ int solve_at(const SrsKinematics& kin, const Prepared& prep, double psi,
     const ElbowBranch& b = prep.branch[e];
     const Mat3 R03 = b.As * s + b.Bs * c + b.Cs;
     const Mat3 R47 = b.Aw * s + b.Bw * c + b.Cw;
+    Zyz sh{}, wr{};
+    zyz(R03, sh);
+    zyz(R47, wr);
     for (int g2 = 0; g2 < 2; ++g2) {
-      double t1 = 0, t2 = 0, t3 = 0;
-      zyz(R03, g2 == 0 ? 1.0 : -1.0, t1, t2, t3);
       for (int g6 = 0; g6 < 2; ++g6) {
-        double t5 = 0, t6 = 0, t7 = 0;
-        zyz(R47, g6 == 0 ? 1.0 : -1.0, t5, t6, t7);
         const int i = e * 4 + g2 * 2 + g6;
-        const std::array<double, 7> theta = {t1, t2, t3, b.theta4, t5, t6, t7};
+        const std::array<double, 7> theta = {sh.a[g2], sh.b[g2], sh.c[g2], b.theta4, wr.a[g6], wr.b[g6], wr.c[g6]};
         bool ok = true;
         for (int k = 0; k < 7; ++k) {
           out[i][k] = kin.sign[k] * theta[k];
@@ -169,6 +179,14 @@ int srs_ik_at_arm_angle(const SrsKinematics& kin, const Pose& X_base_tip, double
                         std::array<std::array<double, 7>, 8>& out, std::array<bool, 8>& valid,
                         double limit_margin) {
   return solve_at(kin, prepare(kin, X_base_tip), psi, out, valid, limit_margin);
+}
+
+bool srs_ik_at_arm_angles(const SrsKinematics& kin, const Pose& X_base_tip, const double* psi, int n,
+                          std::array<std::array<double, 7>, 8>* out, std::array<bool, 8>* valid,
+                          double limit_margin) {
+  const Prepared prep = prepare(kin, X_base_tip);
+  for (int i = 0; i < n; ++i) solve_at(kin, prep, psi[i], out[i], valid[i], limit_margin);
+  return prep.reachable;
 }
 
 double arm_angle(const SrsKinematics& kin, const VecX& q) {

@@ -9,6 +9,7 @@
 #include "robopack/motion/planner.hpp"
 #include "robopack/motion/replan.hpp"
 
+#include <cctype>
 #include <cstdio>
 #include <map>
 #include <string>
@@ -61,7 +62,7 @@ class GeneratedOrders : public ::testing::TestWithParam<int> {};
 
 TEST_P(GeneratedOrders, HaveValidMotions) {
   int attempted = 0, succeeded = 0, items = 0, packed = 0, rounds = 0, side_attempted = 0, side_succeeded = 0;
-  std::map<std::string, int> reasons;
+  std::map<std::string, int> reasons, methods;
   std::map<std::tuple<double, double, double>, ReachabilityMap> maps;
   const std::uint64_t first = 1 + static_cast<std::uint64_t>(GetParam()) * 25;
   for (std::uint64_t seed = first; seed < first + kOrdersPerShard; ++seed) {
@@ -92,6 +93,12 @@ TEST_P(GeneratedOrders, HaveValidMotions) {
       const bool side = !order.items[static_cast<std::size_t>(m.item)].graspable_from_top;
       (side ? side_attempted : attempted) += 1;
       (side ? side_succeeded : succeeded) += m.status == MotionStatus::Success ? 1 : 0;
+      if (m.status == MotionStatus::Success) ++methods[m.transfer_method];
+      if (m.status == MotionStatus::Success && m.transfer_method != "upright") {
+        std::string w = m.upright_failure;
+        for (char& c : w) c = std::isdigit(static_cast<unsigned char>(c)) ? '#' : c;
+        ++reasons["(upright transfer not taken) " + w.substr(0, 110)];
+      }
       if (m.status == MotionStatus::Success) continue;
       // Failures must say why; an item not graspable from above says so.
       EXPECT_FALSE(m.message.empty());
@@ -108,6 +115,9 @@ TEST_P(GeneratedOrders, HaveValidMotions) {
               static_cast<int>(first), static_cast<int>(first + kOrdersPerShard - 1), items, packed, succeeded, attempted,
               100.0 * succeeded / std::max(1, attempted), side_succeeded, side_attempted,
               static_cast<double>(rounds) / static_cast<double>(kOrdersPerShard));
+  std::printf("  transfers:");
+  for (const auto& [name, count] : methods) std::printf(" %s %d", name.c_str(), count);
+  std::printf("\n");
   for (const auto& [why, count] : reasons) std::printf("  %4d  %s\n", count, why.c_str());
   EXPECT_GT(attempted, static_cast<int>(5 * kOrdersPerShard));
   // Top grasps: at least 90 % valid (measured 94–97 % per shard). Side grasps are out of the

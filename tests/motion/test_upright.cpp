@@ -72,8 +72,10 @@ TEST(Upright, PaperOrderHeldSegmentsStayUprightAndWithinTheCupsCapacity) {
     }
     EXPECT_GT(t, 0.0);
   }
-  // Measured: 6 of 11 upright; the other five hit a joint jump on the Cartesian way (docs/motion.md).
-  EXPECT_GE(upright, 6) << "paper-order transfers that are upright";
+  // Measured: all 11 transfers upright (before the arm-angle search of ik_path(): 6 of 11, the
+  // other five hit a joint jump on the Cartesian way; docs/motion.md). One item's way may lack a
+  // continuous IK where a change of the arrangement puts it elsewhere, hence 10.
+  EXPECT_GE(upright, 10) << "paper-order transfers that are upright";
 }
 
 TEST(Upright, OptionsAreValidated) {

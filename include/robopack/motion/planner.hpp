@@ -56,7 +56,9 @@ struct MotionOptions {
   double sample_dt = 0.02;             ///< Trajectory sampling period [s].
   std::uint64_t seed = 1;              ///< Seed of the planners' samplers.
   // Held-item motions (transfer.hpp, suction.hpp).
-  bool upright_transfer = true;        ///< Transfer first as the upright Cartesian move (up, across, down).
+  bool upright_transfer = true;        ///< Transfer first as the upright Cartesian move (up, across, down):
+                                       ///< every rotation and turn with it first, then with the fallbacks.
+  int upright_attempts = 4;            ///< Failed upright transfers per item (or side face) before the fallbacks.
   double max_tilt = 0.0872664626;      ///< Fallback transfer planner: held item's tilt limit (5°) [rad].
   double tilt_planning_time = 0.2;     ///< Budget of the tilt-constrained RRT-Connect [s].
   double transfer_yaw_step = 0.035;    ///< Upright transfer: largest yaw turn between IK solutions [rad].
@@ -112,6 +114,7 @@ struct ItemMotion {
   double theta_z_pick = 0.0;      ///< Cup rotation at the pick [rad] (θz plus a symmetry turn).
   int theta_tried = 0;            ///< Rotations tried.
   std::string transfer_method;    ///< "upright", "tilt-constrained" or "unconstrained" (the fallbacks).
+  std::string upright_failure;    ///< Why the upright transfer was not taken (empty when it was).
   Pose X_world_tip_pick = Pose::Identity();       ///< Key tool poses.
   Pose X_world_tip_preplace = Pose::Identity();
   Pose X_world_tip_place = Pose::Identity();

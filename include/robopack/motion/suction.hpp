@@ -88,7 +88,9 @@ struct HeldTiming {
 /// suction_load_ratio() of the sampled accelerations divided by s² is at most 1 (or, when the
 /// poses alone overload the cup, at most 1.1 × that static load; the result reports it). The
 /// scaled segment is time_parameterize() with limits v/s and a/s², which is the same profile
-/// s times slower. `stops`: vertices (increasing, inside the path) where the motion comes to
+/// s times slower. The scaled segment is measured again; where the path's joint velocity
+/// turns at a vertex the sampled acceleration falls only as 1/s, so while the measured load is
+/// over the target s grows by 15 % steps (up to max_time_scale). `stops`: vertices (increasing, inside the path) where the motion comes to
 /// rest, each stretch between them timed on its own. Appends to `out` like time_parameterize().
 HeldTiming time_parameterize_held(const robot::Model& model, const Pose& X_world_base, const std::vector<VecX>& path,
                                   const std::vector<std::size_t>& stops, const VecX& v_max, const VecX& a_max,

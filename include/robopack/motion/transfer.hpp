@@ -6,9 +6,11 @@
 /// about the world's vertical axis (by a given yaw), with the analytical IK (robot::srs_ik)
 /// solved every `step` metres / `yaw_step` radians, seeded by the previous step; joint jumps
 /// above `max_joint_jump` are rejected and every configuration is collision-checked (with
-/// whatever the world holds). With a goal configuration, the arm angle ψ is interpolated
-/// towards the goal's (robot::srs_ik_at_arm_angle, the solution nearest the previous step)
-/// so that the move ends in that very configuration.
+/// whatever the world holds).
+///
+/// ik_path(): a continuous joint path through a sequence of tool poses, searched over the
+/// arm angle and the global configurations (dynamic programming), so that it ends in a given
+/// configuration.
 ///
 /// upright_transfer(): from pre-pick up to a transfer height, a horizontal move at that height
 /// to above pre-place with the yaw turned about the cup axis, then down to pre-place: the held
@@ -34,14 +36,43 @@ struct StraightMoveOptions {
 };
 
 /// A straight tool move from `X_from` (at `q_from`) to position `p_to`, the orientation turned
-/// by `yaw` about the world's z axis on the way. `path` starts with q_from. With `steer`, the
-/// arm angle moves towards steer's on the way; with `end_at_steer` too, the move must end in
-/// `steer` (within max_joint_jump of the step before; the last vertex is then steer itself).
-/// Returns false with `why` when IK fails, a joint jumps, a step collides or the move ends in
-/// another configuration than required.
+/// by `yaw` about the world's z axis on the way. `path` starts with q_from. Returns false with
+/// `why` when IK fails, a joint jumps or a step collides.
 bool straight_tool_move(const RobotCell& cell, CollisionWorld& world, const Pose& X_from, const Vec3& p_to, double yaw,
                         const VecX& q_from, const StraightMoveOptions& options, std::vector<VecX>& path,
-                        std::string& why, const VecX* steer = nullptr, bool end_at_steer = false);
+                        std::string& why);
+
+/// Options of ik_path().
+struct IkPathOptions {
+  int arm_angle_samples = 144;  ///< Arm-angle grid per turn (through q_from's); ψ moves at most one grid step per pose.
+  double max_joint_jump = 0.1;  ///< Largest joint change between consecutive poses [rad].
+  int collision_retries = 1;    ///< A colliding configuration is excluded and the search repeated this many times.
+  int smoothing_window = 12;    ///< The grid path's arm angle is averaged over ± this many poses (0: not smoothed).
+};
+
+/// Outcome of ik_path().
+enum class IkPathResult {
+  AtGoal,     ///< A collision-free path ending in q_to.
+  Elsewhere,  ///< A collision-free path ending in another solution at the last pose (or no q_to given).
+  None,       ///< No joint path within the jump limit (or q_to collides).
+  Collision,  ///< Paths exist but collide (after the retries).
+};
+
+/// A joint path through the tool poses `X_world_tips` (in order; the last is the goal pose)
+/// from `q_from`, the analytical IK's at every pose: by dynamic programming over poses × arm
+/// angles ψ (a grid through q_from's, ψ changing by at most one grid step per pose) × the 8
+/// global configurations, consecutive configurations within max_joint_jump of each other,
+/// joint-space length least; the arm angle of the result is then smoothed (a moving average,
+/// solved again on the same configurations, kept only if it stays within the limits), since a
+/// staircase arm angle makes the joint velocity turn at every stair. The configuration may thus change branch or arm angle wherever
+/// that keeps the path continuous (the seeded IK's nearest solution may run into a joint limit
+/// further on). With `q_to`, the path ends in q_to when it can (AtGoal), else in the cheapest
+/// solution at the last pose (Elsewhere). Every configuration of the result is
+/// collision-checked; a colliding one is excluded and the search repeated (collision_retries).
+/// `path` starts with q_from and has one configuration per pose after it.
+IkPathResult ik_path(const RobotCell& cell, CollisionWorld& world, const std::vector<Pose>& X_world_tips,
+                     const VecX& q_from, const VecX* q_to, const IkPathOptions& options, std::vector<VecX>& path,
+                     std::string& why);
 
 /// Options of upright_transfer().
 struct TransferOptions {
@@ -49,14 +80,20 @@ struct TransferOptions {
   double clearance = 0.03;        ///< The held item's lowest point this far above the obstacles under the way [m].
   double raise_step = 0.05;       ///< When a step collides, the transfer height is raised by this [m] ...
   int raise_tries = 2;            ///< ... up to this many times.
+  int arm_angle_samples = 144;    ///< ik_path()'s arm-angle grid.
+  int collision_retries = 1;      ///< ik_path()'s retries.
+  bool allow_other_end = false;   ///< If no way ends in q_to, return one ending in another solution at q_to's pose.
+  int refine_tries = 1;           ///< Where ik_path() finds no way at all, the poses are halved in spacing this many times.
 };
 
 /// The upright transfer from configuration `q_from` to `q_to` (tool poses from forward
 /// kinematics; q_to's tool orientation must be q_from's turned about the vertical), with the
-/// held item `held` (already set in `world`, which checks every step). Tries the shorter turn
-/// of the yaw first, then the longer. `path` starts with q_from and ends with q_to; `corners`
-/// receives the indices of its two corners (top of the way up, top of the way down), where the
-/// motion must come to rest.
+/// held item `held` (already set in `world`, which checks every step): the tool poses of the
+/// way up, across and down, 5 mm / yaw_step apart, solved by ik_path(). Tries the shorter turn
+/// of the yaw first, then the longer. `path` starts with q_from and ends with q_to (with
+/// allow_other_end, possibly another configuration at q_to's tool pose); `corners` receives
+/// the indices of its two corners (top of the way up, top of the way down), where the motion
+/// must come to rest.
 bool upright_transfer(const RobotCell& cell, CollisionWorld& world, const VecX& q_from, const VecX& q_to,
                       const HeldItem& held, const TransferOptions& options, std::vector<VecX>& path,
                       std::vector<std::size_t>& corners, std::string& why);

@@ -50,6 +50,13 @@ int srs_ik_at_arm_angle(const SrsKinematics& kin, const Pose& X_base_tip, double
                         std::array<std::array<double, 7>, 8>& out, std::array<bool, 8>& valid,
                         double limit_margin = 0.0);
 
+/// srs_ik_at_arm_angle() at the `n` arm angles `psi[0..n)` for one pose, the ψ-independent
+/// part computed once: out[i] and valid[i] for psi[i]. Returns false (all invalid) when the
+/// wrist centre is out of reach.
+bool srs_ik_at_arm_angles(const SrsKinematics& kin, const Pose& X_base_tip, const double* psi, int n,
+                          std::array<std::array<double, 7>, 8>* out, std::array<bool, 8>* valid,
+                          double limit_margin = 0.0);
+
 /// The arm angle of configuration q (size 7) [rad], in (-π, π]: 0 when the elbow lies in the
 /// plane the arm has with joint 3 at zero.
 double arm_angle(const SrsKinematics& kin, const VecX& q);
