@@ -90,6 +90,25 @@ void add_pack_command(CLI::App& app, Io& io) {
     };
     std::vector<std::string> cell_args;
     if (!args->cell.empty()) cell_args = {"--cell", args->cell};
+    // The planning options that shape what the robot meets, recorded in the run folder: the
+    // clearance per side the arrangement keeps (robopack only; the shared --clearance option).
+    nlohmann::json run_options = {{"order", args->order},
+                                  {"planner", args->planning.planner},
+                                  {"seed", args->planning.seed},
+                                  {"cell", args->cell.empty() ? io::default_cell_path().string() : args->cell},
+                                  {"replan_rounds", args->replan_rounds}};
+    std::string clearance_text;
+    if (args->planning.planner == "robopack") {
+      PlanningArgs resolved = args->planning;
+      resolved.quiet = true;
+      const double clearance = robopack_options(resolved, io.err).clearance;
+      run_options["clearance_m"] = clearance;
+      std::ostringstream c;
+      c << ", clearance " << 1000.0 * clearance << " mm per side";
+      clearance_text = c.str();
+    } else {
+      run_options["clearance_m"] = nullptr;  // the PSO planners keep none
+    }
 
     // 1. Arrange, and plan the robot's motions: with robopack's planner, in rounds that keep
     // an item away from where its motion failed (motion::plan_with_robot).
@@ -140,10 +159,12 @@ void add_pack_command(CLI::App& app, Io& io) {
     const arrange::Metrics metrics = arrange::evaluate(order, plan);
     io::write_text_file(plan_path, io::plan_to_json(order, plan, &metrics).dump(2) + "\n");
     io::write_text_file(dir / "metrics.json", io::metrics_to_json(order, metrics).dump(2) + "\n");
+    io::write_text_file(dir / "pack.json", run_options.dump(2) + "\n");
     io.out << "order: " << (order.name.empty() ? args->order : order.name) << " ("
            << order.items.size() << " items)\n"
            << "planner: " << plan.summary.planner << ", seed " << plan.summary.seed << ", "
-           << plan.summary.time_s << " s\n\n"
+           << plan.summary.time_s << " s"
+           << clearance_text << "\n\n"
            << io::metrics_table(order, metrics) << "\n";
 
     // 2. The robot's motions, written and checked independently (dense re-validation).
