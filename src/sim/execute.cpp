@@ -859,10 +859,21 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
       else
         when = "moved in the transport (" + num(1000 * ex.settled_position_error) + " mm, " +
                deg(ex.settled_orientation_error) + "° before it)";
+      // What the plan puts under it that is not there (fell from the cup, or was not handled).
+      std::string missing;
+      const Vec3 pk = scene_.items[k].planned_position, hk = 0.5 * scene_.items[k].size;
+      for (int j = 0; j < n_items; ++j) {
+        const Vec3 pj = scene_.items[j].planned_position, hj = 0.5 * scene_.items[j].size;
+        const bool under = std::abs(pj.z() + hj.z() - (pk.z() - hk.z())) < 0.002 &&
+                           std::abs(pj.x() - pk.x()) < hj.x() + hk.x() && std::abs(pj.y() - pk.y()) < hj.y() + hk.y();
+        if (j != k && under && (parked_[j] || result.items[j].dropped))
+          missing += (missing.empty() ? "" : ", ") + item_label(j);
+      }
       ex.explanation = item_label(k) + " ends " + num(1000 * ex.position_error) + " mm and " +
                        deg(ex.orientation_error) + "° from its planned pose after transport" +
                        (ex.tipped ? " (tipped)" : "") + ": " + when +
-                       (ex.released_at_height ? "" : ", released " + num(1000 * ex.release_height_error) + " mm off the intended height");
+                       (ex.released_at_height ? "" : ", released " + num(1000 * ex.release_height_error) + " mm off the intended height") +
+                       (missing.empty() ? "" : "; what the plan puts under it is missing: " + missing);
     }
   }
   std::sort(events_.begin(), events_.end(), [](const ContactEvent& a, const ContactEvent& b) { return a.time < b.time; });
