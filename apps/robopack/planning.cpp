@@ -25,6 +25,10 @@ void add_planning_options(CLI::App& cmd, PlanningArgs& args) {
   cmd.add_option("--clearance", args.clearance,
                  "robopack: gap kept per side between items and to the walls, in m or with a unit suffix "
                  "mm, cm or m (default 1mm; 0 for plain container loading)");
+  cmd.add_option("--tip-acceleration", args.tip_acceleration,
+                 "robopack: horizontal transport acceleration [m/s^2] the packing must bear without items "
+                 "tipping (default 3; 0: no tipping check)")
+      ->check(CLI::Range(0.0, 50.0));
   cmd.add_flag("--quiet,-q", args.quiet, "Do not show progress");
 }
 
@@ -77,6 +81,7 @@ arrange::PlannerOptions robopack_options(const PlanningArgs& args, std::ostream&
   if (args.min_support >= 0) o.min_support = args.min_support;
   o.clearance = args.clearance.empty() ? kDefaultClearance : parse_length(args.clearance, "--clearance");
   if (!(o.clearance < 0.1)) throw Error("--clearance: '" + args.clearance + "' must be below 0.1 m");
+  o.tip_acceleration = args.tip_acceleration >= 0 ? args.tip_acceleration : kDefaultTipAcceleration;
   if (!args.quiet) o.progress = progress_printer(err, "planning (robopack)");
   o.validate();
   return o;
@@ -88,6 +93,7 @@ Plan run_planner(const Order& order, const PlanningArgs& args, std::ostream& err
     if (args.min_support >= 0)
       throw Error("--min-support: applies to --planner robopack only (PSO minimises unsupported area instead)");
     if (!args.clearance.empty()) throw Error("--clearance: applies to --planner robopack only");
+    if (args.tip_acceleration >= 0) throw Error("--tip-acceleration: applies to --planner robopack only");
     arrange::PsoOptions o;
     o.seed = args.seed;
     o.compared = args.planner == "pso-compared";

@@ -23,6 +23,8 @@ struct PlanningArgs {
   int iterations = -1;               ///< PSO iterations; < 0: default.
   double min_support = -1;           ///< robopack: minimum supported base fraction; < 0: default.
   std::string clearance;             ///< robopack: gap per side, e.g. "1mm"; empty: kDefaultClearance.
+  double tip_acceleration = -1;      ///< robopack: transport acceleration for the tipping check
+                                     ///< [m/s^2]; < 0: kDefaultTipAcceleration.
   bool quiet = false;                ///< No progress on stderr.
 };
 
@@ -30,13 +32,17 @@ struct PlanningArgs {
 /// robot lowers items into the gaps (the library's default is 0, plain container loading).
 inline constexpr double kDefaultClearance = 0.001;
 
+/// robopack's tipping check on the command line when --tip-acceleration is not given [m/s^2]:
+/// the physics check's transport (the library's default is 0, no check).
+inline constexpr double kDefaultTipAcceleration = 3.0;
+
 /// Parse a length for `option`: a number in metres or with a unit suffix mm, cm or m (e.g.
 /// "1mm", "0.1cm", "0.001"). Throws robopack::Error naming the option if it is not a finite
 /// number >= 0.
 double parse_length(const std::string& text, const std::string& option);
 
 /// Add --planner, --seed, --time-limit, --particles, --iterations, --min-support, --clearance,
-/// --quiet to `cmd`.
+/// --tip-acceleration, --quiet to `cmd`.
 void add_planning_options(CLI::App& cmd, PlanningArgs& args);
 
 /// robopack's planner options from `args` (progress on `err` unless quiet). Throws

@@ -35,6 +35,8 @@ void PlannerOptions::validate() const {
   if (!(contact_tolerance >= 0.0 && contact_tolerance < 0.1))
     bad("contact_tolerance", contact_tolerance, "must be in [0, 0.1) m");
   if (!(clearance >= 0.0 && clearance < 0.1)) bad("clearance", clearance, "must be in [0, 0.1) m");
+  if (!(tip_acceleration >= 0.0 && tip_acceleration <= 50.0))
+    bad("tip_acceleration", tip_acceleration, "must be in [0, 50] m/s^2");
   if (max_local_moves < 0) bad("max_local_moves", max_local_moves, "must be >= 0");
   if (max_grid_candidates < 1) bad("max_grid_candidates", max_grid_candidates, "must be >= 1");
 }
@@ -47,6 +49,12 @@ constexpr double kMinOverlap = 1e-6;  // Rule engine's min_overlap [m] (rules/en
 constexpr double kPenaltyWeight = 1e3;  // Score weight of a new soft-rule penalty.
 constexpr double kOffsetWeight = 6.0;  // Cost weight of the COG offset (per half floor diagonal).
 constexpr double kFillWeight = 1.0;    // Cost weight of the fill height (per container height).
+constexpr double kGravity = 9.81;      // [m/s^2].
+constexpr double kTipMargin = 1.3;     // Safety factor on a / g for the tipping check.
+constexpr double kHoldGap = 0.003;     // A neighbour this far beyond the clearance still holds [m].
+constexpr double kTipWeight = 0.3;     // Placement-score weight of one side at risk of tipping.
+constexpr double kTipFreeWeight = 2.0; // Added if that side tips even at a / g (no margin).
+constexpr double kTipCostWeight = 0.25;  // Plan-cost weight of the tipping risk (secondary).
 
 using Clock = std::chrono::steady_clock;
 
@@ -88,6 +96,8 @@ struct Problem {
                                            // the floor (nothing may be under it), 2 the rest.
   double half_diag = 1;
   double gap = 0;  // PlannerOptions::clearance [m].
+  double tip_ratio = 0;  // Half support width over COM height below which an item may tip; 0: off.
+  double hold_gap = 0;   // A wall or neighbour at most this far holds an item on that side [m].
 };
 
 Problem make_problem(const Order& order, const PlannerOptions& opt) {
@@ -100,6 +110,8 @@ Problem make_problem(const Order& order, const PlannerOptions& opt) {
   if (!(p.box.array() > 0.0).all()) throw Error("order.container.size: must be > 0 in every axis");
   p.half_diag = 0.5 * std::hypot(p.box.x(), p.box.y());
   p.gap = opt.clearance;
+  p.tip_ratio = kTipMargin * opt.tip_acceleration / kGravity;
+  p.hold_gap = opt.clearance + kHoldGap;
   p.shapes.resize(p.n);
   p.kind.assign(p.n, -1);
   for (int i = 0; i < p.n; ++i) {
@@ -335,6 +347,111 @@ void candidates(const Problem& p, State& st, double w, double d) {
   clip(st.ys, D - d - c);
 }
 
+// --- Tipping under transport -------------------------------------------------------------
+// The container is accelerated horizontally (PlannerOptions::tip_acceleration, along x and y
+// both ways). A free box tips over its support edge on the side the inertial force points to
+// if (distance from its centre of mass to that edge) / (COM height above its base) < a / g.
+// Side s in 0..3: -x, +x, -y, +y.
+
+/// Per side, the ratio (COM to the support edge on that side) / (COM height) of an item at
+/// box `b` whose support extent (bounding box of its contact patches, or its footprint on the
+/// floor) is `sup`.
+std::array<double, 4> tip_ratios(const Aabb& b, const Rect& sup) {
+  const double hc = 0.5 * (b.max.z() - b.min.z());
+  const double cx = 0.5 * (b.min.x() + b.max.x()), cy = 0.5 * (b.min.y() + b.max.y());
+  return {(cx - sup.min.x()) / hc, (sup.max.x() - cx) / hc, (cy - sup.min.y()) / hc, (sup.max.y() - cy) / hc};
+}
+
+/// Whether `j` holds `b` on side s: its face on that side within hold_gap, overlapping the
+/// side by a quarter of its length (at most 2 cm needed), and reaching from below the top
+/// quarter of `b` to at least its COM height.
+bool holds(const Problem& p, const Aabb& b, const Aabb& j, int s) {
+  const int ax = s / 2;  // 0: x, 1: y.
+  const int ot = 1 - ax;
+  const double gap = (s % 2 == 0) ? b.min[ax] - j.max[ax] : j.min[ax] - b.max[ax];
+  if (gap < -1e-9 || gap > p.hold_gap) return false;
+  const double side = b.max[ot] - b.min[ot];
+  if (std::min(b.max[ot], j.max[ot]) - std::max(b.min[ot], j.min[ot]) < std::min(0.02, 0.25 * side)) return false;
+  const double h = b.max.z() - b.min.z();
+  return j.max.z() >= b.min.z() + 0.5 * h - 1e-9 && j.min.z() <= b.min.z() + 0.75 * h;
+}
+
+/// Whether a container wall holds `b`, moved by `shift` in x/y, on side s.
+bool wall_holds(const Problem& p, const Aabb& b, int s, const Vec2& shift = Vec2::Zero()) {
+  const int ax = s / 2;
+  return ((s % 2 == 0) ? b.min[ax] + shift[ax] : p.box[ax] - b.max[ax] - shift[ax]) <= p.hold_gap;
+}
+
+/// Tipping risk of the arrangement in st: for every packed item and side where it could tip
+/// (ratio below p.tip_ratio) and that no wall or neighbour holds which is itself safe on that
+/// side (a chain of leaning items ends at a wall or a stable item), 1 + the ratio's shortfall;
+/// with the packing moved by `shift` (the centring) as far as the walls are concerned.
+double tipping_risk(const Problem& p, State& st, const Vec2& shift) {
+  if (p.tip_ratio <= 0) return 0;
+  const int n = static_cast<int>(st.placed.size());
+  const double tol = 0.999 * p.opt->contact_tolerance;
+  std::vector<std::array<double, 4>> ratio(static_cast<std::size_t>(n));
+  std::vector<std::array<std::uint8_t, 4>> safe(static_cast<std::size_t>(n));
+  bool any = false;
+  for (int a = 0; a < n; ++a) {
+    const Aabb& b = st.box[st.placed[a]];
+    Rect sup = footprint(b);
+    if (b.min.z() > p.opt->contact_tolerance) {
+      Rect ext{Vec2::Constant(std::numeric_limits<double>::infinity()), Vec2::Constant(-std::numeric_limits<double>::infinity())};
+      for (int j : st.placed) {
+        const Aabb& q = st.box[j];
+        if (std::abs(q.max.z() - b.min.z()) > tol || !footprints_overlap(q, b, kMinOverlap)) continue;
+        const Rect r = footprint_intersection(q, b);
+        ext.min = ext.min.cwiseMin(r.min);
+        ext.max = ext.max.cwiseMax(r.max);
+      }
+      if (ext.max.x() > ext.min.x()) sup = ext;
+    }
+    ratio[a] = tip_ratios(b, sup);
+    for (int s = 0; s < 4; ++s) {
+      const bool ok = ratio[a][s] >= p.tip_ratio || wall_holds(p, b, s, shift);
+      safe[a][s] = ok ? 1 : 0;
+      any = any || !ok;
+    }
+  }
+  if (!any) return 0;
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int a = 0; a < n; ++a)
+      for (int s = 0; s < 4; ++s) {
+        if (safe[a][s]) continue;
+        for (int c = 0; c < n && !safe[a][s]; ++c)
+          if (c != a && safe[c][s] && holds(p, st.box[st.placed[a]], st.box[st.placed[c]], s)) {
+            safe[a][s] = 1;
+            changed = true;
+          }
+      }
+  }
+  double risk = 0;
+  for (int a = 0; a < n; ++a)
+    for (int s = 0; s < 4; ++s)
+      if (!safe[a][s]) {
+        risk += 1.0 + (p.tip_ratio - ratio[a][s]) / p.tip_ratio;
+      }
+  return risk;
+}
+
+/// Placement-score part of the tipping risk of item box `b` with support extent `sup`: sides
+/// where it could tip that no wall or placed item holds now (later items may still hold it).
+double tipping_score(const Problem& p, const State& st, const Aabb& b, const Rect& sup) {
+  const std::array<double, 4> r = tip_ratios(b, sup);
+  double score = 0;
+  for (int s = 0; s < 4; ++s) {
+    if (r[s] >= p.tip_ratio || wall_holds(p, b, s)) continue;
+    bool held = false;
+    for (int j : st.placed) held = held || holds(p, b, st.box[j], s);
+    if (held) continue;
+    score += kTipWeight * (1.0 + (p.tip_ratio - r[s]) / p.tip_ratio);
+    if (r[s] * kTipMargin < p.tip_ratio) score += kTipFreeWeight;  // Tips even without the margin.
+  }
+  return score;
+}
+
 struct Best {
   double score = std::numeric_limits<double>::infinity();
   Aabb box;
@@ -435,6 +552,20 @@ void try_position(const Problem& p, State& st, int k, int s, double x, double y,
   }
   score += kPenaltyWeight * pen + 6.0 * (1.0 - support / (w * d));
   if (score >= best.score) return;
+  // Tipping: an item too narrow for the transport acceleration over its support, on a side
+  // that no wall or placed item holds, costs per such side.
+  if (p.tip_ratio > 0 && (std::min(w, d) < p.tip_ratio * h || z > p.opt->contact_tolerance)) {
+    Rect sup{Vec2(x, y), Vec2(x1, y1)};
+    if (z > p.opt->contact_tolerance && !st.patches.empty()) {
+      sup = st.patches[0];
+      for (const Rect& r : st.patches) {
+        sup.min = sup.min.cwiseMin(r.min);
+        sup.max = sup.max.cwiseMax(r.max);
+      }
+    }
+    score += tipping_score(p, st, b, sup);
+    if (score >= best.score) return;
+  }
   if (p.opt->accept && !p.opt->accept(k, b)) {
     furthest = Fail::Rejected;
     return;
@@ -487,6 +618,14 @@ Vec2 centring_shift(const Problem& p, const State& st) {
   for (int a = 0; a < 2; ++a)
     shift[a] = std::clamp(0.5 * p.box[a] - g[a], p.gap - lo[a], std::max(p.gap - lo[a], p.box[a] - p.gap - hi[a]));
   return shift;
+}
+
+/// The x/y shift applied to the finished packing (the centring, with center_cog); `tip` gets
+/// the tipping risk of the packing so moved (walls are where they will be).
+Vec2 final_shift(const Problem& p, State& st, double& tip) {
+  const Vec2 sh = p.opt->center_cog ? centring_shift(p, st) : Vec2::Zero();
+  tip = tipping_risk(p, st, sh);
+  return sh;
 }
 
 /// Decode `keys` into st and return its cost.
@@ -594,15 +733,13 @@ Cost decode(const Problem& p, State& st, const std::vector<double>& keys) {
   else
     c.primary = unpacked + 1e-3 * unpacked_vol / cvol;
   c.penalty = st.penalty;
+  double tip = 0;  // Tipping risk (tipping_risk()), weighted into the secondary cost.
+  const Vec2 sh = final_shift(p, st, tip);
   if (mass > 0) {
     g /= mass;
-    double offset = std::hypot(g.x() - 0.5 * p.box.x(), g.y() - 0.5 * p.box.y());
-    if (p.opt->center_cog) {
-      const Vec2 sh = centring_shift(p, st);
-      offset = std::hypot(g.x() + sh.x() - 0.5 * p.box.x(), g.y() + sh.y() - 0.5 * p.box.y());
-    }
+    const double offset = std::hypot(g.x() + sh.x() - 0.5 * p.box.x(), g.y() + sh.y() - 0.5 * p.box.y());
     c.secondary = g.z() / p.box.z() + kOffsetWeight * offset / p.half_diag + kFillWeight * fill / p.box.z() +
-                  20.0 * st.unsupported_area / (p.box.x() * p.box.y());
+                  20.0 * st.unsupported_area / (p.box.x() * p.box.y()) + kTipCostWeight * tip;
   }
   return c;
 }
@@ -727,6 +864,8 @@ Plan plan_robopack(const Order& order, const PlannerOptions& options) {
   std::int64_t generation = 0;
   int stall = 0;
   std::vector<int> rank(P);
+  // The tipping risk is not part of "perfect": on the paper order it rarely reaches 0 and
+  // running every generation for it costs 30x the time for no measured gain in physics.
   auto perfect = [&] { return best_cost.primary < 1e-12 && best_cost.penalty < 1e-12; };
   while (static_cast<int>(pop.size()) == P && generation < options.max_generations && !out_of_time()) {
     if (perfect() && stall >= options.stall_generations) break;
@@ -807,7 +946,8 @@ Plan plan_robopack(const Order& order, const PlannerOptions& options) {
 
   // The best arrangement, centred, with its reasons and packing order.
   decode(p, st, best_keys);
-  Vec2 shift = options.center_cog ? centring_shift(p, st) : Vec2::Zero();
+  double final_tip = 0;
+  Vec2 shift = final_shift(p, st, final_tip);
   if (options.accept && shift != Vec2::Zero()) {
     const Vec3 s3(shift.x(), shift.y(), 0.0);
     for (int j : st.placed)

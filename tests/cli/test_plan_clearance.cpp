@@ -1,4 +1,5 @@
-// CLI tests of `robopack plan --clearance`: the default gap, units, and the option's errors.
+// CLI tests of `robopack plan --clearance` (the default gap, units, the option's errors) and
+// of --tip-acceleration's errors.
 #include "cli_runner.hpp"
 
 #include "robopack/io/order_json.hpp"
@@ -78,6 +79,8 @@ TEST(CliPlanClearance, ErrorsNameTheOption) {
       {{"--clearance", "-1mm"}, "--clearance: '-1mm' must be >= 0"},
       {{"--clearance", "20cm"}, "--clearance: '20cm' must be below 0.1 m"},
       {{"--clearance", "1mm", "--planner", "pso"}, "--clearance: applies to --planner robopack only"},
+      {{"--tip-acceleration", "-1"}, "--tip-acceleration"},
+      {{"--tip-acceleration", "3", "--planner", "pso"}, "--tip-acceleration: applies to --planner robopack only"},
   };
   for (const Case& c : cases) {
     std::vector<std::string> args{"plan", order, "-o", plan, "--quiet"};

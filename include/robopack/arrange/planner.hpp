@@ -66,6 +66,13 @@ struct PlannerOptions {
   /// still rests on what is under its real base, and its support is the real overlap of the
   /// footprints. 0 (the default): plain container loading.
   double clearance = 0.0;
+  /// Horizontal acceleration of the packed box in transport [m/s^2], [0, 50]: items that
+  /// could tip over their support edge at 1.3 times this (half support width over centre-of-
+  /// mass height below 1.3 a / g) on a side no wall or stable neighbour holds within
+  /// clearance + 3 mm are avoided (placement score and plan cost, see docs/planner.md).
+  /// 0 (the library default, plain container loading): no tipping check. The CLI's default
+  /// is 3 m/s^2, the physics check's transport (robopack plan --tip-acceleration).
+  double tip_acceleration = 0.0;
   PlannerGoal goal = PlannerGoal::PackAll;  ///< What to optimise first.
   bool center_cog = true;         ///< Shift the finished packing in x/y towards the floor centre.
   int max_grid_candidates = 1;    ///< Above this many corner points (all x by all y
