@@ -37,6 +37,14 @@ motion::SuctionModel SuctionOptions::capacity() const {
 
 double SuctionOptions::holding_force() const { return capacity().holding_force(); }
 
+double cuboid_orientation_error(const Eigen::Quaterniond& q) {
+  const auto angle = [](double w, double x, double y, double z) {
+    return 2.0 * std::atan2(std::sqrt(x * x + y * y + z * z), std::abs(w));
+  };
+  // q·Rz(π) = (w, x, y, z)·(0, 0, 0, 1) = (−z, y, −x, w).
+  return std::min(angle(q.w(), q.x(), q.y(), q.z()), angle(-q.z(), q.y(), -q.x(), q.w()));
+}
+
 namespace {
 
 std::string num(double v, int decimals = 1) {
@@ -210,7 +218,7 @@ class Executor {
     const Vec3 box(d_->xpos[3 * box_.body], d_->xpos[3 * box_.body + 1], d_->xpos[3 * box_.body + 2]);
     const mjtNum* q = d_->qpos + s.qpos + 3;
     return {(c - box - scene_.items[slot].planned_position).norm(),
-            2.0 * std::atan2(std::sqrt(q[1] * q[1] + q[2] * q[2] + q[3] * q[3]), std::abs(q[0]))};
+            cuboid_orientation_error(Eigen::Quaterniond(q[0], q[1], q[2], q[3]))};
   }
   /// Check the cup seal on item `slot`; empty if it seals, else why not.
   std::string seal(int slot) const;

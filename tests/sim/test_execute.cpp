@@ -562,5 +562,26 @@ TEST(ExecuteIo, ReadsTrajectoriesAndCells) {
   EXPECT_THROW(parse_execution_cell(R"({"format": "robopack.cell/1", "robot": {}})", "/"), Error);
 }
 
+// A uniform box turned 180° about its vertical axis fills the same space, so it counts as
+// placed as planned; every other rotation keeps its angle.
+TEST(CuboidOrientationError, OnlyTheHalfTurnAboutTheVerticalIsASymmetry) {
+  using Eigen::AngleAxisd;
+  using Eigen::Quaterniond;
+  using Eigen::Vector3d;
+  const double pi = std::numbers::pi;
+  const auto err = [](const AngleAxisd& r) { return cuboid_orientation_error(Quaterniond(r)); };
+  EXPECT_NEAR(cuboid_orientation_error(Quaterniond::Identity()), 0.0, 1e-12);
+  EXPECT_NEAR(err(AngleAxisd(pi, Vector3d::UnitZ())), 0.0, 1e-9);
+  EXPECT_NEAR(err(AngleAxisd(-pi, Vector3d::UnitZ())), 0.0, 1e-9);
+  EXPECT_NEAR(err(AngleAxisd(pi + 0.02, Vector3d::UnitZ())), 0.02, 1e-9);
+  EXPECT_NEAR(err(AngleAxisd(0.03, Vector3d::UnitZ())), 0.03, 1e-9);
+  EXPECT_NEAR(err(AngleAxisd(pi / 2, Vector3d::UnitZ())), pi / 2, 1e-9);
+  EXPECT_NEAR(err(AngleAxisd(pi, Vector3d::UnitX())), pi, 1e-9);   // upside down
+  EXPECT_NEAR(err(AngleAxisd(0.05, Vector3d::UnitY())), 0.05, 1e-9);  // a tilt stays a tilt
+  // Half turn about z, then a small tilt: only the tilt is left.
+  const Quaterniond q = Quaterniond(AngleAxisd(pi, Vector3d::UnitZ())) * Quaterniond(AngleAxisd(0.04, Vector3d::UnitX()));
+  EXPECT_NEAR(cuboid_orientation_error(q), 0.04, 1e-9);
+}
+
 }  // namespace
 }  // namespace robopack::sim

@@ -224,6 +224,12 @@ struct ExecutionResult {
   std::int64_t steps = 0;              ///< Simulation steps.
 };
 
+/// Angle of an item body's rotation `q` from its planned orientation [rad], in [0, π], up to
+/// the cuboid's symmetry about its vertical axis: a uniform box turned 180° about z fills
+/// the same space (the motion planner uses that symmetry for the cup rotation, so an item
+/// may be placed turned by it). The smaller of the angles of q and of q·Rz(π).
+double cuboid_orientation_error(const Eigen::Quaterniond& q);
+
 /// Progress: `stage` "item" (done of total items) or "transport" or "render".
 using ExecuteProgressFn = std::function<void(std::string_view stage, int done, int total)>;
 
