@@ -31,19 +31,7 @@ std::vector<Vec3> parse_box_list(const std::string& text) {
     ++k;
     const std::string where = "--boxes: box " + std::to_string(k) + " '" + entry + "': ";
     std::string body = entry;
-    double unit = 1.0;
-    auto ends_with = [&](const std::string& suf) {
-      return body.size() > suf.size() && body.compare(body.size() - suf.size(), suf.size(), suf) == 0;
-    };
-    if (ends_with("mm")) {
-      unit = 1e-3;
-      body.resize(body.size() - 2);
-    } else if (ends_with("cm")) {
-      unit = 1e-2;
-      body.resize(body.size() - 2);
-    } else if (ends_with("m")) {
-      body.resize(body.size() - 1);
-    }
+    const double unit = strip_length_unit(body);
     Vec3 s;
     std::stringstream es(body);
     std::string part;

@@ -32,21 +32,25 @@ void add_planning_options(CLI::App& cmd, PlanningArgs& args) {
   cmd.add_flag("--quiet,-q", args.quiet, "Do not show progress");
 }
 
-double parse_length(const std::string& text, const std::string& option) {
-  std::string body = text;
-  double unit = 1.0;
-  auto ends_with = [&](const std::string& suf) {
+double strip_length_unit(std::string& body) {
+  const auto ends_with = [&](const std::string& suf) {
     return body.size() > suf.size() && body.compare(body.size() - suf.size(), suf.size(), suf) == 0;
   };
   if (ends_with("mm")) {
-    unit = 1e-3;
     body.resize(body.size() - 2);
-  } else if (ends_with("cm")) {
-    unit = 1e-2;
-    body.resize(body.size() - 2);
-  } else if (ends_with("m")) {
-    body.resize(body.size() - 1);
+    return 1e-3;
   }
+  if (ends_with("cm")) {
+    body.resize(body.size() - 2);
+    return 1e-2;
+  }
+  if (ends_with("m")) body.resize(body.size() - 1);
+  return 1.0;
+}
+
+double parse_length(const std::string& text, const std::string& option) {
+  std::string body = text;
+  const double unit = strip_length_unit(body);
   std::size_t used = 0;
   double v = 0;
   try {

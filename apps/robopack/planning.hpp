@@ -36,6 +36,10 @@ inline constexpr double kDefaultClearance = 0.001;
 /// the physics check's transport (the library's default is 0, no check).
 inline constexpr double kDefaultTipAcceleration = 3.0;
 
+/// Remove a trailing unit suffix "mm", "cm" or "m" from `body`; returns its factor to metres
+/// (1 without a suffix).
+double strip_length_unit(std::string& body);
+
 /// Parse a length for `option`: a number in metres or with a unit suffix mm, cm or m (e.g.
 /// "1mm", "0.1cm", "0.001"). Throws robopack::Error naming the option if it is not a finite
 /// number >= 0.

@@ -20,12 +20,7 @@ const fs::path kSource = ROBOPACK_SOURCE_DIR;
 using Result = robopack::test::CliResult;
 Result run(const std::vector<std::string>& args) { return robopack::test::run_cli(args); }
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::path(ROBOPACK_BINARY_DIR) / "test-tmp" / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using robopack::test::temp_dir;
 
 /// The smallest horizontal gap of the plan: to the walls, and between items side by side
 /// (height ranges overlapping).

@@ -6,6 +6,11 @@
 #include "robopack/core/plan.hpp"
 #include "robopack/io/cell_json.hpp"
 #include "robopack/motion/cell.hpp"
+#include "robopack/robot/srs_ik.hpp"
+
+#include <Eigen/Geometry>
+
+#include <numbers>
 
 #include <string>
 #include <vector>
@@ -48,6 +53,21 @@ inline void build(const std::vector<Placed>& items, Order& order, Plan& plan) {
     plan.placements.push_back(p);
     plan.sequence.push_back(static_cast<int>(i));
   }
+}
+
+/// A top-down tool pose (cup axis down) at `p` [m] in the world, turned by `yaw` [rad] about z.
+inline Pose top_down(const Vec3& p, double yaw) {
+  Pose X = Pose::Identity();
+  X.linear() = (Eigen::AngleAxisd(yaw, Vec3::UnitZ()) * Eigen::AngleAxisd(std::numbers::pi, Vec3::UnitX())).toRotationMatrix();
+  X.translation() = p;
+  return X;
+}
+
+/// The default cell's analytical IK at world tool pose `X` (from its home); a failure fails the test.
+inline VecX ik(const Pose& X) {
+  VecX q(7);
+  EXPECT_TRUE(robot::srs_ik(default_cell().kin, default_cell().cell.X_world_base.inverse() * X, default_cell().cell.home, q));
+  return q;
 }
 
 /// A deterministic arrangement budget: no wall clock, `generations` BRKGA generations.

@@ -19,6 +19,8 @@ namespace robopack::motion {
 namespace {
 
 using testing::default_cell;
+using testing::ik;
+using testing::top_down;
 constexpr double kDeg = std::numbers::pi / 180;
 
 SuctionModel cup24(double safety = 1.0) {
@@ -61,20 +63,6 @@ TEST(Suction, ValidateNamesTheField) {
   s = SuctionModel{};
   s.vacuum = 0;
   EXPECT_THROW(s.validate(), Error);
-}
-
-// A top-down tool pose (cup axis down) at p with yaw.
-Pose top_down(const Vec3& p, double yaw) {
-  Pose X = Pose::Identity();
-  X.linear() = (Eigen::AngleAxisd(yaw, Vec3::UnitZ()) * Eigen::AngleAxisd(std::numbers::pi, Vec3::UnitX())).toRotationMatrix();
-  X.translation() = p;
-  return X;
-}
-
-VecX ik(const Pose& X) {
-  VecX q(7);
-  EXPECT_TRUE(robot::srs_ik(default_cell().kin, default_cell().cell.X_world_base.inverse() * X, default_cell().cell.home, q));
-  return q;
 }
 
 // An item hanging under the cup (top grasp): its centre `lever` below the lip, its up axis the

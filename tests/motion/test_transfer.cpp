@@ -17,19 +17,8 @@ namespace robopack::motion {
 namespace {
 
 using testing::default_cell;
-
-Pose top_down(const Vec3& p, double yaw) {
-  Pose X = Pose::Identity();
-  X.linear() = (Eigen::AngleAxisd(yaw, Vec3::UnitZ()) * Eigen::AngleAxisd(std::numbers::pi, Vec3::UnitX())).toRotationMatrix();
-  X.translation() = p;
-  return X;
-}
-
-VecX ik(const Pose& X) {
-  VecX q(7);
-  EXPECT_TRUE(robot::srs_ik(default_cell().kin, default_cell().cell.X_world_base.inverse() * X, default_cell().cell.home, q));
-  return q;
-}
+using testing::ik;
+using testing::top_down;
 
 // The straight way up from A by `rise`, a pose every 5 mm, turning by `yaw`.
 std::vector<Pose> way_up(const Pose& A, double rise, double yaw, int n) {
