@@ -620,14 +620,6 @@ Vec2 centring_shift(const Problem& p, const State& st) {
   return shift;
 }
 
-/// The x/y shift applied to the finished packing (the centring, with center_cog); `tip` gets
-/// the tipping risk of the packing so moved (walls are where they will be).
-Vec2 final_shift(const Problem& p, State& st, double& tip) {
-  const Vec2 sh = p.opt->center_cog ? centring_shift(p, st) : Vec2::Zero();
-  tip = tipping_risk(p, st, sh);
-  return sh;
-}
-
 /// Decode `keys` into st and return its cost.
 Cost decode(const Problem& p, State& st, const std::vector<double>& keys) {
   const int n = p.n;
@@ -733,8 +725,10 @@ Cost decode(const Problem& p, State& st, const std::vector<double>& keys) {
   else
     c.primary = unpacked + 1e-3 * unpacked_vol / cvol;
   c.penalty = st.penalty;
-  double tip = 0;  // Tipping risk (tipping_risk()), weighted into the secondary cost.
-  const Vec2 sh = final_shift(p, st, tip);
+  // The shift the finished packing gets (the centring), and the tipping risk of the packing
+  // so moved (walls are where they will be), weighted into the secondary cost.
+  const Vec2 sh = p.opt->center_cog ? centring_shift(p, st) : Vec2::Zero();
+  const double tip = tipping_risk(p, st, sh);
   if (mass > 0) {
     g /= mass;
     const double offset = std::hypot(g.x() + sh.x() - 0.5 * p.box.x(), g.y() + sh.y() - 0.5 * p.box.y());
@@ -946,8 +940,7 @@ Plan plan_robopack(const Order& order, const PlannerOptions& options) {
 
   // The best arrangement, centred, with its reasons and packing order.
   decode(p, st, best_keys);
-  double final_tip = 0;
-  Vec2 shift = final_shift(p, st, final_tip);
+  Vec2 shift = options.center_cog ? centring_shift(p, st) : Vec2::Zero();
   if (options.accept && shift != Vec2::Zero()) {
     const Vec3 s3(shift.x(), shift.y(), 0.0);
     for (int j : st.placed)
