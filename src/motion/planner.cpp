@@ -566,13 +566,19 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
             fail(MotionStatus::CollisionInDescent, tag + ": lift at the pick: " + why);
             continue;
           }
-          // Side grasp: the retreat backs the released cup off the face, without the item.
+          // The retreat after the release, without the item: a top grasp's is its descent
+          // reversed; a side grasp's backs the cup off the face.
+          const auto plan_retreat = [&](const std::vector<VecX>& down, std::vector<VecX>& back) {
+            world.set_held_item(std::nullopt);
+            if (from_top) {
+              back.assign(down.rbegin(), down.rend());
+              return true;
+            }
+            return cartesian_line(cell, world, X_place, X_place.translation() + options.side_standoff * n_place,
+                                  down.back(), options, back, why);
+          };
           std::vector<VecX> retreat;
-          world.set_held_item(std::nullopt);
-          if (from_top) {
-            retreat.assign(descent.rbegin(), descent.rend());
-          } else if (!cartesian_line(cell, world, X_place, X_place.translation() + options.side_standoff * n_place,
-                                     descent.back(), options, retreat, why)) {
+          if (!plan_retreat(descent, retreat)) {
             fail(MotionStatus::CollisionInDescent, tag + ": retreat from the face: " + why);
             continue;
           }
@@ -600,12 +606,7 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
                                        other_descent, why);
               if (!upright) why = "the way ends in another pre-place configuration, whose descent fails: " + why;
               world.set_held_item(std::nullopt);
-              if (upright && from_top) {
-                other_retreat.assign(other_descent.rbegin(), other_descent.rend());
-              } else if (upright) {
-                upright = cartesian_line(cell, world, X_place, X_place.translation() + options.side_standoff * n_place,
-                                         other_descent.back(), options, other_retreat, why);
-              }
+              if (upright) upright = plan_retreat(other_descent, other_retreat);
               world.set_held_item(held, true);
               if (upright) {
                 q_preplace = transfer.back();
