@@ -3,6 +3,8 @@
 
 #include "commands.hpp"
 
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -30,6 +32,23 @@ inline std::filesystem::path temp_dir(const std::string& name) {
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;
+}
+
+/// Options appended to a command line, and the text its error message must contain.
+struct BadOptions {
+  std::vector<std::string> args;
+  std::string expect;
+};
+
+/// For each case, `robopack <base...> <case.args...>` must fail with case.expect on stderr.
+inline void expect_option_errors(const std::vector<std::string>& base, const std::vector<BadOptions>& cases) {
+  for (const BadOptions& c : cases) {
+    std::vector<std::string> args = base;
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    const CliResult r = run_cli(args);
+    EXPECT_NE(r.code, 0) << c.expect;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.expect << "\n" << r.err;
+  }
 }
 
 }  // namespace robopack::test

@@ -158,11 +158,7 @@ TEST(Cli, PlanMinSupportBoxListAndMultiBox) {
 TEST(Cli, PlanOptionValuesAreValidated) {
   const std::string order = (kSource / "examples/paper/order.json").string();
   const std::string plan = (temp_dir("plan-bad-options") / "plan.json").string();
-  struct Case {
-    std::vector<std::string> args;
-    std::string expect;
-  };
-  const std::vector<Case> cases{
+  const std::vector<robopack::test::BadOptions> cases{
       {{"--min-support", "1.5"}, "--min-support"},
       {{"--min-support", "0.5", "--planner", "pso"}, "--min-support: applies to --planner robopack only"},
       {{"--boxes", "320x270"}, "--boxes: box 1 '320x270': expected W x D x H"},
@@ -172,11 +168,5 @@ TEST(Cli, PlanOptionValuesAreValidated) {
       {{"--max-boxes", "2", "--boxes", "1x1x1"}, "excludes"},
       {{"--max-boxes", "2", "--planner", "pso"}, "--max-boxes: works with --planner robopack only"},
   };
-  for (const Case& c : cases) {
-    std::vector<std::string> args{"plan", order, "-o", plan, "--quiet"};
-    args.insert(args.end(), c.args.begin(), c.args.end());
-    const Result r = run(args);
-    EXPECT_NE(r.code, 0) << c.expect;
-    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.expect << "\n" << r.err;
-  }
+  robopack::test::expect_option_errors({"plan", order, "-o", plan, "--quiet"}, cases);
 }

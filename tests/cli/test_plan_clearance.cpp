@@ -65,11 +65,7 @@ TEST(CliPlanClearance, ErrorsNameTheOption) {
   const fs::path tmp = temp_dir("plan-clearance-errors");
   const std::string order = (kSource / "examples/paper/order.json").string();
   const std::string plan = (tmp / "plan.json").string();
-  struct Case {
-    std::vector<std::string> args;
-    std::string expect;
-  };
-  const std::vector<Case> cases{
+  const std::vector<robopack::test::BadOptions> cases{
       {{"--clearance", "abc"}, "--clearance: 'abc' is not a length"},
       {{"--clearance", "-1mm"}, "--clearance: '-1mm' must be >= 0"},
       {{"--clearance", "20cm"}, "--clearance: '20cm' must be below 0.1 m"},
@@ -77,11 +73,5 @@ TEST(CliPlanClearance, ErrorsNameTheOption) {
       {{"--tip-acceleration", "-1"}, "--tip-acceleration"},
       {{"--tip-acceleration", "3", "--planner", "pso"}, "--tip-acceleration: applies to --planner robopack only"},
   };
-  for (const Case& c : cases) {
-    std::vector<std::string> args{"plan", order, "-o", plan, "--quiet"};
-    args.insert(args.end(), c.args.begin(), c.args.end());
-    const Result r = run(args);
-    EXPECT_NE(r.code, 0) << c.expect;
-    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.expect << "\n" << r.err;
-  }
+  robopack::test::expect_option_errors({"plan", order, "-o", plan, "--quiet"}, cases);
 }
