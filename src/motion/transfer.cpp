@@ -70,6 +70,17 @@ double joint_gap(const std::array<double, 7>& a, const double* b, double limit, 
   return worst;
 }
 
+// The configuration of global configuration `b` (0..7) at arm angle `psi` for the base-frame
+// tool pose `X_base_tip`, in q; false if that solution is not valid there.
+bool ik_config(const RobotCell& cell, const Pose& X_base_tip, double psi, int b, VecX& q) {
+  Solutions one{};
+  std::array<bool, 8> valid{};
+  robot::srs_ik_at_arm_angles(cell.kin, X_base_tip, &psi, 1, &one, &valid);
+  q.resize(7);
+  for (int k = 0; k < 7; ++k) q(k) = one[static_cast<std::size_t>(b)][static_cast<std::size_t>(k)];
+  return valid[static_cast<std::size_t>(b)];
+}
+
 // The grid path's arm angle is a staircase (one grid step at some poses, none at others): the
 // joint velocity direction changes at each stair, and a segment timed along its joint-space
 // arc length makes the tool's speed jump there. A moving average of the (unwrapped) arm angle
@@ -99,21 +110,16 @@ void smooth_arm_angle(const RobotCell& cell, const std::vector<Pose>& X_base, co
   std::vector<VecX> smooth(path.size(), path.front());
   for (int h = options.smoothing_window; h >= 1; h /= 2) {
     bool ok = true;
-    Solutions one{};
-    std::array<bool, 8> valid{};
     for (int i = 1; i <= last + 1 && ok; ++i) {
       double sum = 0;
       for (int k = i - h; k <= i + h; ++k) sum += psi[static_cast<std::size_t>(std::clamp(k, 0, count - 1))];
       const double p = sum / (2 * h + 1);
       const int nd = nodes[static_cast<std::size_t>(i) - 1];
-      robot::srs_ik_at_arm_angles(cell.kin, X_base[static_cast<std::size_t>(i) - 1], &p, 1, &one, &valid);
-      if (!valid[static_cast<std::size_t>(nd % 8)]) {
+      VecX& q = smooth[static_cast<std::size_t>(i)];
+      if (!ik_config(cell, X_base[static_cast<std::size_t>(i) - 1], p, nd % 8, q)) {
         ok = false;
         break;
       }
-      VecX& q = smooth[static_cast<std::size_t>(i)];
-      q.resize(7);
-      for (int k = 0; k < 7; ++k) q(k) = one[static_cast<std::size_t>(nd % 8)][static_cast<std::size_t>(k)];
       ok = (q - smooth[static_cast<std::size_t>(i) - 1]).cwiseAbs().maxCoeff() <= options.max_joint_jump;
     }
     if (!ok) continue;
@@ -275,13 +281,9 @@ IkPathResult ik_path(const RobotCell& cell, CollisionWorld& world, const std::ve
     }
     path.assign(1, q_from);
     VecX q(7);
-    Solutions one{};
-    std::array<bool, 8> ok{};
     for (int i = 0; i <= last; ++i) {
       const int nd = nodes[static_cast<std::size_t>(i)];
-      robot::srs_ik_at_arm_angles(cell.kin, X_base[static_cast<std::size_t>(i)], &psi_grid[static_cast<std::size_t>(nd / 8)],
-                                  1, &one, &ok);
-      for (int k = 0; k < 7; ++k) q(k) = one[static_cast<std::size_t>(nd % 8)][static_cast<std::size_t>(k)];
+      ik_config(cell, X_base[static_cast<std::size_t>(i)], psi_grid[static_cast<std::size_t>(nd / 8)], nd % 8, q);
       path.push_back(q);
     }
     if (at_goal) path.push_back(*q_to);
