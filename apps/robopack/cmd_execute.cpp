@@ -25,7 +25,21 @@ namespace {
 
 nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
-nlohmann::json result_to_json(const sim::ExecutionResult& r, const std::vector<std::string>& pictures) {
+nlohmann::json noise_to_json(const sim::ExecuteOptions& o) {
+  return {{"enabled", o.noise.enabled},
+          {"seed", o.noise.seed},
+          {"pick_position_m", o.noise.pick_position},
+          {"pick_yaw_rad", o.noise.pick_yaw},
+          {"size_m", o.noise.size},
+          {"joint_offset_rad", o.noise.joint_offset},
+          {"gain_scale", o.noise.gain_scale},
+          {"perception", o.perception.enabled},
+          {"perception_position_m", o.perception.position},
+          {"perception_yaw_rad", o.perception.yaw}};
+}
+
+nlohmann::json result_to_json(const sim::ExecutionResult& r, const sim::ExecuteOptions& o,
+                              const std::vector<std::string>& pictures) {
   nlohmann::json items = nlohmann::json::array();
   for (const sim::ItemExecution& e : r.items) {
     items.push_back({{"id", e.id},
@@ -41,6 +55,13 @@ nlohmann::json result_to_json(const sim::ExecutionResult& r, const std::vector<s
                      {"peak_acceleration_m_s2", e.peak_acceleration},
                      {"unintended_contacts", e.unintended_contacts},
                      {"peak_contact_force_n", e.peak_contact_force},
+                     {"pick_offset_m", e.pick_offset},
+                     {"pick_yaw_offset_rad", e.pick_yaw_offset},
+                     {"pick_corrected", e.pick_corrected},
+                     {"measurement_error_m", e.measurement_error},
+                     {"correction_residual_m", e.correction_residual},
+                     {"grasp_offset_m", e.grasp_offset},
+                     {"grasp_yaw_offset_rad", e.grasp_yaw_offset},
                      {"placed_position_error_m", e.placed_position_error},
                      {"placed_orientation_error_rad", e.placed_orientation_error},
                      {"settled_position_error_m", e.settled_position_error},
@@ -66,6 +87,9 @@ nlohmann::json result_to_json(const sim::ExecutionResult& r, const std::vector<s
           {"max_pose_error_m", finite_or_null(r.max_pose_error)},
           {"max_orientation_error_rad", r.max_orientation_error},
           {"max_tracking_error_rad", r.max_tracking_error},
+          {"corrected_picks", r.corrected_picks},
+          {"max_correction_residual_m", r.max_correction_residual},
+          {"max_grasp_offset_m", r.max_grasp_offset},
           {"success", r.success},
           {"simulation_ok", r.simulation_ok},
           {"message", r.message},
@@ -76,6 +100,7 @@ nlohmann::json result_to_json(const sim::ExecutionResult& r, const std::vector<s
           {"real_time_factor", r.real_time_factor},
           {"cup_diameter_m", r.cup_diameter},
           {"holding_force_n", r.holding_force},
+          {"noise", noise_to_json(o)},
           {"steps", r.steps},
           {"pictures", pictures},
           {"contacts", contacts},
@@ -91,7 +116,7 @@ void add_execute_command(CLI::App& app, Io& io) {
     std::string order, plan, trajectory, cell = sim::default_execution_cell_path().string(), animation;
     double animation_period = 1.0;
     int animation_delay_ms = 100;
-    bool noise = false;
+    bool noise = false, no_perception = false;
     PhysicsArgs shared;
     int monte_carlo = 0;
     double frame_period = 0.0;
@@ -129,7 +154,18 @@ void add_execute_command(CLI::App& app, Io& io) {
   cmd->add_option("--noise-size", args->options.noise.size, "Sigma of each item size [m]")->capture_default_str();
   cmd->add_option("--noise-joint", args->options.noise.joint_offset, "Sigma of the servo joint offsets [rad]")
       ->capture_default_str();
+  cmd->add_option("--noise-gain", args->options.noise.gain_scale, "Relative spread of each joint's servo gains")
+      ->capture_default_str();
   cmd->add_option("--seed", args->options.noise.seed, "Seed of the noise")->capture_default_str();
+  cmd->add_flag("--no-perception", args->no_perception,
+                "With --noise: the robot does not measure the item at the pick station and picks at the nominal "
+                "pose (the raw effect of the pick noise); by default it grasps at the measured pose");
+  cmd->add_option("--perception-position", args->options.perception.position,
+                  "Sigma of the camera's position measurement at the pick station [m]")
+      ->capture_default_str();
+  cmd->add_option("--perception-yaw", args->options.perception.yaw,
+                  "Sigma of the camera's yaw measurement at the pick station [rad]")
+      ->capture_default_str();
   cmd->add_option("--monte-carlo", args->monte_carlo, "Run K seeds with noise and report success rates per item");
   cmd->callback([args, &io] {
     const Order order = io::read_order_file(args->order);
@@ -140,19 +176,24 @@ void add_execute_command(CLI::App& app, Io& io) {
     options.suction.cup_diameter = args->cup_mm / 1000.0;
     options.suction.vacuum = args->vacuum_kpa * 1000.0;
     options.noise.enabled = args->noise;
+    options.perception.enabled = !args->no_perception;
     apply_transport(args->shared, options.physics);
+    // Progress: one line updated in place on a terminal; one line per step otherwise (logs).
+    const bool terminal = is_terminal(io.err);
     const auto progress = [&](std::string_view stage, int done, int total) {
-      if (!args->shared.quiet) io.err << "\r" << stage << " " << done << "/" << total << std::flush;
+      if (args->shared.quiet) return;
+      if (terminal) io.err << "\rexecute: " << stage << " " << done << "/" << total << std::flush;
+      else io.err << "execute: " << stage << " " << done << "/" << total << "\n" << std::flush;
     };
     if (args->monte_carlo > 0) {
       const sim::MonteCarloResult mc = sim::monte_carlo(order, plan, cell, trajectories, options, args->monte_carlo, progress);
-      if (!args->shared.quiet) io.err << "\n";
+      if (!args->shared.quiet && terminal) io.err << "\n";
       if (args->shared.json) {
         nlohmann::json items = nlohmann::json::array();
         for (std::size_t k = 0; k < mc.order_index.size(); ++k)
           items.push_back({{"index", mc.order_index[k]}, {"id", order.items[mc.order_index[k]].id},
                            {"success_rate", mc.item_success_rate[k]}});
-        io.out << nlohmann::json{{"runs", mc.runs}, {"placed_ok_share", mc.placed_ok_share},
+        io.out << nlohmann::json{{"runs", mc.runs}, {"placed_ok_share", mc.placed_ok_share}, {"noise", noise_to_json(options)},
                                  {"successful_runs", mc.successful_runs}, {"failures", mc.failures},
                                  {"wall_time_s", mc.wall_time}, {"items", items}}
                       .dump(2)
@@ -177,7 +218,7 @@ void add_execute_command(CLI::App& app, Io& io) {
       options.render.frame_period = args->frame_period > 0.0 ? args->frame_period : args->animation_period;
     const sim::ExecutionResult r = sim::execute(order, plan, cell, trajectories, options,
                                                 options.render.enabled() ? &images : nullptr, progress);
-    if (!args->shared.quiet) io.err << "\n";
+    if (!args->shared.quiet && terminal) io.err << "\n";
     if (!args->shared.render_dir.empty()) pictures = write_pictures(args->shared.render_dir, images);
     if (!args->animation.empty()) {
       std::vector<const sim::Image*> frames;
@@ -190,11 +231,21 @@ void add_execute_command(CLI::App& app, Io& io) {
       pictures.push_back(args->animation);
     }
     if (args->shared.json) {
-      io.out << result_to_json(r, pictures).dump(2) << "\n";
+      io.out << result_to_json(r, options, pictures).dump(2) << "\n";
       return;
     }
     io.out << r.message << "\n"
            << "  cup " << fixed(1000 * r.cup_diameter, 0) << " mm, holding force " << fixed(r.holding_force, 1) << " N\n";
+    if (options.noise.enabled)
+      io.out << "  noise on (seed " << options.noise.seed << "); "
+             << (options.perception.enabled
+                     ? "the camera measures each item at the pick station (" +
+                           fixed(1000 * options.perception.position, 1) + " mm, " +
+                           fixed(options.perception.yaw * 180 / std::numbers::pi, 1) + " deg sigma), " +
+                           std::to_string(r.corrected_picks) + " grasps at the measured pose (solver residual up to " +
+                           fixed(1e6 * r.max_correction_residual, 3) + " um)"
+                     : std::string("no camera (--no-perception): every pick at the nominal pose"))
+             << "; item in the cup up to " << fixed(1000 * r.max_grasp_offset, 1) << " mm off the planned grasp\n";
     for (const sim::ItemExecution& e : r.items)
       io.out << "  item " << e.order_index + 1 << " " << e.id << ": " << (e.placed_ok ? "ok" : "FAILED")
              << (e.picked ? "" : ", not picked") << (e.dropped ? ", dropped" : "")

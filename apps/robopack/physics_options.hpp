@@ -8,8 +8,11 @@
 
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <filesystem>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -20,6 +23,14 @@ inline std::string fixed(double v, int digits) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", digits, v);
   return buf;
+}
+
+/// Whether `s` is the process's stderr or stdout and that is a terminal (progress may then be
+/// updated in place with '\r'; in a log file it must be one line per step).
+inline bool is_terminal(const std::ostream& s) {
+  if (&s == &std::cerr || &s == &std::clog) return ::isatty(STDERR_FILENO) != 0;
+  if (&s == &std::cout) return ::isatty(STDOUT_FILENO) != 0;
+  return false;
 }
 
 /// Command-line values of the shared options.

@@ -7,6 +7,7 @@ find_package(ZLIB REQUIRED)  # the animated PNG (execute_animation.cpp)
 target_sources(robopack_sim PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/execute.cpp
   ${CMAKE_CURRENT_LIST_DIR}/execute_io.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/pick_correction.cpp
   ${CMAKE_CURRENT_LIST_DIR}/execute_animation.cpp
   ${CMAKE_CURRENT_LIST_DIR}/robot_mjcf.cpp)
 # The cell file is read with the motion planner's reader (robopack::io_motion).

@@ -6,6 +6,7 @@
 #include "robopack/core/error.hpp"
 #include "robopack/motion/suction.hpp"
 #include "robopack/sim/execute_robot.hpp"
+#include "robopack/sim/pick_correction.hpp"
 #include "robopack/sim/scene.hpp"
 
 #include <algorithm>
@@ -51,6 +52,19 @@ std::string num(double v, int decimals = 1) {
   char b[48];
   std::snprintf(b, sizeof b, "%.*f", decimals, v);
   return b;
+}
+
+/// ", held 2.3 mm and 0.8° off the planned grasp (...)" when the item sat in the cup more
+/// than 1 mm or 0.5° off the grasp the plan assumed; else empty.
+std::string held_off(const ItemExecution& ex) {
+  if (!ex.picked || (ex.grasp_offset <= 0.001 && ex.grasp_yaw_offset <= 0.0087)) return "";
+  const std::string why = ex.pick_corrected ? "grasped at the measured pose, " + num(1000 * ex.measurement_error) +
+                                                  " mm measurement error"
+                                            : "picked at the nominal pose, the item sat " + num(1000 * ex.pick_offset) +
+                                                  " mm and " + num(ex.pick_yaw_offset * 180 / std::numbers::pi) +
+                                                  "° off it";
+  return ", held " + num(1000 * ex.grasp_offset) + " mm and " + num(ex.grasp_yaw_offset * 180 / std::numbers::pi) +
+         "° off the planned grasp (" + why + ")";
 }
 
 void require(bool ok, const std::string& field, double value, const char* rule) {
@@ -189,7 +203,24 @@ class Executor {
     q[0] = p.x(), q[1] = p.y(), q[2] = p.z(), q[3] = 1, q[4] = q[5] = q[6] = 0;
     for (int j = 0; j < 6; ++j) d_->qvel[s.dof + j] = 0;
   }
-  void appear(int slot, std::mt19937_64& rng);
+  /// Put item `slot` at the pick station (with the pick and size noise); returns its offset
+  /// from the nominal pick pose (x, y [m], yaw [rad]).
+  Vec3 appear(int slot, std::mt19937_64& rng);
+  /// Tool pose and Jacobian at arm configuration q (a scratch mjData; the simulation's is untouched).
+  void tool_kinematics(const VectorXd& q, Pose3& X, Eigen::Matrix<double, 6, Eigen::Dynamic>& J);
+  /// The item's nominal pose at the pick station (its nominal size; the world is the container frame).
+  Pose3 nominal_pick_pose(int slot) const {
+    Pose3 X = X_c_pick_;
+    X.translate(Vec3(0, 0, 0.5 * scene_.items[slot].size.z() + opt_.appear_gap));
+    return X;
+  }
+  /// Pose of MuJoCo body `body` now.
+  Pose3 body_pose(int body) const {
+    Pose3 X = Pose3::Identity();
+    X.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d_->xmat + 9 * body);
+    X.translation() = Vec3(d_->xpos[3 * body], d_->xpos[3 * body + 1], d_->xpos[3 * body + 2]);
+    return X;
+  }
   void control(double t_item, Reference& ref);
   void step(double t_item, Reference& ref) {
     for (std::size_t k = 0; k < slots_.size(); ++k)
@@ -271,7 +302,8 @@ class Executor {
   std::vector<double> mass_;
   std::optional<detail::Renderer> renderer_;
   VectorXd scratch_a_, scratch_b_;
-  std::vector<mjtNum> jacp_;
+  std::vector<mjtNum> jacp_, kin_jacp_, kin_jacr_;
+  detail::DataPtr kin_d_;  // scratch data of tool_kinematics()
   int held_slot_ = -1;
   // The container's reference during the transport (position, velocity, acceleration).
   bool box_driven_ = false;
@@ -390,9 +422,30 @@ void Executor::build_model() {
   scratch_a_ = VectorXd::Zero(m->nv);
   scratch_b_ = VectorXd::Zero(m->nv);
   jacp_.assign(static_cast<std::size_t>(3 * m->nv), 0.0);
+  kin_jacp_.assign(static_cast<std::size_t>(3 * m->nv), 0.0);
+  kin_jacr_.assign(static_cast<std::size_t>(3 * m->nv), 0.0);
+  kin_d_.reset(mj_makeData(m));
 }
 
-void Executor::appear(int slot, std::mt19937_64& rng) {
+void Executor::tool_kinematics(const VectorXd& q, Pose3& X, Eigen::Matrix<double, 6, Eigen::Dynamic>& J) {
+  const mjModel* m = m_.get();
+  mjData* d = kin_d_.get();
+  const int n = static_cast<int>(arm_qpos_.size());
+  for (int j = 0; j < n; ++j) d->qpos[arm_qpos_[j]] = q(j);
+  mj_kinematics(m, d);
+  mj_comPos(m, d);  // cdof, for mj_jac
+  X.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * tcp_body_);
+  X.translation() = Vec3(d->xpos[3 * tcp_body_], d->xpos[3 * tcp_body_ + 1], d->xpos[3 * tcp_body_ + 2]);
+  mj_jac(m, d, kin_jacp_.data(), kin_jacr_.data(), d->xpos + 3 * tcp_body_, tcp_body_);
+  J.resize(6, n);
+  for (int j = 0; j < n; ++j)
+    for (int r = 0; r < 3; ++r) {
+      J(r, j) = kin_jacp_[static_cast<std::size_t>(r * m->nv + arm_dof_[j])];
+      J(3 + r, j) = kin_jacr_[static_cast<std::size_t>(r * m->nv + arm_dof_[j])];
+    }
+}
+
+Vec3 Executor::appear(int slot, std::mt19937_64& rng) {
   const ItemSlot& s = slots_[slot];
   Vec3 half = 0.5 * scene_.items[slot].size;
   double dx = 0, dy = 0, yaw = 0;
@@ -412,6 +465,7 @@ void Executor::appear(int slot, std::mt19937_64& rng) {
   m_->geom_contype[s.geom] = CollisionBits::item_type;
   m_->geom_conaffinity[s.geom] = CollisionBits::item_affinity;
   parked_[slot] = 0;
+  return Vec3(dx, dy, yaw);
 }
 
 void Executor::control(double t_item, Reference& ref) {
@@ -588,6 +642,13 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
   const int n_joints = static_cast<int>(arm_qpos_.size());
   const double dt = opt_.physics.timestep;
   std::mt19937_64 rng(opt_.noise.seed);
+  // The camera's measurement errors: a stream of their own, so that the noise the items get
+  // is the same with and without the camera.
+  std::seed_seq perception_seed{static_cast<std::uint32_t>(opt_.noise.seed), static_cast<std::uint32_t>(opt_.noise.seed >> 32),
+                                0x70657263u};
+  std::mt19937_64 perception_rng(perception_seed);
+  VectorXd q_lower(n_joints), q_upper(n_joints);
+  for (int j = 0; j < n_joints; ++j) q_lower(j) = robot_.joints[j].lower, q_upper(j) = robot_.joints[j].upper;
   if (opt_.noise.enabled) {
     std::normal_distribution<double> off(0.0, opt_.noise.joint_offset), gain(0.0, opt_.noise.gain_scale);
     for (int j = 0; j < n_joints; ++j) {
@@ -686,15 +747,47 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
       continue;
     }
     ex.has_trajectory = true;
-    const ItemTrajectory& tr = *found->second;
+    const ItemTrajectory& planned_tr = *found->second;
     // Join smoothly if the arm is not where this motion starts.
-    if ((tr.q.front() - q_now).cwiseAbs().maxCoeff() > 1e-3) {
-      const ItemTrajectory join = transition(q_now, tr.q.front(), v_max_, 0.02);
+    if ((planned_tr.q.front() - q_now).cwiseAbs().maxCoeff() > 1e-3) {
+      const ItemTrajectory join = transition(q_now, planned_tr.q.front(), v_max_, 0.02);
       Reference jr(&join);
       advance(join, join.duration(), jr, [](double) {});
     }
-    appear(k, rng);
+    const Vec3 offset = appear(k, rng);
+    ex.pick_offset = offset.head<2>().norm();
+    ex.pick_yaw_offset = std::abs(offset.z());
     mj_forward(m_.get(), d_.get());
+    // The planned tool pose at the grasp and the item's nominal pose at the pick station.
+    Pose3 X_tool_grasp;
+    {
+      std::size_t g = 0;
+      while (g + 1 < planned_tr.t.size() && planned_tr.t[g] < planned_tr.t_grasp - 1e-9) ++g;
+      Eigen::Matrix<double, 6, Eigen::Dynamic> J;
+      tool_kinematics(planned_tr.q[g], X_tool_grasp, J);
+    }
+    const Pose3 X_item_nominal = nominal_pick_pose(k);
+    // The camera measures the item's pose; the robot grasps it there (pick_correction.hpp).
+    std::optional<CorrectedTrajectory> corrected;
+    if (opt_.noise.enabled) {
+      std::normal_distribution<double> pos(0.0, opt_.perception.position), ang(0.0, opt_.perception.yaw);
+      const Vec3 measured = offset + Vec3(pos(perception_rng), pos(perception_rng), ang(perception_rng));
+      if (opt_.perception.enabled && measured != Vec3::Zero()) {
+        Pose3 X_item_measured = X_c_pick_;
+        X_item_measured.translate(Vec3(measured.x(), measured.y(), 0.5 * scene_.items[k].size.z() + opt_.appear_gap));
+        X_item_measured.rotate(Eigen::AngleAxisd(measured.z(), Vec3::UnitZ()));
+        corrected = correct_tool_path(planned_tr, pick_correction(X_tool_grasp, X_item_nominal, X_item_measured),
+                                      pick_correction_ramp(planned_tr),
+                                      [this](const VectorXd& q, Pose3& X, Eigen::Matrix<double, 6, Eigen::Dynamic>& J) {
+                                        tool_kinematics(q, X, J);
+                                      },
+                                      q_lower, q_upper);
+        ex.pick_corrected = true;
+        ex.measurement_error = (measured - offset).head<2>().norm();
+        ex.correction_residual = corrected->max_position_residual;
+      }
+    }
+    const ItemTrajectory& tr = corrected ? corrected->trajectory : planned_tr;
     Reference ref(&tr);
     Cup cup = Cup::Idle;
     double overload_since = -1.0;
@@ -725,6 +818,11 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
           cup = Cup::Held;
           held_slot_ = k;
           ex.picked = true;
+          // The item in the cup against the planned grasp (item frame at the pick station).
+          const Pose3 D = (X_tool_grasp.inverse() * X_item_nominal).inverse() *
+                          (body_pose(tcp_body_).inverse() * body_pose(slots_[k].body));
+          ex.grasp_offset = D.translation().head<2>().norm();
+          ex.grasp_yaw_offset = Eigen::AngleAxisd(D.linear()).angle();
           keyframe("key-" + std::to_string(k + 1) + "-grasp");
         } else {
           cup = Cup::NotSealed;
@@ -754,7 +852,7 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
                                " s: suction load " + num(load, 2) + " × the " + num(opt_.suction.holding_force(), 0) +
                                " N holding force, the cup axis " +
                                num(std::acos(std::clamp(-d_->xmat[9 * tcp_body_ + 8], -1.0, 1.0)) * 180 / std::numbers::pi, 0) +
-                               "° from vertical";
+                               "° from vertical" + held_off(ex);
             }
           } else {
             overload_since = -1.0;
@@ -860,7 +958,7 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
       std::string when;
       if (off(ex.placed_position_error, ex.placed_orientation_error))
         when = "already at its own placement (" + num(1000 * ex.placed_position_error) + " mm, " +
-               deg(ex.placed_orientation_error) + "°)";
+               deg(ex.placed_orientation_error) + "°" + held_off(ex) + ")";
       else if (off(ex.settled_position_error, ex.settled_orientation_error))
         when = "moved while later items were placed (" + num(1000 * ex.settled_position_error) + " mm, " +
                deg(ex.settled_orientation_error) + "° before the transport)";
@@ -901,6 +999,9 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
     if (std::isfinite(ex.position_error)) result.max_pose_error = std::max(result.max_pose_error, ex.position_error);
     else result.max_pose_error = std::numeric_limits<double>::infinity();
     result.max_orientation_error = std::max(result.max_orientation_error, ex.orientation_error);
+    result.corrected_picks += ex.pick_corrected ? 1 : 0;
+    result.max_correction_residual = std::max(result.max_correction_residual, ex.correction_residual);
+    if (ex.picked) result.max_grasp_offset = std::max(result.max_grasp_offset, ex.grasp_offset);
     if (!ex.explanation.empty()) result.failures.push_back(ex.explanation);
   }
   for (const ContactEvent& e : events_)
@@ -948,6 +1049,8 @@ void ExecuteOptions::validate() const {
   require(noise.size >= 0, "noise.size", noise.size, ">= 0");
   require(noise.joint_offset >= 0, "noise.joint_offset", noise.joint_offset, ">= 0");
   require(noise.gain_scale >= 0 && noise.gain_scale < 0.5, "noise.gain_scale", noise.gain_scale, "in [0, 0.5)");
+  require(perception.position >= 0, "perception.position", perception.position, ">= 0");
+  require(perception.yaw >= 0, "perception.yaw", perception.yaw, ">= 0");
   require(render.width >= 16 && render.width <= 4096, "render.width", render.width, "in [16, 4096]");
   require(render.height >= 16 && render.height <= 4096, "render.height", render.height, "in [16, 4096]");
   require(render.frame_period >= 0, "render.frame_period", render.frame_period, ">= 0");

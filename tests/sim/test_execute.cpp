@@ -5,6 +5,7 @@
 #include "robopack/sim/execute_animation.hpp"
 #include "robopack/sim/execute_io.hpp"
 #include "robopack/sim/execute_robot.hpp"
+#include "robopack/sim/pick_correction.hpp"
 
 #include "robopack/core/error.hpp"
 #include "robopack/robot/kinematics.hpp"
@@ -463,14 +464,135 @@ TEST(Execute, NoiseIsSeededAndMonteCarloCountsPerItem) {
   o.noise.seed = 6;
   const ExecutionResult c = execute(order, plan, cell, {m.tr}, o);
   EXPECT_NE(a.items[0].position_error, c.items[0].position_error);
-  // Large pick noise: some runs miss the face or land off target.
+  // Large pick noise without the camera (picked at the nominal pose): some runs miss the
+  // face or land off target.
   o.noise.pick_position = 0.02;
+  o.perception.enabled = false;
   const MonteCarloResult mc = monte_carlo(order, plan, cell, {m.tr}, o, 3);
   EXPECT_EQ(mc.runs, 3);
   ASSERT_EQ(mc.item_success_rate.size(), 1U);
   EXPECT_LT(mc.item_success_rate[0], 1.0);
   EXPECT_DOUBLE_EQ(mc.placed_ok_share, mc.item_success_rate[0]);
   EXPECT_FALSE(mc.failures.empty());
+}
+
+TEST(PickCorrection, RampRisesHoldsAndFallsSmoothly) {
+  const CorrectionRamp r{1.0, 2.0, 3.0, 5.0};
+  EXPECT_EQ(r.at(0.5), 0.0);
+  EXPECT_EQ(r.at(1.0), 0.0);
+  EXPECT_NEAR(r.at(1.5), 0.5, 1e-12);
+  EXPECT_EQ(r.at(2.0), 1.0);
+  EXPECT_EQ(r.at(2.7), 1.0);
+  EXPECT_NEAR(r.at(4.0), 0.5, 1e-12);
+  EXPECT_EQ(r.at(5.0), 0.0);
+  EXPECT_EQ(r.at(6.0), 0.0);
+  // Zero slope at the ends of the ramps.
+  EXPECT_LT(r.at(1.001), 1e-7);
+  EXPECT_GT(r.at(1.999), 1.0 - 1e-7);
+  EXPECT_LT(r.at(4.999), 1e-7);
+  double last = 0;
+  for (double t = 1.0; t <= 2.0; t += 0.01) {
+    EXPECT_GE(r.at(t), last - 1e-15);
+    last = r.at(t);
+  }
+}
+
+TEST(PickCorrection, ToolPosesAreTheCorrectedOnesOnTheArmsKinematics) {
+  // The correction is solved on the executor's kinematics; checked here on the robot
+  // module's independent forward kinematics.
+  const auto [cell, order, plan, m] = one_item_run();
+  Kinematics k;
+  const ToolKinematicsFn fk = [&k](const VectorXd& q, Pose3& X, Eigen::Matrix<double, 6, Eigen::Dynamic>& J) {
+    X = robot::forward_kinematics(k.model, k.data, q);
+    robot::compute_jacobian(k.model, k.data);
+    J = k.data.J;
+  };
+  // The item sat 3 mm, −2 mm and 1.5° off its nominal pose at the pick station.
+  Pose3 X_item = cell.X_world_pick;
+  X_item.translate(Vec3(0, 0, 0.03));
+  Pose3 X_measured = cell.X_world_pick;
+  X_measured.translate(Vec3(0.003, -0.002, 0.03));
+  X_measured.rotate(Eigen::AngleAxisd(1.5 * std::numbers::pi / 180, Vec3::UnitZ()));
+  std::size_t g = 0;
+  while (m.tr.t[g] < m.tr.t_grasp - 1e-9) ++g;
+  Pose3 X_grasp;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J;
+  fk(m.tr.q[g], X_grasp, J);
+  const Pose3 C = pick_correction(X_grasp, X_item, X_measured);
+  // At the grasp, the corrected tool meets the item where it was measured, as the plan
+  // meets it at the nominal pose.
+  EXPECT_TRUE(((X_grasp * C).inverse() * X_measured).isApprox(X_grasp.inverse() * X_item, 1e-12));
+  const CorrectionRamp ramp = pick_correction_ramp(m.tr);
+  EXPECT_EQ(ramp.out_end, m.tr.phases[3].second);  // out by the end of the transfer
+  EXPECT_EQ(ramp.out_start, m.tr.phases[2].second);  // held through the lift
+  EXPECT_EQ(ramp.in_end, m.tr.phases[0].second);  // in during the (1.2 s) approach
+  const CorrectedTrajectory c = correct_tool_path(m.tr, C, ramp, fk, k.model.lower(), k.model.upper());
+  ASSERT_EQ(c.trajectory.t, m.tr.t);
+  EXPECT_LT(c.max_position_residual, 1e-8);
+  EXPECT_LT(c.max_angle_residual, 1e-8);
+  EXPECT_GT(c.max_joint_change, 1e-3);
+  EXPECT_LT(c.max_joint_change, 0.05);
+  int held = 0, untouched = 0;
+  double max_dqd = 0;
+  for (std::size_t i = 0; i < m.tr.t.size(); ++i) {
+    const double s = ramp.at(m.tr.t[i]);
+    const Pose3 want = robot::forward_kinematics(k.model, k.data, m.tr.q[i]) * (s == 1.0 ? C : Pose3::Identity());
+    const Pose3 got = robot::forward_kinematics(k.model, k.data, c.trajectory.q[i]);
+    if (s == 1.0 || s == 0.0) {
+      EXPECT_LT((got.translation() - want.translation()).norm(), 1e-8) << "sample " << i;
+      EXPECT_LT(Eigen::AngleAxisd(got.linear() * want.linear().transpose()).angle(), 1e-8) << "sample " << i;
+    }
+    if (s == 1.0) ++held;
+    if (s == 0.0 && m.tr.t[i] > ramp.out_end) {
+      EXPECT_EQ(c.trajectory.q[i], m.tr.q[i]);  // the descent and the retreat are the planned ones
+      EXPECT_EQ(c.trajectory.qd[i], m.tr.qd[i]);
+      ++untouched;
+    }
+    max_dqd = std::max(max_dqd, (c.trajectory.qd[i] - m.tr.qd[i]).cwiseAbs().maxCoeff());
+  }
+  EXPECT_GT(held, 50);  // the pick descent and the lift
+  EXPECT_GT(untouched, 50);
+  EXPECT_LT(max_dqd, 0.1);  // a smooth, small correction [rad/s] (the joints move at up to ~1 rad/s)
+}
+
+TEST(Execute, GraspAtTheMeasuredPosePutsTheItemOnPlan) {
+  const auto [cell, order, plan, m] = one_item_run();
+  ExecuteOptions o = quick_options();
+  o.noise.enabled = true;
+  o.noise.pick_position = 0.008;  // four times the default: far beyond a 1 mm clearance
+  o.noise.pick_yaw = 0.035;
+  o.noise.size = 0.0;
+  o.noise.joint_offset = 0.0;
+  o.noise.gain_scale = 0.0;
+  o.noise.seed = 3;
+  const ExecutionResult with_camera = execute(order, plan, cell, {m.tr}, o);
+  o.perception.enabled = false;
+  const ExecutionResult raw = execute(order, plan, cell, {m.tr}, o);
+  const ItemExecution& a = with_camera.items[0];
+  const ItemExecution& b = raw.items[0];
+  // The same noise in both runs.
+  EXPECT_EQ(a.pick_offset, b.pick_offset);
+  ASSERT_GT(a.pick_offset, 0.003) << "seed with a large pick error expected";
+  // Picked at the nominal pose, the item sits in the cup (and then in the box) as far off as
+  // it sat at the pick station.
+  EXPECT_FALSE(b.pick_corrected);
+  EXPECT_NEAR(b.grasp_offset, b.pick_offset, 0.0005);
+  EXPECT_GT(b.placed_position_error, 0.6 * b.pick_offset);
+  // Grasped at the measured pose, only the camera's error (0.5 mm sigma) remains.
+  EXPECT_TRUE(a.pick_corrected);
+  EXPECT_EQ(with_camera.corrected_picks, 1);
+  EXPECT_LT(a.correction_residual, 1e-6);
+  EXPECT_LT(a.grasp_offset, 0.0015);
+  EXPECT_NEAR(a.grasp_offset, a.measurement_error, 0.0005);
+  EXPECT_LT(a.placed_position_error, 0.0015);
+  EXPECT_TRUE(a.placed_ok) << a.explanation;
+  EXPECT_EQ(with_camera.collisions, 0);
+  // Without the noise nothing is measured or corrected.
+  o.noise.enabled = false;
+  o.perception.enabled = true;
+  const ExecutionResult plain = execute(order, plan, cell, {m.tr}, o);
+  EXPECT_FALSE(plain.items[0].pick_corrected);
+  EXPECT_LT(plain.items[0].grasp_offset, 0.0003);
 }
 
 TEST(Execute, BadInputThrowsNamingTheField) {

@@ -125,6 +125,20 @@ struct NoiseOptions {
   std::uint64_t seed = 1;            ///< Seed of the noise.
 };
 
+/// The cell's camera at the pick station (the paper's RGB-D camera localising the items by
+/// their AR markers, section 5.2): it measures each item's position and yaw there with
+/// these errors (zero-mean normal, drawn from their own stream seeded by NoiseOptions::seed,
+/// so the noise itself is the same with and without the camera), and the robot grasps at
+/// the measured pose: the planned trajectory is corrected by a small rigid motion of the
+/// tool, ramped in during the approach and out during the transfer
+/// (robopack/sim/pick_correction.hpp). It acts only with the noise on: without it the item
+/// sits where the plan expects it and the trajectories are played unchanged.
+struct PerceptionOptions {
+  bool enabled = true;         ///< Measure and grasp at the measured pose; false: pick at the nominal pose (the raw effect of the pick noise).
+  double position = 0.0005;    ///< Measurement error of the item's position along x and y [m], >= 0.
+  double yaw = 0.005236;       ///< Measurement error of its yaw [rad] (0.3°), >= 0.
+};
+
 /// Which pictures to take. Off by default.
 struct ExecuteRenderOptions {
   bool keyframes = false;          ///< At each grasp, release and the end.
@@ -141,6 +155,7 @@ struct ExecuteOptions {
   SuctionOptions suction;          ///< The cup.
   ServoOptions servo;              ///< The joint servos.
   NoiseOptions noise;              ///< Errors of the real robot.
+  PerceptionOptions perception;    ///< The camera at the pick station (with the noise on).
   ExecuteRenderOptions render;     ///< Pictures.
   double release_gap = 0.005;      ///< Planned height of the item above its target at release [m] (the motion planner's).
   double release_height_tolerance = 0.003;  ///< "Released at the intended height" within this [m], > 0.
@@ -186,6 +201,13 @@ struct ItemExecution {
   double peak_acceleration = 0.0;  ///< Largest linear acceleration of the item's centre while held [m/s^2].
   int unintended_contacts = 0;   ///< Contact events while this item was handled.
   double peak_contact_force = 0.0;  ///< Largest of their forces [N].
+  double pick_offset = 0.0;      ///< How far the item sat from its nominal pick pose, horizontally [m] (the pick noise).
+  double pick_yaw_offset = 0.0;  ///< ... and its yaw off the nominal [rad].
+  bool pick_corrected = false;   ///< The robot grasped at the measured pose (PerceptionOptions).
+  double measurement_error = 0.0;  ///< |measured − true| position at the pick station [m] (with the correction).
+  double correction_residual = 0.0;  ///< Largest tool-pose residual of the corrected trajectory [m] (solver accuracy).
+  double grasp_offset = 0.0;     ///< The item's horizontal position in the cup at the grasp, against the planned grasp [m].
+  double grasp_yaw_offset = 0.0; ///< ... its rotation against the planned grasp [rad].
   double placed_position_error = 0.0;     ///< |position − planned| at the end of its own motion [m].
   double placed_orientation_error = 0.0;  ///< ... orientation error then [rad].
   double settled_position_error = 0.0;    ///< |position − planned| after the last item, before the transport [m].
@@ -211,6 +233,9 @@ struct ExecutionResult {
   double max_pose_error = 0.0;         ///< Largest position error of a packed item [m].
   double max_orientation_error = 0.0;  ///< Largest orientation error [rad].
   double max_tracking_error = 0.0;     ///< Largest joint tracking error [rad].
+  int corrected_picks = 0;             ///< Items grasped at their measured pose.
+  double max_correction_residual = 0.0;  ///< Largest ItemExecution::correction_residual [m].
+  double max_grasp_offset = 0.0;       ///< Largest ItemExecution::grasp_offset of a picked item [m].
   bool success = false;                ///< All placed ok, no unintended contact, no drop.
   bool simulation_ok = true;           ///< False if MuJoCo reported instability.
   std::vector<std::string> failures;   ///< Each failure in words.
