@@ -644,8 +644,8 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
   std::mt19937_64 rng(opt_.noise.seed);
   // The camera's measurement errors: a stream of their own, so that the noise the items get
   // is the same with and without the camera.
-  std::seed_seq perception_seed{static_cast<std::uint32_t>(opt_.noise.seed), static_cast<std::uint32_t>(opt_.noise.seed >> 32),
-                                0x70657263u};
+  std::seed_seq perception_seed{static_cast<std::uint32_t>(opt_.noise.seed),
+                                static_cast<std::uint32_t>(opt_.noise.seed >> 32), 0x70657263u};
   std::mt19937_64 perception_rng(perception_seed);
   VectorXd q_lower(n_joints), q_upper(n_joints);
   for (int j = 0; j < n_joints; ++j) q_lower(j) = robot_.joints[j].lower, q_upper(j) = robot_.joints[j].upper;
@@ -771,13 +771,18 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
     std::optional<CorrectedTrajectory> corrected;
     if (opt_.noise.enabled) {
       std::normal_distribution<double> pos(0.0, opt_.perception.position), ang(0.0, opt_.perception.yaw);
-      const Vec3 measured = offset + Vec3(pos(perception_rng), pos(perception_rng), ang(perception_rng));
-      if (opt_.perception.enabled && measured != Vec3::Zero()) {
+      Vec3 error;  // yaw, y, x: a fixed order of the draws
+      error.z() = ang(perception_rng);
+      error.y() = pos(perception_rng);
+      error.x() = pos(perception_rng);
+      const Vec3 measured = offset + error;
+      const std::optional<CorrectionRamp> ramp = pick_correction_ramp(planned_tr);
+      if (opt_.perception.enabled && measured != Vec3::Zero() && ramp) {
         Pose3 X_item_measured = X_c_pick_;
         X_item_measured.translate(Vec3(measured.x(), measured.y(), 0.5 * scene_.items[k].size.z() + opt_.appear_gap));
         X_item_measured.rotate(Eigen::AngleAxisd(measured.z(), Vec3::UnitZ()));
         corrected = correct_tool_path(planned_tr, pick_correction(X_tool_grasp, X_item_nominal, X_item_measured),
-                                      pick_correction_ramp(planned_tr),
+                                      *ramp,
                                       [this](const VectorXd& q, Pose3& X, Eigen::Matrix<double, 6, Eigen::Dynamic>& J) {
                                         tool_kinematics(q, X, J);
                                       },

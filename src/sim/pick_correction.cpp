@@ -48,7 +48,7 @@ double CorrectionRamp::at(double t) const {
   return 1.0 - smooth_step((t - out_start) / (out_end - out_start));
 }
 
-CorrectionRamp pick_correction_ramp(const ItemTrajectory& tr) {
+std::optional<CorrectionRamp> pick_correction_ramp(const ItemTrajectory& tr) {
   double approach = -1, pick = -1, lift = -1, transfer = -1;
   for (const auto& [name, end] : tr.phases) {
     if (name == "approach") approach = end;
@@ -56,11 +56,9 @@ CorrectionRamp pick_correction_ramp(const ItemTrajectory& tr) {
     if (name == "lift") lift = end;
     if (name == "transfer") transfer = end;
   }
-  if (approach < 0 || pick < 0 || lift < 0 || transfer < 0)
-    throw Error("pick correction: the trajectory of item " + std::to_string(tr.item) +
-                " lacks the approach, pick-descent, lift or transfer phase");
+  if (approach < 0 || pick < 0 || lift < 0 || transfer < 0 || tr.t.empty()) return std::nullopt;
   CorrectionRamp r;
-  r.in_start = tr.t.empty() ? 0.0 : tr.t.front();
+  r.in_start = tr.t.front();
   // In during the approach; a short approach (the motion starts near the pre-pick) also
   // uses the first half of the pick descent, still well above the item.
   r.in_end = approach - r.in_start >= 0.5 ? approach : approach + 0.5 * (pick - approach);

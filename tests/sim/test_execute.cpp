@@ -522,7 +522,11 @@ TEST(PickCorrection, ToolPosesAreTheCorrectedOnesOnTheArmsKinematics) {
   // At the grasp, the corrected tool meets the item where it was measured, as the plan
   // meets it at the nominal pose.
   EXPECT_TRUE(((X_grasp * C).inverse() * X_measured).isApprox(X_grasp.inverse() * X_item, 1e-12));
-  const CorrectionRamp ramp = pick_correction_ramp(m.tr);
+  ASSERT_TRUE(pick_correction_ramp(m.tr).has_value());
+  const CorrectionRamp ramp = *pick_correction_ramp(m.tr);
+  ItemTrajectory no_phases = m.tr;
+  no_phases.phases.clear();
+  EXPECT_FALSE(pick_correction_ramp(no_phases).has_value());
   EXPECT_EQ(ramp.out_end, m.tr.phases[3].second);  // out by the end of the transfer
   EXPECT_EQ(ramp.out_start, m.tr.phases[2].second);  // held through the lift
   EXPECT_EQ(ramp.in_end, m.tr.phases[0].second);  // in during the (1.2 s) approach

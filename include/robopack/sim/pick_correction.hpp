@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 
 #include <functional>
+#include <optional>
 
 namespace robopack::sim {
 
@@ -40,8 +41,8 @@ struct CorrectionRamp {
 /// The ramp for a grasp at the measured pose on a trajectory with the executor's phases
 /// (mark_phases()): in during the approach (if it lasts at least 0.5 s; else until halfway
 /// down the pick descent), held through the grasp and the lift, out during the transfer.
-/// Throws robopack::Error if the trajectory lacks the phases.
-CorrectionRamp pick_correction_ramp(const ItemTrajectory& trajectory);
+/// Empty if the trajectory lacks these phases (then it cannot be corrected).
+std::optional<CorrectionRamp> pick_correction_ramp(const ItemTrajectory& trajectory);
 
 /// The correction of the tool, in its own frame, that makes a grasp planned for an item at
 /// `X_world_item_nominal` meet the item at `X_world_item_measured` (both the item's pose at
