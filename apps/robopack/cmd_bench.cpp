@@ -38,6 +38,7 @@ struct BenchArgs {
   double time_limit = -1;        // robopack's budget elsewhere [s]; < 0: its default.
   std::string clearance = "0";   // robopack's gap per side on paper/sim/generated (not BR).
   double clearance_m = 0;        // Parsed.
+  double tip_acceleration = 0;   // robopack's tipping check on paper/sim/generated [m/s^2] (not BR).
 };
 
 /// Figures of one planner over one set of orders.
@@ -126,6 +127,7 @@ Plan run_one(const Order& order, const std::string& planner, std::uint64_t seed,
     o.seed = seed;
     if (a.time_limit >= 0) o.time_limit_s = a.time_limit;
     o.clearance = a.clearance_m;
+    o.tip_acceleration = a.tip_acceleration;
     plan = arrange::plan_robopack(order, o);
   } else {
     arrange::PsoOptions o;
@@ -167,6 +169,10 @@ void add_bench_command(CLI::App& app, Io& io) {
   cmd->add_option("--clearance", a->clearance,
                   "robopack's gap per side on the paper, sim and generated sets, in m or with mm/cm/m "
                   "(default 0: the library's, as PSO has none; BR is always 0)");
+  cmd->add_option("--tip-acceleration", a->tip_acceleration,
+                  "robopack's tipping check on the paper, sim and generated sets [m/s^2] (default 0: the "
+                  "library's; robopack plan uses 3; BR is always 0)")
+      ->check(CLI::Range(0.0, 50.0));
   cmd->callback([a, &io] {
     a->clearance_m = parse_length(a->clearance, "--clearance");
     const auto sets = split(a->sets);

@@ -1,5 +1,6 @@
 // Tests of the planner's tipping check (PlannerOptions::tip_acceleration): an item too narrow
 // for the transport acceleration is kept against what holds it, and the option is validated.
+#include "robopack/arrange/generate.hpp"
 #include "robopack/arrange/planner.hpp"
 #include "robopack/core/error.hpp"
 
@@ -8,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <string>
 
 namespace robopack::arrange {
@@ -53,6 +55,63 @@ TEST(Tipping, ThinItemIsHeldOnItsNarrowSide) {
   // Without it (tip_acceleration 0) the plan is still valid.
   o.tip_acceleration = 0;
   expect_valid(order, plan_robopack(order, o), o.min_support, "tipping off");
+}
+
+/// Sides (±x, ±y) of the packed items of `plan` that could tip at `a` [m/s^2] with margin
+/// 1.3 (half the footprint width over the centre-of-mass height below 1.3 a / g) and that
+/// nothing holds: no wall and no other item's face within `hold` [m] that overlaps the side
+/// and reaches the item's centre-of-mass height. Computed here independently of the planner
+/// (footprints as the support extent, no chains).
+int free_tipping_sides(const Order& order, const Plan& plan, double a, double hold) {
+  const double limit = 1.3 * a / 9.81;
+  const Vec3 box = order.container.size;
+  int count = 0;
+  for (std::size_t i = 0; i < plan.placements.size(); ++i) {
+    if (!plan.placements[i].packed) continue;
+    const Aabb b = plan.box(order, static_cast<int>(i));
+    const Vec3 s = b.size();
+    for (int side = 0; side < 4; ++side) {
+      const int ax = side / 2, ot = 1 - ax;
+      if (0.5 * s[ax] / (0.5 * s.z()) >= limit) continue;
+      const bool low = side % 2 == 0;
+      bool held = low ? b.min[ax] <= hold : box[ax] - b.max[ax] <= hold;
+      for (std::size_t j = 0; j < plan.placements.size() && !held; ++j) {
+        if (j == i || !plan.placements[j].packed) continue;
+        const Aabb c = plan.box(order, static_cast<int>(j));
+        const double gap = low ? b.min[ax] - c.max[ax] : c.min[ax] - b.max[ax];
+        const double along = std::min(b.max[ot], c.max[ot]) - std::max(b.min[ot], c.min[ot]);
+        held = gap >= -1e-9 && gap <= hold && along > 0.01 && c.max.z() >= b.min.z() + 0.5 * s.z() &&
+               c.min.z() <= b.min.z() + 0.5 * s.z();
+      }
+      count += held ? 0 : 1;
+    }
+  }
+  return count;
+}
+
+// The check must make a difference: over seeded generated orders (many tall, narrow retail
+// items), the plans with it leave at most two thirds of the narrow sides free that the plans
+// without it leave (measured: 33 against 63), and stay valid. Removing the check (or making it
+// a no-op) fails this test.
+TEST(Tipping, CheckLeavesFewerNarrowSidesFree) {
+  int with = 0, without = 0;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    GeneratorOptions g;
+    g.items = 5 + static_cast<int>((7 * seed) % 21);
+    g.seed = seed;
+    const Order order = generate_order(g);
+    PlannerOptions o = quick(1, 12, 4, 20);
+    o.clearance = 0.001;
+    const double hold = o.clearance + 0.003;
+    o.tip_acceleration = 3.0;
+    const Plan on = plan_robopack(order, o);
+    expect_valid(order, on, o.min_support, "tipping on, seed " + std::to_string(seed));
+    with += free_tipping_sides(order, on, 3.0, hold);
+    o.tip_acceleration = 0;
+    without += free_tipping_sides(order, plan_robopack(order, o), 3.0, hold);
+  }
+  EXPECT_GT(without, 0) << "the orders should need the check";
+  EXPECT_LE(3 * with, 2 * without) << "with the check " << with << " free narrow sides, without " << without;
 }
 
 TEST(Tipping, OptionIsValidated) {
