@@ -38,6 +38,7 @@ void PlannerOptions::validate() const {
   if (!(tip_acceleration >= 0.0 && tip_acceleration <= 50.0))
     bad("tip_acceleration", tip_acceleration, "must be in [0, 50] m/s^2");
   if (max_local_moves < 0) bad("max_local_moves", max_local_moves, "must be >= 0");
+  if (polish_moves < 0) bad("polish_moves", polish_moves, "must be >= 0");
   if (max_grid_candidates < 1) bad("max_grid_candidates", max_grid_candidates, "must be >= 1");
 }
 
@@ -55,6 +56,8 @@ constexpr double kHoldGap = 0.003;     // A neighbour this far beyond the cleara
 constexpr double kTipWeight = 0.3;     // Placement-score weight of one side at risk of tipping.
 constexpr double kTipFreeWeight = 2.0; // Added if that side tips even at a / g (no margin).
 constexpr double kTipCostWeight = 0.25;  // Plan-cost weight of the tipping risk (secondary).
+constexpr std::array<double, 5> kPolishCentre{0.0, 0.15, 0.3, 0.6, 1.0};  // Centre weights polishing tries.
+constexpr double kPolishOffsetWeight = 20.0;  // Added weight of the COG offset while polishing.
 
 using Clock = std::chrono::steady_clock;
 
@@ -69,6 +72,8 @@ struct Cost {
   double primary = 0;    // PackAll: unpacked count + 1e-3 * unpacked volume share; MaxVolume: -utilisation.
   double penalty = 0;    // Σ soft-rule penalties.
   double secondary = 0;  // Weighted COG height, COG offset, fill height, unsupported area.
+  double offset = 0;     // COG offset per half floor diagonal (in the secondary, weighted).
+  double tip = 0;        // Tipping risk (in the secondary, weighted).
 
   bool better_than(const Cost& o) const {
     if (std::abs(primary - o.primary) > 1e-9) return primary < o.primary;
@@ -729,9 +734,11 @@ Cost decode(const Problem& p, State& st, const std::vector<double>& keys) {
   // so moved (walls are where they will be), weighted into the secondary cost.
   const Vec2 sh = p.opt->center_cog ? centring_shift(p, st) : Vec2::Zero();
   const double tip = tipping_risk(p, st, sh);
+  c.tip = tip;
   if (mass > 0) {
     g /= mass;
     const double offset = std::hypot(g.x() + sh.x() - 0.5 * p.box.x(), g.y() + sh.y() - 0.5 * p.box.y());
+    c.offset = offset / p.half_diag;
     c.secondary = g.z() / p.box.z() + kOffsetWeight * offset / p.half_diag + kFillWeight * fill / p.box.z() +
                   20.0 * st.unsupported_area / (p.box.x() * p.box.y()) + kTipCostWeight * tip;
   }
@@ -909,34 +916,57 @@ Plan plan_robopack(const Order& order, const PlannerOptions& options) {
     }
   }
 
-  // Local search on the best chromosome while it still leaves items out or breaks soft
-  // rules: swap the order keys of two items, or move an item's preferred shape; keep any
-  // improvement (first improvement, pass after pass).
-  std::int64_t moves = 0;
-  const std::int64_t max_moves = options.max_local_moves;
-  bool improved = !perfect();
-  while (improved && !perfect() && moves < max_moves && !out_of_time()) {
-    improved = false;
-    for (int a = 0; a < n && !improved && moves < max_moves; ++a) {
-      for (int b = a + 1; b <= n && !improved && moves < max_moves; ++b) {
-        std::vector<double> k = best_keys;
-        if (b < n) {
-          std::swap(k[a], k[b]);
-        } else {
-          k[n + a] = std::fmod(k[n + a] + 1.0 / static_cast<double>(std::max<std::size_t>(1, p.shapes[a].size())), 1.0);
+  // Local search on the best chromosome: swap the order keys of two items, or move an item's
+  // preferred shape; keep any improvement (first improvement, pass after pass). While the
+  // best plan still leaves items out or breaks soft rules, at most max_local_moves decodes;
+  // then polishing, at most polish_moves decodes on the secondary cost (COG, fill height,
+  // unsupported area, tipping), which also tries other centre-attraction weights first.
+  auto local_search = [&](std::int64_t budget, bool polishing) {
+    std::int64_t moves = 0;
+    bool improved = true;
+    // Polishing weighs the COG offset more (with the tipping check on, the tipping risk
+    // outweighs it in the secondary cost) but never takes a move that raises the tipping risk:
+    // a centred COG pulls items off the walls that hold them (measured, docs/planner.md).
+    const double extra = polishing ? kPolishOffsetWeight : 0.0;
+    auto try_keys = [&](std::vector<double>&& k) {
+      const Cost c = decode(p, st, k);
+      ++evaluations;
+      ++moves;
+      Cost ce = c, be = best_cost;
+      ce.secondary += extra * c.offset;
+      be.secondary += extra * best_cost.offset;
+      if (ce.better_than(be) && (!polishing || c.tip <= best_cost.tip + 1e-9)) {
+        best_cost = c;
+        best_keys = std::move(k);
+        improved = true;
+      }
+    };
+    while (improved && (polishing || !perfect()) && moves < budget && !out_of_time()) {
+      improved = false;
+      if (polishing)
+        for (double w : kPolishCentre) {
+          if (improved || moves >= budget || out_of_time()) break;
+          if (std::abs(best_keys[2 * static_cast<std::size_t>(n)] - w) < 1e-12) continue;
+          std::vector<double> k = best_keys;
+          k[2 * static_cast<std::size_t>(n)] = w;
+          try_keys(std::move(k));
         }
-        if (out_of_time()) break;
-        const Cost c = decode(p, st, k);
-        ++evaluations;
-        ++moves;
-        if (c.better_than(best_cost)) {
-          best_cost = c;
-          best_keys = std::move(k);
-          improved = true;
+      for (int a = 0; a < n && !improved && moves < budget; ++a) {
+        for (int b = a + 1; b <= n && !improved && moves < budget; ++b) {
+          if (out_of_time()) break;
+          std::vector<double> k = best_keys;
+          if (b < n) {
+            std::swap(k[a], k[b]);
+          } else {
+            k[n + a] = std::fmod(k[n + a] + 1.0 / static_cast<double>(std::max<std::size_t>(1, p.shapes[a].size())), 1.0);
+          }
+          try_keys(std::move(k));
         }
       }
     }
-  }
+  };
+  if (!perfect()) local_search(options.max_local_moves, false);
+  if (perfect()) local_search(options.polish_moves, true);
 
   // The best arrangement, centred, with its reasons and packing order.
   decode(p, st, best_keys);

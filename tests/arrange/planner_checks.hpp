@@ -17,6 +17,7 @@ namespace robopack::arrange {
 inline PlannerOptions quick(std::uint64_t seed, int population = 8, int generations = 3, int moves = 20) {
   PlannerOptions o;
   o.max_local_moves = moves;
+  o.polish_moves = moves;
   o.seed = seed;
   o.time_limit_s = 0;
   o.population = population;
