@@ -39,6 +39,7 @@ struct BenchArgs {
   std::string clearance = "0";   // robopack's gap per side on paper/sim/generated (not BR).
   double clearance_m = 0;        // Parsed.
   double tip_acceleration = 0;   // robopack's tipping check on paper/sim/generated [m/s^2] (not BR).
+  int polish_moves = 0;          // robopack's polishing budget on paper/sim/generated (not BR).
 };
 
 /// Figures of one planner over one set of orders.
@@ -128,6 +129,7 @@ Plan run_one(const Order& order, const std::string& planner, std::uint64_t seed,
     if (a.time_limit >= 0) o.time_limit_s = a.time_limit;
     o.clearance = a.clearance_m;
     o.tip_acceleration = a.tip_acceleration;
+    o.polish_moves = a.polish_moves;
     plan = arrange::plan_robopack(order, o);
   } else {
     arrange::PsoOptions o;
@@ -173,6 +175,9 @@ void add_bench_command(CLI::App& app, Io& io) {
                   "robopack's tipping check on the paper, sim and generated sets [m/s^2] (default 0: the "
                   "library's; robopack plan uses 3; BR is always 0)")
       ->check(CLI::Range(0.0, 50.0));
+  cmd->add_option("--polish-moves", a->polish_moves,
+                  "robopack's polishing budget on the paper, sim and generated sets (default 0: the library's)")
+      ->check(CLI::Range(0, 100000));
   cmd->callback([a, &io] {
     a->clearance_m = parse_length(a->clearance, "--clearance");
     const auto sets = split(a->sets);

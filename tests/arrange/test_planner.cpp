@@ -31,7 +31,7 @@ TEST(Planner, PaperOrderAllPackedWithoutViolations) {
 }
 
 // Polishing (PlannerOptions::polish_moves) on the paper order: the plan stays valid, the COG
-// offset falls (measured: 0.0095 -> 0.0019 m over seeds 1-11 at the defaults), and with the
+// offset falls (measured with 150 moves: 0.0095 -> 0.0013 m over seeds 1-11), and with the
 // tipping check on it never takes a move that raises the tipping risk (see test_tipping).
 TEST(Planner, PolishingCentresTheCogAndKeepsTheTippingRisk) {
   const Order order = paper_order();
@@ -40,6 +40,7 @@ TEST(Planner, PolishingCentresTheCogAndKeepsTheTippingRisk) {
     PlannerOptions o;
     o.seed = seed;
     o.time_limit_s = 0;
+    o.polish_moves = 150;
     const Plan with = plan_robopack(order, o);
     expect_valid(order, with, o.min_support, "polished, seed " + std::to_string(seed));
     EXPECT_EQ(with.packed_count(), 11);

@@ -55,10 +55,13 @@ struct PlannerOptions {
   int population = 20;            ///< BRKGA population size (>= 4).
   int max_local_moves = 300;      ///< Iteration budget of the final local search (>= 0): swaps
                                   ///< of two items' order, changes of a preferred shape.
-  int polish_moves = 150;         ///< Iteration budget of the polishing (>= 0): once every item is
-                                  ///< packed without soft-rule penalty, the same moves and other
-                                  ///< centre-attraction weights, kept if the secondary cost (COG,
-                                  ///< fill height, unsupported area, tipping) falls.
+  int polish_moves = 0;           ///< Iteration budget of the polishing (>= 0; 0: none): once every
+                                  ///< item is packed without soft-rule penalty, the same moves and
+                                  ///< other centre-attraction weights, kept if the secondary cost
+                                  ///< (COG offset weighted more, fill height, unsupported area,
+                                  ///< tipping) falls and the tipping risk does not rise. 150 on the
+                                  ///< paper order: COG offset 0.0095 -> 0.0013 m but 4x the time
+                                  ///< (docs/planner.md), hence off by default.
   double elite_fraction = 0.2;    ///< Share of elite individuals, in (0, 1).
   double mutant_fraction = 0.15;  ///< Share of fresh random individuals per generation, [0, 1).
   double elite_bias = 0.7;        ///< Probability a child inherits a key from its elite parent.
