@@ -28,7 +28,7 @@ const Fixture& fixture() {
   static const Fixture f = [] {
     Fixture x;
     x.model = attach_tool(load_urdf(ROBOPACK_SOURCE_DIR "/data/robots/iiwa14.urdf"),
-                          load_urdf(ROBOPACK_SOURCE_DIR "/data/robots/suction_tool.urdf"), VecX::Zero(1));
+                          load_urdf(ROBOPACK_SOURCE_DIR "/data/robots/suction_tool.urdf"), VecX::Zero(2));
     x.kin = make_srs_kinematics(x.model);
     Data d = make_data(x.model);
     std::mt19937_64 rng(2026);

@@ -9,10 +9,13 @@ namespace robopack::motion {
 RobotCell load_robot_cell(const Cell& cell) {
   RobotCell out;
   out.cell = cell;
-  const robot::Model arm = robot::load_urdf(cell.robot_urdf);
-  const robot::Model tool = robot::load_urdf(cell.tool_urdf);
-  out.model = robot::attach_tool(arm, tool, VecX::Zero(tool.nq()));
+  out.arm = robot::load_urdf(cell.robot_urdf);
+  out.tool = robot::load_urdf(cell.tool_urdf);
+  out.q_tool = VecX::Zero(out.tool.nq());
+  out.model = robot::attach_tool(out.arm, out.tool, out.q_tool);
   out.kin = robot::make_srs_kinematics(out.model);
+  for (int k = 0; k < out.tool.nq(); ++k)
+    if (out.tool.joints[k].name == kCupPitchJoint) out.cup_pitch = k;
   if (out.cell.home.size() == 0) out.cell.home = VecX::Zero(out.model.nq());
   if (out.cell.home.size() != out.model.nq()) {
     throw Error("cell: robot.home: has " + std::to_string(out.cell.home.size()) + " values, the robot has " +
@@ -31,6 +34,30 @@ RobotCell load_robot_cell(const Cell& cell) {
   z_up(cell.X_world_container, "container.pose");
   z_up(cell.X_world_pick, "pick_station.pose");
   return out;
+}
+
+RobotCell with_tool_joints(const RobotCell& cell, const VecX& q_tool) {
+  if (q_tool.size() != cell.tool.nq()) {
+    throw Error("tool joints: " + std::to_string(q_tool.size()) + " values, the tool '" + cell.tool.name + "' has " +
+                std::to_string(cell.tool.nq()) + " joints");
+  }
+  if (!cell.tool.within_limits(q_tool, 1e-9)) {
+    std::ostringstream s;
+    s << "tool joints: " << q_tool.transpose() << " outside the tool's joint limits";
+    throw Error(s.str());
+  }
+  RobotCell out = cell;
+  out.q_tool = q_tool;
+  out.model = robot::attach_tool(cell.arm, cell.tool, q_tool);
+  out.kin = robot::make_srs_kinematics(out.model);
+  return out;
+}
+
+VecX side_grasp_tool_joints(const RobotCell& cell) {
+  if (cell.cup_pitch < 0) return {};
+  VecX q = cell.q_tool;
+  q(cell.cup_pitch) = cell.tool.joints[cell.cup_pitch].upper;
+  return q;
 }
 
 }  // namespace robopack::motion

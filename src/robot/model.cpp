@@ -105,6 +105,13 @@ int Model::link_index(const std::string& link_name) const {
   throw Error("robot '" + name + "': no link named '" + link_name + "'");
 }
 
+int Model::joint_index(const std::string& joint_name) const {
+  for (std::size_t i = 0; i < joints.size(); ++i) {
+    if (joints[i].name == joint_name) return static_cast<int>(i);
+  }
+  throw Error("robot '" + name + "': no movable joint named '" + joint_name + "'");
+}
+
 Data make_data(const Model& model) {
   Data data;
   data.X_base_link.assign(model.links.size(), Pose::Identity());

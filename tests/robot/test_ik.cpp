@@ -14,7 +14,7 @@ namespace {
 
 Model arm_with_tool() {
   return attach_tool(load_urdf(ROBOPACK_SOURCE_DIR "/data/robots/iiwa14.urdf"),
-                     load_urdf(ROBOPACK_SOURCE_DIR "/data/robots/suction_tool.urdf"), VecX::Zero(1));
+                     load_urdf(ROBOPACK_SOURCE_DIR "/data/robots/suction_tool.urdf"), VecX::Zero(2));
 }
 
 VecX random_q(const Model& m, std::mt19937_64& rng) {

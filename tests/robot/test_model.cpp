@@ -65,18 +65,31 @@ TEST(Kinematics, ForwardKinematicsMatchesHandValues) {
 TEST(Kinematics, ToolAddsItsLengthAndShapes) {
   const Model arm = iiwa();
   const Model t = tool();
-  EXPECT_EQ(t.nq(), 1);
+  EXPECT_EQ(t.nq(), 2);  // cup_joint (about the tool axis), cup_pitch_joint (the cup's direction)
+  EXPECT_EQ(t.joint_index("cup_pitch_joint"), 1);
+  EXPECT_THROW(t.joint_index("nope"), Error);
   EXPECT_EQ(t.tip_name, "tcp");
-  const Model m = attach_tool(arm, t, VecX::Zero(1));
+  const Model m = attach_tool(arm, t, VecX::Zero(2));
   EXPECT_EQ(m.nq(), 7);
   EXPECT_EQ(m.links.back().shapes.size(), arm.links.back().shapes.size() + 4);
   Data d = make_data(m);
   EXPECT_TRUE(forward_kinematics(m, d, VecX::Zero(7)).translation().isApprox(Vec3(0, 0, 1.696), 1e-12));
-  EXPECT_THROW(attach_tool(arm, t, VecX::Zero(2)), Error);
+  EXPECT_THROW(attach_tool(arm, t, VecX::Zero(3)), Error);
+  // The cup turned sideways: the lip 0.36 m below the housing's joint plus 0.03 m out along the
+  // tube frame's -y, the cup axis along -y; the shapes follow.
+  const Model side = attach_tool(arm, t, Eigen::Vector2d(0.0, std::numbers::pi / 2));
+  Data ds = make_data(side);
+  const Pose X = forward_kinematics(side, ds, VecX::Zero(7));
+  EXPECT_TRUE(X.translation().isApprox(Vec3(0, -0.03, 1.306 + 0.36), 1e-9)) << X.translation().transpose();
+  EXPECT_TRUE(X.linear().col(2).isApprox(Vec3(0, -1, 0), 1e-9));
+  const Shape& cup = side.links.back().shapes.back();
+  EXPECT_EQ(cup.name, "cup");
+  EXPECT_NEAR((cup.X_link_shape.translation() - m.links.back().shapes.back().X_link_shape.translation()).norm(),
+              0.015 * std::sqrt(2.0), 1e-9);
 }
 
 TEST(Kinematics, JacobianMatchesFiniteDifferences) {
-  const Model m = attach_tool(iiwa(), tool(), VecX::Zero(1));
+  const Model m = attach_tool(iiwa(), tool(), VecX::Zero(2));
   Data d = make_data(m);
   Data d2 = make_data(m);
   std::mt19937_64 rng(7);

@@ -31,7 +31,8 @@ struct BoxObstacle {
 /// The fixed description of the cell.
 struct Cell {
   std::filesystem::path robot_urdf;  ///< The arm's URDF.
-  std::filesystem::path tool_urdf;   ///< The end effector's URDF (its joints held at 0).
+  std::filesystem::path tool_urdf;   ///< The end effector's URDF (its joints held at 0 for top grasps;
+                                     ///< a joint named "cup_pitch_joint" turns the cup sideways for side grasps).
   Pose X_world_base = Pose::Identity();       ///< Robot base in the world.
   Pose X_world_container = Pose::Identity();  ///< Container frame in the world (z must be up).
   Pose X_world_pick = Pose::Identity();       ///< Pick station frame in the world (z must be up).
@@ -39,15 +40,34 @@ struct Cell {
   std::vector<BoxObstacle> obstacles; ///< Tables and other fixed obstacles.
 };
 
+/// The name of the tool joint that sets the cup's direction (the paper's "joint motor to
+/// control the direction of the cup"): 0 points the cup along the tool (top grasps), its
+/// upper limit sideways (side grasps, the tube kept vertical).
+inline constexpr const char* kCupPitchJoint = "cup_pitch_joint";
+
 /// A cell with its robot loaded: the arm with the tool attached and its analytical solver.
+/// The tool's own joints are held at `q_tool` while the arm moves; `model` and `kin` are
+/// those of the arm with the tool at q_tool.
 struct RobotCell {
   Cell cell;                  ///< The description.
   robot::Model model;         ///< Arm + tool, tip = tool centre point.
   robot::SrsKinematics kin;   ///< Analytical IK of `model`.
+  robot::Model arm;           ///< The arm alone.
+  robot::Model tool;          ///< The tool alone (its joints movable).
+  VecX q_tool;                ///< The tool's joint values in `model` [rad] (size tool.nq(); load_robot_cell: 0).
+  int cup_pitch = -1;         ///< Index of kCupPitchJoint among the tool's joints; -1: the tool has none.
 };
 
 /// Load the robot and tool of `cell` and check the cell (home within limits, frames with z
 /// up). Throws robopack::Error naming the bad field.
 RobotCell load_robot_cell(const Cell& cell);
+
+/// The same cell with the tool's joints held at `q_tool` (model and IK rebuilt). Throws
+/// robopack::Error if q_tool has the wrong size or leaves the tool's joint limits.
+RobotCell with_tool_joints(const RobotCell& cell, const VecX& q_tool);
+
+/// The tool's joint values of a side grasp: cell.q_tool with the cup pitched to the
+/// kCupPitchJoint's upper limit; empty if the tool has no such joint.
+VecX side_grasp_tool_joints(const RobotCell& cell);
 
 }  // namespace robopack::motion

@@ -70,6 +70,8 @@ struct Model {
   bool within_limits(const VecX& q, double tolerance = 1e-9) const;
   /// Index of the link named `name`; throws robopack::Error if there is none.
   int link_index(const std::string& name) const;
+  /// Index of the movable joint named `name`; throws robopack::Error if there is none.
+  int joint_index(const std::string& name) const;
 };
 
 /// The mutable workspace of the kinematics algorithms; size it once with make_data().
