@@ -1,5 +1,6 @@
 #include "planning.hpp"
 
+#include "robopack/arrange/grasp_access.hpp"
 #include "robopack/arrange/planner.hpp"
 #include "robopack/arrange/pso.hpp"
 #include "robopack/core/error.hpp"
@@ -91,8 +92,14 @@ arrange::PlannerOptions robopack_options(const PlanningArgs& args, std::ostream&
   return o;
 }
 
+arrange::PlannerOptions robopack_options_for(const Order& order, const PlanningArgs& args, std::ostream& err) {
+  arrange::PlannerOptions o = robopack_options(args, err);
+  arrange::add_side_grasp_access(o, order);
+  return o;
+}
+
 Plan run_planner(const Order& order, const PlanningArgs& args, std::ostream& err) {
-  if (args.planner == "robopack") return arrange::plan_robopack(order, robopack_options(args, err));
+  if (args.planner == "robopack") return arrange::plan_robopack(order, robopack_options_for(order, args, err));
   if (args.planner == "pso" || args.planner == "pso-compared") {
     if (args.min_support >= 0)
       throw Error("--min-support: applies to --planner robopack only (PSO minimises unsupported area instead)");

@@ -56,4 +56,9 @@ arrange::PlannerOptions robopack_options(const PlanningArgs& args, std::ostream&
 /// Run the chosen planner on `order`, showing progress on `err` unless quiet.
 Plan run_planner(const Order& order, const PlanningArgs& args, std::ostream& err);
 
+/// robopack_options() for `order`, with the side-grasp access veto
+/// (arrange::add_side_grasp_access: items not graspable from above keep a free column beside a
+/// vertical face for the cup and tube).
+arrange::PlannerOptions robopack_options_for(const Order& order, const PlanningArgs& args, std::ostream& err);
+
 }  // namespace robopack::cli

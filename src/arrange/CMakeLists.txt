@@ -1,3 +1,3 @@
 robopack_add_module(arrange
-  SOURCES metrics.cpp pso.cpp planner.cpp blocks.cpp sequence.cpp generate.cpp
+  SOURCES metrics.cpp pso.cpp planner.cpp blocks.cpp sequence.cpp generate.cpp grasp_access.cpp
   DEPS robopack::core robopack::rules)

@@ -571,7 +571,7 @@ void try_position(const Problem& p, State& st, int k, int s, double x, double y,
     score += tipping_score(p, st, b, sup);
     if (score >= best.score) return;
   }
-  if (p.opt->accept && !p.opt->accept(k, b)) {
+  if ((p.opt->accept && !p.opt->accept(k, b)) || (p.opt->accept_placed && !p.opt->accept_placed(k, b, st.placed, st.box))) {
     furthest = Fail::Rejected;
     return;
   }

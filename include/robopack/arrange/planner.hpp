@@ -44,6 +44,11 @@ enum class PlannerGoal : std::uint8_t {
 /// Veto on a placement: item index and the box it would occupy [m]; false forbids it.
 using PlacementFilter = std::function<bool(int item, const Aabb& box)>;
 
+/// Veto on a placement that also sees the arrangement so far: `placed` lists the items placed
+/// before it (in placing order), `boxes[j]` is the box of such an item j; false forbids it.
+using PlacedFilter =
+    std::function<bool(int item, const Aabb& box, const std::vector<int>& placed, const std::vector<Aabb>& boxes)>;
+
 struct PlannerOptions {
   std::uint64_t seed = 1;         ///< Random seed; same seed, same plan (see time_limit_s).
   double time_limit_s = 1.0;      ///< Wall-time cap [s]; 0: none. The best plan so far is
@@ -91,6 +96,10 @@ struct PlannerOptions {
   /// failed). The final centring shift is dropped if it would move an item into a vetoed box.
   /// Must be deterministic for the plan to be.
   PlacementFilter accept;
+  /// Optional veto like `accept`, called after it, that also sees the items placed before
+  /// (e.g. arrange/grasp_access.hpp's side-grasp access). plan_robopack() honours it;
+  /// plan_blocks() does not (it honours `accept`). Must be deterministic for the plan to be.
+  PlacedFilter accept_placed;
 
   /// Throws robopack::Error naming the bad field.
   void validate() const;
