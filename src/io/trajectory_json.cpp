@@ -30,6 +30,9 @@ nlohmann::json motion_to_json(const Order& order, const motion::RobotCell& cell,
   nlohmann::json joints = nlohmann::json::array();
   for (const auto& jt : cell.model.joints) joints.push_back(jt.name);
   j["joints"] = joints;
+  nlohmann::json tool_joints = nlohmann::json::array();
+  for (const auto& jt : cell.tool.joints) tool_joints.push_back(jt.name);
+  j["tool_joints"] = tool_joints;
   j["units"] = {{"time", "s"}, {"angle", "rad"}, {"length", "m"}};
   j["summary"] = {{"items_attempted", result.attempted},
                   {"items_succeeded", result.succeeded},
@@ -50,6 +53,8 @@ nlohmann::json motion_to_json(const Order& order, const motion::RobotCell& cell,
       it["transfer_method"] = m.transfer_method;
       it["theta_z_deg"] = round6(m.theta_z * 180 / std::numbers::pi);
       it["theta_z_pick_deg"] = round6(m.theta_z_pick * 180 / std::numbers::pi);
+      it["tool_q"] = vec(m.tool_q);
+      it["tool_turn_s"] = round6(m.tool_turn_time);
       it["tool_poses"] = {{"pick", pose(m.X_world_tip_pick)},
                           {"pre_place", pose(m.X_world_tip_preplace)},
                           {"place", pose(m.X_world_tip_place)}};

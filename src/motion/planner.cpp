@@ -1,5 +1,6 @@
 #include "robopack/motion/planner.hpp"
 
+#include "robopack/arrange/grasp_access.hpp"
 #include "robopack/core/error.hpp"
 #include "robopack/motion/transfer.hpp"
 #include "robopack/robot/kinematics.hpp"
@@ -17,7 +18,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -268,6 +271,7 @@ struct GraspFace {
   std::string name;  // "top", "+x", "-x", "+y", "-y" (container axes at the place)
   Vec3 normal;
   double room = 0;   // free length in front of it, to the container's wall [m]
+  bool access = false;  // side grasp with the pitched cup: the column beside it is free
 };
 
 // The tool pose in the item's frame for a grasp on `face` with cup rotation θ about the cup
@@ -374,6 +378,32 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
   const double rim_z = (cell.cell.X_world_container * Vec3(0, 0, order.container.size.z())).z();
   double placed_top = -1e9;
   VecX q_current = cell.cell.home;
+  // The side-grasp tool (the cup pitched sideways), its collision world, and the worlds at
+  // intermediate pitches that check the cup's turn at the start of a motion: only when the
+  // order has an item not graspable from above.
+  std::optional<RobotCell> side_cell;
+  std::unique_ptr<CollisionWorld> side_world;
+  std::vector<std::unique_ptr<RobotCell>> turn_cells;  // the worlds keep references to their cells
+  std::vector<std::unique_ptr<CollisionWorld>> turn_worlds;
+  const VecX q_side = side_grasp_tool_joints(cell);
+  if (q_side.size() > 0 && std::any_of(order.items.begin(), order.items.end(),
+                                       [](const Item& it) { return !it.graspable_from_top; })) {
+    side_cell = with_tool_joints(cell, q_side);
+    side_world = std::make_unique<CollisionWorld>(*side_cell, options.collision);
+    side_world->add_container(order.container.size, order.container.wall_thickness);
+    for (const double f : {1.0 / 3.0, 2.0 / 3.0}) {
+      turn_cells.push_back(std::make_unique<RobotCell>(with_tool_joints(cell, cell.q_tool + f * (q_side - cell.q_tool))));
+      turn_worlds.push_back(std::make_unique<CollisionWorld>(*turn_cells.back(), options.collision));
+      turn_worlds.back()->add_container(order.container.size, order.container.wall_thickness);
+    }
+  }
+  VecX q_tool_current = cell.q_tool;
+  std::vector<Aabb> placed_boxes;  // container frame, for the side-grasp access
+  const auto add_placed = [&](const BoxObstacle& b) {
+    world.add_box(b);
+    if (side_world) side_world->add_box(b);
+    for (auto& w : turn_worlds) w->add_box(b);
+  };
 
   // Items in the plan's sequence, then any item the sequence misses (packed ones first).
   std::vector<int> sequence = plan.sequence;
@@ -403,6 +433,11 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
     const Vec3 size = plan.placed_size(order, i);
     const double h = size.z();
     const bool from_top = order.items[i].graspable_from_top;
+    // Side grasps with the cup pitched sideways (tube vertical) when the tool can; else the
+    // rigid tool turned horizontal.
+    const bool pitched = !from_top && side_cell.has_value();
+    const RobotCell& rc = pitched ? *side_cell : cell;
+    CollisionWorld& wd = pitched ? *side_world : world;
     const Vec3 p_target = cell.cell.X_world_container * plan.placements[i].position;
     // The item's frame at the place (container axes, centre on the target plus the release gap)
     // and at the pick (pick-station axes, bottom-face centre on the station).
@@ -459,7 +494,33 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
       const Vec3& s = order.container.size;
       faces = {GraspFace{"+x", Vec3::UnitX(), s.x() - b.max.x()}, GraspFace{"-x", -Vec3::UnitX(), b.min.x()},
                GraspFace{"+y", Vec3::UnitY(), s.y() - b.max.y()}, GraspFace{"-y", -Vec3::UnitY(), b.min.y()}};
-      std::stable_sort(faces.begin(), faces.end(), [](const GraspFace& a, const GraspFace& c) { return a.room > c.room; });
+      if (pitched) {
+        // The pitched cup lowers the item with the tube beside the face: faces whose column
+        // is free of the walls and the placed items first (arrange/grasp_access.hpp).
+        for (const int f : arrange::free_side_faces(b, s, placed_boxes)) faces[static_cast<std::size_t>(f)].access = true;
+      }
+      std::stable_sort(faces.begin(), faces.end(), [](const GraspFace& a, const GraspFace& c) {
+        return a.access != c.access ? a.access : a.room > c.room;
+      });
+    }
+    // The tool's joints for this item; the cup turns at the start of the motion, with the arm
+    // at rest at q_current and no item held: checked there at intermediate pitches.
+    const VecX& q_tool = rc.q_tool;
+    const bool tool_turns = (q_tool - q_tool_current).cwiseAbs().maxCoeff() > 1e-12;
+    if (tool_turns && side_world) {
+      std::string why;
+      bool blocked = world.in_collision(q_current, &why) || side_world->in_collision(q_current, &why);
+      for (auto& w : turn_worlds) blocked = blocked || w->in_collision(q_current, &why);
+      if (blocked) {
+        m.status = MotionStatus::CollisionInDescent;
+        m.message = std::string(pitched ? "not graspable from above: the cup cannot turn sideways"
+                                        : "the cup cannot turn back along the tube") +
+                    " at the start configuration: " + why;
+        m.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_item).count();
+        result.items.push_back(m);
+        if (progress) progress(m);
+        continue;
+      }
     }
     MotionStatus worst = MotionStatus::NoIk;
     m.message = "no IK at the pre-place pose for any cup rotation";
@@ -478,12 +539,25 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
         worst = MotionStatus::NoIk;
         m.message = "no IK at the pre-place pose for any cup rotation";
       }
-      const Vec3 n_place = cell.cell.X_world_container.linear() * face.normal;  // outward, world
+      const Vec3 n_place = rc.cell.X_world_container.linear() * face.normal;  // outward, world
+      if (!from_top) {
+        // The cup seals only on a face at least as large as its lip (and clears the floor
+        // below the face centre only then).
+        const double width = std::abs(face.normal.x()) > 0.5 ? size.y() : size.x();
+        if (std::min(width, size.z()) < suction.cup_diameter) {
+          m.message = "the face is " + std::to_string(static_cast<int>(std::lround(1000 * width))) + " x " +
+                      std::to_string(static_cast<int>(std::lround(1000 * size.z()))) + " mm, smaller than the " +
+                      std::to_string(static_cast<int>(std::lround(1000 * suction.cup_diameter))) + " mm cup";
+          face_reasons += (face_reasons.empty() ? "" : "; ") + face.name + ": " + m.message;
+          continue;
+        }
+      }
       // With the upright transfer: first every rotation and turn with an upright transfer only,
       // then (none found) again with the fallback planners.
       std::vector<std::pair<int, double>> attempts;
       for (int pass = 0; pass < (options.upright_transfer ? 2 : 1); ++pass) {
-        for (const double theta : thetas) attempts.emplace_back(pass, theta);
+        // The pitched cup keeps the tube vertical only at θ = π/2 (the tip's y axis down).
+        for (const double theta : pitched ? std::vector<double>{kPi / 2} : thetas) attempts.emplace_back(pass, theta);
       }
       int upright_failures = 0;
       for (const auto& [pass, theta] : attempts) {
@@ -504,7 +578,7 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
         Pose X_preplace = X_place;
         X_preplace.translation() += Vec3(0, 0, raise);
         VecX q_preplace(7);
-        if (!ik_world(cell, X_preplace, cell.cell.home, q_preplace)) {
+        if (!ik_world(rc, X_preplace, rc.cell.home, q_preplace)) {
           fail(MotionStatus::NoIk, tag + ": no IK at the pre-place pose " + format_q(X_preplace.translation()));
           continue;
         }
@@ -527,18 +601,18 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
           std::string why;
           // Pick IK first (cheap): IK at the pre-pick.
           VecX q_prepick(7);
-          if (!ik_world(cell, X_prepick, q_preplace, q_prepick)) {
+          if (!ik_world(rc, X_prepick, q_preplace, q_prepick)) {
             fail(MotionStatus::NoIk, tag + ": no IK at the pre-pick pose");
             continue;
           }
           // Descent to the place with the item, once per rotation (independent of the turn; a
           // top grasp's retreat, without the item, is that path reversed).
-          world.set_held_item(held);
+          wd.set_held_item(held);
           if (descent_state == 0) {
             descent_state = -1;
-            if (world.in_collision(q_preplace, &why)) {
+            if (wd.in_collision(q_preplace, &why)) {
               fail(MotionStatus::CollisionInDescent, tag + ": pre-place pose in collision: " + why);
-            } else if (!cartesian_line(cell, world, X_preplace, X_place.translation(), q_preplace, options, descent,
+            } else if (!cartesian_line(rc, wd, X_preplace, X_place.translation(), q_preplace, options, descent,
                                        why)) {
               fail(MotionStatus::CollisionInDescent, tag + ": descent to the place: " + why);
             } else {
@@ -546,36 +620,49 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
             }
           }
           if (descent_state < 0) {
-            world.set_held_item(std::nullopt);
+            wd.set_held_item(std::nullopt);
             break;
           }
           // Pick: the straight move to the pick (checked with the item: it covers the way
           // without it too), the lift back (top) or up (side).
           std::vector<VecX> pick_down, lift;
-          if (world.in_collision(q_prepick, &why) ||
-              !cartesian_line(cell, world, X_prepick, X_pick.translation(), q_prepick, options, pick_down, why)) {
-            world.set_held_item(std::nullopt);
+          if (wd.in_collision(q_prepick, &why) ||
+              !cartesian_line(rc, wd, X_prepick, X_pick.translation(), q_prepick, options, pick_down, why)) {
+            wd.set_held_item(std::nullopt);
             fail(MotionStatus::CollisionInDescent, tag + ": straight move at the pick: " + why);
             continue;
           }
           if (from_top) {
             lift.assign(pick_down.rbegin(), pick_down.rend());
-          } else if (!cartesian_line(cell, world, X_pick, X_pick.translation() + Vec3(0, 0, options.lift_height),
+          } else if (!cartesian_line(rc, wd, X_pick, X_pick.translation() + Vec3(0, 0, options.lift_height),
                                      pick_down.back(), options, lift, why)) {
-            world.set_held_item(std::nullopt);
+            wd.set_held_item(std::nullopt);
             fail(MotionStatus::CollisionInDescent, tag + ": lift at the pick: " + why);
             continue;
           }
           // The retreat after the release, without the item: a top grasp's is its descent
           // reversed; a side grasp's backs the cup off the face.
           const auto plan_retreat = [&](const std::vector<VecX>& down, std::vector<VecX>& back) {
-            world.set_held_item(std::nullopt);
+            wd.set_held_item(std::nullopt);
             if (from_top) {
               back.assign(down.rbegin(), down.rend());
               return true;
             }
-            return cartesian_line(cell, world, X_place, X_place.translation() + options.side_standoff * n_place,
-                                  down.back(), options, back, why);
+            const Vec3 p_off = X_place.translation() + options.side_standoff * n_place;
+            if (!cartesian_line(rc, wd, X_place, p_off, down.back(), options, back, why)) return false;
+            if (!pitched) return true;
+            // The pitched cup then goes straight up beside the item, clear of the rim and the
+            // placed items (the next item's cup turn happens up there).
+            Pose X_off = X_place;
+            X_off.translation() = p_off;
+            std::vector<VecX> up;
+            if (!cartesian_line(rc, wd, X_off, p_off + Vec3(0, 0, std::max(raise, options.lift_height)), back.back(),
+                                options, up, why)) {
+              why = "up after backing off: " + why;
+              return false;
+            }
+            back.insert(back.end(), up.begin() + 1, up.end());
+            return true;
           };
           std::vector<VecX> retreat;
           if (!plan_retreat(descent, retreat)) {
@@ -583,8 +670,8 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
             continue;
           }
           // Transfer with the item (grown by its margin: it moves through free space).
-          world.set_held_item(held, true);
-          MotionChecker checker{&world, world.travel_bound(size.norm() + 0.1), options.motion_resolution, 0.05};
+          wd.set_held_item(held, true);
+          MotionChecker checker{&wd, wd.travel_bound(size.norm() + 0.1), options.motion_resolution, 0.05};
           std::vector<VecX> transfer;
           const std::uint64_t s1 = item_gen();
           // Upright first, then tilt-constrained, then unconstrained (transfer.hpp).
@@ -596,18 +683,18 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
             to.move = {options.cartesian_step, options.transfer_yaw_step, options.max_joint_jump};
             to.clearance = options.clearance;
             to.allow_other_end = true;
-            bool upright = upright_transfer(cell, world, lift.back(), q_preplace, held, to, transfer, transfer_stops, why);
+            bool upright = upright_transfer(rc, wd, lift.back(), q_preplace, held, to, transfer, transfer_stops, why);
             if (upright && (transfer.back() - q_preplace).cwiseAbs().maxCoeff() > 0) {
               // The way ends in another configuration at the pre-place pose: the descent (and
               // the retreat) from there instead.
               std::vector<VecX> other_descent, other_retreat;
-              world.set_held_item(held);
-              upright = cartesian_line(cell, world, X_preplace, X_place.translation(), transfer.back(), options,
+              wd.set_held_item(held);
+              upright = cartesian_line(rc, wd, X_preplace, X_place.translation(), transfer.back(), options,
                                        other_descent, why);
               if (!upright) why = "the way ends in another pre-place configuration, whose descent fails: " + why;
-              world.set_held_item(std::nullopt);
+              wd.set_held_item(std::nullopt);
               if (upright) upright = plan_retreat(other_descent, other_retreat);
-              world.set_held_item(held, true);
+              wd.set_held_item(held, true);
               if (upright) {
                 q_preplace = transfer.back();
                 descent = std::move(other_descent);
@@ -617,26 +704,26 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
             if (!upright) {
               m.upright_failure = why;
               ++upright_failures;
-              world.set_held_item(std::nullopt);
+              wd.set_held_item(std::nullopt);
               continue;
             }
             o1 = PlanOutcome::Found;
             m.transfer_method = "upright";
             m.upright_failure.clear();
           } else if (options.upright_transfer) {
-            const TiltLimit tilt(cell, payload, options.max_tilt);
+            const TiltLimit tilt(rc, payload, options.max_tilt);
             MotionChecker tilted = checker;
             tilted.tilt = &tilt;
-            o1 = plan_rrt(cell, world, tilted, lift.back(), q_preplace, options, s1, transfer, why,
+            o1 = plan_rrt(rc, wd, tilted, lift.back(), q_preplace, options, s1, transfer, why,
                           options.tilt_planning_time);
             m.transfer_method = "tilt-constrained";
           }
           if (o1 != PlanOutcome::Found) {
             transfer_stops.clear();
-            o1 = plan_rrt(cell, world, checker, lift.back(), q_preplace, options, s1, transfer, why);
+            o1 = plan_rrt(rc, wd, checker, lift.back(), q_preplace, options, s1, transfer, why);
             m.transfer_method = "unconstrained";
           }
-          world.set_held_item(std::nullopt);
+          wd.set_held_item(std::nullopt);
           if (o1 != PlanOutcome::Found) {
             // A key pose in collision with the item grown by its free-space margin is a collision,
             // not a planner timeout.
@@ -650,10 +737,10 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
             continue;
           }
           // Approach without the item.
-          MotionChecker free_checker{&world, world.travel_bound(0.1), options.motion_resolution, 0.05};
+          MotionChecker free_checker{&wd, wd.travel_bound(0.1), options.motion_resolution, 0.05};
           std::vector<VecX> approach;
           const std::uint64_t s2 = item_gen();
-          const PlanOutcome o2 = plan_rrt(cell, world, free_checker, q_current, q_prepick, options, s2, approach, why);
+          const PlanOutcome o2 = plan_rrt(rc, wd, free_checker, q_current, q_prepick, options, s2, approach, why);
           if (o2 != PlanOutcome::Found) {
             fail(o2 == PlanOutcome::Timeout ? MotionStatus::PlanningTimeout : MotionStatus::CollisionInDescent,
                  tag + ": approach: " + why);
@@ -668,6 +755,14 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
           m.X_world_tip_pick = X_pick;
           m.X_world_tip_preplace = X_preplace;
           m.X_world_tip_place = X_place;
+          m.tool_q = q_tool;
+          m.tool_turn_time = 0.0;
+          if (tool_turns) {
+            for (int k = 0; k < q_tool.size(); ++k) {
+              const double v = cell.tool.joints[k].velocity > 0 ? cell.tool.joints[k].velocity : 1.0;
+              m.tool_turn_time = std::max(m.tool_turn_time, 1.875 * std::abs(q_tool(k) - q_tool_current(k)) / v);
+            }
+          }
           auto segment = [](const char* name, bool with_item, bool planned, std::vector<VecX> path) {
             Segment sg;
             sg.name = name;
@@ -682,20 +777,25 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
           m.waypoints = {{"start", q_current},       {"pre-pick", q_prepick},   {"pick", pick_down.back()},
                          {"pre-place", q_preplace},  {"place", descent.back()}, {"retreat", retreat.back()}};
           m.segments[3].stops = transfer_stops;
+          m.trajectory.clear();
           double t = 0;
+          if (m.tool_turn_time > 0) {  // the arm rests while the cup turns
+            m.trajectory.push_back(TrajectoryPoint{0.0, q_current, VecX::Zero(q_current.size())});
+            t = m.tool_turn_time;
+          }
           for (Segment& seg : m.segments) {
             if (!seg.with_item) {
               t += time_parameterize(seg.path, v_max, a_max, seg.planned, t, options.sample_dt, m.trajectory);
               continue;
             }
-            const HeldTiming ht = time_parameterize_held(cell.model, cell.cell.X_world_base, seg.path, seg.stops, v_max,
+            const HeldTiming ht = time_parameterize_held(rc.model, rc.cell.X_world_base, seg.path, seg.stops, v_max,
                                                          a_max, seg.planned, t, options.sample_dt, suction, payload,
                                                          options.payload_timing ? options.max_time_scale : 1.0, m.trajectory);
             t += ht.duration;
             seg.time_scale = ht.time_scale;
             seg.peak_item_acceleration = ht.peak_acceleration;
             seg.peak_suction_load = ht.peak_load_ratio;
-            seg.max_tilt = max_item_tilt(cell.model, cell.cell.X_world_base, seg.path, payload);
+            seg.max_tilt = max_item_tilt(rc.model, rc.cell.X_world_base, seg.path, payload);
           }
           done = true;
           break;
@@ -709,7 +809,9 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
       m.message = "not graspable from above and no free side face (" + face_reasons + ")";
     }
     if (done) {
-      world.add_box(placed_box(cell, order, plan, i));
+      add_placed(placed_box(cell, order, plan, i));
+      placed_boxes.push_back(plan.box(order, i));
+      q_tool_current = m.tool_q;
       placed_top = std::max(placed_top, p_target.z() + h / 2);
       q_current = m.waypoints.back().q;
       ++result.succeeded;
@@ -720,7 +822,8 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
     result.items.push_back(std::move(m));
     if (progress) progress(result.items.back());
   }
-  result.collision_checks = world.queries();
+  result.collision_checks = world.queries() + (side_world ? side_world->queries() : 0);
+  for (const auto& w : turn_worlds) result.collision_checks += w->queries();
   result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return result;
 }
@@ -728,22 +831,34 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
 std::string validate_item_motion(const RobotCell& cell, const Order& order, const Plan& plan, const ItemMotion& m,
                                  const std::vector<int>& placed_before, const MotionOptions& options) {
   if (m.status != MotionStatus::Success) return "";
+  // The robot with the tool's joints where this motion holds them.
+  const bool own_tool = m.tool_q.size() > 0 && (m.tool_q.size() != cell.q_tool.size() ||
+                                                (m.tool_q - cell.q_tool).cwiseAbs().maxCoeff() > 0);
+  std::optional<RobotCell> turned;
+  if (own_tool) {
+    try {
+      turned = with_tool_joints(cell, m.tool_q);
+    } catch (const Error& e) {
+      return "item '" + m.item_id + "': " + e.what();
+    }
+  }
+  const RobotCell& rc = own_tool ? *turned : cell;
   std::ostringstream err;
   const std::string who = "item '" + m.item_id + "': ";
   CollisionOptions exact = options.collision;
   exact.link_margin = 0;
   exact.tool_margin = 0;
-  CollisionWorld world(cell, exact);
+  CollisionWorld world(rc, exact);
   world.add_container(order.container.size, order.container.wall_thickness);
-  for (int j : placed_before) world.add_box(placed_box(cell, order, plan, j));
+  for (int j : placed_before) world.add_box(placed_box(rc, order, plan, j));
   const Vec3 size = plan.placed_size(order, m.item);
-  robot::Data data = robot::make_data(cell.model);
+  robot::Data data = robot::make_data(rc.model);
   // The held item, from the pick configuration (not from the planner's bookkeeping): the cup
   // must sit on the centre of one of the item's faces at the pick, its axis along the inward
   // normal; the top face only if the item may be grasped from above.
   const VecX& q_pick = m.waypoints.at(2).q;
-  const Pose X_world_tip_pick = cell.cell.X_world_base * robot::forward_kinematics(cell.model, data, q_pick);
-  const Pose X_world_item_pick = cell.cell.X_world_pick * Eigen::Translation3d(Vec3(0, 0, size.z() / 2));
+  const Pose X_world_tip_pick = rc.cell.X_world_base * robot::forward_kinematics(rc.model, data, q_pick);
+  const Pose X_world_item_pick = rc.cell.X_world_pick * Eigen::Translation3d(Vec3(0, 0, size.z() / 2));
   {
     const Pose X_item_tip = X_world_item_pick.inverse() * X_world_tip_pick;
     bool on_face = false, on_top = false;
@@ -764,14 +879,14 @@ std::string validate_item_motion(const RobotCell& cell, const Order& order, cons
   // Where the place configuration puts the item.
   {
     const VecX& q_place = m.waypoints.at(4).q;
-    const Pose X_item = cell.cell.X_world_base * robot::forward_kinematics(cell.model, data, q_place) * held.X_tip_item;
-    const Vec3 want = cell.cell.X_world_container * plan.placements[m.item].position + Vec3(0, 0, options.release_gap);
+    const Pose X_item = rc.cell.X_world_base * robot::forward_kinematics(rc.model, data, q_place) * held.X_tip_item;
+    const Vec3 want = rc.cell.X_world_container * plan.placements[m.item].position + Vec3(0, 0, options.release_gap);
     if ((X_item.translation() - want).norm() > 1e-3) return who + "the place configuration misses the target";
-    const double dyaw = std::remainder(yaw_of(X_item) - yaw_of(cell.cell.X_world_container), kPi / 2);
+    const double dyaw = std::remainder(yaw_of(X_item) - yaw_of(rc.cell.X_world_container), kPi / 2);
     if (std::abs(dyaw) > 1e-3 || !X_item.linear().col(2).isApprox(Vec3::UnitZ(), 1e-6)) {
       return who + "the place configuration turns the item off the container's axes";
     }
-    if (std::abs(std::remainder(yaw_of(X_item) - yaw_of(cell.cell.X_world_container), kPi)) > 1e-3) {
+    if (std::abs(std::remainder(yaw_of(X_item) - yaw_of(rc.cell.X_world_container), kPi)) > 1e-3) {
       // A quarter turn is fine only when the footprint is square.
       if (std::abs(size.x() - size.y()) > 1e-6) return who + "the place configuration turns the item by 90°";
     }
@@ -783,7 +898,7 @@ std::string validate_item_motion(const RobotCell& cell, const Order& order, cons
     if (prev && (seg.path.front() - *prev).norm() > 1e-9) return who + "segment '" + seg.name + "' does not start where the last ended";
     world.set_held_item(seg.with_item ? std::optional<HeldItem>(held) : std::nullopt);
     for (std::size_t k = 0; k < seg.path.size(); ++k) {
-      if (!cell.model.within_limits(seg.path[k], 1e-9)) {
+      if (!rc.model.within_limits(seg.path[k], 1e-9)) {
         return who + "segment '" + seg.name + "' leaves the joint limits at " + format_q(seg.path[k]);
       }
       std::string what;
@@ -795,9 +910,9 @@ std::string validate_item_motion(const RobotCell& cell, const Order& order, cons
     }
     prev = &seg.path.back();
   }
-  const VecX v = cell.model.velocity_limits();
+  const VecX v = rc.model.velocity_limits();
   for (const TrajectoryPoint& p : m.trajectory) {
-    if (!cell.model.within_limits(p.q, 1e-9)) return who + "trajectory leaves the joint limits at t = " + std::to_string(p.t);
+    if (!rc.model.within_limits(p.q, 1e-9)) return who + "trajectory leaves the joint limits at t = " + std::to_string(p.t);
     if (((p.qd.cwiseAbs() - v).array() > 1e-9).any()) return who + "trajectory exceeds a velocity limit at t = " + std::to_string(p.t);
   }
   for (std::size_t k = 1; k < m.trajectory.size(); ++k) {

@@ -5,6 +5,7 @@
 #include "fixtures.hpp"
 
 #include "robopack/arrange/generate.hpp"
+#include "robopack/arrange/grasp_access.hpp"
 #include "robopack/arrange/planner.hpp"
 #include "robopack/motion/planner.hpp"
 #include "robopack/motion/replan.hpp"
@@ -81,6 +82,7 @@ TEST_P(GeneratedOrders, HaveValidMotions) {
     arrange::PlannerOptions po = quick_arrangement(8);
     po.max_generations = 2;
     po.max_local_moves = 50;
+    arrange::add_side_grasp_access(po, order);  // as the CLI does
     MotionOptions o;
     o.seed = seed;
     o.planning_time = 0.2;
@@ -103,7 +105,7 @@ TEST_P(GeneratedOrders, HaveValidMotions) {
       // Failures must say why; an item not graspable from above says so.
       EXPECT_FALSE(m.message.empty());
       if (side) {
-        EXPECT_NE(m.message.find("not graspable from above and no free side face"), std::string::npos) << m.message;
+        EXPECT_NE(m.message.find("not graspable from above"), std::string::npos) << m.message;
       }
       ++reasons[std::string(side ? "(side grasp) " : "") + std::string(to_string(m.status)) + ": " +
                 m.message.substr(0, m.message.find(side ? '(' : ':', m.message.find(':') + 1))];

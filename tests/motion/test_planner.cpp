@@ -3,8 +3,11 @@
 #include "robopack/core/error.hpp"
 #include "robopack/io/trajectory_json.hpp"
 #include "robopack/motion/planner.hpp"
+#include "robopack/robot/kinematics.hpp"
 
 #include <gtest/gtest.h>
+
+#include <numbers>
 
 namespace robopack::motion {
 namespace {
@@ -103,44 +106,62 @@ TEST(Planner, BadOptionsThrowNamingTheField) {
 namespace robopack::motion {
 namespace {
 
-// An item not graspable from above, standing taller than the (shallow) box: the cup holds the
-// centre of a vertical face, above the rim, with its axis along the face normal. With the
-// 0.39 m tool the wrist sits 0.56 m out from the face at the face's height, so the default
-// cell (box 0.45 m below the shoulder's base, pick station to the robot's left) cannot reach
-// any side face; this cell raises the box by 0.30 m and puts the pick station in front-right.
-// The straight moves with a horizontal cup need arm-angle steps of up to 0.17 rad on joint 3
-// between 5 mm steps (the analytical IK's arm-angle search), hence the larger jump bound; the
-// dense re-validation checks the motion in between.
+// An item not graspable from above, on the floor of the paper's box in the default cell: the
+// cup turns sideways at the lower end of the vertical tube (cup_pitch_joint), pushes onto the
+// centre of a vertical face, lifts, carries the item upright and lowers it with the tube in the
+// free column beside that face, releases, backs off and goes up. The next (top-grasp) item
+// turns the cup back along the tube at its start.
 TEST(Planner, SideGraspOfAnItemNotGraspableFromAbove) {
-  RobotCell cell = testing::default_cell();
-  cell.cell.X_world_pick.translation() = Vec3(0.5, -0.5, -0.25);
-  for (BoxObstacle& b : cell.cell.obstacles)
-    if (b.name == "pick table") b.X_world_box.translation() = Vec3(0.5, -0.5, -0.50);
-  cell.cell.X_world_container.translation().z() = -0.15;
+  const RobotCell& cell = testing::default_cell();
+  ASSERT_GE(cell.cup_pitch, 0);
   Order order;
   Plan plan;
-  testing::build({{"tall", {0.08, 0.08, 0.30}, {0.05, 0.05, 0.15}}, {"flat", {0.12, 0.10, 0.05}, {0.24, 0.20, 0.025}}},
+  testing::build({{"tall", {0.08, 0.08, 0.15}, {0.16, 0.135, 0.075}}, {"flat", {0.10, 0.08, 0.05}, {0.06, 0.05, 0.025}}},
                  order, plan);
-  order.container.size = Vec3(0.32, 0.27, 0.10);
   order.items[0].graspable_from_top = false;
   MotionOptions o;
   o.seed = 5;
-  o.max_joint_jump = 0.25;
   const MotionResult r = plan_motions(cell, order, plan, o);
   ASSERT_EQ(r.items.size(), 2U);
   const ItemMotion& m = r.items[0];
   ASSERT_EQ(m.status, MotionStatus::Success) << m.message;
-  // Faces by room in front: +x (0.23 m), +y (0.18 m), ...; +x is out of reach, +y works.
-  EXPECT_EQ(m.grasp_face, "+y");
-  const Vec3 axis = m.X_world_tip_place.linear().col(2);
-  EXPECT_TRUE(axis.isApprox(-(cell.cell.X_world_container.linear() * Vec3::UnitY()), 1e-6)) << axis.transpose();
-  const Vec3 face_centre = cell.cell.X_world_container * Vec3(0.05, 0.09, 0.15 + o.release_gap);
-  EXPECT_LT((m.X_world_tip_place.translation() - face_centre).norm(), 1e-6);
-  EXPECT_EQ(r.items[1].status, MotionStatus::Success) << r.items[1].message;
-  EXPECT_EQ(r.items[1].grasp_face, "top");
+  ASSERT_NE(m.grasp_face, "top");
+  // The cup pitched sideways for the whole motion, turned at its start while the arm rests.
+  ASSERT_EQ(m.tool_q.size(), 2);
+  EXPECT_NEAR(m.tool_q(cell.cup_pitch), std::numbers::pi / 2, 1e-9);
+  EXPECT_GT(m.tool_turn_time, 0.0);
+  ASSERT_GE(m.trajectory.size(), 2U);
+  EXPECT_TRUE(m.trajectory.front().q.isApprox(m.trajectory[1].q));
+  EXPECT_NEAR(m.trajectory[1].t, m.tool_turn_time, 1e-9);
+  // Cup axis horizontal, into the face, at the face centre.
+  const Vec3 n = cell.cell.X_world_container.linear() *
+                 (m.grasp_face == "+x" ? Vec3(1, 0, 0) : m.grasp_face == "-x" ? Vec3(-1, 0, 0)
+                  : m.grasp_face == "+y" ? Vec3(0, 1, 0) : Vec3(0, -1, 0));
+  EXPECT_TRUE(m.X_world_tip_place.linear().col(2).isApprox(-n, 1e-6));
+  const Vec3 centre = cell.cell.X_world_container * Vec3(0.16, 0.135, 0.075 + o.release_gap);
+  EXPECT_LT((m.X_world_tip_place.translation() - (centre + 0.04 * n)).norm(), 1e-6);
+  // The tube stays vertical: with the cup pitched, the tip's y axis points down the tube.
+  for (const Pose* X : {&m.X_world_tip_pick, &m.X_world_tip_preplace, &m.X_world_tip_place})
+    EXPECT_TRUE(X->linear().col(1).isApprox(-Vec3::UnitZ(), 1e-6)) << X->linear();
+  // The retreat backs off the face, then goes up above the rim.
+  const RobotCell side = with_tool_joints(cell, m.tool_q);
+  robot::Data d = robot::make_data(side.model);
+  const Vec3 p_end =
+      cell.cell.X_world_base * robot::forward_kinematics(side.model, d, m.waypoints.back().q).translation();
+  const double rim = (cell.cell.X_world_container * Vec3(0, 0, 0.36)).z();
+  EXPECT_GT(p_end.z(), rim);
+  EXPECT_GT((p_end - m.X_world_tip_place.translation()).dot(n), o.side_standoff - 1e-6);
+  // The top-grasp item after it turns the cup back.
+  const ItemMotion& t = r.items[1];
+  ASSERT_EQ(t.status, MotionStatus::Success) << t.message;
+  EXPECT_EQ(t.grasp_face, "top");
+  EXPECT_NEAR(t.tool_q.norm(), 0.0, 1e-12);
+  EXPECT_GT(t.tool_turn_time, 0.0);
   EXPECT_EQ(validate_motions(cell, order, plan, r, o), "");
   const auto j = io::motion_to_json(order, cell, r);
-  EXPECT_EQ(j["items"][0]["grasp_face"], "+y");
+  EXPECT_EQ(j["items"][0]["grasp_face"], m.grasp_face);
+  EXPECT_EQ(j["tool_joints"][1], "cup_pitch_joint");
+  EXPECT_NEAR(j["items"][0]["tool_q"][1].get<double>(), std::numbers::pi / 2, 1e-6);
   EXPECT_EQ(j["items"][1]["grasp_face"], "top");
   // The validator refuses a top grasp of an item not graspable from above.
   Order top = order;
@@ -148,11 +169,18 @@ TEST(Planner, SideGraspOfAnItemNotGraspableFromAbove) {
   EXPECT_NE(validate_motions(cell, top, plan, r, o).find("not graspable from above"), std::string::npos);
 }
 
-// In the deep paper box a horizontal tool cannot reach a vertical face of an item on the floor.
+}  // namespace
+}  // namespace robopack::motion
+
+namespace robopack::motion {
+namespace {
+
+// Walled in on every side (the box leaves less than the cup and tube beside each face): no side
+// grasp, and the message names every face.
 TEST(Planner, NoFreeSideFaceIsSaidSo) {
   Order order;
   Plan plan;
-  testing::build({{"low", {0.10, 0.10, 0.10}, {0.16, 0.13, 0.05}}}, order, plan);
+  testing::build({{"boxed", {0.30, 0.25, 0.10}, {0.16, 0.135, 0.05}}}, order, plan);
   order.items[0].graspable_from_top = false;
   MotionOptions o;
   o.item_time_limit = 1.0;

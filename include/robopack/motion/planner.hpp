@@ -118,6 +118,10 @@ struct ItemMotion {
   Pose X_world_tip_pick = Pose::Identity();       ///< Key tool poses.
   Pose X_world_tip_preplace = Pose::Identity();
   Pose X_world_tip_place = Pose::Identity();
+  VecX tool_q;                    ///< The tool's joint values during this motion [rad] (cup pitched sideways
+                                  ///< for a side grasp); they change only at its start, before the approach.
+  double tool_turn_time = 0.0;    ///< The trajectory starts with the arm at rest this long while the tool's
+                                  ///< joints turn from the previous item's values (0: no turn) [s].
   std::vector<Waypoint> waypoints;             ///< Key configurations.
   std::vector<Segment> segments;               ///< The geometric motion.
   std::vector<TrajectoryPoint> trajectory;     ///< Timed, from t = 0.
