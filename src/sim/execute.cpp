@@ -292,6 +292,19 @@ class Executor {
   std::vector<int> arm_qpos_, arm_dof_;
   VectorXd kp_, kd_, q_offset_, v_max_, effort_;
   int tcp_body_ = 0, pick_support_ = -1;
+  std::vector<int> tool_body_;  // per RobotMjcf::tool_joints: the body it turns
+  VectorXd tool_now_;           // the tool's joint values now [rad]
+  /// Turn the tool's joint bodies to `q` (kinematically: the bodies' poses in their parents).
+  void set_tool(const VectorXd& q) {
+    for (std::size_t k = 0; k < tool_body_.size(); ++k) {
+      const ToolJoint& tj = robot_.tool_joints[k];
+      const Eigen::Quaterniond r(tj.X_parent_joint.linear() *
+                                 Eigen::AngleAxisd(q(static_cast<Eigen::Index>(k)), tj.axis).toRotationMatrix());
+      mjtNum* bq = m_->body_quat + 4 * tool_body_[k];
+      bq[0] = r.w(), bq[1] = r.x(), bq[2] = r.y(), bq[3] = r.z();
+    }
+    tool_now_ = q;
+  }
   detail::ContainerIds box_;
   Pose3 X_c_pick_ = Pose3::Identity();
   std::int64_t steps_ = 0;
@@ -399,6 +412,8 @@ void Executor::build_model() {
   }
   parked_.assign(slots_.size(), 1);
   tcp_body_ = detail::object_id(m, mjOBJ_BODY, cell_.tcp_link);
+  for (const ToolJoint& tj : robot_.tool_joints) tool_body_.push_back(detail::object_id(m, mjOBJ_BODY, tj.body));
+  tool_now_ = VectorXd::Zero(static_cast<Eigen::Index>(tool_body_.size()));
   box_ = detail::container_ids(m);
 
   const int n = static_cast<int>(robot_.joints.size());
@@ -686,6 +701,17 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
     }
     if (!(tr.t_grasp > 0.0 && tr.t_release > tr.t_grasp && tr.t_release <= tr.t.back() + 1e-9))
       throw Error(who + ": needs 0 < t_grasp < t_release <= duration");
+    if (tr.tool_q.size() != 0) {
+      if (tr.tool_q.size() != static_cast<Eigen::Index>(robot_.tool_joints.size()))
+        throw Error(who + ": tool_q has " + std::to_string(tr.tool_q.size()) + " values, the tool has " +
+                    std::to_string(robot_.tool_joints.size()) + " joints");
+      for (std::size_t j = 0; j < robot_.tool_joints.size(); ++j) {
+        const double v = tr.tool_q(static_cast<Eigen::Index>(j));
+        if (!(v >= robot_.tool_joints[j].lower - 1e-6 && v <= robot_.tool_joints[j].upper + 1e-6))
+          throw Error(who + ": tool_q: " + robot_.tool_joints[j].name + " = " + std::to_string(v) + " outside its limits");
+      }
+    }
+    if (!(tr.tool_turn >= 0.0 && tr.tool_turn < tr.t_grasp)) throw Error(who + ": needs 0 <= tool_turn < t_grasp");
     by_item[tr.item] = &tr;
   }
 
@@ -758,6 +784,10 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
     ex.pick_offset = offset.head<2>().norm();
     ex.pick_yaw_offset = std::abs(offset.z());
     mj_forward(m_.get(), d_.get());
+    // The tool's kinematics below (the pick correction) with the tool's joints of this motion.
+    const VectorXd tool_from = tool_now_;
+    const VectorXd tool_to = planned_tr.tool_q.size() != 0 ? planned_tr.tool_q : VectorXd::Zero(tool_now_.size());
+    set_tool(tool_to);
     // The planned tool pose at the grasp and the item's nominal pose at the pick station.
     Pose3 X_tool_grasp;
     {
@@ -792,6 +822,7 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
         ex.correction_residual = corrected->max_position_residual;
       }
     }
+    set_tool(tool_from);  // it turns during the motion's first tool_turn seconds
     const ItemTrajectory& tr = corrected ? corrected->trajectory : planned_tr;
     Reference ref(&tr);
     Cup cup = Cup::Idle;
@@ -802,12 +833,27 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
     const Vec3 planned = scene_.items[k].planned_position;
     bool grasp_checked = false, release_done = false;
     const double dwell = 0.2;
+    // The tool's joints turn during the first tool_turn seconds (quintic blend), no item held.
+    const bool tool_turns = (tool_to - tool_from).cwiseAbs().maxCoeff() > 0;
+    // The cup's tilt is judged from its direction at the grasp: down for a top grasp, the
+    // horizontal for a sideways cup.
+    Vec3 cup_ref(0, 0, -1);
+    const auto cup_tilt = [&]() {
+      const Vec3 n(d_->xmat[9 * tcp_body_ + 2], d_->xmat[9 * tcp_body_ + 5], d_->xmat[9 * tcp_body_ + 8]);
+      return std::acos(std::clamp(n.dot(cup_ref), -1.0, 1.0));
+    };
     advance(tr, tr.duration() + dwell, ref, [&](double t) {
+      if (tool_turns && tool_now_ != tool_to) {
+        const double s = tr.tool_turn > 0 ? std::clamp(t / tr.tool_turn, 0.0, 1.0) : 1.0;
+        set_tool(s >= 1.0 ? tool_to : VectorXd(tool_from + s * s * s * (10 - 15 * s + 6 * s * s) * (tool_to - tool_from)));
+      }
       const std::string phase = phase_at(tr, t);
       if (!grasp_checked && t + 0.5 * dt >= tr.t_grasp) {
         grasp_checked = true;
         const std::string why = seal(k);
         if (why.empty()) {
+          const Vec3 n(d_->xmat[9 * tcp_body_ + 2], d_->xmat[9 * tcp_body_ + 5], d_->xmat[9 * tcp_body_ + 8]);
+          if (std::abs(n.z()) < 0.7 && n.head<2>().norm() > 0) cup_ref = Vec3(n.x(), n.y(), 0).normalized();
           // Weld at the current relative pose: relpos = R_tcp^T (x_item − x_tcp), relquat = q_tcp⁻¹ q_item.
           const int eq = slots_[k].eq;
           mjtNum* data = m_->eq_data + mjNEQDATA * eq;
@@ -836,7 +882,7 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
       }
       if (cup == Cup::Held) {
         const double load = suction_load(k);
-        ex.max_cup_tilt = std::max(ex.max_cup_tilt, std::acos(std::clamp(-d_->xmat[9 * tcp_body_ + 8], -1.0, 1.0)));
+        ex.max_cup_tilt = std::max(ex.max_cup_tilt, cup_tilt());
         if (t > tr.t_grasp + 0.02) {
           const mjtNum* acc = d_->qacc + slots_[k].dof;
           ex.peak_acceleration = std::max(ex.peak_acceleration, std::sqrt(acc[0] * acc[0] + acc[1] * acc[1] + acc[2] * acc[2]));
@@ -855,9 +901,9 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
               ex.drop_phase = phase;
               ex.explanation = item_label(k) + " dropped from the cup during " + phase + " at t = " + num(time_) +
                                " s: suction load " + num(load, 2) + " × the " + num(opt_.suction.holding_force(), 0) +
-                               " N holding force, the cup axis " +
-                               num(std::acos(std::clamp(-d_->xmat[9 * tcp_body_ + 8], -1.0, 1.0)) * 180 / std::numbers::pi, 0) +
-                               "° from vertical" + held_off(ex);
+                               " N holding force, the cup axis " + num(cup_tilt() * 180 / std::numbers::pi, 0) +
+                               "° from " + (cup_ref.z() < -0.5 ? "vertical" : "its horizontal direction at the grasp") +
+                               held_off(ex);
             }
           } else {
             overload_since = -1.0;
@@ -1068,10 +1114,14 @@ void ExecuteOptions::validate() const {
 }
 
 void mark_phases(ItemTrajectory& tr, const std::vector<Eigen::VectorXd>& keys, double tolerance) {
-  if (keys.size() != 4) throw Error("mark_phases: needs the pre-pick, pick, pre-place and place configurations");
-  // Passage order: pre-pick, pick, pre-pick (after the lift), pre-place, place.
+  if (keys.size() != 4 && keys.size() != 5)
+    throw Error("mark_phases: needs the pre-pick, pick, (lifted,) pre-place and place configurations");
+  // Passage order: pre-pick, pick, the lift's end (pre-pick again unless given: a side grasp
+  // lifts straight up from the face), pre-place, place.
+  const bool lifted = keys.size() == 5;
   const std::vector<std::pair<std::string, const VectorXd*>> passes = {
-      {"approach", &keys[0]}, {"pick-descent", &keys[1]}, {"lift", &keys[0]}, {"transfer", &keys[2]}, {"descent", &keys[3]}};
+      {"approach", &keys[0]}, {"pick-descent", &keys[1]}, {"lift", &keys[lifted ? 2 : 0]},
+      {"transfer", &keys[lifted ? 3 : 2]}, {"descent", &keys[lifted ? 4 : 3]}};
   tr.phases.clear();
   std::size_t from = 0;
   for (const auto& [name, q] : passes) {

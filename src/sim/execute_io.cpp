@@ -8,6 +8,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 
 namespace robopack::sim {
@@ -89,13 +90,34 @@ std::vector<ItemTrajectory> parse_trajectories(const std::string& json_text, con
       tr.q.push_back(std::move(qs));
       tr.qd.push_back(std::move(qds));
     }
+    if (it.contains("tool_q")) tr.tool_q = vec(it["tool_q"], where + ".tool_q", source);
+    if (it.contains("tool_turn_s")) {
+      if (!it["tool_turn_s"].is_number() || !(it["tool_turn_s"].get<double>() >= 0))
+        throw Error(source + ": " + where + ".tool_turn_s: must be a number >= 0");
+      tr.tool_turn = it["tool_turn_s"].get<double>();
+    }
     std::map<std::string, Eigen::VectorXd> wp;
     for (const json& w : at(it, "waypoints", where, source))
       wp[w.value("name", "")] = vec(at(w, "q", where + ".waypoints", source), where + ".waypoints.q", source);
     for (const char* name : {"pre-pick", "pick", "pre-place", "place"})
       if (!wp.count(name)) throw Error(source + ": " + where + ".waypoints: missing '" + name + "'");
+    // The lift's end: the last vertex of the "lift" segment when it is not pre-pick (a side grasp).
+    std::optional<Eigen::VectorXd> lifted;
+    const auto segs = it.find("segments");
+    if (segs != it.end() && segs->is_array())
+      for (const json& sg : *segs) {
+        const auto nm = sg.find("name");
+        const auto path = sg.find("path");
+        if (nm == sg.end() || !nm->is_string() || *nm != "lift" || path == sg.end() || !path->is_array() || path->empty())
+          continue;
+        Eigen::VectorXd e = vec(path->back(), where + ".segments.lift.path", source);
+        if (e.size() == wp["pre-pick"].size() && (e - wp["pre-pick"]).cwiseAbs().maxCoeff() > 1e-4) lifted = std::move(e);
+      }
     // The file keeps 6 decimals: match within 1e-4 rad.
-    mark_phases(tr, {wp["pre-pick"], wp["pick"], wp["pre-place"], wp["place"]}, 1e-4);
+    if (lifted)
+      mark_phases(tr, {wp["pre-pick"], wp["pick"], *lifted, wp["pre-place"], wp["place"]}, 1e-4);
+    else
+      mark_phases(tr, {wp["pre-pick"], wp["pick"], wp["pre-place"], wp["place"]}, 1e-4);
     out.push_back(std::move(tr));
   }
   return out;

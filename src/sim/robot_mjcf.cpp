@@ -131,7 +131,21 @@ class Writer {
         << -rj.effort << ' ' << rj.effort << "\"/>\n";
       out_.actuators += a.str();
       out_.joints.push_back(rj);
-    } else if (j.type != urdf::Joint::FIXED && !(in_tool && j.type == urdf::Joint::REVOLUTE)) {
+    } else if (in_tool && j.type == urdf::Joint::REVOLUTE) {
+      ToolJoint tj;
+      tj.name = j.name;
+      tj.body = child->name;
+      const urdf::Pose& o = j.parent_to_joint_origin_transform;
+      double qx = 0, qy = 0, qz = 0, qw = 1;
+      o.rotation.getQuaternion(qx, qy, qz, qw);
+      tj.X_parent_joint.linear() = Eigen::Quaterniond(qw, qx, qy, qz).normalized().toRotationMatrix();
+      tj.X_parent_joint.translation() = Eigen::Vector3d(o.position.x, o.position.y, o.position.z);
+      tj.axis = Eigen::Vector3d(j.axis.x, j.axis.y, j.axis.z);
+      if (tj.axis.norm() < 1e-12) throw Error(source_ + ": joint '" + j.name + "': axis is zero");
+      tj.axis.normalize();
+      if (j.limits) tj.lower = j.limits->lower, tj.upper = j.limits->upper, tj.velocity = j.limits->velocity;
+      out_.tool_joints.push_back(tj);
+    } else if (j.type != urdf::Joint::FIXED) {
       throw Error(source_ + ": joint '" + j.name + "': only revolute, continuous and fixed joints are supported");
     }
     this->link(child, tool, in_tool, depth + 1, s);

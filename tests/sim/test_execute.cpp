@@ -8,6 +8,9 @@
 #include "robopack/sim/pick_correction.hpp"
 
 #include "robopack/core/error.hpp"
+#include "robopack/io/cell_json.hpp"
+#include "robopack/io/trajectory_json.hpp"
+#include "robopack/motion/planner.hpp"
 #include "robopack/robot/kinematics.hpp"
 #include "robopack/robot/model.hpp"
 #include "robopack/robot/srs_ik.hpp"
@@ -707,6 +710,100 @@ TEST(CuboidOrientationError, OnlyTheHalfTurnAboutTheVerticalIsASymmetry) {
   // Half turn about z, then a small tilt: only the tilt is left.
   const Quaterniond q = Quaterniond(AngleAxisd(pi, Vector3d::UnitZ())) * Quaterniond(AngleAxisd(0.04, Vector3d::UnitX()));
   EXPECT_NEAR(cuboid_orientation_error(q), 0.04, 1e-9);
+}
+
+}  // namespace
+}  // namespace robopack::sim
+
+namespace robopack::sim {
+namespace {
+
+TEST(RobotMjcf, ToolJointsTurnTheCupAsTheKinematicsModel) {
+  // The cup-direction joint is a fixed MJCF body listed in tool_joints; turning the body as the
+  // executor does (pose at 0 times the rotation about the axis) puts the tcp where robopack::robot
+  // puts it with the tool's joint there.
+  const RobotMjcf r = robot_mjcf(slurp(kArm), slurp(kTool), Pose3::Identity());
+  ASSERT_EQ(r.tool_joints.size(), 2U);
+  EXPECT_EQ(r.tool_joints[1].name, "cup_pitch_joint");
+  EXPECT_EQ(r.tool_joints[1].body, "cup_link");
+  EXPECT_NEAR(r.tool_joints[1].upper, std::numbers::pi / 2, 1e-8);
+  const std::string xml = "<mujoco><compiler angle=\"radian\"/><worldbody>" + r.bodies +
+                          "</worldbody><actuator>" + r.actuators + "</actuator></mujoco>";
+  const std::string path = ::testing::TempDir() + "/h3_tool_joint.xml";
+  std::ofstream(path) << xml;
+  char error[512] = "";
+  mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof error);
+  ASSERT_NE(m, nullptr) << error;
+  mjData* d = mj_makeData(m);
+  const VectorXd q_tool = Eigen::Vector2d(0.0, std::numbers::pi / 2);
+  for (std::size_t k = 0; k < r.tool_joints.size(); ++k) {
+    const ToolJoint& tj = r.tool_joints[k];
+    const Eigen::Quaterniond rq(tj.X_parent_joint.linear() *
+                                Eigen::AngleAxisd(q_tool(static_cast<Eigen::Index>(k)), tj.axis).toRotationMatrix());
+    const int b = mj_name2id(m, mjOBJ_BODY, tj.body.c_str());
+    ASSERT_GE(b, 0);
+    m->body_quat[4 * b] = rq.w(), m->body_quat[4 * b + 1] = rq.x(), m->body_quat[4 * b + 2] = rq.y(),
+                    m->body_quat[4 * b + 3] = rq.z();
+  }
+  const robot::Model tool = robot::load_urdf(kTool);
+  const robot::Model side = robot::attach_tool(robot::load_urdf(kArm), tool, q_tool);
+  robot::Data data = robot::make_data(side);
+  const int tcp = mj_name2id(m, mjOBJ_BODY, "tcp");
+  const VectorXd q = (VectorXd(7) << 0.3, -0.5, 0.2, 1.1, -0.4, 0.7, 0.1).finished();
+  for (int j = 0; j < 7; ++j) d->qpos[m->jnt_qposadr[j]] = q(j);
+  mj_forward(m, d);
+  const Pose3 X = robot::forward_kinematics(side, data, q);
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(d->xpos[3 * tcp + a], X.translation()(a), 1e-9);
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) EXPECT_NEAR(d->xmat[9 * tcp + 3 * a + b], X.linear()(a, b), 1e-9);
+  mj_deleteData(d);
+  mj_deleteModel(m);
+}
+
+// A side grasp end to end: the motion planner's motion for an item not graspable from above
+// (the default cell, the cup pitched sideways at the foot of the vertical tube), through the
+// trajectory file's format, executed: picked by a vertical face, carried upright, placed on plan.
+TEST(Execute, SideGraspPlacesAnItemNotGraspableFromAbove) {
+  const motion::RobotCell cell = motion::load_robot_cell(io::read_cell_file(io::default_cell_path()));
+  Order order;
+  order.name = "side";
+  order.container.size = Vec3(0.32, 0.27, 0.36);
+  Item it;
+  it.id = "tall";
+  it.name = "tall box";
+  it.size = Vec3(0.08, 0.08, 0.15);
+  it.mass = 0.3;
+  it.graspable_from_top = false;
+  order.items.push_back(it);
+  Plan plan;
+  Placement pl;
+  pl.packed = true;
+  pl.position = Vec3(0.16, 0.135, 0.075);
+  plan.placements.push_back(pl);
+  plan.sequence = {0};
+  motion::MotionOptions mo;
+  mo.seed = 5;
+  const motion::MotionResult mr = motion::plan_motions(cell, order, plan, mo);
+  ASSERT_EQ(mr.items.size(), 1U);
+  ASSERT_EQ(mr.items[0].status, motion::MotionStatus::Success) << mr.items[0].message;
+  const std::vector<ItemTrajectory> trs = parse_trajectories(io::motion_to_json(order, cell, mr).dump(), order);
+  ASSERT_EQ(trs.size(), 1U);
+  ASSERT_EQ(trs[0].tool_q.size(), 2);
+  EXPECT_NEAR(trs[0].tool_q(1), std::numbers::pi / 2, 1e-6);
+  EXPECT_GT(trs[0].tool_turn, 0.0);
+  ExecuteOptions o = quick_options();
+  o.suction.cup_diameter = 0.0;  // the tool's cup
+  const ExecutionResult r = execute(order, plan, read_execution_cell(default_execution_cell_path()), trs, o);
+  ASSERT_EQ(r.items.size(), 1U);
+  const ItemExecution& ex = r.items[0];
+  std::string all;
+  for (const std::string& f : r.failures) all += f + "\n";
+  EXPECT_TRUE(ex.picked) << ex.explanation;
+  EXPECT_FALSE(ex.dropped) << ex.explanation;
+  EXPECT_TRUE(ex.placed_ok) << ex.explanation << "\n" << all;
+  EXPECT_LT(ex.placed_position_error, 0.005);
+  EXPECT_LT(ex.max_cup_tilt, 0.05);  // from the horizontal cup axis at the grasp
+  EXPECT_EQ(r.collisions, 0) << all;
 }
 
 }  // namespace

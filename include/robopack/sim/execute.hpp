@@ -68,6 +68,11 @@ struct ItemTrajectory {
   std::vector<double> t;         ///< Sample times [s], strictly increasing, t[0] = 0.
   std::vector<Eigen::VectorXd> q;   ///< Joint positions [rad] (the arm's actuated joints).
   std::vector<Eigen::VectorXd> qd;  ///< Joint velocities [rad/s].
+  /// The tool's joint values for this motion [rad] (RobotMjcf::tool_joints order; empty: all
+  /// 0). They turn from the previous motion's values during the first `tool_turn` seconds
+  /// (no item held) and are held there.
+  Eigen::VectorXd tool_q;
+  double tool_turn = 0.0;        ///< [s]
   double t_grasp = 0.0;          ///< Vacuum on (the cup is at the pick) [s].
   double t_release = 0.0;        ///< Vacuum off (the item is at its place pose) [s], > t_grasp.
   /// Named phases, each ending at `end` [s], in order ("approach", "pick-descent", "lift",
@@ -80,7 +85,9 @@ struct ItemTrajectory {
 
 /// Find the grasp/release times and the phases of a trajectory from its key configurations
 /// in order of passage (pre-pick, pick, pre-pick, pre-place, place, retreat: the motion
-/// planner's waypoints): each is matched to the closest sample after the previous match.
+/// planner's waypoints; with 5 keys pre-pick, pick, the lift's end, pre-place, place, for a
+/// side grasp whose lift does not return to pre-pick): each is matched to the closest sample
+/// after the previous match.
 /// Throws robopack::Error if a key configuration is not passed within `tolerance` [rad].
 void mark_phases(ItemTrajectory& trajectory, const std::vector<Eigen::VectorXd>& pre_pick_pick_pre_place_place,
                  double tolerance = 1e-3);
@@ -197,7 +204,7 @@ struct ItemExecution {
   bool released_at_height = false;  ///< Released within release_height_tolerance of the intended height.
   double release_height_error = 0.0;  ///< Item height at release minus the intended height [m].
   double peak_suction_load = 0.0;  ///< Largest load / holding force while held [-].
-  double max_cup_tilt = 0.0;     ///< Largest angle of the cup axis from straight down while held [rad].
+  double max_cup_tilt = 0.0;     ///< Largest angle of the cup axis from its direction at the grasp while held (straight down for a top grasp; a sideways cup: the horizontal) [rad].
   double peak_acceleration = 0.0;  ///< Largest linear acceleration of the item's centre while held [m/s^2].
   int unintended_contacts = 0;   ///< Contact events while this item was handled.
   double peak_contact_force = 0.0;  ///< Largest of their forces [N].

@@ -32,6 +32,18 @@ struct RobotJoint {
   double effort = 0.0;   ///< Torque limit [N m].
 };
 
+/// A joint of the tool (written as a fixed body; the executor sets its angle by turning the
+/// body, e.g. the cup's direction for a side grasp).
+struct ToolJoint {
+  std::string name;       ///< The URDF joint name.
+  std::string body;       ///< The MJCF body it moves (the joint's child link).
+  Eigen::Isometry3d X_parent_joint = Eigen::Isometry3d::Identity();  ///< The body's pose in its parent at angle 0.
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< Unit rotation axis in the joint frame.
+  double lower = 0.0;     ///< [rad]
+  double upper = 0.0;     ///< [rad]
+  double velocity = 0.0;  ///< Velocity limit [rad/s].
+};
+
 /// The arm as MJCF fragments.
 struct RobotMjcf {
   std::string bodies;            ///< `<body>` tree to put in `<worldbody>`.
@@ -39,6 +51,7 @@ struct RobotMjcf {
   std::vector<RobotJoint> joints;  ///< Actuated joints, root to tip.
   std::vector<std::string> geoms;  ///< Names of all robot geoms.
   std::vector<std::string> tool_geoms;  ///< Names of the tool's geoms (the cup end).
+  std::vector<ToolJoint> tool_joints;   ///< The tool's revolute joints, root to tip (bodies at angle 0).
   std::string root_body;         ///< MJCF name of the arm's root link body.
   double cup_diameter = 0.0;     ///< Diameter of the tool's collision cylinder named "cup" [m]; 0 if there is none.
   double mass = 0.0;             ///< Total mass [kg].
@@ -53,7 +66,7 @@ struct RobotMjcfOptions {
 
 /// Write the arm of `arm_urdf` (URDF text; its chain from the root link to its only leaf)
 /// with the tool of `tool_urdf` mounted at the leaf (tool root frame = leaf frame; tool
-/// joints fixed at 0), its root at `X_world_base`. Revolute joints become hinges; fixed
+/// joints as fixed bodies at 0, listed in RobotMjcf::tool_joints), its root at `X_world_base`. Revolute joints become hinges; fixed
 /// joints nested bodies; other joint types, meshes and branching chains throw
 /// robopack::Error naming them. `source` names the texts in errors.
 RobotMjcf robot_mjcf(const std::string& arm_urdf, const std::string& tool_urdf,
