@@ -122,9 +122,11 @@ TEST_P(GeneratedOrders, HaveValidMotions) {
   std::printf("\n");
   for (const auto& [why, count] : reasons) std::printf("  %4d  %s\n", count, why.c_str());
   EXPECT_GT(attempted, static_cast<int>(5 * kOrdersPerShard));
-  // Top grasps: at least 90 % valid (measured 94–97 % per shard). Side grasps are out of the
-  // default cell's reach (docs/motion.md), so no share is required of them.
+  // Top grasps: at least 90 % valid (measured 97.8–98.4 % per shard). Side grasps (the cup
+  // pitched sideways, the arrangement keeping a column free beside a face): at least 90 %
+  // (measured 111 of 112 over the 100 orders, 30 of 31 in the worst shard).
   EXPECT_GE(succeeded, attempted * 90 / 100) << succeeded << " of " << attempted;
+  EXPECT_GE(side_succeeded, side_attempted * 90 / 100) << side_succeeded << " of " << side_attempted;
 }
 
 INSTANTIATE_TEST_SUITE_P(Shards, GeneratedOrders, ::testing::Range(0, 4));
