@@ -1,6 +1,7 @@
 #include "robopack/sim/pick_correction.hpp"
 
 #include "robopack/core/error.hpp"
+#include "robopack/robot/kinematics.hpp"
 
 #include <Eigen/Cholesky>
 
@@ -28,15 +29,6 @@ Pose3 scaled(const Pose3& C, double s) {
   X.linear() = Eigen::AngleAxisd(s * aa.angle(), aa.axis()).toRotationMatrix();
   X.translation() = s * C.translation();
   return X;
-}
-
-/// (p_target − p, rotation vector of R_target Rᵀ), world frame.
-Eigen::Matrix<double, 6, 1> error(const Pose3& X, const Pose3& target) {
-  Eigen::Matrix<double, 6, 1> e;
-  e.head<3>() = target.translation() - X.translation();
-  const Eigen::AngleAxisd aa(target.linear() * X.linear().transpose());
-  e.tail<3>() = aa.angle() * aa.axis();
-  return e;
 }
 
 }  // namespace
@@ -96,14 +88,14 @@ CorrectedTrajectory correct_tool_path(const ItemTrajectory& tr, const Pose3& C, 
     kinematics(tr.q[k], X, J);
     const Pose3 target = X * scaled(C, s);
     VectorXd q = tr.q[k];
-    Eigen::Matrix<double, 6, 1> e = error(X, target);
+    Eigen::Matrix<double, 6, 1> e = robot::pose_error(X, target);
     for (int it = 0; it < 8 && (e.head<3>().norm() > 1e-9 || e.tail<3>().norm() > 1e-9); ++it) {
       const Eigen::Matrix<double, 6, 6> A = J * J.transpose() + damping * Eigen::Matrix<double, 6, 6>::Identity();
       q += J.transpose() * A.ldlt().solve(e);
       if (lower.size() == nq) q = q.cwiseMax(lower);
       if (upper.size() == nq) q = q.cwiseMin(upper);
       kinematics(q, X, J);
-      e = error(X, target);
+      e = robot::pose_error(X, target);
     }
     delta[k] = q - tr.q[k];
     out.trajectory.q[k] = q;
