@@ -139,7 +139,7 @@ void add_execute_command(CLI::App& app, Io& io) {
   cmd->add_option("--animation-delay", args->animation_delay_ms, "With --animation: each frame shown this long [ms]")
       ->capture_default_str();
   cmd->add_option("--cup-diameter", args->cup_mm,
-                  "Suction cup diameter [mm]; 0: the tool URDF's cup (24 mm in the default cell), else 40")
+                  "Suction cup diameter [mm]; 0: the tool URDF's cup (40 mm in the default cell), else 40")
       ->capture_default_str();
   cmd->add_option("--vacuum", args->vacuum_kpa, "Vacuum below ambient [kPa]")->capture_default_str();
   cmd->add_option("--servo-bandwidth", args->options.servo.bandwidth_hz, "Joint servo bandwidth [Hz]")

@@ -97,6 +97,15 @@ void add_pack_command(CLI::App& app, Io& io) {
                                   {"seed", args->planning.seed},
                                   {"cell", args->cell.empty() ? io::default_cell_path().string() : args->cell},
                                   {"replan_rounds", args->replan_rounds}};
+    // The cup the arrangement leaves a face for: the cell's tool cup unless --cup-diameter says
+    // otherwise (then the motion planner and the executor use that cup too); 0: no cup filter.
+    const fs::path cell_path = args->cell.empty() ? io::default_cell_path() : fs::path(args->cell);
+    std::optional<motion::RobotCell> robot_cell;
+    if (motion || args->planning.planner == "robopack")
+      robot_cell = motion::load_robot_cell(io::read_cell_file(cell_path));
+    const double tool_cup = robot_cell ? motion::tool_cup_diameter(robot_cell->model) : kDefaultCupDiameter;
+    const double cup = cup_diameter(args->planning, tool_cup);
+    const bool cup_given = args->planning.cup_diameter_mm > 0;
     std::string clearance_text;
     if (args->planning.planner == "robopack") {
       PlanningArgs resolved = args->planning;
@@ -105,24 +114,28 @@ void add_pack_command(CLI::App& app, Io& io) {
       run_options["clearance_m"] = clearance;
       std::ostringstream c;
       c << ", clearance " << 1000.0 * clearance << " mm per side";
+      if (cup > 0)
+        c << ", faces for a " << 1000.0 * cup << " mm cup (" << (cup_given ? "--cup-diameter" : "the cell's tool") << ")";
+      else
+        c << ", no cup filter";
       clearance_text = c.str();
+      run_options["cup_diameter_m"] = cup > 0 ? nlohmann::json(cup) : nlohmann::json(nullptr);
     } else {
       run_options["clearance_m"] = nullptr;  // the PSO planners keep none
+      run_options["cup_diameter_m"] = nullptr;  // nor filter orientations for the cup
     }
 
     // 1. Arrange, and plan the robot's motions: with robopack's planner, in rounds that keep
     // an item away from where its motion failed (motion::plan_with_robot).
     Plan plan;
-    std::optional<motion::RobotCell> robot_cell;
     std::optional<motion::MotionResult> motions;
     motion::MotionOptions motion_options;
     motion_options.seed = args->planning.seed;
+    if (cup_given) motion_options.suction.cup_diameter = cup;
     if (!motion) {
       announce("planning the arrangement (" + args->planning.planner + ")");
-      plan = run_planner(order, args->planning, io.err);
+      plan = run_planner(order, args->planning, io.err, tool_cup);
     } else {
-      const fs::path cell_path = args->cell.empty() ? io::default_cell_path() : fs::path(args->cell);
-      robot_cell = motion::load_robot_cell(io::read_cell_file(cell_path));
       const fs::path cache = fs::temp_directory_path() / "robopack-reachability.bin";
       const motion::ReachabilityMap reach = motion::ReachabilityMap::load_or_compute(
           *robot_cell, motion::default_reachability_grid(robot_cell->cell, order.container.size), cache);
@@ -145,14 +158,17 @@ void add_pack_command(CLI::App& app, Io& io) {
           }
           io.err << std::flush;
         };
-        motion::RobotPlan rp = motion::plan_with_robot(order, po, *robot_cell, motion_options, &reach, ro, show_round);
+        const arrange::CupFilter cup_filtered = cup_filter(order, args->planning, tool_cup);
+        motion::RobotPlan rp =
+            motion::plan_with_robot(cup_filtered.order, po, *robot_cell, motion_options, &reach, ro, show_round);
+        arrange::explain_cup_exclusions(cup_filtered, rp.plan);
         plan = std::move(rp.plan);
         motions = std::move(rp.motion);
         io.out << "re-planning: " << rp.rounds.size() << " round" << (rp.rounds.size() == 1 ? "" : "s")
                << ", kept round " << rp.chosen_round << ", " << rp.vetoes.size() << " placements vetoed\n";
       } else {
         announce("planning the arrangement (" + args->planning.planner + ") and the robot's motions");
-        plan = run_planner(order, args->planning, io.err);
+        plan = run_planner(order, args->planning, io.err, tool_cup);
         motions = motion::plan_motions(*robot_cell, order, plan, motion_options, &reach);
       }
     }
@@ -208,6 +224,7 @@ void add_pack_command(CLI::App& app, Io& io) {
       std::ostringstream json;
       std::vector<std::string> a = {"execute", args->order, plan_path, traj_path, "--json"};
       a.insert(a.end(), cell_args.begin(), cell_args.end());
+      if (cup_given) a.insert(a.end(), {"--cup-diameter", std::to_string(args->planning.cup_diameter_mm)});
       if (args->planning.quiet) a.push_back("--quiet");
       run_stage("execute", a, json, io.err);
       io::write_text_file(execute_path, json.str());

@@ -103,8 +103,9 @@ void add_plan_command(CLI::App& app, Io& io) {
     }
     if (!args->boxes.empty()) {
       const std::vector<Vec3> sizes = parse_box_list(args->boxes);
-      const arrange::BoxChoice c =
-          arrange::plan_smallest_box(order, sizes, robopack_options(args->planning, io.err));
+      const arrange::CupFilter cup = cup_filter(order, args->planning);
+      arrange::BoxChoice c = arrange::plan_smallest_box(cup.order, sizes, robopack_options(args->planning, io.err));
+      arrange::explain_cup_exclusions(cup, c.plan);
       Order chosen = order;
       if (c.box >= 0) {
         chosen.container.size = sizes[static_cast<std::size_t>(c.box)];
@@ -128,8 +129,9 @@ void add_plan_command(CLI::App& app, Io& io) {
       return;
     }
     if (args->max_boxes > 0) {
-      const arrange::MultiPlan mp =
-          arrange::plan_multi(order, robopack_options(args->planning, io.err), args->max_boxes);
+      // The boxes' orders carry the orientations the cup filter leaves.
+      const arrange::MultiPlan mp = arrange::plan_multi(cup_filter(order, args->planning).order,
+                                                        robopack_options(args->planning, io.err), args->max_boxes);
       for (std::size_t k = 0; k < mp.plans.size(); ++k) {
         const std::string suffix = "-box" + std::to_string(k + 1);
         const std::filesystem::path plan_out = with_suffix(out, suffix), order_out = with_suffix(out, suffix + ".order");

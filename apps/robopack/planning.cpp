@@ -30,6 +30,11 @@ void add_planning_options(CLI::App& cmd, PlanningArgs& args) {
                  "robopack: horizontal transport acceleration [m/s^2] the packing must bear without items "
                  "tipping (default 3; 0: no tipping check)")
       ->check(CLI::Range(0.0, 50.0));
+  cmd.add_option("--cup-diameter", args.cup_diameter_mm,
+                 "robopack: suction cup lip diameter [mm]; only orientations whose grasp face (top, or for items "
+                 "not graspable from above a vertical face) is at least this plus 1 mm per side are used "
+                 "(default: pack: the cell's tool cup; plan, batch: 40, the bundled tool's; 0: no cup filter)")
+      ->check(CLI::Range(0.0, 1000.0));
   cmd.add_flag("--quiet,-q", args.quiet, "Do not show progress");
 }
 
@@ -98,9 +103,34 @@ arrange::PlannerOptions robopack_options_for(const Order& order, const PlanningA
   return o;
 }
 
-Plan run_planner(const Order& order, const PlanningArgs& args, std::ostream& err) {
-  if (args.planner == "robopack") return arrange::plan_robopack(order, robopack_options_for(order, args, err));
+double cup_diameter(const PlanningArgs& args, double default_diameter) {
+  if (args.cup_diameter_mm >= 0 && args.planner != "robopack")
+    throw Error("--cup-diameter: applies to --planner robopack only");
+  return args.cup_diameter_mm >= 0 ? args.cup_diameter_mm * 1e-3 : default_diameter;
+}
+
+arrange::CupFilter cup_filter(const Order& order, const PlanningArgs& args, double default_diameter) {
+  const double d = cup_diameter(args, default_diameter);
+  if (!(d > 0)) {
+    arrange::CupFilter off;
+    off.order = order;
+    off.reasons.assign(order.items.size(), std::string());
+    return off;
+  }
+  arrange::CupOptions cup;
+  cup.diameter = d;
+  return arrange::filter_for_cup(order, cup);
+}
+
+Plan run_planner(const Order& order, const PlanningArgs& args, std::ostream& err, double default_diameter) {
+  if (args.planner == "robopack") {
+    const arrange::CupFilter f = cup_filter(order, args, default_diameter);
+    Plan plan = arrange::plan_robopack(f.order, robopack_options_for(f.order, args, err));
+    arrange::explain_cup_exclusions(f, plan);
+    return plan;
+  }
   if (args.planner == "pso" || args.planner == "pso-compared") {
+    cup_diameter(args, default_diameter);  // --cup-diameter: robopack only
     if (args.min_support >= 0)
       throw Error("--min-support: applies to --planner robopack only (PSO minimises unsupported area instead)");
     if (!args.clearance.empty()) throw Error("--clearance: applies to --planner robopack only");

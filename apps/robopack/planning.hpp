@@ -2,6 +2,7 @@
 /// @file
 /// Shared by the CLI's planning subcommands: the planner choice and its options.
 
+#include "robopack/arrange/grasp_filter.hpp"
 #include "robopack/arrange/planner.hpp"
 #include "robopack/core/order.hpp"
 #include "robopack/core/plan.hpp"
@@ -25,6 +26,8 @@ struct PlanningArgs {
   std::string clearance;             ///< robopack: gap per side, e.g. "1mm"; empty: kDefaultClearance.
   double tip_acceleration = -1;      ///< robopack: transport acceleration for the tipping check
                                      ///< [m/s^2]; < 0: kDefaultTipAcceleration.
+  double cup_diameter_mm = -1;       ///< robopack: the suction cup the arrangement leaves a face for
+                                     ///< [mm]; < 0: not given (the command's default); 0: no cup filter.
   bool quiet = false;                ///< No progress on stderr.
 };
 
@@ -36,6 +39,12 @@ inline constexpr double kDefaultClearance = 0.001;
 /// the physics check's transport (the library's default is 0, no check).
 inline constexpr double kDefaultTipAcceleration = 3.0;
 
+/// The suction cup the arrangement leaves a face for when the command knows no cell (`plan`,
+/// `batch`) and --cup-diameter is not given [m]: the bundled tool's cup (the cylinder named
+/// "cup" of data/robots/suction_tool.urdf; a CLI test checks that they agree) and the issue's
+/// default cup. `pack` takes its cell's tool cup instead.
+inline constexpr double kDefaultCupDiameter = 0.040;
+
 /// Remove a trailing unit suffix "mm", "cm" or "m" from `body`; returns its factor to metres
 /// (1 without a suffix).
 double strip_length_unit(std::string& body);
@@ -46,15 +55,28 @@ double strip_length_unit(std::string& body);
 double parse_length(const std::string& text, const std::string& option);
 
 /// Add --planner, --seed, --time-limit, --particles, --iterations, --min-support, --clearance,
-/// --tip-acceleration, --quiet to `cmd`.
+/// --tip-acceleration, --cup-diameter, --quiet to `cmd`.
 void add_planning_options(CLI::App& cmd, PlanningArgs& args);
 
 /// robopack's planner options from `args` (progress on `err` unless quiet). Throws
 /// robopack::Error naming the option if an option does not apply to the chosen planner.
 arrange::PlannerOptions robopack_options(const PlanningArgs& args, std::ostream& err);
 
-/// Run the chosen planner on `order`, showing progress on `err` unless quiet.
-Plan run_planner(const Order& order, const PlanningArgs& args, std::ostream& err);
+/// The cup filter's diameter [m]: --cup-diameter if given, else `default_diameter`; 0 when the
+/// filter is off (--cup-diameter 0). Throws robopack::Error naming the option if it is given
+/// with a planner other than robopack.
+double cup_diameter(const PlanningArgs& args, double default_diameter = kDefaultCupDiameter);
+
+/// `order` restricted to the orientations that leave the cup of cup_diameter() a face to hold
+/// (arrange::filter_for_cup, 1 mm margin per side); the order unchanged when the filter is off.
+arrange::CupFilter cup_filter(const Order& order, const PlanningArgs& args,
+                              double default_diameter = kDefaultCupDiameter);
+
+/// Run the chosen planner on `order`, showing progress on `err` unless quiet. robopack's planner
+/// plans cup_filter(order, args, default_diameter).order and gives the items the filter left
+/// without an orientation its reason.
+Plan run_planner(const Order& order, const PlanningArgs& args, std::ostream& err,
+                 double default_diameter = kDefaultCupDiameter);
 
 /// robopack_options() for `order`, with the side-grasp access veto
 /// (arrange::add_side_grasp_access: items not graspable from above keep a free column beside a

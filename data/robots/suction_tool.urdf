@@ -25,8 +25,8 @@
   </link>
   <link name="cup_link">
     <inertial><origin xyz="0 0 0.015"/><mass value="0.05"/><inertia ixx="0.000006" ixy="0" ixz="0" iyy="0.000006" iyz="0" izz="0.000004"/></inertial>
-    <!-- suction cup -->
-    <collision name="cup"><origin xyz="0 0 0.015"/><geometry><cylinder radius="0.012" length="0.03"/></geometry></collision>
+    <!-- suction cup: 40 mm lip (the cup size every consumer reads: motion::tool_cup_diameter) -->
+    <collision name="cup"><origin xyz="0 0 0.015"/><geometry><cylinder radius="0.020" length="0.03"/></geometry></collision>
   </link>
   <link name="tcp"/>
   <joint name="cup_joint" type="revolute">

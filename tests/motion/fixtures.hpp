@@ -1,11 +1,13 @@
 #pragma once
 // Shared test fixtures: the default cell and small hand-built orders and plans.
+#include "robopack/arrange/grasp_filter.hpp"
 #include "robopack/arrange/planner.hpp"
 #include "robopack/core/error.hpp"
 #include "robopack/core/order.hpp"
 #include "robopack/core/plan.hpp"
 #include "robopack/io/cell_json.hpp"
 #include "robopack/motion/cell.hpp"
+#include "robopack/motion/suction.hpp"
 #include "robopack/robot/srs_ik.hpp"
 
 #include <Eigen/Geometry>
@@ -22,6 +24,14 @@ namespace robopack::motion::testing {
 inline const RobotCell& default_cell() {
   static const RobotCell cell = load_robot_cell(io::read_cell_file(ROBOPACK_SOURCE_DIR "/data/cells/default.json"));
   return cell;
+}
+
+/// `order` with only the orientations that leave the default tool's cup a face to hold, as
+/// `robopack plan` and `pack` plan it (arrange::filter_for_cup).
+inline Order cup_order(const Order& order) {
+  arrange::CupOptions cup;
+  cup.diameter = tool_cup_diameter(default_cell().model);
+  return arrange::filter_for_cup(order, cup).order;
 }
 
 inline Item make_item(const std::string& id, Vec3 size, double mass = 0.3) {

@@ -25,7 +25,7 @@ using testing::default_cell;
 using testing::quick_arrangement;
 
 TEST(Orders, PaperOrderAllElevenItemsHaveValidMotions) {
-  const Order order = arrange::paper_order();
+  const Order order = testing::cup_order(arrange::paper_order());
   const Plan plan = arrange::plan_robopack(order, quick_arrangement(8));
   ASSERT_EQ(plan.packed_count(), 11);
   MotionOptions o;
@@ -70,7 +70,7 @@ TEST_P(GeneratedOrders, HaveValidMotions) {
     arrange::GeneratorOptions g;
     g.items = 5 + static_cast<int>((seed * 7) % 21);
     g.seed = seed;
-    const Order order = arrange::generate_order(g);
+    const Order order = testing::cup_order(arrange::generate_order(g));
     const Vec3 size = order.container.size;
     const RobotCell cell = cell_for_box(size);
     const auto key = std::make_tuple(size.x(), size.y(), size.z());

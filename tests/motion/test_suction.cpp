@@ -50,10 +50,11 @@ TEST(Suction, HoldingForceAndTheExecutorsTableValues) {
 }
 
 TEST(Suction, ToolCupDiameterFromTheToolUrdf) {
-  EXPECT_NEAR(tool_cup_diameter(default_cell().model), 0.024, 1e-12);
+  EXPECT_NEAR(tool_cup_diameter(default_cell().model), 0.040, 1e-12);  // radius 20 mm
   robot::Model bare = default_cell().model;
   for (robot::Link& l : bare.links) l.shapes.clear();
   EXPECT_NEAR(tool_cup_diameter(bare), 0.040, 1e-12);
+  EXPECT_NEAR(tool_cup_diameter(bare, 0.030), 0.030, 1e-12);
 }
 
 TEST(Suction, ValidateNamesTheField) {

@@ -22,7 +22,7 @@ using testing::default_cell;
 
 TEST(Upright, PaperOrderHeldSegmentsStayUprightAndWithinTheCupsCapacity) {
   const RobotCell& cell = default_cell();
-  const Order order = arrange::paper_order();
+  const Order order = testing::cup_order(arrange::paper_order());
   arrange::PlannerOptions ao;
   ao.time_limit_s = 0;
   ao.max_generations = 8;

@@ -248,8 +248,8 @@ TEST(RobotMjcf, TcpMatchesTheKinematicsModel) {
 }
 
 TEST(RobotMjcf, CupDiameterIsTheToolsCupCylinder) {
-  // data/robots/suction_tool.urdf: collision "cup", a cylinder of radius 12 mm.
-  EXPECT_NEAR(robot_mjcf(slurp(kArm), slurp(kTool), Pose3::Identity()).cup_diameter, 0.024, 1e-12);
+  // data/robots/suction_tool.urdf: collision "cup", a cylinder of radius 20 mm.
+  EXPECT_NEAR(robot_mjcf(slurp(kArm), slurp(kTool), Pose3::Identity()).cup_diameter, 0.040, 1e-12);
   EXPECT_EQ(robot_mjcf(slurp(kArm), "", Pose3::Identity()).cup_diameter, 0.0);
 }
 
@@ -260,8 +260,8 @@ TEST(Execute, DefaultCupIsTheToolsAndSetsTheHoldingForce) {
   ExecuteOptions o = quick_options();
   o.suction.cup_diameter = 0.0;  // the default: from the tool URDF
   const ExecutionResult r = execute(order, plan, cell, {}, o);
-  EXPECT_NEAR(r.cup_diameter, 0.024, 1e-12);
-  EXPECT_NEAR(r.holding_force, 60e3 * std::numbers::pi * 0.012 * 0.012, 1e-9);  // 27.1 N
+  EXPECT_NEAR(r.cup_diameter, 0.040, 1e-12);
+  EXPECT_NEAR(r.holding_force, 60e3 * std::numbers::pi * 0.020 * 0.020, 1e-9);  // 75.4 N
   EXPECT_EQ(r.not_picked, 1);  // no trajectory given
 }
 

@@ -94,7 +94,7 @@ void mark_phases(ItemTrajectory& trajectory, const std::vector<Eigen::VectorXd>&
 
 /// The suction cup.
 struct SuctionOptions {
-  /// Cup lip diameter [m], >= 0; 0: the tool URDF's collision cylinder named "cup" (24 mm in
+  /// Cup lip diameter [m], >= 0; 0: the tool URDF's collision cylinder named "cup" (40 mm in
   /// data/robots/suction_tool.urdf), or 40 mm if the tool has none.
   double cup_diameter = 0.0;
   double vacuum = 60e3;         ///< Vacuum (pressure below ambient) [Pa], > 0.

@@ -1,0 +1,64 @@
+#pragma once
+/// @file
+/// The suction cup's orientation filter: only orientations that leave the cup a face to hold.
+///
+/// The robot grasps an item graspable from above at the centre of its top face, the cup axis
+/// vertical (motion/planner.hpp); an item not graspable from above at the centre of one of its
+/// vertical faces. The cup seals only when its whole lip lies on that face (the executor's seal
+/// check, sim/execute.hpp), so a face narrower than the lip cannot be held. This filter keeps,
+/// for each item, the allowed orientations whose grasp face holds a circle of the cup's
+/// diameter plus a margin on every side: for an item graspable from above, the top face (both
+/// horizontal sides at least d + 2 m); otherwise at least one vertical face (its horizontal
+/// side and its height at least d + 2 m). An item left with none gets an empty orientation
+/// set, which every planner of this library leaves unpacked, and a reason the caller puts on
+/// its placement (explain_cup_exclusions()).
+///
+/// Every generated product's second-smallest dimension is at least 40 mm, so with free
+/// orientations some orientation's top face holds a 40 mm lip with up to 0 mm margin; the
+/// items the default margin (1 mm) excludes are those with a second-smallest side under 42 mm,
+/// or an upright one whose top face is that narrow.
+
+#include "robopack/core/order.hpp"
+#include "robopack/core/plan.hpp"
+
+#include <string>
+#include <vector>
+
+namespace robopack::arrange {
+
+/// The cup the arrangement leaves a face for.
+struct CupOptions {
+  double diameter = 0.040;  ///< Lip diameter d [m], > 0.
+  double margin = 0.001;    ///< Room kept beyond the lip on every side of the face [m], >= 0.
+
+  /// The smallest face side that holds the lip: d + 2 margin [m].
+  double min_face() const { return diameter + 2.0 * margin; }
+  /// Throws robopack::Error naming the bad field ("cup.<field>").
+  void validate() const;
+};
+
+/// The orientations of `item`'s allowed ones whose grasp face holds the cup (see the file
+/// comment). Pure.
+OrientationSet cup_orientations(const Item& item, const CupOptions& cup);
+
+/// Outcome of filter_for_cup().
+struct CupFilter {
+  Order order;                       ///< The order with each item's orientations restricted
+                                     ///< (same items, same indices; an item with no orientation
+                                     ///< left has an empty set).
+  std::vector<std::string> reasons;  ///< Per item: why no orientation is left; empty if some is.
+  int restricted = 0;                ///< Items that lost at least one orientation.
+  int excluded = 0;                  ///< Items with no orientation left.
+};
+
+/// Restrict every item of `order` to cup_orientations(). Throws robopack::Error if `cup` is
+/// invalid. Pure.
+CupFilter filter_for_cup(const Order& order, const CupOptions& cup);
+
+/// Set the reason of every item `filter` left without an orientation and `plan` leaves
+/// unpacked to the filter's reason (the planner's own reason for an empty orientation set is
+/// the generic "does not fit the container in any allowed orientation"). `plan` must be a
+/// plan of filter.order (or of the order it was made from: same items).
+void explain_cup_exclusions(const CupFilter& filter, Plan& plan);
+
+}  // namespace robopack::arrange

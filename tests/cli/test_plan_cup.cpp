@@ -1,0 +1,92 @@
+// CLI tests of the suction cup's orientation filter in `plan` and `pack` (--cup-diameter, its
+// default from the bundled tool, the reason of an item left with no face for the cup).
+#include "cli_runner.hpp"
+#include "planning.hpp"
+
+#include "robopack/io/cell_json.hpp"
+#include "robopack/io/order_json.hpp"
+#include "robopack/motion/cell.hpp"
+#include "robopack/motion/suction.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+
+namespace {
+using robopack::test::run_cli;
+using robopack::test::temp_dir;
+
+/// An upright stick whose top face is 41 mm wide (too narrow for the 40 mm cup with its 1 mm
+/// margin per side) and a box with faces of 60 mm and more.
+std::string write_order(const fs::path& dir) {
+  const std::string path = (dir / "order.json").string();
+  std::ofstream(path) << R"({"format": "robopack.order/1", "units": "mm", "mass_units": "g",
+    "container": {"size": [200, 200, 200]},
+    "items": [
+      {"id": "stick", "size": [60, 41, 150], "mass": 200, "this_side_up": true},
+      {"id": "box", "size": [100, 80, 60], "mass": 300}
+    ]})";
+  return path;
+}
+
+nlohmann::json item(const std::string& plan_file, const std::string& id) {
+  std::ifstream in(plan_file);
+  const nlohmann::json plan = nlohmann::json::parse(in);
+  for (const auto& it : plan.at("items"))
+    if (it.at("id") == id) return it;
+  return {};
+}
+}  // namespace
+
+TEST(CliPlanCup, DefaultIsTheBundledToolsCup) {
+  const robopack::motion::RobotCell cell =
+      robopack::motion::load_robot_cell(robopack::io::read_cell_file(robopack::io::default_cell_path()));
+  EXPECT_NEAR(robopack::motion::tool_cup_diameter(cell.model), robopack::cli::kDefaultCupDiameter, 1e-12);
+}
+
+TEST(CliPlanCup, ItemsWithoutAFaceForTheCupAreLeftOutWithAReason) {
+  const fs::path tmp = temp_dir("plan-cup");
+  const std::string order = write_order(tmp);
+  const std::string plan = (tmp / "plan.json").string();
+  auto r = run_cli({"plan", order, "-o", plan, "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json stick = item(plan, "stick");
+  EXPECT_FALSE(stick.at("packed").get<bool>());
+  const std::string reason = stick.value("reason", "");
+  EXPECT_NE(reason.find("40 mm suction cup"), std::string::npos) << reason;
+  EXPECT_NE(reason.find("41 x 60 mm"), std::string::npos) << reason;
+  EXPECT_TRUE(item(plan, "box").at("packed").get<bool>());
+  // A smaller cup, or no cup filter: both packed.
+  for (const char* d : {"30", "0"}) {
+    r = run_cli({"plan", order, "-o", plan, "--quiet", "--cup-diameter", d});
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_TRUE(item(plan, "stick").at("packed").get<bool>()) << d;
+    EXPECT_TRUE(item(plan, "box").at("packed").get<bool>()) << d;
+  }
+  // pack takes the cell's tool cup (the bundled one: 40 mm) and records it.
+  const fs::path run = tmp / "run";
+  r = run_cli({"pack", order, "-o", run.string(), "--no-motion", "--no-verify", "--no-report", "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("faces for a 40 mm cup (the cell's tool)"), std::string::npos) << r.out;
+  EXPECT_FALSE(item((run / "plan.json").string(), "stick").at("packed").get<bool>());
+  std::ifstream pj(run / "pack.json");
+  EXPECT_NEAR(nlohmann::json::parse(pj).at("cup_diameter_m").get<double>(), 0.040, 1e-12);
+}
+
+TEST(CliPlanCup, ErrorsNameTheOption) {
+  const fs::path tmp = temp_dir("plan-cup-errors");
+  const std::string order = write_order(tmp);
+  const std::string plan = (tmp / "plan.json").string();
+  const std::vector<robopack::test::BadOptions> cases{
+      {{"--cup-diameter", "-1"}, "--cup-diameter"},
+      {{"--cup-diameter", "40", "--planner", "pso"}, "--cup-diameter: applies to --planner robopack only"},
+  };
+  robopack::test::expect_option_errors({"plan", order, "-o", plan, "--quiet"}, cases);
+}
