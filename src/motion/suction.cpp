@@ -91,6 +91,32 @@ void com_track(const robot::Model& model, const Pose& X_world_base, const std::v
   }
 }
 
+// The executor's joint reference between the samples (src/sim/execute.cpp): the cubic Hermite
+// curve through every sample's q with its q̇, taken at `sub` points per sample period.
+std::vector<TrajectoryPoint> hermite_reference(const std::vector<TrajectoryPoint>& traj, int sub) {
+  std::vector<TrajectoryPoint> out;
+  if (traj.empty()) return out;
+  out.reserve((traj.size() - 1) * static_cast<std::size_t>(sub) + 1);
+  for (std::size_t i = 0; i + 1 < traj.size(); ++i) {
+    const double h = traj[i + 1].t - traj[i].t;
+    const VecX& p0 = traj[i].q;
+    const VecX& p1 = traj[i + 1].q;
+    for (int k = 0; k < sub; ++k) {
+      const double s = static_cast<double>(k) / sub, s2 = s * s, s3 = s2 * s;
+      TrajectoryPoint p;
+      p.t = traj[i].t + s * h;
+      p.q = (2 * s3 - 3 * s2 + 1) * p0 + (s3 - 2 * s2 + s) * h * traj[i].qd + (-2 * s3 + 3 * s2) * p1 +
+            (s3 - s2) * h * traj[i + 1].qd;
+      out.push_back(std::move(p));
+    }
+  }
+  out.push_back(TrajectoryPoint{traj.back().t, traj.back().q, VecX()});
+  return out;
+}
+
+// Points of the reference per sample period at which the load is measured.
+constexpr int kReferencePoints = 4;
+
 // Second differences (non-uniform spacing); zero at the ends (segments start and end at rest).
 std::vector<Vec3> accelerations(const std::vector<TrajectoryPoint>& traj, const std::vector<Vec3>& com) {
   std::vector<Vec3> a(com.size(), Vec3::Zero());
@@ -107,9 +133,10 @@ std::vector<Vec3> accelerations(const std::vector<TrajectoryPoint>& traj, const 
 void measure_held_load(const robot::Model& model, const Pose& X_world_base, const std::vector<TrajectoryPoint>& traj,
                        const SuctionModel& suction, const HeldPayload& payload, double& peak_acceleration,
                        double& peak_load_ratio) {
+  const std::vector<TrajectoryPoint> ref = hermite_reference(traj, kReferencePoints);
   std::vector<Vec3> com, axis;
-  com_track(model, X_world_base, traj, payload, com, axis);
-  const std::vector<Vec3> a = accelerations(traj, com);
+  com_track(model, X_world_base, ref, payload, com, axis);
+  const std::vector<Vec3> a = accelerations(ref, com);
   const double lever = payload.X_tip_com.translation().norm();
   peak_acceleration = 0;
   peak_load_ratio = 0;
@@ -148,9 +175,10 @@ HeldTiming time_parameterize_held(const robot::Model& model, const Pose& X_world
   HeldTiming r;
   std::vector<TrajectoryPoint> probe;
   timed(v_max, a_max, 0.0, probe);
+  const std::vector<TrajectoryPoint> ref = hermite_reference(probe, kReferencePoints);
   std::vector<Vec3> com, axis;
-  com_track(model, X_world_base, probe, payload, com, axis);
-  const std::vector<Vec3> a = accelerations(probe, com);
+  com_track(model, X_world_base, ref, payload, com, axis);
+  const std::vector<Vec3> a = accelerations(ref, com);
   const double lever = payload.X_tip_com.translation().norm();
   auto peak_ratio = [&](double s) {
     double worst = 0;

@@ -9,82 +9,101 @@
 namespace robopack::motion {
 namespace {
 
-// Trapezoidal profile over length S with speed limit v and acceleration limit a.
-struct Profile {
-  double S = 0, v = 0, a = 0, ta = 0, tc = 0, T = 0;
-  Profile(double S_, double v_, double a_) : S(S_), v(v_), a(a_) {
-    if (S <= 0) return;
-    if (v * v / a >= S) {  // triangle
-      v = std::sqrt(S * a);
-      ta = v / a;
-      tc = 0;
-    } else {
-      ta = v / a;
-      tc = (S - v * v / a) / v;
-    }
-    T = 2 * ta + tc;
+// Speed profile of one piece of length L from speed w0 to w1 with speed limit v and acceleration
+// limit a: accelerate, cruise, decelerate (w0, w1 <= v and reachable from each other within L).
+struct Piece {
+  double L = 0, w0 = 0, w1 = 0, a = 0, p = 0, ta = 0, tc = 0, T = 0;
+  Piece(double L_, double w0_, double w1_, double v, double a_) : L(L_), w0(w0_), w1(w1_), a(a_) {
+    p = std::min(v, std::sqrt(0.5 * (w0 * w0 + w1 * w1) + a * L));
+    p = std::max({p, w0, w1});
+    ta = (p - w0) / a;
+    const double td = (p - w1) / a;
+    const double s_ramps = (p * p - w0 * w0) / (2 * a) + (p * p - w1 * w1) / (2 * a);
+    tc = p > 0 ? std::max(0.0, L - s_ramps) / p : 0.0;
+    T = ta + tc + td;
   }
-  // Arc length and speed at time t in [0, T].
+  // Arc length from the piece's start and speed at time t in [0, T].
   void at(double t, double& s, double& sd) const {
-    if (S <= 0) {
-      s = 0;
-      sd = 0;
-      return;
-    }
     t = std::clamp(t, 0.0, T);
     if (t < ta) {
-      s = 0.5 * a * t * t;
-      sd = a * t;
+      s = w0 * t + 0.5 * a * t * t;
+      sd = w0 + a * t;
     } else if (t < ta + tc) {
-      s = 0.5 * a * ta * ta + v * (t - ta);
-      sd = v;
+      s = (p * p - w0 * w0) / (2 * a) + p * (t - ta);
+      sd = p;
     } else {
       const double r = T - t;
-      s = S - 0.5 * a * r * r;
-      sd = a * r;
+      s = L - (w1 * r + 0.5 * a * r * r);
+      sd = w1 + a * r;
     }
+    s = std::clamp(s, 0.0, L);
   }
 };
 
-// Time-parameterise path[first..last] with one profile.
+// Time-parameterise path[first..last] with one profile: at rest at both ends, within the path
+// speed and acceleration bounds, and slow enough at each inner vertex that no joint's velocity
+// changes there by more than its acceleration limit gives in one sample period dt (the
+// direction change of the polyline is an instantaneous velocity change, which the samples spread
+// over one period), nor faster than the curvature of the vertex allows (sd² |Δu_j| / ℓ <= a_j
+// over the mean length ℓ of its two pieces, for vertices closer together than one period).
 double one_profile(const std::vector<VecX>& path, std::size_t first, std::size_t last, const VecX& v_max,
                    const VecX& a_max, double t0, double dt, std::vector<TrajectoryPoint>& out) {
   const int n = static_cast<int>(path[first].size());
-  std::vector<double> cum(last - first + 1, 0.0);
+  // The pieces of positive length, with their unit directions.
+  std::vector<std::size_t> from;  // start vertex of each piece (it ends at the next vertex)
+  std::vector<double> len;
+  std::vector<VecX> dir;
   double v = std::numeric_limits<double>::infinity(), a = v;
   for (std::size_t i = first; i < last; ++i) {
     const VecX d = path[i + 1] - path[i];
-    const double len = d.norm();
-    cum[i - first + 1] = cum[i - first] + len;
-    if (len <= 0) continue;
+    const double l = d.norm();
+    if (l <= 0) continue;
+    from.push_back(i);
+    len.push_back(l);
+    dir.push_back(d / l);
     for (int k = 0; k < n; ++k) {
-      const double u = std::abs(d(k)) / len;
+      const double u = std::abs(d(k)) / l;
       if (u > 1e-12) {
         v = std::min(v, v_max(k) / u);
         a = std::min(a, a_max(k) / u);
       }
     }
   }
-  const double S = cum.back();
-  if (S <= 0) return 0.0;
-  const Profile prof(S, v, a);
-  const int steps = std::max(1, static_cast<int>(std::ceil(prof.T / dt - 1e-9)));
-  std::size_t piece = 0;
+  const std::size_t m = len.size();
+  if (m == 0) return 0.0;
+  // Vertex speeds: the caps, then the largest speeds reachable forward and backward.
+  std::vector<double> w(m + 1, 0.0);  // at rest at both ends
+  for (std::size_t k = 1; k < m; ++k) {
+    w[k] = v;
+    const double ell = 0.5 * (len[k - 1] + len[k]);
+    for (int j = 0; j < n; ++j) {
+      const double du = std::abs(dir[k](j) - dir[k - 1](j));
+      if (du > 1e-12) w[k] = std::min({w[k], a_max(j) * dt / du, std::sqrt(a_max(j) * ell / du)});
+    }
+  }
+  for (std::size_t k = 0; k < m; ++k) w[k + 1] = std::min(w[k + 1], std::sqrt(w[k] * w[k] + 2 * a * len[k]));
+  for (std::size_t k = m; k-- > 0;) w[k] = std::min(w[k], std::sqrt(w[k + 1] * w[k + 1] + 2 * a * len[k]));
+  std::vector<Piece> pieces;
+  std::vector<double> start(m + 1, 0.0);  // start time of each piece; start[m]: the end
+  for (std::size_t k = 0; k < m; ++k) {
+    pieces.emplace_back(len[k], w[k], w[k + 1], v, a);
+    start[k + 1] = start[k] + pieces.back().T;
+  }
+  const double T = start[m];
+  const int steps = std::max(1, static_cast<int>(std::ceil(T / dt - 1e-9)));
+  std::size_t k = 0;
   for (int i = 1; i <= steps; ++i) {
-    const double t = std::min(prof.T, i * dt);
+    const double t = std::min(T, i * dt);
+    while (k + 1 < m && start[k + 1] <= t) ++k;
     double s = 0, sd = 0;
-    prof.at(t, s, sd);
-    if (i == steps) s = S;
-    while (piece + 1 < cum.size() - 1 && cum[piece + 1] < s) ++piece;
-    const double len = cum[piece + 1] - cum[piece];
-    const double f = len > 0 ? std::clamp((s - cum[piece]) / len, 0.0, 1.0) : 1.0;
+    pieces[k].at(t - start[k], s, sd);
     TrajectoryPoint p;
     p.t = t0 + t;
-    p.q = path[first + piece] + f * (path[first + piece + 1] - path[first + piece]);
-    p.qd = len > 0 ? VecX((path[first + piece + 1] - path[first + piece]) * (sd / len)) : VecX::Zero(n);
+    p.q = i == steps ? path[last] : VecX(path[from[k]] + (s / len[k]) * (path[from[k] + 1] - path[from[k]]));
+    p.qd = i == steps ? VecX::Zero(n) : VecX(dir[k] * sd);
     out.push_back(std::move(p));
   }
-  return prof.T;
+  return T;
 }
 
 }  // namespace

@@ -142,13 +142,17 @@ TEST(Transfer, PayloadTimingBoundsTheMeasuredLoadAndSlowsHeavyItemsMore) {
   EXPECT_GT(heavy.duration, light.duration);
   EXPECT_NEAR(heavy.duration, heavy.time_scale * T0, 1e-6 * T0 + 1e-9);
   // The scaled trajectory, measured again: within the capacity (2 % for the sampling), and
-  // the 1/s² scaling of the unscaled peak.
+  // about the 1/s² scaling of the unscaled peak: the load is measured on the executor's cubic
+  // Hermite reference through the 20 ms samples, which overshoots a step of the trapezoid's
+  // acceleration by up to about half, depending on where in a sample period the step falls.
   double peak = 0, ratio = 0;
   measure_held_load(cell.model, cell.cell.X_world_base, heavy_out, s, hanging(0.784, 0.118), peak, ratio);
   EXPECT_LE(ratio, 1.02);
   EXPECT_NEAR(ratio, heavy.peak_load_ratio, 1e-12);
   EXPECT_NEAR(peak, heavy.peak_acceleration, 1e-12);
-  EXPECT_NEAR(peak, peak0 / (heavy.time_scale * heavy.time_scale), 0.1 * peak);
+  const double scaled = peak * heavy.time_scale * heavy.time_scale / peak0;
+  EXPECT_GT(scaled, 1 / 1.5);
+  EXPECT_LT(scaled, 1.5);
   EXPECT_LT((heavy_out.back().q - path.back()).norm(), 1e-9);
 }
 

@@ -83,7 +83,7 @@ struct HeldTiming {
 
 /// time_parameterize() of a segment along which the item is held, slowed down uniformly
 /// until the cup holds it: the trajectory is sampled, the acceleration of the item's centre
-/// of mass is found by finite differences of forward kinematics over the samples, and the
+/// of mass is found as measure_held_load() does, on the executor's reference, and the
 /// smallest time scale s in [1, max_time_scale] is searched (bisection) for which the peak
 /// suction_load_ratio() of the sampled accelerations divided by s² is at most 1 (or, when the
 /// poses alone overload the cup, at most 1.1 × that static load; the result reports it). The
@@ -99,7 +99,10 @@ HeldTiming time_parameterize_held(const robot::Model& model, const Pose& X_world
                                   std::vector<TrajectoryPoint>& out);
 
 /// Peak acceleration of the item's centre of mass [m/s²] and peak suction_load_ratio() along a
-/// sampled trajectory (second differences of forward kinematics; non-uniform spacing allowed).
+/// sampled trajectory as the executor plays it: its joint reference is the cubic Hermite curve
+/// through the samples' positions and velocities (src/sim/execute.cpp), taken at 4 points per
+/// sample period, and the accelerations are second differences of forward kinematics over those
+/// points (non-uniform spacing allowed).
 void measure_held_load(const robot::Model& model, const Pose& X_world_base, const std::vector<TrajectoryPoint>& traj,
                        const SuctionModel& suction, const HeldPayload& payload, double& peak_acceleration,
                        double& peak_load_ratio);

@@ -11,7 +11,15 @@
 /// limits. With `stop_at_vertices` every piece gets its own profile (rest at each vertex:
 /// exact limits everywhere, used for the planned paths that have few vertices); without,
 /// one profile spans the whole polyline (used for the finely sampled straight Cartesian
-/// moves, whose direction changes between pieces are small).
+/// moves): at rest at its ends, and through each inner vertex no faster than
+/// min_j(a_max,j dt / |Δu_j|, sqrt(a_max,j ℓ / |Δu_j|)) (Δu: the change of the unit joint
+/// direction there, ℓ: the mean length of its two pieces, dt: the sample period), so that a
+/// joint whose direction turns or reverses at a vertex changes its sampled velocity by at most
+/// its acceleration limit over one period (the samples spread the polyline's instantaneous
+/// velocity change over one period) and no faster than the vertex's curvature allows;
+/// between the vertices the speed follows the largest profile within these caps
+/// (accelerate, cruise, decelerate per piece). On a polyline without direction changes this
+/// is the single trapezoid.
 
 #include "robopack/robot/model.hpp"
 
