@@ -26,11 +26,14 @@ using testing::quick_arrangement;
 
 TEST(Orders, PaperOrderAllElevenItemsHaveValidMotions) {
   const Order order = testing::cup_order(arrange::paper_order());
-  const Plan plan = arrange::plan_robopack(order, quick_arrangement(8));
-  ASSERT_EQ(plan.packed_count(), 11);
   MotionOptions o;
   o.seed = 3;
-  const MotionResult r = plan_motions(default_cell(), order, plan, o);
+  // As `robopack pack` plans it: the arrangement learns of failed motions (a cup against a
+  // wall: snack A may stand on its 42 mm edge).
+  const RobotPlan rp = plan_with_robot(order, quick_arrangement(8), default_cell(), o);
+  const Plan& plan = rp.plan;
+  ASSERT_EQ(plan.packed_count(), 11);
+  const MotionResult& r = rp.motion;
   for (const ItemMotion& m : r.items) EXPECT_EQ(m.status, MotionStatus::Success) << m.item_id << ": " << m.message;
   EXPECT_EQ(r.succeeded, 11);
   EXPECT_EQ(validate_motions(default_cell(), order, plan, r, o), "");

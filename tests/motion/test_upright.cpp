@@ -8,6 +8,7 @@
 #include "robopack/arrange/planner.hpp"
 #include "robopack/core/error.hpp"
 #include "robopack/motion/planner.hpp"
+#include "robopack/motion/replan.hpp"
 #include "robopack/motion/suction.hpp"
 #include "robopack/robot/kinematics.hpp"
 
@@ -26,10 +27,13 @@ TEST(Upright, PaperOrderHeldSegmentsStayUprightAndWithinTheCupsCapacity) {
   arrange::PlannerOptions ao;
   ao.time_limit_s = 0;
   ao.max_generations = 8;
-  const Plan plan = arrange::plan_robopack(order, ao);
   MotionOptions o;
   o.seed = 3;
-  const MotionResult r = plan_motions(cell, order, plan, o);
+  // As `robopack pack` plans it: the arrangement learns of failed motions (a cup against a
+  // wall: snack A may stand on its 42 mm edge).
+  const RobotPlan rp = plan_with_robot(order, ao, cell, o);
+  const Plan& plan = rp.plan;
+  const MotionResult& r = rp.motion;
   EXPECT_EQ(r.succeeded, 11);
   EXPECT_EQ(validate_motions(cell, order, plan, r, o), "");
   SuctionModel suction;
