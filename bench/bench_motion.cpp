@@ -6,10 +6,12 @@
 // and the dense re-validation; transfers by method; per item of the first run its transfer
 // method, the peak acceleration of the held item and the peak cup load. Then the Google Benchmark loop of one whole-order run.
 #include "robopack/arrange/generate.hpp"
+#include "robopack/arrange/grasp_filter.hpp"
 #include "robopack/arrange/planner.hpp"
 #include "robopack/io/cell_json.hpp"
 #include "robopack/motion/planner.hpp"
 #include "robopack/motion/reachability.hpp"
+#include "robopack/motion/suction.hpp"
 
 #include <benchmark/benchmark.h>
 
@@ -37,8 +39,14 @@ const motion::RobotCell& cell() {
   return c;
 }
 
+// The paper order as plan and pack give it to the planner: each item's orientations
+// restricted to those whose top face holds the tool's cup (arrange::filter_for_cup).
 const Order& order() {
-  static const Order o = arrange::paper_order();
+  static const Order o = [] {
+    arrange::CupOptions cup;
+    cup.diameter = motion::tool_cup_diameter(cell().model);
+    return arrange::filter_for_cup(arrange::paper_order(), cup).order;
+  }();
   return o;
 }
 
