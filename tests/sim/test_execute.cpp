@@ -138,6 +138,13 @@ void segment(ItemTrajectory& tr, const std::vector<VectorXd>& path, double durat
   tr.phases.emplace_back(name, tr.t.back());
 }
 
+// MuJoCo's pose of `body` (after mj_forward) is `X`, to 1e-9 m and 1e-9 per rotation entry.
+void expect_body_pose(const mjData* d, int body, const Pose3& X) {
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(d->xpos[3 * body + a], X.translation()(a), 1e-9);
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) EXPECT_NEAR(d->xmat[9 * body + 3 * a + b], X.linear()(a, b), 1e-9);
+}
+
 struct Motion {
   ItemTrajectory tr;
   Vec3 prepick, pick, preplace, place;
@@ -239,9 +246,7 @@ TEST(RobotMjcf, TcpMatchesTheKinematicsModel) {
     for (int j = 0; j < 7; ++j) d->qpos[m->jnt_qposadr[j]] = q(j);
     mj_forward(m, d);
     const Pose3 X = robot::forward_kinematics(k.model, k.data, q);
-    for (int a = 0; a < 3; ++a) EXPECT_NEAR(d->xpos[3 * tcp + a], X.translation()(a), 1e-9);
-    for (int a = 0; a < 3; ++a)
-      for (int b = 0; b < 3; ++b) EXPECT_NEAR(d->xmat[9 * tcp + 3 * a + b], X.linear()(a, b), 1e-9);
+    expect_body_pose(d, tcp, X);
   }
   mj_deleteData(d);
   mj_deleteModel(m);
@@ -753,9 +758,7 @@ TEST(RobotMjcf, ToolJointsTurnTheCupAsTheKinematicsModel) {
   for (int j = 0; j < 7; ++j) d->qpos[m->jnt_qposadr[j]] = q(j);
   mj_forward(m, d);
   const Pose3 X = robot::forward_kinematics(side, data, q);
-  for (int a = 0; a < 3; ++a) EXPECT_NEAR(d->xpos[3 * tcp + a], X.translation()(a), 1e-9);
-  for (int a = 0; a < 3; ++a)
-    for (int b = 0; b < 3; ++b) EXPECT_NEAR(d->xmat[9 * tcp + 3 * a + b], X.linear()(a, b), 1e-9);
+  expect_body_pose(d, tcp, X);
   mj_deleteData(d);
   mj_deleteModel(m);
 }
