@@ -145,6 +145,31 @@ void expect_body_pose(const mjData* d, int body, const Pose3& X) {
     for (int b = 0; b < 3; ++b) EXPECT_NEAR(d->xmat[9 * body + 3 * a + b], X.linear()(a, b), 1e-9);
 }
 
+// The bodies and actuators of a RobotMjcf as a MuJoCo model (written to a temporary file named
+// `name` and loaded with mj_loadXML), with its data; both freed with it. `model` is null, with
+// MuJoCo's message in `error`, if the MJCF does not load.
+struct LoadedMjcf {
+  mjModel* model = nullptr;
+  mjData* data = nullptr;
+  std::string error;
+  LoadedMjcf(const RobotMjcf& r, const std::string& name) {
+    const std::string xml = "<mujoco><compiler angle=\"radian\"/><worldbody>" + r.bodies +
+                            "</worldbody><actuator>" + r.actuators + "</actuator></mujoco>";
+    const std::string path = ::testing::TempDir() + "/" + name + ".xml";
+    std::ofstream(path) << xml;
+    char message[512] = "";
+    model = mj_loadXML(path.c_str(), nullptr, message, sizeof message);
+    error = message;
+    if (model != nullptr) data = mj_makeData(model);
+  }
+  LoadedMjcf(const LoadedMjcf&) = delete;
+  LoadedMjcf& operator=(const LoadedMjcf&) = delete;
+  ~LoadedMjcf() {
+    if (data != nullptr) mj_deleteData(data);
+    if (model != nullptr) mj_deleteModel(model);
+  }
+};
+
 struct Motion {
   ItemTrajectory tr;
   Vec3 prepick, pick, preplace, place;
@@ -227,14 +252,10 @@ TEST(RobotMjcf, JointsLimitsMassesFromTheUrdf) {
 TEST(RobotMjcf, TcpMatchesTheKinematicsModel) {
   // MuJoCo's forward kinematics of the written MJCF against robopack::robot's at random q.
   const RobotMjcf r = robot_mjcf(slurp(kArm), slurp(kTool), Pose3::Identity());
-  const std::string xml = "<mujoco><compiler angle=\"radian\"/><worldbody>" + r.bodies +
-                          "</worldbody><actuator>" + r.actuators + "</actuator></mujoco>";
-  const std::string path = ::testing::TempDir() + "/h7_arm.xml";
-  std::ofstream(path) << xml;
-  char error[512] = "";
-  mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof error);
-  ASSERT_NE(m, nullptr) << error;
-  mjData* d = mj_makeData(m);
+  const LoadedMjcf mjcf(r, "h7_arm");
+  ASSERT_NE(mjcf.model, nullptr) << mjcf.error;
+  mjModel* m = mjcf.model;
+  mjData* d = mjcf.data;
   Kinematics k;
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1.5, 1.5);
@@ -248,8 +269,6 @@ TEST(RobotMjcf, TcpMatchesTheKinematicsModel) {
     const Pose3 X = robot::forward_kinematics(k.model, k.data, q);
     expect_body_pose(d, tcp, X);
   }
-  mj_deleteData(d);
-  mj_deleteModel(m);
 }
 
 TEST(RobotMjcf, CupDiameterIsTheToolsCupCylinder) {
@@ -732,14 +751,10 @@ TEST(RobotMjcf, ToolJointsTurnTheCupAsTheKinematicsModel) {
   EXPECT_EQ(r.tool_joints[1].name, "cup_pitch_joint");
   EXPECT_EQ(r.tool_joints[1].body, "cup_link");
   EXPECT_NEAR(r.tool_joints[1].upper, std::numbers::pi / 2, 1e-8);
-  const std::string xml = "<mujoco><compiler angle=\"radian\"/><worldbody>" + r.bodies +
-                          "</worldbody><actuator>" + r.actuators + "</actuator></mujoco>";
-  const std::string path = ::testing::TempDir() + "/h3_tool_joint.xml";
-  std::ofstream(path) << xml;
-  char error[512] = "";
-  mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof error);
-  ASSERT_NE(m, nullptr) << error;
-  mjData* d = mj_makeData(m);
+  const LoadedMjcf mjcf(r, "h3_tool_joint");
+  ASSERT_NE(mjcf.model, nullptr) << mjcf.error;
+  mjModel* m = mjcf.model;
+  mjData* d = mjcf.data;
   const VectorXd q_tool = Eigen::Vector2d(0.0, std::numbers::pi / 2);
   for (std::size_t k = 0; k < r.tool_joints.size(); ++k) {
     const ToolJoint& tj = r.tool_joints[k];
@@ -759,8 +774,6 @@ TEST(RobotMjcf, ToolJointsTurnTheCupAsTheKinematicsModel) {
   mj_forward(m, d);
   const Pose3 X = robot::forward_kinematics(side, data, q);
   expect_body_pose(d, tcp, X);
-  mj_deleteData(d);
-  mj_deleteModel(m);
 }
 
 // A side grasp end to end: the motion planner's motion for an item not graspable from above
