@@ -142,7 +142,7 @@ void add_pack_command(CLI::App& app, Io& io) {
       if (args->planning.planner == "robopack") {
         announce("planning the arrangement and the robot's motions (robopack, up to " +
                  std::to_string(args->replan_rounds) + " rounds)");
-        const arrange::PlannerOptions po = robopack_options_for(order, args->planning, io.err);
+        const arrange::PlannerOptions po = robopack_options(args->planning, io.err);
         motion::ReplanOptions ro;
         ro.max_rounds = args->replan_rounds;
         const auto show_round = [&](const motion::ReplanRound& r) {

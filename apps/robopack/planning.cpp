@@ -1,6 +1,5 @@
 #include "planning.hpp"
 
-#include "robopack/arrange/grasp_access.hpp"
 #include "robopack/arrange/planner.hpp"
 #include "robopack/arrange/pso.hpp"
 #include "robopack/core/error.hpp"
@@ -92,14 +91,9 @@ arrange::PlannerOptions robopack_options(const PlanningArgs& args, std::ostream&
   o.clearance = args.clearance.empty() ? kDefaultClearance : parse_length(args.clearance, "--clearance");
   if (!(o.clearance < 0.1)) throw Error("--clearance: '" + args.clearance + "' must be below 0.1 m");
   o.tip_acceleration = args.tip_acceleration >= 0 ? args.tip_acceleration : kDefaultTipAcceleration;
+  o.side_grasp_access = true;
   if (!args.quiet) o.progress = progress_printer(err, "planning (robopack)");
   o.validate();
-  return o;
-}
-
-arrange::PlannerOptions robopack_options_for(const Order& order, const PlanningArgs& args, std::ostream& err) {
-  arrange::PlannerOptions o = robopack_options(args, err);
-  arrange::add_side_grasp_access(o, order);
   return o;
 }
 
@@ -125,7 +119,7 @@ arrange::CupFilter cup_filter(const Order& order, const PlanningArgs& args, doub
 Plan run_planner(const Order& order, const PlanningArgs& args, std::ostream& err, double default_diameter) {
   if (args.planner == "robopack") {
     const arrange::CupFilter f = cup_filter(order, args, default_diameter);
-    Plan plan = arrange::plan_robopack(f.order, robopack_options_for(f.order, args, err));
+    Plan plan = arrange::plan_robopack(f.order, robopack_options(args, err));
     arrange::explain_cup_exclusions(f, plan);
     return plan;
   }

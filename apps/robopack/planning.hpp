@@ -58,7 +58,9 @@ double parse_length(const std::string& text, const std::string& option);
 /// --tip-acceleration, --cup-diameter, --quiet to `cmd`.
 void add_planning_options(CLI::App& cmd, PlanningArgs& args);
 
-/// robopack's planner options from `args` (progress on `err` unless quiet). Throws
+/// robopack's planner options from `args` (progress on `err` unless quiet), with the side-grasp
+/// access veto on (PlannerOptions::side_grasp_access: items not graspable from above keep a
+/// free column beside a vertical face for the cup and tube, in every box plan tries). Throws
 /// robopack::Error naming the option if an option does not apply to the chosen planner.
 arrange::PlannerOptions robopack_options(const PlanningArgs& args, std::ostream& err);
 
@@ -77,10 +79,5 @@ arrange::CupFilter cup_filter(const Order& order, const PlanningArgs& args,
 /// without an orientation its reason.
 Plan run_planner(const Order& order, const PlanningArgs& args, std::ostream& err,
                  double default_diameter = kDefaultCupDiameter);
-
-/// robopack_options() for `order`, with the side-grasp access veto
-/// (arrange::add_side_grasp_access: items not graspable from above keep a free column beside a
-/// vertical face for the cup and tube).
-arrange::PlannerOptions robopack_options_for(const Order& order, const PlanningArgs& args, std::ostream& err);
 
 }  // namespace robopack::cli

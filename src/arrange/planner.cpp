@@ -3,6 +3,8 @@
 // order, preferred orientation and centre attraction. See planner.hpp and docs/planner.md.
 #include "robopack/arrange/planner.hpp"
 
+#include "robopack/arrange/grasp_access.hpp"
+
 #include "robopack/arrange/sequence.hpp"
 #include "robopack/core/error.hpp"
 
@@ -811,6 +813,12 @@ std::vector<std::vector<int>> seed_orders(const Order& order) {
 
 Plan plan_robopack(const Order& order, const PlannerOptions& options) {
   options.validate();
+  if (options.side_grasp_access) {
+    PlannerOptions o = options;
+    o.side_grasp_access = false;
+    add_side_grasp_access(o, order);
+    return plan_robopack(order, o);
+  }
   const auto t0 = Clock::now();
   const Problem p = make_problem(order, options);
   if (options.goal == PlannerGoal::MaxVolume &&

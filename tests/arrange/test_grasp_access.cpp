@@ -95,31 +95,72 @@ TEST(GraspAccess, VetoComposesAndAppliesOnlyToSideGraspItems) {
   EXPECT_TRUE(o.accept_placed(1, corner, {2, 3}, boxes));
 }
 
+// At each side-grasp item's turn in the packing sequence, one face's column is free. Returns
+// the number of side-grasp items checked.
+int expect_free_columns(const Order& order, const Plan& plan, const std::string& what) {
+  int side_items = 0;
+  std::vector<Aabb> before;
+  for (const int i : plan.sequence) {
+    const Aabb b = plan.box(order, i);
+    if (!order.items[static_cast<std::size_t>(i)].graspable_from_top) {
+      ++side_items;
+      EXPECT_FALSE(free_side_faces(b, order.container.size, {}).empty()) << what << " item " << i;
+      EXPECT_FALSE(free_side_faces(b, order.container.size, before).empty()) << what << " item " << i;
+    }
+    before.push_back(b);
+  }
+  return side_items;
+}
+
+Order side_grasp_order(std::uint64_t seed) {
+  GeneratorOptions g;
+  g.items = 10;
+  g.seed = seed;
+  g.not_graspable_share = 0.3;
+  return generate_order(g);
+}
+
 TEST(GraspAccess, PlannerKeepsAFreeColumnForEverySideGraspItem) {
   int side_items = 0;
   for (std::uint64_t seed = 1; seed <= 6; ++seed) {
-    GeneratorOptions g;
-    g.items = 10;
-    g.seed = seed;
-    g.not_graspable_share = 0.3;
-    const Order order = generate_order(g);
+    const Order order = side_grasp_order(seed);
     PlannerOptions o = quick(seed);
     add_side_grasp_access(o, order);
     const Plan plan = plan_robopack(order, o);
     expect_valid(order, plan, o.min_support, "seed " + std::to_string(seed));
-    // At each side-grasp item's turn in the packing sequence, one face's column is free.
-    std::vector<Aabb> before;
-    for (const int i : plan.sequence) {
-      const Aabb b = plan.box(order, i);
-      if (!order.items[static_cast<std::size_t>(i)].graspable_from_top) {
-        ++side_items;
-        EXPECT_FALSE(free_side_faces(b, order.container.size, {}).empty()) << "seed " << seed << " item " << i;
-        EXPECT_FALSE(free_side_faces(b, order.container.size, before).empty()) << "seed " << seed << " item " << i;
-      }
-      before.push_back(b);
-    }
+    side_items += expect_free_columns(order, plan, "seed " + std::to_string(seed));
   }
   EXPECT_GT(side_items, 5);
+}
+
+// PlannerOptions::side_grasp_access is the same veto, added by the planner for the order it
+// plans: the same plan as add_side_grasp_access() for the order, and in plan_smallest_box() the
+// veto of the box tried (the order's own container would be the wrong one).
+TEST(GraspAccess, OptionAddsTheVetoForEachBoxPlanned) {
+  int side_items = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const Order order = side_grasp_order(seed);
+    PlannerOptions manual = quick(seed);
+    add_side_grasp_access(manual, order);
+    PlannerOptions flag = quick(seed);
+    flag.side_grasp_access = true;
+    const Plan a = plan_robopack(order, manual), b = plan_robopack(order, flag);
+    ASSERT_EQ(a.placements.size(), b.placements.size());
+    for (std::size_t i = 0; i < a.placements.size(); ++i) {
+      EXPECT_EQ(a.placements[i].packed, b.placements[i].packed) << "seed " << seed << " item " << i;
+      EXPECT_EQ(a.placements[i].position, b.placements[i].position) << "seed " << seed << " item " << i;
+    }
+    // A box larger than the order's: with the order's container captured in the veto, the
+    // free columns would be judged against the wrong walls.
+    const Vec3 big = order.container.size + Vec3(0.06, 0.04, 0.0);
+    const BoxChoice c = plan_smallest_box(order, {big}, flag);
+    ASSERT_EQ(c.box, 0) << "seed " << seed;
+    Order in_big = order;
+    in_big.container.size = big;
+    expect_valid(in_big, c.plan, flag.min_support, "big box, seed " + std::to_string(seed));
+    side_items += expect_free_columns(in_big, c.plan, "big box, seed " + std::to_string(seed));
+  }
+  EXPECT_GT(side_items, 3);
 }
 
 }  // namespace

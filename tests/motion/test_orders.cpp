@@ -85,7 +85,7 @@ TEST_P(GeneratedOrders, HaveValidMotions) {
     arrange::PlannerOptions po = quick_arrangement(8);
     po.max_generations = 2;
     po.max_local_moves = 50;
-    arrange::add_side_grasp_access(po, order);  // as the CLI does
+    po.side_grasp_access = true;  // as the CLI does
     MotionOptions o;
     o.seed = seed;
     o.planning_time = 0.2;

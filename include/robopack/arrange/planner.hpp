@@ -100,6 +100,11 @@ struct PlannerOptions {
   /// (e.g. arrange/grasp_access.hpp's side-grasp access). plan_robopack() honours it;
   /// plan_blocks() does not (it honours `accept`). Must be deterministic for the plan to be.
   PlacedFilter accept_placed;
+  /// Keep a free column beside a vertical face of every item not graspable from above, at its
+  /// turn, for the robot's side grasp: plan_robopack() adds arrange::add_side_grasp_access()'s
+  /// veto (default GraspAccessOptions) for the order it plans, so the veto follows the container
+  /// of each box plan_multi() and plan_smallest_box() try. Off by default; the CLI turns it on.
+  bool side_grasp_access = false;
 
   /// Throws robopack::Error naming the bad field.
   void validate() const;
