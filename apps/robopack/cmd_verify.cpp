@@ -61,6 +61,7 @@ nlohmann::json result_to_json(const sim::VerifyResult& r, const sim::VerifyOptio
           {"options",
            {{"timestep_s", o.timestep},
             {"friction", o.friction},
+            {"impratio", o.impratio},
             {"release_gap_m", o.release_gap},
             {"transport", transport},
             {"position_tolerance_m", o.position_tolerance},

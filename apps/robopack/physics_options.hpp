@@ -40,7 +40,7 @@ struct PhysicsArgs {
   double acceleration = 3.0;  ///< Transport acceleration [m/s^2].
 };
 
-/// Add --json, --render, --width/--height (into `width`, `height`), --friction, --timestep,
+/// Add --json, --render, --width/--height (into `width`, `height`), --friction, --impratio, --timestep,
 /// --acceleration, --no-transport, --tolerance, --angle-tolerance and -q to `cmd`.
 inline void add_physics_options(CLI::App* cmd, PhysicsArgs& a, sim::VerifyOptions& o, int& width, int& height,
                                 const std::string& render_help) {
@@ -49,6 +49,9 @@ inline void add_physics_options(CLI::App* cmd, PhysicsArgs& a, sim::VerifyOption
   cmd->add_option("--width", width, "Picture width [px]")->capture_default_str();
   cmd->add_option("--height", height, "Picture height [px]")->capture_default_str();
   cmd->add_option("--friction", o.friction, "Friction coefficient")->capture_default_str();
+  cmd->add_option("--impratio", o.impratio,
+                  "Frictional-to-normal contact impedance ratio (MuJoCo impratio; 1: MuJoCo's default, softer friction)")
+      ->capture_default_str();
   cmd->add_option("--timestep", o.timestep, "Simulation time step [s]")->capture_default_str();
   cmd->add_option("--acceleration", a.acceleration,
                   "Transport acceleration [m/s^2]: +a then -a along x, then along y, 0.3 s each")

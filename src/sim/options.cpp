@@ -29,6 +29,7 @@ void require(bool ok, const std::string& field, double value, const std::string&
 void VerifyOptions::validate() const {
   require(timestep > 0.0 && timestep <= 0.01, "timestep", timestep, "must be in (0, 0.01] s");
   require(friction > 0.0, "friction", friction, "must be > 0");
+  require(impratio >= 1.0 && impratio <= 1000.0, "impratio", impratio, "must be in [1, 1000]");
   if (wall_thickness) require(*wall_thickness > 0.0, "wall_thickness", *wall_thickness, "must be > 0 m");
   require(container_mass > 0.0, "container_mass", container_mass, "must be > 0 kg");
   require(release_gap >= 0.0, "release_gap", release_gap, "must be >= 0 m");

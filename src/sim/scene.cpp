@@ -113,7 +113,8 @@ Scene build_scene(const Order& order, const Plan& plan, const VerifyOptions& opt
   Xml x;
   x << "<mujoco model=\"robopack-verify\">\n"
     << "  <compiler angle=\"radian\" autolimits=\"true\"/>\n"
-    << "  <option timestep=\"" << options.timestep << "\" gravity=\"0 0 -9.81\"/>\n"
+    << "  <option timestep=\"" << options.timestep << "\" gravity=\"0 0 -9.81\" impratio=\"" << options.impratio
+    << "\"/>\n"
     << "  <size nconmax=\"" << nconmax << "\" njmax=\"" << 4 * nconmax << "\"/>\n"
     << "  <visual>\n"
     << "    <global offwidth=\"" << options.render.width << "\" offheight=\"" << options.render.height << "\"/>\n"

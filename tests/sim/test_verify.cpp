@@ -157,6 +157,74 @@ TEST(Verify, RandomFloorLayoutsStayPut) {
   }
 }
 
+/// Boxes that statics says must not move in the default transport (+-3 m/s^2 along x, then
+/// y; friction 0.5, so mu g = 4.9 m/s^2 and none tips), all in one 600 x 500 mm container,
+/// far apart: a lone 20 g eraser, a lone 681 g can, an eraser 1 mm from two walls, and a
+/// 373 g box lying flat on a 20 g eraser (the light base must carry the heavy top).
+struct RestingBoxes {
+  Order order;
+  Plan plan;
+  RestingBoxes() {
+    order = make_order({box_item("eraser", {0.135, 0.055, 0.035}, 0.020), box_item("can", {0.077, 0.077, 0.196}, 0.681),
+                        box_item("eraser-at-walls", {0.135, 0.055, 0.035}, 0.020),
+                        box_item("base-eraser", {0.135, 0.055, 0.035}, 0.020),
+                        box_item("top-box", {0.230, 0.115, 0.065}, 0.373)},
+                       Vec3(0.6, 0.5, 0.3));
+    plan.placements = {at({0.45, 0.40, 0.0175}), at({0.45, 0.15, 0.098}), at({0.001 + 0.0675, 0.001 + 0.0275, 0.0175}),
+                       at({0.20, 0.30, 0.0175}), at({0.20, 0.30, 0.035 + 0.0325})};
+    plan.sequence = {0, 1, 2, 3, 4};
+  }
+};
+
+/// The default transport with shorter settling (fast under sanitizers too).
+VerifyOptions default_transport_quick() {
+  VerifyOptions o;
+  o.settle_max_time = 0.6;
+  o.final_settle_time = 0.3;
+  return o;
+}
+
+TEST(Verify, BoxesBelowTheFrictionLimitDoNotCreepInTheTransport) {
+  // Measured at 5c8ba73 + this option: every box within 0.1 mm of where it settled. With
+  // MuJoCo's default impratio 1 the top box crept 4.0 mm and its base 2.7 mm (soft friction).
+  const RestingBoxes s;
+  const VerifyResult r = verify(s.order, s.plan, default_transport_quick());
+  ASSERT_TRUE(r.simulation_ok) << r.message;
+  ASSERT_EQ(r.items.size(), 5U);
+  for (const ItemCheck& c : r.items) {
+    EXPECT_LT(c.position_error - c.settled_position_error, 0.0005) << c.id;
+    EXPECT_LT(c.position_error, 0.001) << c.id;  // the 2 mm release gap is gone after settling
+    EXPECT_LT(c.tilt, 0.01) << c.id;
+  }
+  EXPECT_EQ(r.items_within_tolerance, 5);
+}
+
+TEST(Verify, SoftFrictionCreepsAtMujocosDefaultImpratio) {
+  // The same stack with impratio 1: the top box creeps millimetres (shows that the option
+  // reaches the model and what it is for).
+  const RestingBoxes s;
+  VerifyOptions o = default_transport_quick();
+  o.impratio = 1.0;
+  const VerifyResult r = verify(s.order, s.plan, o);
+  ASSERT_EQ(r.items.size(), 5U);
+  EXPECT_GT(r.items[4].position_error, 0.002) << r.items[4].id;
+}
+
+TEST(Verify, BoxesBeyondTheFrictionLimitStillSlide) {
+  // 6 m/s^2 > mu g = 4.9 m/s^2 (impratio does not raise the friction limit): a lone eraser
+  // slips back (6 - 4.9) / 2 * 0.3^2 = 50 mm relative to the container, and 8 mm more while
+  // the container slows at 1.5 m/s^2 (below the limit: it sticks again).
+  const Order order = make_order({box_item("eraser", {0.135, 0.055, 0.035}, 0.020)}, Vec3(0.6, 0.3, 0.2));
+  Plan plan;
+  plan.placements = {at({0.45, 0.15, 0.0175})};
+  plan.sequence = {0};
+  VerifyOptions o = default_transport_quick();
+  o.transport = {{Vec2(6.0, 0.0), 0.3}, {Vec2(-1.5, 0.0), 1.2}};
+  const VerifyResult r = verify(order, plan, o);
+  ASSERT_EQ(r.items.size(), 1U);
+  EXPECT_NEAR(r.items[0].final_position.x() - 0.45, -0.058, 0.01);
+}
+
 TEST(Verify, UnpackedItemsAreSkipped) {
   const Order order = make_order({box_item("in", {0.1, 0.1, 0.1}, 0.5), box_item("out", {0.1, 0.1, 0.1}, 0.5)});
   Plan plan;
@@ -180,6 +248,9 @@ TEST(Verify, BadInputThrowsNamingTheField) {
   }
   plan.sequence = {0};
   VerifyOptions o = quick();
+  o.impratio = 0.5;
+  EXPECT_THROW(verify(order, plan, o), Error);
+  o = quick();
   o.timestep = -1;
   try {
     verify(order, plan, o);
@@ -209,6 +280,7 @@ TEST(Scene, DescribesContainerAndItems) {
   EXPECT_NE(s.mjcf.find("name=\"wall_y1\""), std::string::npos);
   EXPECT_NE(s.mjcf.find("size=\"0.025 0.1 0.05\""), std::string::npos);
   EXPECT_NE(s.mjcf.find("angle=\"radian\""), std::string::npos);
+  EXPECT_NE(s.mjcf.find("impratio=\"10\""), std::string::npos);
   EXPECT_EQ(s.items[0].rgba, handling_colour(TypeSet::of(HandlingType::Breakable)));
   EXPECT_NE(handling_colour(TypeSet::of(HandlingType::Rigid)), handling_colour(TypeSet::of(HandlingType::Other)));
 }

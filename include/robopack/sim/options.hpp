@@ -38,6 +38,14 @@ struct VerifyOptions {
   // --- physics
   double timestep = 0.002;        ///< Simulation time step [s], in (0, 0.01].
   double friction = 0.5;          ///< Sliding friction coefficient, item-item and item-container [-], > 0.
+  /// Ratio of the frictional to the normal contact impedance (MuJoCo's `impratio`) [-], >= 1.
+  /// MuJoCo's contacts are soft; at its default 1 the friction is as soft as the normal
+  /// contact, and a box stacked on a light one creeps by millimetres under a transport far
+  /// below the friction limit (a 373 g box on a 20 g one: 4 mm in the default transport).
+  /// 10 makes such sticking contacts hold (< 0.1 mm) without changing the friction limit,
+  /// so what should slide still slides (docs/physics.md, "Contact softness"). Shared by
+  /// verify() and execute(): both build their model with build_scene().
+  double impratio = 10.0;
   std::optional<double> wall_thickness;  ///< Container wall and floor thickness [m]; unset: the order's.
   double container_mass = 1000.0; ///< Mass of the container body on its slide joints [kg], > 0 (large: the profile is imposed).
 
