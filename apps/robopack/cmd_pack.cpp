@@ -9,6 +9,7 @@
 #include "robopack/io/plan_json.hpp"
 #include "robopack/io/trajectory_json.hpp"
 #include "robopack/motion/replan.hpp"
+#include "robopack/sim/verify.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -39,6 +40,29 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+/// One planned candidate of `pack --candidates`: its plan, its motions and how the physics
+/// check rated it.
+struct Candidate {
+  std::uint64_t seed = 0;
+  Plan plan;
+  std::optional<motion::MotionResult> motions;
+  std::string replan_line;  // "re-planning: ..." (robopack with motion only)
+  int packed = 0, within = 0, checked = 0, toppled = 0;
+  int motions_valid = -1;  // -1: no motions planned
+  double max_displacement = 0, objective = 0, verify_s = 0;
+  bool screened = false;
+};
+
+/// Whether candidate `a` is better than `b`: more items within tolerance after the transport,
+/// then fewer toppled, then the smaller largest displacement (the margin to the tolerance),
+/// then the larger paper objective F.
+bool better(const Candidate& a, const Candidate& b) {
+  if (a.within != b.within) return a.within > b.within;
+  if (a.toppled != b.toppled) return a.toppled < b.toppled;
+  if (a.max_displacement != b.max_displacement) return a.max_displacement < b.max_displacement;
+  return a.objective > b.objective;
+}
+
 }  // namespace
 
 // The main job: plan the order, evaluate the plan, plan the robot's motions, check the plan
@@ -49,6 +73,7 @@ void add_pack_command(CLI::App& app, Io& io) {
     PlanningArgs planning;
     std::string cell;
     int replan_rounds = 3;
+    int candidates = 3;
     bool no_motion = false, no_verify = false, no_execute = false, no_report = false;
   };
   auto args = std::make_shared<Args>();
@@ -63,12 +88,20 @@ void add_pack_command(CLI::App& app, Io& io) {
                   "and the order re-planned (robopack planner only)")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  CLI::Option* candidates_opt = cmd->add_option("--candidates", args->candidates,
+                  "Plan this many candidates (seeds --seed, --seed + 1, ...), check each in physics (the "
+                  "verify stage's simulation, no pictures) and keep the best: most items within tolerance "
+                  "after the transport, then fewest toppled, then the smallest largest displacement, then "
+                  "the paper objective; 1: plan once, no screening (the default with --no-verify unless "
+                  "--candidates is given)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
   cmd->add_flag("--no-motion", args->no_motion, "Skip the robot motion (and so the execution)");
   cmd->add_flag("--no-verify", args->no_verify, "Skip the physics check");
   cmd->add_flag("--no-execute", args->no_execute, "Skip the execution with the simulated robot");
   cmd->add_flag("--no-report", args->no_report, "Skip the HTML report");
   add_planning_options(*cmd, args->planning);
-  cmd->callback([args, &io] {
+  cmd->callback([args, &io, candidates_opt] {
     namespace fs = std::filesystem;
     // Read and check everything before writing anything.
     const Order order = io::read_order_file(args->order);
@@ -126,27 +159,42 @@ void add_pack_command(CLI::App& app, Io& io) {
     }
 
     // 1. Arrange, and plan the robot's motions: with robopack's planner, in rounds that keep
-    // an item away from where its motion failed (motion::plan_with_robot).
-    Plan plan;
-    std::optional<motion::MotionResult> motions;
-    motion::MotionOptions motion_options;
-    motion_options.seed = args->planning.seed;
-    if (cup_given) motion_options.suction.cup_diameter = cup;
-    if (!motion) {
-      announce("planning the arrangement (" + args->planning.planner + ")");
-      plan = run_planner(order, args->planning, io.err, tool_cup);
-    } else {
+    // an item away from where its motion failed (motion::plan_with_robot). With --candidates
+    // K > 1, K times with seeds seed .. seed + K - 1, each candidate checked in physics.
+    std::optional<motion::ReachabilityMap> reach;
+    if (motion) {
       const fs::path cache = fs::temp_directory_path() / "robopack-reachability.bin";
-      const motion::ReachabilityMap reach = motion::ReachabilityMap::load_or_compute(
+      reach = motion::ReachabilityMap::load_or_compute(
           *robot_cell, motion::default_reachability_grid(robot_cell->cell, order.container.size), cache);
-      if (args->planning.planner == "robopack") {
-        announce("planning the arrangement and the robot's motions (robopack, up to " +
-                 std::to_string(args->replan_rounds) + " rounds)");
-        const arrange::PlannerOptions po = robopack_options(args->planning, io.err);
+    }
+    // The screening is a physics check: --no-verify turns it off too, unless --candidates is
+    // given explicitly.
+    const int n_candidates = args->no_verify && candidates_opt->count() == 0 ? 1 : args->candidates;
+    // `tag` empty: one plan, announced as the first stage; else one of several candidates of
+    // that stage, announced on one progress line of its own.
+    const auto plan_candidate = [&](std::uint64_t seed, const std::string& tag) {
+      const auto say = [&](const std::string& what) {
+        if (tag.empty()) announce(what);
+        else if (!args->planning.quiet) io.err << "  " << tag << ": " << what << "\n" << std::flush;
+      };
+      Candidate c;
+      c.seed = seed;
+      PlanningArgs pa = args->planning;
+      pa.seed = seed;
+      motion::MotionOptions mo;
+      mo.seed = seed;
+      if (cup_given) mo.suction.cup_diameter = cup;
+      if (!motion) {
+        say("planning the arrangement (" + pa.planner + ")");
+        c.plan = run_planner(order, pa, io.err, tool_cup);
+      } else if (pa.planner == "robopack") {
+        say("planning the arrangement and the robot's motions (robopack, up to " +
+            std::to_string(args->replan_rounds) + " rounds)");
+        const arrange::PlannerOptions po = robopack_options(pa, io.err);
         motion::ReplanOptions ro;
         ro.max_rounds = args->replan_rounds;
         const auto show_round = [&](const motion::ReplanRound& r) {
-          if (args->planning.quiet) return;
+          if (pa.quiet) return;
           io.err << "  round " << r.round << ": " << r.packed << " packed, " << r.succeeded << " of " << r.attempted
                  << " motions valid, out-of-reach placements rejected: " << r.filtered << " (arrangement "
                  << std::fixed << std::setprecision(2) << r.arrange_time_s << " s, motions " << r.motion_time_s
@@ -158,20 +206,88 @@ void add_pack_command(CLI::App& app, Io& io) {
           }
           io.err << std::flush;
         };
-        const arrange::CupFilter cup_filtered = cup_filter(order, args->planning, tool_cup);
-        motion::RobotPlan rp =
-            motion::plan_with_robot(cup_filtered.order, po, *robot_cell, motion_options, &reach, ro, show_round);
+        const arrange::CupFilter cup_filtered = cup_filter(order, pa, tool_cup);
+        motion::RobotPlan rp = motion::plan_with_robot(cup_filtered.order, po, *robot_cell, mo, &*reach, ro, show_round);
         arrange::explain_cup_exclusions(cup_filtered, rp.plan);
-        plan = std::move(rp.plan);
-        motions = std::move(rp.motion);
-        io.out << "re-planning: " << rp.rounds.size() << " round" << (rp.rounds.size() == 1 ? "" : "s")
-               << ", kept round " << rp.chosen_round << ", " << rp.vetoes.size() << " placements vetoed\n";
+        c.plan = std::move(rp.plan);
+        c.motions = std::move(rp.motion);
+        std::ostringstream line;
+        line << "re-planning: " << rp.rounds.size() << " round" << (rp.rounds.size() == 1 ? "" : "s") << ", kept round "
+             << rp.chosen_round << ", " << rp.vetoes.size() << " placements vetoed\n";
+        c.replan_line = line.str();
       } else {
-        announce("planning the arrangement (" + args->planning.planner + ") and the robot's motions");
-        plan = run_planner(order, args->planning, io.err, tool_cup);
-        motions = motion::plan_motions(*robot_cell, order, plan, motion_options, &reach);
+        say("planning the arrangement (" + pa.planner + ") and the robot's motions");
+        c.plan = run_planner(order, pa, io.err, tool_cup);
+        c.motions = motion::plan_motions(*robot_cell, order, c.plan, mo, &*reach);
+      }
+      const arrange::Metrics m = arrange::evaluate(order, c.plan);
+      c.packed = m.items_packed;
+      c.objective = m.paper.f;
+      if (c.motions) c.motions_valid = c.motions->succeeded;
+      return c;
+    };
+    std::vector<Candidate> candidates;
+    std::size_t chosen = 0;
+    if (n_candidates == 1) {
+      candidates.push_back(plan_candidate(args->planning.seed, ""));
+    } else {
+      announce("planning " + std::to_string(n_candidates) + " candidates (seeds " + std::to_string(args->planning.seed) +
+               " to " + std::to_string(args->planning.seed + static_cast<std::uint64_t>(n_candidates - 1)) +
+               ") and checking each in physics (MuJoCo)");
+      for (int k = 0; k < n_candidates; ++k) {
+        const std::uint64_t seed = args->planning.seed + static_cast<std::uint64_t>(k);
+        Candidate c = plan_candidate(seed, "candidate " + std::to_string(k + 1) + " of " + std::to_string(n_candidates) +
+                                               " (seed " + std::to_string(seed) + ")");
+        const auto t0 = std::chrono::steady_clock::now();
+        const sim::VerifyResult r = sim::verify(order, c.plan, sim::VerifyOptions{});
+        c.verify_s = seconds_since(t0);
+        c.screened = true;
+        c.within = r.items_within_tolerance;
+        c.checked = r.items_checked;
+        c.toppled = r.toppled_items;
+        c.max_displacement = r.max_displacement;
+        if (!args->planning.quiet)
+          io.err << "  candidate " << k + 1 << " of " << n_candidates << " (seed " << seed << "): " << c.packed
+                 << " packed, " << (c.motions ? std::to_string(c.motions_valid) + " motions valid, " : std::string())
+                 << "physics check " << c.within << " of " << c.checked << " within tolerance, " << c.toppled
+                 << " toppled, largest displacement " << std::fixed << std::setprecision(1)
+                 << 1000.0 * c.max_displacement << " mm (" << std::setprecision(2) << c.verify_s << " s)\n"
+                 << std::defaultfloat << std::flush;
+        candidates.push_back(std::move(c));
+        if (better(candidates.back(), candidates[chosen])) chosen = candidates.size() - 1;
       }
     }
+    Candidate& best = candidates[chosen];
+    Plan plan = std::move(best.plan);
+    std::optional<motion::MotionResult> motions = std::move(best.motions);
+    motion::MotionOptions motion_options;  // the chosen candidate's, for the dense re-validation
+    motion_options.seed = best.seed;
+    if (cup_given) motion_options.suction.cup_diameter = cup;
+    io.out << best.replan_line;
+    if (n_candidates > 1)
+      io.out << "candidates: " << n_candidates << " (seeds " << args->planning.seed << " to "
+             << args->planning.seed + static_cast<std::uint64_t>(n_candidates - 1) << "), kept seed " << best.seed
+             << ": " << best.within << " of " << best.checked << " within tolerance in the physics check, "
+             << std::fixed << std::setprecision(1) << 1000.0 * best.max_displacement << " mm largest displacement\n"
+             << std::defaultfloat;
+    run_options["candidates"] = n_candidates;
+    run_options["chosen_seed"] = best.seed;
+    nlohmann::json cand_json = nlohmann::json::array();
+    for (std::size_t k = 0; k < candidates.size(); ++k) {
+      const Candidate& c = candidates[k];
+      nlohmann::json j = {{"seed", c.seed}, {"chosen", k == chosen}, {"items_packed", c.packed},
+                          {"objective_F", c.objective}};
+      j["motions_valid"] = c.motions_valid >= 0 ? nlohmann::json(c.motions_valid) : nlohmann::json(nullptr);
+      if (c.screened) {
+        j["items_checked"] = c.checked;
+        j["items_within_tolerance"] = c.within;
+        j["toppled_items"] = c.toppled;
+        j["max_displacement_m"] = c.max_displacement;
+        j["verify_wall_time_s"] = c.verify_s;
+      }
+      cand_json.push_back(std::move(j));
+    }
+    run_options["candidate_plans"] = std::move(cand_json);
     const arrange::Metrics metrics = arrange::evaluate(order, plan);
     io::write_text_file(plan_path, io::plan_to_json(order, plan, &metrics).dump(2) + "\n");
     io::write_text_file(dir / "metrics.json", io::metrics_to_json(order, metrics).dump(2) + "\n");

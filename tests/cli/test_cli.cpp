@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -94,7 +95,7 @@ TEST(Cli, PackWritesTheRunFolderAndPrintsTheMetricsTable) {
   const fs::path tmp = temp_dir("pack");
   const fs::path run_dir = tmp / "run";
   const Result r = run({"pack", (kSource / "examples/paper/order.json").string(), "-o",
-                        run_dir.string(), "--no-execute"});
+                        run_dir.string(), "--no-execute", "--candidates", "1"});
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* f : {"plan.json", "metrics.json", "trajectories.json", "verify.json", "report.html", "pack.json"})
     EXPECT_TRUE(fs::exists(run_dir / f)) << f;
@@ -111,6 +112,44 @@ TEST(Cli, PackWritesTheRunFolderAndPrintsTheMetricsTable) {
   EXPECT_EQ(plan["metrics"]["items_packed"], 11);
   const json verify = json::parse(robopack::io::read_text_file(run_dir / "verify.json"));
   EXPECT_EQ(verify["items_checked"], 11);
+}
+
+TEST(Cli, PackCandidatesKeepsThePlanThePhysicsCheckRatesBest) {
+  // --candidates 2: seeds 1 and 2 planned (arrangement only, small order: fast), each checked
+  // in physics; the kept one has the most items within tolerance, and the verify stage of the
+  // kept plan agrees with its screening figures (the same simulation, deterministic).
+  const fs::path tmp = temp_dir("pack-candidates");
+  const fs::path order = tmp / "order.json", run_dir = tmp / "run";
+  ASSERT_EQ(run({"generate", "--items", "6", "--seed", "3", "--paper-box", "-o", order.string()}).code, 0);
+  const Result r = run({"pack", order.string(), "-o", run_dir.string(), "--no-motion", "--no-report", "--candidates", "2"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("[1/2] planning 2 candidates (seeds 1 to 2)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("candidate 2 of 2 (seed 2): "), std::string::npos) << r.err;
+  const json pack = json::parse(robopack::io::read_text_file(run_dir / "pack.json"));
+  ASSERT_EQ(pack["candidate_plans"].size(), 2U);
+  int chosen = -1, best_within = -1;
+  for (std::size_t k = 0; k < 2; ++k) {
+    const json& c = pack["candidate_plans"][k];
+    EXPECT_EQ(c["seed"].get<int>(), static_cast<int>(k) + 1);
+    EXPECT_TRUE(c["motions_valid"].is_null());
+    EXPECT_EQ(c["items_checked"].get<int>(), c["items_packed"].get<int>());
+    best_within = std::max(best_within, c["items_within_tolerance"].get<int>());
+    if (c["chosen"].get<bool>()) {
+      EXPECT_EQ(chosen, -1) << "two chosen";
+      chosen = static_cast<int>(k);
+    }
+  }
+  ASSERT_GE(chosen, 0);
+  const json& kept = pack["candidate_plans"][static_cast<std::size_t>(chosen)];
+  EXPECT_EQ(kept["items_within_tolerance"].get<int>(), best_within);
+  EXPECT_EQ(pack["chosen_seed"], kept["seed"]);
+  EXPECT_EQ(json::parse(robopack::io::read_text_file(run_dir / "plan.json"))["summary"]["seed"], kept["seed"]);
+  const json verify = json::parse(robopack::io::read_text_file(run_dir / "verify.json"));
+  EXPECT_EQ(verify["items_within_tolerance"], kept["items_within_tolerance"]);
+  EXPECT_DOUBLE_EQ(verify["max_displacement_m"].get<double>(), kept["max_displacement_m"].get<double>());
+  EXPECT_NE(r.out.find("candidates: 2 (seeds 1 to 2), kept seed " + std::to_string(kept["seed"].get<int>())),
+            std::string::npos)
+      << r.out;
 }
 
 TEST(Cli, PlanMinSupportBoxListAndMultiBox) {
