@@ -216,8 +216,9 @@ void add_execute_command(CLI::App& app, Io& io) {
     }
     if (!args->animation.empty())
       options.render.frame_period = args->frame_period > 0.0 ? args->frame_period : args->animation_period;
-    const sim::ExecutionResult r = sim::execute(order, plan, cell, trajectories, options,
-                                                options.render.enabled() ? &images : nullptr, progress);
+    sim::ExecutionResult r = sim::execute(order, plan, cell, trajectories, options,
+                                          options.render.enabled() ? &images : nullptr, progress);
+    sim::explain_missing_motions(r, sim::read_motion_failures(args->trajectory, order));
     if (!args->shared.quiet && terminal) io.err << "\n";
     if (!args->shared.render_dir.empty()) pictures = write_pictures(args->shared.render_dir, images);
     if (!args->animation.empty()) {

@@ -42,6 +42,14 @@ Pose top_down(const Vec3& p, double yaw) {
 
 double yaw_of(const Pose& X) { return std::atan2(X.linear()(1, 0), X.linear()(0, 0)); }
 
+std::string format_ratio(double r) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(2);
+  s << r;
+  return s.str();
+}
+
 std::string format_q(const VecX& q) {
   std::ostringstream s;
   s.precision(4);
@@ -272,7 +280,19 @@ struct GraspFace {
   Vec3 normal;
   double room = 0;   // free length in front of it, to the container's wall [m]
   bool access = false;  // side grasp with the pitched cup: the column beside it is free
+  double static_load = 0;  // side grasp: the item's weight on the horizontal cup / the holding force
 };
+
+// The load of an item of `mass` and (placed) `size` hanging at rest from a horizontal cup on
+// the centre of its vertical face with outward normal `normal` (container axes), as a share of
+// the cup's holding force (suction_load_ratio() without the safety factor): the weight is the
+// shear, and its moment about the lip, half the item's depth behind the face, peels the cup.
+double side_static_load(const SuctionModel& suction, double mass, const Vec3& size, const Vec3& normal) {
+  SuctionModel physical = suction;
+  physical.safety_factor = 1.0;
+  const double lever = 0.5 * std::abs(normal.dot(size));
+  return suction_load_ratio(physical, mass, lever, -normal, Vec3::Zero());
+}
 
 // The tool pose in the item's frame for a grasp on `face` with cup rotation θ about the cup
 // axis: the cup on the face centre, cup axis (tool z) along the inward normal; at θ = 0 the
@@ -295,6 +315,7 @@ int failure_rank(MotionStatus s) {
     case MotionStatus::NoIk: return 1;
     case MotionStatus::CollisionInDescent: return 2;
     case MotionStatus::PlanningTimeout: return 3;
+    case MotionStatus::Overloaded: return 2;
     default: return 0;
   }
 }
@@ -309,6 +330,7 @@ std::string_view to_string(MotionStatus s) {
     case MotionStatus::NoIk: return "no-ik";
     case MotionStatus::CollisionInDescent: return "collision-in-descent";
     case MotionStatus::PlanningTimeout: return "planning-timeout";
+    case MotionStatus::Overloaded: return "overloaded";
   }
   return "?";
 }
@@ -499,7 +521,14 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
         // is free of the walls and the placed items first (arrange/grasp_access.hpp).
         for (const int f : arrange::free_side_faces(b, s, placed_boxes)) faces[static_cast<std::size_t>(f)].access = true;
       }
+      // The cup holds the item on a face only if its weight alone, the cup axis horizontal
+      // and the centre of mass half the item's depth behind the face, is within the cup's
+      // holding force (the capacity without the safety factor, as the executor judges it):
+      // faces it holds first (docs/motion.md "Side grasps").
+      for (GraspFace& f : faces) f.static_load = side_static_load(suction, order.items[i].mass, size, f.normal);
       std::stable_sort(faces.begin(), faces.end(), [](const GraspFace& a, const GraspFace& c) {
+        const bool ha = a.static_load <= 1.0, hc = c.static_load <= 1.0;
+        if (ha != hc) return ha;
         return a.access != c.access ? a.access : a.room > c.room;
       });
     }
@@ -548,6 +577,12 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
           m.message = "the face is " + std::to_string(static_cast<int>(std::lround(1000 * width))) + " x " +
                       std::to_string(static_cast<int>(std::lround(1000 * size.z()))) + " mm, smaller than the " +
                       std::to_string(static_cast<int>(std::lround(1000 * suction.cup_diameter))) + " mm cup";
+          face_reasons += (face_reasons.empty() ? "" : "; ") + face.name + ": " + m.message;
+          continue;
+        }
+        if (face.static_load > 1.0) {
+          fail(MotionStatus::Overloaded, "face " + face.name + ": the cup cannot hold the item on it: its weight alone loads the cup " +
+                                             format_ratio(face.static_load) + " × its holding force (the cup axis horizontal)");
           face_reasons += (face_reasons.empty() ? "" : "; ") + face.name + ": " + m.message;
           continue;
         }
@@ -736,11 +771,16 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
             }
             continue;
           }
-          // Approach without the item.
+          // Approach without the item, around the item waiting at the pick station (an obstacle
+          // here: a way to a side face that crossed it knocked it off the station before the
+          // grasp, docs/execute.md "Not picked").
           MotionChecker free_checker{&wd, wd.travel_bound(0.1), options.motion_resolution, 0.05};
           std::vector<VecX> approach;
           const std::uint64_t s2 = item_gen();
+          const int boxes_before = wd.box_count();
+          wd.add_box(BoxObstacle{"the item at the pick station", X_world_item_pick_turned, size});
           const PlanOutcome o2 = plan_rrt(rc, wd, free_checker, q_current, q_prepick, options, s2, approach, why);
+          wd.truncate_boxes(boxes_before);
           if (o2 != PlanOutcome::Found) {
             fail(o2 == PlanOutcome::Timeout ? MotionStatus::PlanningTimeout : MotionStatus::CollisionInDescent,
                  tag + ": approach: " + why);
@@ -796,6 +836,24 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
             seg.peak_item_acceleration = ht.peak_acceleration;
             seg.peak_suction_load = ht.peak_load_ratio;
             seg.max_tilt = max_item_tilt(rc.model, rc.cell.X_world_base, seg.path, payload);
+          }
+          // A motion the cup cannot hold even at the slowest time scale (its load over the
+          // holding force itself, not only over the capacity with the safety factor) would
+          // drop the item: not emitted; the next rotation or face is tried.
+          std::string overloaded;
+          for (const Segment& seg : m.segments)
+            if (seg.with_item && seg.peak_suction_load > suction.safety_factor) {
+              overloaded = seg.name + " loads the cup " + format_ratio(seg.peak_suction_load / suction.safety_factor) +
+                           " × its holding force at " + format_ratio(seg.time_scale) + " × the time";
+              break;
+            }
+          if (!overloaded.empty()) {
+            m.status = MotionStatus::NoIk;
+            m.segments.clear();
+            m.waypoints.clear();
+            m.trajectory.clear();
+            fail(MotionStatus::Overloaded, tag + ": the cup would not hold the item: the " + overloaded);
+            continue;
           }
           done = true;
           break;

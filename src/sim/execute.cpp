@@ -784,6 +784,7 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
     ex.pick_offset = offset.head<2>().norm();
     ex.pick_yaw_offset = std::abs(offset.z());
     mj_forward(m_.get(), d_.get());
+    const Vec3 appeared = body_pose(slots_[k].body).translation();
     // The tool's kinematics below (the pick correction) with the tool's joints of this motion.
     const VectorXd tool_from = tool_now_;
     const VectorXd tool_to = planned_tr.tool_q.size() != 0 ? planned_tr.tool_q : VectorXd::Zero(tool_now_.size());
@@ -877,7 +878,12 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
           keyframe("key-" + std::to_string(k + 1) + "-grasp");
         } else {
           cup = Cup::NotSealed;
-          ex.explanation = item_label(k) + " was not picked: the cup did not seal (" + why + ")";
+          // Knocked before the grasp (by the arm on its way to the pick, say): where it went.
+          const double pushed = (body_pose(slots_[k].body).translation() - appeared).head<2>().norm();
+          const std::string moved = pushed > 0.002 ? "; the item was pushed " + num(1000 * pushed) +
+                                                         " mm from where it stood at the pick station before the grasp"
+                                                   : "";
+          ex.explanation = item_label(k) + " was not picked: the cup did not seal (" + why + moved + ")";
         }
       }
       if (cup == Cup::Held) {

@@ -127,6 +127,45 @@ std::vector<ItemTrajectory> read_trajectory_file(const std::filesystem::path& pa
   return parse_trajectories(read_text(path), order, path.string());
 }
 
+std::map<int, std::string> parse_motion_failures(const std::string& json_text, const Order& order,
+                                                 const std::string& source) {
+  const json j = parse_text(json_text, source);
+  if (!j.is_object() || j.value("format", "") != "robopack.trajectory/1")
+    throw Error(source + ": format: expected \"robopack.trajectory/1\"");
+  const json& items = at(j, "items", "$", source);
+  if (!items.is_array()) throw Error(source + ": items: must be an array");
+  std::map<int, std::string> out;
+  for (std::size_t k = 0; k < items.size(); ++k) {
+    const std::string where = "items[" + std::to_string(k) + "]";
+    const json& it = items[k];
+    if (!it.is_object() || it.value("success", false)) continue;
+    const std::string status = it.value("status", "failed");
+    if (status == "not-packed") continue;
+    const json& index = at(it, "index", where, source);
+    if (!index.is_number_integer() || index.get<int>() < 0 || index.get<int>() >= static_cast<int>(order.items.size()))
+      throw Error(source + ": " + where + ".index: not an item of the order");
+    const std::string message = it.contains("message") && it["message"].is_string() ? it["message"].get<std::string>() : "";
+    out[index.get<int>()] = message.empty() ? status : status + ": " + message;
+  }
+  return out;
+}
+
+std::map<int, std::string> read_motion_failures(const std::filesystem::path& path, const Order& order) {
+  return parse_motion_failures(read_text(path), order, path.string());
+}
+
+void explain_missing_motions(ExecutionResult& result, const std::map<int, std::string>& why) {
+  for (ItemExecution& ex : result.items) {
+    if (ex.has_trajectory || ex.explanation.empty()) continue;
+    const auto w = why.find(ex.order_index);
+    if (w == why.end()) continue;
+    const std::string before = ex.explanation;
+    ex.explanation += " (" + w->second + ")";
+    for (std::string& f : result.failures)
+      if (f == before) f = ex.explanation;
+  }
+}
+
 ExecutionCell parse_execution_cell(const std::string& json_text, const std::filesystem::path& base_dir,
                                    const std::string& source) {
   // The motion planner's reader (validation, units, relative paths); the executor keeps

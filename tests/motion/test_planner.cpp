@@ -2,11 +2,13 @@
 
 #include "robopack/core/error.hpp"
 #include "robopack/io/trajectory_json.hpp"
+#include "robopack/motion/collision.hpp"
 #include "robopack/motion/planner.hpp"
 #include "robopack/robot/kinematics.hpp"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <numbers>
 
 namespace robopack::motion {
@@ -192,6 +194,92 @@ TEST(Planner, NoFreeSideFaceIsSaidSo) {
   for (const char* face : {"+x: ", "-x: ", "+y: ", "-y: "}) {
     EXPECT_NE(r.items[0].message.find(face), std::string::npos) << r.items[0].message;
   }
+}
+
+}  // namespace
+}  // namespace robopack::motion
+
+namespace robopack::motion {
+namespace {
+
+// Whether the approach (a planned move, without the item) keeps the robot off the item waiting
+// at the pick station, the world's shapes at their true sizes, every 0.005 rad.
+std::string approach_hits_item_at_pick(const RobotCell& cell, const ItemMotion& m, const Vec3& size) {
+  const RobotCell rc = with_tool_joints(cell, m.tool_q);
+  CollisionOptions exact;
+  exact.link_margin = 0;
+  exact.tool_margin = 0;
+  CollisionWorld w(rc, exact);
+  w.add_box(BoxObstacle{"item at the pick", rc.cell.X_world_pick * Eigen::Translation3d(Vec3(0, 0, size.z() / 2)), size});
+  const std::vector<VecX>& path = m.segments.at(0).path;
+  for (std::size_t k = 0; k + 1 < path.size(); ++k) {
+    const int n = std::max(1, static_cast<int>(std::ceil((path[k + 1] - path[k]).cwiseAbs().maxCoeff() / 0.005)));
+    for (int s = 0; s <= n; ++s) {
+      std::string why;
+      if (w.in_collision(path[k] + (static_cast<double>(s) / n) * (path[k + 1] - path[k]), &why)) return why;
+    }
+  }
+  return "";
+}
+
+// A side grasp on the face with the most room, -x here: the way to it at the pick station goes
+// round the item standing there (it used to cross it and knock the item off the station before
+// the grasp: "the cup did not seal", docs/execute.md).
+TEST(Planner, TheApproachGoesRoundTheItemAtThePickStation) {
+  Order order;
+  Plan plan;
+  testing::build({{"long", {0.20, 0.08, 0.20}, {0.21, 0.135, 0.10}}}, order, plan);
+  order.items[0].graspable_from_top = false;
+  MotionOptions o;
+  o.seed = 3;
+  const MotionResult r = plan_motions(testing::default_cell(), order, plan, o);
+  ASSERT_EQ(r.items.size(), 1U);
+  const ItemMotion& m = r.items[0];
+  ASSERT_EQ(m.status, MotionStatus::Success) << m.message;
+  EXPECT_EQ(m.grasp_face, "-x");
+  EXPECT_EQ(m.segments.at(0).name, "approach");
+  EXPECT_EQ(approach_hits_item_at_pick(testing::default_cell(), m, plan.placed_size(order, 0)), "");
+}
+
+// The same item, 1.5 kg: on an x face its weight alone, 100 mm behind the face, would peel the
+// 40 mm cup off (about 2 × its holding force); on a y face (40 mm behind) the cup holds it.
+TEST(Planner, SideGraspOnAFaceTheCupHolds) {
+  Order order;
+  Plan plan;
+  testing::build({{"long", {0.20, 0.08, 0.20}, {0.21, 0.135, 0.10}}}, order, plan);
+  order.items[0].graspable_from_top = false;
+  order.items[0].mass = 1.5;
+  MotionOptions o;
+  o.seed = 3;
+  const MotionResult r = plan_motions(testing::default_cell(), order, plan, o);
+  ASSERT_EQ(r.items.size(), 1U);
+  const ItemMotion& m = r.items[0];
+  ASSERT_EQ(m.status, MotionStatus::Success) << m.message;
+  EXPECT_TRUE(m.grasp_face == "+y" || m.grasp_face == "-y") << m.grasp_face;
+  for (const Segment& s : m.segments) {
+    if (s.with_item) {
+      EXPECT_LE(s.peak_suction_load, o.suction.safety_factor) << s.name;
+    }
+  }
+}
+
+// 6 kg on a 40 mm cup: no face holds it (its weight alone is 1.6 × the cup's friction): no
+// motion, and the reason says so.
+TEST(Planner, AnItemTheCupCannotHoldOnAnyFaceIsRefused) {
+  Order order;
+  Plan plan;
+  testing::build({{"heavy", {0.08, 0.08, 0.15}, {0.16, 0.135, 0.075}}}, order, plan);
+  order.items[0].graspable_from_top = false;
+  order.items[0].mass = 6.0;
+  MotionOptions o;
+  o.item_time_limit = 2.0;
+  const MotionResult r = plan_motions(testing::default_cell(), order, plan, o);
+  ASSERT_EQ(r.items.size(), 1U);
+  EXPECT_EQ(r.items[0].status, MotionStatus::Overloaded) << r.items[0].message;
+  EXPECT_EQ(to_string(r.items[0].status), "overloaded");
+  for (const char* face : {"+x: ", "-x: ", "+y: ", "-y: "})
+    EXPECT_NE(r.items[0].message.find(std::string(face) + "face"), std::string::npos) << r.items[0].message;
+  EXPECT_NE(r.items[0].message.find("the cup cannot hold the item"), std::string::npos) << r.items[0].message;
 }
 
 }  // namespace

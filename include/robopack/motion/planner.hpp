@@ -78,9 +78,12 @@ enum class MotionStatus {
   NoIk,               ///< No inverse kinematics at a key pose for any θz.
   CollisionInDescent, ///< Every θz collides on a straight move (or at a key pose).
   PlanningTimeout,    ///< RRT-Connect found no path within its budget for any θz.
+  Overloaded,         ///< The cup cannot hold the item: on every side face it could grasp, its weight
+                      ///< alone, or the motion at the slowest time scale, exceeds the holding force.
 };
 
-/// "success", "not-packed", "unreachable", "no-ik", "collision-in-descent", "planning-timeout".
+/// "success", "not-packed", "unreachable", "no-ik", "collision-in-descent", "planning-timeout",
+/// "overloaded".
 std::string_view to_string(MotionStatus s);
 
 /// A named configuration along the motion.

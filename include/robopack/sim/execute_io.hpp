@@ -9,6 +9,7 @@
 #include "robopack/sim/execute.hpp"
 
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,20 @@ std::vector<ItemTrajectory> parse_trajectories(const std::string& json_text, con
 
 /// Read a trajectory file (see parse_trajectories()).
 std::vector<ItemTrajectory> read_trajectory_file(const std::filesystem::path& path, const Order& order);
+
+/// The motion planner's reason for each item it gave no trajectory: the trajectory file's
+/// items with "success" false (not those the plan leaves out), order index -> "<status>:
+/// <message>". `order` checks the indices.
+std::map<int, std::string> parse_motion_failures(const std::string& json_text, const Order& order,
+                                                 const std::string& source = "trajectory");
+
+/// Read a trajectory file's motion failures (see parse_motion_failures()).
+std::map<int, std::string> read_motion_failures(const std::filesystem::path& path, const Order& order);
+
+/// Add the motion planner's reason (`why`, by order index) to the explanation of each item of
+/// `result` that had no trajectory ("... the motion planner gave no trajectory (<why>)"), and
+/// to the same sentence in result.failures.
+void explain_missing_motions(ExecutionResult& result, const std::map<int, std::string>& why);
 
 /// Parse a cell; relative paths are resolved against `base_dir`.
 ExecutionCell parse_execution_cell(const std::string& json_text, const std::filesystem::path& base_dir,
