@@ -3,6 +3,7 @@
 #include "robopack/arrange/planner.hpp"
 #include "robopack/arrange/pso.hpp"
 #include "robopack/core/error.hpp"
+#include "robopack/motion/suction.hpp"
 
 #include <cmath>
 #include <exception>
@@ -113,6 +114,12 @@ arrange::CupFilter cup_filter(const Order& order, const PlanningArgs& args, doub
   }
   arrange::CupOptions cup;
   cup.diameter = d;
+  // Side faces must hold the item's weight: the cup of the motion planner and the executor at
+  // their default vacuum.
+  motion::SuctionModel suction;
+  suction.cup_diameter = d;
+  cup.holding_force = suction.holding_force();
+  cup.friction = suction.friction;
   return arrange::filter_for_cup(order, cup);
 }
 

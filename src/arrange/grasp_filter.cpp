@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <utility>
 #include <sstream>
 
 namespace robopack::arrange {
@@ -12,6 +14,9 @@ void CupOptions::validate() const {
   if (!(diameter > 0) || !std::isfinite(diameter))
     throw Error("cup.diameter: must be > 0, got " + std::to_string(diameter));
   if (!(margin >= 0) || !std::isfinite(margin)) throw Error("cup.margin: must be >= 0, got " + std::to_string(margin));
+  if (!(holding_force >= 0) || !std::isfinite(holding_force))
+    throw Error("cup.holding_force: must be >= 0, got " + std::to_string(holding_force));
+  if (!(friction > 0) || !std::isfinite(friction)) throw Error("cup.friction: must be > 0, got " + std::to_string(friction));
 }
 
 namespace {
@@ -38,6 +43,33 @@ void grasp_face(const Item& item, Orientation o, double& shorter, double& longer
   }
 }
 
+constexpr double kGravity = 9.81;
+
+// The load of `item`'s weight on the horizontal cup on a vertical face with the item `depth`
+// deep behind it, as a share of the holding force (CupOptions::holding_force).
+double side_load(const Item& item, double depth, const CupOptions& cup) {
+  const double w = item.mass * kGravity;
+  return std::max(2.0 * (0.5 * depth) * w / (0.5 * cup.diameter), w / cup.friction) / cup.holding_force;
+}
+
+// Whether `item` in orientation `o` (not graspable from above) has a vertical face the cup fits
+// on (`fits`) and one that also holds its weight (returned; the weight is not checked without a
+// holding force). `lightest` gets the smallest load of the faces it fits on.
+bool side_face_holds(const Item& item, Orientation o, const CupOptions& cup, bool& fits, double& lightest) {
+  const Vec3 s = oriented_size(item.size, o);
+  const double need = cup.min_face() - kEps;
+  fits = false;
+  bool holds = false;
+  for (const auto& [width, depth] : {std::pair{s.y(), s.x()}, std::pair{s.x(), s.y()}}) {  // x faces, y faces
+    if (std::min(width, s.z()) < need) continue;
+    fits = true;
+    const double load = cup.holding_force > 0 ? side_load(item, depth, cup) : 0.0;
+    lightest = std::min(lightest, load);
+    holds = holds || load <= 1.0;
+  }
+  return holds;
+}
+
 std::string mm(double metres) {
   std::ostringstream o;
   o << std::round(metres * 1e4) / 10.0;  // 0.1 mm
@@ -51,6 +83,12 @@ OrientationSet cup_orientations(const Item& item, const CupOptions& cup) {
   const double need = cup.min_face() - kEps;
   for (Orientation o : kAllOrientations) {
     if (!item.orientations.contains(o)) continue;
+    if (!item.graspable_from_top) {
+      bool fits = false;
+      double lightest = std::numeric_limits<double>::infinity();
+      if (side_face_holds(item, o, cup, fits, lightest)) out.insert(o);
+      continue;
+    }
     double shorter = 0, longer = 0;
     grasp_face(item, o, shorter, longer);
     if (shorter >= need) out.insert(o);
@@ -72,11 +110,30 @@ CupFilter filter_for_cup(const Order& order, const CupOptions& cup) {
       ++f.excluded;
       // The allowed orientation whose grasp face comes closest, for the reason.
       double best_short = -1, best_long = 0;
+      bool any_fits = false;
+      double lightest = std::numeric_limits<double>::infinity();
       for (Orientation o : kAllOrientations) {
         if (!it.orientations.contains(o)) continue;
         double shorter = 0, longer = 0;
         grasp_face(it, o, shorter, longer);
         if (shorter > best_short) best_short = shorter, best_long = longer;
+        if (!it.graspable_from_top) {
+          bool fits = false;
+          side_face_holds(it, o, cup, fits, lightest);
+          any_fits = any_fits || fits;
+        }
+      }
+      if (any_fits) {  // faces the lip fits on, none that holds the weight
+        std::ostringstream load;
+        load.setf(std::ios::fixed);
+        load.precision(2);
+        load << lightest;
+        f.reasons[i] = "not graspable from above, and the " + mm(cup.diameter) +
+                       " mm suction cup cannot hold its weight on a vertical face of any allowed orientation: "
+                       "hanging from the horizontal cup, the lightest load is " + load.str() +
+                       " x the cup's holding force";
+        it.orientations = kept;
+        continue;
       }
       const std::string cup_text = "the " + mm(cup.diameter) + " mm suction cup needs a face of at least " +
                                    mm(cup.min_face()) + " mm on each side (" + mm(cup.margin) +

@@ -154,6 +154,57 @@ TEST(GraspFilter, PlansOfFilteredOrdersGiveEveryPackedItemAFaceForTheCup) {
   EXPECT_LT(excluded, items / 10);  // the generator's products nearly all keep an orientation
 }
 
+// The 40 mm cup at 60 kPa holds 75.4 N; a side-grasped item hangs from the horizontal cup and
+// its weight's moment about the lip (half its depth behind the face) peels it off:
+// load = max(2 (depth/2) m g / 0.02, m g / 0.5) / 75.4 N.
+TEST(GraspFilter, SideFacesMustHoldTheItemsWeight) {
+  CupOptions cup;
+  cup.holding_force = 60e3 * 3.14159265358979 * 0.02 * 0.02;
+  // The study's liquid detergent (seed 16): 141 x 71 x 275 mm, 1.733 kg. Upright (WDH) its
+  // x faces are 141 mm deep (load 1.59: lifted by one, it dropped), its y faces 71 mm (0.80):
+  // kept upright; lying on its 71 mm side (275 x 141 x 71) no face holds (3.1 and 1.59).
+  Item detergent = item("detergent", {141, 71, 275}, false);
+  detergent.mass = 1.733;
+  const OrientationSet s = cup_orientations(detergent, cup);
+  EXPECT_TRUE(s.contains(Orientation::WDH));
+  for (Orientation o : kAllOrientations) {
+    const Vec3 d = oriented_size(detergent.size, o);
+    if (d.z() < 0.072 && d.z() > 0.07) {
+      EXPECT_FALSE(s.contains(o)) << to_string(o);
+    }
+  }
+  // 3.114 kg (seed 10): 1.68 on its thinnest side at best: no orientation; left out with the reason.
+  Order order;
+  order.container.size = Vec3(0.3, 0.3, 0.3);
+  order.items.push_back(item("heavy detergent", {164, 83, 271}, false));
+  order.items[0].mass = 3.114;
+  order.items.push_back(detergent);
+  const CupFilter f = filter_for_cup(order, cup);
+  EXPECT_TRUE(f.order.items[0].orientations.empty());
+  EXPECT_EQ(f.excluded, 1);
+  EXPECT_NE(f.reasons[0].find("cannot hold its weight"), std::string::npos) << f.reasons[0];
+  EXPECT_NE(f.reasons[0].find("1.68 x"), std::string::npos) << f.reasons[0];
+  EXPECT_TRUE(f.reasons[1].empty());
+  // Without the holding force (0, the default) the weight is not checked.
+  EXPECT_FALSE(filter_for_cup(order, CupOptions{}).order.items[0].orientations.empty());
+  // A powder pouch (seed 8, 223 x 140 x 76 mm, 1.235 kg) keeps only orientations with a face
+  // at most ~ 93 mm deep and 42 mm high: lying flat it holds (76 mm deep: 0.61), upright on its
+  // 76 mm side with the 223 mm depth it does not.
+  Item pouch = item("pouch", {223, 140, 76}, false);
+  pouch.mass = 1.235;
+  const OrientationSet p = cup_orientations(pouch, cup);
+  for (Orientation o : kAllOrientations) {
+    const Vec3 d = oriented_size(pouch.size, o);
+    const auto holds = [&](double width, double depth) {
+      return std::min(width, d.z()) >= 0.042 && 2 * 0.5 * depth * 1.235 * 9.81 / 0.02 <= cup.holding_force;
+    };
+    EXPECT_EQ(p.contains(o), holds(d.y(), d.x()) || holds(d.x(), d.y())) << to_string(o);
+  }
+  EXPECT_FALSE(p.empty());
+  cup.holding_force = -1;
+  EXPECT_THROW(cup.validate(), Error);
+}
+
 TEST(GraspFilter, InvalidCupNamesTheField) {
   CupOptions c;
   c.diameter = 0;

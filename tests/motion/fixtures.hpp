@@ -26,11 +26,16 @@ inline const RobotCell& default_cell() {
   return cell;
 }
 
-/// `order` with only the orientations that leave the default tool's cup a face to hold, as
+/// `order` with only the orientations that leave the default tool's cup a face to hold (and,
+/// for side grasps, a face that holds the item's weight), as
 /// `robopack plan` and `pack` plan it (arrange::filter_for_cup).
 inline Order cup_order(const Order& order) {
   arrange::CupOptions cup;
   cup.diameter = tool_cup_diameter(default_cell().model);
+  SuctionModel suction;  // side faces must hold the item's weight, as the CLI asks (planning.cpp)
+  suction.cup_diameter = cup.diameter;
+  cup.holding_force = suction.holding_force();
+  cup.friction = suction.friction;
   return arrange::filter_for_cup(order, cup).order;
 }
 

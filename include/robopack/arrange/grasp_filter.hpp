@@ -13,6 +13,11 @@
 /// set, which every planner of this library leaves unpacked, and a reason the caller puts on
 /// its placement (explain_cup_exclusions()).
 ///
+/// With CupOptions::holding_force set, a vertical face must also hold the item's weight (a
+/// heavy item deep behind the face peels the horizontal cup off): an item not graspable from
+/// above keeps the orientations with such a face; with none it is left unpacked with the
+/// reason (before, the motion planner lifted it and the cup dropped it, docs/execute.md).
+///
 /// Every generated product's second-smallest dimension is at least 40 mm, so with free
 /// orientations some orientation's top face holds a 40 mm lip with up to 0 mm margin; the
 /// items the default margin (1 mm) excludes are those with a second-smallest side under 42 mm,
@@ -30,6 +35,13 @@ namespace robopack::arrange {
 struct CupOptions {
   double diameter = 0.040;  ///< Lip diameter d [m], > 0.
   double margin = 0.001;    ///< Room kept beyond the lip on every side of the face [m], >= 0.
+  /// The cup's holding force F_hold [N] (vacuum × lip area), >= 0. When > 0, a vertical face
+  /// (an item not graspable from above) holds the item only if its weight alone, hanging from
+  /// the horizontal cup with its centre of mass half the item's depth behind the face, is
+  /// within it: max(2 (depth/2) m g / (d/2), m g / μ) <= F_hold (motion::suction_load_ratio()
+  /// at rest without the safety factor, the executor's drop criterion). 0: not checked.
+  double holding_force = 0.0;
+  double friction = 0.5;    ///< The lip's friction coefficient μ for that check, > 0.
 
   /// The smallest face side that holds the lip: d + 2 margin [m].
   double min_face() const { return diameter + 2.0 * margin; }
