@@ -38,6 +38,21 @@ nlohmann::json noise_to_json(const sim::ExecuteOptions& o) {
           {"perception_yaw_rad", o.perception.yaw}};
 }
 
+nlohmann::json corrections_to_json(const std::vector<sim::DescentCorrection>& cs) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const sim::DescentCorrection& c : cs)
+    out.push_back({{"kind", c.kind == sim::DescentCorrection::Kind::Touch     ? "touch"
+                            : c.kind == sim::DescentCorrection::Kind::Support ? "support"
+                                                                               : "abort"},
+                   {"time_s", c.time},
+                   {"force_n", c.force},
+                   {"height_above_release_m", c.height},
+                   {"move_m", {c.move.x(), c.move.y()}},
+                   {"other", c.other},
+                   {"reason", c.reason}});
+  return out;
+}
+
 nlohmann::json result_to_json(const sim::ExecutionResult& r, const sim::ExecuteOptions& o,
                               const std::vector<std::string>& pictures) {
   nlohmann::json items = nlohmann::json::array();
@@ -72,6 +87,9 @@ nlohmann::json result_to_json(const sim::ExecutionResult& r, const sim::ExecuteO
                      {"tilt_rad", e.tilt},
                      {"tipped", e.tipped},
                      {"placed_ok", e.placed_ok},
+                     {"descent_corrections", corrections_to_json(e.descent_corrections)},
+                     {"descent_aborted", e.descent_aborted},
+                     {"descent_report", e.descent_report},
                      {"explanation", e.explanation}});
   }
   nlohmann::json contacts = nlohmann::json::array();
@@ -90,6 +108,11 @@ nlohmann::json result_to_json(const sim::ExecutionResult& r, const sim::ExecuteO
           {"corrected_picks", r.corrected_picks},
           {"max_correction_residual_m", r.max_correction_residual},
           {"max_grasp_offset_m", r.max_grasp_offset},
+          {"guarded_descent", o.guard.enabled},
+          {"descent_touches", r.descent_touches},
+          {"early_releases", r.early_releases},
+          {"descent_aborts", r.descent_aborts},
+          {"descent_reports", r.descent_reports},
           {"success", r.success},
           {"simulation_ok", r.simulation_ok},
           {"message", r.message},
@@ -116,7 +139,7 @@ void add_execute_command(CLI::App& app, Io& io) {
     std::string order, plan, trajectory, cell = sim::default_execution_cell_path().string(), animation;
     double animation_period = 1.0;
     int animation_delay_ms = 100;
-    bool noise = false, no_perception = false;
+    bool noise = false, no_perception = false, no_guard = false;
     PhysicsArgs shared;
     int monte_carlo = 0;
     double frame_period = 0.0;
@@ -166,6 +189,14 @@ void add_execute_command(CLI::App& app, Io& io) {
   cmd->add_option("--perception-yaw", args->options.perception.yaw,
                   "Sigma of the camera's yaw measurement at the pick station [rad]")
       ->capture_default_str();
+  cmd->add_flag("--no-guarded-descent", args->no_guard,
+                "Play the planned descent as it is; by default the descent is force-guarded: a contact "
+                "before the planned height stops it, the tool moves away from the contact and goes on "
+                "(docs/execute.md, 'Guarded descent')");
+  cmd->add_option("--guard-force", args->options.guard.contact_force, "Guarded descent: sensed force that stops it [N]")
+      ->capture_default_str();
+  cmd->add_option("--guard-step", args->options.guard.step, "Guarded descent: the tool's move per correction [m]")
+      ->capture_default_str();
   cmd->add_option("--monte-carlo", args->monte_carlo, "Run K seeds with noise and report success rates per item");
   cmd->callback([args, &io] {
     const Order order = io::read_order_file(args->order);
@@ -177,6 +208,7 @@ void add_execute_command(CLI::App& app, Io& io) {
     options.suction.vacuum = args->vacuum_kpa * 1000.0;
     options.noise.enabled = args->noise;
     options.perception.enabled = !args->no_perception;
+    options.guard.enabled = !args->no_guard;
     apply_transport(args->shared, options.physics);
     // Progress: one line updated in place on a terminal; one line per step otherwise (logs).
     const bool terminal = is_terminal(io.err);
@@ -257,6 +289,7 @@ void add_execute_command(CLI::App& app, Io& io) {
              << fixed(e.peak_acceleration, 1) << " m/s^2), " << e.unintended_contacts << " contacts"
              << (e.tipped ? ", tipped" : "") << "\n";
     for (const std::string& f : r.failures) io.out << "  - " << f << "\n";
+    for (const std::string& c : r.descent_reports) io.out << "  guarded descent: " << c << "\n";
     io.out << "simulated " << fixed(r.simulated_time, 1) << " s (robot motion " << fixed(r.robot_time, 1) << " s) in "
            << fixed(r.wall_time, 2) << " s wall: real-time factor " << fixed(r.real_time_factor, 1) << "\n";
     for (const std::string& p : pictures) io.out << "wrote " << p << "\n";

@@ -6,6 +6,7 @@
 #include "robopack/core/error.hpp"
 #include "robopack/motion/suction.hpp"
 #include "robopack/sim/execute_robot.hpp"
+#include "robopack/sim/guarded_descent.hpp"
 #include "robopack/sim/pick_correction.hpp"
 #include "robopack/sim/scene.hpp"
 
@@ -255,6 +256,9 @@ class Executor {
   std::string seal(int slot) const;
   /// The cup's load on the held item / the holding force.
   double suction_load(int slot) const;
+  /// What the wrist force/torque sensor gives the guarded descent: the contact wrench on the
+  /// tool and held item `slot`, about where the item sits by the grasp (T_tool_item).
+  DescentSense descent_sense(int slot, const Pose3& T_tool_item) const;
   void record_contacts(int slot, Cup cup, double t_item, const std::string& phase, bool intended_support,
                        bool after_release);
   Image render(const std::string& name);
@@ -318,6 +322,7 @@ class Executor {
   std::vector<mjtNum> jacp_, kin_jacp_, kin_jacr_;
   detail::DataPtr kin_d_;  // scratch data of tool_kinematics()
   int held_slot_ = -1;
+  GuardedDescent* guard_ = nullptr;  // the guarded descent of the motion being played
   // The container's reference during the transport (position, velocity, acceleration).
   bool box_driven_ = false;
   Vec2 box_x_ = Vec2::Zero(), box_v_ = Vec2::Zero(), box_a_ = Vec2::Zero();
@@ -487,6 +492,7 @@ void Executor::control(double t_item, Reference& ref) {
   const int n = static_cast<int>(arm_qpos_.size());
   VectorXd q, qd, qdd;
   ref.at(t_item, q, qd, qdd);
+  if (guard_ != nullptr) guard_->modify(q, qd, qdd);  // the guarded descent's rate and tool offset
   q += q_offset_;
   VectorXd acc(n);
   for (int j = 0; j < n; ++j) {
@@ -602,6 +608,34 @@ double Executor::suction_load(int slot) const {
   const double spare = opt_.suction.shear_friction * (hold - std::max(0.0, pull));
   const double shear_ratio = spare > 0 ? std::max(shear, 1.5 * torsion / r) / spare : 1e9;
   return std::max(pull_ratio, shear_ratio);
+}
+
+DescentSense Executor::descent_sense(int slot, const Pose3& T_tool_item) const {
+  DescentSense s;
+  s.held = true;
+  const Pose3 X_item = body_pose(tcp_body_) * T_tool_item;
+  s.item_centre = X_item.translation();
+  const Vec3 half = X_item.linear().cwiseAbs() * (0.5 * scene_.items[slot].size);
+  s.half = half.head<2>();
+  s.bottom = -half.z();
+  const int held = slots_[slot].geom;
+  const auto ours = [&](int g) { return g == held || owner_[g].kind == GeomOwner::Kind::Tool; };
+  double strongest = 0.0;
+  for (int i = 0; i < d_->ncon; ++i) {
+    const mjContact& con = d_->contact[i];
+    if (ours(con.geom1) == ours(con.geom2)) continue;
+    const int other = ours(con.geom1) ? con.geom2 : con.geom1;
+    if (owner_[other].kind == GeomOwner::Kind::Robot) continue;
+    mjtNum f[6];
+    mj_contactForce(m_.get(), d_.get(), i, f);
+    const Eigen::Matrix3d Fr = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(con.frame);
+    Vec3 fw = Fr.transpose() * Vec3(f[0], f[1], f[2]);  // on geom2
+    if (ours(con.geom1)) fw = -fw;
+    s.force += fw;
+    s.moment += (Vec3(con.pos[0], con.pos[1], con.pos[2]) - s.item_centre).cross(fw);
+    if (fw.norm() > strongest) strongest = fw.norm(), s.other = owner_[other].label;
+  }
+  return s;
 }
 
 void Executor::record_contacts(int slot, Cup cup, double t_item, const std::string& phase, bool intended_support,
@@ -843,12 +877,26 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
       const Vec3 n(d_->xmat[9 * tcp_body_ + 2], d_->xmat[9 * tcp_body_ + 5], d_->xmat[9 * tcp_body_ + 8]);
       return std::acos(std::clamp(n.dot(cup_ref), -1.0, 1.0));
     };
-    advance(tr, tr.duration() + dwell, ref, [&](double t) {
+    // The guarded descent (guarded_descent.hpp): the item sits in the cup as the grasp planned it.
+    GuardedDescent guard(
+        opt_.guard, tr,
+        [this](const VectorXd& q, Pose3& X, Eigen::Matrix<double, 6, Eigen::Dynamic>& J) { tool_kinematics(q, X, J); }, dt,
+        q_lower, q_upper);
+    const Pose3 T_tool_item = X_tool_grasp.inverse() * X_item_nominal;
+    if (guard.active()) {  // where contacts may come, from the plan: the tops of the items before it and the walls
+      std::vector<PlannedBox> before;
+      for (int j = 0; j < k; ++j) before.push_back({scene_.items[j].planned_position, scene_.items[j].size});
+      guard.set_slow_zones(contact_zones({planned, scene_.items[k].size}, before, scene_.container_size,
+                                         opt_.release_gap, opt_.guard.near));
+    }
+    const double item_start = time_;
+    const auto each_step = [&](double t) {
       if (tool_turns && tool_now_ != tool_to) {
         const double s = tr.tool_turn > 0 ? std::clamp(t / tr.tool_turn, 0.0, 1.0) : 1.0;
         set_tool(s >= 1.0 ? tool_to : VectorXd(tool_from + s * s * s * (10 - 15 * s + 6 * s * s) * (tool_to - tool_from)));
       }
-      const std::string phase = phase_at(tr, t);
+      const std::string phase =
+          guard.reversing() ? (guard.aborted() ? "lift after the guarded stop" : "retreat") : phase_at(tr, t);
       if (!grasp_checked && t + 0.5 * dt >= tr.t_grasp) {
         grasp_checked = true;
         const std::string why = seal(k);
@@ -916,7 +964,9 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
           }
         }
       }
-      if (!release_done && t + 0.5 * dt >= tr.t_release) {
+      bool release_now = false;
+      if (guard.active()) release_now = guard.sense(cup == Cup::Held ? descent_sense(k, T_tool_item) : DescentSense{});
+      if (!release_done && (release_now || (t + 0.5 * dt >= tr.t_release && !guard.aborted()))) {
         release_done = true;
         if (cup == Cup::Held) {
           const Vec3 c(d_->xpos[3 * slots_[k].body], d_->xpos[3 * slots_[k].body + 1], d_->xpos[3 * slots_[k].body + 2]);
@@ -931,7 +981,34 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
         }
       }
       record_contacts(k, cup, t, phase, t <= lift_end + 1e-9, t > tr.t_release + 0.3);
-    });
+    };
+    if (!guard.active()) {
+      advance(tr, tr.duration() + dwell, ref, each_step);
+    } else {
+      guard_ = &guard;
+      while (!guard.finished(dwell)) {
+        const double t = guard.advance();
+        step(t, ref);
+        time_ += dt;
+        each_step(t);
+        maybe_frame();
+      }
+      guard_ = nullptr;
+      for (DescentCorrection c : guard.corrections()) {
+        c.time += item_start;
+        ex.descent_corrections.push_back(c);
+      }
+      // Given up: the item is still in the cup, lifted back to the pre-place; the operator
+      // takes it from there.
+      if (guard.aborted() && cup == Cup::Held) {
+        m_->eq_active[slots_[k].eq] = 0;
+        held_slot_ = -1;
+        cup = Cup::Idle;
+        ex.descent_aborted = true;
+        ex.explanation = describe_corrections(item_label(k), ex.descent_corrections) +
+                         ": lifted back and set aside, not placed";
+      }
+    }
     // The operator takes away an item the cup did not seal on, and an item that fell outside
     // the box (so that it does not clutter the pick station for the next ones).
     const Vec3 at(d_->xpos[3 * slots_[k].body], d_->xpos[3 * slots_[k].body + 1], d_->xpos[3 * slots_[k].body + 2]);
@@ -1039,6 +1116,14 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
                        (missing.empty() ? "" : "; what the plan puts under it is missing: " + missing);
     }
   }
+  for (int k = 0; k < n_items; ++k) {
+    ItemExecution& ex = result.items[k];
+    if (ex.descent_corrections.empty()) continue;
+    ex.descent_report = describe_corrections(item_label(k), ex.descent_corrections) +
+                        (ex.descent_aborted ? ": lifted back and set aside, not placed"
+                                            : ex.placed_ok ? ", and placed" : ", yet not within tolerance at the end");
+    result.descent_reports.push_back(ex.descent_report);
+  }
   std::sort(events_.begin(), events_.end(), [](const ContactEvent& a, const ContactEvent& b) { return a.time < b.time; });
   result.contacts = events_;
   for (const ContactEvent& e : events_) {
@@ -1060,6 +1145,11 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
     result.max_correction_residual = std::max(result.max_correction_residual, ex.correction_residual);
     if (ex.picked) result.max_grasp_offset = std::max(result.max_grasp_offset, ex.grasp_offset);
     if (!ex.explanation.empty()) result.failures.push_back(ex.explanation);
+    for (const DescentCorrection& c : ex.descent_corrections) {
+      result.descent_touches += c.kind == DescentCorrection::Kind::Touch ? 1 : 0;
+      result.early_releases += c.kind == DescentCorrection::Kind::Support ? 1 : 0;
+      result.descent_aborts += c.kind == DescentCorrection::Kind::Abort ? 1 : 0;
+    }
   }
   for (const ContactEvent& e : events_)
     result.failures.push_back(e.subject + " touched " + e.other + " during " + e.phase + " at t = " + num(e.time) +
@@ -1117,6 +1207,7 @@ void ExecuteOptions::validate() const {
   require(appear_gap >= 0, "appear_gap", appear_gap, ">= 0");
   require(settle_time >= 0, "settle_time", settle_time, ">= 0");
   require(speed_override > 0 && speed_override <= 1, "speed_override", speed_override, "in (0, 1]");
+  guard.validate();
 }
 
 void mark_phases(ItemTrajectory& tr, const std::vector<Eigen::VectorXd>& keys, double tolerance) {

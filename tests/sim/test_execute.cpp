@@ -392,13 +392,19 @@ TEST(Execute, OneItemPickedCarriedAndPlacedOnPlan) {
   EXPECT_GT(it.peak_suction_load, 0.03);
   EXPECT_LT(it.peak_suction_load, 0.3);
   EXPECT_LT(r.max_tracking_error, 0.01);
-  EXPECT_NEAR(r.simulated_time, m.tr.duration() + 0.2 + 0.2 + 0.2, 0.02);
+  // The planned motion, dwell, settling and final settle, plus the guarded descent's last
+  // 8 mm at its approach speed (test_guarded_descent.cpp).
+  const GuardedDescentOptions g;
+  EXPECT_GT(r.simulated_time, m.tr.duration() + 0.2 + 0.2 + 0.2 + 0.5 * g.final_zone / g.approach_speed);
+  EXPECT_LT(r.simulated_time, m.tr.duration() + 0.2 + 0.2 + 0.2 + 1.5 * g.final_zone / g.approach_speed);
+  EXPECT_TRUE(r.items[0].descent_corrections.empty());
   EXPECT_GT(r.real_time_factor, 0.0);
 }
 
 TEST(Execute, SpeedOverridePlaysTheSamePathSlower) {
   const auto [cell, order, plan, m] = one_item_run();
   ExecuteOptions o = quick_options();
+  o.guard.enabled = false;  // the planned path's own timing (the guard's approach zone adds time)
   o.speed_override = 0.5;
   const ExecutionResult r = execute(order, plan, cell, {m.tr}, o);
   EXPECT_NEAR(r.simulated_time, 2 * m.tr.duration() + 0.2 + 0.2 + 0.2, 0.02);

@@ -26,6 +26,7 @@
 #include "robopack/core/order.hpp"
 #include "robopack/core/plan.hpp"
 #include "robopack/motion/suction.hpp"
+#include "robopack/sim/guarded_descent_options.hpp"
 #include "robopack/sim/options.hpp"
 #include "robopack/sim/verify.hpp"
 
@@ -164,6 +165,7 @@ struct ExecuteOptions {
   NoiseOptions noise;              ///< Errors of the real robot.
   PerceptionOptions perception;    ///< The camera at the pick station (with the noise on).
   ExecuteRenderOptions render;     ///< Pictures.
+  GuardedDescentOptions guard;     ///< The force-guarded descent at the place (robopack/sim/guarded_descent.hpp); on by default.
   double release_gap = 0.005;      ///< Planned height of the item above its target at release [m] (the motion planner's).
   double release_height_tolerance = 0.003;  ///< "Released at the intended height" within this [m], > 0.
   double contact_force_threshold = 0.2;     ///< Contacts below this normal force are ignored [N], >= 0.
@@ -217,6 +219,11 @@ struct ItemExecution {
   double grasp_yaw_offset = 0.0; ///< ... its rotation against the planned grasp [rad].
   double placed_position_error = 0.0;     ///< |position − planned| at the end of its own motion [m].
   double placed_orientation_error = 0.0;  ///< ... orientation error then [rad].
+  /// The guarded descent's reactions (robopack/sim/guarded_descent.hpp), in time order; times
+  /// are simulated times [s].
+  std::vector<DescentCorrection> descent_corrections;
+  bool descent_aborted = false;  ///< The guard gave up: the item was lifted back and set aside, not placed.
+  std::string descent_report;    ///< The reactions in words (empty: none).
   double settled_position_error = 0.0;    ///< |position − planned| after the last item, before the transport [m].
   double settled_orientation_error = 0.0; ///< ... orientation error then [rad].
   Vec3 final_position = Vec3::Zero();  ///< Centre after the transport, container frame [m].
@@ -243,6 +250,10 @@ struct ExecutionResult {
   int corrected_picks = 0;             ///< Items grasped at their measured pose.
   double max_correction_residual = 0.0;  ///< Largest ItemExecution::correction_residual [m].
   double max_grasp_offset = 0.0;       ///< Largest ItemExecution::grasp_offset of a picked item [m].
+  int descent_touches = 0;             ///< Guarded descent: contacts stopped at and corrected.
+  int early_releases = 0;              ///< ... supports met early, released there.
+  int descent_aborts = 0;              ///< ... items lifted back and set aside.
+  std::vector<std::string> descent_reports;  ///< Each item's ItemExecution::descent_report (non-empty ones).
   bool success = false;                ///< All placed ok, no unintended contact, no drop.
   bool simulation_ok = true;           ///< False if MuJoCo reported instability.
   std::vector<std::string> failures;   ///< Each failure in words.

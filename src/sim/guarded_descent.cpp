@@ -1,0 +1,421 @@
+#include "robopack/sim/guarded_descent.hpp"
+
+#include "robopack/core/error.hpp"
+#include "robopack/robot/kinematics.hpp"
+
+#include <Eigen/Cholesky>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <string>
+#include <utility>
+
+namespace robopack::sim {
+
+namespace {
+
+using Eigen::Vector3d;
+using Eigen::VectorXd;
+using Jacobian = Eigen::Matrix<double, 6, Eigen::Dynamic>;
+
+void guard_require(bool ok, const std::string& field, double value, const char* rule) {
+  if (!ok) throw Error("guarded descent options: " + field + " = " + std::to_string(value) + ", must be " + rule);
+}
+
+/// The quintic of the pick correction's ramps (CorrectionRamp): its value, first and second
+/// derivative in u on [0, 1].
+void guard_quintic(double u, double& s, double& ds, double& dds) {
+  if (u <= 0.0 || u >= 1.0) {
+    s = u <= 0.0 ? 0.0 : 1.0;
+    ds = dds = 0.0;
+    return;
+  }
+  CorrectionRamp ramp;
+  ramp.in_start = 0.0, ramp.in_end = 1.0, ramp.out_start = ramp.out_end = 2.0;
+  s = ramp.at(u);
+  ds = 30.0 * u * u * (1.0 - u) * (1.0 - u);
+  dds = 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u);
+}
+
+/// Damped least-squares solve J x = b (the pick correction's damping).
+VectorXd guard_dls(const Jacobian& J, const Eigen::Matrix<double, 6, 1>& b) {
+  const Eigen::Matrix<double, 6, 6> A = J * J.transpose() + 1e-6 * Eigen::Matrix<double, 6, 6>::Identity();
+  return J.transpose() * A.ldlt().solve(b);
+}
+
+std::string guard_num(double v, int decimals = 1) {
+  char b[48];
+  std::snprintf(b, sizeof b, "%.*f", decimals, v);
+  return b;
+}
+
+}  // namespace
+
+std::string describe_corrections(const std::string& subject, const std::vector<DescentCorrection>& cs) {
+  std::string out = subject;
+  for (std::size_t k = 0; k < cs.size(); ++k) {
+    const DescentCorrection& c = cs[k];
+    if (k > 0) out += "; then";
+    const std::string other = c.other.empty() ? "something" : c.other;
+    const std::string when = " at t = " + guard_num(c.time) + " s, " + guard_num(c.force) + " N";
+    switch (c.kind) {
+      case DescentCorrection::Kind::Touch: {
+        const int axis = std::abs(c.move.x()) >= std::abs(c.move.y()) ? 0 : 1;
+        out += " touched " + other + " during descent" + when + ", " + guard_num(1000 * c.height) +
+               " mm above the planned release; moved " + guard_num(1000 * std::abs(c.move(axis))) + " mm away (" +
+               (c.move(axis) >= 0 ? "+" : "-") + (axis == 0 ? "x" : "y") + ")";
+        break;
+      }
+      case DescentCorrection::Kind::Support:
+        out += " met its support (" + other + ") " + guard_num(1000 * c.height) + " mm above the planned release height" +
+               when + ": stopped and released there";
+        break;
+      case DescentCorrection::Kind::Abort:
+        out += " touched " + other + " during descent" + when + ", " + guard_num(1000 * c.height) +
+               " mm above the planned release, and the guarded descent gave up: " + c.reason;
+        break;
+    }
+  }
+  return out;
+}
+
+std::vector<std::pair<double, double>> contact_zones(const PlannedBox& item, const std::vector<PlannedBox>& placed,
+                                                     const Vector3d& container, double release_gap, double near) {
+  std::vector<std::pair<double, double>> zones;
+  const double released_bottom = item.centre.z() - 0.5 * item.size.z() + release_gap;
+  const auto add = [&](double top) {
+    const double h = top - released_bottom;
+    if (h > 0.0) zones.emplace_back(h - 0.004, h + 0.008);
+  };
+  for (const PlannedBox& b : placed) {
+    const Vector3d gap = (item.centre - b.centre).cwiseAbs() - 0.5 * (item.size + b.size);
+    if (gap.x() < near && gap.y() < near && std::max(gap.x(), gap.y()) > -1e-9) add(b.centre.z() + 0.5 * b.size.z());
+  }
+  const Vector3d lo = item.centre - 0.5 * item.size, hi = item.centre + 0.5 * item.size;
+  if (lo.x() < near || lo.y() < near || hi.x() > container.x() - near || hi.y() > container.y() - near) add(container.z());
+  return zones;
+}
+
+void GuardedDescentOptions::validate() const {
+  guard_require(contact_force > 0, "guard.contact_force", contact_force, "> 0");
+  guard_require(force_limit > contact_force, "guard.force_limit", force_limit, "> contact_force");
+  guard_require(step > 0, "guard.step", step, "> 0");
+  guard_require(max_offset >= step, "guard.max_offset", max_offset, ">= step");
+  guard_require(max_tries >= 1, "guard.max_tries", max_tries, ">= 1");
+  guard_require(backoff >= 0, "guard.backoff", backoff, ">= 0");
+  guard_require(support_zone >= 0, "guard.support_zone", support_zone, ">= 0");
+  guard_require(stop_time > 0, "guard.stop_time", stop_time, "> 0");
+  guard_require(move_time > 0, "guard.move_time", move_time, "> 0");
+  guard_require(approach_speed > 0, "guard.approach_speed", approach_speed, "> 0");
+  guard_require(braking > 0, "guard.braking", braking, "> 0");
+  guard_require(near >= 0, "guard.near", near, ">= 0");
+  guard_require(final_zone >= 0, "guard.final_zone", final_zone, ">= 0");
+}
+
+GuardedDescent::GuardedDescent(const GuardedDescentOptions& options, const ItemTrajectory& tr,
+                               ToolKinematicsFn kinematics, double dt, VectorXd lower, VectorXd upper)
+    : opt_(options), tr_(&tr), kin_(std::move(kinematics)), dt_(dt), lower_(std::move(lower)), upper_(std::move(upper)) {
+  if (!opt_.enabled || tr.t.size() < 2 || !(dt > 0.0)) return;
+  double transfer = -1.0, descent = -1.0;
+  for (const auto& [name, end] : tr.phases) {
+    if (name == "transfer") transfer = end;
+    if (name == "descent") descent = end;
+  }
+  if (transfer < 0.0 || descent <= transfer) return;
+  t_descent_ = transfer;
+  t_release_ = tr.t_release;
+  t_end_ = tr.t.back();
+  // The lift after a stop goes back up the descent: the retreat must be the descent reversed
+  // (a top grasp's), ending where the descent began.
+  std::size_t k0 = 0;
+  while (k0 + 1 < tr.t.size() && tr.t[k0] < t_descent_ - 1e-9) ++k0;
+  if ((tr.q[k0] - tr.q.back()).cwiseAbs().maxCoeff() > 1e-6) return;
+  if (tr.qd[k0].cwiseAbs().maxCoeff() > 1e-3) return;  // the descent starts at rest (to the pick correction's differences)
+  Pose3 X;
+  Jacobian J(6, tr.q.front().size());
+  double z_release = 0.0;
+  for (std::size_t k = k0; k < tr.t.size() && tr.t[k] <= t_release_ + 1e-9; ++k) {
+    kin_(tr.q[k], X, J);
+    h_t_.push_back(tr.t[k]);
+    h_z_.push_back(X.translation().z());
+    z_release = X.translation().z();
+  }
+  if (h_t_.size() < 2) return;
+  for (double& z : h_z_) z -= z_release;
+  dq_ = VectorXd::Zero(tr.q.front().size());
+  active_ = true;
+}
+
+double GuardedDescent::height_at(double tau) const {
+  if (h_t_.empty()) return 0.0;
+  if (tau <= h_t_.front()) return h_z_.front();
+  if (tau >= h_t_.back()) return h_z_.back();
+  const std::size_t k = static_cast<std::size_t>(std::upper_bound(h_t_.begin(), h_t_.end(), tau) - h_t_.begin());
+  const double u = (tau - h_t_[k - 1]) / (h_t_[k] - h_t_[k - 1]);
+  return h_z_[k - 1] + u * (h_z_[k] - h_z_[k - 1]);
+}
+
+double GuardedDescent::speed_cap(double tau) const {
+  if (tau <= t_descent_ || tau >= t_release_ || h_t_.size() < 2) return 1.0;
+  const double h = height_at(tau);
+  // The path's own vertical speed per unit of its time there.
+  const double e = 1e-3;
+  const double dh = std::abs(height_at(std::min(tau + e, t_release_)) - height_at(std::max(tau - e, t_descent_))) /
+                    (std::min(tau + e, t_release_) - std::max(tau - e, t_descent_));
+  if (dh <= 1e-9) return 1.0;
+  double v = std::numeric_limits<double>::infinity();
+  const auto zone = [&](double low, double high) {
+    if (h < low) return;  // passed
+    const double above = std::max(0.0, h - high);
+    v = std::min(v, std::sqrt(opt_.approach_speed * opt_.approach_speed + 2.0 * opt_.braking * above));
+  };
+  zone(-1.0, opt_.final_zone);
+  for (const auto& [low, high] : zones_) zone(low, high);
+  return std::min(1.0, v / dh);
+}
+
+void GuardedDescent::set_rate(double target, double duration) {
+  pristine_ = false;
+  rate0_ = rate_, rate1_ = target, rate_t0_ = clock_, rate_T_ = duration;
+}
+
+void GuardedDescent::start_offset(const Vector3d& target, double duration) {
+  pristine_ = false;
+  off0_ = offset_, off1_ = target, off_t0_ = clock_, off_T_ = duration;
+}
+
+Vector3d GuardedDescent::offset_at(double t, Vector3d* v, Vector3d* a) const {
+  double s, ds, dds;
+  guard_quintic((t - off_t0_) / off_T_, s, ds, dds);
+  if (v) *v = (off1_ - off0_) * (ds / off_T_);
+  if (a) *a = (off1_ - off0_) * (dds / (off_T_ * off_T_));
+  return off0_ + s * (off1_ - off0_);
+}
+
+void GuardedDescent::begin_retreat(State s) {
+  state_ = s;
+  state_t0_ = clock_;
+  set_rate(-1.0, opt_.move_time);
+}
+
+double GuardedDescent::advance() {
+  ++steps_;
+  clock_ = static_cast<double>(steps_) * dt_;
+  if (!active_) {
+    tau_ = clock_;
+    return tau_;
+  }
+  const bool forward = state_ == State::Follow || state_ == State::Resume || state_ == State::Stopping;
+  if (pristine_) {
+    if (speed_cap(clock_) >= 1.0) {
+      tau_ = clock_;
+      return tau_;
+    }
+    pristine_ = false;  // the approach speed from here on
+    tau_ = clock_ - dt_;
+  }
+  const double previous = rate_;
+  double s, ds, dds;
+  guard_quintic((clock_ - rate_t0_) / rate_T_, s, ds, dds);
+  rate_ = rate0_ + s * (rate1_ - rate0_);
+  if (forward && rate_ > 0.0) rate_ = std::min(rate_, speed_cap(tau_));
+  rate_dot_ = (rate_ - previous) / dt_;
+  tau_ += 0.5 * (previous + rate_) * dt_;
+  if (reversing() && tau_ <= t_descent_) {
+    // Back at the pre-place, at rest: the retreat's end is the same configuration.
+    tau_ = t_end_;
+    state_ = State::End;
+    rate0_ = rate1_ = rate_ = 1.0;
+    rate_dot_ = 0.0;
+  }
+  if (tau_ < 0.0) tau_ = 0.0;
+  offset_ = offset_at(clock_, nullptr, nullptr);
+  if (tau_ >= t_end_ && !ramped_out_ && clock_ >= off_t0_ + off_T_) {
+    ramped_out_ = true;
+    if (offset_.norm() > 0.0) start_offset(Vector3d::Zero(), 2.0 * opt_.move_time);
+  }
+  return tau_;
+}
+
+bool GuardedDescent::finished(double dwell) const {
+  const double end = t_end_ > 0.0 ? t_end_ : (tr_->t.empty() ? 0.0 : tr_->t.back());
+  if (!active_ || pristine_) return steps_ >= static_cast<long>(std::ceil((end + dwell) / dt_ - 1e-9));
+  if (clock_ > end + dwell + 60.0) return true;  // a bound on the whole motion
+  return tau_ >= end + dwell - 1e-9 && ramped_out_ && clock_ >= off_t0_ + off_T_;
+}
+
+void GuardedDescent::modify(VectorXd& q, VectorXd& qd, VectorXd& qdd) {
+  if (!active_ || pristine_) return;
+  qdd = qdd * (rate_ * rate_) + qd * rate_dot_;
+  qd *= rate_;
+  if (offset_.isZero(0.0) && off1_.isZero(0.0) && off0_.isZero(0.0)) {
+    dq_.setZero();
+    return;
+  }
+  Pose3 X;
+  Jacobian J(6, q.size());
+  kin_(q, X, J);
+  Pose3 target = X;
+  target.translation() += offset_;
+  VectorXd q1 = q + dq_;
+  kin_(q1, X, J);
+  Eigen::Matrix<double, 6, 1> e = robot::pose_error(X, target);
+  for (int it = 0; it < 6 && (e.head<3>().norm() > 1e-9 || e.tail<3>().norm() > 1e-9); ++it) {
+    q1 += guard_dls(J, e);
+    if (lower_.size() == q1.size()) q1 = q1.cwiseMax(lower_);
+    if (upper_.size() == q1.size()) q1 = q1.cwiseMin(upper_);
+    kin_(q1, X, J);
+    e = robot::pose_error(X, target);
+  }
+  max_residual_ = std::max(max_residual_, e.head<3>().norm());
+  dq_ = q1 - q;
+  q = q1;
+  Vector3d v, a;
+  offset_at(clock_, &v, &a);
+  Eigen::Matrix<double, 6, 1> tv = Eigen::Matrix<double, 6, 1>::Zero(), ta = Eigen::Matrix<double, 6, 1>::Zero();
+  tv.head<3>() = v;
+  ta.head<3>() = a;
+  qd += guard_dls(J, tv);
+  qdd += guard_dls(J, ta);
+}
+
+bool GuardedDescent::sense(const DescentSense& s) {
+  if (!active_) return false;
+  const double f = s.force.norm();
+  const bool window = s.held && tau_ > t_descent_ && tau_ < t_release_ - 1e-9;
+  const auto abort = [&](const std::string& why) {
+    DescentCorrection c;
+    c.kind = DescentCorrection::Kind::Abort;
+    c.time = touch_time_, c.force = peak_, c.height = touch_height_, c.other = peak_sense_.other, c.reason = why;
+    corrections_.push_back(c);
+    aborted_ = true;
+    start_offset(offset_, opt_.move_time);  // hold the offset where it is
+    begin_retreat(State::Lift);
+  };
+  const auto touch = [&]() {
+    touch_time_ = clock_;
+    touch_height_ = height_at(tau_) + offset_.z();
+    peak_ = f;
+    peak_sense_ = s;
+    state_ = State::Stopping;
+    state_t0_ = clock_;
+  };
+  switch (state_) {
+    case State::Follow:
+    case State::Resume:
+      if (window && s.force.z() > opt_.contact_force) {
+        touch();
+        set_rate(0.0, opt_.stop_time);
+        if (f >= opt_.force_limit) abort("the force reached " + std::to_string(f) + " N");
+      }
+      return false;
+    case State::Down:
+      if (window && s.force.z() > opt_.contact_force) {
+        touch();
+        start_offset(offset_, opt_.stop_time);  // stop the move down where it is
+      }
+      if (clock_ >= off_t0_ + off_T_ && state_ == State::Down) {
+        state_ = State::Resume;
+        set_rate(1.0, opt_.move_time);
+      }
+      return false;
+    case State::Stopping: {
+      if (f > peak_) peak_ = f, peak_sense_ = s;
+      if (peak_ >= opt_.force_limit) {
+        abort("the force reached the " + std::to_string(static_cast<int>(opt_.force_limit)) + " N limit");
+        return false;
+      }
+      if (!s.held || tau_ >= t_release_ - 1e-9) {  // released (or dropped) meanwhile: go on
+        state_ = State::Follow;
+        set_rate(1.0, opt_.move_time);
+        return false;
+      }
+      if (clock_ < std::max(rate_t0_ + rate_T_, off_t0_ + off_T_)) return false;
+      // Stopped: what was it? The centre of pressure: where the sensed force's line of
+      // action meets the item's bottom face, against where the item is by the grasp.
+      const Vector3d F = peak_sense_.force;
+      const Vector3d& M = peak_sense_.moment;
+      const double zb = peak_sense_.bottom;
+      const bool below = F.z() > 0.0 && F.z() >= 0.7 * F.norm();
+      Eigen::Vector2d cop = Eigen::Vector2d::Zero(), side = Eigen::Vector2d::Zero();
+      const bool vertical = F.z() > 0.2 * F.norm() && F.z() > 1e-6;
+      if (vertical) {
+        cop = Eigen::Vector2d((zb * F.x() - M.y()) / F.z(), (M.x() + zb * F.y()) / F.z());
+        for (int a = 0; a < 2; ++a) side(a) = peak_sense_.half(a) > 0 ? cop(a) / peak_sense_.half(a) : 0.0;
+      }
+      const bool inside = vertical && side.cwiseAbs().maxCoeff() <= 0.5;
+      if (below && inside && touch_height_ <= opt_.support_zone) {
+        DescentCorrection c;
+        c.kind = DescentCorrection::Kind::Support;
+        c.time = touch_time_, c.force = peak_, c.height = touch_height_, c.other = peak_sense_.other;
+        corrections_.push_back(c);
+        state_ = State::Released;
+        state_t0_ = clock_;
+        return true;
+      }
+      if (inside) {
+        abort("the item rests flat on something " + guard_num(1000 * touch_height_) +
+              " mm above the planned release height");
+        return false;
+      }
+      if (++tries_ > opt_.max_tries) {
+        abort("the contact persisted after " + std::to_string(opt_.max_tries) + " corrections");
+        return false;
+      }
+      // Away from the side the contact is on (the centre of pressure towards an edge of the
+      // footprint), or along the horizontal force of a contact on a side face.
+      int axis = 0;
+      double sign = 1.0;
+      if (vertical) {
+        axis = std::abs(side.x()) >= std::abs(side.y()) ? 0 : 1;
+        sign = cop(axis) > 0.0 ? -1.0 : 1.0;
+      } else {
+        axis = std::abs(F.x()) >= std::abs(F.y()) ? 0 : 1;
+        sign = F(axis) >= 0.0 ? 1.0 : -1.0;
+      }
+      Vector3d next = offset_;
+      next.z() = 0.0;
+      next(axis) = std::clamp(next(axis) + sign * opt_.step, -opt_.max_offset, opt_.max_offset);
+      const double moved = next(axis) - offset_(axis);
+      if (std::abs(moved) < 0.25 * opt_.step) {
+        abort("the correction reached its bound of " + std::to_string(opt_.max_offset * 1000).substr(0, 3) + " mm");
+        return false;
+      }
+      DescentCorrection c;
+      c.kind = DescentCorrection::Kind::Touch;
+      c.time = touch_time_, c.force = peak_, c.height = touch_height_, c.other = peak_sense_.other;
+      c.move = Eigen::Vector2d::Zero();
+      c.move(axis) = moved;
+      corrections_.push_back(c);
+      side_target_ = next;
+      state_ = State::Up;
+      state_t0_ = clock_;
+      start_offset(Vector3d(offset_.x(), offset_.y(), offset_.z() + opt_.backoff), opt_.move_time);
+      return false;
+    }
+    case State::Up:
+      if (clock_ >= off_t0_ + off_T_) {
+        state_ = State::Side;
+        start_offset(Vector3d(side_target_.x(), side_target_.y(), offset_.z()), opt_.move_time);
+      }
+      return false;
+    case State::Side:
+      if (clock_ >= off_t0_ + off_T_) {
+        state_ = State::Down;
+        start_offset(Vector3d(offset_.x(), offset_.y(), 0.0), opt_.move_time);
+      }
+      return false;
+    case State::Released:
+      if (clock_ - state_t0_ >= 0.1) begin_retreat(State::Retreat);
+      return false;
+    case State::Retreat:
+    case State::Lift:
+    case State::End:
+      return false;
+  }
+  return false;
+}
+
+}  // namespace robopack::sim

@@ -1,0 +1,408 @@
+// The guarded, force-limited descent (issue 7): its logic on a Cartesian toy arm with
+// scripted forces, and a MuJoCo scene where the item's planned descent ends 2 mm into its
+// neighbour, so that it lands on the neighbour's top edge.
+#include "robopack/sim/execute.hpp"
+#include "robopack/sim/guarded_descent.hpp"
+
+#include "robopack/core/error.hpp"
+#include "robopack/robot/kinematics.hpp"
+#include "robopack/robot/model.hpp"
+#include "robopack/robot/srs_ik.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace robopack::sim {
+namespace {
+
+using Eigen::VectorXd;
+
+// ---------------------------------------------------------------------------------------
+// The logic on a toy arm: three prismatic joints along world x, y, z (q = tool position).
+
+void toy_kinematics(const VectorXd& q, Pose3& X, Eigen::Matrix<double, 6, Eigen::Dynamic>& J) {
+  X = Pose3::Identity();
+  X.translation() = q.head<3>();
+  J = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, 3);
+  J.topRows<3>().setIdentity();
+}
+
+/// Transfer at z = 0.3 for 1 s, descent to z = 0 over 2 s (linear, rest at both ends by a
+/// quintic), retreat back up over 1 s.
+ItemTrajectory toy_trajectory() {
+  ItemTrajectory tr;
+  tr.item = 0;
+  const auto add = [&](double t, double z, double vz) {
+    tr.t.push_back(t);
+    tr.q.push_back(Eigen::Vector3d(0, 0, z));
+    tr.qd.push_back(Eigen::Vector3d(0, 0, vz));
+  };
+  for (int i = 0; i <= 100; ++i) add(0.01 * i, 0.3, 0.0);
+  const auto quintic = [](double u, double& s, double& ds) {
+    s = u * u * u * (10 - 15 * u + 6 * u * u);
+    ds = 30 * u * u * (1 - u) * (1 - u);
+  };
+  for (int i = 1; i <= 200; ++i) {
+    double s, ds;
+    quintic(i / 200.0, s, ds);
+    add(1.0 + 0.01 * i, 0.3 * (1 - s), -0.3 * ds / 2.0);
+  }
+  for (int i = 1; i <= 100; ++i) {
+    double s, ds;
+    quintic(i / 100.0, s, ds);
+    add(3.0 + 0.01 * i, 0.3 * s, 0.3 * ds);
+  }
+  tr.phases = {{"transfer", 1.0}, {"descent", 3.0}, {"retreat", 4.0}};
+  tr.t_grasp = 0.5;
+  tr.t_release = 3.0;
+  return tr;
+}
+
+/// The path's sample at time t (linear interpolation; enough for these checks).
+void at(const ItemTrajectory& tr, double t, VectorXd& q, VectorXd& qd, VectorXd& qdd) {
+  std::size_t k = 0;
+  while (k + 2 < tr.t.size() && tr.t[k + 1] <= t) ++k;
+  const double u = std::clamp((t - tr.t[k]) / (tr.t[k + 1] - tr.t[k]), 0.0, 1.0);
+  q = tr.q[k] + u * (tr.q[k + 1] - tr.q[k]);
+  qd = tr.qd[k] + u * (tr.qd[k + 1] - tr.qd[k]);
+  qdd = (tr.qd[k + 1] - tr.qd[k]) / (tr.t[k + 1] - tr.t[k]);
+}
+
+/// Play the guard on the toy arm: the item (its bottom 5 mm under the tool) meets an edge at
+/// z_edge when the tool is within `reach` of x = 0 along x (the contact's side is -x: force
+/// from below, centre of pressure at x = -40 mm of the item's centre), or its support at
+/// z_support anywhere. The contact is a spring of 5 N/mm (a box's compliance).
+struct ToyRun {
+  GuardedDescent guard;
+  std::vector<VectorXd> q;  // the reference every period
+  bool released = false;
+  double release_tau = -1.0;
+};
+
+void play(ToyRun& run, const ItemTrajectory& tr, double z_edge, double reach, double z_support = -1.0) {
+  VectorXd q, qd, qdd;
+  for (int n = 0; n < 20000 && !run.guard.finished(0.2); ++n) {
+    const double tau = run.guard.advance();
+    at(tr, tau, q, qd, qdd);
+    run.guard.modify(q, qd, qdd);
+    run.q.push_back(q);
+    DescentSense s;
+    s.held = !run.released && tau < tr.t_release;
+    s.item_centre = q.head<3>() - Eigen::Vector3d(0, 0, 0.03);
+    s.half = Eigen::Vector2d(0.05, 0.04);
+    s.bottom = -0.03;
+    const double bottom = q(2) - 0.005;
+    if (s.held && std::abs(q(0)) < reach && bottom < z_edge) {
+      s.force = Eigen::Vector3d(0, 0, 5000.0 * (z_edge - bottom));
+      s.moment = Eigen::Vector3d(0, s.force.z() * 0.04, 0);  // (-0.04, 0, -0.03) × F
+      s.other = "the edge";
+    }
+    if (s.held && z_support > -0.5 && bottom < z_support) {
+      s.force = Eigen::Vector3d(0, 0, 5000.0 * (z_support - bottom));
+      s.other = "the support";
+    }
+    if (run.guard.sense(s)) {
+      run.released = true;
+      run.release_tau = tau;
+    }
+  }
+}
+
+/// The largest change of the reference from one period to the next [m].
+double max_jump(const std::vector<VectorXd>& q) {
+  double m = 0;
+  for (std::size_t k = 1; k < q.size(); ++k) m = std::max(m, (q[k] - q[k - 1]).norm());
+  return m;
+}
+
+TEST(GuardedDescent, NoContactPlaysThePathUnchanged) {
+  const ItemTrajectory tr = toy_trajectory();
+  GuardedDescentOptions o;
+  o.final_zone = 0.0;  // no approach zone: the path is played as planned
+  ToyRun run{GuardedDescent(o, tr, toy_kinematics, 0.002), {}, false, -1.0};
+  ASSERT_TRUE(run.guard.active());
+  play(run, tr, -1.0, 0.0);
+  EXPECT_TRUE(run.guard.corrections().empty());
+  EXPECT_EQ(run.q.size(), static_cast<std::size_t>(std::ceil(4.2 / 0.002 - 1e-9)));
+  EXPECT_NEAR(run.q.back()(2), 0.3, 1e-12);
+  // With the approach zone of the last 8 mm: slower there, the same path.
+  ToyRun slow{GuardedDescent({}, tr, toy_kinematics, 0.002), {}, false, -1.0};
+  play(slow, tr, -1.0, 0.0);
+  EXPECT_GT(slow.q.size(), run.q.size());
+  EXPECT_TRUE(slow.guard.corrections().empty());
+  for (const VectorXd& q : slow.q) EXPECT_NEAR(q(0), 0.0, 1e-12);
+  EXPECT_NEAR(slow.q.back()(2), 0.3, 1e-12);
+  GuardedDescentOptions off;
+  off.enabled = false;
+  EXPECT_FALSE(GuardedDescent(off, tr, toy_kinematics, 0.002).active());
+}
+
+TEST(GuardedDescent, EdgeContactStopsMovesAwayAndGoesOn) {
+  const ItemTrajectory tr = toy_trajectory();
+  ToyRun run{GuardedDescent({}, tr, toy_kinematics, 0.002), {}, false, -1.0};
+  // The edge 20 mm above the release height, touched while the tool is within 1 mm of x = 0:
+  // one step of 1.5 mm clears it.
+  play(run, tr, 0.020, 0.001);
+  ASSERT_EQ(run.guard.corrections().size(), 1U);
+  const DescentCorrection& c = run.guard.corrections()[0];
+  EXPECT_EQ(c.kind, DescentCorrection::Kind::Touch);
+  EXPECT_NEAR(c.move.x(), 0.0015, 1e-12);  // away from the centre of pressure (-x side)
+  EXPECT_EQ(c.move.y(), 0.0);
+  EXPECT_GT(c.force, 3.0);
+  EXPECT_LT(c.force, 40.0);  // stopped in time
+  EXPECT_NEAR(c.height, 0.020 + 0.005 - 0.0, 0.004);
+  EXPECT_EQ(c.other, "the edge");
+  EXPECT_FALSE(run.guard.aborted());
+  // It reached the release height displaced by the step, went back up, and ramped the offset out.
+  double lowest = 1;
+  for (const VectorXd& q : run.q) lowest = std::min(lowest, q(2));
+  EXPECT_NEAR(lowest, 0.0, 1e-6);
+  EXPECT_NEAR(run.q.back()(0), 0.0, 1e-12);
+  EXPECT_NEAR(run.q.back()(2), 0.3, 1e-9);
+  // Smooth: no larger step of the reference in a period than the planned path's own.
+  ToyRun plain{GuardedDescent({}, tr, toy_kinematics, 0.002), {}, false, -1.0};
+  play(plain, tr, -1.0, 0.0);
+  EXPECT_LT(max_jump(run.q), max_jump(plain.q) * 1.0001);
+  double widest = 0;
+  for (const VectorXd& q : run.q) widest = std::max(widest, std::abs(q(0)));
+  EXPECT_NEAR(widest, 0.0015, 1e-9);
+  EXPECT_NE(describe_corrections("item 2 (box)", run.guard.corrections())
+                .find("item 2 (box) touched the edge during descent at t = "),
+            std::string::npos);
+  EXPECT_NE(describe_corrections("item 2 (box)", run.guard.corrections()).find("moved 1.5 mm away (+x)"),
+            std::string::npos);
+}
+
+TEST(GuardedDescent, PersistentContactLiftsTheItemBackAndReportsIt) {
+  const ItemTrajectory tr = toy_trajectory();
+  GuardedDescentOptions o;
+  ToyRun run{GuardedDescent(o, tr, toy_kinematics, 0.002), {}, false, -1.0};
+  play(run, tr, 0.020, 1.0);  // an edge everywhere: no move clears it
+  EXPECT_TRUE(run.guard.aborted());
+  const auto& cs = run.guard.corrections();
+  ASSERT_EQ(cs.size(), static_cast<std::size_t>(o.max_tries + 1));
+  for (int k = 0; k < o.max_tries; ++k) EXPECT_EQ(cs[k].kind, DescentCorrection::Kind::Touch);
+  EXPECT_EQ(cs.back().kind, DescentCorrection::Kind::Abort);
+  EXPECT_NE(cs.back().reason.find("persisted after 3 corrections"), std::string::npos) << cs.back().reason;
+  EXPECT_FALSE(run.released);
+  // Never pushed on: the tool stayed above the edge's contact by the few mm of the stops.
+  double lowest = 1;
+  for (const VectorXd& q : run.q) lowest = std::min(lowest, q(2));
+  EXPECT_GT(lowest, 0.020);
+  // Lifted back to the pre-place; the offset (at most max_offset) ramped out.
+  EXPECT_NEAR(run.q.back()(2), 0.3, 1e-9);
+  EXPECT_NEAR(run.q.back()(0), 0.0, 1e-12);
+  double widest = 0;
+  for (const VectorXd& q : run.q) widest = std::max(widest, std::abs(q(0)));
+  EXPECT_LE(widest, o.max_offset + 1e-12);
+}
+
+TEST(GuardedDescent, SupportMetEarlyReleasesThere) {
+  const ItemTrajectory tr = toy_trajectory();
+  ToyRun run{GuardedDescent({}, tr, toy_kinematics, 0.002), {}, false, -1.0};
+  play(run, tr, -1.0, 0.0, -0.003);  // met 2 mm above the release height
+  ASSERT_TRUE(run.released);
+  ASSERT_EQ(run.guard.corrections().size(), 1U);
+  EXPECT_EQ(run.guard.corrections()[0].kind, DescentCorrection::Kind::Support);
+  EXPECT_LT(run.release_tau, tr.t_release);
+  double lowest = 1;
+  for (const VectorXd& q : run.q) lowest = std::min(lowest, q(2));
+  EXPECT_GT(lowest, 0.0);  // not pushed down to the planned height
+  EXPECT_NEAR(run.q.back()(2), 0.3, 1e-9);  // the retreat went back up
+}
+
+TEST(GuardedDescent, BadOptionsThrowNamingTheField) {
+  GuardedDescentOptions o;
+  o.step = 0;
+  EXPECT_THROW(o.validate(), Error);
+  o = {};
+  o.force_limit = 1.0;
+  try {
+    o.validate();
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("guard.force_limit"), std::string::npos);
+  }
+}
+
+// ---------------------------------------------------------------------------------------
+// The executor: two items side by side; the second's descent planned 2 mm into the first.
+
+const std::string kArm = ROBOPACK_SOURCE_DIR "/data/robots/iiwa14.urdf";
+const std::string kTool = ROBOPACK_SOURCE_DIR "/data/robots/suction_tool.urdf";
+
+Pose3 at(double x, double y, double z) {
+  Pose3 X = Pose3::Identity();
+  X.translation() = Vec3(x, y, z);
+  return X;
+}
+
+ExecutionCell test_cell() {  // the default cell's numbers (data/cells/default.json)
+  ExecutionCell c;
+  c.robot_urdf = kArm;
+  c.tool_urdf = kTool;
+  c.X_world_container = at(0.40, -0.135, -0.20);
+  c.X_world_pick = at(0.05, 0.55, -0.10);
+  c.obstacles = {{"robot pedestal", at(0, 0, -0.4005), Vec3(0.3, 0.3, 0.8)},
+                 {"container table", at(0.56, 0, -0.505), Vec3(0.6, 0.6, 0.6)},
+                 {"pick table", at(0.05, 0.55, -0.35), Vec3(0.3, 0.3, 0.5)},
+                 {"floor", at(0, 0, -0.82), Vec3(3, 3, 0.04)}};
+  return c;
+}
+
+struct Arm {
+  robot::Model model;
+  robot::SrsKinematics kin;
+  Arm() {
+    const robot::Model tool = robot::load_urdf(kTool);
+    model = robot::attach_tool(robot::load_urdf(kArm), tool, VectorXd::Zero(tool.nq()));
+    kin = robot::make_srs_kinematics(model);
+  }
+  VectorXd ik(const Vec3& p, const VectorXd& seed) {
+    Pose3 X = Pose3::Identity();
+    X.linear() = Eigen::AngleAxisd(std::numbers::pi, Vec3::UnitX()).toRotationMatrix();
+    X.translation() = p;
+    VectorXd q;
+    EXPECT_TRUE(robot::srs_ik(kin, X, seed, q)) << "no IK at " << p.transpose();
+    return q;
+  }
+  std::vector<VectorXd> line(const Vec3& a, const Vec3& b, const VectorXd& seed, int steps = 10) {
+    std::vector<VectorXd> out;
+    VectorXd q = seed;
+    for (int s = 0; s <= steps; ++s) {
+      q = ik(a + (b - a) * (static_cast<double>(s) / steps), q);
+      out.push_back(q);
+    }
+    return out;
+  }
+};
+
+/// A rest-to-rest quintic along polyline `path` lasting `duration`, appended.
+void segment(ItemTrajectory& tr, const std::vector<VectorXd>& path, double duration, const std::string& name) {
+  std::vector<double> s{0.0};
+  for (std::size_t k = 1; k < path.size(); ++k) s.push_back(s.back() + (path[k] - path[k - 1]).norm());
+  const double L = s.back();
+  const double t0 = tr.t.empty() ? 0.0 : tr.t.back();
+  const int n = std::max(2, static_cast<int>(std::ceil(duration / 0.01)));
+  for (int i = tr.t.empty() ? 0 : 1; i <= n; ++i) {
+    const double u = static_cast<double>(i) / n;
+    const double sigma = u * u * u * (10 - 15 * u + 6 * u * u) * L;
+    const double dsigma = 30 * u * u * (1 - u) * (1 - u) / duration * L;
+    std::size_t k = 1;
+    while (k + 1 < s.size() && s[k] < sigma) ++k;
+    const double piece = s[k] - s[k - 1];
+    const double f = piece > 0 ? std::clamp((sigma - s[k - 1]) / piece, 0.0, 1.0) : 1.0;
+    tr.t.push_back(t0 + u * duration);
+    tr.q.push_back(path[k - 1] + f * (path[k] - path[k - 1]));
+    tr.qd.push_back(piece > 0 ? VectorXd((path[k] - path[k - 1]) / piece * dsigma) : VectorXd::Zero(path[0].size()));
+  }
+  tr.phases.emplace_back(name, tr.t.back());
+}
+
+/// Pick item `i` at the pick station and place it at its plan shifted by `shift`.
+ItemTrajectory pick_and_place(Arm& arm, const ExecutionCell& cell, const Order& order, const Plan& plan, int i,
+                              const Vec3& shift) {
+  const double h = order.items[i].size.z();
+  const Vec3 pick = cell.X_world_pick * Vec3(0, 0, h);
+  const Vec3 prepick = pick + Vec3(0, 0, 0.15);
+  const Vec3 place = cell.X_world_container * (plan.placements[i].position + shift + Vec3(0, 0, 0.5 * h + 0.005));
+  const Vec3 preplace = place + Vec3(0, 0, 0.20);
+  VectorXd home(7);
+  home << 0, 0.35, 0, -1.6, 0, 1.1, 0;
+  const VectorXd q_prepick = arm.ik(prepick, home);
+  const auto down = arm.line(prepick, pick, q_prepick);
+  const std::vector<VectorXd> up(down.rbegin(), down.rend());
+  const VectorXd q_preplace = arm.ik(preplace, up.back());
+  const auto descent = arm.line(preplace, place, q_preplace);
+  const std::vector<VectorXd> retreat(descent.rbegin(), descent.rend());
+  ItemTrajectory tr;
+  tr.item = i;
+  segment(tr, {home, q_prepick}, 1.2, "approach");
+  segment(tr, down, 0.6, "pick-descent");
+  tr.t_grasp = tr.t.back();
+  segment(tr, up, 0.6, "lift");
+  segment(tr, {up.back(), q_preplace}, 1.6, "transfer");
+  segment(tr, descent, 0.8, "descent");
+  tr.t_release = tr.t.back();
+  segment(tr, retreat, 0.5, "retreat");
+  return tr;
+}
+
+struct Scene {
+  ExecutionCell cell = test_cell();
+  Order order;
+  Plan plan;
+  std::vector<ItemTrajectory> trajectories;
+};
+
+/// A 100 x 80 x 90 mm box at x = 80 mm, then a 100 x 80 x 60 mm box beside it 1 mm away (the
+/// planner's clearance), whose descent ends 3 mm towards the first, 2 mm into it: it meets
+/// the first's top edge 85 mm above its release.
+Scene neighbour_scene() {
+  Scene s;
+  s.order.name = "neighbours";
+  s.order.container.size = Vec3(0.30, 0.25, 0.20);
+  s.order.container.wall_thickness = 0.005;
+  Item a;
+  a.id = "tall", a.name = "tall box", a.size = Vec3(0.10, 0.08, 0.09), a.mass = 0.4;
+  Item b;
+  b.id = "low", b.name = "low box", b.size = Vec3(0.10, 0.08, 0.06), b.mass = 0.3;
+  s.order.items = {a, b};
+  Placement pa, pb;
+  pa.packed = pb.packed = true;
+  pa.position = Vec3(0.08, 0.125, 0.045);
+  pb.position = Vec3(0.08 + 0.10 + 0.001, 0.125, 0.03);
+  s.plan.placements = {pa, pb};
+  s.plan.sequence = {0, 1};
+  Arm arm;
+  s.trajectories = {pick_and_place(arm, s.cell, s.order, s.plan, 0, Vec3::Zero()),
+                    pick_and_place(arm, s.cell, s.order, s.plan, 1, Vec3(-0.003, 0, 0))};
+  return s;
+}
+
+ExecuteOptions quick_options() {
+  ExecuteOptions o;
+  o.physics.transport.clear();
+  o.physics.final_settle_time = 0.2;
+  o.settle_time = 0.2;
+  o.suction.cup_diameter = 0.040;
+  return o;
+}
+
+TEST(GuardedDescent, ItemPlannedIntoItsNeighbourIsMovedAwayAndPlaced) {
+  const Scene s = neighbour_scene();
+  ExecuteOptions o = quick_options();
+  const ExecutionResult guarded = execute(s.order, s.plan, s.cell, s.trajectories, o);
+  ASSERT_EQ(guarded.items.size(), 2U);
+  const ItemExecution& b = guarded.items[1];
+  EXPECT_TRUE(guarded.items[0].placed_ok) << guarded.items[0].explanation;
+  EXPECT_FALSE(b.dropped) << b.explanation;
+  EXPECT_TRUE(b.placed_ok) << b.explanation << " / " << b.descent_report;
+  ASSERT_GE(b.descent_corrections.size(), 1U) << b.explanation;
+  EXPECT_EQ(b.descent_corrections[0].kind, DescentCorrection::Kind::Touch);
+  EXPECT_GT(b.descent_corrections[0].move.x(), 0.0);  // away from the tall box
+  EXPECT_EQ(b.descent_corrections[0].other, "item 1 (tall box)");
+  EXPECT_LT(b.peak_suction_load, 1.0);
+  // Moved away twice by 1.5 mm (the 2 mm overlap): it ends on plan.
+  double moved = 0;
+  for (const DescentCorrection& c : b.descent_corrections) moved += c.move.x();
+  EXPECT_NEAR(moved, 0.003, 1e-9);
+  EXPECT_LT(b.position_error, 0.002);
+  EXPECT_EQ(guarded.descent_touches, static_cast<int>(b.descent_corrections.size()));
+  EXPECT_NE(b.descent_report.find("item 2 (low box) touched item 1 (tall box) during descent at t = "),
+            std::string::npos)
+      << b.descent_report;
+  EXPECT_NE(b.descent_report.find(", and placed"), std::string::npos) << b.descent_report;
+  EXPECT_TRUE(guarded.simulation_ok);
+  // Without the guard the arm pushes the box down onto the edge: not placed.
+  o.guard.enabled = false;
+  const ExecutionResult plain = execute(s.order, s.plan, s.cell, s.trajectories, o);
+  EXPECT_FALSE(plain.items[1].placed_ok);
+  EXPECT_TRUE(plain.items[1].dropped) << plain.items[1].explanation;
+  EXPECT_TRUE(plain.items[1].descent_corrections.empty());
+}
+
+}  // namespace
+}  // namespace robopack::sim
