@@ -355,7 +355,8 @@ bool GuardedDescent::sense(const DescentSense& s) {
         state_t0_ = clock_;
         return true;
       }
-      if (inside) {
+      const bool sideways = F.head<2>().norm() >= 0.2 * F.norm();
+      if (inside && !sideways) {
         abort("the item rests flat on something " + guard_num(1000 * touch_height_) +
               " mm above the planned release height");
         return false;
@@ -368,7 +369,7 @@ bool GuardedDescent::sense(const DescentSense& s) {
       // footprint), or along the horizontal force of a contact on a side face.
       int axis = 0;
       double sign = 1.0;
-      if (vertical) {
+      if (vertical && !inside) {
         axis = std::abs(side.x()) >= std::abs(side.y()) ? 0 : 1;
         sign = cop(axis) > 0.0 ? -1.0 : 1.0;
       } else {

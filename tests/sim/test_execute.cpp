@@ -396,7 +396,7 @@ TEST(Execute, OneItemPickedCarriedAndPlacedOnPlan) {
   // 8 mm at its approach speed (test_guarded_descent.cpp).
   const GuardedDescentOptions g;
   EXPECT_GT(r.simulated_time, m.tr.duration() + 0.2 + 0.2 + 0.2 + 0.5 * g.final_zone / g.approach_speed);
-  EXPECT_LT(r.simulated_time, m.tr.duration() + 0.2 + 0.2 + 0.2 + 1.5 * g.final_zone / g.approach_speed);
+  EXPECT_LT(r.simulated_time, m.tr.duration() + 0.2 + 0.2 + 0.2 + g.final_zone / g.approach_speed + 0.5);  // + braking
   EXPECT_TRUE(r.items[0].descent_corrections.empty());
   EXPECT_GT(r.real_time_factor, 0.0);
 }

@@ -44,7 +44,7 @@ struct GuardedDescentOptions {
   /// within `near` of its sides, and in the last `final_zone` above the release; elsewhere the
   /// planned speed, braking at `braking` [m/s^2] (> 0) towards these zones.
   double approach_speed = 0.02;
-  double braking = 2.0;
+  double braking = 1.0;
   double near = 0.004;          ///< [m], >= 0.
   double final_zone = 0.008;    ///< [m], >= 0.
 
