@@ -20,6 +20,8 @@ using Eigen::Vector3d;
 using Eigen::VectorXd;
 using Jacobian = Eigen::Matrix<double, 6, Eigen::Dynamic>;
 
+constexpr double kCapFilter = 0.02;  // time constant of the speed cap's filter [s]
+
 void guard_require(bool ok, const std::string& field, double value, const char* rule) {
   if (!ok) throw Error("guarded descent options: " + field + " = " + std::to_string(value) + ", must be " + rule);
 }
@@ -157,13 +159,18 @@ double GuardedDescent::height_at(double tau) const {
   return h_z_[k - 1] + u * (h_z_[k] - h_z_[k - 1]);
 }
 
+double GuardedDescent::path_speed(double tau) const {
+  if (tau <= t_descent_ || tau >= t_release_ || h_t_.size() < 2) return 0.0;
+  const double e = 1e-3;
+  return std::abs(height_at(std::min(tau + e, t_release_)) - height_at(std::max(tau - e, t_descent_))) /
+         (std::min(tau + e, t_release_) - std::max(tau - e, t_descent_));
+}
+
 double GuardedDescent::speed_cap(double tau) const {
   if (tau <= t_descent_ || tau >= t_release_ || h_t_.size() < 2) return 1.0;
   const double h = height_at(tau);
   // The path's own vertical speed per unit of its time there.
-  const double e = 1e-3;
-  const double dh = std::abs(height_at(std::min(tau + e, t_release_)) - height_at(std::max(tau - e, t_descent_))) /
-                    (std::min(tau + e, t_release_) - std::max(tau - e, t_descent_));
+  const double dh = path_speed(tau);
   if (dh <= 1e-9) return 1.0;
   double v = std::numeric_limits<double>::infinity();
   const auto zone = [&](double low, double high) {
@@ -220,7 +227,17 @@ double GuardedDescent::advance() {
   double s, ds, dds;
   guard_quintic((clock_ - rate_t0_) / rate_T_, s, ds, dds);
   rate_ = rate0_ + s * (rate1_ - rate0_);
-  if (forward && rate_ > 0.0) rate_ = std::min(rate_, speed_cap(tau_));
+  if (forward && rate_ > 0.0) {
+    // A first-order filter (time constant kCapFilter) on the cap, so that the path's rate, and
+    // with it the joint reference's velocity, does not jump at every trajectory sample (its
+    // numerical derivative would put spikes into the feed-forward acceleration).
+    // Where the cap rises (out of a zone) the tool speeds up again no harder than it brakes.
+    double cap = cap_ + (speed_cap(tau_) - cap_) * std::min(1.0, dt_ / kCapFilter);
+    const double dh = path_speed(tau_);
+    if (dh > 1e-9) cap = std::min(cap, cap_ + opt_.braking * dt_ / dh);
+    cap_ = cap;
+    rate_ = std::min(rate_, cap_);
+  }
   rate_dot_ = (rate_ - previous) / dt_;
   tau_ += 0.5 * (previous + rate_) * dt_;
   if (reversing() && tau_ <= t_descent_) {

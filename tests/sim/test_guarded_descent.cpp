@@ -139,6 +139,50 @@ TEST(GuardedDescent, NoContactPlaysThePathUnchanged) {
   EXPECT_FALSE(GuardedDescent(off, tr, toy_kinematics, 0.002).active());
 }
 
+// In an approach zone the path's rate follows the speed cap, which divides by the planned
+// path's vertical speed: piecewise constant between samples. On a coarsely sampled descent
+// (0.1 s) the tool's reference velocity must still change smoothly from one period to the
+// next: a jump in the rate is a jump in the joint reference's velocity and a spike in its
+// feed-forward acceleration (the nominal contacts of 6734872's study), also where the cap
+// rises again out of the zone.
+TEST(GuardedDescent, ReferenceVelocityInAnApproachZoneChangesSmoothly) {
+  ItemTrajectory tr = toy_trajectory();
+  ItemTrajectory coarse;
+  coarse.item = tr.item;
+  for (std::size_t k = 0; k < tr.t.size(); ++k)
+    if (k % 10 == 0 || k + 1 == tr.t.size()) {
+      coarse.t.push_back(tr.t[k]);
+      coarse.q.push_back(tr.q[k]);
+      coarse.qd.push_back(tr.qd[k]);
+    }
+  coarse.phases = tr.phases;
+  coarse.t_grasp = tr.t_grasp;
+  coarse.t_release = tr.t_release;
+  const double dt = 0.002;
+  ToyRun run{GuardedDescent({}, coarse, toy_kinematics, dt), {}, false, -1.0};
+  run.guard.set_slow_zones({{0.05, 0.15}});  // tool heights above the release [m]
+  VectorXd q, qd, qdd;
+  double previous_v = 0.0, max_accel = 0.0, min_speed = 1.0;
+  for (int n = 0; n < 20000 && !run.guard.finished(0.2); ++n) {
+    const double tau = run.guard.advance();
+    at(coarse, tau, q, qd, qdd);
+    run.guard.modify(q, qd, qdd);
+    const double v = qd(2);
+    if (tau > 1.0 && tau < coarse.t_release) {
+      max_accel = std::max(max_accel, std::abs(v - previous_v) / dt);
+      if (q(2) > 0.06 && q(2) < 0.14) min_speed = std::min(min_speed, std::abs(v));
+    }
+    previous_v = v;
+    DescentSense s;
+    s.held = tau < coarse.t_release;
+    run.guard.sense(s);
+  }
+  EXPECT_LT(min_speed, 0.05);  // the zone did slow the tool (planned: up to 0.225 m/s)
+  // The planned descent accelerates at up to 0.43 m/s^2; braking into and out of the zone at
+  // GuardedDescentOptions::braking (1 m/s^2).
+  EXPECT_LT(max_accel, 2.0);
+}
+
 TEST(GuardedDescent, EdgeContactStopsMovesAwayAndGoesOn) {
   const ItemTrajectory tr = toy_trajectory();
   ToyRun run{GuardedDescent({}, tr, toy_kinematics, 0.002), {}, false, -1.0};

@@ -106,6 +106,7 @@ class GuardedDescent {
   double t_descent_ = 0.0, t_release_ = 0.0, t_end_ = 0.0;
   std::vector<std::pair<double, double>> zones_;
   double speed_cap(double tau) const;
+  double path_speed(double tau) const;  // the planned path's vertical speed per unit of its time
   std::vector<double> h_t_, h_z_;  // planned tool height above the release along the descent
   // clock and path time
   long steps_ = 0;
@@ -114,6 +115,9 @@ class GuardedDescent {
   // the rate of the path's time: a quintic change from rate0_ to rate1_ over [rate_t0_, rate_t0_ + rate_T_]
   double rate0_ = 1.0, rate1_ = 1.0, rate_t0_ = 0.0, rate_T_ = 1.0;
   double rate_ = 1.0, rate_dot_ = 0.0;
+  // speed_cap() low-passed: the planned path's vertical speed it divides by is piecewise
+  // constant between the trajectory's samples, so the raw cap jumps at every sample.
+  double cap_ = 1.0;
   // the tool's offset (world translation): quintic from off0_ to off1_ over [off_t0_, off_t0_ + off_T_]
   Eigen::Vector3d side_target_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d off0_ = Eigen::Vector3d::Zero(), off1_ = Eigen::Vector3d::Zero(), offset_ = Eigen::Vector3d::Zero();
