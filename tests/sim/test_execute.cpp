@@ -7,6 +7,8 @@
 #include "robopack/sim/execute_robot.hpp"
 #include "robopack/sim/pick_correction.hpp"
 
+#include "execute_support.hpp"
+
 #include "robopack/core/error.hpp"
 #include "robopack/io/cell_json.hpp"
 #include "robopack/io/trajectory_json.hpp"
@@ -30,35 +32,13 @@ namespace robopack::sim {
 namespace {
 
 using Eigen::VectorXd;
-
-const std::string kArm = ROBOPACK_SOURCE_DIR "/data/robots/iiwa14.urdf";
-const std::string kTool = ROBOPACK_SOURCE_DIR "/data/robots/suction_tool.urdf";
+using namespace test_support;
 
 std::string slurp(const std::string& path) {
   std::ifstream in(path);
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
-}
-
-Pose3 at(double x, double y, double z) {
-  Pose3 X = Pose3::Identity();
-  X.translation() = Vec3(x, y, z);
-  return X;
-}
-
-/// The default cell's numbers (data/cells/default.json).
-ExecutionCell test_cell() {
-  ExecutionCell c;
-  c.robot_urdf = kArm;
-  c.tool_urdf = kTool;
-  c.X_world_container = at(0.40, -0.135, -0.20);
-  c.X_world_pick = at(0.05, 0.55, -0.10);
-  c.obstacles = {{"robot pedestal", at(0, 0, -0.4005), Vec3(0.3, 0.3, 0.8)},
-                 {"container table", at(0.56, 0, -0.505), Vec3(0.6, 0.6, 0.6)},
-                 {"pick table", at(0.05, 0.55, -0.35), Vec3(0.3, 0.3, 0.5)},
-                 {"floor", at(0, 0, -0.82), Vec3(3, 3, 0.04)}};
-  return c;
 }
 
 Order one_item_order(double mass) {
@@ -83,59 +63,6 @@ Plan one_item_plan() {
   p.placements.push_back(pl);
   p.sequence = {0};
   return p;
-}
-
-/// The arm + tool kinematics (as the motion planner builds them).
-struct Kinematics {
-  robot::Model model;
-  robot::SrsKinematics kin;
-  robot::Data data;
-  Kinematics() {
-    const robot::Model tool = robot::load_urdf(kTool);
-    model = robot::attach_tool(robot::load_urdf(kArm), tool, VectorXd::Zero(tool.nq()));
-    kin = robot::make_srs_kinematics(model);
-    data = robot::make_data(model);
-  }
-  /// Tool pointing down at `p` (world = base frame here), cup rotated by `yaw`.
-  VectorXd ik(const Vec3& p, const VectorXd& seed, double yaw = 0.0) {
-    Pose3 X = Pose3::Identity();
-    X.linear() = (Eigen::AngleAxisd(yaw, Vec3::UnitZ()) * Eigen::AngleAxisd(std::numbers::pi, Vec3::UnitX())).toRotationMatrix();
-    X.translation() = p;
-    VectorXd q;
-    EXPECT_TRUE(robot::srs_ik(kin, X, seed, q)) << "no IK at " << p.transpose();
-    return q;
-  }
-  std::vector<VectorXd> line(const Vec3& a, const Vec3& b, const VectorXd& seed, int steps = 10) {
-    std::vector<VectorXd> out;
-    VectorXd q = seed;
-    for (int s = 0; s <= steps; ++s) {
-      q = ik(a + (b - a) * (static_cast<double>(s) / steps), q);
-      out.push_back(q);
-    }
-    return out;
-  }
-};
-
-/// Append a rest-to-rest quintic along polyline `path` lasting `duration`.
-void segment(ItemTrajectory& tr, const std::vector<VectorXd>& path, double duration, const std::string& name) {
-  std::vector<double> s{0.0};
-  for (std::size_t k = 1; k < path.size(); ++k) s.push_back(s.back() + (path[k] - path[k - 1]).norm());
-  const double L = s.back();
-  const double t0 = tr.t.empty() ? 0.0 : tr.t.back();
-  const int n = std::max(2, static_cast<int>(std::ceil(duration / 0.01)));
-  for (int i = tr.t.empty() ? 0 : 1; i <= n; ++i) {
-    const double u = static_cast<double>(i) / n;
-    const double sigma = u * u * u * (10 - 15 * u + 6 * u * u) * L;
-    const double dsigma = 30 * u * u * (1 - u) * (1 - u) / duration * L;
-    std::size_t k = 1;
-    while (k + 1 < s.size() && s[k] < sigma) ++k;
-    const double piece = s[k] - s[k - 1];
-    const double f = piece > 0 ? std::clamp((sigma - s[k - 1]) / piece, 0.0, 1.0) : 1.0;
-    tr.t.push_back(t0 + u * duration);
-    tr.q.push_back(path[k - 1] + f * (path[k] - path[k - 1]));
-    tr.qd.push_back(piece > 0 ? VectorXd((path[k] - path[k - 1]) / piece * dsigma) : VectorXd::Zero(path[0].size()));
-  }
-  tr.phases.emplace_back(name, tr.t.back());
 }
 
 // MuJoCo's pose of `body` (after mj_forward) is `X`, to 1e-9 m and 1e-9 per rotation entry.
