@@ -49,15 +49,21 @@ Eigen::VectorXd vec(const json& j, const std::string& where, const std::string& 
   return v;
 }
 
+/// The checked "items" array of a robopack.trajectory/1 document `j` (read from `source`).
+const json& trajectory_items(const json& j, const std::string& source) {
+  if (!j.is_object() || j.value("format", "") != "robopack.trajectory/1")
+    throw Error(source + ": format: expected \"robopack.trajectory/1\"");
+  const json& items = at(j, "items", "$", source);
+  if (!items.is_array()) throw Error(source + ": items: must be an array");
+  return items;
+}
+
 }  // namespace
 
 std::vector<ItemTrajectory> parse_trajectories(const std::string& json_text, const Order& order,
                                                const std::string& source) {
   const json j = parse_text(json_text, source);
-  if (!j.is_object() || j.value("format", "") != "robopack.trajectory/1")
-    throw Error(source + ": format: expected \"robopack.trajectory/1\"");
-  const json& items = at(j, "items", "$", source);
-  if (!items.is_array()) throw Error(source + ": items: must be an array");
+  const json& items = trajectory_items(j, source);
   std::vector<ItemTrajectory> out;
   for (std::size_t k = 0; k < items.size(); ++k) {
     const std::string where = "items[" + std::to_string(k) + "]";
@@ -130,10 +136,7 @@ std::vector<ItemTrajectory> read_trajectory_file(const std::filesystem::path& pa
 std::map<int, std::string> parse_motion_failures(const std::string& json_text, const Order& order,
                                                  const std::string& source) {
   const json j = parse_text(json_text, source);
-  if (!j.is_object() || j.value("format", "") != "robopack.trajectory/1")
-    throw Error(source + ": format: expected \"robopack.trajectory/1\"");
-  const json& items = at(j, "items", "$", source);
-  if (!items.is_array()) throw Error(source + ": items: must be an array");
+  const json& items = trajectory_items(j, source);
   std::map<int, std::string> out;
   for (std::size_t k = 0; k < items.size(); ++k) {
     const std::string where = "items[" + std::to_string(k) + "]";
