@@ -28,7 +28,8 @@ const arg = (name, fallback) => {
   return i > 0 && i + 1 < process.argv.length ? process.argv[i + 1] : fallback;
 };
 const robopack = path.resolve(arg('--robopack', path.join(repo, 'build', 'robopack')));
-const outDir = path.resolve(arg('--out', fs.mkdtempSync(path.join(os.tmpdir(), 'robopack-report-test-'))));
+// The temporary directory only when --out is not given (a default argument would be made on every run).
+const outDir = path.resolve(arg('--out', null) ?? fs.mkdtempSync(path.join(os.tmpdir(), 'robopack-report-test-')));
 const chromiumPath = arg('--chromium', '/usr/bin/chromium');
 // A viewer script to inline instead of the one built into robopack (e.g. viewer/dist/viewer.js).
 const viewerJs = arg('--viewer-js', '');
