@@ -129,14 +129,23 @@ GuardedDescent::GuardedDescent(const GuardedDescentOptions& options, const ItemT
   t_descent_ = transfer;
   t_release_ = tr.t_release;
   t_end_ = tr.t.back();
-  // The lift after a stop goes back up the descent: the retreat must be the descent reversed
-  // (a top grasp's), ending where the descent began.
+  // The lift after a stop goes back up the descent. A top grasp's retreat is the descent
+  // reversed, ending where the descent began; a side grasp's backs off the face and goes
+  // straight up, ending beside where the descent began (backoff_; a blend to its end).
   std::size_t k0 = 0;
   while (k0 + 1 < tr.t.size() && tr.t[k0] < t_descent_ - 1e-9) ++k0;
-  if ((tr.q[k0] - tr.q.back()).cwiseAbs().maxCoeff() > 1e-6) return;
   if (tr.qd[k0].cwiseAbs().maxCoeff() > 1e-3) return;  // the descent starts at rest (to the pick correction's differences)
   Pose3 X;
   Jacobian J(6, tr.q.front().size());
+  if ((tr.q[k0] - tr.q.back()).cwiseAbs().maxCoeff() > 1e-6) {
+    kin_(tr.q.back(), X, J);
+    const Vector3d end = X.translation();
+    kin_(tr.q[k0], X, J);
+    const Vector3d d = end - X.translation();
+    if (d.norm() > 0.2) return;  // neither retreat: the path is played as planned
+    reversible_ = false;
+    backoff_ = Vector3d(d.x(), d.y(), 0.0);
+  }
   double z_release = 0.0;
   for (std::size_t k = k0; k < tr.t.size() && tr.t[k] <= t_release_ + 1e-9; ++k) {
     kin_(tr.q[k], X, J);
@@ -240,12 +249,37 @@ double GuardedDescent::advance() {
   }
   rate_dot_ = (rate_ - previous) / dt_;
   tau_ += 0.5 * (previous + rate_) * dt_;
-  if (reversing() && tau_ <= t_descent_) {
-    // Back at the pre-place, at rest: the retreat's end is the same configuration.
-    tau_ = t_end_;
-    state_ = State::End;
-    rate0_ = rate1_ = rate_ = 1.0;
+  if ((state_ == State::Retreat || state_ == State::Lift) && tau_ <= t_descent_) {
+    if (reversible_) {
+      // Back at the pre-place, at rest: the retreat's end is the same configuration.
+      tau_ = t_end_;
+      state_ = State::End;
+      rate0_ = rate1_ = rate_ = 1.0;
+      rate_dot_ = 0.0;
+    } else {
+      // Back at the pre-place (plus the back-off): blend in joint space to the retreat's end,
+      // from the reference last commanded (the offset's correction included).
+      state_ = State::Blend;
+      blend_from_ = last_q_.size() == tr_->q.back().size() ? last_q_ : tr_->q[0];
+      const double dq = (tr_->q.back() - blend_from_).cwiseAbs().maxCoeff();
+      blend_t0_ = clock_;
+      blend_T_ = std::max(2.0 * opt_.move_time, 1.875 * dq / 0.5);  // the quintic's peak speed <= 0.5 rad/s
+      off0_ = off1_ = offset_ = Vector3d::Zero();
+      off_t0_ = clock_, off_T_ = dt_;
+      ramped_out_ = true;
+      dq_.setZero();
+    }
+  }
+  if (state_ == State::Blend) {
+    tau_ = t_descent_;
+    rate0_ = rate1_ = rate_ = 0.0;
     rate_dot_ = 0.0;
+    if (clock_ >= blend_t0_ + blend_T_) {
+      tau_ = t_end_;
+      state_ = State::End;
+      rate0_ = rate1_ = rate_ = 1.0;
+    }
+    return tau_;
   }
   if (tau_ < 0.0) tau_ = 0.0;
   offset_ = offset_at(clock_, nullptr, nullptr);
@@ -265,10 +299,21 @@ bool GuardedDescent::finished(double dwell) const {
 
 void GuardedDescent::modify(VectorXd& q, VectorXd& qd, VectorXd& qdd) {
   if (!active_ || pristine_) return;
+  if (state_ == State::Blend) {
+    double s, ds, dds;
+    guard_quintic((clock_ - blend_t0_) / blend_T_, s, ds, dds);
+    const VectorXd d = tr_->q.back() - blend_from_;
+    q = blend_from_ + s * d;
+    qd = (ds / blend_T_) * d;
+    qdd = (dds / (blend_T_ * blend_T_)) * d;
+    last_q_ = q;
+    return;
+  }
   qdd = qdd * (rate_ * rate_) + qd * rate_dot_;
   qd *= rate_;
   if (offset_.isZero(0.0) && off1_.isZero(0.0) && off0_.isZero(0.0)) {
     dq_.setZero();
+    last_q_ = q;
     return;
   }
   Pose3 X;
@@ -289,6 +334,7 @@ void GuardedDescent::modify(VectorXd& q, VectorXd& qd, VectorXd& qdd) {
   max_residual_ = std::max(max_residual_, e.head<3>().norm());
   dq_ = q1 - q;
   q = q1;
+  last_q_ = q;
   Vector3d v, a;
   offset_at(clock_, &v, &a);
   Eigen::Matrix<double, 6, 1> tv = Eigen::Matrix<double, 6, 1>::Zero(), ta = Eigen::Matrix<double, 6, 1>::Zero();
@@ -426,10 +472,24 @@ bool GuardedDescent::sense(const DescentSense& s) {
       }
       return false;
     case State::Released:
-      if (clock_ - state_t0_ >= 0.1) begin_retreat(State::Retreat);
+      if (clock_ - state_t0_ >= 0.1) {
+        if (reversible_) {
+          begin_retreat(State::Retreat);
+        } else {
+          // A side grasp: the cup backs off the face as the planned retreat does (at most
+          // 0.1 m/s), then goes up the descent with that offset.
+          state_ = State::BackOff;
+          state_t0_ = clock_;
+          start_offset(offset_ + backoff_, std::max(opt_.move_time, 1.875 * backoff_.norm() / 0.1));
+        }
+      }
+      return false;
+    case State::BackOff:
+      if (clock_ >= off_t0_ + off_T_) begin_retreat(State::Retreat);
       return false;
     case State::Retreat:
     case State::Lift:
+    case State::Blend:
     case State::End:
       return false;
   }

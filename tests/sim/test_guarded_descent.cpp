@@ -261,6 +261,108 @@ TEST(GuardedDescent, SupportMetEarlyReleasesThere) {
   EXPECT_NEAR(run.q.back()(2), 0.3, 1e-9);  // the retreat went back up
 }
 
+/// A side grasp's motion on the toy arm: the descent of toy_trajectory(), then the retreat
+/// backs the cup 50 mm off the face (along -x) over 0.5 s and goes straight up over 1 s: it
+/// ends 50 mm beside where the descent began, not there.
+ItemTrajectory toy_side_trajectory() {
+  ItemTrajectory tr = toy_trajectory();
+  while (tr.t.back() > 3.0 + 1e-9) {
+    tr.t.pop_back();
+    tr.q.pop_back();
+    tr.qd.pop_back();
+  }
+  const auto quintic = [](double u, double& s, double& ds) {
+    s = u * u * u * (10 - 15 * u + 6 * u * u);
+    ds = 30 * u * u * (1 - u) * (1 - u);
+  };
+  const auto add = [&](double t, const Eigen::Vector3d& p, const Eigen::Vector3d& v) {
+    tr.t.push_back(t);
+    tr.q.push_back(p);
+    tr.qd.push_back(v);
+  };
+  for (int i = 1; i <= 50; ++i) {
+    double u, du;
+    quintic(i / 50.0, u, du);
+    add(3.0 + 0.01 * i, Eigen::Vector3d(-0.05 * u, 0, 0), Eigen::Vector3d(-0.05 * du / 0.5, 0, 0));
+  }
+  for (int i = 1; i <= 100; ++i) {
+    double u, du;
+    quintic(i / 100.0, u, du);
+    add(3.5 + 0.01 * i, Eigen::Vector3d(-0.05, 0, 0.3 * u), Eigen::Vector3d(0, 0, 0.3 * du));
+  }
+  tr.phases = {{"transfer", 1.0}, {"descent", 3.0}, {"retreat", 4.5}};
+  return tr;
+}
+
+// A side grasp's retreat is not the descent reversed: the guard still acts, and after an
+// early release it backs the cup off the face first (as the planned retreat does), goes up
+// the descent with that offset and blends to the trajectory's end; no jump on the way.
+TEST(GuardedDescent, SideGraspSupportMetEarlyBacksOffTheFaceThenGoesUp) {
+  const ItemTrajectory tr = toy_side_trajectory();
+  ToyRun run{GuardedDescent({}, tr, toy_kinematics, 0.002), {}, false, -1.0};
+  ASSERT_TRUE(run.guard.active());
+  EXPECT_FALSE(run.guard.reversible());
+  play(run, tr, -1.0, 0.0, -0.003);  // the support met 2 mm above the release height
+  ASSERT_TRUE(run.released);
+  ASSERT_EQ(run.guard.corrections().size(), 1U);
+  EXPECT_EQ(run.guard.corrections()[0].kind, DescentCorrection::Kind::Support);
+  EXPECT_LT(run.release_tau, tr.t_release);
+  double lowest = 1;
+  for (const VectorXd& q : run.q) lowest = std::min(lowest, q(2));
+  EXPECT_GT(lowest, 0.0);  // not pushed down to the planned height
+  // Off the face before going up: while the tool is within 10 mm of the lowest point after
+  // the release, x goes from 0 to -50 mm; above 20 mm it is at -50 mm (the planned column).
+  bool off = false;
+  std::size_t low_k = 0;
+  for (std::size_t k = 0; k < run.q.size(); ++k)
+    if (run.q[k](2) <= lowest + 1e-12) low_k = k;
+  for (std::size_t k = low_k; k < run.q.size(); ++k) {
+    if (run.q[k](2) > lowest + 0.01 && run.q[k](2) < 0.29) {
+      EXPECT_NEAR(run.q[k](0), -0.05, 1e-9) << k;
+      off = true;
+    }
+  }
+  EXPECT_TRUE(off);
+  // Ends at the trajectory's last configuration, at rest.
+  EXPECT_NEAR((run.q.back() - tr.q.back()).norm(), 0.0, 1e-12);
+  EXPECT_TRUE(run.guard.finished(0.2));
+  // Smooth: no larger step per period than the planned path's own largest.
+  ToyRun plain{GuardedDescent({}, tr, toy_kinematics, 0.002), {}, false, -1.0};
+  play(plain, tr, -1.0, 0.0);
+  EXPECT_LT(max_jump(run.q), max_jump(plain.q) * 1.0001);
+  EXPECT_NEAR((plain.q.back() - tr.q.back()).norm(), 0.0, 1e-12);
+}
+
+// Given up on a side grasp: the item (still held) goes back up the descent, never pushed on,
+// then a joint-space blend takes the arm to the trajectory's end without a jump.
+TEST(GuardedDescent, SideGraspPersistentContactLiftsBackAndBlendsToTheRetreatsEnd) {
+  const ItemTrajectory tr = toy_side_trajectory();
+  GuardedDescentOptions o;
+  ToyRun run{GuardedDescent(o, tr, toy_kinematics, 0.002), {}, false, -1.0};
+  play(run, tr, 0.020, 1.0);  // an edge everywhere
+  EXPECT_TRUE(run.guard.aborted());
+  ASSERT_FALSE(run.guard.corrections().empty());
+  EXPECT_EQ(run.guard.corrections().back().kind, DescentCorrection::Kind::Abort);
+  EXPECT_FALSE(run.released);
+  double lowest = 1;
+  for (const VectorXd& q : run.q) lowest = std::min(lowest, q(2));
+  EXPECT_GT(lowest, 0.020);
+  // Back up at the pre-place height before it moves along -x to the retreat's end.
+  for (const VectorXd& q : run.q)
+    if (q(0) < -0.005) {
+      EXPECT_GT(q(2), 0.3 - 1e-6);
+    }
+  EXPECT_NEAR((run.q.back() - tr.q.back()).norm(), 0.0, 1e-12);
+  ToyRun plain{GuardedDescent(o, tr, toy_kinematics, 0.002), {}, false, -1.0};
+  play(plain, tr, -1.0, 0.0);
+  EXPECT_LT(max_jump(run.q), max_jump(plain.q) * 1.0001);
+  // A retreat that ends far from the descent's start (neither grasp's) is played as planned.
+  ItemTrajectory far = tr;
+  for (std::size_t k = 0; k < far.q.size(); ++k)
+    if (far.t[k] > 3.0) far.q[k](0) *= 5.0;  // 250 mm off
+  EXPECT_FALSE(GuardedDescent(o, far, toy_kinematics, 0.002).active());
+}
+
 TEST(GuardedDescent, BadOptionsThrowNamingTheField) {
   GuardedDescentOptions o;
   o.step = 0;

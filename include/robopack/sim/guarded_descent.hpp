@@ -27,8 +27,14 @@
 /// the tool, solved on the arm's kinematics like the pick correction
 /// (robopack/sim/pick_correction.hpp) and ramped with its quintic; the planned path's timing
 /// is slowed, stopped or reversed by changes of its rate, so the joint reference stays
-/// smooth and on the planned path (plus the offset). It acts on top grasps, whose retreat is
-/// the descent reversed (the lift after a stop goes back up the planned path).
+/// smooth and on the planned path (plus the offset). The lift after a stop (and the retreat
+/// after an early release) goes back up the planned descent. A top grasp's retreat is the
+/// descent reversed, so it ends where the trajectory ends. A side grasp's retreat backs the
+/// released cup off the face and then goes straight up: after an early release the tool backs
+/// off by that same horizontal move first (the cup off the face), goes back up the descent
+/// with that offset, and ends with a short joint-space blend (a quintic) to the trajectory's
+/// last configuration (the same tool pose up to the arm's redundancy); after an abort (the
+/// item still held) it goes back up the descent and blends.
 
 #include "robopack/sim/guarded_descent_options.hpp"
 #include "robopack/sim/pick_correction.hpp"
@@ -57,8 +63,9 @@ struct DescentSense {
 class GuardedDescent {
  public:
   /// `trajectory` with the executor's phases (mark_phases()); `kinematics` the tool's;
-  /// `dt` the control period [s]. Inactive (the path played unchanged) when options are off
-  /// or the trajectory has no descent whose retreat is the descent reversed.
+  /// `dt` the control period [s]. Inactive (the path played unchanged) when options are off,
+  /// the trajectory has no descent starting at rest, or its retreat ends more than 0.2 m from
+  /// where the descent began (neither a top grasp's nor a side grasp's).
   GuardedDescent(const GuardedDescentOptions& options, const ItemTrajectory& trajectory, ToolKinematicsFn kinematics,
                  double dt, Eigen::VectorXd lower = {}, Eigen::VectorXd upper = {});
 
@@ -79,7 +86,11 @@ class GuardedDescent {
   /// now (its support met early).
   bool sense(const DescentSense& s);
   /// Going back up the descent (after an early release or an abort): the retreat.
-  bool reversing() const { return state_ == State::Retreat || state_ == State::Lift; }
+  bool reversing() const {
+    return state_ == State::Retreat || state_ == State::Lift || state_ == State::BackOff || state_ == State::Blend;
+  }
+  /// The retreat is the descent reversed (a top grasp); false: a side grasp's (back off, up).
+  bool reversible() const { return reversible_; }
   /// The attempt was given up: the item is still held, lifted back to the pre-place.
   bool aborted() const { return aborted_; }
 
@@ -90,7 +101,7 @@ class GuardedDescent {
   double max_residual() const { return max_residual_; }
 
  private:
-  enum class State { Follow, Stopping, Up, Side, Down, Resume, Released, Retreat, Lift, End };
+  enum class State { Follow, Stopping, Up, Side, Down, Resume, Released, BackOff, Retreat, Lift, Blend, End };
   double height_at(double tau) const;
   void set_rate(double target, double duration);
   void start_offset(const Eigen::Vector3d& target, double duration);
@@ -103,6 +114,12 @@ class GuardedDescent {
   double dt_;
   Eigen::VectorXd lower_, upper_;
   bool active_ = false;
+  // A side grasp's retreat: not the descent reversed. backoff_: the retreat's horizontal move
+  // off the face (world) [m]; the blend: q from blend_from_ to the trajectory's last q.
+  bool reversible_ = true;
+  Eigen::Vector3d backoff_ = Eigen::Vector3d::Zero();
+  Eigen::VectorXd last_q_, blend_from_;
+  double blend_t0_ = 0.0, blend_T_ = 1.0;
   double t_descent_ = 0.0, t_release_ = 0.0, t_end_ = 0.0;
   std::vector<std::pair<double, double>> zones_;
   double speed_cap(double tau) const;
