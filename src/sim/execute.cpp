@@ -862,6 +862,7 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
     Reference ref(&tr);
     Cup cup = Cup::Idle;
     double overload_since = -1.0;
+    std::string overload_phase;  // the phase the overload began in (a drop is reported there)
     double lift_end = tr.t_grasp;
     for (const auto& [name, end] : tr.phases)
       if (name == "lift") lift_end = end;
@@ -945,15 +946,15 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
         if (t > tr.t_grasp + 0.02) {
           ex.peak_suction_load = std::max(ex.peak_suction_load, load);
           if (load > 1.0) {
-            if (overload_since < 0) overload_since = t;
+            if (overload_since < 0) overload_since = t, overload_phase = phase;
             if (t - overload_since + dt >= opt_.suction.breakaway_time - 1e-12) {
               m_->eq_active[slots_[k].eq] = 0;
               cup = Cup::Dropped;
               held_slot_ = -1;
               ex.dropped = true;
               ex.drop_time = time_;
-              ex.drop_phase = phase;
-              ex.explanation = item_label(k) + " dropped from the cup during " + phase + " at t = " + num(time_) +
+              ex.drop_phase = overload_phase;
+              ex.explanation = item_label(k) + " dropped from the cup during " + overload_phase + " at t = " + num(time_) +
                                " s: suction load " + num(load, 2) + " × the " + num(opt_.suction.holding_force(), 0) +
                                " N holding force, the cup axis " + num(cup_tilt() * 180 / std::numbers::pi, 0) +
                                "° from " + (cup_ref.z() < -0.5 ? "vertical" : "its horizontal direction at the grasp") +
