@@ -3,6 +3,7 @@
 // order, preferred orientation and centre attraction. See planner.hpp and docs/planner.md.
 #include "robopack/arrange/planner.hpp"
 
+#include "robopack/arrange/drop_index.hpp"
 #include "robopack/arrange/grasp_access.hpp"
 
 #include "robopack/arrange/sequence.hpp"
@@ -187,19 +188,23 @@ struct State {
   std::vector<std::uint8_t> packed;     // Per item.
   std::vector<Orientation> orient;      // Per item.
   std::vector<int> placed;              // Items in placement order.
-  std::vector<std::uint8_t> below;      // [k * n + j]: j lies below k (through a stack).
+  int words = 1;                        // 64-bit words of an item set (bitset of n items).
+  std::vector<std::uint64_t> below;     // Row k (words each): the items below k (through a stack).
   std::vector<std::uint8_t> violated;   // [r * n + i]: item i breaks rule r.
   std::vector<Fail> fail;               // Per unpacked item: furthest check reached.
   std::vector<int> fail_rule;           // Per unpacked item: the hard rule that stopped it.
   double penalty = 0;
   double unsupported_area = 0;
-  std::vector<std::array<double, 5>> tops;  // Placed items: x0, y0, x1, y1, top z (for drops).
+  DropIndex drops;             // Placed items' footprints and tops, highest first (for drops).
   Vec2 moment = Vec2::Zero();  // Σ mass · footprint centre of the placed items [kg m].
   double mass = 0;             // Σ mass of the placed items [kg].
   // Scratch.
   std::vector<double> xs, ys;
   std::vector<Rect> patches;
-  std::vector<std::uint8_t> cand_below;
+  std::vector<int> patch_ord;           // Placement ordinal of each patch's supporter.
+  std::vector<std::uint64_t> cand_below;  // Bitset: the items below the candidate box.
+  std::vector<std::array<double, 4>> tip_ratio;  // tipping_risk(): per placed item and side.
+  std::vector<std::array<std::uint8_t, 4>> tip_safe;
   std::vector<std::pair<int, int>> cand_viol;
   std::vector<int> order;
   std::vector<int> failed_kind_at;
@@ -209,18 +214,22 @@ struct State {
     packed.assign(p.n, 0);
     orient.assign(p.n, Orientation::WDH);
     placed.clear();
-    below.assign(static_cast<std::size_t>(p.n) * p.n, 0);
+    words = (p.n + 63) / 64;
+    below.assign(static_cast<std::size_t>(p.n) * static_cast<std::size_t>(words), 0);
     violated.assign(static_cast<std::size_t>(p.nrules) * p.n, 0);
     fail.assign(p.n, Fail::None);
     fail_rule.assign(p.n, -1);
-    cand_below.assign(p.n, 0);
+    cand_below.assign(static_cast<std::size_t>(words), 0);
     failed_kind_at.assign(p.n, -1);
     penalty = 0;
     unsupported_area = 0;
     moment = Vec2::Zero();
     mass = 0;
-    tops.clear();
+    drops.clear();
+    drops.reserve(static_cast<std::size_t>(p.n));
   }
+
+  bool is_below(int j) const { return (cand_below[static_cast<std::size_t>(j) >> 6] >> (j & 63)) & 1U; }
 };
 
 bool footprints_overlap(const Aabb& a, const Aabb& b, double min_len) {
@@ -257,12 +266,13 @@ int check_rules(const Problem& p, State& st, int k, const Aabb& b, double& new_p
   st.cand_viol.clear();
   // Items below b: those under its footprint (all lower, as b was dropped), and what lies
   // below them.
-  std::fill(st.cand_below.begin(), st.cand_below.end(), std::uint8_t{0});
+  std::fill(st.cand_below.begin(), st.cand_below.end(), std::uint64_t{0});
+  const std::size_t words = static_cast<std::size_t>(st.words);
   for (int j : st.placed) {
     if (!footprints_overlap(st.box[j], b, kMinOverlap)) continue;
-    st.cand_below[j] = 1;
-    const std::uint8_t* bj = &st.below[static_cast<std::size_t>(j) * n];
-    for (int i = 0; i < n; ++i) st.cand_below[i] = static_cast<std::uint8_t>(st.cand_below[i] | bj[i]);
+    st.cand_below[static_cast<std::size_t>(j) >> 6] |= std::uint64_t{1} << (j & 63);
+    const std::uint64_t* bj = &st.below[static_cast<std::size_t>(j) * words];
+    for (std::size_t w = 0; w < words; ++w) st.cand_below[w] |= bj[w];
   }
   if (p.nrules == 0) return -1;
   auto add = [&](int r, int subject) -> bool {
@@ -301,10 +311,10 @@ int check_rules(const Problem& p, State& st, int k, const Aabb& b, double& new_p
           break;
         }
         case Relation::Above:  // b is above everything in cand_below.
-          if (st.cand_below[j] && sj[j] && oj[k]) j_breaks = true;
+          if (sj[j] && oj[k] && st.is_below(j)) j_breaks = true;
           break;
         case Relation::Below:
-          if (st.cand_below[j] && sj[k] && oj[j]) k_breaks = true;
+          if (sj[k] && oj[j] && st.is_below(j)) k_breaks = true;
           break;
       }
       if (k_breaks) {
@@ -397,8 +407,10 @@ double tipping_risk(const Problem& p, State& st, const Vec2& shift) {
   if (p.tip_ratio <= 0) return 0;
   const int n = static_cast<int>(st.placed.size());
   const double tol = 0.999 * p.opt->contact_tolerance;
-  std::vector<std::array<double, 4>> ratio(static_cast<std::size_t>(n));
-  std::vector<std::array<std::uint8_t, 4>> safe(static_cast<std::size_t>(n));
+  std::vector<std::array<double, 4>>& ratio = st.tip_ratio;
+  std::vector<std::array<std::uint8_t, 4>>& safe = st.tip_safe;
+  ratio.resize(static_cast<std::size_t>(n));
+  safe.resize(static_cast<std::size_t>(n));
   bool any = false;
   for (int a = 0; a < n; ++a) {
     const Aabb& b = st.box[st.placed[a]];
@@ -474,56 +486,94 @@ struct ScoreWeights {
   double closed_top = 0;  // Cost of the footprint of an item nothing may be put on.
 };
 
-void try_position(const Problem& p, State& st, int k, int s, double x, double y, const ScoreWeights& sw,
-                  int pref, Best& best, Fail& furthest, int& fail_rule) {
-  const Shape& sh = p.shapes[k][s];
-  const double w = sh.size.x(), d = sh.size.y(), h = sh.size.z();
+/// What try_position() needs of item k in shape s, computed once per (item, shape) of a decode.
+struct ShapeCtx {
+  int k = 0, s = 0;
+  double w = 0, d = 0, h = 0;
+  double h_rel = 0;       // h / H.
+  double shape_part = 0;  // Not the preferred shape; footprint of a closed top.
+  double mass = 0;        // The item's.
+  double mass_after = 0;  // Placed mass with this item [kg].
+  double half_w = 0, half_d = 0;
+
+  ShapeCtx(const Problem& p, const State& st, int item, int shape, const ScoreWeights& sw, int pref)
+      : k(item), s(shape) {
+    const Shape& sh = p.shapes[k][s];
+    w = sh.size.x();
+    d = sh.size.y();
+    h = sh.size.z();
+    h_rel = h / p.box.z();
+    shape_part = (s == pref ? 0.0 : 0.04) + (p.closed_top[k] ? sw.closed_top * w * d / (p.box.x() * p.box.y()) : 0.0);
+    mass = p.order->items[k].mass;
+    mass_after = st.mass + mass;
+    half_w = 0.5 * w;
+    half_d = 0.5 * d;
+  }
+};
+
+void try_position(const Problem& p, State& st, const ShapeCtx& c, double x, double y, const ScoreWeights& sw,
+                  Best& best, Fail& furthest, int& fail_rule) {
+  const int k = c.k, s = c.s;
+  const double w = c.w, d = c.d, h = c.h;
   const double H = p.box.z();
   // Score lower bound without the rule penalty: low top, low bottom, centre attraction,
   // preferred shape, small footprint for closed tops; a deepest-bottom-left tie-break.
-  // Balance: the distance from the floor centre of the centre of gravity of the items so far
-  // plus this one (the first item is drawn to the centre, later ones to the lighter side).
-  const double m = p.order->items[k].mass;
-  const double cx = (st.moment.x() + m * (x + 0.5 * w)) / (st.mass + m) - 0.5 * p.box.x();
-  const double cy = (st.moment.y() + m * (y + 0.5 * d)) / (st.mass + m) - 0.5 * p.box.y();
-  const double shape_part = (s == pref ? 0.0 : 0.04) +
-                            (p.closed_top[k] ? sw.closed_top * w * d / (p.box.x() * p.box.y()) : 0.0);
-  const double fixed = shape_part + 1e-3 * (x / p.box.x() + y / p.box.y()) +
-                       (sw.centre > 0 ? 0.3 * sw.centre * std::sqrt(cx * cx + cy * cy) / p.half_diag : 0.0);
-  if (h / H + fixed >= best.score) return;
+  // The centre attraction (>= 0, the costliest part) is added only to candidates the rest
+  // cannot rule out: every bound below without it is a lower bound of the score with it, so
+  // the same candidates win as when the whole score was computed first.
+  const double part = c.shape_part + 1e-3 * (x / p.box.x() + y / p.box.y());
+  if (c.h_rel + part >= best.score) return;
   // Drop: rest on the highest thing under the footprint grown by the clearance (so nothing
-  // beside it at its height is nearer than that); give up as soon as the score bound
-  // (1.5 z + h) / H + fixed cannot beat the best. Support is then taken from the real
+  // beside it at its height is nearer than that). Support is then taken from the real
   // footprint: an item beside it within the clearance but taller leaves it unsupported.
-  double z = 0;
+  // The drop index keeps the tops highest first: the first one under the grown footprint is
+  // the rest height (the maximum over all), and the supporters follow it.
   const double x1 = x + w, y1 = y + d;
   const double gx0 = x - p.gap, gy0 = y - p.gap, gx1 = x1 + p.gap, gy1 = y1 + p.gap;
-  const double z_cut = (best.score - fixed - h / H) * H / 1.5;
-  for (const auto& a : st.tops) {
-    if (a[4] > z && std::min(a[2], gx1) - std::max(a[0], gx0) > kTouchEps &&
-        std::min(a[3], gy1) - std::max(a[1], gy0) > kTouchEps) {
-      z = a[4];
-      if (z >= z_cut) return;
-    }
-  }
+  const std::size_t first = st.drops.first_overlap(gx0, gy0, gx1, gy1, kTouchEps);
+  const double z = first < st.drops.size() ? st.drops[first].top : 0.0;
   if (z + h > p.box.z() + kGeomEps) {
     furthest = std::max(furthest, Fail::Height);
     return;
   }
-  double score = (z + h) / H + 0.5 * z / H + fixed;
+  const double base = (z + h) / H + 0.5 * z / H;
+  if (base + part >= best.score) return;
+  // Centre attraction: the distance from the floor centre of the centre of gravity of the
+  // items so far plus this one (per half floor diagonal).
+  double fixed = part;
+  if (sw.centre > 0) {
+    const double cx = (st.moment.x() + c.mass * (x + c.half_w)) / c.mass_after - 0.5 * p.box.x();
+    const double cy = (st.moment.y() + c.mass * (y + c.half_d)) / c.mass_after - 0.5 * p.box.y();
+    fixed = part + 0.3 * sw.centre * std::sqrt(cx * cx + cy * cy) / p.half_diag;
+  } else {
+    fixed = part + 0.0;
+  }
+  // The bounds of the former scan order ((1.5 z + h) / H + fixed against the best), kept so
+  // that exactly the same candidates are ruled out.
+  if (c.h_rel + fixed >= best.score) return;
+  if (first < st.drops.size() && z >= (best.score - fixed - c.h_rel) * H / 1.5) return;
+  double score = base + fixed;
   if (score >= best.score) return;
   const Aabb b{Vec3(x, y, z), Vec3(x1, y1, z + h)};
   // Support: the union of the contact patches, and the centre of mass over their hull.
   double support = w * d;
   if (z > p.opt->contact_tolerance) {
     st.patches.clear();
-    for (int j : st.placed) {
-      const Aabb& a = st.box[j];
-      // Count as support only what the metrics surely count (a gap safely below tolerance).
-      if (a.max.z() < z - 0.999 * p.opt->contact_tolerance) continue;
-      if (!footprints_overlap(a, b, kMinOverlap)) continue;
-      st.patches.push_back(footprint_intersection(a, b));
-    }
+    st.patch_ord.clear();
+    // Count as support only what the metrics surely count (a gap safely below tolerance).
+    // Nothing above z overlaps the footprint, so the supporters follow the first entry.
+    st.drops.for_each_from(first, z - 0.999 * p.opt->contact_tolerance, x, y, x1, y1, kMinOverlap,
+                           [&](const DropIndex::Entry& a) {
+                             st.patches.push_back(Rect{Vec2(std::max(a.x0, x), std::max(a.y0, y)),
+                                                       Vec2(std::min(a.x1, x1), std::min(a.y1, y1))});
+                             st.patch_ord.push_back(a.ordinal);
+                           });
+    // In placement order, as the union and the hull have always seen them.
+    for (std::size_t i = 1; i < st.patches.size(); ++i)
+      for (std::size_t j = i; j > 0 && st.patch_ord[j - 1] > st.patch_ord[j]; --j) {
+        std::swap(st.patch_ord[j - 1], st.patch_ord[j]);
+        std::swap(st.patches[j - 1], st.patches[j]);
+      }
     // One or two patches (the common cases) without the general union and hull.
     if (st.patches.size() == 1) {
       support = st.patches[0].area();
@@ -590,7 +640,8 @@ void commit(const Problem& p, State& st, int k, const Best& best) {
   double pen = 0;
   check_rules(p, st, k, best.box, pen);
   const int n = p.n;
-  std::copy(st.cand_below.begin(), st.cand_below.end(), st.below.begin() + static_cast<std::ptrdiff_t>(k) * n);
+  std::copy(st.cand_below.begin(), st.cand_below.end(),
+            st.below.begin() + static_cast<std::ptrdiff_t>(k) * static_cast<std::ptrdiff_t>(st.words));
   for (const auto& v : st.cand_viol) st.violated[static_cast<std::size_t>(v.first) * n + v.second] = 1;
   st.penalty += pen;
   const Vec3 sz = best.box.size();
@@ -599,7 +650,7 @@ void commit(const Problem& p, State& st, int k, const Best& best) {
   st.packed[k] = 1;
   st.orient[k] = p.shapes[k][best.shape].orientation;
   st.placed.push_back(k);
-  st.tops.push_back({best.box.min.x(), best.box.min.y(), best.box.max.x(), best.box.max.y(), best.box.max.z()});
+  st.drops.insert(best.box.min.x(), best.box.min.y(), best.box.max.x(), best.box.max.y(), best.box.max.z(), k);
   const double m = p.order->items[k].mass;
   st.moment += m * best.box.centre().head<2>();
   st.mass += m;
@@ -662,6 +713,7 @@ Cost decode(const Problem& p, State& st, const std::vector<double>& keys) {
       const double shape_bound = shapes[s].size.z() / p.box.z() + (s == pref ? 0.0 : 0.04) +
                                  (p.closed_top[k] ? sw.closed_top * w * d / (p.box.x() * p.box.y()) : 0.0);
       if (shape_bound >= best.score) continue;
+      const ShapeCtx ctx(p, st, k, s, sw, pref);
       // The grid has at least (placed + 1)^2 points unless coordinates coincide; with a cap of
       // 1 (the default) the extreme points are used without building it.
       std::size_t grid = std::numeric_limits<std::size_t>::max();
@@ -671,7 +723,7 @@ Cost decode(const Problem& p, State& st, const std::vector<double>& keys) {
       }
       if (grid <= static_cast<std::size_t>(p.opt->max_grid_candidates)) {
         for (double x : st.xs)
-          for (double y : st.ys) try_position(p, st, k, s, x, y, sw, pref, best, furthest, fail_rule);
+          for (double y : st.ys) try_position(p, st, ctx, x, y, sw, best, furthest, fail_rule);
       } else {
         // Extreme points only: the corners next to, behind and on top of each placed item.
         // With a clearance c: the walls c further in, the neighbours' faces c further out.
@@ -679,8 +731,7 @@ Cost decode(const Problem& p, State& st, const std::vector<double>& keys) {
         const double x_hi = W - w - c, y_hi = D - d - c;
         auto tryp = [&](double x, double y) {
           if (x < c - kGeomEps || y < c - kGeomEps || x > x_hi + kGeomEps || y > y_hi + kGeomEps) return;
-          try_position(p, st, k, s, std::clamp(x, c, x_hi), std::clamp(y, c, y_hi), sw, pref, best, furthest,
-                       fail_rule);
+          try_position(p, st, ctx, std::clamp(x, c, x_hi), std::clamp(y, c, y_hi), sw, best, furthest, fail_rule);
         };
         tryp(c, c);
         tryp(x_hi, c);
