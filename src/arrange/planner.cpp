@@ -13,6 +13,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numeric>
 #include <random>
@@ -182,6 +183,55 @@ Problem make_problem(const Order& order, const PlannerOptions& opt) {
   return p;
 }
 
+/// A set of (x, y) corners, emptied in O(1) (by generation): the extreme points already tried
+/// for one item and shape.
+class PointSet {
+ public:
+  void reserve(std::size_t n) {
+    std::size_t cap = 64;
+    while (cap < 4 * n) cap *= 2;
+    if (cap <= slots_.size()) return;
+    slots_.assign(cap, Slot{});
+    gen_ = 0;
+  }
+  void next() {
+    if (++gen_ == 0) {  // Wrapped: forget every stamp.
+      for (Slot& sl : slots_) sl.gen = 0;
+      gen_ = 1;
+    }
+  }
+  /// True if (x, y) was not in the set (it is now).
+  bool insert(double x, double y) {
+    const std::size_t mask = slots_.size() - 1;
+    std::size_t i = hash(x, y) & mask;
+    for (;; i = (i + 1) & mask) {
+      Slot& sl = slots_[i];
+      if (sl.gen != gen_) {
+        sl = Slot{x, y, gen_};
+        return true;
+      }
+      if (sl.x == x && sl.y == y) return false;
+    }
+  }
+
+ private:
+  struct Slot {
+    double x = 0, y = 0;
+    std::uint32_t gen = 0;
+  };
+  static std::size_t hash(double x, double y) {
+    std::uint64_t a = 0, b = 0;
+    x += 0.0;  // -0 and +0 alike.
+    y += 0.0;
+    std::memcpy(&a, &x, sizeof a);
+    std::memcpy(&b, &y, sizeof b);
+    std::uint64_t h = (a ^ (b * 0x9E3779B97F4A7C15ULL)) * 0xBF58476D1CE4E5B9ULL;
+    return static_cast<std::size_t>(h ^ (h >> 31));
+  }
+  std::vector<Slot> slots_;
+  std::uint32_t gen_ = 0;
+};
+
 /// The mutable workspace of one decode, reused across decodes.
 struct State {
   std::vector<Aabb> box;                // Per item (valid when packed).
@@ -205,6 +255,7 @@ struct State {
   std::vector<std::uint64_t> cand_below;  // Bitset: the items below the candidate box.
   std::vector<std::array<double, 4>> tip_ratio;  // tipping_risk(): per placed item and side.
   std::vector<std::array<std::uint8_t, 4>> tip_safe;
+  PointSet seen;                        // Corners tried for the current item and shape.
   std::vector<std::pair<int, int>> cand_viol;
   std::vector<int> order;
   std::vector<int> failed_kind_at;
@@ -227,6 +278,7 @@ struct State {
     mass = 0;
     drops.clear();
     drops.reserve(static_cast<std::size_t>(p.n));
+    seen.reserve(4 + 7 * static_cast<std::size_t>(p.n));
   }
 
   bool is_below(int j) const { return (cand_below[static_cast<std::size_t>(j) >> 6] >> (j & 63)) & 1U; }
@@ -521,8 +573,6 @@ void try_position(const Problem& p, State& st, const ShapeCtx& c, double x, doub
   // The centre attraction (>= 0, the costliest part) is added only to candidates the rest
   // cannot rule out: every bound below without it is a lower bound of the score with it, so
   // the same candidates win as when the whole score was computed first.
-  const double part = c.shape_part + 1e-3 * (x / p.box.x() + y / p.box.y());
-  if (c.h_rel + part >= best.score) return;
   // Drop: rest on the highest thing under the footprint grown by the clearance (so nothing
   // beside it at its height is nearer than that). Support is then taken from the real
   // footprint: an item beside it within the clearance but taller leaves it unsupported.
@@ -536,6 +586,7 @@ void try_position(const Problem& p, State& st, const ShapeCtx& c, double x, doub
     furthest = std::max(furthest, Fail::Height);
     return;
   }
+  const double part = c.shape_part + 1e-3 * (x / p.box.x() + y / p.box.y());
   const double base = (z + h) / H + 0.5 * z / H;
   if (base + part >= best.score) return;
   // Centre attraction: the distance from the floor centre of the centre of gravity of the
@@ -729,9 +780,15 @@ Cost decode(const Problem& p, State& st, const std::vector<double>& keys) {
         // With a clearance c: the walls c further in, the neighbours' faces c further out.
         const double W = p.box.x(), D = p.box.y(), c = p.gap;
         const double x_hi = W - w - c, y_hi = D - d - c;
+        // A corner met again (walls and faces often coincide) is not tried again: its second
+        // try could neither win nor fail differently.
+        st.seen.next();
         auto tryp = [&](double x, double y) {
           if (x < c - kGeomEps || y < c - kGeomEps || x > x_hi + kGeomEps || y > y_hi + kGeomEps) return;
-          try_position(p, st, ctx, std::clamp(x, c, x_hi), std::clamp(y, c, y_hi), sw, best, furthest, fail_rule);
+          x = std::clamp(x, c, x_hi);
+          y = std::clamp(y, c, y_hi);
+          if (!st.seen.insert(x, y)) return;
+          try_position(p, st, ctx, x, y, sw, best, furthest, fail_rule);
         };
         tryp(c, c);
         tryp(x_hi, c);
