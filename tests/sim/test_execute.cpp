@@ -755,5 +755,57 @@ TEST(Execute, SideGraspPlacesAnItemNotGraspableFromAbove) {
   EXPECT_EQ(r.collisions, 0) << all;
 }
 
+// A side-grasped item flush with a wall (the plan's 1 mm) that is 3 mm wider than planned
+// (size noise): its bottom edge meets the wall's top edge on the way down, on the far side of
+// the cup, which peels a cup on a vertical face. The guarded descent acts on side grasps too:
+// it stops, moves away from the wall and places it; unguarded it is dropped or not placed.
+TEST(Execute, SideGraspedItemWiderThanPlannedIsMovedOffTheWallByTheGuard) {
+  const motion::RobotCell cell = motion::load_robot_cell(io::read_cell_file(io::default_cell_path()));
+  Order order;
+  order.name = "side-wall";
+  order.container.size = Vec3(0.32, 0.27, 0.36);
+  Item it;
+  it.id = "tall";
+  it.name = "tall box";
+  it.size = Vec3(0.08, 0.08, 0.15);
+  it.mass = 0.3;
+  it.graspable_from_top = false;
+  order.items.push_back(it);
+  Plan plan;
+  Placement pl;
+  pl.packed = true;
+  pl.position = Vec3(0.16, 0.041, 0.075);  // 1 mm from the wall at y = 0
+  plan.placements.push_back(pl);
+  plan.sequence = {0};
+  motion::MotionOptions mo;
+  mo.seed = 5;
+  const motion::MotionResult mr = motion::plan_motions(cell, order, plan, mo);
+  ASSERT_EQ(mr.items.size(), 1U);
+  ASSERT_EQ(mr.items[0].status, motion::MotionStatus::Success) << mr.items[0].message;
+  ASSERT_EQ(mr.items[0].grasp_face, "+y");  // the face opposite the wall, its column free
+  const std::vector<ItemTrajectory> trs = parse_trajectories(io::motion_to_json(order, cell, mr).dump(), order);
+  ASSERT_EQ(trs.size(), 1U);
+  Order wider = order;  // the real item: 3 mm wider along y, so 2 mm into the wall at its plan
+  wider.items[0].size.y() += 0.003;
+  ExecuteOptions o = quick_options();
+  o.suction.cup_diameter = 0.0;
+  const ExecutionResult r = execute(wider, plan, read_execution_cell(default_execution_cell_path()), trs, o);
+  ASSERT_EQ(r.items.size(), 1U);
+  const ItemExecution& ex = r.items[0];
+  EXPECT_TRUE(ex.picked) << ex.explanation;
+  EXPECT_FALSE(ex.dropped) << ex.explanation;
+  ASSERT_FALSE(ex.descent_corrections.empty()) << ex.explanation;
+  EXPECT_EQ(ex.descent_corrections[0].kind, DescentCorrection::Kind::Touch);
+  EXPECT_GT(ex.descent_corrections[0].move.y(), 0.0);  // away from the wall
+  EXPECT_NE(ex.descent_corrections[0].other.find("wall"), std::string::npos) << ex.descent_corrections[0].other;
+  EXPECT_TRUE(ex.placed_ok) << ex.explanation << " / " << ex.descent_report;
+  EXPECT_LT(ex.peak_suction_load, 1.0);
+  EXPECT_TRUE(r.simulation_ok);
+  o.guard.enabled = false;
+  const ExecutionResult plain = execute(wider, plan, read_execution_cell(default_execution_cell_path()), trs, o);
+  EXPECT_TRUE(plain.items[0].dropped || !plain.items[0].placed_ok) << plain.items[0].explanation;
+  EXPECT_GT(plain.items[0].peak_suction_load, ex.peak_suction_load);
+}
+
 }  // namespace
 }  // namespace robopack::sim
