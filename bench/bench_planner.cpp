@@ -1,5 +1,5 @@
 // Google Benchmark of robopack's planner: one decode-heavy planning run on the paper order
-// and on generated orders of 10 and 25 items, and container loading on BR1 problem 1, on an
+// (library and CLI defaults) and on generated orders of 10 and 25 items, and container loading on BR1 problem 1, on an
 // iteration budget (reproducible work).
 #include "robopack/arrange/generate.hpp"
 #include "robopack/arrange/planner.hpp"
@@ -26,6 +26,21 @@ void BM_PlanPaperOrder(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_PlanPaperOrder)->Unit(benchmark::kMillisecond);
+
+// The paper order at the CLI's defaults (robopack plan / pack): 1 mm clearance per side and the
+// tipping check at 3 m/s^2 (more generations: the tipping risk keeps improving).
+void BM_PlanPaperOrderCliDefaults(benchmark::State& state) {
+  const Order order = arrange::paper_order();
+  arrange::PlannerOptions o = budget();
+  o.clearance = 0.001;
+  o.tip_acceleration = 3.0;
+  std::uint64_t seed = 0;
+  for (auto _ : state) {
+    o.seed = ++seed;
+    benchmark::DoNotOptimize(arrange::plan_robopack(order, o));
+  }
+}
+BENCHMARK(BM_PlanPaperOrderCliDefaults)->Unit(benchmark::kMillisecond);
 
 void BM_PlanGenerated(benchmark::State& state) {
   arrange::GeneratorOptions g;
