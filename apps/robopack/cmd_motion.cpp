@@ -37,6 +37,10 @@ void add_motion_command(CLI::App& app, Io& io) {
   cmd->add_option("--theta-steps", args->options.theta_steps, "Cup rotations tried per item")->capture_default_str();
   cmd->add_option("--margin", args->options.collision.link_margin, "Safety margin of the arm's links [m]")
       ->capture_default_str();
+  cmd->add_option("--descent-margin", args->options.descent_tool_margin,
+                  "Top grasps: the tool's margin on the straight descent inside the box when the full tool margin "
+                  "collides there [m] (0.005: the full margin throughout)")
+      ->capture_default_str();
   cmd->add_option("--reach-cache", args->reach_cache,
                   "Reachability map cache file; default: robopack-reachability.bin in the temporary folder");
   cmd->add_flag("--no-reachability", args->no_reach, "Do not use the reachability map");

@@ -349,6 +349,10 @@ void MotionOptions::validate() const {
   positive(motion_resolution, "motion_resolution");
   positive(cartesian_step, "cartesian_step");
   positive(max_joint_jump, "max_joint_jump");
+  if (!(descent_tool_margin >= 0 && descent_tool_margin <= collision.tool_margin)) {
+    throw Error("motion.descent_tool_margin: must be in [0, collision.tool_margin = " +
+                std::to_string(collision.tool_margin) + "], got " + std::to_string(descent_tool_margin));
+  }
   positive(acceleration_ratio, "acceleration_ratio");
   positive(sample_dt, "sample_dt");
   if (theta_steps < 1 || theta_steps > 360) {
@@ -391,6 +395,15 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
     std::string why;
     if (world.in_collision(cell.cell.home, &why)) throw Error("cell: robot.home: in collision: " + why);
   }
+  // The top grasps' descent inside the box with the smaller tool margin (only when the full
+  // margin collides there; MotionOptions::descent_tool_margin).
+  std::unique_ptr<CollisionWorld> fine_world;
+  if (options.descent_tool_margin < options.collision.tool_margin) {
+    CollisionOptions fine = options.collision;
+    fine.tool_margin = options.descent_tool_margin;
+    fine_world = std::make_unique<CollisionWorld>(cell, fine);
+    fine_world->add_container(order.container.size, order.container.wall_thickness);
+  }
   const VecX v_max = cell.model.velocity_limits() * options.velocity_scale;
   const VecX a_max = cell.model.velocity_limits() * options.acceleration_ratio;
   SuctionModel suction = options.suction;
@@ -423,6 +436,7 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
   std::vector<Aabb> placed_boxes;  // container frame, for the side-grasp access
   const auto add_placed = [&](const BoxObstacle& b) {
     world.add_box(b);
+    if (fine_world) fine_world->add_box(b);
     if (side_world) side_world->add_box(b);
     for (auto& w : turn_worlds) w->add_box(b);
   };
@@ -553,10 +567,28 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
     }
     MotionStatus worst = MotionStatus::NoIk;
     m.message = "no IK at the pre-place pose for any cup rotation";
+    // Top grasps: the deepest reason of each cup rotation tried (ties: the latest), for the
+    // message when none works.
+    struct RotationReason {
+      int degrees = 0;
+      int rank = 0;
+      std::string message;
+    };
+    std::vector<RotationReason> rotation_reasons;
+    int rotation = -1;  // the rotation being tried [°]; -1: none
     auto fail = [&](MotionStatus s, const std::string& msg) {
       if (failure_rank(s) >= failure_rank(worst)) {
         worst = s;
         m.message = msg;
+      }
+      if (!from_top || rotation < 0) return;
+      auto r = std::find_if(rotation_reasons.begin(), rotation_reasons.end(),
+                            [&](const RotationReason& x) { return x.degrees == rotation; });
+      if (r == rotation_reasons.end()) {
+        rotation_reasons.push_back(RotationReason{rotation, failure_rank(s), msg});
+      } else if (failure_rank(s) >= r->rank) {
+        r->rank = failure_rank(s);
+        r->message = msg;
       }
     };
     std::string face_reasons;  // side grasps: why each face failed
@@ -569,6 +601,9 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
         m.message = "no IK at the pre-place pose for any cup rotation";
       }
       const Vec3 n_place = rc.cell.X_world_container.linear() * face.normal;  // outward, world
+      // A side face the cup cannot use gets no attempt (its reason is noted below, as a failed
+      // face's).
+      bool usable = true;
       if (!from_top) {
         // The cup seals only on a face at least as large as its lip (and clears the floor
         // below the face centre only then).
@@ -577,20 +612,17 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
           m.message = "the face is " + std::to_string(static_cast<int>(std::lround(1000 * width))) + " x " +
                       std::to_string(static_cast<int>(std::lround(1000 * size.z()))) + " mm, smaller than the " +
                       std::to_string(static_cast<int>(std::lround(1000 * suction.cup_diameter))) + " mm cup";
-          face_reasons += (face_reasons.empty() ? "" : "; ") + face.name + ": " + m.message;
-          continue;
-        }
-        if (face.static_load > 1.0) {
+          usable = false;
+        } else if (face.static_load > 1.0) {
           fail(MotionStatus::Overloaded, "face " + face.name + ": the cup cannot hold the item on it: its weight alone loads the cup " +
                                              format_ratio(face.static_load) + " × its holding force (the cup axis horizontal)");
-          face_reasons += (face_reasons.empty() ? "" : "; ") + face.name + ": " + m.message;
-          continue;
+          usable = false;
         }
       }
       // With the upright transfer: first every rotation and turn with an upright transfer only,
       // then (none found) again with the fallback planners.
       std::vector<std::pair<int, double>> attempts;
-      for (int pass = 0; pass < (options.upright_transfer ? 2 : 1); ++pass) {
+      for (int pass = 0; usable && pass < (options.upright_transfer ? 2 : 1); ++pass) {
         // The pitched cup keeps the tube vertical only at θ = π/2 (the tip's y axis down).
         for (const double theta : pitched ? std::vector<double>{kPi / 2} : thetas) attempts.emplace_back(pass, theta);
       }
@@ -600,12 +632,14 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
         const bool upright_pass = options.upright_transfer && pass == 0;
         if (upright_pass && upright_failures >= options.upright_attempts) continue;
         if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t_item).count() > options.item_time_limit) {
+          rotation = -1;
           fail(MotionStatus::PlanningTimeout, "item time limit spent after " + std::to_string(m.theta_tried) +
                                                   " cup rotations; last: " + m.message);
           out_of_time = true;
           break;
         }
         if (pass == 0) ++m.theta_tried;
+        rotation = static_cast<int>(std::lround(theta * 180 / kPi));
         const std::string tag = (from_top ? "" : "face " + face.name + ", ") + "θz " +
                                 std::to_string(static_cast<int>(std::lround(theta * 180 / kPi))) + "°";
         const Pose X_item_tip = grasp_in_item(face, size, theta);
@@ -617,6 +651,38 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
           fail(MotionStatus::NoIk, tag + ": no IK at the pre-place pose " + format_q(X_preplace.translation()));
           continue;
         }
+        // The straight descent from pre-place (at q_from) to the place holding `held` (left held
+        // in wd): with the full tool margin; when that collides, a top grasp again with the
+        // smaller descent margin for the part with the cup lip less than `clearance` above the
+        // rim (inside the box, where the walls and the placed items are known; the cup grown by
+        // the full margin is wider than a 42-50 mm top face next to a wall or a taller neighbour).
+        const auto plan_descent = [&](const VecX& q_from, const HeldItem& held, std::vector<VecX>& path,
+                                      std::string& why) {
+          wd.set_held_item(held);
+          if (cartesian_line(rc, wd, X_preplace, X_place.translation(), q_from, options, path, why)) return true;
+          const double z_fine = rim_z + options.clearance;
+          if (!from_top || !fine_world || X_place.translation().z() >= z_fine || X_preplace.translation().z() <= z_fine) {
+            return false;
+          }
+          Pose X_fine = X_preplace;
+          X_fine.translation().z() = z_fine;
+          std::vector<VecX> upper, lower;
+          std::string why_fine;
+          bool ok = cartesian_line(rc, wd, X_preplace, X_fine.translation(), q_from, options, upper, why_fine);
+          if (ok) {
+            fine_world->set_held_item(held);
+            ok = cartesian_line(rc, *fine_world, X_fine, X_place.translation(), upper.back(), options, lower, why_fine);
+            fine_world->set_held_item(std::nullopt);
+          }
+          if (!ok) {
+            why += "; with the " + format_ratio(1000 * options.descent_tool_margin) +
+                   " mm tool margin in the box: " + why_fine;
+            return false;
+          }
+          path = std::move(upper);
+          path.insert(path.end(), lower.begin() + 1, lower.end());
+          return true;
+        };
         std::vector<VecX> descent;
         int descent_state = 0;  // 0: not planned yet, 1: planned, -1: impossible
         for (const double turn : symmetry_turns(size)) {
@@ -647,8 +713,7 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
             descent_state = -1;
             if (wd.in_collision(q_preplace, &why)) {
               fail(MotionStatus::CollisionInDescent, tag + ": pre-place pose in collision: " + why);
-            } else if (!cartesian_line(rc, wd, X_preplace, X_place.translation(), q_preplace, options, descent,
-                                       why)) {
+            } else if (!plan_descent(q_preplace, held, descent, why)) {
               fail(MotionStatus::CollisionInDescent, tag + ": descent to the place: " + why);
             } else {
               descent_state = 1;
@@ -723,9 +788,7 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
               // The way ends in another configuration at the pre-place pose: the descent (and
               // the retreat) from there instead.
               std::vector<VecX> other_descent, other_retreat;
-              wd.set_held_item(held);
-              upright = cartesian_line(rc, wd, X_preplace, X_place.translation(), transfer.back(), options,
-                                       other_descent, why);
+              upright = plan_descent(transfer.back(), held, other_descent, why);
               if (!upright) why = "the way ends in another pre-place configuration, whose descent fails: " + why;
               wd.set_held_item(std::nullopt);
               if (upright) upright = plan_retreat(other_descent, other_retreat);
@@ -786,9 +849,7 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
                  tag + ": approach: " + why);
             continue;
           }
-          // Success: assemble.
-          m.status = MotionStatus::Success;
-          m.message.clear();
+          // Assemble; a success once the cup holds the item on every held segment (below).
           m.grasp_face = face.name;
           m.theta_z = theta;
           m.theta_z_pick = std::remainder(theta + turn + yaw_pick - yaw_container, 2 * kPi);
@@ -848,13 +909,14 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
               break;
             }
           if (!overloaded.empty()) {
-            m.status = MotionStatus::NoIk;
             m.segments.clear();
             m.waypoints.clear();
             m.trajectory.clear();
             fail(MotionStatus::Overloaded, tag + ": the cup would not hold the item: the " + overloaded);
             continue;
           }
+          m.status = MotionStatus::Success;
+          m.message.clear();
           done = true;
           break;
         }
@@ -865,6 +927,34 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
     }
     if (!from_top && !done) {
       m.message = "not graspable from above and no free side face (" + face_reasons + ")";
+    }
+    if (from_top && !done && rotation_reasons.size() > 1) {
+      // Every rotation's reason, the rotations with the same reason (the text after their
+      // "θz N°: ") together, the deepest first: "θz 0°, 45°: ...; θz 90°: ...".
+      struct Group {
+        int rank = 0;
+        std::string degrees, reason;
+      };
+      std::vector<Group> groups;
+      std::sort(rotation_reasons.begin(), rotation_reasons.end(),
+                [](const RotationReason& a, const RotationReason& b) { return a.degrees < b.degrees; });
+      for (const RotationReason& r : rotation_reasons) {
+        const std::size_t tag_end = r.message.find("°: ");
+        const std::string reason = tag_end == std::string::npos ? r.message : r.message.substr(tag_end + 4);
+        auto g = std::find_if(groups.begin(), groups.end(), [&](const Group& x) { return x.reason == reason; });
+        if (g == groups.end()) {
+          groups.push_back(Group{r.rank, std::to_string(r.degrees) + "°", reason});
+        } else {
+          g->rank = std::max(g->rank, r.rank);
+          g->degrees += ", " + std::to_string(r.degrees) + "°";
+        }
+      }
+      std::stable_sort(groups.begin(), groups.end(), [](const Group& a, const Group& b) { return a.rank > b.rank; });
+      m.message = out_of_time ? "item time limit spent after " + std::to_string(m.theta_tried) + " cup rotations: "
+                  : groups.size() == 1 ? "every cup rotation tried, " : "";
+      for (std::size_t k = 0; k < groups.size(); ++k) {
+        m.message += (k == 0 ? "" : "; ") + ("θz " + groups[k].degrees) + ": " + groups[k].reason;
+      }
     }
     if (done) {
       add_placed(placed_box(cell, order, plan, i));
@@ -880,7 +970,8 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
     result.items.push_back(std::move(m));
     if (progress) progress(result.items.back());
   }
-  result.collision_checks = world.queries() + (side_world ? side_world->queries() : 0);
+  result.collision_checks = world.queries() + (side_world ? side_world->queries() : 0) +
+                            (fine_world ? fine_world->queries() : 0);
   for (const auto& w : turn_worlds) result.collision_checks += w->queries();
   result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return result;

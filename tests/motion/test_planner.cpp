@@ -284,3 +284,56 @@ TEST(Planner, AnItemTheCupCannotHoldOnAnyFaceIsRefused) {
 
 }  // namespace
 }  // namespace robopack::motion
+
+namespace robopack::motion {
+namespace {
+
+// A top face 43 mm wide between the container's wall y- and a taller neighbour, 1 mm from
+// each (as plans put them): the cup (40 mm) fits, but grown by the 5 mm tool margin it is
+// 50 mm wide and collides on the straight descent. The descent inside the box is checked with
+// the smaller descent margin (0.5 mm): a motion, valid with the true shapes.
+void narrow_between_wall_and_neighbour(Order& order, Plan& plan) {
+  testing::build({{"tall", {0.10, 0.10, 0.20}, {0.16, 0.095, 0.10}},
+                  {"narrow", {0.14, 0.043, 0.04}, {0.16, 0.0225, 0.02}}},
+                 order, plan);
+}
+
+TEST(Planner, ANarrowTopFaceBesideAWallGetsATopGraspMotion) {
+  Order order;
+  Plan plan;
+  narrow_between_wall_and_neighbour(order, plan);
+  const MotionOptions o = fast_options();
+  const MotionResult r = plan_motions(default_cell(), order, plan, o);
+  ASSERT_EQ(r.items.size(), 2U);
+  for (const ItemMotion& m : r.items) EXPECT_EQ(m.status, MotionStatus::Success) << m.item_id << ": " << m.message;
+  EXPECT_EQ(r.items[1].grasp_face, "top");
+  // The true shapes (no margins) are free along every segment.
+  EXPECT_EQ(validate_motions(default_cell(), order, plan, r, o), "");
+}
+
+TEST(Planner, WithTheFullMarginTheFailureNamesEveryRotation) {
+  Order order;
+  Plan plan;
+  narrow_between_wall_and_neighbour(order, plan);
+  MotionOptions o = fast_options();
+  o.descent_tool_margin = o.collision.tool_margin;
+  const MotionResult r = plan_motions(default_cell(), order, plan, o);
+  ASSERT_EQ(r.items.size(), 2U);
+  const ItemMotion& m = r.items[1];
+  EXPECT_EQ(m.status, MotionStatus::CollisionInDescent) << m.message;
+  EXPECT_NE(m.message.find("descent to the place: collision"), std::string::npos) << m.message;
+  EXPECT_NE(m.message.find("cup vs"), std::string::npos) << m.message;
+  // Every rotation is named with its reason (those with the same reason together), not only
+  // the last one tried.
+  EXPECT_EQ(m.theta_tried, 8);
+  for (int deg = 0; deg < 360; deg += 45) {
+    const std::string d = std::to_string(deg) + "°";
+    EXPECT_TRUE(m.message.find(" " + d + ",") != std::string::npos || m.message.find(" " + d + ":") != std::string::npos)
+        << d << ": " << m.message;
+  }
+  o.descent_tool_margin = o.collision.tool_margin + 0.001;
+  testing::expect_error_naming([&] { plan_motions(default_cell(), order, plan, o); }, "descent_tool_margin");
+}
+
+}  // namespace
+}  // namespace robopack::motion

@@ -50,6 +50,12 @@ struct MotionOptions {
   double motion_resolution = 0.01;     ///< Planner checks: no robot point moves more than this between checks [m].
   double cartesian_step = 0.005;       ///< Straight moves: tool step between IK solutions [m].
   double max_joint_jump = 0.1;         ///< Straight moves: largest joint change between steps [rad].
+  double descent_tool_margin = 0.0005; ///< Top grasps: the tool's margin on the part of the straight descent
+                                       ///< (and so of the retreat, its reverse) with the cup lip less than
+                                       ///< `clearance` above the rim, used only when the descent with the full
+                                       ///< collision.tool_margin collides: the cup grown by 5 mm is 50 mm wide,
+                                       ///< wider than the 42-50 mm top faces the arrangement's cup filter
+                                       ///< accepts, next to a wall or a taller neighbour [m], in [0, tool_margin].
   int shortcut_attempts = 25;          ///< Random shortcuts tried per planned path.
   double acceleration_ratio = 2.0;     ///< Joint acceleration limit = ratio × velocity limit [1/s].
   double velocity_scale = 1.0;         ///< Fraction of the velocity limits used, in (0, 1].
