@@ -661,7 +661,8 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
           wd.set_held_item(held);
           if (cartesian_line(rc, wd, X_preplace, X_place.translation(), q_from, options, path, why)) return true;
           const double z_fine = rim_z + options.clearance;
-          if (!from_top || !fine_world || X_place.translation().z() >= z_fine || X_preplace.translation().z() <= z_fine) {
+          if (!from_top || !fine_world || why.find("collision") == std::string::npos ||
+              X_place.translation().z() >= z_fine || X_preplace.translation().z() <= z_fine) {
             return false;
           }
           Pose X_fine = X_preplace;
