@@ -9,6 +9,7 @@
 #include "robopack/io/plan_json.hpp"
 #include "robopack/io/trajectory_json.hpp"
 #include "robopack/motion/replan.hpp"
+#include "robopack/sim/screen.hpp"
 #include "robopack/sim/verify.hpp"
 
 #include <nlohmann/json.hpp>
@@ -40,29 +41,6 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-/// One planned candidate of `pack --candidates`: its plan, its motions and how the physics
-/// check rated it.
-struct Candidate {
-  std::uint64_t seed = 0;
-  Plan plan;
-  std::optional<motion::MotionResult> motions;
-  std::string replan_line;  // "re-planning: ..." (robopack with motion only)
-  int packed = 0, within = 0, checked = 0, toppled = 0;
-  int motions_valid = -1;  // -1: no motions planned
-  double max_displacement = 0, objective = 0, verify_s = 0;
-  bool screened = false;
-};
-
-/// Whether candidate `a` is better than `b`: more items within tolerance after the transport,
-/// then fewer toppled, then the smaller largest displacement (the margin to the tolerance),
-/// then the larger paper objective F.
-bool better(const Candidate& a, const Candidate& b) {
-  if (a.within != b.within) return a.within > b.within;
-  if (a.toppled != b.toppled) return a.toppled < b.toppled;
-  if (a.max_displacement != b.max_displacement) return a.max_displacement < b.max_displacement;
-  return a.objective > b.objective;
-}
-
 }  // namespace
 
 // The main job: plan the order, evaluate the plan, plan the robot's motions, check the plan
@@ -74,6 +52,7 @@ void add_pack_command(CLI::App& app, Io& io) {
     std::string cell;
     int replan_rounds = 3;
     int candidates = 3;
+    int feedback_rounds = 1;
     bool no_motion = false, no_verify = false, no_execute = false, no_report = false;
   };
   auto args = std::make_shared<Args>();
@@ -92,16 +71,24 @@ void add_pack_command(CLI::App& app, Io& io) {
                   "Plan this many candidates (seeds --seed, --seed + 1, ...), check each in physics (the "
                   "verify stage's simulation, no pictures) and keep the best: most items within tolerance "
                   "after the transport, then fewest toppled, then the smallest largest displacement, then "
-                  "the paper objective; 1: plan once, no screening (the default with --no-verify unless "
-                  "--candidates is given)")
+                  "the paper objective; 1: plan once, no screening unless --feedback-rounds is given (the "
+                  "default with --no-verify unless --candidates or --feedback-rounds is given)")
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
+  CLI::Option* feedback_opt = cmd->add_option("--feedback-rounds", args->feedback_rounds,
+                  "After the candidates, plan this many more from the best so far with the physics check's "
+                  "feedback: the items it found off target and what they stand on restricted to their stable "
+                  "orientations (footprint's smaller side / height >= 0.4, else the most stable), same seed; "
+                  "kept if the physics check rates it better and it packs as many items; 0: none (and with "
+                  "--candidates 1 unless given)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 16));
   cmd->add_flag("--no-motion", args->no_motion, "Skip the robot motion (and so the execution)");
   cmd->add_flag("--no-verify", args->no_verify, "Skip the physics check");
   cmd->add_flag("--no-execute", args->no_execute, "Skip the execution with the simulated robot");
   cmd->add_flag("--no-report", args->no_report, "Skip the HTML report");
   add_planning_options(*cmd, args->planning);
-  cmd->callback([args, &io, candidates_opt] {
+  cmd->callback([args, &io, candidates_opt, feedback_opt] {
     namespace fs = std::filesystem;
     // Read and check everything before writing anything.
     const Order order = io::read_order_file(args->order);
@@ -167,26 +154,42 @@ void add_pack_command(CLI::App& app, Io& io) {
       reach = motion::ReachabilityMap::load_or_compute(
           *robot_cell, motion::default_reachability_grid(robot_cell->cell, order.container.size), cache);
     }
-    // The screening is a physics check: --no-verify turns it off too, unless --candidates is
-    // given explicitly.
-    const int n_candidates = args->no_verify && candidates_opt->count() == 0 ? 1 : args->candidates;
-    // `tag` empty: one plan, announced as the first stage; else one of several candidates of
-    // that stage, announced on one progress line of its own.
-    const auto plan_candidate = [&](std::uint64_t seed, const std::string& tag) {
+    // The screening is a physics check: --no-verify turns it off too, unless --candidates or
+    // --feedback-rounds is given explicitly.
+    const bool screen_given = candidates_opt->count() > 0 || feedback_opt->count() > 0;
+    sim::ScreenOptions screen;
+    screen.first_seed = args->planning.seed;
+    screen.seeds = args->candidates;
+    screen.feedback_rounds = args->feedback_rounds;
+    // --candidates 1 alone plans once (no feedback unless --feedback-rounds is given too).
+    if (screen.seeds == 1 && feedback_opt->count() == 0) screen.feedback_rounds = 0;
+    const bool screening = !(args->no_verify && !screen_given) && (screen.seeds > 1 || screen.feedback_rounds > 0);
+    // robopack's planner plans the order with the cup filter applied, so that the feedback's
+    // stable orientations are chosen among those the cup can hold.
+    std::optional<arrange::CupFilter> cup_filtered;
+    if (args->planning.planner == "robopack") cup_filtered = cup_filter(order, args->planning, tool_cup);
+    const Order& base = cup_filtered ? cup_filtered->order : order;
+    // Plan `o` (base with some orientation sets restricted) with `seed`. `tag` empty: one
+    // plan, announced as the first stage; else one of several candidates of that stage,
+    // announced on one progress line of its own.
+    std::string tag;
+    const auto plan_candidate = [&](const Order& o, std::uint64_t seed) {
       const auto say = [&](const std::string& what) {
         if (tag.empty()) announce(what);
         else if (!args->planning.quiet) io.err << "  " << tag << ": " << what << "\n" << std::flush;
       };
-      Candidate c;
-      c.seed = seed;
+      sim::PlannedCandidate c;
       PlanningArgs pa = args->planning;
       pa.seed = seed;
       motion::MotionOptions mo;
       mo.seed = seed;
       if (cup_given) mo.suction.cup_diameter = cup;
-      if (!motion) {
+      if (pa.planner == "robopack" && !motion) {
+        say("planning the arrangement (robopack)");
+        c.plan = arrange::plan_robopack(o, robopack_options(pa, io.err));
+      } else if (!motion) {
         say("planning the arrangement (" + pa.planner + ")");
-        c.plan = run_planner(order, pa, io.err, tool_cup);
+        c.plan = run_planner(o, pa, io.err, tool_cup);
       } else if (pa.planner == "robopack") {
         say("planning the arrangement and the robot's motions (robopack, up to " +
             std::to_string(args->replan_rounds) + " rounds)");
@@ -206,84 +209,106 @@ void add_pack_command(CLI::App& app, Io& io) {
           }
           io.err << std::flush;
         };
-        const arrange::CupFilter cup_filtered = cup_filter(order, pa, tool_cup);
-        motion::RobotPlan rp = motion::plan_with_robot(cup_filtered.order, po, *robot_cell, mo, &*reach, ro, show_round);
-        arrange::explain_cup_exclusions(cup_filtered, rp.plan);
+        motion::RobotPlan rp = motion::plan_with_robot(o, po, *robot_cell, mo, &*reach, ro, show_round);
         c.plan = std::move(rp.plan);
         c.motions = std::move(rp.motion);
         std::ostringstream line;
         line << "re-planning: " << rp.rounds.size() << " round" << (rp.rounds.size() == 1 ? "" : "s") << ", kept round "
              << rp.chosen_round << ", " << rp.vetoes.size() << " placements vetoed\n";
-        c.replan_line = line.str();
+        c.note = line.str();
       } else {
         say("planning the arrangement (" + pa.planner + ") and the robot's motions");
-        c.plan = run_planner(order, pa, io.err, tool_cup);
+        c.plan = run_planner(o, pa, io.err, tool_cup);
         c.motions = motion::plan_motions(*robot_cell, order, c.plan, mo, &*reach);
       }
-      const arrange::Metrics m = arrange::evaluate(order, c.plan);
-      c.packed = m.items_packed;
-      c.objective = m.paper.f;
-      if (c.motions) c.motions_valid = c.motions->succeeded;
+      if (cup_filtered) arrange::explain_cup_exclusions(*cup_filtered, c.plan);
       return c;
     };
-    std::vector<Candidate> candidates;
-    std::size_t chosen = 0;
-    if (n_candidates == 1) {
-      candidates.push_back(plan_candidate(args->planning.seed, ""));
+    const auto item_ids = [&](const std::vector<int>& items) {
+      std::string s;
+      for (int i : items) s += (s.empty() ? "" : ", ") + order.items[static_cast<std::size_t>(i)].id;
+      return s;
+    };
+    const auto candidate_name = [&](const sim::ScreenedCandidate& c, int index) {
+      std::string name = "candidate " + std::to_string(index + 1);
+      if (c.feedback_round == 0) name += " of " + std::to_string(screen.seeds) + " (seed " + std::to_string(c.seed) + ")";
+      else
+        name += " (feedback " + std::to_string(c.feedback_round) + " from candidate " + std::to_string(c.parent + 1) +
+                ", seed " + std::to_string(c.seed) + ", stable orientations for " + item_ids(c.restricted) + ")";
+      return name;
+    };
+    sim::ScreenResult screened;
+    if (!screening) {
+      sim::ScreenedCandidate c;
+      c.seed = args->planning.seed;
+      c.planned = plan_candidate(base, c.seed);
+      const arrange::Metrics m = arrange::evaluate(order, c.planned.plan);
+      c.items_packed = m.items_packed;
+      c.objective = m.paper.f;
+      screened.candidates.push_back(std::move(c));
     } else {
-      announce("planning " + std::to_string(n_candidates) + " candidates (seeds " + std::to_string(args->planning.seed) +
-               " to " + std::to_string(args->planning.seed + static_cast<std::uint64_t>(n_candidates - 1)) +
-               ") and checking each in physics (MuJoCo)");
-      for (int k = 0; k < n_candidates; ++k) {
-        const std::uint64_t seed = args->planning.seed + static_cast<std::uint64_t>(k);
-        Candidate c = plan_candidate(seed, "candidate " + std::to_string(k + 1) + " of " + std::to_string(n_candidates) +
-                                               " (seed " + std::to_string(seed) + ")");
-        const auto t0 = std::chrono::steady_clock::now();
-        const sim::VerifyResult r = sim::verify(order, c.plan, sim::VerifyOptions{});
-        c.verify_s = seconds_since(t0);
-        c.screened = true;
-        c.within = r.items_within_tolerance;
-        c.checked = r.items_checked;
-        c.toppled = r.toppled_items;
-        c.max_displacement = r.max_displacement;
-        if (!args->planning.quiet)
-          io.err << "  candidate " << k + 1 << " of " << n_candidates << " (seed " << seed << "): " << c.packed
-                 << " packed, " << (c.motions ? std::to_string(c.motions_valid) + " motions valid, " : std::string())
-                 << "physics check " << c.within << " of " << c.checked << " within tolerance, " << c.toppled
-                 << " toppled, largest displacement " << std::fixed << std::setprecision(1)
-                 << 1000.0 * c.max_displacement << " mm (" << std::setprecision(2) << c.verify_s << " s)\n"
-                 << std::defaultfloat << std::flush;
-        candidates.push_back(std::move(c));
-        if (better(candidates.back(), candidates[chosen])) chosen = candidates.size() - 1;
-      }
+      announce("planning " + std::to_string(screen.seeds) + " candidate" + (screen.seeds == 1 ? "" : "s") + " (seeds " +
+               std::to_string(screen.first_seed) + " to " +
+               std::to_string(screen.first_seed + static_cast<std::uint64_t>(screen.seeds - 1)) + ") and up to " +
+               std::to_string(screen.feedback_rounds) + " with the physics feedback, checking each in physics (MuJoCo)");
+      sim::ScreenProgress progress;
+      progress.started = [&](const sim::ScreenedCandidate& c, int index) { tag = candidate_name(c, index); };
+      progress.checked = [&](const sim::ScreenedCandidate& c, int index) {
+        if (args->planning.quiet) return;
+        io.err << "  " << candidate_name(c, index) << ": " << c.items_packed << " packed, "
+               << (c.planned.motions ? std::to_string(c.planned.motions->succeeded) + " motions valid, " : std::string())
+               << "physics check " << c.items_within_tolerance << " of " << c.items_checked << " within tolerance, "
+               << c.toppled_items << " toppled, largest displacement " << std::fixed << std::setprecision(1)
+               << 1000.0 * c.max_displacement << " mm (plan " << std::setprecision(2) << c.plan_wall_time_s
+               << " s, check " << c.verify_wall_time_s << " s)"
+               << (c.eligible ? "" : "; packs fewer items than the candidate it was made from: not kept") << "\n"
+               << std::defaultfloat << std::flush;
+      };
+      screened = sim::screen_candidates(base, plan_candidate, screen, progress);
     }
-    Candidate& best = candidates[chosen];
-    Plan plan = std::move(best.plan);
-    std::optional<motion::MotionResult> motions = std::move(best.motions);
+    const std::size_t chosen = screened.chosen;
+    sim::ScreenedCandidate& best = screened.candidates[chosen];
+    Plan plan = std::move(best.planned.plan);
+    std::optional<motion::MotionResult> motions = std::move(best.planned.motions);
     motion::MotionOptions motion_options;  // the chosen candidate's, for the dense re-validation
     motion_options.seed = best.seed;
     if (cup_given) motion_options.suction.cup_diameter = cup;
-    io.out << best.replan_line;
-    if (n_candidates > 1)
-      io.out << "candidates: " << n_candidates << " (seeds " << args->planning.seed << " to "
-             << args->planning.seed + static_cast<std::uint64_t>(n_candidates - 1) << "), kept seed " << best.seed
-             << ": " << best.within << " of " << best.checked << " within tolerance in the physics check, "
-             << std::fixed << std::setprecision(1) << 1000.0 * best.max_displacement << " mm largest displacement\n"
+    io.out << best.planned.note;
+    const int n_candidates = static_cast<int>(screened.candidates.size());
+    if (screening) {
+      io.out << "candidates: " << n_candidates << " (seeds " << screen.first_seed << " to "
+             << screen.first_seed + static_cast<std::uint64_t>(screen.seeds - 1) << ", "
+             << n_candidates - screen.seeds << " with feedback), kept " << candidate_name(best, static_cast<int>(chosen))
+             << ": " << best.items_within_tolerance << " of " << best.items_checked
+             << " within tolerance in the physics check, " << std::fixed << std::setprecision(1)
+             << 1000.0 * best.max_displacement << " mm largest displacement\n"
              << std::defaultfloat;
-    run_options["candidates"] = n_candidates;
+    }
+    run_options["candidates"] = screening ? screen.seeds : 1;
+    run_options["feedback_rounds"] = screening ? screen.feedback_rounds : 0;
     run_options["chosen_seed"] = best.seed;
+    run_options["chosen_candidate"] = chosen;
     nlohmann::json cand_json = nlohmann::json::array();
-    for (std::size_t k = 0; k < candidates.size(); ++k) {
-      const Candidate& c = candidates[k];
-      nlohmann::json j = {{"seed", c.seed}, {"chosen", k == chosen}, {"items_packed", c.packed},
-                          {"objective_F", c.objective}};
-      j["motions_valid"] = c.motions_valid >= 0 ? nlohmann::json(c.motions_valid) : nlohmann::json(nullptr);
-      if (c.screened) {
-        j["items_checked"] = c.checked;
-        j["items_within_tolerance"] = c.within;
-        j["toppled_items"] = c.toppled;
+    for (std::size_t k = 0; k < screened.candidates.size(); ++k) {
+      const sim::ScreenedCandidate& c = screened.candidates[k];
+      nlohmann::json j = {{"seed", c.seed}, {"chosen", k == chosen}, {"items_packed", c.items_packed},
+                          {"objective_F", c.objective}, {"feedback_round", c.feedback_round}};
+      j["motions_valid"] = c.planned.motions ? nlohmann::json(c.planned.motions->succeeded) : nlohmann::json(nullptr);
+      if (screening) {
+        j["parent"] = c.parent >= 0 ? nlohmann::json(c.parent) : nlohmann::json(nullptr);
+        j["eligible"] = c.eligible;
+        nlohmann::json ids = nlohmann::json::array();
+        for (int i : c.restricted) ids.push_back(order.items[static_cast<std::size_t>(i)].id);
+        j["stable_orientation_items"] = std::move(ids);
+        nlohmann::json failed = nlohmann::json::array();
+        for (int i : c.failed) failed.push_back(order.items[static_cast<std::size_t>(i)].id);
+        j["items_off_target"] = std::move(failed);
+        j["items_checked"] = c.items_checked;
+        j["items_within_tolerance"] = c.items_within_tolerance;
+        j["toppled_items"] = c.toppled_items;
         j["max_displacement_m"] = c.max_displacement;
-        j["verify_wall_time_s"] = c.verify_s;
+        j["plan_wall_time_s"] = c.plan_wall_time_s;
+        j["verify_wall_time_s"] = c.verify_wall_time_s;
       }
       cand_json.push_back(std::move(j));
     }

@@ -6,7 +6,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)  # Debian's compiled libstb.so
 
 robopack_add_module(sim
-  SOURCES options.cpp scene.cpp verify.cpp mujoco_support.cpp renderer.cpp
+  SOURCES options.cpp scene.cpp verify.cpp screen.cpp mujoco_support.cpp renderer.cpp
   DEPS robopack::core robopack::arrange
   PRIVATE_DEPS mujoco::mujoco OpenGL::EGL PkgConfig::STB)
 include(${CMAKE_CURRENT_SOURCE_DIR}/execute.cmake)

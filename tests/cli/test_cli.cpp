@@ -116,24 +116,42 @@ TEST(Cli, PackWritesTheRunFolderAndPrintsTheMetricsTable) {
 
 TEST(Cli, PackCandidatesKeepsThePlanThePhysicsCheckRatesBest) {
   // --candidates 2: seeds 1 and 2 planned (arrangement only, small order: fast), each checked
-  // in physics; the kept one has the most items within tolerance, and the verify stage of the
-  // kept plan agrees with its screening figures (the same simulation, deterministic).
+  // in physics, then up to one candidate with the physics feedback (the default
+  // --feedback-rounds 1); the kept one has the most items within tolerance of the eligible
+  // ones, and the verify stage of the kept plan agrees with its screening figures (the same
+  // simulation, deterministic).
   const fs::path tmp = temp_dir("pack-candidates");
   const fs::path order = tmp / "order.json", run_dir = tmp / "run";
   ASSERT_EQ(run({"generate", "--items", "6", "--seed", "3", "--paper-box", "-o", order.string()}).code, 0);
   const Result r = run({"pack", order.string(), "-o", run_dir.string(), "--no-motion", "--no-report", "--candidates", "2"});
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.err.find("[1/2] planning 2 candidates (seeds 1 to 2)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("[1/2] planning 2 candidates (seeds 1 to 2) and up to 1 with the physics feedback"),
+            std::string::npos)
+      << r.err;
   EXPECT_NE(r.err.find("candidate 2 of 2 (seed 2): "), std::string::npos) << r.err;
   const json pack = json::parse(robopack::io::read_text_file(run_dir / "pack.json"));
-  ASSERT_EQ(pack["candidate_plans"].size(), 2U);
+  EXPECT_EQ(pack["candidates"], 2);
+  EXPECT_EQ(pack["feedback_rounds"], 1);
+  const std::size_t n = pack["candidate_plans"].size();
+  ASSERT_GE(n, 2U);
+  ASSERT_LE(n, 3U);
   int chosen = -1, best_within = -1;
-  for (std::size_t k = 0; k < 2; ++k) {
+  for (std::size_t k = 0; k < n; ++k) {
     const json& c = pack["candidate_plans"][k];
-    EXPECT_EQ(c["seed"].get<int>(), static_cast<int>(k) + 1);
+    EXPECT_EQ(c["feedback_round"].get<int>(), k < 2 ? 0 : 1);
+    if (k < 2) {
+      EXPECT_EQ(c["seed"].get<int>(), static_cast<int>(k) + 1);
+      EXPECT_TRUE(c["parent"].is_null());
+      EXPECT_TRUE(c["stable_orientation_items"].empty());
+    } else {
+      EXPECT_FALSE(c["stable_orientation_items"].empty());  // a feedback candidate restricts something
+      EXPECT_EQ(c["seed"], pack["candidate_plans"][c["parent"].get<std::size_t>()]["seed"]);
+    }
     EXPECT_TRUE(c["motions_valid"].is_null());
     EXPECT_EQ(c["items_checked"].get<int>(), c["items_packed"].get<int>());
-    best_within = std::max(best_within, c["items_within_tolerance"].get<int>());
+    EXPECT_EQ(c["items_off_target"].size(),
+              static_cast<std::size_t>(c["items_checked"].get<int>() - c["items_within_tolerance"].get<int>()));
+    if (c["eligible"].get<bool>()) best_within = std::max(best_within, c["items_within_tolerance"].get<int>());
     if (c["chosen"].get<bool>()) {
       EXPECT_EQ(chosen, -1) << "two chosen";
       chosen = static_cast<int>(k);
@@ -141,13 +159,16 @@ TEST(Cli, PackCandidatesKeepsThePlanThePhysicsCheckRatesBest) {
   }
   ASSERT_GE(chosen, 0);
   const json& kept = pack["candidate_plans"][static_cast<std::size_t>(chosen)];
+  EXPECT_TRUE(kept["eligible"].get<bool>());
   EXPECT_EQ(kept["items_within_tolerance"].get<int>(), best_within);
   EXPECT_EQ(pack["chosen_seed"], kept["seed"]);
+  EXPECT_EQ(pack["chosen_candidate"].get<int>(), chosen);
   EXPECT_EQ(json::parse(robopack::io::read_text_file(run_dir / "plan.json"))["summary"]["seed"], kept["seed"]);
   const json verify = json::parse(robopack::io::read_text_file(run_dir / "verify.json"));
   EXPECT_EQ(verify["items_within_tolerance"], kept["items_within_tolerance"]);
   EXPECT_DOUBLE_EQ(verify["max_displacement_m"].get<double>(), kept["max_displacement_m"].get<double>());
-  EXPECT_NE(r.out.find("candidates: 2 (seeds 1 to 2), kept seed " + std::to_string(kept["seed"].get<int>())),
+  EXPECT_NE(r.out.find("candidates: " + std::to_string(n) + " (seeds 1 to 2, " + std::to_string(n - 2) +
+                       " with feedback), kept candidate " + std::to_string(chosen + 1)),
             std::string::npos)
       << r.out;
 }

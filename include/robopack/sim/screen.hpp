@@ -1,0 +1,132 @@
+#pragma once
+/// @file
+/// Physics-screened candidates with feedback (issue 7): plan several candidate arrangements,
+/// check each with the physics check (verify()), keep the best, and plan further candidates
+/// with what the check found.
+///
+/// screen_candidates() plans `seeds` candidates with seeds first_seed, first_seed + 1, ... (the
+/// caller's planner: arrangement alone, or arrangement and motions), runs verify() on each and
+/// then, for up to `feedback_rounds` rounds, plans one more candidate from the best so far:
+///
+/// - Feedback: the items of the best candidate that ended outside the tolerance after the
+///   transport, the items they stand on (a box whose top is within `support_gap` of the item's
+///   bottom and overlaps its footprint) and their neighbours (a box overlapping it in height
+///   and along one horizontal axis, within `neighbour_gap` along the other: a rocking
+///   neighbour shoves an item and returns within tolerance itself) are restricted to their
+///   stable orientations:
+///   those of the item's allowed orientations whose footprint's smaller side over its height
+///   (= half width over COM height) is at least `stable_ratio`, or if it has none, those with
+///   the largest ratio. Items already in such an orientation, or whose allowed set holds only
+///   such orientations, are left as they are. Restrictions accumulate over the rounds (a
+///   feedback candidate keeps those of the candidate it was made from).
+/// - The feedback candidate is planned with the seed of the candidate it was made from (but
+///   see below), on the order with the restricted orientation sets (the planner honours
+///   Item::orientations).
+/// - A feedback candidate that packs fewer items than the one it was made from is not
+///   eligible (never kept: the restriction must not cost an item its place in the box).
+/// - When the best candidate's feedback was tried already with its seed (its feedback
+///   candidate was worse or not eligible), the next round tries only the failed items'
+///   restriction (without supports and neighbours) if that differs, else the wide restriction
+///   with the next seed not used yet (first_seed + seeds, + 1, ...).
+/// - The loop stops when the best candidate has no failure or its feedback restricts nothing
+///   beyond its own restrictions.
+///
+/// The best candidate: of the eligible ones, most items within tolerance, then fewest toppled,
+/// then the smallest largest displacement, then the larger paper objective F (better()); the
+/// earlier on a tie.
+/// Deterministic when the caller's planner is (a fixed seed and no time budget running out):
+/// verify() is.
+
+#include "robopack/core/order.hpp"
+#include "robopack/core/plan.hpp"
+#include "robopack/motion/planner.hpp"
+#include "robopack/sim/options.hpp"
+#include "robopack/sim/verify.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace robopack::sim {
+
+/// Options of screen_candidates().
+struct ScreenOptions {
+  int seeds = 3;                  ///< Candidates with consecutive seeds, >= 1.
+  std::uint64_t first_seed = 1;   ///< Seed of the first candidate.
+  int feedback_rounds = 1;        ///< Further candidates planned with the physics feedback, >= 0.
+  double stable_ratio = 0.4;      ///< Stable orientation: footprint's smaller side / height >= this [-], > 0
+                                  ///< (0.4 = 1.3 a / g at the 3 m/s^2 transport: the planner's "at risk" bound).
+  double support_gap = 0.003;     ///< A box whose top is this close to an item's bottom supports it [m], >= 0.
+  double neighbour_gap = 0.005;   ///< A box this close beside an item (side faces) is its neighbour [m], >= 0.
+  VerifyOptions verify;           ///< The physics check (default: the verify stage's, no pictures).
+
+  /// Throws robopack::Error naming the bad field.
+  void validate() const;
+};
+
+/// What the caller's planner returns for one candidate.
+struct PlannedCandidate {
+  Plan plan;                                   ///< The arrangement (of the order's items, same indices).
+  std::optional<motion::MotionResult> motions; ///< Its motions, if the caller planned them.
+  std::string note;                            ///< Free text for the caller (e.g. its re-planning log).
+};
+
+/// Plans one candidate: `order` is the order screen_candidates() was given with some items'
+/// orientation sets restricted (same items, same indices), `seed` the seed to plan with.
+using CandidatePlanner = std::function<PlannedCandidate(const Order& order, std::uint64_t seed)>;
+
+/// One screened candidate and how the physics check rated it.
+struct ScreenedCandidate {
+  std::uint64_t seed = 0;          ///< Seed it was planned with.
+  int feedback_round = 0;          ///< 0: a seed candidate; r: planned in feedback round r.
+  int parent = -1;                 ///< Feedback: index of the candidate its feedback came from; else -1.
+  std::vector<int> restricted;     ///< Items (order indices, ascending) restricted to stable orientations.
+  PlannedCandidate planned;        ///< The plan (and motions).
+  int items_packed = 0;            ///< Packed items.
+  double objective = 0.0;          ///< Paper objective F (arrange::evaluate).
+  int items_checked = 0;           ///< verify(): items simulated.
+  int items_within_tolerance = 0;  ///< verify(): items within tolerance after the transport.
+  int toppled_items = 0;           ///< verify(): items toppled.
+  double max_displacement = 0.0;   ///< verify(): largest position error [m].
+  std::vector<int> failed;         ///< Items (order indices, ascending) outside the tolerance at the end.
+  double plan_wall_time_s = 0.0;   ///< Wall time of the caller's planner [s].
+  double verify_wall_time_s = 0.0; ///< Wall time of verify() [s].
+  bool eligible = true;            ///< False: a feedback candidate packing fewer items than its parent (never kept).
+};
+
+/// The outcome of screen_candidates().
+struct ScreenResult {
+  std::vector<ScreenedCandidate> candidates;  ///< In the order planned: the seeds, then the feedback rounds.
+  std::size_t chosen = 0;                     ///< Index of the best.
+};
+
+/// Whether `a` is better than `b`: more items within tolerance, then fewer toppled, then the
+/// smaller largest displacement, then the larger objective F.
+bool better(const ScreenedCandidate& a, const ScreenedCandidate& b);
+
+/// Called before planning a candidate (`started`, with the seed, the feedback round and the
+/// restricted items filled in) and after checking it.
+struct ScreenProgress {
+  std::function<void(const ScreenedCandidate&, int index)> started;
+  std::function<void(const ScreenedCandidate&, int index)> checked;
+};
+
+/// The stable orientations of `item` among its allowed ones (see the file comment); its
+/// allowed set when it has none. Pure.
+OrientationSet stable_orientations(const Item& item, double stable_ratio);
+
+/// The items the feedback looks at after `check` of `plan` (see the file comment): the items
+/// outside the tolerance, the items they stand on and their neighbours beside them, ascending,
+/// without duplicates. Pure.
+std::vector<int> feedback_items(const Order& order, const Plan& plan, const VerifyResult& check, double support_gap,
+                                double neighbour_gap);
+
+/// Plan and screen candidates (see the file comment). Throws robopack::Error on bad options;
+/// what `plan` and verify() throw passes through.
+ScreenResult screen_candidates(const Order& order, const CandidatePlanner& plan, const ScreenOptions& options = {},
+                               const ScreenProgress& progress = {});
+
+}  // namespace robopack::sim

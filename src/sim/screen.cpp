@@ -1,0 +1,178 @@
+#include "robopack/sim/screen.hpp"
+
+#include "robopack/arrange/metrics.hpp"
+#include "robopack/core/error.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <set>
+#include <utility>
+
+namespace robopack::sim {
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// Half width over COM height of a box of `size` (container axes) standing on its base.
+double stability_ratio(const Vec3& size) { return std::min(size.x(), size.y()) / size.z(); }
+
+}  // namespace
+
+void ScreenOptions::validate() const {
+  if (seeds < 1) throw Error("ScreenOptions::seeds: must be >= 1, got " + std::to_string(seeds));
+  if (feedback_rounds < 0)
+    throw Error("ScreenOptions::feedback_rounds: must be >= 0, got " + std::to_string(feedback_rounds));
+  if (!(stable_ratio > 0) || !std::isfinite(stable_ratio))
+    throw Error("ScreenOptions::stable_ratio: must be a finite number > 0");
+  if (!(support_gap >= 0) || !std::isfinite(support_gap))
+    throw Error("ScreenOptions::support_gap: must be a finite number >= 0 [m]");
+  if (!(neighbour_gap >= 0) || !std::isfinite(neighbour_gap))
+    throw Error("ScreenOptions::neighbour_gap: must be a finite number >= 0 [m]");
+  verify.validate();
+}
+
+bool better(const ScreenedCandidate& a, const ScreenedCandidate& b) {
+  if (a.items_within_tolerance != b.items_within_tolerance) return a.items_within_tolerance > b.items_within_tolerance;
+  if (a.toppled_items != b.toppled_items) return a.toppled_items < b.toppled_items;
+  if (a.max_displacement != b.max_displacement) return a.max_displacement < b.max_displacement;
+  return a.objective > b.objective;
+}
+
+OrientationSet stable_orientations(const Item& item, double stable_ratio) {
+  OrientationSet stable = OrientationSet::none();
+  double best = -1.0;
+  for (Orientation o : kAllOrientations) {
+    if (!item.orientations.contains(o)) continue;
+    const double r = stability_ratio(oriented_size(item.size, o));
+    if (r >= stable_ratio) stable.insert(o);
+    best = std::max(best, r);
+  }
+  if (!stable.empty()) return stable;
+  OrientationSet most = OrientationSet::none();
+  for (Orientation o : kAllOrientations)
+    if (item.orientations.contains(o) && stability_ratio(oriented_size(item.size, o)) >= best) most.insert(o);
+  return most;
+}
+
+std::vector<int> feedback_items(const Order& order, const Plan& plan, const VerifyResult& check, double support_gap,
+                                double neighbour_gap) {
+  std::set<int> items;
+  const int n = static_cast<int>(order.items.size());
+  for (const ItemCheck& c : check.items) {
+    if (c.within_tolerance) continue;
+    const int i = c.order_index;
+    if (i < 0 || i >= n || !plan.placements[static_cast<std::size_t>(i)].packed) continue;
+    items.insert(i);
+    const Aabb bi = plan.box(order, i);
+    for (int j = 0; j < n; ++j) {
+      if (j == i || !plan.placements[static_cast<std::size_t>(j)].packed) continue;
+      const Aabb bj = plan.box(order, j);
+      const double ox = std::min(bi.max.x(), bj.max.x()) - std::max(bi.min.x(), bj.min.x());
+      const double oy = std::min(bi.max.y(), bj.max.y()) - std::max(bi.min.y(), bj.min.y());
+      const double oz = std::min(bi.max.z(), bj.max.z()) - std::max(bi.min.z(), bj.min.z());
+      const bool supports = std::abs(bj.max.z() - bi.min.z()) <= support_gap && ox > 0 && oy > 0;
+      // Beside it: overlapping in height and along one horizontal axis, at most neighbour_gap
+      // apart along the other (a rocking or tipping neighbour shoves it, or it shoves them).
+      const bool beside = oz > 0 && ((ox > 0 && oy > -neighbour_gap) || (oy > 0 && ox > -neighbour_gap));
+      if (supports || beside) items.insert(j);
+    }
+  }
+  return {items.begin(), items.end()};
+}
+
+ScreenResult screen_candidates(const Order& order, const CandidatePlanner& plan, const ScreenOptions& options,
+                               const ScreenProgress& progress) {
+  options.validate();
+  if (!plan) throw Error("screen_candidates: no planner given");
+  ScreenResult result;
+  // Plan candidate `c` (seed, round, parent and restrictions filled in) on `order` with its
+  // restrictions, check it, and append it.
+  const auto run = [&](ScreenedCandidate c) {
+    const int index = static_cast<int>(result.candidates.size());
+    if (progress.started) progress.started(c, index);
+    Order restricted = order;
+    for (int i : c.restricted) {
+      Item& item = restricted.items[static_cast<std::size_t>(i)];
+      item.orientations = stable_orientations(item, options.stable_ratio);
+    }
+    auto t0 = std::chrono::steady_clock::now();
+    c.planned = plan(restricted, c.seed);
+    c.plan_wall_time_s = seconds_since(t0);
+    if (c.planned.plan.placements.size() != order.items.size())
+      throw Error("screen_candidates: the planner returned a plan of " +
+                  std::to_string(c.planned.plan.placements.size()) + " placements for " +
+                  std::to_string(order.items.size()) + " items");
+    const arrange::Metrics m = arrange::evaluate(order, c.planned.plan);
+    c.items_packed = m.items_packed;
+    c.objective = m.paper.f;
+    t0 = std::chrono::steady_clock::now();
+    const VerifyResult r = verify(order, c.planned.plan, options.verify);
+    c.verify_wall_time_s = seconds_since(t0);
+    c.items_checked = r.items_checked;
+    c.items_within_tolerance = r.items_within_tolerance;
+    c.toppled_items = r.toppled_items;
+    c.max_displacement = r.max_displacement;
+    for (const ItemCheck& ic : r.items)
+      if (!ic.within_tolerance) c.failed.push_back(ic.order_index);
+    std::sort(c.failed.begin(), c.failed.end());
+    // The items a feedback round from this candidate looks at, while the check is at hand.
+    std::vector<int> fb = feedback_items(order, c.planned.plan, r, options.support_gap, options.neighbour_gap);
+    c.eligible = c.parent < 0 || c.items_packed >= result.candidates[static_cast<std::size_t>(c.parent)].items_packed;
+    if (progress.checked) progress.checked(c, index);
+    result.candidates.push_back(std::move(c));
+    if (result.candidates.back().eligible && better(result.candidates.back(), result.candidates[result.chosen]))
+      result.chosen = result.candidates.size() - 1;
+    return fb;
+  };
+
+  std::vector<std::vector<int>> feedback;  // per candidate: feedback_items() of its check
+  for (int k = 0; k < options.seeds; ++k) {
+    ScreenedCandidate c;
+    c.seed = options.first_seed + static_cast<std::uint64_t>(k);
+    feedback.push_back(run(std::move(c)));
+  }
+  std::set<std::pair<std::uint64_t, std::vector<int>>> tried;
+  for (const ScreenedCandidate& c : result.candidates) tried.insert({c.seed, c.restricted});
+  std::uint64_t next_seed = options.first_seed + static_cast<std::uint64_t>(options.seeds);
+  for (int round = 1; round <= options.feedback_rounds; ++round) {
+    const std::size_t from = result.chosen;
+    const ScreenedCandidate& best = result.candidates[from];
+    if (best.failed.empty()) break;
+    // The wide restriction (failed items, supports, neighbours) first; if that was tried (or
+    // lost an item), only the failed items themselves.
+    std::set<int> wide(best.restricted.begin(), best.restricted.end()), narrow = wide;
+    const std::set<int> failed(best.failed.begin(), best.failed.end());
+    for (int i : feedback[from]) {
+      const Item& item = order.items[static_cast<std::size_t>(i)];
+      const Placement& p = best.planned.plan.placements[static_cast<std::size_t>(i)];
+      // Only items standing in an orientation the restriction would take away.
+      const OrientationSet stable = stable_orientations(item, options.stable_ratio);
+      if (stable == item.orientations || stable.contains(p.orientation)) continue;
+      wide.insert(i);
+      if (failed.count(i) != 0) narrow.insert(i);
+    }
+    ScreenedCandidate c;
+    c.seed = best.seed;
+    c.feedback_round = round;
+    c.parent = static_cast<int>(from);
+    const std::vector<int> w(wide.begin(), wide.end()), n(narrow.begin(), narrow.end());
+    if (w == best.restricted) break;  // the feedback restricts nothing new
+    if (tried.insert({c.seed, w}).second) {
+      c.restricted = w;
+    } else if (n != best.restricted && tried.insert({c.seed, n}).second) {
+      c.restricted = n;
+    } else {  // both tried from this seed: the wide restriction with a seed not used yet
+      c.seed = next_seed++;
+      c.restricted = w;
+      tried.insert({c.seed, w});
+    }
+    feedback.push_back(run(std::move(c)));
+  }
+  return result;
+}
+
+}  // namespace robopack::sim

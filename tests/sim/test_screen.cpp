@@ -1,0 +1,252 @@
+// Physics-screened candidates with feedback (sim::screen_candidates): a slender item that tips
+// in the transport is restricted to its stable orientations in the next candidate.
+#include "robopack/arrange/planner.hpp"
+#include "robopack/core/error.hpp"
+#include "robopack/sim/screen.hpp"
+
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace robopack::sim {
+namespace {
+
+Item box_item(const std::string& id, const Vec3& size, double mass) {
+  Item it;
+  it.id = id;
+  it.name = id;
+  it.size = size;
+  it.mass = mass;
+  return it;
+}
+
+Placement at(const Vec3& p, Orientation o) {
+  Placement pl;
+  pl.packed = true;
+  pl.position = p;
+  pl.orientation = o;
+  return pl;
+}
+
+/// A base block and a slender item (30 x 100 x 200 mm: half width over COM height 0.15, it
+/// tips at 0.15 g = 1.5 m/s^2) on the floor beside it.
+Order slender_order() {
+  Order o;
+  o.name = "slender";
+  o.container.size = Vec3(0.4, 0.4, 0.3);
+  o.items = {box_item("base", {0.2, 0.2, 0.05}, 1.0), box_item("slender", {0.03, 0.1, 0.2}, 0.1)};
+  return o;
+}
+
+/// The physics check with the default 3 m/s^2 transport, shortened: fast under sanitizers too.
+VerifyOptions quick() {
+  VerifyOptions o;
+  o.settle_max_time = 0.6;
+  o.transport = {{Vec2(3.0, 0.0), 0.3}, {Vec2(-3.0, 0.0), 0.3}};
+  o.final_settle_time = 0.4;
+  return o;
+}
+
+/// A hand-made "planner": the base in one corner; the slender item free on the floor, standing
+/// upright (WDH) when the order allows it, else in its first allowed orientation. Counts calls.
+struct HandPlanner {
+  std::vector<std::uint64_t> seeds;
+  PlannedCandidate operator()(const Order& order, std::uint64_t seed) {
+    seeds.push_back(seed);
+    PlannedCandidate c;
+    c.plan.placements.resize(2);
+    c.plan.placements[0] = at({0.1, 0.1, 0.025}, Orientation::WDH);
+    const Item& s = order.items[1];
+    Orientation o = Orientation::WDH;
+    if (!s.orientations.contains(o))
+      for (Orientation q : kAllOrientations)
+        if (s.orientations.contains(q)) {
+          o = q;
+          break;
+        }
+    const Vec3 size = oriented_size(s.size, o);
+    c.plan.placements[1] = at({0.28, 0.28, 0.5 * size.z()}, o);
+    c.plan.sequence = {0, 1};
+    c.plan.summary.seed = seed;
+    c.note = "hand " + std::to_string(seed);
+    return c;
+  }
+};
+
+TEST(Screen, StableOrientationsAreTheWideFootprints) {
+  const Item s = box_item("slender", {0.03, 0.1, 0.2}, 0.1);
+  // Only W vertical (DHW, HDW: 100 x 200 or 200 x 100 footprint, 30 mm high) has ratio >= 0.4;
+  // D vertical (WHD, HWD: 30 x 200 footprint, 100 high) has 0.3; H vertical 0.15.
+  OrientationSet expected = OrientationSet::none();
+  expected.insert(Orientation::DHW);
+  expected.insert(Orientation::HDW);
+  EXPECT_EQ(stable_orientations(s, 0.4), expected);
+  // Above 3.34 (W vertical: 0.1 / 0.03) none qualifies: the most stable ones are kept.
+  EXPECT_EQ(stable_orientations(s, 5.0), expected);
+  // Without W vertical allowed: the most stable left, D vertical (0.3).
+  Item t = s;
+  t.orientations = OrientationSet::keeping_vertical(1);
+  t.orientations.insert(Orientation::WDH);
+  EXPECT_EQ(stable_orientations(t, 0.4), OrientationSet::keeping_vertical(1));
+}
+
+TEST(Screen, FeedbackNamesTheFailedItemAndWhatItStandsOn) {
+  const Order order = slender_order();
+  Plan plan;
+  plan.placements = {at({0.2, 0.2, 0.025}, Orientation::WDH), at({0.2, 0.2, 0.15}, Orientation::WDH)};
+  plan.sequence = {0, 1};
+  VerifyResult check;
+  check.items.resize(2);
+  check.items[0].order_index = 0;
+  check.items[0].within_tolerance = true;
+  check.items[1].order_index = 1;
+  check.items[1].within_tolerance = false;
+  EXPECT_EQ(feedback_items(order, plan, check, 0.003, 0.005), (std::vector<int>{0, 1}));
+  // Beside it, 4 mm from the base's side (x 0.3 .. 0.315): its neighbour.
+  plan.placements[1] = at({0.319, 0.2, 0.1}, Orientation::WDH);
+  EXPECT_EQ(feedback_items(order, plan, check, 0.003, 0.005), (std::vector<int>{0, 1}));
+  // 10 mm away, or diagonally off its corner: only the failed item.
+  plan.placements[1] = at({0.325, 0.2, 0.1}, Orientation::WDH);
+  EXPECT_EQ(feedback_items(order, plan, check, 0.003, 0.005), (std::vector<int>{1}));
+  plan.placements[1] = at({0.35, 0.35, 0.1}, Orientation::WDH);
+  EXPECT_EQ(feedback_items(order, plan, check, 0.003, 0.005), (std::vector<int>{1}));
+  check.items[1].within_tolerance = true;
+  EXPECT_TRUE(feedback_items(order, plan, check, 0.003, 0.005).empty());
+}
+
+TEST(Screen, FeedbackLaysTheTippingItemDownAndIsKept) {
+  const Order order = slender_order();
+  HandPlanner planner;
+  ScreenOptions opt;
+  opt.seeds = 2;
+  opt.first_seed = 7;
+  opt.feedback_rounds = 2;
+  opt.verify = quick();
+  std::vector<int> started, checked;
+  ScreenProgress progress;
+  progress.started = [&](const ScreenedCandidate& c, int index) {
+    started.push_back(index);
+    EXPECT_TRUE(c.planned.plan.placements.empty());  // not planned yet
+  };
+  progress.checked = [&](const ScreenedCandidate& c, int index) {
+    checked.push_back(index);
+    EXPECT_EQ(c.items_checked, 2);
+  };
+  const ScreenResult r = screen_candidates(order, std::ref(planner), opt, progress);
+  // Seeds 7 and 8 (both stand the item up: it tips), then one feedback candidate from the
+  // best of them (seed 7: the earlier on a tie) with the item laid down: every item within
+  // tolerance, so no second feedback round.
+  ASSERT_EQ(r.candidates.size(), 3U);
+  EXPECT_EQ(planner.seeds, (std::vector<std::uint64_t>{7, 8, 7}));
+  EXPECT_EQ(started, (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(checked, (std::vector<int>{0, 1, 2}));
+  for (int k = 0; k < 2; ++k) {
+    const ScreenedCandidate& c = r.candidates[static_cast<std::size_t>(k)];
+    EXPECT_EQ(c.feedback_round, 0);
+    EXPECT_EQ(c.parent, -1);
+    EXPECT_TRUE(c.restricted.empty());
+    EXPECT_EQ(c.items_within_tolerance, 1);
+    EXPECT_EQ(c.toppled_items, 1);
+    EXPECT_EQ(c.failed, (std::vector<int>{1}));
+  }
+  const ScreenedCandidate& fb = r.candidates[2];
+  EXPECT_EQ(fb.feedback_round, 1);
+  EXPECT_EQ(fb.parent, 0);
+  EXPECT_EQ(fb.seed, 7U);
+  EXPECT_EQ(fb.restricted, (std::vector<int>{1}));
+  EXPECT_EQ(vertical_dimension(fb.planned.plan.placements[1].orientation), 0);  // W vertical: lying
+  EXPECT_EQ(fb.items_within_tolerance, 2);
+  EXPECT_EQ(fb.toppled_items, 0);
+  EXPECT_TRUE(fb.failed.empty());
+  EXPECT_EQ(fb.planned.note, "hand 7");
+  EXPECT_EQ(r.chosen, 2U);
+  for (const ScreenedCandidate& c : r.candidates) EXPECT_FALSE(better(c, r.candidates[r.chosen]));
+}
+
+TEST(Screen, NoFeedbackRoundWhenNothingNewCanBeRestricted) {
+  // The slender item may only stand (H vertical): the restriction changes nothing, so no
+  // feedback candidate is planned and the seed candidate is kept.
+  Order order = slender_order();
+  order.items[1].orientations = OrientationSet::keeping_vertical(2);
+  HandPlanner planner;
+  ScreenOptions opt;
+  opt.seeds = 1;
+  opt.feedback_rounds = 3;
+  opt.verify = quick();
+  const ScreenResult r = screen_candidates(order, std::ref(planner), opt);
+  ASSERT_EQ(r.candidates.size(), 1U);
+  EXPECT_EQ(r.chosen, 0U);
+  EXPECT_EQ(r.candidates[0].items_within_tolerance, 1);
+}
+
+TEST(Screen, BetterFollowsTheDocumentedOrder) {
+  ScreenedCandidate a, b;
+  a.items_within_tolerance = 5;
+  b.items_within_tolerance = 4;
+  a.toppled_items = 3;  // more within tolerance wins over fewer toppled
+  EXPECT_TRUE(better(a, b));
+  b.items_within_tolerance = 5;
+  EXPECT_TRUE(better(b, a));  // then fewer toppled
+  a.toppled_items = 0;
+  a.max_displacement = 0.004;
+  b.max_displacement = 0.002;
+  EXPECT_TRUE(better(b, a));  // then the smaller largest displacement
+  a.max_displacement = 0.002;
+  a.objective = 0.6;
+  b.objective = 0.5;
+  EXPECT_TRUE(better(a, b));  // then the larger F
+  EXPECT_FALSE(better(a, a));
+}
+
+TEST(Screen, RealPlannerWithFeedbackIsNoWorseAndKeepsTheBest) {
+  // robopack's planner (library defaults: no tipping check) on the slender order plus a few
+  // boxes; whatever it does, the kept candidate is the best, and feedback never loses it.
+  Order order = slender_order();
+  order.items.push_back(box_item("c1", {0.1, 0.1, 0.1}, 0.3));
+  order.items.push_back(box_item("c2", {0.12, 0.08, 0.06}, 0.2));
+  ScreenOptions opt;
+  opt.seeds = 1;
+  opt.feedback_rounds = 1;
+  opt.verify = quick();
+  const auto plan = [](const Order& o, std::uint64_t seed) {
+    arrange::PlannerOptions po;
+    po.seed = seed;
+    po.time_limit_s = 0;
+    PlannedCandidate c;
+    c.plan = arrange::plan_robopack(o, po);
+    return c;
+  };
+  const ScreenResult with = screen_candidates(order, plan, opt);
+  opt.feedback_rounds = 0;
+  const ScreenResult without = screen_candidates(order, plan, opt);
+  ASSERT_EQ(without.candidates.size(), 1U);
+  ASSERT_GE(with.candidates.size(), 1U);
+  EXPECT_EQ(with.candidates[0].items_within_tolerance, without.candidates[0].items_within_tolerance);  // deterministic
+  EXPECT_GE(with.candidates[with.chosen].items_within_tolerance, without.candidates[0].items_within_tolerance);
+  for (const ScreenedCandidate& c : with.candidates) EXPECT_FALSE(better(c, with.candidates[with.chosen]));
+}
+
+TEST(Screen, BadOptionsThrowNamingTheField) {
+  const Order order = slender_order();
+  HandPlanner planner;
+  ScreenOptions opt;
+  opt.seeds = 0;
+  try {
+    screen_candidates(order, std::ref(planner), opt);
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("seeds"), std::string::npos) << e.what();
+  }
+  opt = ScreenOptions{};
+  opt.feedback_rounds = -1;
+  EXPECT_THROW(screen_candidates(order, std::ref(planner), opt), Error);
+  opt = ScreenOptions{};
+  opt.stable_ratio = 0;
+  EXPECT_THROW(screen_candidates(order, std::ref(planner), opt), Error);
+  EXPECT_TRUE(planner.seeds.empty());
+}
+
+}  // namespace
+}  // namespace robopack::sim
