@@ -439,9 +439,28 @@ bool GuardedDescent::sense(const DescentSense& s) {
         axis = std::abs(F.x()) >= std::abs(F.y()) ? 0 : 1;
         sign = F(axis) >= 0.0 ? 1.0 : -1.0;
       }
+      // Bracket the room along the axis: a contact that sends the tool + at offset o says the
+      // item is blocked at o and below (lo_), one that sends it − at o, at o and above (hi_).
+      // Touched on both sides (squeezed between a wall and a neighbour, say): go to the middle
+      // of what is left, instead of stepping back and forth by a whole step.
+      const double o = offset_(axis);
+      if (sign > 0.0) {
+        lo_(axis) = std::max(lo_(axis), o);
+      } else {
+        hi_(axis) = std::min(hi_(axis), o);
+      }
+      double target = o + sign * opt_.step;
+      if (lo_(axis) > -1.0 && hi_(axis) < 1.0) {
+        if (hi_(axis) - lo_(axis) < 0.25 * opt_.step) {
+          abort("touched on both sides along " + std::string(axis == 0 ? "x" : "y") + " " +
+                guard_num(1000 * std::max(0.0, hi_(axis) - lo_(axis))) + " mm apart: no room");
+          return false;
+        }
+        target = 0.5 * (lo_(axis) + hi_(axis));
+      }
       Vector3d next = offset_;
       next.z() = 0.0;
-      next(axis) = std::clamp(next(axis) + sign * opt_.step, -opt_.max_offset, opt_.max_offset);
+      next(axis) = std::clamp(target, -opt_.max_offset, opt_.max_offset);
       const double moved = next(axis) - offset_(axis);
       if (std::abs(moved) < 0.25 * opt_.step) {
         abort("the correction reached its bound of " + std::to_string(opt_.max_offset * 1000).substr(0, 3) + " mm");

@@ -226,6 +226,7 @@ TEST(GuardedDescent, EdgeContactStopsMovesAwayAndGoesOn) {
 TEST(GuardedDescent, PersistentContactLiftsTheItemBackAndReportsIt) {
   const ItemTrajectory tr = toy_trajectory();
   GuardedDescentOptions o;
+  o.max_tries = 3;  // 3 steps of 1.5 mm reach the 4 mm bound: the tries run out first
   ToyRun run{GuardedDescent(o, tr, toy_kinematics, 0.002), {}, false, -1.0};
   play(run, tr, 0.020, 1.0);  // an edge everywhere: no move clears it
   EXPECT_TRUE(run.guard.aborted());
@@ -245,6 +246,69 @@ TEST(GuardedDescent, PersistentContactLiftsTheItemBackAndReportsIt) {
   double widest = 0;
   for (const VectorXd& q : run.q) widest = std::max(widest, std::abs(q(0)));
   EXPECT_LE(widest, o.max_offset + 1e-12);
+}
+
+// Squeezed between two edges (a wall's and a neighbour's top edge, the plan's 1 mm gap on
+// each side used up by size noise): the room is x in [2.0, 2.8] mm of the planned path. Steps
+// of 1.5 mm go 0 -> 1.5 (blocked on the -x side) -> 3.0 (blocked on the +x side) and would
+// go back and forth; the guard brackets the room and goes to its middle, 2.25 mm, and places.
+TEST(GuardedDescent, SqueezedBetweenTwoEdgesGoesToTheMiddleOfTheRoom) {
+  const ItemTrajectory tr = toy_trajectory();
+  ToyRun run{GuardedDescent({}, tr, toy_kinematics, 0.002), {}, false, -1.0};
+  VectorXd q, qd, qdd;
+  const double z_edge = 0.020;
+  for (int n = 0; n < 20000 && !run.guard.finished(0.2); ++n) {
+    const double tau = run.guard.advance();
+    at(tr, tau, q, qd, qdd);
+    run.guard.modify(q, qd, qdd);
+    run.q.push_back(q);
+    DescentSense s;
+    s.held = tau < tr.t_release;
+    s.item_centre = q.head<3>() - Eigen::Vector3d(0, 0, 0.03);
+    s.half = Eigen::Vector2d(0.05, 0.04);
+    s.bottom = -0.03;
+    const double bottom = q(2) - 0.005;
+    if (s.held && bottom < z_edge && (q(0) < 0.0020 || q(0) > 0.0028)) {
+      const double side = q(0) < 0.0020 ? -0.04 : 0.04;  // the edge's side of the footprint
+      s.force = Eigen::Vector3d(0, 0, 5000.0 * (z_edge - bottom));
+      s.moment = Eigen::Vector3d(0, -side * s.force.z(), 0);  // (side, 0, -0.03) x F
+      s.other = side < 0 ? "the wall" : "the neighbour";
+    }
+    run.guard.sense(s);
+  }
+  EXPECT_FALSE(run.guard.aborted());
+  const auto& cs = run.guard.corrections();
+  ASSERT_EQ(cs.size(), 3U);
+  EXPECT_NEAR(cs[0].move.x(), 0.0015, 1e-12);
+  EXPECT_NEAR(cs[1].move.x(), 0.0015, 1e-12);
+  EXPECT_NEAR(cs[2].move.x(), -0.00075, 1e-12);  // back to the middle of [1.5, 3.0] mm
+  EXPECT_EQ(cs[2].other, "the neighbour");
+  double lowest = 1;
+  for (const VectorXd& p : run.q) lowest = std::min(lowest, p(2));
+  EXPECT_NEAR(lowest, 0.0, 1e-6);  // reached the release height
+  // Room narrower than a quarter step: given up, not pushed on.
+  ToyRun tight{GuardedDescent({}, tr, toy_kinematics, 0.002), {}, false, -1.0};
+  for (int n = 0; n < 20000 && !tight.guard.finished(0.2); ++n) {
+    const double tau = tight.guard.advance();
+    at(tr, tau, q, qd, qdd);
+    tight.guard.modify(q, qd, qdd);
+    DescentSense s;
+    s.held = tau < tr.t_release;
+    s.item_centre = q.head<3>() - Eigen::Vector3d(0, 0, 0.03);
+    s.half = Eigen::Vector2d(0.05, 0.04);
+    s.bottom = -0.03;
+    const double bottom = q(2) - 0.005;
+    if (s.held && bottom < z_edge) {  // blocked below 1.5 mm on one side, above it on the other
+      const double side = q(0) < 0.0015 - 1e-9 ? -0.04 : 0.04;
+      s.force = Eigen::Vector3d(0, 0, 5000.0 * (z_edge - bottom));
+      s.moment = Eigen::Vector3d(0, -side * s.force.z(), 0);
+    }
+    tight.guard.sense(s);
+  }
+  EXPECT_TRUE(tight.guard.aborted());
+  ASSERT_FALSE(tight.guard.corrections().empty());
+  EXPECT_NE(tight.guard.corrections().back().reason.find("touched on both sides along x"), std::string::npos)
+      << tight.guard.corrections().back().reason;
 }
 
 TEST(GuardedDescent, SupportMetEarlyReleasesThere) {

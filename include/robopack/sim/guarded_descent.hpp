@@ -15,7 +15,8 @@
 ///   item is released there instead of being pushed on;
 /// - towards an edge of the footprint (a neighbour's or a wall's top edge), or a side force:
 ///   the tool backs up by `backoff`, moves away from that side by `step` along the box's x or
-///   y axis, comes back down and the descent goes on; at most `max_tries` times and
+///   y axis (touched on both sides along an axis: to the middle of the room between the two
+///   contacts), comes back down and the descent goes on; at most `max_tries` times and
 ///   `max_offset` along an axis. If the contact persists after that, the force reaches
 ///   `force_limit`, or the item rests flat on something far above its planned height, it is
 ///   not released (releasing it there tilts it or leaves it high): the arm lifts it back up
@@ -144,6 +145,8 @@ class GuardedDescent {
   State state_ = State::Follow;
   double state_t0_ = 0.0;
   int tries_ = 0;
+  // The room found along x, y: blocked at and below lo_, at and above hi_ (offsets) [m].
+  Eigen::Vector2d lo_ = Eigen::Vector2d::Constant(-2.0), hi_ = Eigen::Vector2d::Constant(2.0);
   bool aborted_ = false, ramped_out_ = false;
   double peak_ = 0.0;
   DescentSense peak_sense_;

@@ -34,7 +34,7 @@ struct GuardedDescentOptions {
   double force_limit = 80.0;    ///< A force this large (the cup's holding force) ends the attempt (lift, report) [N], > contact_force.
   double step = 0.0015;         ///< Horizontal move per try [m], > 0.
   double max_offset = 0.004;    ///< Bound of the total horizontal move along each axis [m], >= step.
-  int max_tries = 3;            ///< Touches corrected before giving up, >= 1.
+  int max_tries = 5;            ///< Touches corrected before giving up, >= 1.
   double backoff = 0.003;       ///< The tool backs up this much before moving sideways [m], >= 0.
   double support_zone = 0.015;  ///< A force from below within this of the planned release height may be the support [m], >= 0.
   double stop_time = 0.03;      ///< Time to stop the planned path's progress [s], > 0.
