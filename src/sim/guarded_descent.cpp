@@ -451,12 +451,12 @@ bool GuardedDescent::sense(const DescentSense& s) {
       }
       double target = o + sign * opt_.step;
       if (lo_(axis) > -1.0 && hi_(axis) < 1.0) {
-        if (hi_(axis) - lo_(axis) < 0.25 * opt_.step) {
+        target = 0.5 * (lo_(axis) + hi_(axis));
+        if (hi_(axis) - lo_(axis) < 0.25 * opt_.step || std::abs(target - o) < 0.25 * opt_.step) {
           abort("touched on both sides along " + std::string(axis == 0 ? "x" : "y") + " " +
                 guard_num(1000 * std::max(0.0, hi_(axis) - lo_(axis))) + " mm apart: no room");
           return false;
         }
-        target = 0.5 * (lo_(axis) + hi_(axis));
       }
       Vector3d next = offset_;
       next.z() = 0.0;
