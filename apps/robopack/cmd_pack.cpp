@@ -52,7 +52,7 @@ void add_pack_command(CLI::App& app, Io& io) {
     std::string cell;
     int replan_rounds = 3;
     int candidates = 3;
-    int feedback_rounds = 1;
+    int feedback_rounds = 3;
     bool no_motion = false, no_verify = false, no_execute = false, no_report = false;
   };
   auto args = std::make_shared<Args>();

@@ -116,14 +116,15 @@ TEST(Cli, PackWritesTheRunFolderAndPrintsTheMetricsTable) {
 
 TEST(Cli, PackCandidatesKeepsThePlanThePhysicsCheckRatesBest) {
   // --candidates 2: seeds 1 and 2 planned (arrangement only, small order: fast), each checked
-  // in physics, then up to one candidate with the physics feedback (the default
-  // --feedback-rounds 1); the kept one has the most items within tolerance of the eligible
+  // in physics, then up to one candidate with the physics feedback (--feedback-rounds 1); the
+  // kept one has the most items within tolerance of the eligible
   // ones, and the verify stage of the kept plan agrees with its screening figures (the same
   // simulation, deterministic).
   const fs::path tmp = temp_dir("pack-candidates");
   const fs::path order = tmp / "order.json", run_dir = tmp / "run";
   ASSERT_EQ(run({"generate", "--items", "6", "--seed", "3", "--paper-box", "-o", order.string()}).code, 0);
-  const Result r = run({"pack", order.string(), "-o", run_dir.string(), "--no-motion", "--no-report", "--candidates", "2"});
+  const Result r = run({"pack", order.string(), "-o", run_dir.string(), "--no-motion", "--no-report", "--candidates", "2",
+                        "--feedback-rounds", "1"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("[1/2] planning 2 candidates (seeds 1 to 2) and up to 1 with the physics feedback"),
             std::string::npos)

@@ -56,7 +56,8 @@ namespace robopack::sim {
 struct ScreenOptions {
   int seeds = 3;                  ///< Candidates with consecutive seeds, >= 1.
   std::uint64_t first_seed = 1;   ///< Seed of the first candidate.
-  int feedback_rounds = 1;        ///< Further candidates planned with the physics feedback, >= 0.
+  int feedback_rounds = 3;        ///< Further candidates planned with the physics feedback, >= 0 (a round
+                                  ///< runs only while the best candidate has items off target).
   double stable_ratio = 0.4;      ///< Stable orientation: footprint's smaller side / height >= this [-], > 0
                                   ///< (0.4 = 1.3 a / g at the 3 m/s^2 transport: the planner's "at risk" bound).
   double support_gap = 0.003;     ///< A box whose top is this close to an item's bottom supports it [m], >= 0.
