@@ -709,33 +709,51 @@ TEST(RobotMjcf, ToolJointsTurnTheCupAsTheKinematicsModel) {
   expect_body_pose(d, tcp, X);
 }
 
-// A side grasp end to end: the motion planner's motion for an item not graspable from above
-// (the default cell, the cup pitched sideways at the foot of the vertical tube), through the
-// trajectory file's format, executed: picked by a vertical face, carried upright, placed on plan.
-TEST(Execute, SideGraspPlacesAnItemNotGraspableFromAbove) {
-  const motion::RobotCell cell = motion::load_robot_cell(io::read_cell_file(io::default_cell_path()));
+/// One 80 x 80 x 150 mm item of 0.3 kg, not graspable from above, planned at (0.16, y) on the
+/// floor of a 320 x 270 x 360 mm box, with the motion planner's (side-grasp) motion for it in
+/// the default cell (motion seed 5), through the trajectory file's format.
+struct SideGraspCase {
   Order order;
-  order.name = "side";
-  order.container.size = Vec3(0.32, 0.27, 0.36);
+  Plan plan;
+  motion::MotionResult motion;
+  std::vector<ItemTrajectory> trajectories;
+};
+
+SideGraspCase side_grasp_case(const std::string& name, double y) {
+  const motion::RobotCell cell = motion::load_robot_cell(io::read_cell_file(io::default_cell_path()));
+  SideGraspCase c;
+  c.order.name = name;
+  c.order.container.size = Vec3(0.32, 0.27, 0.36);
   Item it;
   it.id = "tall";
   it.name = "tall box";
   it.size = Vec3(0.08, 0.08, 0.15);
   it.mass = 0.3;
   it.graspable_from_top = false;
-  order.items.push_back(it);
-  Plan plan;
+  c.order.items.push_back(it);
   Placement pl;
   pl.packed = true;
-  pl.position = Vec3(0.16, 0.135, 0.075);
-  plan.placements.push_back(pl);
-  plan.sequence = {0};
+  pl.position = Vec3(0.16, y, 0.075);
+  c.plan.placements.push_back(pl);
+  c.plan.sequence = {0};
   motion::MotionOptions mo;
   mo.seed = 5;
-  const motion::MotionResult mr = motion::plan_motions(cell, order, plan, mo);
-  ASSERT_EQ(mr.items.size(), 1U);
-  ASSERT_EQ(mr.items[0].status, motion::MotionStatus::Success) << mr.items[0].message;
-  const std::vector<ItemTrajectory> trs = parse_trajectories(io::motion_to_json(order, cell, mr).dump(), order);
+  c.motion = motion::plan_motions(cell, c.order, c.plan, mo);
+  if (c.motion.items.size() == 1 && c.motion.items[0].status == motion::MotionStatus::Success)
+    c.trajectories = parse_trajectories(io::motion_to_json(c.order, cell, c.motion).dump(), c.order);
+  return c;
+}
+
+// A side grasp end to end: the motion planner's motion for an item not graspable from above
+// (the default cell, the cup pitched sideways at the foot of the vertical tube), through the
+// trajectory file's format, executed: picked by a vertical face, carried upright, placed on plan.
+TEST(Execute, SideGraspPlacesAnItemNotGraspableFromAbove) {
+  const SideGraspCase c = side_grasp_case("side", 0.135);
+  const Order& order = c.order;
+  const Plan& plan = c.plan;
+  ASSERT_EQ(c.motion.items.size(), 1U);
+  ASSERT_EQ(c.motion.items[0].status, motion::MotionStatus::Success) << c.motion.items[0].message;
+  const std::vector<ItemTrajectory>& trs = c.trajectories;
   ASSERT_EQ(trs.size(), 1U);
   ASSERT_EQ(trs[0].tool_q.size(), 2);
   EXPECT_NEAR(trs[0].tool_q(1), std::numbers::pi / 2, 1e-6);
@@ -760,30 +778,13 @@ TEST(Execute, SideGraspPlacesAnItemNotGraspableFromAbove) {
 // the cup, which peels a cup on a vertical face. The guarded descent acts on side grasps too:
 // it stops, moves away from the wall and places it; unguarded it is dropped or not placed.
 TEST(Execute, SideGraspedItemWiderThanPlannedIsMovedOffTheWallByTheGuard) {
-  const motion::RobotCell cell = motion::load_robot_cell(io::read_cell_file(io::default_cell_path()));
-  Order order;
-  order.name = "side-wall";
-  order.container.size = Vec3(0.32, 0.27, 0.36);
-  Item it;
-  it.id = "tall";
-  it.name = "tall box";
-  it.size = Vec3(0.08, 0.08, 0.15);
-  it.mass = 0.3;
-  it.graspable_from_top = false;
-  order.items.push_back(it);
-  Plan plan;
-  Placement pl;
-  pl.packed = true;
-  pl.position = Vec3(0.16, 0.041, 0.075);  // 1 mm from the wall at y = 0
-  plan.placements.push_back(pl);
-  plan.sequence = {0};
-  motion::MotionOptions mo;
-  mo.seed = 5;
-  const motion::MotionResult mr = motion::plan_motions(cell, order, plan, mo);
-  ASSERT_EQ(mr.items.size(), 1U);
-  ASSERT_EQ(mr.items[0].status, motion::MotionStatus::Success) << mr.items[0].message;
-  ASSERT_EQ(mr.items[0].grasp_face, "+y");  // the face opposite the wall, its column free
-  const std::vector<ItemTrajectory> trs = parse_trajectories(io::motion_to_json(order, cell, mr).dump(), order);
+  const SideGraspCase c = side_grasp_case("side-wall", 0.041);  // 1 mm from the wall at y = 0
+  const Order& order = c.order;
+  const Plan& plan = c.plan;
+  ASSERT_EQ(c.motion.items.size(), 1U);
+  ASSERT_EQ(c.motion.items[0].status, motion::MotionStatus::Success) << c.motion.items[0].message;
+  ASSERT_EQ(c.motion.items[0].grasp_face, "+y");  // the face opposite the wall, its column free
+  const std::vector<ItemTrajectory>& trs = c.trajectories;
   ASSERT_EQ(trs.size(), 1U);
   Order wider = order;  // the real item: 3 mm wider along y, so 2 mm into the wall at its plan
   wider.items[0].size.y() += 0.003;
