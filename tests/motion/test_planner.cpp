@@ -177,16 +177,24 @@ TEST(Planner, SideGraspOfAnItemNotGraspableFromAbove) {
 namespace robopack::motion {
 namespace {
 
+// The order of the one item `item` (of `mass` when > 0, else the fixture's), not graspable from
+// above, and its motion planned alone in the default cell with `o`.
+MotionResult plan_one_side_grasp(const testing::Placed& item, double mass, const MotionOptions& o, Order& order,
+                                 Plan& plan) {
+  testing::build({item}, order, plan);
+  order.items[0].graspable_from_top = false;
+  if (mass > 0) order.items[0].mass = mass;
+  return plan_motions(testing::default_cell(), order, plan, o);
+}
+
 // Walled in on every side (the box leaves less than the cup and tube beside each face): no side
 // grasp, and the message names every face.
 TEST(Planner, NoFreeSideFaceIsSaidSo) {
   Order order;
   Plan plan;
-  testing::build({{"boxed", {0.30, 0.25, 0.10}, {0.16, 0.135, 0.05}}}, order, plan);
-  order.items[0].graspable_from_top = false;
   MotionOptions o;
   o.item_time_limit = 1.0;
-  const MotionResult r = plan_motions(testing::default_cell(), order, plan, o);
+  const MotionResult r = plan_one_side_grasp({"boxed", {0.30, 0.25, 0.10}, {0.16, 0.135, 0.05}}, 0, o, order, plan);
   ASSERT_EQ(r.items.size(), 1U);
   EXPECT_NE(r.items[0].status, MotionStatus::Success);
   EXPECT_NE(r.items[0].message.find("not graspable from above and no free side face"), std::string::npos)
@@ -228,11 +236,9 @@ std::string approach_hits_item_at_pick(const RobotCell& cell, const ItemMotion& 
 TEST(Planner, TheApproachGoesRoundTheItemAtThePickStation) {
   Order order;
   Plan plan;
-  testing::build({{"long", {0.20, 0.08, 0.20}, {0.21, 0.135, 0.10}}}, order, plan);
-  order.items[0].graspable_from_top = false;
   MotionOptions o;
   o.seed = 3;
-  const MotionResult r = plan_motions(testing::default_cell(), order, plan, o);
+  const MotionResult r = plan_one_side_grasp({"long", {0.20, 0.08, 0.20}, {0.21, 0.135, 0.10}}, 0, o, order, plan);
   ASSERT_EQ(r.items.size(), 1U);
   const ItemMotion& m = r.items[0];
   ASSERT_EQ(m.status, MotionStatus::Success) << m.message;
@@ -246,12 +252,9 @@ TEST(Planner, TheApproachGoesRoundTheItemAtThePickStation) {
 TEST(Planner, SideGraspOnAFaceTheCupHolds) {
   Order order;
   Plan plan;
-  testing::build({{"long", {0.20, 0.08, 0.20}, {0.21, 0.135, 0.10}}}, order, plan);
-  order.items[0].graspable_from_top = false;
-  order.items[0].mass = 1.5;
   MotionOptions o;
   o.seed = 3;
-  const MotionResult r = plan_motions(testing::default_cell(), order, plan, o);
+  const MotionResult r = plan_one_side_grasp({"long", {0.20, 0.08, 0.20}, {0.21, 0.135, 0.10}}, 1.5, o, order, plan);
   ASSERT_EQ(r.items.size(), 1U);
   const ItemMotion& m = r.items[0];
   ASSERT_EQ(m.status, MotionStatus::Success) << m.message;
@@ -268,12 +271,9 @@ TEST(Planner, SideGraspOnAFaceTheCupHolds) {
 TEST(Planner, AnItemTheCupCannotHoldOnAnyFaceIsRefused) {
   Order order;
   Plan plan;
-  testing::build({{"heavy", {0.08, 0.08, 0.15}, {0.16, 0.135, 0.075}}}, order, plan);
-  order.items[0].graspable_from_top = false;
-  order.items[0].mass = 6.0;
   MotionOptions o;
   o.item_time_limit = 2.0;
-  const MotionResult r = plan_motions(testing::default_cell(), order, plan, o);
+  const MotionResult r = plan_one_side_grasp({"heavy", {0.08, 0.08, 0.15}, {0.16, 0.135, 0.075}}, 6.0, o, order, plan);
   ASSERT_EQ(r.items.size(), 1U);
   EXPECT_EQ(r.items[0].status, MotionStatus::Overloaded) << r.items[0].message;
   EXPECT_EQ(to_string(r.items[0].status), "overloaded");
