@@ -85,7 +85,11 @@ struct ToyRun {
   double release_tau = -1.0;
 };
 
-void play(ToyRun& run, const ItemTrajectory& tr, double z_edge, double reach, double z_support = -1.0) {
+/// Plays `tr` through run.guard until it is finished, recording the reference. While the item
+/// is held, contact(q, bottom, s) fills in the sensed contact (q the reference, `bottom` the
+/// item's bottom height).
+template <class Contact>
+void play_with(ToyRun& run, const ItemTrajectory& tr, Contact&& contact) {
   VectorXd q, qd, qdd;
   for (int n = 0; n < 20000 && !run.guard.finished(0.2); ++n) {
     const double tau = run.guard.advance();
@@ -97,21 +101,28 @@ void play(ToyRun& run, const ItemTrajectory& tr, double z_edge, double reach, do
     s.item_centre = q.head<3>() - Eigen::Vector3d(0, 0, 0.03);
     s.half = Eigen::Vector2d(0.05, 0.04);
     s.bottom = -0.03;
-    const double bottom = q(2) - 0.005;
-    if (s.held && std::abs(q(0)) < reach && bottom < z_edge) {
-      s.force = Eigen::Vector3d(0, 0, 5000.0 * (z_edge - bottom));
-      s.moment = Eigen::Vector3d(0, s.force.z() * 0.04, 0);  // (-0.04, 0, -0.03) × F
-      s.other = "the edge";
-    }
-    if (s.held && z_support > -0.5 && bottom < z_support) {
-      s.force = Eigen::Vector3d(0, 0, 5000.0 * (z_support - bottom));
-      s.other = "the support";
-    }
+    if (s.held) contact(q, q(2) - 0.005, s);
     if (run.guard.sense(s)) {
       run.released = true;
       run.release_tau = tau;
     }
   }
+}
+
+/// play_with() an edge at height z_edge under the item's -x side within `reach` of x = 0, and
+/// (z_support > -0.5) a support under its whole footprint at z_support.
+void play(ToyRun& run, const ItemTrajectory& tr, double z_edge, double reach, double z_support = -1.0) {
+  play_with(run, tr, [&](const VectorXd& q, double bottom, DescentSense& s) {
+    if (std::abs(q(0)) < reach && bottom < z_edge) {
+      s.force = Eigen::Vector3d(0, 0, 5000.0 * (z_edge - bottom));
+      s.moment = Eigen::Vector3d(0, s.force.z() * 0.04, 0);  // (-0.04, 0, -0.03) × F
+      s.other = "the edge";
+    }
+    if (z_support > -0.5 && bottom < z_support) {
+      s.force = Eigen::Vector3d(0, 0, 5000.0 * (z_support - bottom));
+      s.other = "the support";
+    }
+  });
 }
 
 /// The largest change of the reference from one period to the next [m].
@@ -255,27 +266,15 @@ TEST(GuardedDescent, PersistentContactLiftsTheItemBackAndReportsIt) {
 TEST(GuardedDescent, SqueezedBetweenTwoEdgesGoesToTheMiddleOfTheRoom) {
   const ItemTrajectory tr = toy_trajectory();
   ToyRun run{GuardedDescent({}, tr, toy_kinematics, 0.002), {}, false, -1.0};
-  VectorXd q, qd, qdd;
   const double z_edge = 0.020;
-  for (int n = 0; n < 20000 && !run.guard.finished(0.2); ++n) {
-    const double tau = run.guard.advance();
-    at(tr, tau, q, qd, qdd);
-    run.guard.modify(q, qd, qdd);
-    run.q.push_back(q);
-    DescentSense s;
-    s.held = tau < tr.t_release;
-    s.item_centre = q.head<3>() - Eigen::Vector3d(0, 0, 0.03);
-    s.half = Eigen::Vector2d(0.05, 0.04);
-    s.bottom = -0.03;
-    const double bottom = q(2) - 0.005;
-    if (s.held && bottom < z_edge && (q(0) < 0.0020 || q(0) > 0.0028)) {
+  play_with(run, tr, [&](const VectorXd& q, double bottom, DescentSense& s) {
+    if (bottom < z_edge && (q(0) < 0.0020 || q(0) > 0.0028)) {
       const double side = q(0) < 0.0020 ? -0.04 : 0.04;  // the edge's side of the footprint
       s.force = Eigen::Vector3d(0, 0, 5000.0 * (z_edge - bottom));
       s.moment = Eigen::Vector3d(0, -side * s.force.z(), 0);  // (side, 0, -0.03) x F
       s.other = side < 0 ? "the wall" : "the neighbour";
     }
-    run.guard.sense(s);
-  }
+  });
   EXPECT_FALSE(run.guard.aborted());
   const auto& cs = run.guard.corrections();
   ASSERT_EQ(cs.size(), 3U);
@@ -288,23 +287,13 @@ TEST(GuardedDescent, SqueezedBetweenTwoEdgesGoesToTheMiddleOfTheRoom) {
   EXPECT_NEAR(lowest, 0.0, 1e-6);  // reached the release height
   // Room narrower than a quarter step: given up, not pushed on.
   ToyRun tight{GuardedDescent({}, tr, toy_kinematics, 0.002), {}, false, -1.0};
-  for (int n = 0; n < 20000 && !tight.guard.finished(0.2); ++n) {
-    const double tau = tight.guard.advance();
-    at(tr, tau, q, qd, qdd);
-    tight.guard.modify(q, qd, qdd);
-    DescentSense s;
-    s.held = tau < tr.t_release;
-    s.item_centre = q.head<3>() - Eigen::Vector3d(0, 0, 0.03);
-    s.half = Eigen::Vector2d(0.05, 0.04);
-    s.bottom = -0.03;
-    const double bottom = q(2) - 0.005;
-    if (s.held && bottom < z_edge) {  // blocked below 1.5 mm on one side, above it on the other
+  play_with(tight, tr, [&](const VectorXd& q, double bottom, DescentSense& s) {
+    if (bottom < z_edge) {  // blocked below 1.5 mm on one side, above it on the other
       const double side = q(0) < 0.0015 - 1e-9 ? -0.04 : 0.04;
       s.force = Eigen::Vector3d(0, 0, 5000.0 * (z_edge - bottom));
       s.moment = Eigen::Vector3d(0, -side * s.force.z(), 0);
     }
-    tight.guard.sense(s);
-  }
+  });
   EXPECT_TRUE(tight.guard.aborted());
   ASSERT_FALSE(tight.guard.corrections().empty());
   EXPECT_NE(tight.guard.corrections().back().reason.find("touched on both sides along x"), std::string::npos)
