@@ -16,6 +16,7 @@
 #include <ompl/util/Console.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -310,6 +311,40 @@ Pose grasp_in_item(const GraspFace& face, const Vec3& size, double theta) {
   return X;
 }
 
+// A side grasp's retreat from X_place (at q_place): the released cup backs `backoff` off the
+// face (outward normal n), then, with the pitched cup, straight up by `up` (the next item's
+// cup turn happens up there). `back` starts with q_place.
+bool side_retreat(const RobotCell& rc, CollisionWorld& wd, const Pose& X_place, const VecX& q_place, const Vec3& n,
+                  double backoff, double up, bool pitched, const MotionOptions& options, std::vector<VecX>& back,
+                  std::string& why) {
+  const Vec3 p_off = X_place.translation() + backoff * n;
+  if (!cartesian_line(rc, wd, X_place, p_off, q_place, options, back, why)) return false;
+  if (!pitched) return true;
+  Pose X_off = X_place;
+  X_off.translation() = p_off;
+  std::vector<VecX> upward;
+  if (!cartesian_line(rc, wd, X_off, p_off + Vec3(0, 0, up), back.back(), options, upward, why)) {
+    why = "up after backing off: " + why;
+    return false;
+  }
+  back.insert(back.end(), upward.begin() + 1, upward.end());
+  return true;
+}
+
+// The retreat backs the cup off by side_standoff; when that collides (a wall or a placed item
+// just beyond the column the arrangement keeps free beside the face, arrange/grasp_access.hpp,
+// 5.5 cm deep), by side_backoff only, enough for the lip to leave the face.
+bool side_retreat_either(const RobotCell& rc, CollisionWorld& wd, const Pose& X_place, const VecX& q_place,
+                         const Vec3& n, double up, bool pitched, const MotionOptions& options, std::vector<VecX>& back,
+                         std::string& why) {
+  if (side_retreat(rc, wd, X_place, q_place, n, options.side_standoff, up, pitched, options, back, why)) return true;
+  if (!(options.side_backoff < options.side_standoff)) return false;
+  std::string why_short;
+  if (side_retreat(rc, wd, X_place, q_place, n, options.side_backoff, up, pitched, options, back, why_short)) return true;
+  why += "; backing off " + format_ratio(1000 * options.side_backoff) + " mm only: " + why_short;
+  return false;
+}
+
 int failure_rank(MotionStatus s) {
   switch (s) {
     case MotionStatus::NoIk: return 1;
@@ -344,6 +379,9 @@ void MotionOptions::validate() const {
   if (!(clearance >= 0)) throw Error("motion.clearance: must be >= 0, got " + std::to_string(clearance));
   positive(lift_height, "lift_height");
   positive(side_standoff, "side_standoff");
+  if (!(side_backoff > 0 && side_backoff <= side_standoff)) {
+    throw Error("motion.side_backoff: must be in (0, side_standoff], got " + std::to_string(side_backoff));
+  }
   positive(planning_time, "planning_time");
   positive(item_time_limit, "item_time_limit");
   positive(motion_resolution, "motion_resolution");
@@ -749,21 +787,10 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
               back.assign(down.rbegin(), down.rend());
               return true;
             }
-            const Vec3 p_off = X_place.translation() + options.side_standoff * n_place;
-            if (!cartesian_line(rc, wd, X_place, p_off, down.back(), options, back, why)) return false;
-            if (!pitched) return true;
             // The pitched cup then goes straight up beside the item, clear of the rim and the
             // placed items (the next item's cup turn happens up there).
-            Pose X_off = X_place;
-            X_off.translation() = p_off;
-            std::vector<VecX> up;
-            if (!cartesian_line(rc, wd, X_off, p_off + Vec3(0, 0, std::max(raise, options.lift_height)), back.back(),
-                                options, up, why)) {
-              why = "up after backing off: " + why;
-              return false;
-            }
-            back.insert(back.end(), up.begin() + 1, up.end());
-            return true;
+            return side_retreat_either(rc, wd, X_place, down.back(), n_place, std::max(raise, options.lift_height), pitched,
+                                       options, back, why);
           };
           std::vector<VecX> retreat;
           if (!plan_retreat(descent, retreat)) {
@@ -1069,6 +1096,42 @@ std::string validate_item_motion(const RobotCell& cell, const Order& order, cons
     if (!(m.trajectory[k].t > m.trajectory[k - 1].t)) return who + "trajectory time does not increase";
   }
   return err.str();
+}
+
+double side_grasp_static_load(const SuctionModel& suction, double mass, const Vec3& size, const Vec3& normal) {
+  return side_static_load(suction, mass, size, normal);
+}
+
+std::string side_grasp_descent_check(const RobotCell& side_cell, CollisionWorld& world, const Order& order, const Aabb& box,
+                                     int face, const MotionOptions& options, double step) {
+  if (face < 0 || face > 3) throw Error("side_grasp_descent_check: face must be 0..3, got " + std::to_string(face));
+  static const std::array<Vec3, 4> normals{Vec3::UnitX(), -Vec3::UnitX(), Vec3::UnitY(), -Vec3::UnitY()};
+  const Vec3 size = box.size();
+  const Pose X_world_item_place =
+      side_cell.cell.X_world_container * Eigen::Translation3d(box.centre() + Vec3(0, 0, options.release_gap));
+  // The pitched cup keeps the tube vertical only at θ = π/2 (as plan_motions() tries it).
+  const Pose X_place = X_world_item_place * grasp_in_item(GraspFace{"", normals[static_cast<std::size_t>(face)]}, size, kPi / 2);
+  const double rim_z = (side_cell.cell.X_world_container * Vec3(0, 0, order.container.size.z())).z();
+  const double bottom = X_place.translation().z() - (X_world_item_place.translation().z() - size.z() / 2);
+  Pose X_preplace = X_place;
+  X_preplace.translation().z() = std::max(X_place.translation().z(), rim_z + options.clearance + bottom);
+  VecX q_preplace(7);
+  if (!ik_world(side_cell, X_preplace, side_cell.cell.home, q_preplace)) return "no IK at the pre-place pose";
+  std::string why;
+  if (world.in_collision(q_preplace, &why)) return "pre-place pose in collision: " + why;
+  std::vector<VecX> path;
+  const StraightMoveOptions so{step, options.transfer_yaw_step, options.max_joint_jump * step / options.cartesian_step};
+  if (!straight_tool_move(side_cell, world, X_preplace, X_place.translation(), 0.0, q_preplace, so, path, why)) {
+    return "descent to the place: " + why;
+  }
+  const Vec3 n = side_cell.cell.X_world_container.linear() * normals[static_cast<std::size_t>(face)];
+  std::vector<VecX> back;
+  if (!side_retreat_either(side_cell, world, X_place, path.back(), n,
+                           std::max(X_preplace.translation().z() - X_place.translation().z(), options.lift_height), true,
+                           options, back, why)) {
+    return "retreat from the face: " + why;
+  }
+  return "";
 }
 
 std::string validate_motions(const RobotCell& cell, const Order& order, const Plan& plan, const MotionResult& result,

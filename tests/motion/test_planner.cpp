@@ -187,6 +187,47 @@ MotionResult plan_one_side_grasp(const testing::Placed& item, double mass, const
   return plan_motions(testing::default_cell(), order, plan, o);
 }
 
+// A slab standing 7 cm from the +y wall, its -y face against a placed item and its x faces
+// narrower than the cup: only +y is left, and the column beside it (5.5 cm) is free, but
+// backing the cup 5 cm off the face would put the tube into the wall. The retreat then backs
+// off 1 cm only (MotionOptions::side_backoff) and goes up in the free column; with
+// side_backoff = side_standoff (before) the item had no motion.
+TEST(Planner, SideGraspRetreatBacksOffLessBesideAWall) {
+  const RobotCell& cell = testing::default_cell();
+  Order order;
+  Plan plan;
+  testing::build({{"block", {0.10, 0.05, 0.12}, {0.16, 0.145, 0.06}}, {"slab", {0.10, 0.03, 0.12}, {0.16, 0.185, 0.06}}},
+                 order, plan);
+  order.items[1].graspable_from_top = false;
+  MotionOptions o;
+  o.item_time_limit = 2.0;
+  const MotionResult r = plan_motions(cell, order, plan, o);
+  ASSERT_EQ(r.items.size(), 2U);
+  const ItemMotion& m = r.items[1];
+  ASSERT_EQ(m.status, MotionStatus::Success) << m.message;
+  EXPECT_EQ(m.grasp_face, "+y");
+  // The retreat's first move: 1 cm straight out of the face (+y).
+  const RobotCell side = with_tool_joints(cell, m.tool_q);
+  robot::Data d = robot::make_data(side.model);
+  const Segment& retreat = m.segments.back();
+  ASSERT_EQ(retreat.name, "retreat");
+  const auto tcp = [&](const VecX& q) {
+    return Vec3(cell.cell.X_world_base * robot::forward_kinematics(side.model, d, q).translation());
+  };
+  const Vec3 n = cell.cell.X_world_container.linear() * Vec3::UnitY();
+  double out = 0;
+  for (const VecX& q : retreat.path) out = std::max(out, (tcp(q) - tcp(retreat.path.front())).dot(n));
+  EXPECT_NEAR(out, o.side_backoff, 1e-3);
+  EXPECT_EQ(validate_motions(cell, order, plan, r, o), "");
+  o.side_backoff = o.side_standoff;
+  const MotionResult before = plan_motions(cell, order, plan, o);
+  EXPECT_NE(before.items[1].status, MotionStatus::Success);
+  EXPECT_NE(before.items[1].message.find("+y: face +y, θz 90°: retreat from the face"), std::string::npos)
+      << before.items[1].message;
+  o.side_backoff = 0;
+  testing::expect_error_naming([&] { plan_motions(cell, order, plan, o); }, "side_backoff");
+}
+
 // Walled in on every side (the box leaves less than the cup and tube beside each face): no side
 // grasp, and the message names every face.
 TEST(Planner, NoFreeSideFaceIsSaidSo) {

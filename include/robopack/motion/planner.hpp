@@ -44,6 +44,9 @@ struct MotionOptions {
   double clearance = 0.03;             ///< Pre-place: item bottom this far above the rim and placed items [m].
   double lift_height = 0.10;           ///< Pre-pick: tool this far above the pick; the side grasp's lift [m].
   double side_standoff = 0.05;         ///< Side grasps: pre-pick and retreat this far out from the face [m].
+  double side_backoff = 0.01;          ///< Side grasps: the retreat backs off only this far when backing off
+                                       ///< side_standoff collides (a wall or item beyond the free column
+                                       ///< beside the face) [m], in (0, side_standoff].
   int theta_steps = 8;                 ///< Cup rotations tried, k 2π / theta_steps.
   double planning_time = 0.5;          ///< Budget of one RRT-Connect query [s].
   double item_time_limit = 3.0;        ///< No further cup rotation is tried after this long on one item [s].
@@ -163,6 +166,27 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
 std::string validate_item_motion(const RobotCell& cell, const Order& order, const Plan& plan,
                                  const ItemMotion& motion, const std::vector<int>& placed_before,
                                  const MotionOptions& options = {});
+
+/// The load of an item of `mass` and placed `size` hanging at rest from a horizontal cup on the
+/// centre of its vertical face with outward normal `normal` (container axes), as a share of
+/// the cup's holding force without the safety factor (the executor's drop criterion): the
+/// weight is the shear, its moment about the lip (half the item's depth behind the face) peels
+/// the cup. plan_motions() does not try a side face over 1.
+double side_grasp_static_load(const SuctionModel& suction, double mass, const Vec3& size, const Vec3& normal);
+
+/// The arrangement's cheap test of a side grasp (robopack/motion/replan.hpp): whether the cup
+/// pitched sideways (`side_cell`: the cell with the tool's joints at
+/// side_grasp_tool_joints()) on the centre of vertical face `face` (index into
+/// arrange::kSideFaces: +x, -x, +y, -y) of an item occupying `box` (container frame) reaches
+/// the pre-place pose (the item's bottom options.clearance above the rim; plan_motions() also
+/// clears the placed items), free of collision in `world` (the side cell's, with what it
+/// holds: the container for the arrangement), and the straight descent from there to the
+/// place, and the retreat (backing off the face, then up), as plan_motions() plans them (IK
+/// seeded from home, then by the previous step; the descent with IK every `step` [m], joint
+/// jumps allowed in proportion). Returns "" when it does, else the reason ("no IK at the
+/// pre-place pose", "descent to the place: ...", "retreat from the face: ...").
+std::string side_grasp_descent_check(const RobotCell& side_cell, CollisionWorld& world, const Order& order, const Aabb& box,
+                                     int face, const MotionOptions& options = {}, double step = 0.01);
 
 /// validate_item_motion() over a whole result (items placed in turn). Empty if all valid.
 std::string validate_motions(const RobotCell& cell, const Order& order, const Plan& plan,
