@@ -199,10 +199,17 @@ void add_pack_command(CLI::App& app, Io& io) {
         const auto show_round = [&](const motion::ReplanRound& r) {
           if (pa.quiet) return;
           io.err << "  round " << r.round << ": " << r.packed << " packed, " << r.succeeded << " of " << r.attempted
-                 << " motions valid, out-of-reach placements rejected: " << r.filtered << " (arrangement "
+                 << " motions valid, out-of-reach placements rejected: " << r.filtered;
+          if (r.side_filtered > 0) io.err << ", side grasps out of reach: " << r.side_filtered;
+          io.err << " (arrangement "
                  << std::fixed << std::setprecision(2) << r.arrange_time_s << " s, motions " << r.motion_time_s
                  << " s)\n"
                  << std::defaultfloat;
+          if (!r.left_out.empty()) {
+            io.err << "    left unpacked, their motion failed in the best round:";
+            for (const int i : r.left_out) io.err << " " << order.items[static_cast<std::size_t>(i)].id;
+            io.err << "\n";
+          }
           for (const motion::Veto& v : r.new_vetoes) {
             io.err << "    " << order.items[static_cast<std::size_t>(v.item)].id << ": " << v.reason
                    << "; kept away from there in the next round\n";

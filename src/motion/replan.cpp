@@ -1,11 +1,15 @@
 #include "robopack/motion/replan.hpp"
 
+#include "robopack/arrange/grasp_access.hpp"
 #include "robopack/core/error.hpp"
+#include "robopack/motion/collision.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <string>
 
 namespace robopack::motion {
@@ -34,6 +38,70 @@ bool top_grasp_reachable(const RobotCell& cell, const Order& order, const Reacha
   return bits != 0U;
 }
 
+struct SideGraspReach::Impl {
+  const Order* order = nullptr;
+  MotionOptions options;
+  SuctionModel suction;
+  RobotCell side_cell;
+  std::unique_ptr<CollisionWorld> world;  // the pitched tool, the cell's obstacles and the container
+  std::map<std::array<long long, 8>, std::string> cache;  // (item, face, box in 0.1 mm): "" or why not
+};
+
+SideGraspReach::SideGraspReach(const RobotCell& cell, const Order& order, const MotionOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  if (cell.cup_pitch < 0) throw Error("side-grasp filter: the cell's tool has no cup-direction joint");
+  options.validate();
+  impl_->order = &order;
+  impl_->options = options;
+  impl_->suction = options.suction;
+  if (!(impl_->suction.cup_diameter > 0)) impl_->suction.cup_diameter = tool_cup_diameter(cell.model);
+  impl_->side_cell = with_tool_joints(cell, side_grasp_tool_joints(cell));
+  impl_->world = std::make_unique<CollisionWorld>(impl_->side_cell, options.collision);
+  impl_->world->add_container(order.container.size, order.container.wall_thickness);
+}
+
+SideGraspReach::~SideGraspReach() = default;
+
+std::vector<int> SideGraspReach::faces(int item, const Aabb& box, const std::vector<Aabb>& placed, std::string* why) {
+  static const std::array<Vec3, 4> normals{Vec3::UnitX(), -Vec3::UnitX(), Vec3::UnitY(), -Vec3::UnitY()};
+  const Item& it = impl_->order->items.at(static_cast<std::size_t>(item));
+  const Vec3 size = box.size();
+  std::vector<int> out;
+  std::string reasons;
+  const auto note = [&](int f, const std::string& r) {
+    if (why) reasons += (reasons.empty() ? "" : "; ") + std::string(arrange::kSideFaces[static_cast<std::size_t>(f)]) + ": " + r;
+  };
+  for (int f = 0; f < 4; ++f) {
+    if (side_grasp_static_load(impl_->suction, it.mass, size, normals[static_cast<std::size_t>(f)]) > 1.0) {
+      note(f, "the cup cannot hold the item on it");
+      continue;
+    }
+    if (!arrange::side_access_free(box, f, impl_->order->container.size, placed)) {
+      note(f, "no free column beside it");
+      continue;
+    }
+    std::array<long long, 8> key{item, f};
+    for (int k = 0; k < 3; ++k) {
+      key[static_cast<std::size_t>(2 + k)] = std::llround(box.min(k) * 1e4);
+      key[static_cast<std::size_t>(5 + k)] = std::llround(box.max(k) * 1e4);
+    }
+    auto hit = impl_->cache.find(key);
+    if (hit == impl_->cache.end()) {
+      ++checks_;
+      hit = impl_->cache
+                .emplace(key, side_grasp_descent_check(impl_->side_cell, *impl_->world, *impl_->order, box, f, impl_->options))
+                .first;
+    }
+    if (hit->second.empty()) {
+      out.push_back(f);
+    } else {
+      note(f, hit->second);
+    }
+  }
+  if (why && out.empty()) *why = reasons;
+  return out;
+}
+
 RobotPlan plan_with_robot(const Order& order, const arrange::PlannerOptions& planner_options, const RobotCell& cell,
                           const MotionOptions& motion_options, const ReachabilityMap* reach,
                           const ReplanOptions& options, const ReplanProgress& progress,
@@ -44,16 +112,37 @@ RobotPlan plan_with_robot(const Order& order, const arrange::PlannerOptions& pla
   using clock = std::chrono::steady_clock;
   RobotPlan out;
   bool have_best = false;
-  for (int round = 1; round <= options.max_rounds; ++round) {
+  std::unique_ptr<SideGraspReach> side;
+  if (options.side_grasp_filter && cell.cup_pitch >= 0 &&
+      std::any_of(order.items.begin(), order.items.end(), [](const Item& it) { return !it.graspable_from_top; })) {
+    side = std::make_unique<SideGraspReach>(cell, order, motion_options);
+  }
+  const auto failed = [](const ItemMotion& m) {
+    return m.status != MotionStatus::Success && m.status != MotionStatus::NotPacked;
+  };
+  std::vector<int> left_out;        // the last round's: items whose motion failed in the best round
+  std::vector<std::string> left_why;
+  for (int round = 1; round <= options.max_rounds + (options.leave_out_failed ? 1 : 0); ++round) {
     ReplanRound log;
     log.round = round;
+    const bool leave_out = round > options.max_rounds;
+    if (leave_out) {
+      for (const ItemMotion& m : out.motion.items) {
+        if (!failed(m)) continue;
+        left_out.push_back(m.item);
+        left_why.push_back(std::string(to_string(m.status)) + ": " + m.message);
+      }
+      if (left_out.empty()) break;
+      log.left_out = left_out;
+    }
     arrange::PlannerOptions po = planner_options;
     const arrange::PlacementFilter user = planner_options.accept;
     const std::vector<Veto>& vetoes = out.vetoes;
-    int filtered = 0;
+    int filtered = 0, side_filtered = 0;
     const bool use_map = reach != nullptr && options.reachability_filter;
     po.accept = [&](int item, const Aabb& b) {
       if (user && !user(item, b)) return false;
+      if (std::find(left_out.begin(), left_out.end(), item) != left_out.end()) return false;
       for (const Veto& v : vetoes)
         if (v.item == item && intersection_volume(v.box, b) > 0) return false;
       if (use_map && order.items[static_cast<std::size_t>(item)].graspable_from_top &&
@@ -61,8 +150,28 @@ RobotPlan plan_with_robot(const Order& order, const arrange::PlannerOptions& pla
         ++filtered;
         return false;
       }
+      // Side grasps: a reachable face against the walls alone (the final centring shift).
+      if (side && !order.items[static_cast<std::size_t>(item)].graspable_from_top && side->faces(item, b, {}).empty()) {
+        ++side_filtered;
+        return false;
+      }
       return true;
     };
+    if (side) {
+      // ... and among the items placed before it.
+      const arrange::PlacedFilter user_placed = planner_options.accept_placed;
+      po.accept_placed = [&, user_placed](int item, const Aabb& b, const std::vector<int>& placed,
+                                         const std::vector<Aabb>& boxes) {
+        if (user_placed && !user_placed(item, b, placed, boxes)) return false;
+        if (order.items[static_cast<std::size_t>(item)].graspable_from_top) return true;
+        std::vector<Aabb> others;
+        others.reserve(placed.size());
+        for (const int j : placed) others.push_back(boxes[static_cast<std::size_t>(j)]);
+        if (!side->faces(item, b, others).empty()) return true;
+        ++side_filtered;
+        return false;
+      };
+    }
     const auto t0 = clock::now();
     Plan plan = arrange::plan_robopack(order, po);
     const auto t1 = clock::now();
@@ -73,8 +182,17 @@ RobotPlan plan_with_robot(const Order& order, const arrange::PlannerOptions& pla
     log.attempted = motion.attempted;
     log.succeeded = motion.succeeded;
     log.filtered = filtered;
+    log.side_filtered = side_filtered;
+    for (std::size_t k = 0; k < left_out.size(); ++k) {
+      Placement& pl = plan.placements[static_cast<std::size_t>(left_out[k])];
+      if (!pl.packed) {
+        pl.reason = "left out: the robot's motion failed wherever the arrangement put it in " +
+                    std::to_string(options.max_rounds) + " round" + (options.max_rounds == 1 ? "" : "s") + " (" +
+                    left_why[k] + ")";
+      }
+    }
     for (const ItemMotion& m : motion.items) {
-      if (m.status == MotionStatus::Success || m.status == MotionStatus::NotPacked) continue;
+      if (!failed(m) || leave_out) continue;
       Veto v;
       v.item = m.item;
       v.box = plan.box(order, m.item).inflated(options.veto_margin);
@@ -84,7 +202,10 @@ RobotPlan plan_with_robot(const Order& order, const arrange::PlannerOptions& pla
     }
     out.vetoes.insert(out.vetoes.end(), log.new_vetoes.begin(), log.new_vetoes.end());
     const bool done = log.new_vetoes.empty();
-    if (!have_best || motion.succeeded >= out.motion.succeeded) {
+    // The most valid motions, then the fewest failed ones, then the latest.
+    const auto failures = [](const MotionResult& r) { return r.attempted - r.succeeded; };
+    if (!have_best || motion.succeeded > out.motion.succeeded ||
+        (motion.succeeded == out.motion.succeeded && failures(motion) <= failures(out.motion))) {
       out.plan = std::move(plan);
       out.motion = std::move(motion);
       out.chosen_round = round;

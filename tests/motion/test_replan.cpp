@@ -3,6 +3,7 @@
 #include "fixtures.hpp"
 
 #include "robopack/arrange/generate.hpp"
+#include "robopack/arrange/grasp_access.hpp"
 #include "robopack/core/error.hpp"
 #include "robopack/motion/replan.hpp"
 
@@ -67,6 +68,35 @@ TEST(Replan, FailedMotionMovesTheItemAway) {
   EXPECT_EQ(validate_motions(cell, order, r.plan, r.motion, mo), "");
 }
 
+// A bar over the whole box: no item can be lowered in wherever it is put. After the rounds,
+// one more leaves the items whose motion failed unpacked with the reason, and is kept (as
+// many valid motions, none failed); with leave_out_failed off they stay packed and failing.
+TEST(Replan, ItemsWhoseMotionFailsEverywhereAreLeftOut) {
+  const RobotCell cell = cell_with_bar(0.40);
+  const Order order = four_items();
+  MotionOptions mo;
+  mo.item_time_limit = 1.0;
+  ReplanOptions ro;
+  ro.max_rounds = 1;
+  const RobotPlan r = plan_with_robot(order, quick_arrangement(2), cell, mo, nullptr, ro);
+  ASSERT_EQ(r.rounds.size(), 2U);
+  EXPECT_EQ(r.rounds[0].succeeded, 0);
+  EXPECT_EQ(r.rounds[0].attempted, 4);
+  EXPECT_EQ(r.rounds[1].left_out.size(), 4U);
+  EXPECT_TRUE(r.rounds[1].new_vetoes.empty());
+  EXPECT_EQ(r.chosen_round, 2);
+  EXPECT_EQ(r.plan.packed_count(), 0);
+  EXPECT_EQ(r.motion.attempted, 0);
+  for (const Placement& p : r.plan.placements) {
+    EXPECT_EQ(p.reason.rfind("left out: the robot's motion failed wherever the arrangement put it", 0), 0U) << p.reason;
+    EXPECT_NE(p.reason.find("bar"), std::string::npos) << p.reason;
+  }
+  ro.leave_out_failed = false;
+  const RobotPlan kept = plan_with_robot(order, quick_arrangement(2), cell, mo, nullptr, ro);
+  ASSERT_EQ(kept.rounds.size(), 1U);
+  EXPECT_EQ(kept.plan.packed_count(), 4);
+}
+
 TEST(Replan, SameSeedsSameRounds) {
   const RobotCell cell = cell_with_bar(0.10);
   const Order order = four_items();
@@ -116,6 +146,80 @@ TEST(Replan, ReachabilityFilterKeepsTargetsReachable) {
     }
   }
   for (const ItemMotion& m : r.motion.items) EXPECT_NE(m.status, MotionStatus::Unreachable) << m.item_id;
+}
+
+// A cereal box not graspable from above, standing 277 mm tall (from generated order 5 of the
+// execution study): on its y faces the cup cannot hold its 1.33 kg, so only the x faces count.
+Order cereal_box_order() {
+  Order order;
+  order.name = "cereal";
+  order.container.size = Vec3(0.50, 0.40, 0.40);
+  order.items = {make_item("cereal", {0.075, 0.288, 0.277}, 1.33)};
+  order.items[0].graspable_from_top = false;
+  return order;
+}
+
+// The side-grasp filter: the cup pitched sideways reaches the near x face of the box against
+// the container's near wall and neither face of it against the far wall (x 0.9 m from the
+// robot, its face centre 0.14 m above the floor); plan_motions() agrees (the far one gets no
+// motion, the near one does).
+TEST(Replan, SideGraspFilterAgreesWithTheMotionPlanner) {
+  const RobotCell& cell = default_cell();
+  const Order order = cereal_box_order();
+  SideGraspReach reach(cell, order);
+  const Aabb near{{0.0, 0.056, 0.0}, {0.075, 0.344, 0.277}};
+  const Aabb far{{0.425, 0.056, 0.0}, {0.5, 0.344, 0.277}};
+  std::string why;
+  EXPECT_EQ(reach.faces(0, near, {}), std::vector<int>{0});  // +x
+  EXPECT_TRUE(reach.faces(0, far, {}, &why).empty());
+  EXPECT_NE(why.find("no IK"), std::string::npos) << why;
+  EXPECT_NE(why.find("the cup cannot hold the item on it"), std::string::npos) << why;
+  const long checks = reach.checks();
+  EXPECT_TRUE(reach.faces(0, far, {}).empty());
+  EXPECT_EQ(reach.checks(), checks) << "the second query is answered from the cache";
+  // An item placed in the column beside the near box's +x face closes it.
+  EXPECT_TRUE(reach.faces(0, near, {arrange::access_column(near, 0, 0.40)[0]}).empty());
+  for (const bool is_near : {true, false}) {
+    const Aabb& b = is_near ? near : far;
+    Plan plan;
+    Placement p;
+    p.packed = true;
+    p.position = b.centre();
+    plan.placements = {p};
+    plan.sequence = {0};
+    MotionOptions mo;
+    mo.item_time_limit = 2.0;
+    const MotionResult r = plan_motions(cell, order, plan, mo);
+    ASSERT_EQ(r.items.size(), 1U);
+    EXPECT_EQ(r.items[0].status == MotionStatus::Success, is_near) << r.items[0].message;
+  }
+}
+
+// In plan_with_robot(), the filter keeps an item not graspable from above where its side grasp
+// reaches; without it the first arrangement puts it out of reach.
+TEST(Replan, SideGraspFilterKeepsSideGraspsReachable) {
+  const RobotCell& cell = default_cell();
+  Order order = cereal_box_order();
+  for (const Item& it : four_items().items) order.items.push_back(it);
+  MotionOptions mo;
+  mo.item_time_limit = 2.0;
+  ReplanOptions ro;
+  ro.max_rounds = 1;
+  ro.leave_out_failed = false;
+  ro.side_grasp_filter = false;
+  const auto side_status = [](const RobotPlan& r) {
+    for (const ItemMotion& m : r.motion.items)
+      if (m.item == 0) return m.status;
+    return MotionStatus::NotPacked;
+  };
+  const RobotPlan without = plan_with_robot(order, quick_arrangement(4), cell, mo, nullptr, ro);
+  ASSERT_TRUE(without.plan.placements[0].packed);
+  ASSERT_NE(side_status(without), MotionStatus::Success) << "without the filter the side grasp must fail for this test to mean anything";
+  ro.side_grasp_filter = true;
+  const RobotPlan with = plan_with_robot(order, quick_arrangement(4), cell, mo, nullptr, ro);
+  EXPECT_GT(with.rounds.at(0).side_filtered, 0);
+  EXPECT_EQ(side_status(with), MotionStatus::Success);
+  EXPECT_EQ(validate_motions(cell, order, with.plan, with.motion, mo), "");
 }
 
 TEST(Replan, BadOptionsAreNamed) {

@@ -12,15 +12,22 @@
 ///    centre plus the release gap), the pre-place pose above it (item bottom `clearance`
 ///    above the rim) and the straight descent between them (a point per map cell) must share
 ///    a reachable cup rotation in the map (points the map does not cover do not restrict; the
-///    motion planner decides). Items grasped from the side are not filtered (the map is of
-///    top-down poses).
+///    motion planner decides). Items grasped from the side (not graspable from above) get
+///    SideGraspReach instead, in the filter that sees the items placed before
+///    (arrange::PlannerOptions::accept_placed) and, walls only, in `accept`: one vertical face
+///    the cup holds must have a free column and a reachable, collision-free descent with the
+///    cup pitched sideways (before, far targets of the box and faces whose descent put the
+///    camera or the cup against a wall were planned and failed in every round).
 /// 2. Each round: arrangement, then plan_motions(). For every packed item whose motion fails,
 ///    a veto: that item may no longer be placed in a box overlapping its failed box grown by
 ///    `veto_margin` on every side (overlap with positive volume). Vetoes accumulate over the
 ///    rounds and are combined with the user's own filter, if any.
 /// 3. It stops when every packed item has a valid motion, when a round adds no veto, or after
-///    `max_rounds` rounds. The result is the round with the most valid motions (the latest
-///    on a tie), with the log of every round.
+///    `max_rounds` rounds. Then, if the best round still has failed motions (and
+///    `leave_out_failed`), one more round without those items: they are left unpacked with the
+///    reason ("left out: the robot's motion failed wherever ...") instead of being planned and
+///    failing. The result is the round with the most valid motions, then the fewest failed
+///    ones (the latest on a tie), with the log of every round.
 ///
 /// Deterministic when the arrangement is (time_limit_s = 0) and no motion time budget runs out.
 
@@ -30,6 +37,7 @@
 #include "robopack/motion/reachability.hpp"
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -40,6 +48,12 @@ struct ReplanOptions {
   int max_rounds = 3;            ///< Arrangement + motion rounds, >= 1.
   double veto_margin = 0.05;     ///< A failed box is grown by this much per side for its veto [m], >= 0.
   bool reachability_filter = true;  ///< Use the reachability map (when given) as an up-front filter.
+  bool leave_out_failed = true;     ///< After the rounds, one more without the items whose motion failed in
+                                    ///< the best round (they are left unpacked with the reason), kept when
+                                    ///< it has as many valid motions and fewer failed ones.
+  bool side_grasp_filter = true;    ///< Reject a placement of an item not graspable from above unless a
+                                    ///< vertical face the cup holds has a free column and a reachable
+                                    ///< descent (SideGraspReach); the cell needs a cup-direction joint.
 
   /// Throws robopack::Error naming the bad field.
   void validate() const;
@@ -60,6 +74,8 @@ struct ReplanRound {
   int attempted = 0;              ///< Packed items whose motion was planned.
   int succeeded = 0;              ///< Of them with a valid motion.
   int filtered = 0;               ///< Placements the reachability filter rejected while planning.
+  int side_filtered = 0;          ///< Placements of side-grasped items the side-grasp filter rejected.
+  std::vector<int> left_out;      ///< The last round (ReplanOptions::leave_out_failed): items left unpacked.
   std::vector<Veto> new_vetoes;   ///< Vetoes this round's failures added.
   double arrange_time_s = 0.0;    ///< Wall time of the arrangement [s].
   double motion_time_s = 0.0;     ///< Wall time of the motions [s].
@@ -82,6 +98,35 @@ using ReplanProgress = std::function<void(const ReplanRound&)>;
 /// `map`; points the map does not cover count as reachable.
 bool top_grasp_reachable(const RobotCell& cell, const Order& order, const ReachabilityMap& map, const Aabb& box,
                          const MotionOptions& options = {});
+
+/// The arrangement's side-grasp filter: whether the robot can lower an item not graspable from
+/// above into a box with the cup pitched sideways on one of its vertical faces. A face counts
+/// when the cup holds the item's weight on it (side_grasp_static_load() <= 1), its column is
+/// free (arrange::side_access_free() against the walls and `placed`) and
+/// side_grasp_descent_check() passes against the container's walls (the pre-place pose and the
+/// straight descent have IK without collision; the placed items are the column's part). The
+/// descent checks are cached per item, face and box (0.1 mm), so the filter may be called for
+/// every placement the arrangement considers. Not thread-safe.
+class SideGraspReach {
+ public:
+  /// `cell` must have a cup-direction joint (RobotCell::cup_pitch >= 0); throws robopack::Error
+  /// otherwise.
+  SideGraspReach(const RobotCell& cell, const Order& order, const MotionOptions& options = {});
+  ~SideGraspReach();
+  SideGraspReach(const SideGraspReach&) = delete;
+  SideGraspReach& operator=(const SideGraspReach&) = delete;
+
+  /// The faces (indices into arrange::kSideFaces) of item `item` occupying `box` that pass;
+  /// `why`, if given, gets each failed face's reason when none passes.
+  std::vector<int> faces(int item, const Aabb& box, const std::vector<Aabb>& placed, std::string* why = nullptr);
+  /// Descent checks run (not answered from the cache).
+  long checks() const { return checks_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  long checks_ = 0;
+};
 
 /// Arrange `order` and plan the robot's motions, re-arranging around failed motions (see the
 /// file comment). `reach` (optional) is the reachability map for the filter and for
