@@ -47,6 +47,13 @@ double cuboid_orientation_error(const Eigen::Quaterniond& q) {
   return std::min(angle(q.w(), q.x(), q.y(), q.z()), angle(-q.z(), q.y(), -q.x(), q.w()));
 }
 
+double cuboid_orientation_error(const Eigen::Quaterniond& q, const Eigen::Vector3d& size) {
+  const double e = cuboid_orientation_error(q);
+  if (!(std::abs(size.x() - size.y()) < 1e-6)) return e;
+  const Eigen::Quaterniond quarter(Eigen::AngleAxisd(std::numbers::pi / 2, Eigen::Vector3d::UnitZ()));
+  return std::min(e, cuboid_orientation_error(q * quarter));  // q·Rz(π/2), and with Rz(π): q·Rz(−π/2)
+}
+
 namespace {
 
 std::string num(double v, int decimals = 1) {
@@ -250,7 +257,7 @@ class Executor {
     const Vec3 box(d_->xpos[3 * box_.body], d_->xpos[3 * box_.body + 1], d_->xpos[3 * box_.body + 2]);
     const mjtNum* q = d_->qpos + s.qpos + 3;
     return {(c - box - scene_.items[slot].planned_position).norm(),
-            cuboid_orientation_error(Eigen::Quaterniond(q[0], q[1], q[2], q[3]))};
+            cuboid_orientation_error(Eigen::Quaterniond(q[0], q[1], q[2], q[3]), scene_.items[slot].size)};
   }
   /// Check the cup seal on item `slot`; empty if it seals, else why not.
   std::string seal(int slot) const;

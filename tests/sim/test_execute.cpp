@@ -669,6 +669,26 @@ TEST(CuboidOrientationError, OnlyTheHalfTurnAboutTheVerticalIsASymmetry) {
   EXPECT_NEAR(cuboid_orientation_error(q), 0.04, 1e-9);
 }
 
+// An item with a square footprint turned by a quarter turn about z fills the same space: the
+// motion planner picks such items up turned by its symmetry turns (order 16 item 2 of the
+// 100-order study at c75c6bc, a glass jar 88 x 88 mm, was reported "90.0° from its planned
+// pose" though placed 0.0 mm off). Other footprints keep the quarter turn's angle.
+TEST(CuboidOrientationError, AQuarterTurnIsASymmetryOfASquareFootprint) {
+  using Eigen::AngleAxisd;
+  using Eigen::Quaterniond;
+  using Eigen::Vector3d;
+  const double pi = std::numbers::pi;
+  const Vector3d square(0.088, 0.088, 0.106), oblong(0.10, 0.08, 0.106);
+  const auto err = [](const AngleAxisd& r, const Vector3d& size) { return cuboid_orientation_error(Quaterniond(r), size); };
+  EXPECT_NEAR(err(AngleAxisd(pi / 2, Vector3d::UnitZ()), square), 0.0, 1e-9);
+  EXPECT_NEAR(err(AngleAxisd(-pi / 2, Vector3d::UnitZ()), square), 0.0, 1e-9);
+  EXPECT_NEAR(err(AngleAxisd(pi / 2 + 0.02, Vector3d::UnitZ()), square), 0.02, 1e-9);
+  EXPECT_NEAR(err(AngleAxisd(pi / 4, Vector3d::UnitZ()), square), pi / 4, 1e-9);
+  EXPECT_NEAR(err(AngleAxisd(pi / 2, Vector3d::UnitZ()), oblong), pi / 2, 1e-9);
+  EXPECT_NEAR(err(AngleAxisd(pi / 2, Vector3d::UnitX()), square), pi / 2, 1e-9);  // on its side stays off
+  EXPECT_NEAR(err(AngleAxisd(pi, Vector3d::UnitZ()), oblong), 0.0, 1e-9);
+}
+
 }  // namespace
 }  // namespace robopack::sim
 

@@ -273,6 +273,12 @@ struct ExecutionResult {
 /// may be placed turned by it). The smaller of the angles of q and of q·Rz(π).
 double cuboid_orientation_error(const Eigen::Quaterniond& q);
 
+/// cuboid_orientation_error() of an item of oriented size `size` [m]: when its footprint is
+/// square (size x and y within 1e-6 m) the quarter turns about z count as symmetries too, as
+/// the motion planner's symmetry turns do (it may pick such an item up turned by a quarter turn
+/// and place it so: the same space filled, not 90° off).
+double cuboid_orientation_error(const Eigen::Quaterniond& q, const Eigen::Vector3d& size);
+
 /// Progress: `stage` "item" (done of total items) or "transport" or "render".
 using ExecuteProgressFn = std::function<void(std::string_view stage, int done, int total)>;
 
