@@ -110,7 +110,7 @@ bool top_grasp_reachable(const RobotCell& cell, const Order& order, const Reacha
 class SideGraspReach {
  public:
   /// `cell` must have a cup-direction joint (RobotCell::cup_pitch >= 0); throws robopack::Error
-  /// otherwise.
+  /// otherwise. Keeps a reference to `order` (it must outlive this object).
   SideGraspReach(const RobotCell& cell, const Order& order, const MotionOptions& options = {});
   ~SideGraspReach();
   SideGraspReach(const SideGraspReach&) = delete;
