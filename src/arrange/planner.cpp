@@ -43,6 +43,7 @@ void PlannerOptions::validate() const {
     bad("tip_acceleration", tip_acceleration, "must be in [0, 50] m/s^2");
   if (max_local_moves < 0) bad("max_local_moves", max_local_moves, "must be >= 0");
   if (polish_moves < 0) bad("polish_moves", polish_moves, "must be >= 0");
+  if (perfect_generations < 0) bad("perfect_generations", perfect_generations, "must be >= 0");
   if (max_grid_candidates < 1) bad("max_grid_candidates", max_grid_candidates, "must be >= 1");
 }
 
@@ -729,10 +730,11 @@ Vec2 centring_shift(const Problem& p, const State& st) {
   return shift;
 }
 
+Cost arrangement_cost(const Problem& p, State& st);
+
 /// Decode `keys` into st and return its cost.
 Cost decode(const Problem& p, State& st, const std::vector<double>& keys) {
   const int n = p.n;
-  const Order& order = *p.order;
   st.reset(p);
   // Placement order: items not graspable from above first (the paper packs them early),
   // then the items nothing may be under (they need the floor, and anything placed later over
@@ -818,7 +820,13 @@ Cost decode(const Problem& p, State& st, const std::vector<double>& keys) {
     }
     commit(p, st, k, best);
   }
-  // Cost.
+  return arrangement_cost(p, st);
+}
+
+/// The cost of the arrangement in st (boxes, packed flags, penalty, unsupported area).
+Cost arrangement_cost(const Problem& p, State& st) {
+  const int n = p.n;
+  const Order& order = *p.order;
   Cost c;
   int unpacked = 0;
   double vol = 0, unpacked_vol = 0, mass = 0, fill = 0;
@@ -853,6 +861,231 @@ Cost decode(const Problem& p, State& st, const std::vector<double>& keys) {
                   20.0 * st.unsupported_area / (p.box.x() * p.box.y()) + kTipCostWeight * tip;
   }
   return c;
+}
+
+// --- Regrouping: mirrors of whole regions -------------------------------------------------
+// A *region* is a floor rectangle (inside the walls less half the clearance) that holds every
+// item's footprint, grown by half the clearance, either wholly or not at all: the items in it
+// are whole stacks, rows and columns, at least the clearance from every item outside, and
+// nothing rests across its border. Mirroring its items in x, y or both about its centre moves
+// them as a group (and the free space in the region to the other side) and keeps every item
+// inside the container, every gap, every support and every above/below/on-top relation; the
+// centre of gravity moves. What can change is checked again: "around" rules, the tipping
+// holds (walls and neighbours) and the placement filters. The search polishes the COG offset
+// with such moves, which keep wall-held groups intact instead of pulling single items off the
+// walls that hold them (docs/planner.md, "Regrouping").
+
+/// Around-rule penalty of the arrangement in st (once per rule and subject), and whether a
+/// hard around rule is broken.
+std::pair<double, bool> around_penalty(const Problem& p, const State& st) {
+  double pen = 0;
+  bool hard = false;
+  const int n = p.n;
+  for (int r = 0; r < p.nrules; ++r) {
+    const Rule& rule = p.order->rules[r];
+    if (!p.rule_active[r] || rule.relation != Relation::Around) continue;
+    const std::uint8_t* sj = &p.subj[static_cast<std::size_t>(r) * n];
+    const std::uint8_t* oj = &p.obj[static_cast<std::size_t>(r) * n];
+    for (int i : st.placed) {
+      if (!sj[i]) continue;
+      for (int j : st.placed)
+        if (j != i && oj[j] && grown_intersect(st.box[i], st.box[j], rule.margin)) {
+          if (rule.hard) hard = true;
+          pen += rule.penalty;
+          break;
+        }
+    }
+  }
+  return {pen, hard};
+}
+
+/// Regroup the arrangement in st: mirror the items of a floor region in x, y or both, where
+/// a region is a rectangle (within the walls less half the clearance) that holds every item's
+/// footprint grown by half the clearance either wholly or not at all. Kept while the secondary
+/// cost falls and the tipping risk, the soft-rule penalty and the placement filters do not get
+/// worse. `cost` is st's cost, updated. Deterministic.
+void regroup(const Problem& p, State& st, Cost& cost) {
+  constexpr int kMaxMoves = 8;   // Moves kept at most.
+  constexpr int kMaxChecks = 8;  // Full checks (tipping, rules, filters) per move.
+  const double hc = 0.5 * p.gap;
+  const int m = static_cast<int>(st.placed.size());
+  if (m < 2) return;
+  double around_now = around_penalty(p, st).first;
+  // The placement filters, in the decoder's order and (`accept_placed`, which sees the items
+  // placed before, e.g. the side-grasp access) in the robot's packing order of the moved
+  // arrangement, which the moves can change; where the items are decoded and where the
+  // centring shift puts them.
+  std::vector<Aabb> shifted;
+  auto filters_at = [&](const std::vector<Aabb>& boxes, const std::vector<int>& seq) {
+    std::vector<int> before;
+    before.reserve(seq.size());
+    for (int k : seq) {
+      if (p.opt->accept && !p.opt->accept(k, boxes[k])) return false;
+      if (p.opt->accept_placed && !p.opt->accept_placed(k, boxes[k], before, boxes)) return false;
+      before.push_back(k);
+    }
+    return true;
+  };
+  auto filters_ok = [&]() {
+    if (!p.opt->accept && !p.opt->accept_placed) return true;
+    Plan plan;
+    plan.placements.resize(static_cast<std::size_t>(p.n));
+    for (int k : st.placed) {
+      Placement& pl = plan.placements[static_cast<std::size_t>(k)];
+      pl.packed = true;
+      pl.orientation = st.orient[k];
+      pl.position = st.box[k].centre();
+    }
+    const std::vector<int> seq = bottom_up_sequence(*p.order, plan);
+    const Vec2 sh = p.opt->center_cog ? centring_shift(p, st) : Vec2::Zero();
+    shifted = st.box;
+    for (int k : st.placed) {
+      shifted[k].min.head<2>() += sh;
+      shifted[k].max.head<2>() += sh;
+    }
+    return filters_at(st.box, st.placed) && filters_at(st.box, seq) && filters_at(shifted, st.placed) &&
+           filters_at(shifted, seq);
+  };
+  struct Cand {
+    double offset;
+    Rect r;
+    int axes;  // 1: mirror in x, 2: in y, 3: both.
+  };
+  std::vector<Cand> cands;
+  std::vector<double> xs, ys;
+  std::vector<Rect> pad(m);
+  std::vector<double> mass(m);
+  std::vector<int> inside;
+  std::vector<Aabb> saved;
+  const Vec2 wall_lo(hc, hc), wall_hi(p.box.x() - hc, p.box.y() - hc);
+  for (int move = 0; move < kMaxMoves; ++move) {
+    double M = 0;
+    Vec2 mom = Vec2::Zero();
+    for (int a = 0; a < m; ++a) {
+      const Aabb& b = st.box[st.placed[a]];
+      pad[a] = Rect{b.min.head<2>() - Vec2(hc, hc), b.max.head<2>() + Vec2(hc, hc)};
+      mass[a] = p.order->items[st.placed[a]].mass;
+      M += mass[a];
+      mom += mass[a] * b.centre().head<2>();
+    }
+    if (M <= 0) return;
+    // The offset after the centring shift of the packing with the items of `r` mirrored.
+    auto offset_of = [&](const Rect& r, int axes) {
+      Vec2 mo = Vec2::Zero();
+      Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+      for (int a = 0; a < m; ++a) {
+        const Aabb& b = st.box[st.placed[a]];
+        Vec2 bl = b.min.head<2>(), bh = b.max.head<2>();
+        const bool in = pad[a].min.x() >= r.min.x() - kGeomEps && pad[a].max.x() <= r.max.x() + kGeomEps &&
+                        pad[a].min.y() >= r.min.y() - kGeomEps && pad[a].max.y() <= r.max.y() + kGeomEps;
+        if (in)
+          for (int ax = 0; ax < 2; ++ax)
+            if ((axes >> ax) & 1) {
+              const double s = r.min[ax] + r.max[ax];
+              const double l = s - bh[ax];
+              bh[ax] = s - bl[ax];
+              bl[ax] = l;
+            }
+        mo += mass[a] * 0.5 * (bl + bh);
+        lo = lo.cwiseMin(bl);
+        hi = hi.cwiseMax(bh);
+      }
+      const Vec2 g = mo / M;
+      double off2 = 0;
+      for (int ax = 0; ax < 2; ++ax) {
+        const double B = p.box[ax];
+        const double sh = std::clamp(0.5 * B - g[ax], p.gap - lo[ax], std::max(p.gap - lo[ax], B - p.gap - hi[ax]));
+        off2 += (g[ax] + sh - 0.5 * B) * (g[ax] + sh - 0.5 * B);
+      }
+      return std::sqrt(off2);
+    };
+    const double now = offset_of(Rect{wall_lo, wall_hi}, 0);
+    xs.assign({wall_lo.x(), wall_hi.x()});
+    ys.assign({wall_lo.y(), wall_hi.y()});
+    for (int a = 0; a < m; ++a) {
+      xs.push_back(pad[a].min.x());
+      xs.push_back(pad[a].max.x());
+      ys.push_back(pad[a].min.y());
+      ys.push_back(pad[a].max.y());
+    }
+    sort_unique(xs);
+    sort_unique(ys);
+    cands.clear();
+    for (std::size_t i0 = 0; i0 < xs.size(); ++i0)
+      for (std::size_t i1 = i0 + 1; i1 < xs.size(); ++i1) {
+        const double x0 = xs[i0], x1 = xs[i1];
+        // Items cut by the region's x-range must keep out of its y-range.
+        inside.clear();
+        for (int a = 0; a < m; ++a) {
+          const double l = pad[a].min.x(), h = pad[a].max.x();
+          if (h <= x0 + kGeomEps || l >= x1 - kGeomEps) continue;  // Beside it.
+          if (l >= x0 - kGeomEps && h <= x1 + kGeomEps)
+            inside.push_back(a);
+          else
+            inside.push_back(-1 - a);  // Cut in x.
+        }
+        if (inside.empty()) continue;
+        for (std::size_t j0 = 0; j0 < ys.size(); ++j0)
+          for (std::size_t j1 = j0 + 1; j1 < ys.size(); ++j1) {
+            const double y0 = ys[j0], y1 = ys[j1];
+            bool ok = true, any = false;
+            for (int e : inside) {
+              const int a = e >= 0 ? e : -1 - e;
+              const double l = pad[a].min.y(), h = pad[a].max.y();
+              if (h <= y0 + kGeomEps || l >= y1 - kGeomEps) continue;
+              if (e < 0 || l < y0 - kGeomEps || h > y1 + kGeomEps) {
+                ok = false;
+                break;
+              }
+              any = true;
+            }
+            if (!ok || !any) continue;
+            const Rect r{Vec2(x0, y0), Vec2(x1, y1)};
+            for (int axes = 1; axes <= 3; ++axes) {
+              const double off = offset_of(r, axes);
+              if (off < now - 1e-5) cands.push_back(Cand{off, r, axes});
+            }
+          }
+      }
+    std::stable_sort(cands.begin(), cands.end(), [](const Cand& x, const Cand& y) { return x.offset < y.offset; });
+    bool kept = false;
+    const int checks = std::min<int>(kMaxChecks, static_cast<int>(cands.size()));
+    for (int q = 0; q < checks && !kept; ++q) {
+      const Cand& cd = cands[q];
+      saved.assign(st.box.begin(), st.box.end());
+      for (int a = 0; a < m; ++a) {
+        const bool in = pad[a].min.x() >= cd.r.min.x() - kGeomEps && pad[a].max.x() <= cd.r.max.x() + kGeomEps &&
+                        pad[a].min.y() >= cd.r.min.y() - kGeomEps && pad[a].max.y() <= cd.r.max.y() + kGeomEps;
+        if (!in) continue;
+        Aabb& b = st.box[st.placed[a]];
+        for (int ax = 0; ax < 2; ++ax)
+          if ((cd.axes >> ax) & 1) {
+            const double s = cd.r.min[ax] + cd.r.max[ax];
+            const double l = s - b.max[ax];
+            b.max[ax] = s - b.min[ax];
+            b.min[ax] = l;
+          }
+      }
+      const auto [around, hard] = around_penalty(p, st);
+      bool keep = !hard && around <= around_now + 1e-12;
+      if (keep) {
+        const double pen = st.penalty;
+        st.penalty = pen + around - around_now;
+        const Cost nc = arrangement_cost(p, st);
+        keep = nc.secondary < cost.secondary - 1e-12 && nc.tip <= cost.tip + 1e-9 && !cost.better_than(nc) &&
+               filters_ok();
+        if (keep) {
+          around_now = around;
+          cost = nc;
+          kept = true;
+        } else {
+          st.penalty = pen;
+        }
+      }
+      if (!kept) st.box = saved;
+    }
+    if (!kept) return;
+  }
 }
 
 /// Random keys that sort the items like `order` (first gets the smallest key).
@@ -980,12 +1213,18 @@ Plan plan_robopack(const Order& order, const PlannerOptions& options) {
   const int pm = static_cast<int>(std::lround(options.mutant_fraction * P));
   std::int64_t generation = 0;
   int stall = 0;
+  std::int64_t perfect_at = -1;  // The generation at whose start the best was first perfect.
   std::vector<int> rank(P);
   // The tipping risk is not part of "perfect": on the paper order it rarely reaches 0 and
   // running every generation for it costs 30x the time for no measured gain in physics.
   auto perfect = [&] { return best_cost.primary < 1e-12 && best_cost.penalty < 1e-12; };
   while (static_cast<int>(pop.size()) == P && generation < options.max_generations && !out_of_time()) {
     if (perfect() && stall >= options.stall_generations) break;
+    // Once perfect, the tipping risk in the secondary cost keeps improving by small steps
+    // that restart the stall counter: with the tipping check on, at most perfect_generations
+    // more generations.
+    if (perfect() && perfect_at < 0) perfect_at = generation;
+    if (p.tip_ratio > 0 && perfect() && generation - perfect_at >= options.perfect_generations) break;
     if (options.goal == PlannerGoal::MaxVolume && stall >= 4 * options.stall_generations) break;
     std::iota(rank.begin(), rank.end(), 0);
     std::stable_sort(rank.begin(), rank.end(), [&](int a, int b) { return cost[a].better_than(cost[b]); });
@@ -1084,8 +1323,9 @@ Plan plan_robopack(const Order& order, const PlannerOptions& options) {
   if (!perfect()) local_search(options.max_local_moves, false);
   if (perfect()) local_search(options.polish_moves, true);
 
-  // The best arrangement, centred, with its reasons and packing order.
-  decode(p, st, best_keys);
+  // The best arrangement, regrouped, centred, with its reasons and packing order.
+  Cost final_cost = decode(p, st, best_keys);
+  if (options.regroup) regroup(p, st, final_cost);
   Vec2 shift = options.center_cog ? centring_shift(p, st) : Vec2::Zero();
   if (options.accept && shift != Vec2::Zero()) {
     const Vec3 s3(shift.x(), shift.y(), 0.0);

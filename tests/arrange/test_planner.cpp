@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 
 namespace robopack::arrange {
@@ -40,6 +41,7 @@ TEST(Planner, PolishingCentresTheCogAndKeepsTheTippingRisk) {
     PlannerOptions o;
     o.seed = seed;
     o.time_limit_s = 0;
+    o.regroup = false;  // Polishing's own effect (regrouping alone: see test_regroup).
     o.polish_moves = 150;
     const Plan with = plan_robopack(order, o);
     expect_valid(order, with, o.min_support, "polished, seed " + std::to_string(seed));
@@ -57,6 +59,39 @@ TEST(Planner, PolishingCentresTheCogAndKeepsTheTippingRisk) {
     FAIL() << "a negative polish_moves was accepted";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("polish_moves"), std::string::npos) << e.what();
+  }
+}
+
+// PlannerOptions::perfect_generations: with the tipping check on, once every item is packed
+// without penalty the search runs at most that many more generations (2 by default); without
+// the cap the tipping risk in the secondary cost keeps restarting the stall counter (on the
+// paper order up to 20 generations, 340 decodes).
+TEST(Planner, TippingCheckStopsPerfectGenerationsAfterTheCap) {
+  const Order order = paper_order();
+  std::int64_t sum_capped = 0, sum_free = 0;
+  for (std::uint64_t seed = 1; seed <= 11; ++seed) {
+    PlannerOptions o;
+    o.seed = seed;
+    o.time_limit_s = 0;
+    o.clearance = 0.001;
+    o.tip_acceleration = 3.0;
+    const Plan capped = plan_robopack(order, o);
+    expect_valid(order, capped, o.min_support, "capped, seed " + std::to_string(seed));
+    EXPECT_EQ(capped.packed_count(), 11);
+    o.perfect_generations = o.max_generations;
+    const Plan free = plan_robopack(order, o);
+    EXPECT_LE(capped.summary.iterations, free.summary.iterations) << "seed " << seed;
+    sum_capped += capped.summary.iterations;
+    sum_free += free.summary.iterations;
+  }
+  EXPECT_LT(sum_capped, sum_free) << "generations over seeds 1-11, capped " << sum_capped << ", free " << sum_free;
+  PlannerOptions bad;
+  bad.perfect_generations = -1;
+  try {
+    bad.validate();
+    FAIL() << "a negative perfect_generations was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("perfect_generations"), std::string::npos) << e.what();
   }
 }
 

@@ -57,6 +57,12 @@ struct PlannerOptions {
   int max_generations = 40;       ///< Iteration budget: BRKGA generations (>= 0).
   int stall_generations = 1;      ///< Stop after this many generations without improvement once
                                   ///< every item is packed with no penalty (>= 1).
+  int perfect_generations = 2;    ///< With the tipping check on (tip_acceleration > 0): once every
+                                  ///< item is packed with no penalty, at most this many more
+                                  ///< generations (>= 0). The tipping risk in the secondary cost
+                                  ///< keeps improving by small steps that restart the stall counter
+                                  ///< (36-340 decodes on the paper order at the CLI's settings;
+                                  ///< docs/planner.md, "Budget").
   int population = 20;            ///< BRKGA population size (>= 4).
   int max_local_moves = 300;      ///< Iteration budget of the final local search (>= 0): swaps
                                   ///< of two items' order, changes of a preferred shape.
@@ -67,6 +73,11 @@ struct PlannerOptions {
                                   ///< tipping) falls and the tipping risk does not rise. 150 on the
                                   ///< paper order: COG offset 0.0095 -> 0.0013 m but 4x the time
                                   ///< (docs/planner.md), hence off by default.
+  bool regroup = true;            ///< Polish the final arrangement's COG offset by moves of whole
+                                  ///< groups of items (columns and rows kept intact, laid out in
+                                  ///< another order or mirrored), kept only if the secondary cost
+                                  ///< falls and neither the tipping risk, the soft-rule penalty nor
+                                  ///< a placement filter gets worse (docs/planner.md, "Regrouping").
   double elite_fraction = 0.2;    ///< Share of elite individuals, in (0, 1).
   double mutant_fraction = 0.15;  ///< Share of fresh random individuals per generation, [0, 1).
   double elite_bias = 0.7;        ///< Probability a child inherits a key from its elite parent.
