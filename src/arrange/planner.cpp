@@ -1028,18 +1028,23 @@ void regroup(const Problem& p, State& st, Cost& cost) {
         for (std::size_t j0 = 0; j0 < ys.size(); ++j0)
           for (std::size_t j1 = j0 + 1; j1 < ys.size(); ++j1) {
             const double y0 = ys[j0], y1 = ys[j1];
-            bool ok = true, any = false;
+            // An item cut in x that reaches into [y0, y1], or one cut by y0, rules out every
+            // larger y1 too; one that only reaches beyond y1 rules out this y1.
+            int verdict = 0;  // 0: valid, 1: not this y1, 2: no larger y1 either.
+            bool any = false;
             for (int e : inside) {
               const int a = e >= 0 ? e : -1 - e;
               const double l = pad[a].min.y(), h = pad[a].max.y();
               if (h <= y0 + kGeomEps || l >= y1 - kGeomEps) continue;
-              if (e < 0 || l < y0 - kGeomEps || h > y1 + kGeomEps) {
-                ok = false;
+              if (e < 0 || l < y0 - kGeomEps) {
+                verdict = 2;
                 break;
               }
+              if (h > y1 + kGeomEps) verdict = 1;
               any = true;
             }
-            if (!ok || !any) continue;
+            if (verdict == 2) break;
+            if (verdict == 1 || !any) continue;
             const Rect r{Vec2(x0, y0), Vec2(x1, y1)};
             for (int axes = 1; axes <= 3; ++axes) {
               const double off = offset_of(r, axes);
