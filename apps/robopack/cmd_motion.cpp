@@ -55,6 +55,11 @@ void add_motion_command(CLI::App& app, Io& io) {
   cmd->add_option("--vacuum", args->options.suction.vacuum, "Suction vacuum [Pa]")->capture_default_str();
   cmd->add_option("--safety-factor", args->options.suction.safety_factor, "Suction safety factor (capacity = F_hold / k)")
       ->capture_default_str();
+  cmd->add_option("--max-suction-load", args->options.suction.max_load,
+                  "The largest load a held motion may put on the suction cup, as a share of its holding force (without "
+                  "the safety factor), (0, 1]: the margin for the dynamics the planner does not model; side faces whose "
+                  "static load is over it are not used")
+      ->capture_default_str();
   cmd->callback([args, &io] {
     const Order order = io::read_order_file(args->order);
     const Plan plan = io::read_plan_file(args->plan, order);

@@ -116,7 +116,8 @@ void add_pack_command(CLI::App& app, Io& io) {
                                   {"planner", args->planning.planner},
                                   {"seed", args->planning.seed},
                                   {"cell", args->cell.empty() ? io::default_cell_path().string() : args->cell},
-                                  {"replan_rounds", args->replan_rounds}};
+                                  {"replan_rounds", args->replan_rounds},
+                                  {"max_suction_load", max_suction_load(args->planning)}};
     // The cup the arrangement leaves a face for: the cell's tool cup unless --cup-diameter says
     // otherwise (then the motion planner and the executor use that cup too); 0: no cup filter.
     const fs::path cell_path = args->cell.empty() ? io::default_cell_path() : fs::path(args->cell);
@@ -184,6 +185,7 @@ void add_pack_command(CLI::App& app, Io& io) {
       motion::MotionOptions mo;
       mo.seed = seed;
       if (cup_given) mo.suction.cup_diameter = cup;
+      mo.suction.max_load = max_suction_load(pa);
       if (pa.planner == "robopack" && !motion) {
         say("planning the arrangement (robopack)");
         c.plan = arrange::plan_robopack(o, robopack_options(pa, io.err));
@@ -280,6 +282,7 @@ void add_pack_command(CLI::App& app, Io& io) {
     motion::MotionOptions motion_options;  // the chosen candidate's, for the dense re-validation
     motion_options.seed = best.seed;
     if (cup_given) motion_options.suction.cup_diameter = cup;
+    motion_options.suction.max_load = max_suction_load(args->planning);
     io.out << best.planned.note;
     const int n_candidates = static_cast<int>(screened.candidates.size());
     if (screening) {

@@ -35,6 +35,11 @@ void add_planning_options(CLI::App& cmd, PlanningArgs& args) {
                  "not graspable from above a vertical face) is at least this plus 1 mm per side are used "
                  "(default: pack: the cell's tool cup; plan, batch: 40, the bundled tool's; 0: no cup filter)")
       ->check(CLI::Range(0.0, 1000.0));
+  cmd.add_option("--max-suction-load", args.max_suction_load,
+                 "The largest load a held motion may put on the suction cup, as a share of its holding force, (0, 1] "
+                 "(default 0.85: the margin for the dynamics the motion planner does not model); side faces whose "
+                 "static load is over it are used neither by robopack's cup filter nor by the motion planner")
+      ->check(CLI::Range(0.0, 1.0));
   cmd.add_flag("--quiet,-q", args.quiet, "Do not show progress");
 }
 
@@ -104,7 +109,14 @@ double cup_diameter(const PlanningArgs& args, double default_diameter) {
   return args.cup_diameter_mm >= 0 ? args.cup_diameter_mm * 1e-3 : default_diameter;
 }
 
+double max_suction_load(const PlanningArgs& args) {
+  if (args.max_suction_load < 0) return motion::SuctionModel{}.max_load;
+  if (!(args.max_suction_load > 0)) throw Error("--max-suction-load: must be in (0, 1], got 0");
+  return args.max_suction_load;
+}
+
 arrange::CupFilter cup_filter(const Order& order, const PlanningArgs& args, double default_diameter) {
+  const double max_load = max_suction_load(args);
   const double d = cup_diameter(args, default_diameter);
   if (!(d > 0)) {
     arrange::CupFilter off;
@@ -115,11 +127,13 @@ arrange::CupFilter cup_filter(const Order& order, const PlanningArgs& args, doub
   arrange::CupOptions cup;
   cup.diameter = d;
   // Side faces must hold the item's weight: the cup of the motion planner and the executor at
-  // their default vacuum.
+  // their default vacuum, within the motion planner's load limit (its margin).
   motion::SuctionModel suction;
   suction.cup_diameter = d;
+  suction.max_load = max_load;
   cup.holding_force = suction.holding_force();
   cup.friction = suction.friction;
+  cup.max_load = suction.max_load;
   return arrange::filter_for_cup(order, cup);
 }
 

@@ -28,6 +28,9 @@ struct PlanningArgs {
                                      ///< [m/s^2]; < 0: kDefaultTipAcceleration.
   double cup_diameter_mm = -1;       ///< robopack: the suction cup the arrangement leaves a face for
                                      ///< [mm]; < 0: not given (the command's default); 0: no cup filter.
+  double max_suction_load = -1;      ///< The share of the cup's holding force a held motion
+                                     ///< may reach (motion::SuctionModel::max_load, also the cup
+                                     ///< filter's for side faces); < 0: not given (its default).
   bool quiet = false;                ///< No progress on stderr.
 };
 
@@ -55,7 +58,7 @@ double strip_length_unit(std::string& body);
 double parse_length(const std::string& text, const std::string& option);
 
 /// Add --planner, --seed, --time-limit, --particles, --iterations, --min-support, --clearance,
-/// --tip-acceleration, --cup-diameter, --quiet to `cmd`.
+/// --tip-acceleration, --cup-diameter, --max-suction-load, --quiet to `cmd`.
 void add_planning_options(CLI::App& cmd, PlanningArgs& args);
 
 /// robopack's planner options from `args` (progress on `err` unless quiet), with the side-grasp
@@ -63,6 +66,10 @@ void add_planning_options(CLI::App& cmd, PlanningArgs& args);
 /// free column beside a vertical face for the cup and tube, in every box plan tries). Throws
 /// robopack::Error naming the option if an option does not apply to the chosen planner.
 arrange::PlannerOptions robopack_options(const PlanningArgs& args, std::ostream& err);
+
+/// The share of the cup's holding force a held motion may reach: --max-suction-load if given,
+/// else motion::SuctionModel's default. Throws robopack::Error naming the option if it is 0.
+double max_suction_load(const PlanningArgs& args);
 
 /// The cup filter's diameter [m]: --cup-diameter if given, else `default_diameter`; 0 when the
 /// filter is off (--cup-diameter 0). Throws robopack::Error naming the option if it is given

@@ -17,6 +17,7 @@ void CupOptions::validate() const {
   if (!(holding_force >= 0) || !std::isfinite(holding_force))
     throw Error("cup.holding_force: must be >= 0, got " + std::to_string(holding_force));
   if (!(friction > 0) || !std::isfinite(friction)) throw Error("cup.friction: must be > 0, got " + std::to_string(friction));
+  if (!(max_load > 0 && max_load <= 1)) throw Error("cup.max_load: must be in (0, 1], got " + std::to_string(max_load));
 }
 
 namespace {
@@ -65,7 +66,7 @@ bool side_face_holds(const Item& item, Orientation o, const CupOptions& cup, boo
     fits = true;
     const double load = cup.holding_force > 0 ? side_load(item, depth, cup) : 0.0;
     lightest = std::min(lightest, load);
-    holds = holds || load <= 1.0;
+    holds = holds || load <= cup.max_load;
   }
   return holds;
 }
@@ -127,11 +128,10 @@ CupFilter filter_for_cup(const Order& order, const CupOptions& cup) {
         std::ostringstream load;
         load.setf(std::ios::fixed);
         load.precision(2);
-        load << lightest;
+        load << lightest << " x the cup's holding force (a held motion may load it up to " << cup.max_load << " x)";
         f.reasons[i] = "not graspable from above, and the " + mm(cup.diameter) +
                        " mm suction cup cannot hold its weight on a vertical face of any allowed orientation: "
-                       "hanging from the horizontal cup, the lightest load is " + load.str() +
-                       " x the cup's holding force";
+                       "hanging from the horizontal cup, the lightest load is " + load.str();
         it.orientations = kept;
         continue;
       }

@@ -574,12 +574,13 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
         for (const int f : arrange::free_side_faces(b, s, placed_boxes)) faces[static_cast<std::size_t>(f)].access = true;
       }
       // The cup holds the item on a face only if its weight alone, the cup axis horizontal
-      // and the centre of mass half the item's depth behind the face, is within the cup's
-      // holding force (the capacity without the safety factor, as the executor judges it):
-      // faces it holds first (docs/motion.md "Side grasps").
+      // and the centre of mass half the item's depth behind the face, is within the share
+      // suction.max_load of the cup's holding force (the capacity without the safety factor,
+      // as the executor judges it, less the margin for the dynamics the model leaves out):
+      // faces it holds first (docs/motion.md "Side grasps", "Suction load margin").
       for (GraspFace& f : faces) f.static_load = side_static_load(suction, order.items[i].mass, size, f.normal);
-      std::stable_sort(faces.begin(), faces.end(), [](const GraspFace& a, const GraspFace& c) {
-        const bool ha = a.static_load <= 1.0, hc = c.static_load <= 1.0;
+      std::stable_sort(faces.begin(), faces.end(), [&](const GraspFace& a, const GraspFace& c) {
+        const bool ha = a.static_load <= suction.max_load, hc = c.static_load <= suction.max_load;
         if (ha != hc) return ha;
         return a.access != c.access ? a.access : a.room > c.room;
       });
@@ -651,9 +652,10 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
                       std::to_string(static_cast<int>(std::lround(1000 * size.z()))) + " mm, smaller than the " +
                       std::to_string(static_cast<int>(std::lround(1000 * suction.cup_diameter))) + " mm cup";
           usable = false;
-        } else if (face.static_load > 1.0) {
+        } else if (face.static_load > suction.max_load) {
           fail(MotionStatus::Overloaded, "face " + face.name + ": the cup cannot hold the item on it: its weight alone loads the cup " +
-                                             format_ratio(face.static_load) + " × its holding force (the cup axis horizontal)");
+                                             format_ratio(face.static_load) + " × its holding force (the cup axis horizontal), over the " +
+                                             format_ratio(suction.max_load) + " × a held motion may (suction.max_load)");
           usable = false;
         }
       }
@@ -926,14 +928,16 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
             seg.peak_suction_load = ht.peak_load_ratio;
             seg.max_tilt = max_item_tilt(rc.model, rc.cell.X_world_base, seg.path, payload);
           }
-          // A motion the cup cannot hold even at the slowest time scale (its load over the
-          // holding force itself, not only over the capacity with the safety factor) would
-          // drop the item: not emitted; the next rotation or face is tried.
+          // A motion the cup cannot hold even at the slowest time scale with the margin for
+          // the dynamics the model leaves out (its load over suction.max_load × the holding
+          // force itself, not only over the capacity with the safety factor) could drop the
+          // item: not emitted; the next rotation or face is tried.
           std::string overloaded;
           for (const Segment& seg : m.segments)
-            if (seg.with_item && seg.peak_suction_load > suction.safety_factor) {
+            if (seg.with_item && seg.peak_suction_load > suction.load_limit()) {
               overloaded = seg.name + " loads the cup " + format_ratio(seg.peak_suction_load / suction.safety_factor) +
-                           " × its holding force at " + format_ratio(seg.time_scale) + " × the time";
+                           " × its holding force at " + format_ratio(seg.time_scale) + " × the time, over the " +
+                           format_ratio(suction.max_load) + " × it may (suction.max_load)";
               break;
             }
           if (!overloaded.empty()) {

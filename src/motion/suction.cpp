@@ -20,6 +20,8 @@ void SuctionModel::validate() const {
   if (!(vacuum > 0)) throw Error("suction.vacuum: must be > 0, got " + std::to_string(vacuum));
   if (!(friction > 0)) throw Error("suction.friction: must be > 0, got " + std::to_string(friction));
   if (!(safety_factor >= 1)) throw Error("suction.safety_factor: must be >= 1, got " + std::to_string(safety_factor));
+  if (!(max_load > 0 && max_load <= 1))
+    throw Error("suction.max_load: must be in (0, 1], got " + std::to_string(max_load));
 }
 
 double tool_cup_diameter(const robot::Model& model, double fallback) {
@@ -188,7 +190,12 @@ HeldTiming time_parameterize_held(const robot::Model& model, const Pose& X_world
     return worst;
   };
   r.static_load_ratio = peak_ratio(std::numeric_limits<double>::infinity());
-  const double target = r.static_load_ratio <= 1.0 ? 1.0 : 1.1 * r.static_load_ratio;
+  // The target: the capacity; or, where the poses alone overload it, 10 % over their static
+  // load, but never over the load limit (the margin below F_hold) while the poses allow it.
+  const double limit = suction.load_limit();
+  double target = r.static_load_ratio <= 1.0 ? 1.0 : 1.1 * r.static_load_ratio;
+  if (r.static_load_ratio < limit) target = std::min(target, limit);
+  const double accept = r.static_load_ratio < limit ? std::min(1.01 * target, limit) : 1.01 * target;
   double s = 1.0;
   if (peak_ratio(1.0) > target) {
     if (peak_ratio(max_time_scale) > target) {
@@ -214,7 +221,7 @@ HeldTiming time_parameterize_held(const robot::Model& model, const Pose& X_world
     const std::vector<TrajectoryPoint> seg(out.begin() + static_cast<std::ptrdiff_t>(joined ? first - 1 : first),
                                            out.end());
     measure_held_load(model, X_world_base, seg, suction, payload, r.peak_acceleration, r.peak_load_ratio);
-    if (r.peak_load_ratio <= 1.01 * target || s >= max_time_scale || it >= 20) break;
+    if (r.peak_load_ratio <= accept || s >= max_time_scale || it >= 20) break;
     s = std::min(max_time_scale, 1.15 * s);
     out.resize(first);
   }

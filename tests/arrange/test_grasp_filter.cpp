@@ -196,13 +196,43 @@ TEST(GraspFilter, SideFacesMustHoldTheItemsWeight) {
   for (Orientation o : kAllOrientations) {
     const Vec3 d = oriented_size(pouch.size, o);
     const auto holds = [&](double width, double depth) {
-      return std::min(width, d.z()) >= 0.042 && 2 * 0.5 * depth * 1.235 * 9.81 / 0.02 <= cup.holding_force;
+      return std::min(width, d.z()) >= 0.042 && 2 * 0.5 * depth * 1.235 * 9.81 / 0.02 <= 0.85 * cup.holding_force;
     };
     EXPECT_EQ(p.contains(o), holds(d.y(), d.x()) || holds(d.x(), d.y())) << to_string(o);
   }
   EXPECT_FALSE(p.empty());
   cup.holding_force = -1;
   EXPECT_THROW(cup.validate(), Error);
+}
+
+// The motion planner refuses a side face whose static load is over its margin, 0.85 × the
+// holding force (motion::SuctionModel::max_load): so does the filter. A 1.75 kg item 80 x 80 x
+// 150 mm loads the cup 4 m g / 75.4 N = 0.91 × on every vertical face: no orientation; with
+// max_load 1 (no margin) it keeps them all.
+TEST(GraspFilter, SideFacesOverTheMotionPlannersLoadLimitAreNotKept) {
+  CupOptions cup;
+  cup.holding_force = 60e3 * 3.14159265358979 * 0.02 * 0.02;
+  EXPECT_NEAR(cup.max_load, 0.85, 1e-12);
+  Order order;
+  order.container.size = Vec3(0.3, 0.3, 0.3);
+  order.items.push_back(item("heavy", {80, 80, 150}, false, set_of({Orientation::WDH})));
+  order.items[0].mass = 1.75;
+  const CupFilter f = filter_for_cup(order, cup);
+  EXPECT_TRUE(f.order.items[0].orientations.empty());
+  EXPECT_NE(f.reasons[0].find("0.91 x the cup's holding force (a held motion may load it up to 0.85 x)"),
+            std::string::npos)
+      << f.reasons[0];
+  cup.max_load = 1.0;
+  EXPECT_TRUE(filter_for_cup(order, cup).order.items[0].orientations.contains(Orientation::WDH));
+  for (const double bad : {0.0, 1.2}) {
+    cup.max_load = bad;
+    try {
+      cup.validate();
+      ADD_FAILURE() << "no error for max_load " << bad;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("cup.max_load"), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(GraspFilter, InvalidCupNamesTheField) {

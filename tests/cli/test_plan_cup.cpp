@@ -90,3 +90,29 @@ TEST(CliPlanCup, ErrorsNameTheOption) {
   };
   robopack::test::expect_option_errors({"plan", order, "-o", plan, "--quiet"}, cases);
 }
+
+// An item not graspable from above, 80 x 80 x 150 mm and 1.75 kg: on every vertical face its
+// weight loads the horizontal 40 mm cup 0.91 × its holding force, over the motion planner's
+// limit (--max-suction-load, default 0.85): left out with the reason; with 1 it is packed.
+TEST(CliPlanCup, MaxSuctionLoadBoundsTheSideFaces) {
+  const fs::path tmp = temp_dir("plan-cup-load");
+  const std::string order = (tmp / "order.json").string();
+  std::ofstream(order) << R"({"format": "robopack.order/1", "units": "mm", "mass_units": "g",
+    "container": {"size": [200, 200, 200]},
+    "items": [{"id": "heavy", "size": [80, 80, 150], "mass": 1750, "graspable_from_top": false}]})";
+  const std::string plan = (tmp / "plan.json").string();
+  auto r = run_cli({"plan", order, "-o", plan, "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_FALSE(item(plan, "heavy").at("packed").get<bool>());
+  const std::string reason = item(plan, "heavy").value("reason", "");
+  EXPECT_NE(reason.find("0.91 x the cup's holding force (a held motion may load it up to 0.85 x)"), std::string::npos)
+      << reason;
+  r = run_cli({"plan", order, "-o", plan, "--quiet", "--max-suction-load", "1"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(item(plan, "heavy").at("packed").get<bool>());
+  const std::vector<robopack::test::BadOptions> cases{
+      {{"--max-suction-load", "0"}, "--max-suction-load"},
+      {{"--max-suction-load", "1.5"}, "--max-suction-load"},
+  };
+  robopack::test::expect_option_errors({"plan", order, "-o", plan, "--quiet"}, cases);
+}

@@ -302,7 +302,33 @@ TEST(Planner, SideGraspOnAFaceTheCupHolds) {
   EXPECT_TRUE(m.grasp_face == "+y" || m.grasp_face == "-y") << m.grasp_face;
   for (const Segment& s : m.segments) {
     if (s.with_item) {
-      EXPECT_LE(s.peak_suction_load, o.suction.safety_factor) << s.name;
+      EXPECT_LE(s.peak_suction_load, o.suction.load_limit()) << s.name;
+    }
+  }
+}
+
+// 1.75 kg, 80 x 80 mm: on every face its weight alone, 40 mm behind it, loads the horizontal
+// 40 mm cup 4 m g / 75.4 N = 0.91 × its holding force: within it, but over suction.max_load
+// (0.85, the margin for the dynamics the motion model leaves out): refused, the reason naming
+// the limit; without the margin (max_load 1) it gets a motion, within the holding force.
+TEST(Planner, ASideFaceOverTheLoadLimitIsNotUsed) {
+  Order order;
+  Plan plan;
+  MotionOptions o;
+  o.item_time_limit = 2.0;
+  const testing::Placed heavy{"heavy", {0.08, 0.08, 0.15}, {0.16, 0.135, 0.075}};
+  const MotionResult r = plan_one_side_grasp(heavy, 1.75, o, order, plan);
+  ASSERT_EQ(r.items.size(), 1U);
+  EXPECT_EQ(r.items[0].status, MotionStatus::Overloaded) << r.items[0].message;
+  EXPECT_NE(r.items[0].message.find("0.91 × its holding force"), std::string::npos) << r.items[0].message;
+  EXPECT_NE(r.items[0].message.find("suction.max_load"), std::string::npos) << r.items[0].message;
+  o.suction.max_load = 1.0;
+  const MotionResult r1 = plan_one_side_grasp(heavy, 1.75, o, order, plan);
+  ASSERT_EQ(r1.items.size(), 1U);
+  EXPECT_EQ(r1.items[0].status, MotionStatus::Success) << r1.items[0].message;
+  for (const Segment& s : r1.items[0].segments) {
+    if (s.with_item) {
+      EXPECT_LE(s.peak_suction_load, o.suction.load_limit()) << s.name;
     }
   }
 }

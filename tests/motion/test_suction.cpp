@@ -64,6 +64,13 @@ TEST(Suction, ValidateNamesTheField) {
   s = SuctionModel{};
   s.vacuum = 0;
   EXPECT_THROW(s.validate(), Error);
+  for (const double bad : {0.0, -0.1, 1.01}) {
+    s = SuctionModel{};
+    s.max_load = bad;
+    testing::expect_error_naming([&] { s.validate(); }, "suction.max_load");
+  }
+  // The limit in the units of suction_load_ratio() (the capacity F_hold / k): 0.85 × 2.
+  EXPECT_NEAR(SuctionModel{}.load_limit(), 1.7, 1e-12);
 }
 
 // An item hanging under the cup (top grasp): its centre `lever` below the lip, its up axis the
@@ -154,6 +161,43 @@ TEST(Transfer, PayloadTimingBoundsTheMeasuredLoadAndSlowsHeavyItemsMore) {
   EXPECT_GT(scaled, 1 / 1.5);
   EXPECT_LT(scaled, 1.5);
   EXPECT_LT((heavy_out.back().q - path.back()).norm(), 1e-9);
+}
+
+// An item held on a horizontal cup (a side grasp), 30 mm behind the lip of the 24 mm cup
+// (27.1 N), safety factor 2: 0.45 kg peels the cup with 2 L m g / r = 5 m g, 0.81 × the holding
+// force at rest, 1.63 × the capacity F_hold / 2; the safety factor cannot be kept and the timing
+// aims at 10 % over the weight: 1.79 × the capacity, 0.90 × the holding force, with no margin
+// for the dynamics the model leaves out (the study's drops at 1.01 × came from side grasps
+// planned that close to it). With suction.max_load (0.85) the target is capped at 1.7.
+TEST(Transfer, PayloadTimingKeepsASideGraspWithinTheLoadLimit) {
+  const RobotCell& cell = default_cell();
+  const Eigen::Matrix3d side = Eigen::AngleAxisd(std::numbers::pi / 2, Vec3::UnitX()).toRotationMatrix();
+  Pose A = top_down(Vec3(0.56, 0.0, 0.10), 0.0), B = top_down(Vec3(0.45, 0.30, 0.25), 0.0);
+  A.linear() = side * A.linear();
+  B.linear() = side * B.linear();
+  const std::vector<VecX> path = {ik(A), ik(B)};
+  const VecX v = cell.model.velocity_limits(), a = 2.0 * v;
+  HeldPayload held;
+  held.mass = 0.45;
+  held.X_tip_com.translation() = Vec3(0, 0, 0.03);
+  SuctionModel s = cup24(2.0);
+  std::vector<TrajectoryPoint> out;
+  const HeldTiming t = time_parameterize_held(cell.model, cell.cell.X_world_base, path, {}, v, a, false, 0.0, 0.02, s,
+                                              held, 20.0, out);
+  ASSERT_GT(1.1 * t.static_load_ratio, s.load_limit()) << "the old target must lie over the limit for this test";
+  ASSERT_LT(t.static_load_ratio, s.load_limit());
+  EXPECT_GT(t.time_scale, 1.0);
+  EXPECT_LE(t.peak_load_ratio, s.load_limit());
+  double peak = 0, ratio = 0;
+  measure_held_load(cell.model, cell.cell.X_world_base, out, s, held, peak, ratio);
+  EXPECT_LE(ratio / s.safety_factor, s.max_load);
+  // Without the margin (max_load 1): the old target, over 0.85 × the holding force.
+  s.max_load = 1.0;
+  std::vector<TrajectoryPoint> out1;
+  const HeldTiming t1 = time_parameterize_held(cell.model, cell.cell.X_world_base, path, {}, v, a, false, 0.0, 0.02, s,
+                                               held, 20.0, out1);
+  EXPECT_GT(t1.peak_load_ratio, 1.7);
+  EXPECT_LT(t1.time_scale, t.time_scale);
 }
 
 }  // namespace

@@ -38,10 +38,16 @@ struct CupOptions {
   /// The cup's holding force F_hold [N] (vacuum × lip area), >= 0. When > 0, a vertical face
   /// (an item not graspable from above) holds the item only if its weight alone, hanging from
   /// the horizontal cup with its centre of mass half the item's depth behind the face, is
-  /// within it: max(2 (depth/2) m g / (d/2), m g / μ) <= F_hold (motion::suction_load_ratio()
-  /// at rest without the safety factor, the executor's drop criterion). 0: not checked.
+  /// within max_load of it: max(2 (depth/2) m g / (d/2), m g / μ) <= max_load × F_hold
+  /// (motion::suction_load_ratio() at rest without the safety factor, the executor's drop
+  /// criterion, with the motion planner's margin). 0: not checked.
   double holding_force = 0.0;
   double friction = 0.5;    ///< The lip's friction coefficient μ for that check, > 0.
+  /// The share of holding_force the weight may load the cup with, in (0, 1]: the motion
+  /// planner's margin for the dynamics its load model leaves out (motion::SuctionModel::
+  /// max_load, whose default this is), so that the arrangement plans no side grasp the motion
+  /// planner would then reject. The check is max(...) <= max_load × F_hold.
+  double max_load = 0.85;
 
   /// The smallest face side that holds the lip: d + 2 margin [m].
   double min_face() const { return diameter + 2.0 * margin; }

@@ -35,9 +35,21 @@ struct SuctionModel {
   double vacuum = 60e3;         ///< Vacuum (pressure difference) [Pa].
   double friction = 0.5;        ///< Lip friction coefficient μ.
   double safety_factor = 2.0;   ///< Capacity used = F_hold / safety_factor (≥ 1).
+  /// The largest load a held motion may put on the cup, as a share of F_hold itself (without
+  /// the safety factor), in (0, 1]: the margin for the dynamics this model leaves out (the
+  /// servos' tracking error, the item's rotational inertia, the lip's torsion). A motion the
+  /// safety factor cannot be kept on (a side grasp's or tilted item's weight alone over the
+  /// capacity) is slowed down to at most this and is not emitted above it; a side face whose
+  /// static load is over it is not used (and the arrangement's cup filter, arrange::CupOptions::
+  /// max_load, keeps no orientation that needs one). 0.85: in simulation the held items' peak
+  /// loads came up to ~1.1 × the model's (docs/motion.md "Suction load margin").
+  double max_load = 0.85;
 
   /// F_hold = vacuum × π d² / 4 [N] (without the safety factor).
   double holding_force() const;
+  /// The largest suction_load_ratio() (the load over F_hold / safety_factor) a held motion may
+  /// reach: max_load × safety_factor.
+  double load_limit() const { return max_load * safety_factor; }
   /// Throws robopack::Error naming the bad field ("suction.<field>").
   void validate() const;
 };
@@ -86,7 +98,8 @@ struct HeldTiming {
 /// of mass is found as measure_held_load() does, on the executor's reference, and the
 /// smallest time scale s in [1, max_time_scale] is searched (bisection) for which the peak
 /// suction_load_ratio() of the sampled accelerations divided by s² is at most 1 (or, when the
-/// poses alone overload the cup, at most 1.1 × that static load; the result reports it). The
+/// poses alone overload the cup, at most 1.1 × that static load, capped at
+/// SuctionModel::load_limit() when the static load is below it; the result reports it). The
 /// scaled segment is time_parameterize() with limits v/s and a/s², which is the same profile
 /// s times slower. The scaled segment is measured again; where the path's joint velocity
 /// turns at a vertex the sampled acceleration falls only as 1/s, so while the measured load is
