@@ -41,8 +41,9 @@ struct SuctionModel {
   /// safety factor cannot be kept on (a side grasp's or tilted item's weight alone over the
   /// capacity) is slowed down to at most this and is not emitted above it; a side face whose
   /// static load is over it is not used (and the arrangement's cup filter, arrange::CupOptions::
-  /// max_load, keeps no orientation that needs one). 0.85: in simulation the held items' peak
-  /// loads came up to ~1.1 × the model's (docs/motion.md "Suction load margin").
+  /// max_load, keeps no orientation that needs one). 0.85: in MuJoCo the side grasps, the
+  /// motions planned near the limit, peaked at 1.05–1.09 × this model's load (docs/motion.md
+  /// "Suction load margin").
   double max_load = 0.85;
 
   /// F_hold = vacuum × π d² / 4 [N] (without the safety factor).
