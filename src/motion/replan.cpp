@@ -72,8 +72,9 @@ std::vector<int> SideGraspReach::faces(int item, const Aabb& box, const std::vec
     if (why) reasons += (reasons.empty() ? "" : "; ") + std::string(arrange::kSideFaces[static_cast<std::size_t>(f)]) + ": " + r;
   };
   for (int f = 0; f < 4; ++f) {
-    if (side_grasp_static_load(impl_->suction, it.mass, size, normals[static_cast<std::size_t>(f)]) > 1.0) {
-      note(f, "the cup cannot hold the item on it");
+    if (side_grasp_static_load(impl_->suction, it.mass, size, normals[static_cast<std::size_t>(f)]) >
+        impl_->suction.max_load) {
+      note(f, "the cup cannot hold the item on it (its weight alone over suction.max_load × the holding force)");
       continue;
     }
     if (!arrange::side_access_free(box, f, impl_->order->container.size, placed)) {

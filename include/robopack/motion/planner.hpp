@@ -171,7 +171,7 @@ std::string validate_item_motion(const RobotCell& cell, const Order& order, cons
 /// centre of its vertical face with outward normal `normal` (container axes), as a share of
 /// the cup's holding force without the safety factor (the executor's drop criterion): the
 /// weight is the shear, its moment about the lip (half the item's depth behind the face) peels
-/// the cup. plan_motions() does not try a side face over 1.
+/// the cup. plan_motions() does not try a side face over SuctionModel::max_load (0.85).
 double side_grasp_static_load(const SuctionModel& suction, double mass, const Vec3& size, const Vec3& normal);
 
 /// The arrangement's cheap test of a side grasp (robopack/motion/replan.hpp): whether the cup

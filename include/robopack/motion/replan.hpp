@@ -101,7 +101,8 @@ bool top_grasp_reachable(const RobotCell& cell, const Order& order, const Reacha
 
 /// The arrangement's side-grasp filter: whether the robot can lower an item not graspable from
 /// above into a box with the cup pitched sideways on one of its vertical faces. A face counts
-/// when the cup holds the item's weight on it (side_grasp_static_load() <= 1), its column is
+/// when the cup holds the item's weight on it (side_grasp_static_load() <= suction.max_load, the
+/// motion planner's limit), its column is
 /// free (arrange::side_access_free() against the walls and `placed`) and
 /// side_grasp_descent_check() passes against the container's walls (the pre-place pose and the
 /// straight descent have IK without collision; the placed items are the column's part). The
