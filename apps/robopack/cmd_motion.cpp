@@ -32,7 +32,13 @@ void add_motion_command(CLI::App& app, Io& io) {
   cmd->add_option("-o,--output", args->output, "Trajectory file to write (JSON)")->required();
   cmd->add_option("--cell", args->cell, "Cell file (JSON); default: the bundled data/cells/default.json");
   cmd->add_option("--seed", args->options.seed, "Seed of the planners' samplers")->capture_default_str();
-  cmd->add_option("--planning-time", args->options.planning_time, "Budget of one RRT-Connect query [s]")
+  cmd->add_option("--rrt-iterations", args->options.rrt_iterations,
+                  "Budget of one RRT-Connect query [planner iterations] (work, not time: the same motions on a busy machine)")
+      ->capture_default_str();
+  cmd->add_option("--item-checks", args->options.item_collision_checks,
+                  "No further cup rotation is tried on an item after this many collision checks on it")
+      ->capture_default_str();
+  cmd->add_option("--planning-time", args->options.planning_time, "Wall-time safety cap of one RRT-Connect query [s]")
       ->capture_default_str();
   cmd->add_option("--theta-steps", args->options.theta_steps, "Cup rotations tried per item")->capture_default_str();
   cmd->add_option("--margin", args->options.collision.link_margin, "Safety margin of the arm's links [m]")

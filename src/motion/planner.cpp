@@ -181,8 +181,9 @@ enum class PlanOutcome { Found, Timeout, StartInCollision, GoalInCollision };
 
 PlanOutcome plan_rrt(const RobotCell& cell, CollisionWorld& world, const MotionChecker& checker, const VecX& from,
                      const VecX& to, const MotionOptions& options, std::uint64_t seed, std::vector<VecX>& path,
-                     std::string& why, double time_budget = 0.0) {
-  const double budget = time_budget > 0 ? time_budget : options.planning_time;
+                     std::string& why, int iterations = 0, double time_cap = 0.0) {
+  if (iterations <= 0) iterations = options.rrt_iterations;
+  if (time_cap <= 0) time_cap = options.planning_time;
   if (world.in_collision(from, &why)) return PlanOutcome::StartInCollision;
   if (world.in_collision(to, &why)) return PlanOutcome::GoalInCollision;
   if (checker.free(from, to)) {
@@ -220,9 +221,23 @@ PlanOutcome plan_rrt(const RobotCell& cell, CollisionWorld& world, const MotionC
   planner->setNearestNeighbors<ompl::NearestNeighborsLinear>();
   planner->setProblemDefinition(pdef);
   planner->setup();
-  const ob::PlannerStatus status = planner->solve(ob::timedPlannerTerminationCondition(budget));
+  // The budget is a count of the planner's termination checks (one or more per iteration, the
+  // same for a seed on any machine); the wall-time cap is only a safety net.
+  long checks = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  bool capped = false;
+  const ob::PlannerTerminationCondition ptc([&] {
+    if (++checks > iterations) return true;
+    if ((checks & 63) == 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > time_cap) {
+      capped = true;
+      return true;
+    }
+    return false;
+  });
+  const ob::PlannerStatus status = planner->solve(ptc);
   if (status != ob::PlannerStatus::EXACT_SOLUTION) {
-    why = "no path within " + std::to_string(budget) + " s";
+    why = capped ? "no path within the wall-time cap of " + std::to_string(time_cap) + " s"
+                 : "no path within " + std::to_string(iterations) + " planner iterations";
     return PlanOutcome::Timeout;
   }
   const auto* gp = pdef->getSolutionPath()->as<og::PathGeometric>();
@@ -399,6 +414,13 @@ void MotionOptions::validate() const {
   if (shortcut_attempts < 0) throw Error("motion.shortcut_attempts: must be >= 0");
   positive(max_tilt, "max_tilt");
   positive(tilt_planning_time, "tilt_planning_time");
+  if (rrt_iterations < 1) throw Error("motion.rrt_iterations: must be >= 1, got " + std::to_string(rrt_iterations));
+  if (tilt_rrt_iterations < 1) {
+    throw Error("motion.tilt_rrt_iterations: must be >= 1, got " + std::to_string(tilt_rrt_iterations));
+  }
+  if (item_collision_checks < 1) {
+    throw Error("motion.item_collision_checks: must be >= 1, got " + std::to_string(item_collision_checks));
+  }
   if (upright_attempts < 1) throw Error("motion.upright_attempts: must be >= 1, got " + std::to_string(upright_attempts));
   positive(transfer_yaw_step, "transfer_yaw_step");
   if (!(max_time_scale >= 1)) throw Error("motion.max_time_scale: must be >= 1, got " + std::to_string(max_time_scale));
@@ -479,6 +501,13 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
     for (auto& w : turn_worlds) w->add_box(b);
   };
 
+  // Work done so far: every world's collision queries (the item budget's unit).
+  const auto collision_checks = [&] {
+    long n = world.queries() + (side_world ? side_world->queries() : 0) + (fine_world ? fine_world->queries() : 0);
+    for (const auto& w : turn_worlds) n += w->queries();
+    return n;
+  };
+
   // Items in the plan's sequence, then any item the sequence misses (packed ones first).
   std::vector<int> sequence = plan.sequence;
   for (const bool packed : {true, false}) {
@@ -493,6 +522,7 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
       throw Error("plan: sequence: item index " + std::to_string(i) + " out of range");
     }
     const auto t_item = std::chrono::steady_clock::now();
+    const long checks_item = collision_checks();
     ItemMotion m;
     m.item = i;
     m.item_id = order.items[i].id;
@@ -671,10 +701,14 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
         if (done) break;
         const bool upright_pass = options.upright_transfer && pass == 0;
         if (upright_pass && upright_failures >= options.upright_attempts) continue;
-        if (std::chrono::duration<double>(std::chrono::steady_clock::now() - t_item).count() > options.item_time_limit) {
+        const bool over_budget = collision_checks() - checks_item > options.item_collision_checks;
+        if (over_budget ||
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t_item).count() > options.item_time_limit) {
           rotation = -1;
-          fail(MotionStatus::PlanningTimeout, "item time limit spent after " + std::to_string(m.theta_tried) +
-                                                  " cup rotations; last: " + m.message);
+          fail(MotionStatus::PlanningTimeout,
+               (over_budget ? "item budget (" + std::to_string(options.item_collision_checks) + " collision checks)"
+                            : "item wall-time cap (" + std::to_string(options.item_time_limit) + " s)") +
+                   " spent after " + std::to_string(m.theta_tried) + " cup rotations; last: " + m.message);
           out_of_time = true;
           break;
         }
@@ -843,7 +877,7 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
             MotionChecker tilted = checker;
             tilted.tilt = &tilt;
             o1 = plan_rrt(rc, wd, tilted, lift.back(), q_preplace, options, s1, transfer, why,
-                          options.tilt_planning_time);
+                          options.tilt_rrt_iterations, options.tilt_planning_time);
             m.transfer_method = "tilt-constrained";
           }
           if (o1 != PlanOutcome::Found) {
@@ -982,7 +1016,7 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
         }
       }
       std::stable_sort(groups.begin(), groups.end(), [](const Group& a, const Group& b) { return a.rank > b.rank; });
-      m.message = out_of_time ? "item time limit spent after " + std::to_string(m.theta_tried) + " cup rotations: "
+      m.message = out_of_time ? "item budget spent after " + std::to_string(m.theta_tried) + " cup rotations: "
                   : groups.size() == 1 ? "every cup rotation tried, " : "";
       for (std::size_t k = 0; k < groups.size(); ++k) {
         m.message += (k == 0 ? "" : "; ") + ("θz " + groups[k].degrees) + ": " + groups[k].reason;
@@ -1002,9 +1036,7 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
     result.items.push_back(std::move(m));
     if (progress) progress(result.items.back());
   }
-  result.collision_checks = world.queries() + (side_world ? side_world->queries() : 0) +
-                            (fine_world ? fine_world->queries() : 0);
-  for (const auto& w : turn_worlds) result.collision_checks += w->queries();
+  result.collision_checks = collision_checks();
   result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return result;
 }

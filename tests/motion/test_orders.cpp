@@ -88,7 +88,7 @@ TEST_P(GeneratedOrders, HaveValidMotions) {
     po.side_grasp_access = true;  // as the CLI does
     MotionOptions o;
     o.seed = seed;
-    o.planning_time = 0.2;
+    o.rrt_iterations = 5000;
     const RobotPlan r = plan_with_robot(order, po, cell, o, &maps.at(key));
     items += static_cast<int>(order.items.size());
     packed += r.plan.packed_count();

@@ -19,7 +19,7 @@ using testing::default_cell;
 
 MotionOptions fast_options() {
   MotionOptions o;
-  o.planning_time = 0.5;
+  o.rrt_iterations = 12500;
   o.seed = 7;
   return o;
 }
@@ -100,7 +100,17 @@ TEST(Planner, BadOptionsThrowNamingTheField) {
   MotionOptions o;
   o.planning_time = 0;
   testing::expect_error_naming([&] { plan_motions(testing::default_cell(), order, plan, o); }, "planning_time");
+  o = MotionOptions{};
+  o.rrt_iterations = 0;
+  testing::expect_error_naming([&] { plan_motions(testing::default_cell(), order, plan, o); }, "rrt_iterations");
+  o = MotionOptions{};
+  o.tilt_rrt_iterations = 0;
+  testing::expect_error_naming([&] { plan_motions(testing::default_cell(), order, plan, o); }, "tilt_rrt_iterations");
+  o = MotionOptions{};
+  o.item_collision_checks = 0;
+  testing::expect_error_naming([&] { plan_motions(testing::default_cell(), order, plan, o); }, "item_collision_checks");
 }
+
 
 }  // namespace
 }  // namespace robopack::motion
@@ -234,7 +244,7 @@ TEST(Planner, NoFreeSideFaceIsSaidSo) {
   Order order;
   Plan plan;
   MotionOptions o;
-  o.item_time_limit = 1.0;
+  o.item_collision_checks = 200000;
   const MotionResult r = plan_one_side_grasp({"boxed", {0.30, 0.25, 0.10}, {0.16, 0.135, 0.05}}, 0, o, order, plan);
   ASSERT_EQ(r.items.size(), 1U);
   EXPECT_NE(r.items[0].status, MotionStatus::Success);
@@ -339,7 +349,7 @@ TEST(Planner, AnItemTheCupCannotHoldOnAnyFaceIsRefused) {
   Order order;
   Plan plan;
   MotionOptions o;
-  o.item_time_limit = 2.0;
+  o.item_collision_checks = 400000;
   const MotionResult r = plan_one_side_grasp({"heavy", {0.08, 0.08, 0.15}, {0.16, 0.135, 0.075}}, 6.0, o, order, plan);
   ASSERT_EQ(r.items.size(), 1U);
   EXPECT_EQ(r.items[0].status, MotionStatus::Overloaded) << r.items[0].message;
@@ -400,6 +410,33 @@ TEST(Planner, WithTheFullMarginTheFailureNamesEveryRotation) {
   }
   o.descent_tool_margin = o.collision.tool_margin + 0.001;
   testing::expect_error_naming([&] { plan_motions(default_cell(), order, plan, o); }, "descent_tool_margin");
+}
+
+// The budgets are work, not wall time: an item walled in on every side, whose every cup rotation
+// fails, stops after its first rotation when its budget is one collision check, however generous
+// the wall-time caps, and two runs do exactly the same work (collision checks counted).
+TEST(Planner, BudgetsAreCountedInWorkNotWallTime) {
+  MotionOptions o;
+  o.item_collision_checks = 1;
+  o.planning_time = 1000;
+  o.item_time_limit = 1000;
+  Order order;
+  Plan plan;
+  const MotionResult r1 = plan_one_side_grasp({"boxed", {0.30, 0.25, 0.10}, {0.16, 0.135, 0.05}}, 0, o, order, plan);
+  ASSERT_EQ(r1.items.size(), 1U);
+  EXPECT_EQ(r1.items[0].status, MotionStatus::PlanningTimeout) << r1.items[0].message;
+  EXPECT_NE(r1.items[0].message.find("item budget"), std::string::npos) << r1.items[0].message;
+  EXPECT_LE(r1.items[0].theta_tried, 1);
+  Order order2;
+  Plan plan2;
+  const MotionResult r2 = plan_one_side_grasp({"boxed", {0.30, 0.25, 0.10}, {0.16, 0.135, 0.05}}, 0, o, order2, plan2);
+  EXPECT_EQ(r1.collision_checks, r2.collision_checks);
+  EXPECT_EQ(r1.items[0].message, r2.items[0].message);
+  // Without the item budget the same item tries more (and says so in every face's reason).
+  Order order3;
+  Plan plan3;
+  const MotionResult r3 = plan_one_side_grasp({"boxed", {0.30, 0.25, 0.10}, {0.16, 0.135, 0.05}}, 0, {}, order3, plan3);
+  EXPECT_GT(r3.collision_checks, r1.collision_checks);
 }
 
 }  // namespace

@@ -75,7 +75,7 @@ TEST(Replan, ItemsWhoseMotionFailsEverywhereAreLeftOut) {
   const RobotCell cell = cell_with_bar(0.40);
   const Order order = four_items();
   MotionOptions mo;
-  mo.item_time_limit = 1.0;
+  mo.item_collision_checks = 200000;
   ReplanOptions ro;
   ro.max_rounds = 1;
   const RobotPlan r = plan_with_robot(order, quick_arrangement(2), cell, mo, nullptr, ro);
@@ -188,7 +188,7 @@ TEST(Replan, SideGraspFilterAgreesWithTheMotionPlanner) {
     plan.placements = {p};
     plan.sequence = {0};
     MotionOptions mo;
-    mo.item_time_limit = 2.0;
+    mo.item_collision_checks = 400000;
     const MotionResult r = plan_motions(cell, order, plan, mo);
     ASSERT_EQ(r.items.size(), 1U);
     EXPECT_EQ(r.items[0].status == MotionStatus::Success, is_near) << r.items[0].message;
@@ -202,7 +202,7 @@ TEST(Replan, SideGraspFilterKeepsSideGraspsReachable) {
   Order order = cereal_box_order();
   for (const Item& it : four_items().items) order.items.push_back(it);
   MotionOptions mo;
-  mo.item_time_limit = 2.0;
+  mo.item_collision_checks = 400000;
   ReplanOptions ro;
   ro.max_rounds = 1;
   ro.leave_out_failed = false;

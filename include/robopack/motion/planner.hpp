@@ -48,8 +48,15 @@ struct MotionOptions {
                                        ///< side_standoff collides (a wall or item beyond the free column
                                        ///< beside the face) [m], in (0, side_standoff].
   int theta_steps = 8;                 ///< Cup rotations tried, k 2π / theta_steps.
-  double planning_time = 0.5;          ///< Budget of one RRT-Connect query [s].
-  double item_time_limit = 3.0;        ///< No further cup rotation is tried after this long on one item [s].
+  // Budgets are counted in work, not wall time, so that a seed gives the same motions on a busy
+  // machine as on a quiet one; the wall-time caps are only a safety net. The defaults are the
+  // work the former wall-time budgets (0.5 s, 3 s, 0.2 s) allowed on one core of this machine
+  // (about 25,000 planner iterations and 190,000 collision checks per CPU second).
+  int rrt_iterations = 12500;          ///< Budget of one RRT-Connect query [planner iterations].
+  long item_collision_checks = 600000; ///< No further cup rotation is tried on an item after this many
+                                       ///< collision checks on it (every collision world's queries).
+  double planning_time = 10.0;         ///< Wall-time safety cap of one RRT-Connect query [s].
+  double item_time_limit = 60.0;       ///< Wall-time safety cap of one item's cup rotations [s].
   double motion_resolution = 0.01;     ///< Planner checks: no robot point moves more than this between checks [m].
   double cartesian_step = 0.005;       ///< Straight moves: tool step between IK solutions [m].
   double max_joint_jump = 0.1;         ///< Straight moves: largest joint change between steps [rad].
@@ -69,7 +76,8 @@ struct MotionOptions {
                                        ///< every rotation and turn with it first, then with the fallbacks.
   int upright_attempts = 4;            ///< Failed upright transfers per item (or side face) before the fallbacks.
   double max_tilt = 0.0872664626;      ///< Fallback transfer planner: held item's tilt limit (5°) [rad].
-  double tilt_planning_time = 0.2;     ///< Budget of the tilt-constrained RRT-Connect [s].
+  int tilt_rrt_iterations = 5000;      ///< Budget of the tilt-constrained RRT-Connect [planner iterations].
+  double tilt_planning_time = 4.0;     ///< Wall-time safety cap of the tilt-constrained RRT-Connect [s].
   double transfer_yaw_step = 0.035;    ///< Upright transfer: largest yaw turn between IK solutions [rad].
   bool payload_timing = true;          ///< Slow held-item segments down until the cup holds the item.
   SuctionModel suction{0.0};           ///< The cup (cup_diameter 0: the tool's cylinder named "cup", else 40 mm).
