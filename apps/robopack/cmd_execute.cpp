@@ -35,7 +35,11 @@ nlohmann::json noise_to_json(const sim::ExecuteOptions& o) {
           {"gain_scale", o.noise.gain_scale},
           {"perception", o.perception.enabled},
           {"perception_position_m", o.perception.position},
-          {"perception_yaw_rad", o.perception.yaw}};
+          {"perception_yaw_rad", o.perception.yaw},
+          {"perception_size_m", o.perception.size},
+          {"place_correction", o.perception.place_correction},
+          {"place_margin_m", o.perception.place_margin},
+          {"max_place_shift_m", o.perception.max_place_shift}};
 }
 
 nlohmann::json corrections_to_json(const std::vector<sim::DescentCorrection>& cs) {
@@ -75,6 +79,8 @@ nlohmann::json result_to_json(const sim::ExecutionResult& r, const sim::ExecuteO
                      {"pick_corrected", e.pick_corrected},
                      {"measurement_error_m", e.measurement_error},
                      {"correction_residual_m", e.correction_residual},
+                     {"size_measurement_error_m", e.size_measurement_error},
+                     {"place_shift_m", {e.place_shift.x(), e.place_shift.y()}},
                      {"grasp_offset_m", e.grasp_offset},
                      {"grasp_yaw_offset_rad", e.grasp_yaw_offset},
                      {"placed_position_error_m", e.placed_position_error},
@@ -107,6 +113,8 @@ nlohmann::json result_to_json(const sim::ExecutionResult& r, const sim::ExecuteO
           {"max_tracking_error_rad", r.max_tracking_error},
           {"corrected_picks", r.corrected_picks},
           {"max_correction_residual_m", r.max_correction_residual},
+          {"place_corrections", r.place_corrections},
+          {"max_place_shift_m", r.max_place_shift},
           {"max_grasp_offset_m", r.max_grasp_offset},
           {"guarded_descent", o.guard.enabled},
           {"descent_touches", r.descent_touches},
@@ -139,7 +147,7 @@ void add_execute_command(CLI::App& app, Io& io) {
     std::string order, plan, trajectory, cell = sim::default_execution_cell_path().string(), animation;
     double animation_period = 1.0;
     int animation_delay_ms = 100;
-    bool noise = false, no_perception = false, no_guard = false;
+    bool noise = false, no_perception = false, no_guard = false, no_place_correction = false;
     PhysicsArgs shared;
     int monte_carlo = 0;
     double frame_period = 0.0;
@@ -189,6 +197,19 @@ void add_execute_command(CLI::App& app, Io& io) {
   cmd->add_option("--perception-yaw", args->options.perception.yaw,
                   "Sigma of the camera's yaw measurement at the pick station [rad]")
       ->capture_default_str();
+  cmd->add_option("--perception-size", args->options.perception.size,
+                  "Sigma of the camera's measurement of each item size at the pick station [m]")
+      ->capture_default_str();
+  cmd->add_flag("--no-place-correction", args->no_place_correction,
+                "With --noise and the camera: grasp and place as planned whatever the measured size; by default the "
+                "cup meets the measured face and the place target is moved to keep the planned gaps to what is "
+                "already in the box (docs/execute.md, 'Size measurement and the place correction')");
+  cmd->add_option("--place-margin", args->options.perception.place_margin,
+                  "Place correction: the gap kept to each side, at most the plan's [m]")
+      ->capture_default_str();
+  cmd->add_option("--max-place-shift", args->options.perception.max_place_shift,
+                  "Place correction: bound of the target's shift along x and y [m]")
+      ->capture_default_str();
   cmd->add_flag("--no-guarded-descent", args->no_guard,
                 "Play the planned descent as it is; by default the descent is force-guarded: a contact "
                 "before the planned height stops it, the tool moves away from the contact and goes on "
@@ -208,6 +229,7 @@ void add_execute_command(CLI::App& app, Io& io) {
     options.suction.vacuum = args->vacuum_kpa * 1000.0;
     options.noise.enabled = args->noise;
     options.perception.enabled = !args->no_perception;
+    options.perception.place_correction = !args->no_place_correction;
     options.guard.enabled = !args->no_guard;
     apply_transport(args->shared, options.physics);
     // Progress: one line updated in place on a terminal; one line per step otherwise (logs).
@@ -278,7 +300,13 @@ void add_execute_command(CLI::App& app, Io& io) {
                            std::to_string(r.corrected_picks) + " grasps at the measured pose (solver residual up to " +
                            fixed(1e6 * r.max_correction_residual, 3) + " um)"
                      : std::string("no camera (--no-perception): every pick at the nominal pose"))
-             << "; item in the cup up to " << fixed(1000 * r.max_grasp_offset, 1) << " mm off the planned grasp\n";
+             << "; item in the cup up to " << fixed(1000 * r.max_grasp_offset, 1) << " mm off the planned grasp"
+             << (options.perception.enabled && options.perception.place_correction
+                     ? "; sizes measured (" + fixed(1000 * options.perception.size, 1) + " mm sigma), " +
+                           std::to_string(r.place_corrections) + " place targets moved (up to " +
+                           fixed(1000 * r.max_place_shift, 1) + " mm)"
+                     : std::string())
+             << "\n";
     for (const sim::ItemExecution& e : r.items)
       io.out << "  item " << e.order_index + 1 << " " << e.id << ": " << (e.placed_ok ? "ok" : "FAILED")
              << (e.picked ? "" : ", not picked") << (e.dropped ? ", dropped" : "")

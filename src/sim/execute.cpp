@@ -8,6 +8,7 @@
 #include "robopack/sim/execute_robot.hpp"
 #include "robopack/sim/guarded_descent.hpp"
 #include "robopack/sim/pick_correction.hpp"
+#include "robopack/sim/place_correction.hpp"
 #include "robopack/sim/scene.hpp"
 
 #include <algorithm>
@@ -265,7 +266,7 @@ class Executor {
   double suction_load(int slot) const;
   /// What the wrist force/torque sensor gives the guarded descent: the contact wrench on the
   /// tool and held item `slot`, about where the item sits by the grasp (T_tool_item).
-  DescentSense descent_sense(int slot, const Pose3& T_tool_item) const;
+  DescentSense descent_sense(int slot, const Pose3& T_tool_item, const Vec3& half) const;
   void record_contacts(int slot, Cup cup, double t_item, const std::string& phase, bool intended_support,
                        bool after_release);
   Image render(const std::string& name);
@@ -617,12 +618,12 @@ double Executor::suction_load(int slot) const {
   return std::max(pull_ratio, shear_ratio);
 }
 
-DescentSense Executor::descent_sense(int slot, const Pose3& T_tool_item) const {
+DescentSense Executor::descent_sense(int slot, const Pose3& T_tool_item, const Vec3& item_half) const {
   DescentSense s;
   s.held = true;
   const Pose3 X_item = body_pose(tcp_body_) * T_tool_item;
   s.item_centre = X_item.translation();
-  const Vec3 half = X_item.linear().cwiseAbs() * (0.5 * scene_.items[slot].size);
+  const Vec3 half = X_item.linear().cwiseAbs() * item_half;
   s.half = half.head<2>();
   s.bottom = -half.z();
   const int held = slots_[slot].geom;
@@ -703,6 +704,10 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
   std::seed_seq perception_seed{static_cast<std::uint32_t>(opt_.noise.seed),
                                 static_cast<std::uint32_t>(opt_.noise.seed >> 32), 0x70657263u};
   std::mt19937_64 perception_rng(perception_seed);
+  // ... and its size measurement errors another (the pick measurements are those without it).
+  std::seed_seq size_seed{static_cast<std::uint32_t>(opt_.noise.seed), static_cast<std::uint32_t>(opt_.noise.seed >> 32),
+                          0x73697a65u};
+  std::mt19937_64 size_rng(size_seed);
   VectorXd q_lower(n_joints), q_upper(n_joints);
   for (int j = 0; j < n_joints; ++j) q_lower(j) = robot_.joints[j].lower, q_upper(j) = robot_.joints[j].upper;
   if (opt_.noise.enabled) {
@@ -759,6 +764,15 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
   ExecutionResult result;
   const int n_items = static_cast<int>(slots_.size());
   result.items.resize(static_cast<std::size_t>(n_items));
+  // What the cell knows of each item: its plan, and once it has put it into the box where and
+  // how large (the measured size); `in_box`: placed (released, not dropped, not set aside).
+  std::vector<BelievedBox> believed(static_cast<std::size_t>(n_items));
+  std::vector<char> in_box(static_cast<std::size_t>(n_items), 0);
+  for (int k = 0; k < n_items; ++k) {
+    BelievedBox& b = believed[static_cast<std::size_t>(k)];
+    b.planned_centre = b.centre = scene_.items[k].planned_position;
+    b.planned_size = b.size = scene_.items[k].size;
+  }
   // Start: the arm at the first trajectory's start, at rest.
   VectorXd q_now = VectorXd::Zero(n_joints);
   for (const SceneItem& item : scene_.items)
@@ -839,6 +853,27 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
       tool_kinematics(planned_tr.q[g], X_tool_grasp, J);
     }
     const Pose3 X_item_nominal = nominal_pick_pose(k);
+    // The camera also measures the item's size; the robot grasps at the measured face and
+    // corrects the place target (place_correction.hpp). Its own stream, drawn for every item.
+    const bool sized = opt_.noise.enabled && opt_.perception.enabled && opt_.perception.place_correction;
+    Vec3 measured_half = 0.5 * scene_.items[k].size;
+    GraspOnMeasuredFace on_face;
+    if (opt_.noise.enabled) {
+      std::normal_distribution<double> err(0.0, opt_.perception.size);
+      Vec3 m;
+      for (int a = 0; a < 3; ++a) {
+        const double truth = m_->geom_size[3 * slots_[k].geom + a];
+        m(a) = std::max(0.5 * truth, truth + 0.5 * err(size_rng));
+        ex.size_measurement_error = std::max(ex.size_measurement_error, 2.0 * std::abs(m(a) - truth));
+      }
+      if (sized) {
+        measured_half = m;
+        const Vec3 cup_axis = X_item_nominal.linear().transpose() * X_tool_grasp.linear().col(2);
+        on_face = grasp_on_measured_face(cup_axis, 0.5 * scene_.items[k].size, measured_half);
+      } else {
+        ex.size_measurement_error = 0.0;
+      }
+    }
     // The camera measures the item's pose; the robot grasps it there (pick_correction.hpp).
     std::optional<CorrectedTrajectory> corrected;
     if (opt_.noise.enabled) {
@@ -849,10 +884,11 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
       error.x() = pos(perception_rng);
       const Vec3 measured = offset + error;
       const std::optional<CorrectionRamp> ramp = pick_correction_ramp(planned_tr);
-      if (opt_.perception.enabled && measured != Vec3::Zero() && ramp) {
+      if (opt_.perception.enabled && (measured != Vec3::Zero() || on_face.grasp_shift != Vec3::Zero()) && ramp) {
         Pose3 X_item_measured = X_c_pick_;
         X_item_measured.translate(Vec3(measured.x(), measured.y(), 0.5 * scene_.items[k].size.z() + opt_.appear_gap));
         X_item_measured.rotate(Eigen::AngleAxisd(measured.z(), Vec3::UnitZ()));
+        X_item_measured.translate(on_face.grasp_shift);  // the cup meets the measured face
         corrected = correct_tool_path(planned_tr, pick_correction(X_tool_grasp, X_item_nominal, X_item_measured),
                                       *ramp,
                                       [this](const VectorXd& q, Pose3& X, Eigen::Matrix<double, 6, Eigen::Dynamic>& J) {
@@ -864,8 +900,62 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
         ex.correction_residual = corrected->max_position_residual;
       }
     }
+    if (!corrected) on_face = GraspOnMeasuredFace{};  // grasped as planned
+    // Where the item sits in the cup (by the grasp, the measured size) and where the cell
+    // believes it will be at the place: the planned target plus that offset; the target is
+    // shifted to keep the gaps to what is already in the box (place_correction.hpp).
+    const Pose3 T_tool_item = X_tool_grasp.inverse() * X_item_nominal * Eigen::Translation3d(on_face.centre_offset);
+    Vec3 believed_centre = scene_.items[k].planned_position;
+    Vec3 believed_size = scene_.items[k].size;
+    std::optional<CorrectedTrajectory> shifted;
+    if (sized) {
+      std::size_t r = 0;
+      while (r + 1 < planned_tr.t.size() && planned_tr.t[r] < planned_tr.t_release - 1e-9) ++r;
+      Pose3 X_tool_release;
+      Eigen::Matrix<double, 6, Eigen::Dynamic> J_release;
+      tool_kinematics(planned_tr.q[r], X_tool_release, J_release);
+      const Pose3 X_item_release = X_tool_release * X_tool_grasp.inverse() * X_item_nominal;  // as planned
+      const Eigen::Matrix3d R = X_item_release.linear();
+      believed_centre += R * on_face.centre_offset;
+      believed_size = R.cwiseAbs() * (2.0 * measured_half);
+      std::vector<BelievedBox> placed;
+      for (int j = 0; j < k; ++j)
+        if (in_box[static_cast<std::size_t>(j)]) placed.push_back(believed[static_cast<std::size_t>(j)]);
+      BelievedBox me;
+      me.planned_centre = scene_.items[k].planned_position;
+      me.planned_size = scene_.items[k].size;
+      me.centre = believed_centre;
+      me.size = believed_size;
+      PlaceShiftOptions po;
+      po.margin = opt_.perception.place_margin;
+      po.max_shift = opt_.perception.max_place_shift;
+      const Vec2 d = place_shift(me, placed, scene_.container_size, po);
+      double lift = -1, transfer = -1;
+      for (const auto& [name, end] : planned_tr.phases) {
+        if (name == "lift") lift = end;
+        if (name == "transfer") transfer = end;
+      }
+      if (d.norm() > 1e-5 && lift >= 0 && transfer > lift) {
+        // In during the transfer, held through the descent, the release and the retreat (a top
+        // grasp's retreat stays the descent reversed); the next motion joins from there.
+        CorrectionRamp ramp;
+        ramp.in_start = lift, ramp.in_end = transfer;
+        ramp.out_start = ramp.out_end = planned_tr.t.back() + 1.0;
+        Pose3 X_target = X_item_release;
+        X_target.pretranslate(Vec3(d.x(), d.y(), 0.0));
+        shifted = correct_tool_path(corrected ? corrected->trajectory : planned_tr,
+                                    pick_correction(X_tool_release, X_item_release, X_target), ramp,
+                                    [this](const VectorXd& q, Pose3& X, Eigen::Matrix<double, 6, Eigen::Dynamic>& J) {
+                                      tool_kinematics(q, X, J);
+                                    },
+                                    q_lower, q_upper);
+        ex.place_shift = d;
+        believed_centre.head<2>() += d;
+        ex.correction_residual = std::max(ex.correction_residual, shifted->max_position_residual);
+      }
+    }
     set_tool(tool_from);  // it turns during the motion's first tool_turn seconds
-    const ItemTrajectory& tr = corrected ? corrected->trajectory : planned_tr;
+    const ItemTrajectory& tr = shifted ? shifted->trajectory : corrected ? corrected->trajectory : planned_tr;
     Reference ref(&tr);
     Cup cup = Cup::Idle;
     double overload_since = -1.0;
@@ -890,13 +980,15 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
         opt_.guard, tr,
         [this](const VectorXd& q, Pose3& X, Eigen::Matrix<double, 6, Eigen::Dynamic>& J) { tool_kinematics(q, X, J); }, dt,
         q_lower, q_upper);
-    const Pose3 T_tool_item = X_tool_grasp.inverse() * X_item_nominal;
     if (guard.active()) {  // where contacts may come, from the plan: the tops of the items before it and the walls
+      // (the planned boxes, not the believed ones: a neighbour the believed boxes overlap is
+      // the one most likely met, and contact_zones() takes overlapping boxes for supports)
       std::vector<PlannedBox> before;
       for (int j = 0; j < k; ++j) before.push_back({scene_.items[j].planned_position, scene_.items[j].size});
       guard.set_slow_zones(contact_zones({planned, scene_.items[k].size}, before, scene_.container_size,
                                          opt_.release_gap, opt_.guard.near));
     }
+    Vec3 release_offset = Vec3::Zero();  // the guard's move at the release
     const double item_start = time_;
     const auto each_step = [&](double t) {
       if (tool_turns && tool_now_ != tool_to) {
@@ -973,9 +1065,10 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
         }
       }
       bool release_now = false;
-      if (guard.active()) release_now = guard.sense(cup == Cup::Held ? descent_sense(k, T_tool_item) : DescentSense{});
+      if (guard.active()) release_now = guard.sense(cup == Cup::Held ? descent_sense(k, T_tool_item, measured_half) : DescentSense{});
       if (!release_done && (release_now || (t + 0.5 * dt >= tr.t_release && !guard.aborted()))) {
         release_done = true;
+        if (guard.active()) release_offset = guard.offset();
         if (cup == Cup::Held) {
           const Vec3 c(d_->xpos[3 * slots_[k].body], d_->xpos[3 * slots_[k].body + 1], d_->xpos[3 * slots_[k].body + 2]);
           const double bottom = c.z() - m_->geom_size[3 * slots_[k].geom + 2];
@@ -1029,6 +1122,16 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
       parked_[k] = 1;
     }
     if (!parked_[k]) std::tie(ex.placed_position_error, ex.placed_orientation_error) = pose_error(k);
+    if (sized && cup == Cup::Released) {  // in the box, where the cell put it
+      BelievedBox& b = believed[static_cast<std::size_t>(k)];
+      b.centre = believed_centre + Vec3(release_offset.x(), release_offset.y(), 0.0);
+      b.size = believed_size;
+      in_box[static_cast<std::size_t>(k)] = 1;
+    }
+    if (ex.place_shift.norm() > 1e-5) {
+      ++result.place_corrections;
+      result.max_place_shift = std::max(result.max_place_shift, ex.place_shift.norm());
+    }
     q_now = tr.q.back();
     if (progress) progress("item", k + 1, n_items);
   }
@@ -1206,6 +1309,9 @@ void ExecuteOptions::validate() const {
   require(noise.gain_scale >= 0 && noise.gain_scale < 0.5, "noise.gain_scale", noise.gain_scale, "in [0, 0.5)");
   require(perception.position >= 0, "perception.position", perception.position, ">= 0");
   require(perception.yaw >= 0, "perception.yaw", perception.yaw, ">= 0");
+  require(perception.size >= 0, "perception.size", perception.size, ">= 0");
+  require(perception.place_margin >= 0, "perception.place_margin", perception.place_margin, ">= 0");
+  require(perception.max_place_shift >= 0, "perception.max_place_shift", perception.max_place_shift, ">= 0");
   require(render.width >= 16 && render.width <= 4096, "render.width", render.width, "in [16, 4096]");
   require(render.height >= 16 && render.height <= 4096, "render.height", render.height, "in [16, 4096]");
   require(render.frame_period >= 0, "render.frame_period", render.frame_period, ">= 0");

@@ -828,5 +828,41 @@ TEST(Execute, SideGraspedItemWiderThanPlannedIsMovedOffTheWallByTheGuard) {
   EXPECT_GT(plain.items[0].peak_suction_load, ex.peak_suction_load);
 }
 
+// The camera measures the item's size too (the noise on, here only the size noise, σ 3 mm, seed
+// 3: the item comes out about 2.3 mm wider along y, measured exactly): the side-grasped item of the
+// test above, planned 1 mm from the wall at y = 0 and held by its +y face, extends that much
+// more towards the wall. Its place target is moved off the wall by that much less 0.5 mm (the
+// default margin: half the planned 1 mm kept), so it goes down without touching; without the
+// place correction it meets the wall's top edge and the guard has to move it.
+TEST(Execute, MeasuredSizeMovesThePlaceTargetOffTheWall) {
+  const SideGraspCase c = side_grasp_case("side-wall", 0.041);
+  ASSERT_EQ(c.trajectories.size(), 1U);
+  ASSERT_EQ(c.motion.items[0].grasp_face, "+y");
+  ExecuteOptions o = quick_options();
+  o.suction.cup_diameter = 0.0;
+  o.noise.enabled = true;
+  o.noise.pick_position = o.noise.pick_yaw = o.noise.joint_offset = o.noise.gain_scale = 0.0;
+  o.noise.size = 0.003;
+  o.perception.position = o.perception.yaw = o.perception.size = 0.0;
+  const ExecutionCell cell = read_execution_cell(default_execution_cell_path());
+  o.noise.seed = 3;
+  const ExecutionResult r = execute(c.order, c.plan, cell, c.trajectories, o);
+  ASSERT_EQ(r.items.size(), 1U);
+  const ItemExecution& ex = r.items[0];
+  EXPECT_EQ(ex.place_shift.x(), 0.0);
+  EXPECT_GT(ex.place_shift.y(), 0.0015);  // off the wall by the growth less half the planned 1 mm
+  EXPECT_LT(ex.place_shift.y(), 0.002);
+  EXPECT_EQ(r.place_corrections, 1);
+  EXPECT_TRUE(ex.descent_corrections.empty()) << ex.descent_report;
+  EXPECT_EQ(r.collisions, 0);
+  EXPECT_TRUE(ex.placed_ok) << ex.explanation;
+  o.perception.place_correction = false;
+  const ExecutionResult plain = execute(c.order, c.plan, cell, c.trajectories, o);
+  EXPECT_EQ(plain.items[0].place_shift.y(), 0.0);
+  ASSERT_FALSE(plain.items[0].descent_corrections.empty());
+  EXPECT_NE(plain.items[0].descent_corrections[0].other.find("wall"), std::string::npos)
+      << plain.items[0].descent_corrections[0].other;
+}
+
 }  // namespace
 }  // namespace robopack::sim

@@ -145,6 +145,17 @@ struct PerceptionOptions {
   bool enabled = true;         ///< Measure and grasp at the measured pose; false: pick at the nominal pose (the raw effect of the pick noise).
   double position = 0.0005;    ///< Measurement error of the item's position along x and y [m], >= 0.
   double yaw = 0.005236;       ///< Measurement error of its yaw [rad] (0.3°), >= 0.
+  /// The camera also measures each item's size (a depth camera does), with this error on each
+  /// full size [m] (zero-mean normal, a stream of its own), >= 0. With `place_correction` the
+  /// robot grasps at the measured face and places at a target corrected by the measured size
+  /// (robopack/sim/place_correction.hpp).
+  double size = 0.0003;
+  /// Correct the grasp and the place target by the measured size (with the camera on).
+  bool place_correction = true;
+  /// The gap the corrected target keeps to each side: min(this, the plan's gap there) [m], >= 0.
+  double place_margin = 0.0005;
+  /// Bound of the target's shift along each horizontal axis [m], >= 0.
+  double max_place_shift = 0.003;
 };
 
 /// Which pictures to take. Off by default.
@@ -215,6 +226,8 @@ struct ItemExecution {
   bool pick_corrected = false;   ///< The robot grasped at the measured pose (PerceptionOptions).
   double measurement_error = 0.0;  ///< |measured − true| position at the pick station [m] (with the correction).
   double correction_residual = 0.0;  ///< Largest tool-pose residual of the corrected trajectory [m] (solver accuracy).
+  double size_measurement_error = 0.0;  ///< Largest |measured − true| full size of the item [m] (PerceptionOptions::size).
+  Vec2 place_shift = Vec2::Zero();  ///< The place target's shift by the measured size, container x, y [m] (0: as planned).
   double grasp_offset = 0.0;     ///< The item's horizontal position in the cup at the grasp, against the planned grasp [m].
   double grasp_yaw_offset = 0.0; ///< ... its rotation against the planned grasp [rad].
   double placed_position_error = 0.0;     ///< |position − planned| at the end of its own motion [m].
@@ -249,6 +262,8 @@ struct ExecutionResult {
   double max_tracking_error = 0.0;     ///< Largest joint tracking error [rad].
   int corrected_picks = 0;             ///< Items grasped at their measured pose.
   double max_correction_residual = 0.0;  ///< Largest ItemExecution::correction_residual [m].
+  int place_corrections = 0;           ///< Items whose place target the measured size moved (by more than 0.01 mm).
+  double max_place_shift = 0.0;        ///< Largest |ItemExecution::place_shift| [m].
   double max_grasp_offset = 0.0;       ///< Largest ItemExecution::grasp_offset of a picked item [m].
   int descent_touches = 0;             ///< Guarded descent: contacts stopped at and corrected.
   int early_releases = 0;              ///< ... supports met early, released there.
