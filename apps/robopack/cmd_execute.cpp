@@ -147,7 +147,7 @@ void add_execute_command(CLI::App& app, Io& io) {
     std::string order, plan, trajectory, cell = sim::default_execution_cell_path().string(), animation;
     double animation_period = 1.0;
     int animation_delay_ms = 100;
-    bool noise = false, no_perception = false, no_guard = false, no_place_correction = false;
+    bool noise = false, no_perception = false, no_guard = false, place_correction = false;
     PhysicsArgs shared;
     int monte_carlo = 0;
     double frame_period = 0.0;
@@ -200,10 +200,10 @@ void add_execute_command(CLI::App& app, Io& io) {
   cmd->add_option("--perception-size", args->options.perception.size,
                   "Sigma of the camera's measurement of each item size at the pick station [m]")
       ->capture_default_str();
-  cmd->add_flag("--no-place-correction", args->no_place_correction,
-                "With --noise and the camera: grasp and place as planned whatever the measured size; by default the "
-                "cup meets the measured face and the place target is moved to keep the planned gaps to what is "
-                "already in the box (docs/execute.md, 'Size measurement and the place correction')");
+  cmd->add_flag("--place-correction", args->place_correction,
+                "With --noise and the camera: the camera also measures each item's size, the cup meets the measured "
+                "face and the place target is moved to keep a gap to the walls and to what is already in the box "
+                "(docs/execute.md, 'Size measurement and the place correction'); off by default");
   cmd->add_option("--place-margin", args->options.perception.place_margin,
                   "Place correction: the gap kept to each side, at most the plan's [m]")
       ->capture_default_str();
@@ -229,7 +229,7 @@ void add_execute_command(CLI::App& app, Io& io) {
     options.suction.vacuum = args->vacuum_kpa * 1000.0;
     options.noise.enabled = args->noise;
     options.perception.enabled = !args->no_perception;
-    options.perception.place_correction = !args->no_place_correction;
+    options.perception.place_correction = args->place_correction;
     options.guard.enabled = !args->no_guard;
     apply_transport(args->shared, options.physics);
     // Progress: one line updated in place on a terminal; one line per step otherwise (logs).

@@ -844,8 +844,9 @@ TEST(Execute, MeasuredSizeMovesThePlaceTargetOffTheWall) {
   o.noise.pick_position = o.noise.pick_yaw = o.noise.joint_offset = o.noise.gain_scale = 0.0;
   o.noise.size = 0.003;
   o.perception.position = o.perception.yaw = o.perception.size = 0.0;
-  const ExecutionCell cell = read_execution_cell(default_execution_cell_path());
+  o.perception.place_correction = true;  // off by default
   o.noise.seed = 3;
+  const ExecutionCell cell = read_execution_cell(default_execution_cell_path());
   const ExecutionResult r = execute(c.order, c.plan, cell, c.trajectories, o);
   ASSERT_EQ(r.items.size(), 1U);
   const ItemExecution& ex = r.items[0];

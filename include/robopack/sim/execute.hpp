@@ -150,8 +150,10 @@ struct PerceptionOptions {
   /// robot grasps at the measured face and places at a target corrected by the measured size
   /// (robopack/sim/place_correction.hpp).
   double size = 0.0003;
-  /// Correct the grasp and the place target by the measured size (with the camera on).
-  bool place_correction = true;
+  /// Correct the grasp and the place target by the measured size (with the camera on). Off by
+  /// default: in the 30-order study it removed 13 % of the contacts but placed 5 items fewer
+  /// (docs/execute.md, "Size measurement and the place correction").
+  bool place_correction = false;
   /// The gap the corrected target keeps to each side: min(this, the plan's gap there) [m], >= 0.
   double place_margin = 0.0005;
   /// Bound of the target's shift along each horizontal axis [m], >= 0.
