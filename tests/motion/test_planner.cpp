@@ -210,7 +210,7 @@ TEST(Planner, SideGraspRetreatBacksOffLessBesideAWall) {
                  order, plan);
   order.items[1].graspable_from_top = false;
   MotionOptions o;
-  o.item_time_limit = 2.0;
+  o.item_collision_checks = 400000;
   const MotionResult r = plan_motions(cell, order, plan, o);
   ASSERT_EQ(r.items.size(), 2U);
   const ItemMotion& m = r.items[1];
@@ -261,6 +261,15 @@ TEST(Planner, NoFreeSideFaceIsSaidSo) {
 namespace robopack::motion {
 namespace {
 
+// Every held segment of m loads the cup at most the planner's load limit (suction.max_load).
+void expect_held_within_load_limit(const ItemMotion& m, const MotionOptions& o) {
+  for (const Segment& s : m.segments) {
+    if (s.with_item) {
+      EXPECT_LE(s.peak_suction_load, o.suction.load_limit()) << s.name;
+    }
+  }
+}
+
 // Whether the approach (a planned move, without the item) keeps the robot off the item waiting
 // at the pick station, the world's shapes at their true sizes, every 0.005 rad.
 std::string approach_hits_item_at_pick(const RobotCell& cell, const ItemMotion& m, const Vec3& size) {
@@ -310,11 +319,7 @@ TEST(Planner, SideGraspOnAFaceTheCupHolds) {
   const ItemMotion& m = r.items[0];
   ASSERT_EQ(m.status, MotionStatus::Success) << m.message;
   EXPECT_TRUE(m.grasp_face == "+y" || m.grasp_face == "-y") << m.grasp_face;
-  for (const Segment& s : m.segments) {
-    if (s.with_item) {
-      EXPECT_LE(s.peak_suction_load, o.suction.load_limit()) << s.name;
-    }
-  }
+  expect_held_within_load_limit(m, o);
 }
 
 // 1.75 kg, 80 x 80 mm: on every face its weight alone, 40 mm behind it, loads the horizontal
@@ -325,7 +330,7 @@ TEST(Planner, ASideFaceOverTheLoadLimitIsNotUsed) {
   Order order;
   Plan plan;
   MotionOptions o;
-  o.item_time_limit = 2.0;
+  o.item_collision_checks = 400000;
   const testing::Placed heavy{"heavy", {0.08, 0.08, 0.15}, {0.16, 0.135, 0.075}};
   const MotionResult r = plan_one_side_grasp(heavy, 1.75, o, order, plan);
   ASSERT_EQ(r.items.size(), 1U);
@@ -336,11 +341,7 @@ TEST(Planner, ASideFaceOverTheLoadLimitIsNotUsed) {
   const MotionResult r1 = plan_one_side_grasp(heavy, 1.75, o, order, plan);
   ASSERT_EQ(r1.items.size(), 1U);
   EXPECT_EQ(r1.items[0].status, MotionStatus::Success) << r1.items[0].message;
-  for (const Segment& s : r1.items[0].segments) {
-    if (s.with_item) {
-      EXPECT_LE(s.peak_suction_load, o.suction.load_limit()) << s.name;
-    }
-  }
+  expect_held_within_load_limit(r1.items[0], o);
 }
 
 // 6 kg on a 40 mm cup: no face holds it (its weight alone is 1.6 × the cup's friction): no
