@@ -16,7 +16,6 @@
 #include <ompl/util/Console.h>
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <memory>
@@ -1141,12 +1140,11 @@ double side_grasp_static_load(const SuctionModel& suction, double mass, const Ve
 std::string side_grasp_descent_check(const RobotCell& side_cell, CollisionWorld& world, const Order& order, const Aabb& box,
                                      int face, const MotionOptions& options, double step) {
   if (face < 0 || face > 3) throw Error("side_grasp_descent_check: face must be 0..3, got " + std::to_string(face));
-  static const std::array<Vec3, 4> normals{Vec3::UnitX(), -Vec3::UnitX(), Vec3::UnitY(), -Vec3::UnitY()};
   const Vec3 size = box.size();
   const Pose X_world_item_place =
       side_cell.cell.X_world_container * Eigen::Translation3d(box.centre() + Vec3(0, 0, options.release_gap));
   // The pitched cup keeps the tube vertical only at θ = π/2 (as plan_motions() tries it).
-  const Pose X_place = X_world_item_place * grasp_in_item(GraspFace{"", normals[static_cast<std::size_t>(face)]}, size, kPi / 2);
+  const Pose X_place = X_world_item_place * grasp_in_item(GraspFace{"", arrange::side_face_normal(face)}, size, kPi / 2);
   const double rim_z = (side_cell.cell.X_world_container * Vec3(0, 0, order.container.size.z())).z();
   const double bottom = X_place.translation().z() - (X_world_item_place.translation().z() - size.z() / 2);
   Pose X_preplace = X_place;
@@ -1160,7 +1158,7 @@ std::string side_grasp_descent_check(const RobotCell& side_cell, CollisionWorld&
   if (!straight_tool_move(side_cell, world, X_preplace, X_place.translation(), 0.0, q_preplace, so, path, why)) {
     return "descent to the place: " + why;
   }
-  const Vec3 n = side_cell.cell.X_world_container.linear() * normals[static_cast<std::size_t>(face)];
+  const Vec3 n = side_cell.cell.X_world_container.linear() * arrange::side_face_normal(face);
   std::vector<VecX> back;
   if (!side_retreat_either(side_cell, world, X_place, path.back(), n,
                            std::max(X_preplace.translation().z() - X_place.translation().z(), options.lift_height), true,

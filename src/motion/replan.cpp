@@ -63,7 +63,6 @@ SideGraspReach::SideGraspReach(const RobotCell& cell, const Order& order, const 
 SideGraspReach::~SideGraspReach() = default;
 
 std::vector<int> SideGraspReach::faces(int item, const Aabb& box, const std::vector<Aabb>& placed, std::string* why) {
-  static const std::array<Vec3, 4> normals{Vec3::UnitX(), -Vec3::UnitX(), Vec3::UnitY(), -Vec3::UnitY()};
   const Item& it = impl_->order->items.at(static_cast<std::size_t>(item));
   const Vec3 size = box.size();
   std::vector<int> out;
@@ -72,7 +71,7 @@ std::vector<int> SideGraspReach::faces(int item, const Aabb& box, const std::vec
     if (why) reasons += (reasons.empty() ? "" : "; ") + std::string(arrange::kSideFaces[static_cast<std::size_t>(f)]) + ": " + r;
   };
   for (int f = 0; f < 4; ++f) {
-    if (side_grasp_static_load(impl_->suction, it.mass, size, normals[static_cast<std::size_t>(f)]) >
+    if (side_grasp_static_load(impl_->suction, it.mass, size, arrange::side_face_normal(f)) >
         impl_->suction.max_load) {
       note(f, "the cup cannot hold the item on it (its weight alone over suction.max_load × the holding force)");
       continue;

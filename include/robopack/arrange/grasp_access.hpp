@@ -40,6 +40,10 @@ struct GraspAccessOptions {
 
 /// The vertical faces, in the motion planner's names: "+x", "-x", "+y", "-y" (container axes).
 inline constexpr std::array<const char*, 4> kSideFaces{"+x", "-x", "+y", "-y"};
+/// The outward normal of side face `face` (index into kSideFaces), container frame.
+inline Vec3 side_face_normal(int face) {
+  return face < 2 ? Vec3(face == 0 ? 1.0 : -1.0, 0.0, 0.0) : Vec3(0.0, face == 2 ? 1.0 : -1.0, 0.0);
+}
 
 /// The column (tube part, then head part) beside face `face` (index into kSideFaces) of the
 /// item box `box`, both in the container frame, up to the container's top `height` [m].
