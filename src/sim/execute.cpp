@@ -930,11 +930,7 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
       po.margin = opt_.perception.place_margin;
       po.max_shift = opt_.perception.max_place_shift;
       const Vec2 d = place_shift(me, placed, scene_.container_size, po);
-      double lift = -1, transfer = -1;
-      for (const auto& [name, end] : planned_tr.phases) {
-        if (name == "lift") lift = end;
-        if (name == "transfer") transfer = end;
-      }
+      const double lift = planned_tr.phase_end("lift"), transfer = planned_tr.phase_end("transfer");
       if (d.norm() > 1e-5 && lift >= 0 && transfer > lift) {
         // In during the transfer, held through the descent, the release and the retreat (a top
         // grasp's retreat stays the descent reversed); the next motion joins from there.
@@ -960,9 +956,7 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
     Cup cup = Cup::Idle;
     double overload_since = -1.0;
     std::string overload_phase;  // the phase the overload began in (a drop is reported there)
-    double lift_end = tr.t_grasp;
-    for (const auto& [name, end] : tr.phases)
-      if (name == "lift") lift_end = end;
+    const double lift_end = tr.phase_end("lift", tr.t_grasp);
     const Vec3 planned = scene_.items[k].planned_position;
     bool grasp_checked = false, release_done = false;
     const double dwell = 0.2;

@@ -120,11 +120,7 @@ GuardedDescent::GuardedDescent(const GuardedDescentOptions& options, const ItemT
                                ToolKinematicsFn kinematics, double dt, VectorXd lower, VectorXd upper)
     : opt_(options), tr_(&tr), kin_(std::move(kinematics)), dt_(dt), lower_(std::move(lower)), upper_(std::move(upper)) {
   if (!opt_.enabled || tr.t.size() < 2 || !(dt > 0.0)) return;
-  double transfer = -1.0, descent = -1.0;
-  for (const auto& [name, end] : tr.phases) {
-    if (name == "transfer") transfer = end;
-    if (name == "descent") descent = end;
-  }
+  const double transfer = tr.phase_end("transfer"), descent = tr.phase_end("descent");
   if (transfer < 0.0 || descent <= transfer) return;
   t_descent_ = transfer;
   t_release_ = tr.t_release;

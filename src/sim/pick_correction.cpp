@@ -41,13 +41,8 @@ double CorrectionRamp::at(double t) const {
 }
 
 std::optional<CorrectionRamp> pick_correction_ramp(const ItemTrajectory& tr) {
-  double approach = -1, pick = -1, lift = -1, transfer = -1;
-  for (const auto& [name, end] : tr.phases) {
-    if (name == "approach") approach = end;
-    if (name == "pick-descent") pick = end;
-    if (name == "lift") lift = end;
-    if (name == "transfer") transfer = end;
-  }
+  const double approach = tr.phase_end("approach"), pick = tr.phase_end("pick-descent"), lift = tr.phase_end("lift"),
+               transfer = tr.phase_end("transfer");
   if (approach < 0 || pick < 0 || lift < 0 || transfer < 0 || tr.t.empty()) return std::nullopt;
   CorrectionRamp r;
   r.in_start = tr.t.front();

@@ -82,6 +82,12 @@ struct ItemTrajectory {
 
   /// Duration [s].
   double duration() const { return t.empty() ? 0.0 : t.back(); }
+  /// The end of the (last) phase named `name` [s]; `absent` if there is none.
+  double phase_end(std::string_view name, double absent = -1.0) const {
+    for (auto it = phases.rbegin(); it != phases.rend(); ++it)
+      if (it->first == name) return it->second;
+    return absent;
+  }
 };
 
 /// Find the grasp/release times and the phases of a trajectory from its key configurations
