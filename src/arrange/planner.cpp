@@ -958,6 +958,17 @@ void regroup(const Problem& p, State& st, Cost& cost) {
   std::vector<int> inside;
   std::vector<Aabb> saved;
   const Vec2 wall_lo(hc, hc), wall_hi(p.box.x() - hc, p.box.y() - hc);
+  // Whether placed item a (its grown footprint) lies wholly in region r.
+  const auto in_region = [&](int a, const Rect& r) {
+    return pad[a].min.x() >= r.min.x() - kGeomEps && pad[a].max.x() <= r.max.x() + kGeomEps &&
+           pad[a].min.y() >= r.min.y() - kGeomEps && pad[a].max.y() <= r.max.y() + kGeomEps;
+  };
+  // Mirror the interval [lo, hi] about the centre s / 2 of a region along one axis.
+  const auto mirror = [](double& lo, double& hi, double s) {
+    const double l = s - hi;
+    hi = s - lo;
+    lo = l;
+  };
   for (int move = 0; move < kMaxMoves; ++move) {
     double M = 0;
     Vec2 mom = Vec2::Zero();
@@ -976,16 +987,9 @@ void regroup(const Problem& p, State& st, Cost& cost) {
       for (int a = 0; a < m; ++a) {
         const Aabb& b = st.box[st.placed[a]];
         Vec2 bl = b.min.head<2>(), bh = b.max.head<2>();
-        const bool in = pad[a].min.x() >= r.min.x() - kGeomEps && pad[a].max.x() <= r.max.x() + kGeomEps &&
-                        pad[a].min.y() >= r.min.y() - kGeomEps && pad[a].max.y() <= r.max.y() + kGeomEps;
-        if (in)
+        if (in_region(a, r))
           for (int ax = 0; ax < 2; ++ax)
-            if ((axes >> ax) & 1) {
-              const double s = r.min[ax] + r.max[ax];
-              const double l = s - bh[ax];
-              bh[ax] = s - bl[ax];
-              bl[ax] = l;
-            }
+            if ((axes >> ax) & 1) mirror(bl[ax], bh[ax], r.min[ax] + r.max[ax]);
         mo += mass[a] * 0.5 * (bl + bh);
         lo = lo.cwiseMin(bl);
         hi = hi.cwiseMax(bh);
@@ -1059,17 +1063,10 @@ void regroup(const Problem& p, State& st, Cost& cost) {
       const Cand& cd = cands[q];
       saved.assign(st.box.begin(), st.box.end());
       for (int a = 0; a < m; ++a) {
-        const bool in = pad[a].min.x() >= cd.r.min.x() - kGeomEps && pad[a].max.x() <= cd.r.max.x() + kGeomEps &&
-                        pad[a].min.y() >= cd.r.min.y() - kGeomEps && pad[a].max.y() <= cd.r.max.y() + kGeomEps;
-        if (!in) continue;
+        if (!in_region(a, cd.r)) continue;
         Aabb& b = st.box[st.placed[a]];
         for (int ax = 0; ax < 2; ++ax)
-          if ((cd.axes >> ax) & 1) {
-            const double s = cd.r.min[ax] + cd.r.max[ax];
-            const double l = s - b.max[ax];
-            b.max[ax] = s - b.min[ax];
-            b.min[ax] = l;
-          }
+          if ((cd.axes >> ax) & 1) mirror(b.min[ax], b.max[ax], cd.r.min[ax] + cd.r.max[ax]);
       }
       const auto [around, hard] = around_penalty(p, st);
       bool keep = !hard && around <= around_now + 1e-12;
