@@ -54,6 +54,7 @@ void add_pack_command(CLI::App& app, Io& io) {
     int candidates = 3;
     int feedback_rounds = 3;
     bool no_motion = false, no_verify = false, no_execute = false, no_report = false;
+    bool no_fresh_seeds = false;
   };
   auto args = std::make_shared<Args>();
   auto* cmd = app.add_subcommand(
@@ -78,11 +79,16 @@ void add_pack_command(CLI::App& app, Io& io) {
   CLI::Option* feedback_opt = cmd->add_option("--feedback-rounds", args->feedback_rounds,
                   "After the candidates, plan this many more from the best so far with the physics check's "
                   "feedback: the items it found off target and what they stand on restricted to their stable "
-                  "orientations (footprint's smaller side / height >= 0.4, else the most stable), same seed; "
+                  "orientations (footprint's smaller side / height >= 0.4, else the most stable), same seed (the "
+                  "next unused seed when that restricts nothing new); "
                   "kept if the physics check rates it better and it packs as many items; 0: none (and with "
                   "--candidates 1 unless given)")
       ->capture_default_str()
       ->check(CLI::Range(0, 16));
+  cmd->add_flag("--no-fresh-seeds", args->no_fresh_seeds,
+                "Stop the feedback rounds when the feedback restricts nothing new (the items off target and "
+                "their neighbours already stand in stable orientations); by default such a round plans the "
+                "same restrictions with the next unused seed");
   cmd->add_flag("--no-motion", args->no_motion, "Skip the robot motion (and so the execution)");
   cmd->add_flag("--no-verify", args->no_verify, "Skip the physics check");
   cmd->add_flag("--no-execute", args->no_execute, "Skip the execution with the simulated robot");
@@ -162,6 +168,7 @@ void add_pack_command(CLI::App& app, Io& io) {
     screen.first_seed = args->planning.seed;
     screen.seeds = args->candidates;
     screen.feedback_rounds = args->feedback_rounds;
+    screen.fresh_seeds = !args->no_fresh_seeds;
     // --candidates 1 alone plans once (no feedback unless --feedback-rounds is given too).
     if (screen.seeds == 1 && feedback_opt->count() == 0) screen.feedback_rounds = 0;
     const bool screening = !(args->no_verify && !screen_given) && (screen.seeds > 1 || screen.feedback_rounds > 0);
@@ -296,6 +303,7 @@ void add_pack_command(CLI::App& app, Io& io) {
     }
     run_options["candidates"] = screening ? screen.seeds : 1;
     run_options["feedback_rounds"] = screening ? screen.feedback_rounds : 0;
+    run_options["fresh_seeds"] = screening && screen.fresh_seeds;
     run_options["chosen_seed"] = best.seed;
     run_options["chosen_candidate"] = chosen;
     nlohmann::json cand_json = nlohmann::json::array();

@@ -160,8 +160,14 @@ ScreenResult screen_candidates(const Order& order, const CandidatePlanner& plan,
     c.feedback_round = round;
     c.parent = static_cast<int>(from);
     const std::vector<int> w(wide.begin(), wide.end()), n(narrow.begin(), narrow.end());
-    if (w == best.restricted) break;  // the feedback restricts nothing new
-    if (tried.insert({c.seed, w}).second) {
+    if (w == best.restricted) {  // the feedback restricts nothing new
+      if (!options.fresh_seeds) break;
+      // The failed items already stand in their stable orientations: another seed with the
+      // same restrictions is the only new thing to try.
+      c.seed = next_seed++;
+      c.restricted = w;
+      tried.insert({c.seed, w});
+    } else if (tried.insert({c.seed, w}).second) {
       c.restricted = w;
     } else if (n != best.restricted && tried.insert({c.seed, n}).second) {
       c.restricted = n;

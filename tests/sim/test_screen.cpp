@@ -165,20 +165,86 @@ TEST(Screen, FeedbackLaysTheTippingItemDownAndIsKept) {
   for (const ScreenedCandidate& c : r.candidates) EXPECT_FALSE(better(c, r.candidates[r.chosen]));
 }
 
-TEST(Screen, NoFeedbackRoundWhenNothingNewCanBeRestricted) {
-  // The slender item may only stand (H vertical): the restriction changes nothing, so no
-  // feedback candidate is planned and the seed candidate is kept.
+TEST(Screen, NoFeedbackRoundWhenNothingNewCanBeRestrictedAndFreshSeedsAreOff) {
+  // The slender item may only stand (H vertical): the restriction changes nothing, so without
+  // fresh seeds no feedback candidate is planned and the seed candidate is kept.
   Order order = slender_order();
   order.items[1].orientations = OrientationSet::keeping_vertical(2);
   HandPlanner planner;
   ScreenOptions opt;
   opt.seeds = 1;
   opt.feedback_rounds = 3;
+  opt.fresh_seeds = false;
   opt.verify = quick();
   const ScreenResult r = screen_candidates(order, std::ref(planner), opt);
   ASSERT_EQ(r.candidates.size(), 1U);
   EXPECT_EQ(r.chosen, 0U);
   EXPECT_EQ(r.candidates[0].items_within_tolerance, 1);
+}
+
+TEST(Screen, NothingNewToRestrictSpendsTheRoundsOnFreshSeeds) {
+  // The same order with fresh seeds (the default): every round plans the same (empty)
+  // restrictions with the next unused seed. The hand planner ignores the seed, so each one
+  // fails alike and the first stays the best.
+  Order order = slender_order();
+  order.items[1].orientations = OrientationSet::keeping_vertical(2);
+  HandPlanner planner;
+  ScreenOptions opt;
+  opt.seeds = 1;
+  opt.first_seed = 4;
+  opt.feedback_rounds = 3;
+  opt.verify = quick();
+  const ScreenResult r = screen_candidates(order, std::ref(planner), opt);
+  ASSERT_EQ(r.candidates.size(), 4U);
+  EXPECT_EQ(planner.seeds, (std::vector<std::uint64_t>{4, 5, 6, 7}));
+  for (int k = 1; k < 4; ++k) {
+    const ScreenedCandidate& c = r.candidates[static_cast<std::size_t>(k)];
+    EXPECT_EQ(c.feedback_round, k);
+    EXPECT_EQ(c.parent, 0);
+    EXPECT_TRUE(c.restricted.empty());
+    EXPECT_EQ(c.failed, (std::vector<int>{1}));
+  }
+  EXPECT_EQ(r.chosen, 0U);
+}
+
+/// Like HandPlanner, but from seed 2 on it stands the slender item with its 100 mm side along
+/// the transport (x): half width / COM height 0.05 / 0.1 = 0.5, it tips only at 4.9 m/s^2.
+struct SeedTurningPlanner {
+  std::vector<std::uint64_t> seeds;
+  PlannedCandidate operator()(const Order& order, std::uint64_t seed) {
+    seeds.push_back(seed);
+    HandPlanner hand;
+    PlannedCandidate c = hand(order, seed);
+    if (seed >= 2 && order.items[1].orientations.contains(Orientation::DWH))
+      c.plan.placements[1] = at({0.28, 0.28, 0.1}, Orientation::DWH);
+    return c;
+  }
+};
+
+TEST(Screen, AFreshSeedRescuesAnItemAlreadyInItsMostStableOrientations) {
+  // Standing is all the slender item may do, and both standing orientations are equally
+  // "stable" by the footprint's smaller side, so the feedback has nothing to restrict; the
+  // fresh seed stands it along the transport and that candidate is kept.
+  Order order = slender_order();
+  order.items[1].orientations = OrientationSet::keeping_vertical(2);
+  SeedTurningPlanner planner;
+  ScreenOptions opt;
+  opt.seeds = 1;
+  opt.feedback_rounds = 3;
+  opt.verify = quick();
+  const ScreenResult r = screen_candidates(order, std::ref(planner), opt);
+  // Seed 1 tips; round 1 plans seed 2, which holds: no more rounds.
+  ASSERT_EQ(r.candidates.size(), 2U);
+  EXPECT_EQ(planner.seeds, (std::vector<std::uint64_t>{1, 2}));
+  EXPECT_EQ(r.candidates[0].failed, (std::vector<int>{1}));
+  EXPECT_EQ(r.candidates[1].feedback_round, 1);
+  EXPECT_EQ(r.candidates[1].seed, 2U);
+  EXPECT_TRUE(r.candidates[1].failed.empty());
+  EXPECT_EQ(r.candidates[1].items_within_tolerance, 2);
+  EXPECT_EQ(r.chosen, 1U);
+  // Without fresh seeds the tipping candidate is all there is.
+  opt.fresh_seeds = false;
+  EXPECT_EQ(screen_candidates(order, SeedTurningPlanner{}, opt).candidates.size(), 1U);
 }
 
 TEST(Screen, BetterFollowsTheDocumentedOrder) {

@@ -28,8 +28,11 @@
 ///   candidate was worse or not eligible), the next round tries only the failed items'
 ///   restriction (without supports and neighbours) if that differs, else the wide restriction
 ///   with the next seed not used yet (first_seed + seeds, + 1, ...).
-/// - The loop stops when the best candidate has no failure or its feedback restricts nothing
-///   beyond its own restrictions.
+/// - When the best candidate's feedback restricts nothing beyond its own restrictions (its
+///   failed items and their supports and neighbours already stand in stable orientations), the
+///   round plans the same restrictions with the next seed not used yet (`fresh_seeds`, on by
+///   default; off: the loop stops there, the behaviour before 21 Dec 2026).
+/// - The loop stops when the best candidate has no failure.
 ///
 /// The best candidate: of the eligible ones, most items within tolerance, then fewest toppled,
 /// then the smallest largest displacement, then the larger paper objective F (better()); the
@@ -62,6 +65,7 @@ struct ScreenOptions {
                                   ///< (0.4 = 1.3 a / g at the 3 m/s^2 transport: the planner's "at risk" bound).
   double support_gap = 0.003;     ///< A box whose top is this close to an item's bottom supports it [m], >= 0.
   double neighbour_gap = 0.005;   ///< A box this close beside an item (side faces) is its neighbour [m], >= 0.
+  bool fresh_seeds = true;        ///< A round whose feedback restricts nothing new plans a fresh seed (else stops).
   VerifyOptions verify;           ///< The physics check (default: the verify stage's, no pictures).
 
   /// Throws robopack::Error naming the bad field.
