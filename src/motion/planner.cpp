@@ -28,6 +28,13 @@ namespace robopack::motion {
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
+double side_grasp_static_load(const SuctionModel& suction, double mass, const Vec3& size, const Vec3& normal) {
+  SuctionModel physical = suction;
+  physical.safety_factor = 1.0;
+  const double lever = 0.5 * std::abs(normal.dot(size));  // half the item's depth behind the face
+  return suction_load_ratio(physical, mass, lever, -normal, Vec3::Zero());
+}
+
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -297,17 +304,6 @@ struct GraspFace {
   bool access = false;  // side grasp with the pitched cup: the column beside it is free
   double static_load = 0;  // side grasp: the item's weight on the horizontal cup / the holding force
 };
-
-// The load of an item of `mass` and (placed) `size` hanging at rest from a horizontal cup on
-// the centre of its vertical face with outward normal `normal` (container axes), as a share of
-// the cup's holding force (suction_load_ratio() without the safety factor): the weight is the
-// shear, and its moment about the lip, half the item's depth behind the face, peels the cup.
-double side_static_load(const SuctionModel& suction, double mass, const Vec3& size, const Vec3& normal) {
-  SuctionModel physical = suction;
-  physical.safety_factor = 1.0;
-  const double lever = 0.5 * std::abs(normal.dot(size));
-  return suction_load_ratio(physical, mass, lever, -normal, Vec3::Zero());
-}
 
 // The tool pose in the item's frame for a grasp on `face` with cup rotation θ about the cup
 // axis: the cup on the face centre, cup axis (tool z) along the inward normal; at θ = 0 the
@@ -607,7 +603,7 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
       // suction.max_load of the cup's holding force (the capacity without the safety factor,
       // as the executor judges it, less the margin for the dynamics the model leaves out):
       // faces it holds first (docs/motion.md "Side grasps", "Suction load margin").
-      for (GraspFace& f : faces) f.static_load = side_static_load(suction, order.items[i].mass, size, f.normal);
+      for (GraspFace& f : faces) f.static_load = side_grasp_static_load(suction, order.items[i].mass, size, f.normal);
       std::stable_sort(faces.begin(), faces.end(), [&](const GraspFace& a, const GraspFace& c) {
         const bool ha = a.static_load <= suction.max_load, hc = c.static_load <= suction.max_load;
         if (ha != hc) return ha;
@@ -1133,9 +1129,6 @@ std::string validate_item_motion(const RobotCell& cell, const Order& order, cons
   return err.str();
 }
 
-double side_grasp_static_load(const SuctionModel& suction, double mass, const Vec3& size, const Vec3& normal) {
-  return side_static_load(suction, mass, size, normal);
-}
 
 std::string side_grasp_descent_check(const RobotCell& side_cell, CollisionWorld& world, const Order& order, const Aabb& box,
                                      int face, const MotionOptions& options, double step) {
