@@ -25,7 +25,7 @@ void add_planning_options(CLI::App& cmd, PlanningArgs& args) {
       ->check(CLI::Range(0.0, 1.0));
   cmd.add_option("--clearance", args.clearance,
                  "robopack: gap kept per side between items and to the walls, in m or with a unit suffix "
-                 "mm, cm or m (default 1mm; 0 for plain container loading)");
+                 "mm, cm or m (default 2mm; 0 for plain container loading)");
   cmd.add_option("--tip-acceleration", args.tip_acceleration,
                  "robopack: horizontal transport acceleration [m/s^2] the packing must bear without items "
                  "tipping (default 3; 0: no tipping check)")

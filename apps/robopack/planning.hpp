@@ -36,7 +36,7 @@ struct PlanningArgs {
 
 /// robopack's clearance per side on the command line when --clearance is not given [m]: a
 /// robot lowers items into the gaps (the library's default is 0, plain container loading).
-inline constexpr double kDefaultClearance = 0.001;
+inline constexpr double kDefaultClearance = 0.002;
 
 /// robopack's tipping check on the command line when --tip-acceleration is not given [m/s^2]:
 /// the physics check's transport (the library's default is 0, no check).

@@ -101,9 +101,9 @@ TEST(Cli, PackWritesTheRunFolderAndPrintsTheMetricsTable) {
     EXPECT_TRUE(fs::exists(run_dir / f)) << f;
   EXPECT_FALSE(fs::exists(run_dir / "execute.json"));
   EXPECT_NE(r.out.find("planner: robopack"), std::string::npos) << r.out;
-  // The run folder records the clearance the arrangement kept (the CLI's default, 1 mm per side).
-  EXPECT_NE(r.out.find("clearance 1 mm per side"), std::string::npos) << r.out;
-  EXPECT_DOUBLE_EQ(json::parse(robopack::io::read_text_file(run_dir / "pack.json"))["clearance_m"].get<double>(), 0.001);
+  // The run folder records the clearance the arrangement kept (the CLI's default, 2 mm per side).
+  EXPECT_NE(r.out.find("clearance 2 mm per side"), std::string::npos) << r.out;
+  EXPECT_DOUBLE_EQ(json::parse(robopack::io::read_text_file(run_dir / "pack.json"))["clearance_m"].get<double>(), 0.002);
   EXPECT_NE(r.out.find("physics check: "), std::string::npos) << r.out;
   // Stages are announced on stderr, numbered.
   EXPECT_NE(r.err.find("[1/4] planning the arrangement"), std::string::npos) << r.err;

@@ -49,10 +49,14 @@ TEST(CliPlanClearance, DefaultAndUnits) {
   const fs::path tmp = temp_dir("plan-clearance");
   const std::string order = (kSource / "examples/paper/order.json").string();
   const std::string plan = (tmp / "plan.json").string();
-  // Default: 1 mm per side (plan files store positions to 1e-6 m).
+  // Default: 2 mm per side (plan files store positions to 1e-6 m); 1 mm when asked.
   Result r = run({"plan", order, "-o", plan, "--quiet"});
   ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_GE(smallest_gap(order, plan), 0.002 - 2e-6);
+  r = run({"plan", order, "--clearance", "1mm", "-o", plan, "--quiet"});
+  ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_GE(smallest_gap(order, plan), 0.001 - 2e-6);
+  EXPECT_LT(smallest_gap(order, plan), 0.002 - 2e-6);  // packed tighter than the default
   r = run({"plan", order, "--clearance", "0.3cm", "-o", plan, "--quiet"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_GE(smallest_gap(order, plan), 0.003 - 2e-6);
