@@ -39,7 +39,17 @@ nlohmann::json noise_to_json(const sim::ExecuteOptions& o) {
           {"perception_size_m", o.perception.size},
           {"place_correction", o.perception.place_correction},
           {"place_margin_m", o.perception.place_margin},
-          {"max_place_shift_m", o.perception.max_place_shift}};
+          {"max_place_shift_m", o.perception.max_place_shift},
+          {"retime_held", o.perception.retime_held},
+          {"retime_max_load", o.perception.retime_max_load}};
+}
+
+nlohmann::json held_timing_to_json(const std::vector<sim::HeldSegmentTiming>& hs) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const sim::HeldSegmentTiming& h : hs)
+    out.push_back({{"phase", h.phase}, {"model_load", h.load}, {"time_scale", h.time_scale},
+                   {"retimed_model_load", h.retimed_load}, {"simulated_load", h.simulated_load}});
+  return out;
 }
 
 nlohmann::json corrections_to_json(const std::vector<sim::DescentCorrection>& cs) {
@@ -81,6 +91,7 @@ nlohmann::json result_to_json(const sim::ExecutionResult& r, const sim::ExecuteO
                      {"correction_residual_m", e.correction_residual},
                      {"size_measurement_error_m", e.size_measurement_error},
                      {"place_shift_m", {e.place_shift.x(), e.place_shift.y()}},
+                     {"held_timing", held_timing_to_json(e.held_timing)},
                      {"grasp_offset_m", e.grasp_offset},
                      {"grasp_yaw_offset_rad", e.grasp_yaw_offset},
                      {"placed_position_error_m", e.placed_position_error},
@@ -147,7 +158,7 @@ void add_execute_command(CLI::App& app, Io& io) {
     std::string order, plan, trajectory, cell = sim::default_execution_cell_path().string(), animation;
     double animation_period = 1.0;
     int animation_delay_ms = 100;
-    bool noise = false, no_perception = false, no_guard = false, place_correction = false;
+    bool noise = false, no_perception = false, no_guard = false, place_correction = false, no_retime = false;
     PhysicsArgs shared;
     int monte_carlo = 0;
     double frame_period = 0.0;
@@ -210,6 +221,13 @@ void add_execute_command(CLI::App& app, Io& io) {
   cmd->add_option("--max-place-shift", args->options.perception.max_place_shift,
                   "Place correction: bound of the target's shift along x and y [m]")
       ->capture_default_str();
+  cmd->add_flag("--no-held-retiming", args->no_retime,
+                "With --noise and the camera: play the corrected trajectory with the planned timing; by default "
+                "its held segments are measured again with the motion planner's load model and a segment over "
+                "--retime-max-load is slowed down (docs/execute.md, 'Re-timing the held segments')");
+  cmd->add_option("--retime-max-load", args->options.perception.retime_max_load,
+                  "Re-timing: the model's load a held segment may reach, as a share of the holding force")
+      ->capture_default_str();
   cmd->add_flag("--no-guarded-descent", args->no_guard,
                 "Play the planned descent as it is; by default the descent is force-guarded: a contact "
                 "before the planned height stops it, the tool moves away from the contact and goes on "
@@ -230,6 +248,7 @@ void add_execute_command(CLI::App& app, Io& io) {
     options.noise.enabled = args->noise;
     options.perception.enabled = !args->no_perception;
     options.perception.place_correction = args->place_correction;
+    options.perception.retime_held = !args->no_retime;
     options.guard.enabled = !args->no_guard;
     apply_transport(args->shared, options.physics);
     // Progress: one line updated in place on a terminal; one line per step otherwise (logs).

@@ -81,13 +81,12 @@ double max_item_tilt(const robot::Model& model, const Pose& X_world_base, const 
 namespace {
 
 // Centre-of-mass positions and cup axes of the samples.
-void com_track(const robot::Model& model, const Pose& X_world_base, const std::vector<TrajectoryPoint>& traj,
-               const HeldPayload& payload, std::vector<Vec3>& com, std::vector<Vec3>& axis) {
-  robot::Data data = robot::make_data(model);
+void com_track(const ToolPoseFn& X_world_tool, const std::vector<TrajectoryPoint>& traj, const HeldPayload& payload,
+               std::vector<Vec3>& com, std::vector<Vec3>& axis) {
   com.clear();
   axis.clear();
   for (const TrajectoryPoint& p : traj) {
-    const Pose X = X_world_base * robot::forward_kinematics(model, data, p.q);
+    const Pose X = X_world_tool(p.q);
     com.push_back(X * payload.X_tip_com.translation());
     axis.push_back(X.linear().col(2));
   }
@@ -130,22 +129,59 @@ std::vector<Vec3> accelerations(const std::vector<TrajectoryPoint>& traj, const 
   return a;
 }
 
+// Peak load of the track played s times slower (s = ∞: the poses alone, at rest).
+double peak_load_ratio_of(const HeldLoadTrack& track, const SuctionModel& suction, double s) {
+  double worst = 0;
+  for (std::size_t i = 0; i < track.acceleration.size(); ++i) {
+    worst = std::max(worst, suction_load_ratio(suction, track.mass, track.lever, track.axis[i],
+                                               track.acceleration[i] / (s * s)));
+  }
+  return worst;
+}
+
 }  // namespace
 
 void measure_held_load(const robot::Model& model, const Pose& X_world_base, const std::vector<TrajectoryPoint>& traj,
                        const SuctionModel& suction, const HeldPayload& payload, double& peak_acceleration,
                        double& peak_load_ratio) {
+  robot::Data data = robot::make_data(model);
+  const HeldLoadTrack track = held_load_track(
+      [&](const VecX& q) { return Pose(X_world_base * robot::forward_kinematics(model, data, q)); }, traj, payload);
+  peak_acceleration = 0;
+  for (const Vec3& a : track.acceleration) peak_acceleration = std::max(peak_acceleration, a.norm());
+  peak_load_ratio = peak_load_ratio_of(track, suction, 1.0);
+}
+
+HeldLoadTrack held_load_track(const ToolPoseFn& X_world_tool, const std::vector<TrajectoryPoint>& traj,
+                              const HeldPayload& payload) {
   const std::vector<TrajectoryPoint> ref = hermite_reference(traj, kReferencePoints);
   std::vector<Vec3> com, axis;
-  com_track(model, X_world_base, ref, payload, com, axis);
-  const std::vector<Vec3> a = accelerations(ref, com);
-  const double lever = payload.X_tip_com.translation().norm();
-  peak_acceleration = 0;
-  peak_load_ratio = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    peak_acceleration = std::max(peak_acceleration, a[i].norm());
-    peak_load_ratio = std::max(peak_load_ratio, suction_load_ratio(suction, payload.mass, lever, axis[i], a[i]));
+  com_track(X_world_tool, ref, payload, com, axis);
+  HeldLoadTrack track;
+  track.acceleration = accelerations(ref, com);
+  track.axis = std::move(axis);
+  track.mass = payload.mass;
+  track.lever = payload.X_tip_com.translation().norm();
+  return track;
+}
+
+double peak_load_ratio(const HeldLoadTrack& track, const SuctionModel& suction, double time_scale) {
+  if (!(time_scale >= 1)) throw Error("peak_load_ratio: time_scale must be >= 1, got " + std::to_string(time_scale));
+  return peak_load_ratio_of(track, suction, time_scale);
+}
+
+double time_scale_for_load(const HeldLoadTrack& track, const SuctionModel& suction, double target,
+                           double max_time_scale) {
+  if (!(max_time_scale >= 1))
+    throw Error("time_scale_for_load: max_time_scale must be >= 1, got " + std::to_string(max_time_scale));
+  if (peak_load_ratio_of(track, suction, 1.0) <= target) return 1.0;
+  if (peak_load_ratio_of(track, suction, max_time_scale) > target) return max_time_scale;
+  double lo = 1.0, hi = max_time_scale;
+  for (int it = 0; it < 40 && hi - lo > 1e-3; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (peak_load_ratio_of(track, suction, mid) > target ? lo : hi) = mid;
   }
+  return hi;
 }
 
 HeldTiming time_parameterize_held(const robot::Model& model, const Pose& X_world_base, const std::vector<VecX>& path,
@@ -177,38 +213,17 @@ HeldTiming time_parameterize_held(const robot::Model& model, const Pose& X_world
   HeldTiming r;
   std::vector<TrajectoryPoint> probe;
   timed(v_max, a_max, 0.0, probe);
-  const std::vector<TrajectoryPoint> ref = hermite_reference(probe, kReferencePoints);
-  std::vector<Vec3> com, axis;
-  com_track(model, X_world_base, ref, payload, com, axis);
-  const std::vector<Vec3> a = accelerations(ref, com);
-  const double lever = payload.X_tip_com.translation().norm();
-  auto peak_ratio = [&](double s) {
-    double worst = 0;
-    for (std::size_t i = 0; i < a.size(); ++i) {
-      worst = std::max(worst, suction_load_ratio(suction, payload.mass, lever, axis[i], a[i] / (s * s)));
-    }
-    return worst;
-  };
-  r.static_load_ratio = peak_ratio(std::numeric_limits<double>::infinity());
+  robot::Data data = robot::make_data(model);
+  const HeldLoadTrack track = held_load_track(
+      [&](const VecX& q) { return Pose(X_world_base * robot::forward_kinematics(model, data, q)); }, probe, payload);
+  r.static_load_ratio = peak_load_ratio_of(track, suction, std::numeric_limits<double>::infinity());
   // The target: the capacity; or, where the poses alone overload it, 10 % over their static
   // load, but never over the load limit (the margin below F_hold) while the poses allow it.
   const double limit = suction.load_limit();
   double target = r.static_load_ratio <= 1.0 ? 1.0 : 1.1 * r.static_load_ratio;
   if (r.static_load_ratio < limit) target = std::min(target, limit);
   const double accept = r.static_load_ratio < limit ? std::min(1.01 * target, limit) : 1.01 * target;
-  double s = 1.0;
-  if (peak_ratio(1.0) > target) {
-    if (peak_ratio(max_time_scale) > target) {
-      s = max_time_scale;
-    } else {
-      double lo = 1.0, hi = max_time_scale;
-      for (int it = 0; it < 40 && hi - lo > 1e-3; ++it) {
-        const double mid = 0.5 * (lo + hi);
-        (peak_ratio(mid) > target ? lo : hi) = mid;
-      }
-      s = hi;
-    }
-  }
+  double s = time_scale_for_load(track, suction, target, max_time_scale);
   // Time with the scale and measure what was appended (with the point before it, where the
   // segment starts at rest). The 1/s² law holds where the speed changes smoothly; where the
   // path's joint velocity turns at a vertex, the sampled acceleration falls only as 1/s, so

@@ -8,6 +8,7 @@ target_sources(robopack_sim PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/execute.cpp
   ${CMAKE_CURRENT_LIST_DIR}/execute_io.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pick_correction.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/held_retiming.cpp
   ${CMAKE_CURRENT_LIST_DIR}/place_correction.cpp
   ${CMAKE_CURRENT_LIST_DIR}/guarded_descent.cpp
   ${CMAKE_CURRENT_LIST_DIR}/execute_animation.cpp

@@ -7,6 +7,7 @@
 #include "robopack/motion/suction.hpp"
 #include "robopack/sim/execute_robot.hpp"
 #include "robopack/sim/guarded_descent.hpp"
+#include "robopack/sim/held_retiming.hpp"
 #include "robopack/sim/pick_correction.hpp"
 #include "robopack/sim/place_correction.hpp"
 #include "robopack/sim/scene.hpp"
@@ -950,8 +951,29 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
         ex.correction_residual = std::max(ex.correction_residual, shifted->max_position_residual);
       }
     }
+    // The corrected trajectory measured again with the motion planner's load model, the item
+    // where the robot believes it holds it; a held segment over the limit is slowed down
+    // (held_retiming.hpp).
+    // With the re-timing off the corrected trajectory is measured only (a largest time scale
+    // of 1), for the report; the planned one is the planner's own, not measured again.
+    std::optional<ItemTrajectory> retimed;
+    if (shifted || corrected) {
+      const bool apply = opt_.perception.retime_held;
+      Eigen::Matrix<double, 6, Eigen::Dynamic> J;
+      const motion::ToolPoseFn X_world_tool = [&](const VectorXd& q) {
+        Pose3 X;
+        tool_kinematics(q, X, J);
+        return X;
+      };
+      ItemTrajectory played = retime_held_segments(
+          shifted ? shifted->trajectory : corrected->trajectory, X_world_tool, T_tool_item,
+          mass_[k], opt_.suction.capacity(), opt_.perception.retime_max_load,
+          apply ? opt_.perception.retime_max_time_scale : 1.0, opt_.physics.timestep, ex.held_timing);
+      if (apply) retimed = std::move(played);
+    }
     set_tool(tool_from);  // it turns during the motion's first tool_turn seconds
-    const ItemTrajectory& tr = shifted ? shifted->trajectory : corrected ? corrected->trajectory : planned_tr;
+    const ItemTrajectory& tr =
+        retimed ? *retimed : shifted ? shifted->trajectory : corrected ? corrected->trajectory : planned_tr;
     Reference ref(&tr);
     Cup cup = Cup::Idle;
     double overload_since = -1.0;
@@ -1038,6 +1060,8 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
         // The first steps after the switch-on settle the weld: not judged.
         if (t > tr.t_grasp + 0.02) {
           ex.peak_suction_load = std::max(ex.peak_suction_load, load);
+          for (HeldSegmentTiming& h : ex.held_timing)
+            if (h.phase == phase) h.simulated_load = std::max(h.simulated_load, load);
           if (load > 1.0) {
             if (overload_since < 0) overload_since = t, overload_phase = phase;
             if (t - overload_since + dt >= opt_.suction.breakaway_time - 1e-12) {
@@ -1306,6 +1330,10 @@ void ExecuteOptions::validate() const {
   require(perception.size >= 0, "perception.size", perception.size, ">= 0");
   require(perception.place_margin >= 0, "perception.place_margin", perception.place_margin, ">= 0");
   require(perception.max_place_shift >= 0, "perception.max_place_shift", perception.max_place_shift, ">= 0");
+  require(perception.retime_max_load > 0 && perception.retime_max_load <= 1, "perception.retime_max_load",
+          perception.retime_max_load, "in (0, 1]");
+  require(perception.retime_max_time_scale >= 1, "perception.retime_max_time_scale", perception.retime_max_time_scale,
+          ">= 1");
   require(render.width >= 16 && render.width <= 4096, "render.width", render.width, "in [16, 4096]");
   require(render.height >= 16 && render.height <= 4096, "render.height", render.height, "in [16, 4096]");
   require(render.frame_period >= 0, "render.frame_period", render.frame_period, ">= 0");

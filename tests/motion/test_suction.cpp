@@ -200,5 +200,47 @@ TEST(Transfer, PayloadTimingKeepsASideGraspWithinTheLoadLimit) {
   EXPECT_LT(t1.time_scale, t.time_scale);
 }
 
+// The load track of a held motion on another forward kinematics (the executor's): the same
+// figures as measure_held_load() on the planner's model, and evaluated at a time scale s it is
+// the load of the trajectory with every time stretched by s (the executor's re-timing, docs/
+// execute.md "Re-timing the held segments"); time_scale_for_load() finds the smallest such s.
+TEST(Suction, LoadTrackAtATimeScaleIsTheStretchedTrajectorysLoad) {
+  const RobotCell& cell = default_cell();
+  CollisionWorld world(cell);
+  std::vector<std::size_t> corners;
+  const std::vector<VecX> path =
+      upright_path(world, top_down(Vec3(0.05, 0.55, -0.05), 0.0), top_down(Vec3(0.56, 0.0, 0.02), 1.0), corners);
+  const VecX v = cell.model.velocity_limits(), a = 2.0 * v;
+  std::vector<TrajectoryPoint> traj;
+  time_parameterize(path, v, a, false, 0.0, 0.02, traj);
+  const SuctionModel s = cup24(1.0);
+  const HeldPayload held = hanging(0.784, 0.118);
+  robot::Data data = robot::make_data(cell.model);
+  const ToolPoseFn fk = [&](const VecX& q) { return Pose(cell.cell.X_world_base * robot::forward_kinematics(cell.model, data, q)); };
+  const HeldLoadTrack track = held_load_track(fk, traj, held);
+  double peak = 0, ratio = 0;
+  measure_held_load(cell.model, cell.cell.X_world_base, traj, s, held, peak, ratio);
+  EXPECT_EQ(peak_load_ratio(track, s), ratio);
+  ASSERT_GT(ratio, 0.6) << "the unscaled motion must be over the target for this test to mean anything";
+  // Stretched by 1.7: every time, the velocities / 1.7.
+  std::vector<TrajectoryPoint> slow = traj;
+  for (TrajectoryPoint& p : slow) p.t *= 1.7, p.qd /= 1.7;
+  double peak_slow = 0, ratio_slow = 0;
+  measure_held_load(cell.model, cell.cell.X_world_base, slow, s, held, peak_slow, ratio_slow);
+  EXPECT_NEAR(peak_slow, peak / (1.7 * 1.7), 1e-9 * peak);
+  EXPECT_NEAR(peak_load_ratio(track, s, 1.7), ratio_slow, 1e-9);
+  EXPECT_LT(ratio_slow, ratio);
+  // The smallest scale within 0.6: at it within, 1 % faster over.
+  const double k = time_scale_for_load(track, s, 0.6, 20.0);
+  EXPECT_GT(k, 1.0);
+  EXPECT_LE(peak_load_ratio(track, s, k), 0.6);
+  EXPECT_GT(peak_load_ratio(track, s, k / 1.01), 0.6);
+  EXPECT_EQ(time_scale_for_load(track, s, 1.01 * ratio, 20.0), 1.0);
+  // The weight alone over the target: the largest scale.
+  EXPECT_EQ(time_scale_for_load(track, s, 0.5 * peak_load_ratio(track, s, 1e6), 3.0), 3.0);
+  EXPECT_THROW(peak_load_ratio(track, s, 0.5), Error);
+  EXPECT_THROW(time_scale_for_load(track, s, 0.85, 0.9), Error);
+}
+
 }  // namespace
 }  // namespace robopack::motion

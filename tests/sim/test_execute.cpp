@@ -559,6 +559,60 @@ TEST(Execute, GraspAtTheMeasuredPosePutsTheItemOnPlan) {
   EXPECT_LT(plain.items[0].grasp_offset, 0.0003);
 }
 
+// The re-timing of the held segments (held_retiming.hpp): a 4 kg item (39.2 N of the 75.4 N
+// holding force) grasped at its measured pose, over 1 mm off its centre (the camera's error),
+// carried by a motion timed too hard for it (the lift in 0.25 s, 14 m/s² up). With that timing
+// it drops in the lift; measured again with the motion planner's load model, the segments over
+// 0.85 × the holding force are slowed down to it and the item holds and is placed.
+TEST(Execute, ItemGraspedOffCentreDropsWithThePlannedTimingAndHoldsReTimed) {
+  const ExecutionCell cell = test_cell();
+  const Order order = one_item_order(4.0);
+  const Plan plan = one_item_plan();
+  Kinematics k;
+  const Motion hard = pick_and_place(k, cell, order, plan, 0.25);
+  ExecuteOptions o = quick_options();
+  o.noise.enabled = true;
+  o.noise.pick_position = 0.0;  // the item at its nominal pose; only the camera errs
+  o.noise.pick_yaw = 0.0;
+  o.noise.size = 0.0;
+  o.noise.joint_offset = 0.0;
+  o.noise.gain_scale = 0.0;
+  o.perception.position = 0.001;
+  o.noise.seed = 2;
+  o.perception.retime_held = false;
+  const ExecutionResult planned = execute(order, plan, cell, {hard.tr}, o);
+  const ItemExecution& a = planned.items[0];
+  ASSERT_TRUE(a.pick_corrected);
+  ASSERT_GT(a.grasp_offset, 0.001) << "a seed whose grasp is off centre expected";
+  EXPECT_TRUE(a.dropped);
+  EXPECT_EQ(a.drop_phase, "lift");
+  // Measured only: the lift over the limit, not slowed down.
+  ASSERT_FALSE(a.held_timing.empty());
+  EXPECT_EQ(a.held_timing[0].phase, "lift");
+  EXPECT_GT(a.held_timing[0].load, 0.85);
+  EXPECT_EQ(a.held_timing[0].time_scale, 1.0);
+  EXPECT_GT(a.held_timing[0].simulated_load, 1.0);
+  o.perception.retime_held = true;
+  const ExecutionResult retimed = execute(order, plan, cell, {hard.tr}, o);
+  const ItemExecution& b = retimed.items[0];
+  EXPECT_EQ(b.grasp_offset, a.grasp_offset);  // the same grasp
+  EXPECT_FALSE(b.dropped) << b.explanation;
+  EXPECT_TRUE(b.placed_ok) << b.explanation;
+  ASSERT_EQ(b.held_timing.size(), 3U);  // lift, transfer, descent
+  EXPECT_GT(b.held_timing[0].time_scale, 1.0);
+  EXPECT_LT(b.held_timing[0].time_scale, 4.0);
+  for (const HeldSegmentTiming& h : b.held_timing) {
+    EXPECT_LE(h.retimed_load, 0.85) << h.phase;
+    EXPECT_LT(h.simulated_load, 1.0) << h.phase;
+  }
+  EXPECT_GT(retimed.robot_time, planned.robot_time);
+  // Without the noise the planned trajectory is played as it is.
+  o.noise.enabled = false;
+  const ExecutionResult plain = execute(order, plan, cell, {hard.tr}, o);
+  EXPECT_TRUE(plain.items[0].dropped);
+  EXPECT_TRUE(plain.items[0].held_timing.empty());
+}
+
 TEST(Execute, BadInputThrowsNamingTheField) {
   const ExecutionCell cell = test_cell();
   const Order order = one_item_order(0.3);

@@ -19,6 +19,7 @@
 #include "robopack/motion/timing.hpp"
 #include "robopack/robot/model.hpp"
 
+#include <functional>
 #include <vector>
 
 namespace robopack::motion {
@@ -120,5 +121,34 @@ HeldTiming time_parameterize_held(const robot::Model& model, const Pose& X_world
 void measure_held_load(const robot::Model& model, const Pose& X_world_base, const std::vector<TrajectoryPoint>& traj,
                        const SuctionModel& suction, const HeldPayload& payload, double& peak_acceleration,
                        double& peak_load_ratio);
+
+/// The tool's pose in the world at joint configuration q: the forward kinematics the load of a
+/// held motion is measured on (robot::forward_kinematics of the planner's model, or the
+/// executor's own model of the same arm).
+using ToolPoseFn = std::function<Pose(const VecX& q)>;
+
+/// What measure_held_load() measures, kept to be evaluated at other time scales: the
+/// acceleration of the item's centre of mass and the cup axis at every point of the executor's
+/// reference (4 per sample period), the item's mass and its lever.
+struct HeldLoadTrack {
+  std::vector<Vec3> acceleration;  ///< Of the centre of mass [m/s², world].
+  std::vector<Vec3> axis;          ///< The cup axis (unit, world).
+  double mass = 0.0;               ///< [kg].
+  double lever = 0.0;              ///< The centre of mass's distance from the lip [m].
+};
+
+/// The track of `traj` with the tool poses `X_world_tool` (see measure_held_load()).
+HeldLoadTrack held_load_track(const ToolPoseFn& X_world_tool, const std::vector<TrajectoryPoint>& traj,
+                              const HeldPayload& payload);
+
+/// Peak suction_load_ratio() along the track played `time_scale` (≥ 1) times slower along the
+/// same path (every time stretched by it: the accelerations divided by its square).
+double peak_load_ratio(const HeldLoadTrack& track, const SuctionModel& suction, double time_scale = 1.0);
+
+/// The smallest time scale s in [1, max_time_scale] with peak_load_ratio(track, suction, s) at
+/// most `target` (bisection to 1e-3, the upper end kept); max_time_scale when even that is
+/// over it (the poses alone, at rest, overload the cup), 1 when the track is within it.
+double time_scale_for_load(const HeldLoadTrack& track, const SuctionModel& suction, double target,
+                           double max_time_scale);
 
 }  // namespace robopack::motion

@@ -164,6 +164,15 @@ struct PerceptionOptions {
   double place_margin = 0.0005;
   /// Bound of the target's shift along each horizontal axis [m], >= 0.
   double max_place_shift = 0.003;
+  /// Re-time the held segments of a corrected trajectory (robopack/sim/held_retiming.hpp):
+  /// the trajectory the robot plays is measured again with the motion planner's load model,
+  /// the item held where the robot believes it is, and each held segment whose load is over
+  /// `retime_max_load` is slowed down uniformly until it is within.
+  bool retime_held = true;
+  /// The re-timing's limit: the model's load as a share of the holding force, in (0, 1]; the
+  /// motion planner's own (motion::SuctionModel::max_load).
+  double retime_max_load = 0.85;
+  double retime_max_time_scale = 4.0;  ///< The re-timing's largest slow-down of a segment, >= 1.
 };
 
 /// Which pictures to take. Off by default.
@@ -212,6 +221,15 @@ struct ContactEvent {
   double planned_gap = std::numeric_limits<double>::quiet_NaN();
 };
 
+/// What the re-timing of the held segments did to one of them (robopack/sim/held_retiming.hpp).
+struct HeldSegmentTiming {
+  std::string phase;          ///< "lift", "transfer", "descent", ...
+  double load = 0.0;          ///< The model's peak load of the segment as given, / F_hold.
+  double time_scale = 1.0;    ///< Applied (1: left as it was).
+  double retimed_load = 0.0;  ///< The model's peak load after the stretch, / F_hold.
+  double simulated_load = 0.0;  ///< The simulated cup's peak load in the segment, / F_hold (ItemExecution::peak_suction_load's).
+};
+
 /// What happened to one item.
 struct ItemExecution {
   int order_index = -1;          ///< Index in Order::items.
@@ -236,6 +254,10 @@ struct ItemExecution {
   double correction_residual = 0.0;  ///< Largest tool-pose residual of the corrected trajectory [m] (solver accuracy).
   double size_measurement_error = 0.0;  ///< Largest |measured − true| full size of the item [m] (PerceptionOptions::size).
   Vec2 place_shift = Vec2::Zero();  ///< The place target's shift by the measured size, container x, y [m] (0: as planned).
+  /// The held segments of a corrected trajectory measured with the motion planner's load
+  /// model and re-timed (PerceptionOptions::retime_held; with it off, measured only), with the
+  /// simulated peak load of each (empty when the planned trajectory was played).
+  std::vector<HeldSegmentTiming> held_timing;
   double grasp_offset = 0.0;     ///< The item's horizontal position in the cup at the grasp, against the planned grasp [m].
   double grasp_yaw_offset = 0.0; ///< ... its rotation against the planned grasp [rad].
   double placed_position_error = 0.0;     ///< |position − planned| at the end of its own motion [m].
