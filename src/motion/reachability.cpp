@@ -8,6 +8,8 @@
 #include <numbers>
 #include <sstream>
 
+#include <unistd.h>
+
 namespace robopack::motion {
 namespace {
 
@@ -125,7 +127,9 @@ double ReachabilityMap::reachable_fraction() const {
 
 void ReachabilityMap::save(const std::filesystem::path& path) const {
   if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
-  const auto tmp = path.string() + ".tmp";
+  // A name of this process's own: two runs saving maps of different cells at once (a study's
+  // parallel orders) must not rename each other's half-written file.
+  const auto tmp = path.string() + "." + std::to_string(::getpid()) + ".tmp";
   {
     std::ofstream out(tmp, std::ios::binary);
     if (!out) throw Error("cannot write reachability map '" + path.string() + "'");
@@ -175,7 +179,11 @@ ReachabilityMap ReachabilityMap::load_or_compute(const RobotCell& cell, const Re
     }
   }
   ReachabilityMap m = compute(cell, grid);
-  m.save(path);
+  try {
+    m.save(path);
+  } catch (const std::exception&) {
+    // The file is only a cache: a run that cannot write it still has its map.
+  }
   if (cached) *cached = false;
   return m;
 }

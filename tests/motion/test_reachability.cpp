@@ -5,6 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <string>
+
+#include <unistd.h>
+
 #include <filesystem>
 
 namespace robopack::motion {
@@ -49,6 +54,20 @@ TEST(Reachability, CachedOnDisk) {
   std::filesystem::remove(path);
   g.resolution = 0;
   EXPECT_THROW(ReachabilityMap::compute(default_cell(), g), Error);
+}
+
+TEST(Reachability, AnUnwritableCacheStillGivesTheMap) {
+  // The cache's folder cannot be made (its parent is a regular file): the map is computed
+  // and returned all the same, and nothing is left behind.
+  const auto file = std::filesystem::temp_directory_path() / ("robopack-test-reach-file-" + std::to_string(::getpid()));
+  { std::ofstream(file) << "not a folder"; }
+  const auto path = file / "reach.bin";
+  bool cached = true;
+  const ReachabilityMap a = ReachabilityMap::load_or_compute(default_cell(), small_grid(), path, &cached);
+  EXPECT_FALSE(cached);
+  EXPECT_EQ(a.query({0.6, 0.01, 0.01}), ReachabilityMap::compute(default_cell(), small_grid()).query({0.6, 0.01, 0.01}));
+  EXPECT_GT(a.reachable_fraction(), 0.0);
+  std::filesystem::remove(file);
 }
 
 }  // namespace

@@ -43,7 +43,9 @@ class ReachabilityMap {
   static ReachabilityMap compute(const RobotCell& cell, const ReachabilityGrid& grid);
 
   /// Read a cached map from `path` if its key matches (same robot, base, grid); otherwise
-  /// compute it and write it there. `cached` tells which happened.
+  /// compute it and write it there (best effort: the file is only a cache, a failed write is
+  /// ignored; written under a name of this process's own, then renamed, so parallel runs with
+  /// different cells do not break each other's write). `cached` tells which happened.
   static ReachabilityMap load_or_compute(const RobotCell& cell, const ReachabilityGrid& grid,
                                          const std::filesystem::path& path, bool* cached = nullptr);
 
