@@ -8,6 +8,7 @@
 #include "robopack/arrange/sequence.hpp"
 #include "robopack/core/error.hpp"
 #include "robopack/rules/engine.hpp"
+#include "robopack/sim/options.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -39,6 +40,7 @@ struct BenchArgs {
   std::string clearance = "0";   // robopack's gap per side on paper/sim/generated (not BR).
   double clearance_m = 0;        // Parsed.
   double tip_acceleration = 0;   // robopack's tipping check on paper/sim/generated [m/s^2] (not BR).
+  bool brace = false;            // robopack: brace against the default transport's last push.
   int polish_moves = 0;          // robopack's polishing budget on paper/sim/generated (not BR).
 };
 
@@ -129,6 +131,7 @@ Plan run_one(const Order& order, const std::string& planner, std::uint64_t seed,
     if (a.time_limit >= 0) o.time_limit_s = a.time_limit;
     o.clearance = a.clearance_m;
     o.tip_acceleration = a.tip_acceleration;
+    if (a.brace) o.tip_last_push = sim::last_push(sim::default_transport());
     o.polish_moves = a.polish_moves;
     plan = arrange::plan_robopack(order, o);
   } else {
@@ -175,6 +178,9 @@ void add_bench_command(CLI::App& app, Io& io) {
                   "robopack's tipping check on the paper, sim and generated sets [m/s^2] (default 0: the "
                   "library's; robopack plan uses 3; BR is always 0)")
       ->check(CLI::Range(0.0, 50.0));
+  cmd->add_flag("--brace", a->brace,
+                "robopack: brace the arrangement against the physics check's transport (as robopack plan --brace; "
+                "needs --tip-acceleration > 0)");
   cmd->add_option("--polish-moves", a->polish_moves,
                   "robopack's polishing budget on the paper, sim and generated sets (default 0: the library's)")
       ->check(CLI::Range(0, 100000));

@@ -4,6 +4,7 @@
 #include "robopack/arrange/pso.hpp"
 #include "robopack/core/error.hpp"
 #include "robopack/motion/suction.hpp"
+#include "robopack/sim/options.hpp"
 
 #include <cmath>
 #include <exception>
@@ -30,6 +31,10 @@ void add_planning_options(CLI::App& cmd, PlanningArgs& args) {
                  "robopack: horizontal transport acceleration [m/s^2] the packing must bear without items "
                  "tipping (default 3; 0: no tipping check)")
       ->check(CLI::Range(0.0, 50.0));
+  cmd.add_flag("--brace", args.brace,
+               "robopack: brace the arrangement against the physics check's transport: whole groups are "
+               "mirrored or slid so that items that may tip have a holder on the side the transport's last "
+               "push throws them to (+x and +y); raises the COG offset (off by default)");
   cmd.add_option("--cup-diameter", args.cup_diameter_mm,
                  "robopack: suction cup lip diameter [mm]; only orientations whose grasp face (top, or for items "
                  "not graspable from above a vertical face) is at least this plus 1 mm per side are used "
@@ -98,6 +103,7 @@ arrange::PlannerOptions robopack_options(const PlanningArgs& args, std::ostream&
   if (!(o.clearance < 0.1)) throw Error("--clearance: '" + args.clearance + "' must be below 0.1 m");
   o.tip_acceleration = args.tip_acceleration >= 0 ? args.tip_acceleration : kDefaultTipAcceleration;
   o.side_grasp_access = true;
+  if (args.brace) o.tip_last_push = sim::last_push(sim::default_transport());
   if (!args.quiet) o.progress = progress_printer(err, "planning (robopack)");
   o.validate();
   return o;
@@ -150,6 +156,7 @@ Plan run_planner(const Order& order, const PlanningArgs& args, std::ostream& err
       throw Error("--min-support: applies to --planner robopack only (PSO minimises unsupported area instead)");
     if (!args.clearance.empty()) throw Error("--clearance: applies to --planner robopack only");
     if (args.tip_acceleration >= 0) throw Error("--tip-acceleration: applies to --planner robopack only");
+    if (args.brace) throw Error("--brace: applies to --planner robopack only");
     arrange::PsoOptions o;
     o.seed = args.seed;
     o.compared = args.planner == "pso-compared";

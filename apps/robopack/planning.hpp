@@ -26,6 +26,8 @@ struct PlanningArgs {
   std::string clearance;             ///< robopack: gap per side, e.g. "1mm"; empty: kDefaultClearance.
   double tip_acceleration = -1;      ///< robopack: transport acceleration for the tipping check
                                      ///< [m/s^2]; < 0: kDefaultTipAcceleration.
+  bool brace = false;                ///< robopack: brace against the default transport's last push
+                                     ///< (PlannerOptions::tip_last_push); off by default.
   double cup_diameter_mm = -1;       ///< robopack: the suction cup the arrangement leaves a face for
                                      ///< [mm]; < 0: not given (the command's default); 0: no cup filter.
   double max_suction_load = -1;      ///< The share of the cup's holding force a held motion

@@ -41,6 +41,9 @@ void PlannerOptions::validate() const {
   if (!(clearance >= 0.0 && clearance < 0.1)) bad("clearance", clearance, "must be in [0, 0.1) m");
   if (!(tip_acceleration >= 0.0 && tip_acceleration <= 50.0))
     bad("tip_acceleration", tip_acceleration, "must be in [0, 50] m/s^2");
+  for (int ax = 0; ax < 2; ++ax)
+    if (!(tip_last_push[ax] == 0.0 || tip_last_push[ax] == 1.0 || tip_last_push[ax] == -1.0))
+      bad(ax == 0 ? "tip_last_push.x" : "tip_last_push.y", tip_last_push[ax], "must be -1, 0 or +1");
   if (max_local_moves < 0) bad("max_local_moves", max_local_moves, "must be >= 0");
   if (polish_moves < 0) bad("polish_moves", polish_moves, "must be >= 0");
   if (perfect_generations < 0) bad("perfect_generations", perfect_generations, "must be >= 0");
@@ -108,6 +111,10 @@ struct Problem {
   double gap = 0;  // PlannerOptions::clearance [m].
   double tip_ratio = 0;  // Half support width over COM height below which an item may tip; 0: off.
   double hold_gap = 0;   // A wall or neighbour at most this far holds an item on that side [m].
+  // Per side (-x, +x, -y, +y): 1 unless PlannerOptions::tip_last_push says the transport's
+  // last push along that axis throws items the other way (then 0). brace() weighs by it.
+  std::array<double, 4> push_weight{1, 1, 1, 1};
+  bool push_known = false;  // tip_last_push gives a side on some axis.
 };
 
 Problem make_problem(const Order& order, const PlannerOptions& opt) {
@@ -122,6 +129,11 @@ Problem make_problem(const Order& order, const PlannerOptions& opt) {
   p.gap = opt.clearance;
   p.tip_ratio = kTipMargin * opt.tip_acceleration / kGravity;
   p.hold_gap = opt.clearance + kHoldGap;
+  for (int s = 0; s < 4; ++s) {
+    const double push = opt.tip_last_push[s / 2], sign = (s % 2 == 0) ? -1.0 : 1.0;
+    if (push != 0.0 && push != sign) p.push_weight[s] = 0.0;
+    p.push_known = p.push_known || push != 0.0;
+  }
   p.shapes.resize(p.n);
   p.kind.assign(p.n, -1);
   for (int i = 0; i < p.n; ++i) {
@@ -456,7 +468,9 @@ bool wall_holds(const Problem& p, const Aabb& b, int s, const Vec2& shift = Vec2
 /// (ratio below p.tip_ratio) and that no wall or neighbour holds which is itself safe on that
 /// side (a chain of leaning items ends at a wall or a stable item), 1 + the ratio's shortfall;
 /// with the packing moved by `shift` (the centring) as far as the walls are concerned.
-double tipping_risk(const Problem& p, State& st, const Vec2& shift) {
+/// `weight` (per side) multiplies each side's term; sides of weight 0 are not counted.
+double tipping_risk(const Problem& p, State& st, const Vec2& shift,
+                    const std::array<double, 4>& weight = {1.0, 1.0, 1.0, 1.0}) {
   if (p.tip_ratio <= 0) return 0;
   const int n = static_cast<int>(st.placed.size());
   const double tol = 0.999 * p.opt->contact_tolerance;
@@ -503,7 +517,7 @@ double tipping_risk(const Problem& p, State& st, const Vec2& shift) {
   for (int a = 0; a < n; ++a)
     for (int s = 0; s < 4; ++s)
       if (!safe[a][s]) {
-        risk += 1.0 + (p.tip_ratio - ratio[a][s]) / p.tip_ratio;
+        risk += weight[s] * (1.0 + (p.tip_ratio - ratio[a][s]) / p.tip_ratio);
       }
   return risk;
 }
@@ -899,6 +913,97 @@ std::pair<double, bool> around_penalty(const Problem& p, const State& st) {
   return {pen, hard};
 }
 
+/// Whether the arrangement in st passes the placement filters, in the decoder's order and
+/// (`accept_placed`, which sees the items placed before, e.g. the side-grasp access) in the
+/// robot's packing order of the arrangement, which regroup() and brace() can change; where
+/// the items are decoded and where the centring shift puts them.
+bool filters_ok(const Problem& p, const State& st) {
+  if (!p.opt->accept && !p.opt->accept_placed) return true;
+  auto filters_at = [&](const std::vector<Aabb>& boxes, const std::vector<int>& seq) {
+    std::vector<int> before;
+    before.reserve(seq.size());
+    for (int k : seq) {
+      if (p.opt->accept && !p.opt->accept(k, boxes[k])) return false;
+      if (p.opt->accept_placed && !p.opt->accept_placed(k, boxes[k], before, boxes)) return false;
+      before.push_back(k);
+    }
+    return true;
+  };
+  Plan plan;
+  plan.placements.resize(static_cast<std::size_t>(p.n));
+  for (int k : st.placed) {
+    Placement& pl = plan.placements[static_cast<std::size_t>(k)];
+    pl.packed = true;
+    pl.orientation = st.orient[k];
+    pl.position = st.box[k].centre();
+  }
+  const std::vector<int> seq = bottom_up_sequence(*p.order, plan);
+  const Vec2 sh = p.opt->center_cog ? centring_shift(p, st) : Vec2::Zero();
+  std::vector<Aabb> shifted = st.box;
+  for (int k : st.placed) {
+    shifted[k].min.head<2>() += sh;
+    shifted[k].max.head<2>() += sh;
+  }
+  return filters_at(st.box, st.placed) && filters_at(st.box, seq) && filters_at(shifted, st.placed) &&
+         filters_at(shifted, seq);
+}
+
+/// Calls f(r) for every region r: a rectangle within [wall_lo, wall_hi] whose sides are walls
+/// or faces of the grown footprints `pad` (of the placed items) and that holds every grown
+/// footprint wholly or not at all, with at least one inside. `xs`, `ys`, `inside`: scratch.
+template <class F>
+void for_each_region(const std::vector<Rect>& pad, const Vec2& wall_lo, const Vec2& wall_hi,
+                     std::vector<double>& xs, std::vector<double>& ys, std::vector<int>& inside, F&& f) {
+  const int m = static_cast<int>(pad.size());
+  xs.assign({wall_lo.x(), wall_hi.x()});
+  ys.assign({wall_lo.y(), wall_hi.y()});
+  for (int a = 0; a < m; ++a) {
+    xs.push_back(pad[a].min.x());
+    xs.push_back(pad[a].max.x());
+    ys.push_back(pad[a].min.y());
+    ys.push_back(pad[a].max.y());
+  }
+  sort_unique(xs);
+  sort_unique(ys);
+  for (std::size_t i0 = 0; i0 < xs.size(); ++i0)
+    for (std::size_t i1 = i0 + 1; i1 < xs.size(); ++i1) {
+      const double x0 = xs[i0], x1 = xs[i1];
+      // Items cut by the region's x-range must keep out of its y-range.
+      inside.clear();
+      for (int a = 0; a < m; ++a) {
+        const double l = pad[a].min.x(), h = pad[a].max.x();
+        if (h <= x0 + kGeomEps || l >= x1 - kGeomEps) continue;  // Beside it.
+        if (l >= x0 - kGeomEps && h <= x1 + kGeomEps)
+          inside.push_back(a);
+        else
+          inside.push_back(-1 - a);  // Cut in x.
+      }
+      if (inside.empty()) continue;
+      for (std::size_t j0 = 0; j0 < ys.size(); ++j0)
+        for (std::size_t j1 = j0 + 1; j1 < ys.size(); ++j1) {
+          const double y0 = ys[j0], y1 = ys[j1];
+          // An item cut in x that reaches into [y0, y1], or one cut by y0, rules out every
+          // larger y1 too; one that only reaches beyond y1 rules out this y1.
+          int verdict = 0;  // 0: valid, 1: not this y1, 2: no larger y1 either.
+          bool any = false;
+          for (int e : inside) {
+            const int a = e >= 0 ? e : -1 - e;
+            const double l = pad[a].min.y(), h = pad[a].max.y();
+            if (h <= y0 + kGeomEps || l >= y1 - kGeomEps) continue;
+            if (e < 0 || l < y0 - kGeomEps) {
+              verdict = 2;
+              break;
+            }
+            if (h > y1 + kGeomEps) verdict = 1;
+            any = true;
+          }
+          if (verdict == 2) break;
+          if (verdict == 1 || !any) continue;
+          f(Rect{Vec2(x0, y0), Vec2(x1, y1)});
+        }
+    }
+}
+
 /// Regroup the arrangement in st: mirror the items of a floor region in x, y or both, where
 /// a region is a rectangle (within the walls less half the clearance) that holds every item's
 /// footprint grown by half the clearance either wholly or not at all. Kept while the secondary
@@ -911,41 +1016,6 @@ void regroup(const Problem& p, State& st, Cost& cost) {
   const int m = static_cast<int>(st.placed.size());
   if (m < 2) return;
   double around_now = around_penalty(p, st).first;
-  // The placement filters, in the decoder's order and (`accept_placed`, which sees the items
-  // placed before, e.g. the side-grasp access) in the robot's packing order of the moved
-  // arrangement, which the moves can change; where the items are decoded and where the
-  // centring shift puts them.
-  std::vector<Aabb> shifted;
-  auto filters_at = [&](const std::vector<Aabb>& boxes, const std::vector<int>& seq) {
-    std::vector<int> before;
-    before.reserve(seq.size());
-    for (int k : seq) {
-      if (p.opt->accept && !p.opt->accept(k, boxes[k])) return false;
-      if (p.opt->accept_placed && !p.opt->accept_placed(k, boxes[k], before, boxes)) return false;
-      before.push_back(k);
-    }
-    return true;
-  };
-  auto filters_ok = [&]() {
-    if (!p.opt->accept && !p.opt->accept_placed) return true;
-    Plan plan;
-    plan.placements.resize(static_cast<std::size_t>(p.n));
-    for (int k : st.placed) {
-      Placement& pl = plan.placements[static_cast<std::size_t>(k)];
-      pl.packed = true;
-      pl.orientation = st.orient[k];
-      pl.position = st.box[k].centre();
-    }
-    const std::vector<int> seq = bottom_up_sequence(*p.order, plan);
-    const Vec2 sh = p.opt->center_cog ? centring_shift(p, st) : Vec2::Zero();
-    shifted = st.box;
-    for (int k : st.placed) {
-      shifted[k].min.head<2>() += sh;
-      shifted[k].max.head<2>() += sh;
-    }
-    return filters_at(st.box, st.placed) && filters_at(st.box, seq) && filters_at(shifted, st.placed) &&
-           filters_at(shifted, seq);
-  };
   struct Cand {
     double offset;
     Rect r;
@@ -1004,58 +1074,13 @@ void regroup(const Problem& p, State& st, Cost& cost) {
       return std::sqrt(off2);
     };
     const double now = offset_of(Rect{wall_lo, wall_hi}, 0);
-    xs.assign({wall_lo.x(), wall_hi.x()});
-    ys.assign({wall_lo.y(), wall_hi.y()});
-    for (int a = 0; a < m; ++a) {
-      xs.push_back(pad[a].min.x());
-      xs.push_back(pad[a].max.x());
-      ys.push_back(pad[a].min.y());
-      ys.push_back(pad[a].max.y());
-    }
-    sort_unique(xs);
-    sort_unique(ys);
     cands.clear();
-    for (std::size_t i0 = 0; i0 < xs.size(); ++i0)
-      for (std::size_t i1 = i0 + 1; i1 < xs.size(); ++i1) {
-        const double x0 = xs[i0], x1 = xs[i1];
-        // Items cut by the region's x-range must keep out of its y-range.
-        inside.clear();
-        for (int a = 0; a < m; ++a) {
-          const double l = pad[a].min.x(), h = pad[a].max.x();
-          if (h <= x0 + kGeomEps || l >= x1 - kGeomEps) continue;  // Beside it.
-          if (l >= x0 - kGeomEps && h <= x1 + kGeomEps)
-            inside.push_back(a);
-          else
-            inside.push_back(-1 - a);  // Cut in x.
-        }
-        if (inside.empty()) continue;
-        for (std::size_t j0 = 0; j0 < ys.size(); ++j0)
-          for (std::size_t j1 = j0 + 1; j1 < ys.size(); ++j1) {
-            const double y0 = ys[j0], y1 = ys[j1];
-            // An item cut in x that reaches into [y0, y1], or one cut by y0, rules out every
-            // larger y1 too; one that only reaches beyond y1 rules out this y1.
-            int verdict = 0;  // 0: valid, 1: not this y1, 2: no larger y1 either.
-            bool any = false;
-            for (int e : inside) {
-              const int a = e >= 0 ? e : -1 - e;
-              const double l = pad[a].min.y(), h = pad[a].max.y();
-              if (h <= y0 + kGeomEps || l >= y1 - kGeomEps) continue;
-              if (e < 0 || l < y0 - kGeomEps) {
-                verdict = 2;
-                break;
-              }
-              if (h > y1 + kGeomEps) verdict = 1;
-              any = true;
-            }
-            if (verdict == 2) break;
-            if (verdict == 1 || !any) continue;
-            const Rect r{Vec2(x0, y0), Vec2(x1, y1)};
-            for (int axes = 1; axes <= 3; ++axes) {
-              const double off = offset_of(r, axes);
-              if (off < now - 1e-5) cands.push_back(Cand{off, r, axes});
-            }
-          }
+    for_each_region(pad, wall_lo, wall_hi, xs, ys, inside, [&](const Rect& r) {
+      for (int axes = 1; axes <= 3; ++axes) {
+        const double off = offset_of(r, axes);
+        if (off < now - 1e-5) cands.push_back(Cand{off, r, axes});
       }
+    });
     std::stable_sort(cands.begin(), cands.end(), [](const Cand& x, const Cand& y) { return x.offset < y.offset; });
     bool kept = false;
     const int checks = std::min<int>(kMaxChecks, static_cast<int>(cands.size()));
@@ -1075,7 +1100,7 @@ void regroup(const Problem& p, State& st, Cost& cost) {
         st.penalty = pen + around - around_now;
         const Cost nc = arrangement_cost(p, st);
         keep = nc.secondary < cost.secondary - 1e-12 && nc.tip <= cost.tip + 1e-9 && !cost.better_than(nc) &&
-               filters_ok();
+               filters_ok(p, st);
         if (keep) {
           around_now = around;
           cost = nc;
@@ -1088,6 +1113,130 @@ void regroup(const Problem& p, State& st, Cost& cost) {
     }
     if (!kept) return;
   }
+}
+
+/// Brace the arrangement in st against the transport's last push (PlannerOptions::
+/// tip_last_push): an item that may tip and has no holder on the side the last push throws
+/// it to falls into the gap there, while one held on that side only rocks back against its
+/// holder (docs/planner.md, "Bracing against the last push"). Moves the items of a region
+/// (as in regroup()) as a group: mirrored in x, y or both, or slid to the region's side the
+/// push points to (its free space goes to the other side). Kept while the tipping risk of
+/// the sides facing the push falls, with the soft-rule penalty and the placement filters not
+/// worse; the COG offset may rise. `cost` is st's cost, updated. Returns whether it moved
+/// anything. Deterministic.
+bool brace(const Problem& p, State& st, Cost& cost) {
+  constexpr int kMaxMoves = 8;    // Moves kept at most.
+  constexpr int kMaxEvals = 400;  // Moves whose risk is computed, per move kept.
+  constexpr int kMaxChecks = 8;   // Full checks (rules, cost, filters) per move kept.
+  if (p.tip_ratio <= 0 || !p.push_known) return false;
+  const int m = static_cast<int>(st.placed.size());
+  if (m < 1) return false;
+  const double hc = 0.5 * p.gap;
+  const auto shift_of = [&]() { return p.opt->center_cog ? centring_shift(p, st) : Vec2::Zero(); };
+  double risk = tipping_risk(p, st, shift_of(), p.push_weight);
+  if (risk <= 0) return false;
+  double around_now = around_penalty(p, st).first;
+  struct Cand {
+    double risk;
+    Rect r;
+    int move;  // 1..3: mirror in x, y, both; 4, 8, 12: slide in x, y, both (towards the push).
+  };
+  std::vector<Cand> cands;
+  std::vector<double> xs, ys;
+  std::vector<Rect> pad(m);
+  std::vector<int> inside;
+  std::vector<Aabb> saved;
+  std::vector<std::uint8_t> exposed(m);
+  const Vec2 wall_lo(hc, hc), wall_hi(p.box.x() - hc, p.box.y() - hc);
+  const auto in_region = [&](int a, const Rect& r) {
+    return pad[a].min.x() >= r.min.x() - kGeomEps && pad[a].max.x() <= r.max.x() + kGeomEps &&
+           pad[a].min.y() >= r.min.y() - kGeomEps && pad[a].max.y() <= r.max.y() + kGeomEps;
+  };
+  // Apply move `mv` to the items of region r (st.box); false if it moves nothing.
+  const auto apply = [&](const Rect& r, int mv) {
+    Vec2 lo = Vec2::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (int a = 0; a < m; ++a)
+      if (in_region(a, r)) {
+        lo = lo.cwiseMin(pad[a].min);
+        hi = hi.cwiseMax(pad[a].max);
+      }
+    Vec2 d = Vec2::Zero();
+    for (int ax = 0; ax < 2; ++ax)
+      if ((mv >> (ax + 2)) & 1) d[ax] = p.opt->tip_last_push[ax] > 0 ? r.max[ax] - hi[ax] : r.min[ax] - lo[ax];
+    if (mv >= 4 && d.cwiseAbs().maxCoeff() < 1e-6) return false;
+    for (int a = 0; a < m; ++a) {
+      if (!in_region(a, r)) continue;
+      Aabb& b = st.box[st.placed[a]];
+      for (int ax = 0; ax < 2; ++ax) {
+        if ((mv >> ax) & 1) {
+          const double s2 = r.min[ax] + r.max[ax], l = s2 - b.max[ax];
+          b.max[ax] = s2 - b.min[ax];
+          b.min[ax] = l;
+        }
+        b.min[ax] += d[ax];
+        b.max[ax] += d[ax];
+      }
+    }
+    return true;
+  };
+  bool moved = false;
+  for (int move = 0; move < kMaxMoves && risk > 0; ++move) {
+    for (int a = 0; a < m; ++a) {
+      const Aabb& b = st.box[st.placed[a]];
+      pad[a] = Rect{b.min.head<2>() - Vec2(hc, hc), b.max.head<2>() + Vec2(hc, hc)};
+    }
+    // The items with a side facing the push at risk (st.tip_safe is the last risk's).
+    tipping_risk(p, st, shift_of(), p.push_weight);
+    for (int a = 0; a < m; ++a) {
+      exposed[a] = 0;
+      for (int s = 0; s < 4; ++s)
+        if (p.push_weight[s] > 0 && !st.tip_safe[a][s]) exposed[a] = 1;
+    }
+    cands.clear();
+    int evals = 0;
+    saved.assign(st.box.begin(), st.box.end());
+    for_each_region(pad, wall_lo, wall_hi, xs, ys, inside, [&](const Rect& r) {
+      if (evals >= kMaxEvals) return;
+      bool any = false;
+      for (int a = 0; a < m && !any; ++a) any = exposed[a] && in_region(a, r);
+      if (!any) return;
+      for (int mv : {1, 2, 3, 4, 8, 12}) {
+        if (mv >= 4 && (((mv & 4) && p.opt->tip_last_push.x() == 0) || ((mv & 8) && p.opt->tip_last_push.y() == 0)))
+          continue;
+        if (evals >= kMaxEvals) break;
+        if (!apply(r, mv)) continue;
+        ++evals;
+        const double rk = tipping_risk(p, st, shift_of(), p.push_weight);
+        if (rk < risk - 1e-9) cands.push_back(Cand{rk, r, mv});
+        st.box = saved;
+      }
+    });
+    std::stable_sort(cands.begin(), cands.end(), [](const Cand& x, const Cand& y) { return x.risk < y.risk; });
+    bool kept = false;
+    const int checks = std::min<int>(kMaxChecks, static_cast<int>(cands.size()));
+    for (int q = 0; q < checks && !kept; ++q) {
+      const Cand& cd = cands[q];
+      apply(cd.r, cd.move);
+      const auto [around, hard] = around_penalty(p, st);
+      if (!hard && around <= around_now + 1e-12) {
+        const double pen = st.penalty;
+        st.penalty = pen + around - around_now;
+        const Cost nc = arrangement_cost(p, st);
+        if (std::abs(nc.primary - cost.primary) <= 1e-9 && nc.penalty <= cost.penalty + 1e-9 && filters_ok(p, st)) {
+          around_now = around;
+          cost = nc;
+          risk = cd.risk;
+          kept = true;
+          moved = true;
+        } else {
+          st.penalty = pen;
+        }
+      }
+      if (!kept) st.box = saved;
+    }
+    if (!kept) return moved;
+  }
+  return moved;
 }
 
 /// Random keys that sort the items like `order` (first gets the smallest key).
@@ -1328,6 +1477,7 @@ Plan plan_robopack(const Order& order, const PlannerOptions& options) {
   // The best arrangement, regrouped, centred, with its reasons and packing order.
   Cost final_cost = decode(p, st, best_keys);
   if (options.regroup) regroup(p, st, final_cost);
+  brace(p, st, final_cost);
   Vec2 shift = options.center_cog ? centring_shift(p, st) : Vec2::Zero();
   if (options.accept && shift != Vec2::Zero()) {
     const Vec3 s3(shift.x(), shift.y(), 0.0);

@@ -12,6 +12,14 @@ std::vector<TransportPhase> default_transport() {
   return {{Vec2(3.0, 0.0), 0.3}, {Vec2(-3.0, 0.0), 0.3}, {Vec2(0.0, 3.0), 0.3}, {Vec2(0.0, -3.0), 0.3}};
 }
 
+Vec2 last_push(const std::vector<TransportPhase>& profile) {
+  Vec2 push = Vec2::Zero();
+  for (const TransportPhase& ph : profile)
+    for (int ax = 0; ax < 2; ++ax)
+      if (ph.acceleration[ax] != 0.0) push[ax] = ph.acceleration[ax] > 0.0 ? -1.0 : 1.0;
+  return push;
+}
+
 namespace {
 
 std::string num(double v) {

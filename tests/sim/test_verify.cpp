@@ -184,6 +184,29 @@ VerifyOptions default_transport_quick() {
   return o;
 }
 
+// Why the planner braces against the transport's last push (PlannerOptions::tip_last_push):
+// a slender item (80 x 200 x 300 mm, 1.7 kg: half base over COM height 0.27 < 3 / 9.81) held
+// by a wall 1 mm away on one side only, with 24 cm free on the other, in the default transport
+// (+x, back to rest, +y, back). Held on -x, the braking phase throws it into the free space and
+// it topples (measured 161.6 mm, 1.57 rad); held on +x (the side the last push throws it to),
+// it rocks off its wall in the first phase and back against it in the second (0.3 mm).
+TEST(Verify, SlenderItemStandsIfHeldOnTheSideOfTheLastPush) {
+  EXPECT_EQ(last_push(default_transport()), Vec2(1.0, 1.0));
+  EXPECT_EQ(last_push({{Vec2(-2.0, 0.0), 0.2}, {Vec2(2.0, 0.0), 0.2}}), Vec2(-1.0, 0.0));
+  const Order order = make_order({box_item("slender", {0.08, 0.2, 0.3}, 1.7)}, Vec3(0.32, 0.27, 0.36));
+  const auto run = [&](double x) {
+    Plan plan;
+    plan.placements = {at({x, 0.135, 0.15})};
+    plan.sequence = {0};
+    return verify(order, plan, default_transport_quick());
+  };
+  const VerifyResult minus = run(0.041), plus = run(0.32 - 0.041);
+  ASSERT_TRUE(minus.simulation_ok && plus.simulation_ok) << minus.message << plus.message;
+  EXPECT_TRUE(minus.items[0].toppled) << "held on -x: tilt " << minus.items[0].tilt;
+  EXPECT_FALSE(plus.items[0].toppled) << "held on +x: tilt " << plus.items[0].tilt;
+  EXPECT_TRUE(plus.items[0].within_tolerance) << "held on +x: " << plus.items[0].position_error << " m";
+}
+
 TEST(Verify, BoxesBelowTheFrictionLimitDoNotCreepInTheTransport) {
   // Measured at 5c8ba73 + this option: every box within 0.1 mm of where it settled. With
   // MuJoCo's default impratio 1 the top box crept 4.0 mm and its base 2.7 mm (soft friction).

@@ -96,6 +96,17 @@ struct PlannerOptions {
   /// 0 (the library default, plain container loading): no tipping check. The CLI's default
   /// is 3 m/s^2, the physics check's transport (robopack plan --tip-acceleration).
   double tip_acceleration = 0.0;
+  /// Per axis (x, y), the side the transport's *last* push along that axis throws items
+  /// towards: +1 (towards +x / +y), -1, or 0 (not known, the default). The box is brought to
+  /// rest by its last phase along each axis, so an item that may tip and is held only on the
+  /// other side falls into the gap on this one, while one held on this side rocks back against
+  /// its holder (measured in MuJoCo, docs/planner.md "Bracing against the last push"). With a
+  /// side given (and tip_acceleration > 0), the final arrangement is *braced*: whole regions
+  /// (as in `regroup`) are mirrored or slid to that side while that lowers the tipping risk of
+  /// the sides facing the push. The physics check's transport (sim::default_transport: +x and
+  /// back, then +y and back) ends with pushes towards +x and +y (sim::last_push; the CLI's
+  /// --brace passes it). The COG offset may rise (measured: docs/planner.md).
+  Vec2 tip_last_push = Vec2::Zero();
   PlannerGoal goal = PlannerGoal::PackAll;  ///< What to optimise first.
   bool center_cog = true;         ///< Shift the finished packing in x/y towards the floor centre.
   int max_grid_candidates = 1;    ///< Above this many corner points (all x by all y

@@ -22,6 +22,12 @@ struct TransportPhase {
 /// along y (a conveyor start and stop, then a turn). Peak speed 0.9 m/s.
 std::vector<TransportPhase> default_transport();
 
+/// Per axis (x, y), the side the last phase of `profile` with an acceleration along that axis
+/// throws the items towards, relative to the container: -sign of that acceleration (+1: towards
+/// +x / +y), 0 if no phase accelerates along the axis. The default transport ends both axes
+/// braking, (+1, +1). For arrange::PlannerOptions::tip_last_push.
+Vec2 last_push(const std::vector<TransportPhase>& profile);
+
 /// Which pictures to render (headless, EGL). Off by default.
 struct RenderOptions {
   bool final_views = false;  ///< Render the final state from a few viewpoints.

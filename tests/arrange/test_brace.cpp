@@ -1,0 +1,158 @@
+// Tests of the bracing against the transport's last push (PlannerOptions::tip_last_push): an
+// item that may tip gets a holder on the side the last push throws it to, by mirrors and
+// slides of whole regions that keep every invariant; and the option is validated.
+#include "robopack/arrange/generate.hpp"
+#include "robopack/arrange/metrics.hpp"
+#include "robopack/arrange/planner.hpp"
+#include "robopack/core/error.hpp"
+
+#include "planner_checks.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <string>
+
+namespace robopack::arrange {
+namespace {
+
+/// The CLI's planner settings (robopack plan) on an iteration budget only.
+PlannerOptions cli_like(std::uint64_t seed) {
+  PlannerOptions o;
+  o.seed = seed;
+  o.time_limit_s = 0;
+  o.clearance = 0.001;
+  o.tip_acceleration = 3.0;
+  o.side_grasp_access = true;
+  return o;
+}
+
+/// Sides of the packed items of `plan` facing `push` (per axis +1 / -1; 0: neither side)
+/// along which the item could tip at `a` [m/s^2] with margin 1.3 (half the footprint width
+/// over the centre-of-mass height below 1.3 a / g) and that no wall and no other item's face
+/// within `hold` [m] holds (overlapping the side by 1 cm and reaching its centre-of-mass
+/// height). Computed here independently of the planner (footprints as the support extent,
+/// no chains).
+int free_push_sides(const Order& order, const Plan& plan, const Vec2& push, double a, double hold) {
+  const double limit = 1.3 * a / 9.81;
+  const Vec3 box = order.container.size;
+  int count = 0;
+  for (std::size_t i = 0; i < plan.placements.size(); ++i) {
+    if (!plan.placements[i].packed) continue;
+    const Aabb b = plan.box(order, static_cast<int>(i));
+    const Vec3 s = b.size();
+    for (int ax = 0; ax < 2; ++ax) {
+      if (push[ax] == 0 || 0.5 * s[ax] / (0.5 * s.z()) >= limit) continue;
+      const int ot = 1 - ax;
+      const bool low = push[ax] < 0;
+      bool held = low ? b.min[ax] <= hold : box[ax] - b.max[ax] <= hold;
+      for (std::size_t j = 0; j < plan.placements.size() && !held; ++j) {
+        if (j == i || !plan.placements[j].packed) continue;
+        const Aabb c = plan.box(order, static_cast<int>(j));
+        const double gap = low ? b.min[ax] - c.max[ax] : c.min[ax] - b.max[ax];
+        const double along = std::min(b.max[ot], c.max[ot]) - std::max(b.min[ot], c.min[ot]);
+        held = gap >= -1e-9 && gap <= hold && along > 0.01 && c.max.z() >= b.min.z() + 0.5 * s.z() &&
+               c.min.z() <= b.min.z() + 0.5 * s.z();
+      }
+      count += held ? 0 : 1;
+    }
+  }
+  return count;
+}
+
+/// A 5 cm thin, 30 cm tall item that must stand (half base over COM height 0.17, below
+/// 3 m/s^2 / g = 0.31) and a 20 cm cube, in a box 35 cm wide: about 10 cm are left free
+/// along x, so the thin item has a holder on one side only.
+Order thin_and_cube() {
+  Order o;
+  o.container.size = Vec3(0.35, 0.3, 0.35);
+  Item thin;
+  thin.id = "thin";
+  thin.size = Vec3(0.05, 0.2, 0.3);
+  thin.mass = 1.0;
+  thin.orientations = OrientationSet::none();
+  thin.orientations.insert(Orientation::WDH);
+  Item cube;
+  cube.id = "cube";
+  cube.size = Vec3(0.2, 0.2, 0.2);
+  cube.mass = 1.0;
+  o.items = {thin, cube};
+  return o;
+}
+
+TEST(Brace, ThinItemGetsAHolderOnThePushSide) {
+  const Order order = thin_and_cube();
+  const double hold = 0.001 + 0.003;
+  int unbraced = 0;
+  for (std::uint64_t seed = 1; seed <= 4; ++seed)
+    for (const double push : {1.0, -1.0}) {
+      SCOPED_TRACE("seed " + std::to_string(seed) + ", push " + std::to_string(push));
+      PlannerOptions o = quick(seed);
+      o.clearance = 0.001;
+      o.tip_acceleration = 3.0;
+      o.tip_last_push = Vec2(push, 0.0);
+      const Plan plan = plan_robopack(order, o);
+      expect_valid(order, plan, o.min_support, "braced");
+      ASSERT_EQ(plan.packed_count(), 2);
+      // Without bracing the search leaves the thin item at its -x wall on some seeds.
+      o.tip_last_push = Vec2::Zero();
+      unbraced += free_push_sides(order, plan_robopack(order, o), Vec2(push, 0.0), 3.0, hold);
+      o.tip_last_push = Vec2(push, 0.0);
+      EXPECT_EQ(free_push_sides(order, plan, o.tip_last_push, 3.0, hold), 0)
+          << "thin x " << plan.box(order, 0).min.x() << ".." << plan.box(order, 0).max.x() << ", cube x "
+          << plan.box(order, 1).min.x() << ".." << plan.box(order, 1).max.x();
+    }
+  RecordProperty("free_push_sides_unbraced", unbraced);
+  EXPECT_GT(unbraced, 0) << "the case should need bracing";
+}
+
+// Over seeded generated orders at the CLI's settings: the braced plans stay valid, pack the
+// same items with the same support, COG height and fill height (the moves only mirror or slide
+// whole regions), keep the gaps and the rule violations, and leave clearly fewer sides free that
+// face the push and could tip (measured: 8 against 28). Making brace() a no-op fails this test.
+TEST(Brace, GeneratedOrdersStayValidAndFewerPushSidesAreFree) {
+  int with = 0, without = 0;
+  for (std::uint64_t seed = 1; seed <= 16; ++seed) {
+    SCOPED_TRACE("order seed " + std::to_string(seed));
+    GeneratorOptions g;
+    g.items = 5 + static_cast<int>((7 * seed) % 21);
+    g.seed = seed;
+    const Order order = generate_order(g);
+    PlannerOptions o = cli_like(1);
+    const Plan off = plan_robopack(order, o);
+    o.tip_last_push = Vec2(1.0, 1.0);
+    const Plan on = plan_robopack(order, o);
+    expect_valid(order, on, o.min_support, "braced");
+    ASSERT_EQ(on.packed_count(), off.packed_count());
+    const Metrics mon = evaluate(order, on), moff = evaluate(order, off);
+    EXPECT_NEAR(mon.unsupported_area, moff.unsupported_area, 1e-9);
+    EXPECT_NEAR(mon.cog_height, moff.cog_height, 1e-9);
+    EXPECT_NEAR(mon.fill_height, moff.fill_height, 1e-9);
+    EXPECT_LE(mon.rule_violations, moff.rule_violations);
+    const double hold = o.clearance + 0.003;
+    with += free_push_sides(order, on, o.tip_last_push, 3.0, hold);
+    without += free_push_sides(order, off, o.tip_last_push, 3.0, hold);
+  }
+  RecordProperty("free_push_sides_braced", with);
+  RecordProperty("free_push_sides_unbraced", without);
+  EXPECT_GT(without, 0) << "the orders should need bracing";
+  EXPECT_LE(2 * with, without) << "braced " << with << " free sides facing the push, unbraced " << without;
+}
+
+TEST(Brace, OptionIsValidated) {
+  PlannerOptions o;
+  o.tip_last_push = Vec2(0.5, 0.0);
+  try {
+    o.validate();
+    FAIL() << "tip_last_push.x 0.5 was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("tip_last_push.x"), std::string::npos) << e.what();
+  }
+  o.tip_last_push = Vec2(1.0, -2.0);
+  EXPECT_THROW(o.validate(), Error);
+  o.tip_last_push = Vec2(-1.0, 1.0);
+  EXPECT_NO_THROW(o.validate());
+}
+
+}  // namespace
+}  // namespace robopack::arrange
