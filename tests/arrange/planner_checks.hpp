@@ -25,6 +25,37 @@ inline PlannerOptions quick(std::uint64_t seed, int population = 8, int generati
   return o;
 }
 
+/// The CLI's planner settings (robopack plan) as they were until 21 Dec 2026, with 1 mm of
+/// clearance (the CLI's default is 2 mm since), on an iteration budget only.
+inline PlannerOptions cli_like(std::uint64_t seed) {
+  PlannerOptions o;
+  o.seed = seed;
+  o.time_limit_s = 0;
+  o.clearance = 0.001;
+  o.tip_acceleration = 3.0;
+  o.side_grasp_access = true;
+  return o;
+}
+
+/// A 5 cm thin, 30 cm tall item that must stand (half base over COM height 0.17, below
+/// 3 m/s² / g = 0.31) and a 20 cm cube, in a box `width` wide along x (30 x 35 cm otherwise).
+inline Order thin_and_cube(double width) {
+  Order o;
+  o.container.size = Vec3(width, 0.3, 0.35);
+  Item thin;
+  thin.id = "thin";
+  thin.size = Vec3(0.05, 0.2, 0.3);
+  thin.mass = 1.0;
+  thin.orientations = OrientationSet::none();
+  thin.orientations.insert(Orientation::WDH);
+  Item cube;
+  cube.id = "cube";
+  cube.size = Vec3(0.2, 0.2, 0.2);
+  cube.mass = 1.0;
+  o.items = {thin, cube};
+  return o;
+}
+
 /// Every invariant a robopack plan must hold by construction.
 inline void expect_valid(const Order& order, const Plan& plan, double min_support, const std::string& what) {
   SCOPED_TRACE(what);

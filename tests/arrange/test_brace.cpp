@@ -16,17 +16,6 @@
 namespace robopack::arrange {
 namespace {
 
-/// The CLI's planner settings (robopack plan) on an iteration budget only.
-PlannerOptions cli_like(std::uint64_t seed) {
-  PlannerOptions o;
-  o.seed = seed;
-  o.time_limit_s = 0;
-  o.clearance = 0.001;
-  o.tip_acceleration = 3.0;
-  o.side_grasp_access = true;
-  return o;
-}
-
 /// Sides of the packed items of `plan` facing `push` (per axis +1 / -1; 0: neither side)
 /// along which the item could tip at `a` [m/s^2] with margin 1.3 (half the footprint width
 /// over the centre-of-mass height below 1.3 a / g) and that no wall and no other item's face
@@ -60,28 +49,9 @@ int free_push_sides(const Order& order, const Plan& plan, const Vec2& push, doub
   return count;
 }
 
-/// A 5 cm thin, 30 cm tall item that must stand (half base over COM height 0.17, below
-/// 3 m/s^2 / g = 0.31) and a 20 cm cube, in a box 35 cm wide: about 10 cm are left free
-/// along x, so the thin item has a holder on one side only.
-Order thin_and_cube() {
-  Order o;
-  o.container.size = Vec3(0.35, 0.3, 0.35);
-  Item thin;
-  thin.id = "thin";
-  thin.size = Vec3(0.05, 0.2, 0.3);
-  thin.mass = 1.0;
-  thin.orientations = OrientationSet::none();
-  thin.orientations.insert(Orientation::WDH);
-  Item cube;
-  cube.id = "cube";
-  cube.size = Vec3(0.2, 0.2, 0.2);
-  cube.mass = 1.0;
-  o.items = {thin, cube};
-  return o;
-}
-
 TEST(Brace, ThinItemGetsAHolderOnThePushSide) {
-  const Order order = thin_and_cube();
+  // 35 cm wide: about 10 cm are left free along x, so the thin item has a holder on one side only.
+  const Order order = thin_and_cube(0.35);
   const double hold = 0.001 + 0.003;
   int unbraced = 0;
   for (std::uint64_t seed = 1; seed <= 4; ++seed)

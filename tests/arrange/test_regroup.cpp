@@ -17,17 +17,6 @@
 namespace robopack::arrange {
 namespace {
 
-/// The CLI's planner settings (robopack plan) on an iteration budget only.
-PlannerOptions cli_like(std::uint64_t seed) {
-  PlannerOptions o;
-  o.seed = seed;
-  o.time_limit_s = 0;
-  o.clearance = 0.001;
-  o.tip_acceleration = 3.0;
-  o.side_grasp_access = true;
-  return o;
-}
-
 /// Smallest gap between items side by side (height ranges overlapping) and to the walls.
 double smallest_gap(const Order& order, const Plan& plan) {
   double smallest = 1.0;

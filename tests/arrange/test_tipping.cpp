@@ -15,27 +15,9 @@
 namespace robopack::arrange {
 namespace {
 
-/// A 5 cm thin, 30 cm tall item that must stand (half base over COM height 0.17, below
-/// 3 m/s² / g = 0.31) and a 20 cm cube, in a box 26 cm wide: side by side they leave 7 mm.
-Order thin_and_cube() {
-  Order o;
-  o.container.size = Vec3(0.26, 0.3, 0.35);
-  Item thin;
-  thin.id = "thin";
-  thin.size = Vec3(0.05, 0.2, 0.3);
-  thin.mass = 1.0;
-  thin.orientations = OrientationSet::none();
-  thin.orientations.insert(Orientation::WDH);
-  Item cube;
-  cube.id = "cube";
-  cube.size = Vec3(0.2, 0.2, 0.2);
-  cube.mass = 1.0;
-  o.items = {thin, cube};
-  return o;
-}
-
 TEST(Tipping, ThinItemIsHeldOnItsNarrowSide) {
-  const Order order = thin_and_cube();
+  // 26 cm wide: side by side they leave 7 mm.
+  const Order order = thin_and_cube(0.26);
   PlannerOptions o = quick(1);
   o.clearance = 0.001;
   o.tip_acceleration = 3.0;
