@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -54,6 +56,25 @@ inline Order thin_and_cube(double width) {
   cube.mass = 1.0;
   o.items = {thin, cube};
   return o;
+}
+
+/// Whether a wall or another packed item's face within `hold` [m] holds side `low` (the -ax
+/// face if true, else the +ax face; ax 0: x, 1: y) of packed item `i` of `plan`: the face
+/// overlaps the side by more than 1 cm and reaches the item's centre-of-mass height.
+/// Computed independently of the planner (footprints as the support extent, no chains).
+inline bool side_held(const Order& order, const Plan& plan, std::size_t i, int ax, bool low, double hold) {
+  const Aabb b = plan.box(order, static_cast<int>(i));
+  const double com_z = b.min.z() + 0.5 * b.size().z();
+  const int ot = 1 - ax;
+  if (low ? b.min[ax] <= hold : order.container.size[ax] - b.max[ax] <= hold) return true;
+  for (std::size_t j = 0; j < plan.placements.size(); ++j) {
+    if (j == i || !plan.placements[j].packed) continue;
+    const Aabb c = plan.box(order, static_cast<int>(j));
+    const double gap = low ? b.min[ax] - c.max[ax] : c.min[ax] - b.max[ax];
+    const double along = std::min(b.max[ot], c.max[ot]) - std::max(b.min[ot], c.min[ot]);
+    if (gap >= -1e-9 && gap <= hold && along > 0.01 && c.max.z() >= com_z && c.min.z() <= com_z) return true;
+  }
+  return false;
 }
 
 /// Every invariant a robopack plan must hold by construction.

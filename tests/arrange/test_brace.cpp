@@ -24,7 +24,6 @@ namespace {
 /// no chains).
 int free_push_sides(const Order& order, const Plan& plan, const Vec2& push, double a, double hold) {
   const double limit = 1.3 * a / 9.81;
-  const Vec3 box = order.container.size;
   int count = 0;
   for (std::size_t i = 0; i < plan.placements.size(); ++i) {
     if (!plan.placements[i].packed) continue;
@@ -32,18 +31,7 @@ int free_push_sides(const Order& order, const Plan& plan, const Vec2& push, doub
     const Vec3 s = b.size();
     for (int ax = 0; ax < 2; ++ax) {
       if (push[ax] == 0 || 0.5 * s[ax] / (0.5 * s.z()) >= limit) continue;
-      const int ot = 1 - ax;
-      const bool low = push[ax] < 0;
-      bool held = low ? b.min[ax] <= hold : box[ax] - b.max[ax] <= hold;
-      for (std::size_t j = 0; j < plan.placements.size() && !held; ++j) {
-        if (j == i || !plan.placements[j].packed) continue;
-        const Aabb c = plan.box(order, static_cast<int>(j));
-        const double gap = low ? b.min[ax] - c.max[ax] : c.min[ax] - b.max[ax];
-        const double along = std::min(b.max[ot], c.max[ot]) - std::max(b.min[ot], c.min[ot]);
-        held = gap >= -1e-9 && gap <= hold && along > 0.01 && c.max.z() >= b.min.z() + 0.5 * s.z() &&
-               c.min.z() <= b.min.z() + 0.5 * s.z();
-      }
-      count += held ? 0 : 1;
+      count += side_held(order, plan, i, ax, push[ax] < 0, hold) ? 0 : 1;
     }
   }
   return count;

@@ -46,26 +46,15 @@ TEST(Tipping, ThinItemIsHeldOnItsNarrowSide) {
 /// (footprints as the support extent, no chains).
 int free_tipping_sides(const Order& order, const Plan& plan, double a, double hold) {
   const double limit = 1.3 * a / 9.81;
-  const Vec3 box = order.container.size;
   int count = 0;
   for (std::size_t i = 0; i < plan.placements.size(); ++i) {
     if (!plan.placements[i].packed) continue;
     const Aabb b = plan.box(order, static_cast<int>(i));
     const Vec3 s = b.size();
     for (int side = 0; side < 4; ++side) {
-      const int ax = side / 2, ot = 1 - ax;
+      const int ax = side / 2;
       if (0.5 * s[ax] / (0.5 * s.z()) >= limit) continue;
-      const bool low = side % 2 == 0;
-      bool held = low ? b.min[ax] <= hold : box[ax] - b.max[ax] <= hold;
-      for (std::size_t j = 0; j < plan.placements.size() && !held; ++j) {
-        if (j == i || !plan.placements[j].packed) continue;
-        const Aabb c = plan.box(order, static_cast<int>(j));
-        const double gap = low ? b.min[ax] - c.max[ax] : c.min[ax] - b.max[ax];
-        const double along = std::min(b.max[ot], c.max[ot]) - std::max(b.min[ot], c.min[ot]);
-        held = gap >= -1e-9 && gap <= hold && along > 0.01 && c.max.z() >= b.min.z() + 0.5 * s.z() &&
-               c.min.z() <= b.min.z() + 0.5 * s.z();
-      }
-      count += held ? 0 : 1;
+      count += side_held(order, plan, i, ax, side % 2 == 0, hold) ? 0 : 1;
     }
   }
   return count;
