@@ -55,6 +55,7 @@ void add_pack_command(CLI::App& app, Io& io) {
     int feedback_rounds = 3;
     bool no_motion = false, no_verify = false, no_execute = false, no_report = false;
     bool no_fresh_seeds = false;
+    std::string rating_release_gaps;  // empty: ScreenOptions' default
   };
   auto args = std::make_shared<Args>();
   auto* cmd = app.add_subcommand(
@@ -89,6 +90,11 @@ void add_pack_command(CLI::App& app, Io& io) {
                 "Stop the feedback rounds when the feedback restricts nothing new (the items off target and "
                 "their neighbours already stand in stable orientations); by default such a round plans the "
                 "same restrictions with the next unused seed");
+  cmd->add_option("--rating-release-gaps", args->rating_release_gaps,
+                  "Rate each candidate by the worst of the plain physics check and one more check per release "
+                  "gap listed here (comma-separated lengths, in m or with a unit suffix mm, cm or m, e.g. "
+                  "5mm,10mm, the default; 'none': the plain check alone): an item counts off target if any check "
+                  "finds it so (the verify stage stays the plain check)");
   cmd->add_flag("--no-motion", args->no_motion, "Skip the robot motion (and so the execution)");
   cmd->add_flag("--no-verify", args->no_verify, "Skip the physics check");
   cmd->add_flag("--no-execute", args->no_execute, "Skip the execution with the simulated robot");
@@ -97,6 +103,15 @@ void add_pack_command(CLI::App& app, Io& io) {
   cmd->callback([args, &io, candidates_opt, feedback_opt] {
     namespace fs = std::filesystem;
     // Read and check everything before writing anything.
+    std::optional<std::vector<double>> rating_release_gaps;  // unset: ScreenOptions' default
+    if (args->rating_release_gaps == "none") {
+      rating_release_gaps.emplace();
+    } else if (!args->rating_release_gaps.empty()) {
+      rating_release_gaps.emplace();
+      std::stringstream list(args->rating_release_gaps);
+      for (std::string gap; std::getline(list, gap, ',');)
+        rating_release_gaps->push_back(parse_length(gap, "--rating-release-gaps"));
+    }
     const Order order = io::read_order_file(args->order);
     const fs::path dir = args->output;
     const std::string plan_path = (dir / "plan.json").string();
@@ -169,6 +184,7 @@ void add_pack_command(CLI::App& app, Io& io) {
     screen.seeds = args->candidates;
     screen.feedback_rounds = args->feedback_rounds;
     screen.fresh_seeds = !args->no_fresh_seeds;
+    if (rating_release_gaps) screen.rating_release_gaps = *rating_release_gaps;
     // --candidates 1 alone plans once (no feedback unless --feedback-rounds is given too).
     if (screen.seeds == 1 && feedback_opt->count() == 0) screen.feedback_rounds = 0;
     const bool screening = !(args->no_verify && !screen_given) && (screen.seeds > 1 || screen.feedback_rounds > 0);
@@ -304,6 +320,7 @@ void add_pack_command(CLI::App& app, Io& io) {
     run_options["candidates"] = screening ? screen.seeds : 1;
     run_options["feedback_rounds"] = screening ? screen.feedback_rounds : 0;
     run_options["fresh_seeds"] = screening && screen.fresh_seeds;
+    run_options["rating_release_gaps_m"] = screening ? screen.rating_release_gaps : std::vector<double>{};
     run_options["chosen_seed"] = best.seed;
     run_options["chosen_candidate"] = chosen;
     nlohmann::json cand_json = nlohmann::json::array();

@@ -32,7 +32,72 @@ void ScreenOptions::validate() const {
     throw Error("ScreenOptions::support_gap: must be a finite number >= 0 [m]");
   if (!(neighbour_gap >= 0) || !std::isfinite(neighbour_gap))
     throw Error("ScreenOptions::neighbour_gap: must be a finite number >= 0 [m]");
+  for (std::size_t k = 0; k < rating_release_gaps.size(); ++k)
+    if (!(rating_release_gaps[k] >= 0) || !std::isfinite(rating_release_gaps[k]))
+      throw Error("ScreenOptions::rating_release_gaps[" + std::to_string(k) + "]: must be a finite number >= 0 [m], got " +
+                  std::to_string(rating_release_gaps[k]));
   verify.validate();
+}
+
+VerifyResult worst_of(const std::vector<VerifyResult>& checks) {
+  if (checks.empty()) throw Error("worst_of: no checks given");
+  VerifyResult w = checks.front();
+  if (checks.size() == 1) return w;
+  for (std::size_t k = 1; k < checks.size(); ++k) {
+    const VerifyResult& r = checks[k];
+    if (r.items.size() != w.items.size())
+      throw Error("worst_of: check " + std::to_string(k) + " has " + std::to_string(r.items.size()) +
+                  " items, check 0 has " + std::to_string(w.items.size()));
+    for (ItemCheck& c : w.items) {
+      const auto it = std::find_if(r.items.begin(), r.items.end(),
+                                   [&](const ItemCheck& o) { return o.order_index == c.order_index; });
+      if (it == r.items.end())
+        throw Error("worst_of: check " + std::to_string(k) + " has no item " + std::to_string(c.order_index));
+      const ItemCheck& o = *it;
+      if (o.position_error > c.position_error) c.final_position = o.final_position;
+      c.settled_position_error = std::max(c.settled_position_error, o.settled_position_error);
+      c.settled_orientation_error = std::max(c.settled_orientation_error, o.settled_orientation_error);
+      c.position_error = std::max(c.position_error, o.position_error);
+      c.orientation_error = std::max(c.orientation_error, o.orientation_error);
+      c.tilt = std::max(c.tilt, o.tilt);
+      c.final_speed = std::max(c.final_speed, o.final_speed);
+      c.final_angular_speed = std::max(c.final_angular_speed, o.final_angular_speed);
+      c.at_rest = c.at_rest && o.at_rest;
+      c.toppled = c.toppled || o.toppled;
+      c.settled_within_tolerance = c.settled_within_tolerance && o.settled_within_tolerance;
+      c.within_tolerance = c.within_tolerance && o.within_tolerance;
+    }
+    w.stable = w.stable && r.stable;
+    w.simulation_ok = w.simulation_ok && r.simulation_ok;
+    w.simulated_time += r.simulated_time;
+    w.steps += r.steps;
+    w.wall_time += r.wall_time;
+  }
+  w.items_within_tolerance = w.items_settled_within_tolerance = w.toppled_items = w.items_not_at_rest = 0;
+  w.max_displacement = w.max_tilt = 0.0;
+  for (const ItemCheck& c : w.items) {
+    w.items_within_tolerance += c.within_tolerance ? 1 : 0;
+    w.items_settled_within_tolerance += c.settled_within_tolerance ? 1 : 0;
+    w.toppled_items += c.toppled ? 1 : 0;
+    w.items_not_at_rest += c.at_rest ? 0 : 1;
+    w.max_displacement = std::max(w.max_displacement, c.position_error);
+    w.max_tilt = std::max(w.max_tilt, c.tilt);
+  }
+  w.message = "worst of " + std::to_string(checks.size()) + " checks: " + std::to_string(w.items_within_tolerance) +
+              " of " + std::to_string(w.items_checked) + " items within tolerance in every check, " +
+              std::to_string(w.toppled_items) + " toppled in any";
+  return w;
+}
+
+VerifyResult rate_candidate(const Order& order, const Plan& plan, const ScreenOptions& options) {
+  std::vector<VerifyResult> checks;
+  checks.push_back(verify(order, plan, options.verify));
+  for (double gap : options.rating_release_gaps) {
+    VerifyOptions v = options.verify;
+    v.release_gap = gap;
+    checks.push_back(verify(order, plan, v));
+  }
+  return worst_of(checks);
 }
 
 bool better(const ScreenedCandidate& a, const ScreenedCandidate& b) {
@@ -110,7 +175,7 @@ ScreenResult screen_candidates(const Order& order, const CandidatePlanner& plan,
     c.items_packed = m.items_packed;
     c.objective = m.paper.f;
     t0 = std::chrono::steady_clock::now();
-    const VerifyResult r = verify(order, c.planned.plan, options.verify);
+    const VerifyResult r = rate_candidate(order, c.planned.plan, options);
     c.verify_wall_time_s = seconds_since(t0);
     c.items_checked = r.items_checked;
     c.items_within_tolerance = r.items_within_tolerance;

@@ -123,8 +123,10 @@ TEST(Cli, PackCandidatesKeepsThePlanThePhysicsCheckRatesBest) {
   const fs::path tmp = temp_dir("pack-candidates");
   const fs::path order = tmp / "order.json", run_dir = tmp / "run";
   ASSERT_EQ(run({"generate", "--items", "6", "--seed", "3", "--paper-box", "-o", order.string()}).code, 0);
+  // --rating-release-gaps none: the candidates are rated by the plain check alone, the verify
+  // stage's (by default also by two more checks, and the verify stage's figures may be better).
   const Result r = run({"pack", order.string(), "-o", run_dir.string(), "--no-motion", "--no-report", "--candidates", "2",
-                        "--feedback-rounds", "1"});
+                        "--feedback-rounds", "1", "--rating-release-gaps", "none"});
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("[1/2] planning 2 candidates (seeds 1 to 2) and up to 1 with the physics feedback"),
             std::string::npos)
@@ -214,6 +216,26 @@ TEST(Cli, PlanMinSupportBoxListAndMultiBox) {
   }
   EXPECT_GE(total, 20);
   EXPECT_LE(total, 25);
+}
+
+TEST(Cli, PackRatingReleaseGapsAreValidatedAndRecorded) {
+  const fs::path tmp = temp_dir("pack-rating-gaps");
+  const fs::path order = tmp / "order.json", run_dir = tmp / "run";
+  ASSERT_EQ(run({"generate", "--items", "6", "--seed", "3", "--paper-box", "-o", order.string()}).code, 0);
+  const std::vector<robopack::test::BadOptions> cases{
+      {{"--rating-release-gaps", "5mm,abc"}, "--rating-release-gaps: 'abc' is not a length"},
+      {{"--rating-release-gaps", "-1mm"}, "--rating-release-gaps: '-1mm' must be >= 0"},
+  };
+  robopack::test::expect_option_errors({"pack", order.string(), "-o", run_dir.string(), "--no-motion", "--no-report"},
+                                       cases);
+  EXPECT_FALSE(fs::exists(run_dir));
+  const Result r = run({"pack", order.string(), "-o", run_dir.string(), "--no-motion", "--no-report", "--candidates",
+                        "2", "--feedback-rounds", "0", "--rating-release-gaps", "5mm,1cm"});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json pack = json::parse(robopack::io::read_text_file(run_dir / "pack.json"));
+  ASSERT_EQ(pack["rating_release_gaps_m"].size(), 2U);
+  EXPECT_DOUBLE_EQ(pack["rating_release_gaps_m"][0].get<double>(), 0.005);
+  EXPECT_DOUBLE_EQ(pack["rating_release_gaps_m"][1].get<double>(), 0.01);
 }
 
 TEST(Cli, PlanOptionValuesAreValidated) {

@@ -2,10 +2,13 @@
 // in the transport is restricted to its stable orientations in the next candidate.
 #include "robopack/arrange/planner.hpp"
 #include "robopack/core/error.hpp"
+#include "robopack/io/order_json.hpp"
+#include "robopack/io/plan_json.hpp"
 #include "robopack/sim/screen.hpp"
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <functional>
 #include <string>
 #include <vector>
@@ -294,6 +297,96 @@ TEST(Screen, RealPlannerWithFeedbackIsNoWorseAndKeepsTheBest) {
   for (const ScreenedCandidate& c : with.candidates) EXPECT_FALSE(better(c, with.candidates[with.chosen]));
 }
 
+ItemCheck item_check(int index, bool ok, double error, bool toppled) {
+  ItemCheck c;
+  c.order_index = index;
+  c.within_tolerance = ok;
+  c.settled_within_tolerance = true;
+  c.at_rest = true;
+  c.position_error = error;
+  c.toppled = toppled;
+  return c;
+}
+
+VerifyResult check_of(std::vector<ItemCheck> items, double wall_time) {
+  VerifyResult r;
+  r.items = std::move(items);
+  r.items_checked = static_cast<int>(r.items.size());
+  for (const ItemCheck& c : r.items) r.items_within_tolerance += c.within_tolerance ? 1 : 0;
+  r.stable = true;
+  r.wall_time = wall_time;
+  return r;
+}
+
+TEST(Screen, WorstOfTakesEachItemsWorstCheck) {
+  // Item 3 fails only in the first check, item 1 only in the second (listed in another order).
+  const VerifyResult a = check_of({item_check(3, false, 0.006, false), item_check(1, true, 0.001, false)}, 1.0);
+  const VerifyResult b = check_of({item_check(1, false, 0.040, true), item_check(3, true, 0.002, false)}, 2.0);
+  const VerifyResult w = worst_of({a, b});
+  ASSERT_EQ(w.items.size(), 2U);
+  EXPECT_EQ(w.items[0].order_index, 3);  // the first check's order
+  EXPECT_FALSE(w.items[0].within_tolerance);
+  EXPECT_DOUBLE_EQ(w.items[0].position_error, 0.006);
+  EXPECT_FALSE(w.items[1].within_tolerance);
+  EXPECT_TRUE(w.items[1].toppled);
+  EXPECT_DOUBLE_EQ(w.items[1].position_error, 0.040);
+  EXPECT_EQ(w.items_checked, 2);
+  EXPECT_EQ(w.items_within_tolerance, 0);
+  EXPECT_EQ(w.toppled_items, 1);
+  EXPECT_DOUBLE_EQ(w.max_displacement, 0.040);
+  EXPECT_DOUBLE_EQ(w.wall_time, 3.0);
+  // One check: as it is; none, or checks of different items: an error.
+  EXPECT_EQ(worst_of({a}).items_within_tolerance, 1);
+  EXPECT_THROW(worst_of({}), Error);
+  EXPECT_THROW(worst_of({a, check_of({item_check(1, true, 0.0, false), item_check(4, true, 0.0, false)}, 0.0)}), Error);
+}
+
+// Generated order 86 of the 100-order study (robopack generate --items 18 --seed 86) and the plan
+// pack kept for it at 8ab0c85: the plain check (2 mm release gap) finds all 18 items within
+// tolerance (item-15, a wine glass box, 1.5 mm off), the robot's execution tips item-15 (74.8
+// mm, 34 deg off). Released from 5 or 10 mm the check tips it too (73-76 mm).
+TEST(Screen, MoreReleaseGapsRateTheCandidateByTheItemThePlainCheckPasses) {
+  const std::filesystem::path data = std::filesystem::path(ROBOPACK_SOURCE_DIR) / "tests/sim/data";
+  const Order order = io::read_order_file(data / "order-086.json");
+  const Plan plan = io::read_plan_file(data / "order-086-plan.json", order);
+  int wine = -1;
+  for (std::size_t i = 0; i < order.items.size(); ++i)
+    if (order.items[i].id == "item-15") wine = static_cast<int>(i);
+  ASSERT_GE(wine, 0);
+  const auto fixed = [&](const Order&, std::uint64_t) {
+    PlannedCandidate c;
+    c.plan = plan;
+    return c;
+  };
+  ScreenOptions opt;
+  opt.seeds = 1;
+  opt.feedback_rounds = 0;
+  opt.rating_release_gaps.clear();  // the plain check alone (the default adds 5 and 10 mm)
+  const ScreenResult plain = screen_candidates(order, fixed, opt);
+  ASSERT_EQ(plain.candidates.size(), 1U);
+  EXPECT_EQ(plain.candidates[0].items_checked, 18);
+  EXPECT_EQ(plain.candidates[0].items_within_tolerance, 18);
+  EXPECT_TRUE(plain.candidates[0].failed.empty());
+
+  opt.rating_release_gaps = {0.005, 0.01};
+  const ScreenResult rated = screen_candidates(order, fixed, opt);
+  ASSERT_EQ(rated.candidates.size(), 1U);
+  const ScreenedCandidate& c = rated.candidates[0];
+  EXPECT_EQ(c.items_checked, 18);
+  EXPECT_EQ(c.items_within_tolerance, 17);
+  EXPECT_EQ(c.failed, std::vector<int>{wine});
+  EXPECT_GT(c.max_displacement, 0.05);
+  EXPECT_TRUE(better(plain.candidates[0], c));
+  // The default rating is this one; without gaps rate_candidate() is verify().
+  EXPECT_EQ(ScreenOptions{}.rating_release_gaps, opt.rating_release_gaps);
+  const VerifyResult v = verify(order, plan, opt.verify);
+  ScreenOptions none = opt;
+  none.rating_release_gaps.clear();
+  const VerifyResult r = rate_candidate(order, plan, none);
+  EXPECT_EQ(r.items_within_tolerance, v.items_within_tolerance);
+  EXPECT_DOUBLE_EQ(r.max_displacement, v.max_displacement);
+}
+
 TEST(Screen, BadOptionsThrowNamingTheField) {
   const Order order = slender_order();
   HandPlanner planner;
@@ -311,6 +404,14 @@ TEST(Screen, BadOptionsThrowNamingTheField) {
   opt = ScreenOptions{};
   opt.stable_ratio = 0;
   EXPECT_THROW(screen_candidates(order, std::ref(planner), opt), Error);
+  opt = ScreenOptions{};
+  opt.rating_release_gaps = {0.005, -0.001};
+  try {
+    screen_candidates(order, std::ref(planner), opt);
+    FAIL() << "no throw";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("rating_release_gaps[1]"), std::string::npos) << e.what();
+  }
   EXPECT_TRUE(planner.seeds.empty());
 }
 

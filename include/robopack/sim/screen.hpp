@@ -39,6 +39,13 @@
 /// earlier on a tie.
 /// Deterministic when the caller's planner is (a fixed seed and no time budget running out):
 /// verify() is.
+///
+/// The rating (rate_candidate()): the plain check, verify() with `verify`, and one more check
+/// for each of `rating_release_gaps` (the same check with that release gap); an item counts
+/// as off target (and toppled) if any of the checks finds it so (worst_of()). The transport is
+/// chaotic near an item's tipping or sliding limit: the robot's release differs from the
+/// check's by fractions of a millimetre and such an item then goes either way. The extra
+/// checks sample that spread (docs/physics.md, "Rating a candidate with more than one check").
 
 #include "robopack/core/order.hpp"
 #include "robopack/core/plan.hpp"
@@ -66,6 +73,10 @@ struct ScreenOptions {
   double support_gap = 0.003;     ///< A box whose top is this close to an item's bottom supports it [m], >= 0.
   double neighbour_gap = 0.005;   ///< A box this close beside an item (side faces) is its neighbour [m], >= 0.
   bool fresh_seeds = true;        ///< A round whose feedback restricts nothing new plans a fresh seed (else stops).
+  /// Release gaps of the further checks a candidate is rated with besides the plain one [m],
+  /// each finite and >= 0; empty: the plain check alone, the behaviour before 21 Dec 2026 (see
+  /// rate_candidate(); 5 and 10 mm: docs/physics.md, "Rating a candidate with more than one check").
+  std::vector<double> rating_release_gaps = {0.005, 0.01};
   VerifyOptions verify;           ///< The physics check (default: the verify stage's, no pictures).
 
   /// Throws robopack::Error naming the bad field.
@@ -92,13 +103,13 @@ struct ScreenedCandidate {
   PlannedCandidate planned;        ///< The plan (and motions).
   int items_packed = 0;            ///< Packed items.
   double objective = 0.0;          ///< Paper objective F (arrange::evaluate).
-  int items_checked = 0;           ///< verify(): items simulated.
-  int items_within_tolerance = 0;  ///< verify(): items within tolerance after the transport.
-  int toppled_items = 0;           ///< verify(): items toppled.
-  double max_displacement = 0.0;   ///< verify(): largest position error [m].
-  std::vector<int> failed;         ///< Items (order indices, ascending) outside the tolerance at the end.
+  int items_checked = 0;           ///< rate_candidate(): items simulated.
+  int items_within_tolerance = 0;  ///< rate_candidate(): items within tolerance after the transport in every check.
+  int toppled_items = 0;           ///< rate_candidate(): items toppled in any check.
+  double max_displacement = 0.0;   ///< rate_candidate(): largest position error of any check [m].
+  std::vector<int> failed;         ///< Items (order indices, ascending) outside the tolerance at the end (any check).
   double plan_wall_time_s = 0.0;   ///< Wall time of the caller's planner [s].
-  double verify_wall_time_s = 0.0; ///< Wall time of verify() [s].
+  double verify_wall_time_s = 0.0; ///< Wall time of rate_candidate() (all its checks) [s].
   bool eligible = true;            ///< False: a feedback candidate packing fewer items than its parent (never kept).
 };
 
@@ -128,6 +139,21 @@ OrientationSet stable_orientations(const Item& item, double stable_ratio);
 /// without duplicates. Pure.
 std::vector<int> feedback_items(const Order& order, const Plan& plan, const VerifyResult& check, double support_gap,
                                 double neighbour_gap);
+
+/// The worst of several checks of the same plan, item by item: the items in the order of
+/// `checks[0]` (those of the other checks are matched by ItemCheck::order_index); an item is
+/// within tolerance (settled within tolerance, at rest) only if it is in every check, toppled
+/// if it is in any; its errors, tilt and speeds are the largest of the checks'. The counts,
+/// the largest displacement and tilt are recomputed from the merged items; `stable` and
+/// `simulation_ok` hold if they hold in every check; times and steps are summed. One check:
+/// returned as it is. Throws robopack::Error if `checks` is empty or the checks do not cover
+/// the same items. Pure.
+VerifyResult worst_of(const std::vector<VerifyResult>& checks);
+
+/// The rating of a candidate (see the file comment): worst_of() the plain check verify(order,
+/// plan, options.verify) and one check per options.rating_release_gaps. Throws what verify()
+/// throws.
+VerifyResult rate_candidate(const Order& order, const Plan& plan, const ScreenOptions& options);
 
 /// Plan and screen candidates (see the file comment). Throws robopack::Error on bad options;
 /// what `plan` and verify() throw passes through.
