@@ -52,10 +52,11 @@ void add_pack_command(CLI::App& app, Io& io) {
     std::string cell;
     int replan_rounds = 3;
     int candidates = 3;
-    int feedback_rounds = 3;
+    int feedback_rounds = 8;
     bool no_motion = false, no_verify = false, no_execute = false, no_report = false;
     bool no_fresh_seeds = false;
     std::string rating_release_gaps;  // empty: ScreenOptions' default
+    std::string fallback_clearance;  // empty: 3/4 of the clearance; "none": no fallback
   };
   auto args = std::make_shared<Args>();
   auto* cmd = app.add_subcommand(
@@ -72,7 +73,7 @@ void add_pack_command(CLI::App& app, Io& io) {
   CLI::Option* candidates_opt = cmd->add_option("--candidates", args->candidates,
                   "Plan this many candidates (seeds --seed, --seed + 1, ...), check each in physics (the "
                   "verify stage's simulation, no pictures) and keep the best: most items within tolerance "
-                  "after the transport, then fewest toppled, then the smallest largest displacement, then "
+                  "after the transport, then most items packed, then fewest toppled, then the smallest largest displacement, then "
                   "the paper objective; 1: plan once, no screening unless --feedback-rounds is given (the "
                   "default with --no-verify unless --candidates or --feedback-rounds is given)")
       ->capture_default_str()
@@ -82,7 +83,8 @@ void add_pack_command(CLI::App& app, Io& io) {
                   "feedback: the items it found off target and what they stand on restricted to their stable "
                   "orientations (footprint's smaller side / height >= 0.4, else the most stable), same seed (the "
                   "next unused seed when that restricts nothing new); "
-                  "kept if the physics check rates it better and it packs as many items; 0: none (and with "
+                  "kept if the physics check rates it better (also when it packs fewer items); rounds run only "
+                  "while the best candidate has items off target; 0: none (and with "
                   "--candidates 1 unless given)")
       ->capture_default_str()
       ->check(CLI::Range(0, 16));
@@ -95,6 +97,11 @@ void add_pack_command(CLI::App& app, Io& io) {
                   "gap listed here (comma-separated lengths, in m or with a unit suffix mm, cm or m, e.g. "
                   "5mm,10mm, the default; 'none': the plain check alone): an item counts off target if any check "
                   "finds it so (the verify stage stays the plain check)");
+  cmd->add_option("--fallback-clearance", args->fallback_clearance,
+                  "robopack: when the candidates at --clearance leave items off target in the physics check "
+                  "(or pack fewer items than one of them did), screen candidates planned with this clearance "
+                  "per side too (seeds, then feedback rounds) and keep the best of all; a length (m, or with "
+                  "a suffix mm, cm, m) or none (default: 3/4 of --clearance, 1.5mm at the default 2mm)");
   cmd->add_flag("--no-motion", args->no_motion, "Skip the robot motion (and so the execution)");
   cmd->add_flag("--no-verify", args->no_verify, "Skip the physics check");
   cmd->add_flag("--no-execute", args->no_execute, "Skip the execution with the simulated robot");
@@ -148,21 +155,39 @@ void add_pack_command(CLI::App& app, Io& io) {
     const double tool_cup = robot_cell ? motion::tool_cup_diameter(robot_cell->model) : kDefaultCupDiameter;
     const double cup = cup_diameter(args->planning, tool_cup);
     const bool cup_given = args->planning.cup_diameter_mm > 0;
-    std::string clearance_text;
+    // The clearance per side of each planner variant the screening may try: [0] --clearance,
+    // [1] the fallback (robopack only).
+    std::vector<double> clearances;
+    std::string cup_text;
     if (args->planning.planner == "robopack") {
       PlanningArgs resolved = args->planning;
       resolved.quiet = true;
       const double clearance = robopack_options(resolved, io.err).clearance;
-      run_options["clearance_m"] = clearance;
+      clearances.push_back(clearance);
+      std::optional<double> fallback;
+      if (args->fallback_clearance.empty()) {
+        if (clearance > 0) fallback = 0.75 * clearance;
+      } else if (args->fallback_clearance != "none") {
+        fallback = parse_length(args->fallback_clearance, "--fallback-clearance");
+        if (!(*fallback < 0.1))
+          throw Error("--fallback-clearance: '" + args->fallback_clearance + "' must be below 0.1 m");
+        if (*fallback == clearance)
+          throw Error("--fallback-clearance: '" + args->fallback_clearance +
+                      "' is the clearance itself; give another length, or none");
+      }
+      if (fallback) clearances.push_back(*fallback);
+      run_options["fallback_clearance_m"] = fallback ? nlohmann::json(*fallback) : nlohmann::json(nullptr);
       std::ostringstream c;
-      c << ", clearance " << 1000.0 * clearance << " mm per side";
       if (cup > 0)
         c << ", faces for a " << 1000.0 * cup << " mm cup (" << (cup_given ? "--cup-diameter" : "the cell's tool") << ")";
       else
         c << ", no cup filter";
-      clearance_text = c.str();
+      cup_text = c.str();
       run_options["cup_diameter_m"] = cup > 0 ? nlohmann::json(cup) : nlohmann::json(nullptr);
     } else {
+      if (!args->fallback_clearance.empty())
+        throw Error("--fallback-clearance: applies to --planner robopack only");
+      run_options["fallback_clearance_m"] = nullptr;
       run_options["clearance_m"] = nullptr;  // the PSO planners keep none
       run_options["cup_diameter_m"] = nullptr;  // nor filter orientations for the cup
     }
@@ -180,6 +205,7 @@ void add_pack_command(CLI::App& app, Io& io) {
     // --feedback-rounds is given explicitly.
     const bool screen_given = candidates_opt->count() > 0 || feedback_opt->count() > 0;
     sim::ScreenOptions screen;
+    screen.variants = std::max<int>(1, static_cast<int>(clearances.size()));
     screen.first_seed = args->planning.seed;
     screen.seeds = args->candidates;
     screen.feedback_rounds = args->feedback_rounds;
@@ -197,7 +223,7 @@ void add_pack_command(CLI::App& app, Io& io) {
     // plan, announced as the first stage; else one of several candidates of that stage,
     // announced on one progress line of its own.
     std::string tag;
-    const auto plan_candidate = [&](const Order& o, std::uint64_t seed) {
+    const auto plan_candidate = [&](const Order& o, std::uint64_t seed, int variant) {
       const auto say = [&](const std::string& what) {
         if (tag.empty()) announce(what);
         else if (!args->planning.quiet) io.err << "  " << tag << ": " << what << "\n" << std::flush;
@@ -205,6 +231,11 @@ void add_pack_command(CLI::App& app, Io& io) {
       sim::PlannedCandidate c;
       PlanningArgs pa = args->planning;
       pa.seed = seed;
+      if (variant > 0) {
+        std::ostringstream t;
+        t << std::setprecision(17) << clearances[static_cast<std::size_t>(variant)];
+        pa.clearance = t.str();
+      }
       motion::MotionOptions mo;
       mo.seed = seed;
       if (cup_given) mo.suction.cup_diameter = cup;
@@ -263,17 +294,27 @@ void add_pack_command(CLI::App& app, Io& io) {
     };
     const auto candidate_name = [&](const sim::ScreenedCandidate& c, int index) {
       std::string name = "candidate " + std::to_string(index + 1);
-      if (c.feedback_round == 0) name += " of " + std::to_string(screen.seeds) + " (seed " + std::to_string(c.seed) + ")";
+      std::string fallback;
+      if (c.variant > 0) {
+        std::ostringstream t;
+        t << ", fallback clearance " << 1000.0 * clearances[static_cast<std::size_t>(c.variant)] << " mm";
+        fallback = t.str();
+      }
+      if (c.feedback_round == 0 && c.variant == 0)
+        name += " of " + std::to_string(screen.seeds) + " (seed " + std::to_string(c.seed) + ")";
+      else if (c.feedback_round == 0)
+        name += " (seed " + std::to_string(c.seed) + fallback + ")";
       else
         name += " (feedback " + std::to_string(c.feedback_round) + " from candidate " + std::to_string(c.parent + 1) +
-                ", seed " + std::to_string(c.seed) + ", stable orientations for " + item_ids(c.restricted) + ")";
+                ", seed " + std::to_string(c.seed) + fallback + ", stable orientations for " + item_ids(c.restricted) +
+                ")";
       return name;
     };
     sim::ScreenResult screened;
     if (!screening) {
       sim::ScreenedCandidate c;
       c.seed = args->planning.seed;
-      c.planned = plan_candidate(base, c.seed);
+      c.planned = plan_candidate(base, c.seed, 0);
       const arrange::Metrics m = arrange::evaluate(order, c.planned.plan);
       c.items_packed = m.items_packed;
       c.objective = m.paper.f;
@@ -282,7 +323,15 @@ void add_pack_command(CLI::App& app, Io& io) {
       announce("planning " + std::to_string(screen.seeds) + " candidate" + (screen.seeds == 1 ? "" : "s") + " (seeds " +
                std::to_string(screen.first_seed) + " to " +
                std::to_string(screen.first_seed + static_cast<std::uint64_t>(screen.seeds - 1)) + ") and up to " +
-               std::to_string(screen.feedback_rounds) + " with the physics feedback, checking each in physics (MuJoCo)");
+               std::to_string(screen.feedback_rounds) + " with the physics feedback" +
+               (screen.variants > 1 ? [&] {
+                 std::ostringstream t;
+                 t << ", the same at a fallback clearance of " << 1000.0 * clearances[1]
+                   << " mm if items stay off target";
+                 return t.str();
+               }()
+                                    : std::string()) +
+               ", checking each in physics (MuJoCo)");
       sim::ScreenProgress progress;
       progress.started = [&](const sim::ScreenedCandidate& c, int index) { tag = candidate_name(c, index); };
       progress.checked = [&](const sim::ScreenedCandidate& c, int index) {
@@ -292,8 +341,7 @@ void add_pack_command(CLI::App& app, Io& io) {
                << "physics check " << c.items_within_tolerance << " of " << c.items_checked << " within tolerance, "
                << c.toppled_items << " toppled, largest displacement " << std::fixed << std::setprecision(1)
                << 1000.0 * c.max_displacement << " mm (plan " << std::setprecision(2) << c.plan_wall_time_s
-               << " s, check " << c.verify_wall_time_s << " s)"
-               << (c.eligible ? "" : "; packs fewer items than the candidate it was made from: not kept") << "\n"
+               << " s, check " << c.verify_wall_time_s << " s)\n"
                << std::defaultfloat << std::flush;
       };
       screened = sim::screen_candidates(base, plan_candidate, screen, progress);
@@ -309,14 +357,32 @@ void add_pack_command(CLI::App& app, Io& io) {
     io.out << best.planned.note;
     const int n_candidates = static_cast<int>(screened.candidates.size());
     if (screening) {
+      int with_feedback = 0, at_fallback = 0;
+      for (const sim::ScreenedCandidate& c : screened.candidates) {
+        with_feedback += c.feedback_round > 0 ? 1 : 0;
+        at_fallback += c.variant > 0 ? 1 : 0;
+      }
       io.out << "candidates: " << n_candidates << " (seeds " << screen.first_seed << " to "
-             << screen.first_seed + static_cast<std::uint64_t>(screen.seeds - 1) << ", "
-             << n_candidates - screen.seeds << " with feedback), kept " << candidate_name(best, static_cast<int>(chosen))
+             << screen.first_seed + static_cast<std::uint64_t>(screen.seeds - 1) << ", " << with_feedback
+             << " with feedback";
+      if (at_fallback > 0)
+        io.out << ", " << at_fallback << " of them at the fallback clearance " << 1000.0 * clearances[1] << " mm";
+      io.out << "), kept " << candidate_name(best, static_cast<int>(chosen))
              << ": " << best.items_within_tolerance << " of " << best.items_checked
              << " within tolerance in the physics check, " << std::fixed << std::setprecision(1)
              << 1000.0 * best.max_displacement << " mm largest displacement\n"
              << std::defaultfloat;
     }
+    // The kept plan's clearance (the fallback's when a fallback candidate was kept).
+    std::string clearance_text = cup_text;
+    if (!clearances.empty()) {
+      const double kept_clearance = clearances[static_cast<std::size_t>(best.variant)];
+      run_options["clearance_m"] = kept_clearance;
+      std::ostringstream c;
+      c << ", clearance " << 1000.0 * kept_clearance << " mm per side" << (best.variant > 0 ? " (the fallback)" : "");
+      clearance_text = c.str() + cup_text;
+    }
+    if (!screening) run_options["fallback_clearance_m"] = nullptr;  // no screening, no fallback
     run_options["candidates"] = screening ? screen.seeds : 1;
     run_options["feedback_rounds"] = screening ? screen.feedback_rounds : 0;
     run_options["fresh_seeds"] = screening && screen.fresh_seeds;
@@ -328,10 +394,11 @@ void add_pack_command(CLI::App& app, Io& io) {
       const sim::ScreenedCandidate& c = screened.candidates[k];
       nlohmann::json j = {{"seed", c.seed}, {"chosen", k == chosen}, {"items_packed", c.items_packed},
                           {"objective_F", c.objective}, {"feedback_round", c.feedback_round}};
+      j["clearance_m"] = clearances.empty() ? nlohmann::json(nullptr)
+                                            : nlohmann::json(clearances[static_cast<std::size_t>(c.variant)]);
       j["motions_valid"] = c.planned.motions ? nlohmann::json(c.planned.motions->succeeded) : nlohmann::json(nullptr);
       if (screening) {
         j["parent"] = c.parent >= 0 ? nlohmann::json(c.parent) : nlohmann::json(nullptr);
-        j["eligible"] = c.eligible;
         nlohmann::json ids = nlohmann::json::array();
         for (int i : c.restricted) ids.push_back(order.items[static_cast<std::size_t>(i)].id);
         j["stable_orientation_items"] = std::move(ids);

@@ -24,6 +24,7 @@ double stability_ratio(const Vec3& size) { return std::min(size.x(), size.y()) /
 
 void ScreenOptions::validate() const {
   if (seeds < 1) throw Error("ScreenOptions::seeds: must be >= 1, got " + std::to_string(seeds));
+  if (variants < 1) throw Error("ScreenOptions::variants: must be >= 1, got " + std::to_string(variants));
   if (feedback_rounds < 0)
     throw Error("ScreenOptions::feedback_rounds: must be >= 0, got " + std::to_string(feedback_rounds));
   if (!(stable_ratio > 0) || !std::isfinite(stable_ratio))
@@ -102,6 +103,7 @@ VerifyResult rate_candidate(const Order& order, const Plan& plan, const ScreenOp
 
 bool better(const ScreenedCandidate& a, const ScreenedCandidate& b) {
   if (a.items_within_tolerance != b.items_within_tolerance) return a.items_within_tolerance > b.items_within_tolerance;
+  if (a.items_packed != b.items_packed) return a.items_packed > b.items_packed;
   if (a.toppled_items != b.toppled_items) return a.toppled_items < b.toppled_items;
   if (a.max_displacement != b.max_displacement) return a.max_displacement < b.max_displacement;
   return a.objective > b.objective;
@@ -149,13 +151,13 @@ std::vector<int> feedback_items(const Order& order, const Plan& plan, const Veri
   return {items.begin(), items.end()};
 }
 
-ScreenResult screen_candidates(const Order& order, const CandidatePlanner& plan, const ScreenOptions& options,
+ScreenResult screen_candidates(const Order& order, const VariantPlanner& plan, const ScreenOptions& options,
                                const ScreenProgress& progress) {
   options.validate();
   if (!plan) throw Error("screen_candidates: no planner given");
   ScreenResult result;
-  // Plan candidate `c` (seed, round, parent and restrictions filled in) on `order` with its
-  // restrictions, check it, and append it.
+  // Plan candidate `c` (variant, seed, round, parent and restrictions filled in) on `order`
+  // with its restrictions, check it, and append it.
   const auto run = [&](ScreenedCandidate c) {
     const int index = static_cast<int>(result.candidates.size());
     if (progress.started) progress.started(c, index);
@@ -165,12 +167,21 @@ ScreenResult screen_candidates(const Order& order, const CandidatePlanner& plan,
       item.orientations = stable_orientations(item, options.stable_ratio);
     }
     auto t0 = std::chrono::steady_clock::now();
-    c.planned = plan(restricted, c.seed);
+    c.planned = plan(restricted, c.seed, c.variant);
     c.plan_wall_time_s = seconds_since(t0);
     if (c.planned.plan.placements.size() != order.items.size())
       throw Error("screen_candidates: the planner returned a plan of " +
                   std::to_string(c.planned.plan.placements.size()) + " placements for " +
                   std::to_string(order.items.size()) + " items");
+    // An item the restriction left out says so: standing, the physics check saw it (or what
+    // it stands on or beside) move in the transport.
+    for (int i : c.restricted) {
+      Placement& p = c.planned.plan.placements[static_cast<std::size_t>(i)];
+      if (!p.packed)
+        p.reason += (p.reason.empty() ? "" : "; ") +
+                    std::string("the physics feedback allowed only its stable (lying) orientations, since in an earlier "
+                                "candidate it or an item it stood on or beside moved in the transport");
+    }
     const arrange::Metrics m = arrange::evaluate(order, c.planned.plan);
     c.items_packed = m.items_packed;
     c.objective = m.paper.f;
@@ -186,64 +197,92 @@ ScreenResult screen_candidates(const Order& order, const CandidatePlanner& plan,
     std::sort(c.failed.begin(), c.failed.end());
     // The items a feedback round from this candidate looks at, while the check is at hand.
     std::vector<int> fb = feedback_items(order, c.planned.plan, r, options.support_gap, options.neighbour_gap);
-    c.eligible = c.parent < 0 || c.items_packed >= result.candidates[static_cast<std::size_t>(c.parent)].items_packed;
     if (progress.checked) progress.checked(c, index);
     result.candidates.push_back(std::move(c));
-    if (result.candidates.back().eligible && better(result.candidates.back(), result.candidates[result.chosen]))
+    if (better(result.candidates.back(), result.candidates[result.chosen]))
       result.chosen = result.candidates.size() - 1;
     return fb;
   };
 
   std::vector<std::vector<int>> feedback;  // per candidate: feedback_items() of its check
-  for (int k = 0; k < options.seeds; ++k) {
-    ScreenedCandidate c;
-    c.seed = options.first_seed + static_cast<std::uint64_t>(k);
-    feedback.push_back(run(std::move(c)));
-  }
-  std::set<std::pair<std::uint64_t, std::vector<int>>> tried;
-  for (const ScreenedCandidate& c : result.candidates) tried.insert({c.seed, c.restricted});
-  std::uint64_t next_seed = options.first_seed + static_cast<std::uint64_t>(options.seeds);
-  for (int round = 1; round <= options.feedback_rounds; ++round) {
-    const std::size_t from = result.chosen;
-    const ScreenedCandidate& best = result.candidates[from];
-    if (best.failed.empty()) break;
-    // The wide restriction (failed items, supports, neighbours) first; if that was tried (or
-    // lost an item), only the failed items themselves.
-    std::set<int> wide(best.restricted.begin(), best.restricted.end()), narrow = wide;
-    const std::set<int> failed(best.failed.begin(), best.failed.end());
-    for (int i : feedback[from]) {
-      const Item& item = order.items[static_cast<std::size_t>(i)];
-      const Placement& p = best.planned.plan.placements[static_cast<std::size_t>(i)];
-      // Only items standing in an orientation the restriction would take away.
-      const OrientationSet stable = stable_orientations(item, options.stable_ratio);
-      if (stable == item.orientations || stable.contains(p.orientation)) continue;
-      wide.insert(i);
-      if (failed.count(i) != 0) narrow.insert(i);
+  for (int variant = 0; variant < options.variants; ++variant) {
+    if (variant > 0) {
+      // The next variant only while the best so far has items off target or packs fewer
+      // items than some candidate did.
+      const ScreenedCandidate& best = result.candidates[result.chosen];
+      int most_packed = 0;
+      for (const ScreenedCandidate& c : result.candidates) most_packed = std::max(most_packed, c.items_packed);
+      if (best.failed.empty() && best.items_packed >= most_packed) break;
     }
-    ScreenedCandidate c;
-    c.seed = best.seed;
-    c.feedback_round = round;
-    c.parent = static_cast<int>(from);
-    const std::vector<int> w(wide.begin(), wide.end()), n(narrow.begin(), narrow.end());
-    if (w == best.restricted) {  // the feedback restricts nothing new
-      if (!options.fresh_seeds) break;
-      // The failed items already stand in their stable orientations: another seed with the
-      // same restrictions is the only new thing to try.
-      c.seed = next_seed++;
-      c.restricted = w;
-      tried.insert({c.seed, w});
-    } else if (tried.insert({c.seed, w}).second) {
-      c.restricted = w;
-    } else if (n != best.restricted && tried.insert({c.seed, n}).second) {
-      c.restricted = n;
-    } else {  // both tried from this seed: the wide restriction with a seed not used yet
-      c.seed = next_seed++;
-      c.restricted = w;
-      tried.insert({c.seed, w});
+    const std::size_t first = result.candidates.size();
+    std::size_t vbest = first;  // the best candidate of this variant
+    const auto add = [&](ScreenedCandidate c) {
+      feedback.push_back(run(std::move(c)));
+      if (result.candidates.size() - 1 > first && better(result.candidates.back(), result.candidates[vbest]))
+        vbest = result.candidates.size() - 1;
+    };
+    for (int k = 0; k < options.seeds; ++k) {
+      ScreenedCandidate c;
+      c.variant = variant;
+      c.seed = options.first_seed + static_cast<std::uint64_t>(k);
+      add(std::move(c));
     }
-    feedback.push_back(run(std::move(c)));
+    std::set<std::pair<std::uint64_t, std::vector<int>>> tried;
+    for (std::size_t k = first; k < result.candidates.size(); ++k)
+      tried.insert({result.candidates[k].seed, result.candidates[k].restricted});
+    std::uint64_t next_seed = options.first_seed + static_cast<std::uint64_t>(options.seeds);
+    for (int round = 1; round <= options.feedback_rounds; ++round) {
+      const std::size_t from = vbest;
+      const ScreenedCandidate& best = result.candidates[from];
+      if (best.failed.empty()) break;
+      // The wide restriction (failed items, supports, neighbours) first; if that was tried (or
+      // lost an item), only the failed items themselves.
+      std::set<int> wide(best.restricted.begin(), best.restricted.end()), narrow = wide;
+      const std::set<int> failed(best.failed.begin(), best.failed.end());
+      for (int i : feedback[from]) {
+        const Item& item = order.items[static_cast<std::size_t>(i)];
+        const Placement& p = best.planned.plan.placements[static_cast<std::size_t>(i)];
+        // Only items standing in an orientation the restriction would take away.
+        const OrientationSet stable = stable_orientations(item, options.stable_ratio);
+        if (stable == item.orientations || stable.contains(p.orientation)) continue;
+        wide.insert(i);
+        if (failed.count(i) != 0) narrow.insert(i);
+      }
+      ScreenedCandidate c;
+      c.variant = variant;
+      c.seed = best.seed;
+      c.feedback_round = round;
+      c.parent = static_cast<int>(from);
+      const std::vector<int> w(wide.begin(), wide.end()), n(narrow.begin(), narrow.end());
+      if (w == best.restricted) {  // the feedback restricts nothing new
+        if (!options.fresh_seeds) break;
+        // The failed items already stand in their stable orientations: another seed with the
+        // same restrictions is the only new thing to try.
+        c.seed = next_seed++;
+        c.restricted = w;
+        tried.insert({c.seed, w});
+      } else if (tried.insert({c.seed, w}).second) {
+        c.restricted = w;
+      } else if (n != best.restricted && tried.insert({c.seed, n}).second) {
+        c.restricted = n;
+      } else {  // both tried from this seed: the wide restriction with a seed not used yet
+        c.seed = next_seed++;
+        c.restricted = w;
+        tried.insert({c.seed, w});
+      }
+      add(std::move(c));
+    }
   }
   return result;
+}
+
+ScreenResult screen_candidates(const Order& order, const CandidatePlanner& plan, const ScreenOptions& options,
+                               const ScreenProgress& progress) {
+  if (!plan) throw Error("screen_candidates: no planner given");
+  if (options.variants != 1)
+    throw Error("ScreenOptions::variants: a planner without variants offers 1, got " + std::to_string(options.variants));
+  return screen_candidates(
+      order, [&plan](const Order& o, std::uint64_t seed, int) { return plan(o, seed); }, options, progress);
 }
 
 }  // namespace robopack::sim

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace fs = std::filesystem;
@@ -56,6 +57,25 @@ TEST(Cli, EveryKindOfBadOrderIsRefusedAndNothingIsWritten) {
       EXPECT_NE(r.err.find(c["expect"].get<std::string>()), std::string::npos) << r.err;
       EXPECT_FALSE(fs::exists(out)) << cmd << " wrote " << out << " for " << order;
     }
+  }
+}
+
+TEST(Cli, PackRefusesABadFallbackClearanceNamingIt) {
+  const fs::path tmp = temp_dir("pack-fallback");
+  const std::string order = (kSource / "examples/paper/order.json").string();
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases = {
+      {{"--fallback-clearance", "2mm"}, "is the clearance itself"},
+      {{"--fallback-clearance", "5furlongs"}, "--fallback-clearance"},
+      {{"--fallback-clearance", "0.2"}, "must be below 0.1 m"},
+      {{"--fallback-clearance", "1mm", "--planner", "pso"}, "applies to --planner robopack only"}};
+  for (const auto& [extra, expect] : cases) {
+    std::vector<std::string> a = {"pack", order, "-o", (tmp / "run").string(), "--quiet"};
+    a.insert(a.end(), extra.begin(), extra.end());
+    const Result r = run(a);
+    EXPECT_EQ(r.code, 1) << extra[1];
+    EXPECT_NE(r.err.find("--fallback-clearance"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(expect), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(tmp / "run")) << extra[1];
   }
 }
 
@@ -117,8 +137,8 @@ TEST(Cli, PackWritesTheRunFolderAndPrintsTheMetricsTable) {
 TEST(Cli, PackCandidatesKeepsThePlanThePhysicsCheckRatesBest) {
   // --candidates 2: seeds 1 and 2 planned (arrangement only, small order: fast), each checked
   // in physics, then up to one candidate with the physics feedback (--feedback-rounds 1); the
-  // kept one has the most items within tolerance of the eligible
-  // ones, and the verify stage of the kept plan agrees with its screening figures (the same
+  // kept one has the most items within tolerance (of the candidates packing as many items,
+  // the one that packs more), and the verify stage of the kept plan agrees with its screening figures (the same
   // simulation, deterministic).
   const fs::path tmp = temp_dir("pack-candidates");
   const fs::path order = tmp / "order.json", run_dir = tmp / "run";
@@ -154,7 +174,8 @@ TEST(Cli, PackCandidatesKeepsThePlanThePhysicsCheckRatesBest) {
     EXPECT_EQ(c["items_checked"].get<int>(), c["items_packed"].get<int>());
     EXPECT_EQ(c["items_off_target"].size(),
               static_cast<std::size_t>(c["items_checked"].get<int>() - c["items_within_tolerance"].get<int>()));
-    if (c["eligible"].get<bool>()) best_within = std::max(best_within, c["items_within_tolerance"].get<int>());
+    EXPECT_FALSE(c.contains("eligible"));  // every candidate competes (before 21 Dec: only those packing as many as their parent)
+    best_within = std::max(best_within, c["items_within_tolerance"].get<int>());
     if (c["chosen"].get<bool>()) {
       EXPECT_EQ(chosen, -1) << "two chosen";
       chosen = static_cast<int>(k);
@@ -162,9 +183,16 @@ TEST(Cli, PackCandidatesKeepsThePlanThePhysicsCheckRatesBest) {
   }
   ASSERT_GE(chosen, 0);
   const json& kept = pack["candidate_plans"][static_cast<std::size_t>(chosen)];
-  EXPECT_TRUE(kept["eligible"].get<bool>());
   EXPECT_EQ(kept["items_within_tolerance"].get<int>(), best_within);
   EXPECT_EQ(pack["chosen_seed"], kept["seed"]);
+  // The fallback clearance (default 3/4 of the 2 mm): every candidate records its own, and the
+  // run folder the kept one's.
+  EXPECT_DOUBLE_EQ(pack["fallback_clearance_m"].get<double>(), 0.0015);
+  for (const json& c : pack["candidate_plans"]) {
+    const double cl = c["clearance_m"].get<double>();
+    EXPECT_TRUE(cl == 0.002 || cl == 0.0015) << cl;
+  }
+  EXPECT_DOUBLE_EQ(pack["clearance_m"].get<double>(), kept["clearance_m"].get<double>());
   EXPECT_EQ(pack["chosen_candidate"].get<int>(), chosen);
   EXPECT_EQ(json::parse(robopack::io::read_text_file(run_dir / "plan.json"))["summary"]["seed"], kept["seed"]);
   const json verify = json::parse(robopack::io::read_text_file(run_dir / "verify.json"));

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace robopack::sim {
@@ -257,6 +258,10 @@ TEST(Screen, BetterFollowsTheDocumentedOrder) {
   a.toppled_items = 3;  // more within tolerance wins over fewer toppled
   EXPECT_TRUE(better(a, b));
   b.items_within_tolerance = 5;
+  a.items_packed = 7;
+  b.items_packed = 6;
+  EXPECT_TRUE(better(a, b));  // then more packed, before fewer toppled
+  b.items_packed = 7;
   EXPECT_TRUE(better(b, a));  // then fewer toppled
   a.toppled_items = 0;
   a.max_displacement = 0.004;
@@ -267,6 +272,122 @@ TEST(Screen, BetterFollowsTheDocumentedOrder) {
   b.objective = 0.5;
   EXPECT_TRUE(better(a, b));  // then the larger F
   EXPECT_FALSE(better(a, a));
+}
+
+/// Two slender items (as in slender_order()) standing free beside the base and a cube: both tip.
+/// When the feedback restricts the slender items, it lays them down and has no room left for
+/// item `left_out` (the cube, or the second slender item), which it leaves out. Counts calls.
+struct LeaveOutPlanner {
+  int left_out = 3;
+  std::vector<std::uint64_t> seeds;
+  PlannedCandidate operator()(const Order& order, std::uint64_t seed) {
+    seeds.push_back(seed);
+    PlannedCandidate c;
+    c.plan.placements.resize(4);
+    c.plan.placements[0] = at({0.1, 0.1, 0.025}, Orientation::WDH);
+    const bool restricted = !order.items[1].orientations.contains(Orientation::WDH);
+    for (int k : {1, 2}) {
+      if (restricted && k == left_out) continue;
+      const Item& s = order.items[static_cast<std::size_t>(k)];
+      Orientation o = Orientation::WDH;
+      for (Orientation q : kAllOrientations)
+        if (restricted && s.orientations.contains(q)) {
+          o = q;
+          break;
+        }
+      const Vec3 size = oriented_size(s.size, o);
+      c.plan.placements[static_cast<std::size_t>(k)] = at({0.45, k == 1 ? 0.45 : 0.15, 0.5 * size.z()}, o);
+    }
+    if (!restricted || left_out != 3) c.plan.placements[3] = at({0.15, 0.45, 0.05}, Orientation::WDH);
+    for (int k = 0; k < 4; ++k)
+      if (c.plan.placements[static_cast<std::size_t>(k)].packed) c.plan.sequence.push_back(k);
+    c.plan.summary.seed = seed;
+    return c;
+  }
+};
+
+TEST(Screen, ACandidatePackingFewerItemsIsKeptWhenMoreEndWithinTolerance) {
+  // Seed 1 packs all 4 and loses both slender items (2 within tolerance); the feedback lays
+  // them down and leaves the cube out: 3 packed, 3 within tolerance, kept. Before 21 Dec 2026
+  // a feedback candidate packing fewer items than its parent was never kept.
+  Order order;
+  order.name = "leave-out";
+  order.container.size = Vec3(0.6, 0.6, 0.3);
+  order.items = {box_item("base", {0.2, 0.2, 0.05}, 1.0), box_item("slender-1", {0.03, 0.1, 0.2}, 0.1),
+                 box_item("slender-2", {0.03, 0.1, 0.2}, 0.1), box_item("cube", {0.1, 0.1, 0.1}, 0.3)};
+  LeaveOutPlanner planner;
+  ScreenOptions opt;
+  opt.seeds = 1;
+  opt.feedback_rounds = 1;
+  opt.verify = quick();
+  const ScreenResult r = screen_candidates(order, std::ref(planner), opt);
+  ASSERT_EQ(r.candidates.size(), 2U);
+  EXPECT_EQ(r.candidates[0].items_packed, 4);
+  EXPECT_EQ(r.candidates[0].items_within_tolerance, 2);
+  EXPECT_EQ(r.candidates[0].failed, (std::vector<int>{1, 2}));
+  EXPECT_EQ(r.candidates[1].restricted, (std::vector<int>{1, 2}));
+  EXPECT_EQ(r.candidates[1].items_packed, 3);
+  EXPECT_EQ(r.candidates[1].items_within_tolerance, 3);
+  EXPECT_EQ(r.chosen, 1U);
+  // The cube was not restricted: its reason is the planner's own (none from the hand planner).
+  EXPECT_EQ(r.candidates[1].planned.plan.placements[3].reason, "");
+  // Left out instead: the second slender item, restricted; its reason says why.
+  planner.left_out = 2;
+  const ScreenResult q = screen_candidates(order, std::ref(planner), opt);
+  ASSERT_EQ(q.candidates.size(), 2U);
+  EXPECT_EQ(q.chosen, 1U);
+  EXPECT_FALSE(q.candidates[1].planned.plan.placements[2].packed);
+  EXPECT_NE(q.candidates[1].planned.plan.placements[2].reason.find("physics feedback allowed only its stable"),
+            std::string::npos);
+  // The same with the cube kept and one slender item still tipping: 3 within tolerance of 4
+  // packed against 3 of 3; the tie goes to the candidate packing more.
+  ScreenedCandidate all_packed = r.candidates[1];
+  all_packed.items_packed = 4;
+  EXPECT_TRUE(better(all_packed, r.candidates[1]));
+}
+
+TEST(Screen, AVariantIsScreenedOnlyWhileItemsStayOffTargetAndTheBestIsKept) {
+  // The slender item may only stand and the hand planner ignores the seed: variant 0 tips
+  // whatever the rounds do; variant 1 stands it along the transport (SeedTurningPlanner's
+  // holding pose) and is kept.
+  Order order = slender_order();
+  order.items[1].orientations = OrientationSet::keeping_vertical(2);
+  std::vector<std::pair<std::uint64_t, int>> calls;
+  const VariantPlanner plan = [&](const Order& o, std::uint64_t seed, int variant) {
+    calls.emplace_back(seed, variant);
+    SeedTurningPlanner turning;
+    return turning(o, variant == 1 ? 2 : 1);
+  };
+  ScreenOptions opt;
+  opt.seeds = 2;
+  opt.feedback_rounds = 1;
+  opt.fresh_seeds = false;  // variant 0: its two seeds only
+  opt.variants = 2;
+  opt.verify = quick();
+  const ScreenResult r = screen_candidates(order, plan, opt);
+  // Variant 0: seeds 1 and 2 (both tip; no round: nothing new to restrict); variant 1: its
+  // seeds 1 and 2 (both hold: no round), the earlier kept.
+  ASSERT_EQ(r.candidates.size(), 4U);
+  EXPECT_EQ(calls, (std::vector<std::pair<std::uint64_t, int>>{{1, 0}, {2, 0}, {1, 1}, {2, 1}}));
+  EXPECT_EQ(r.candidates[0].failed, (std::vector<int>{1}));
+  EXPECT_EQ(r.candidates[2].variant, 1);
+  EXPECT_EQ(r.candidates[2].seed, 1U);
+  EXPECT_TRUE(r.candidates[2].failed.empty());
+  EXPECT_EQ(r.chosen, 2U);
+  // When variant 0 holds already, variant 1 is never planned.
+  calls.clear();
+  const VariantPlanner good_first = [&](const Order& o, std::uint64_t seed, int variant) {
+    calls.emplace_back(seed, variant);
+    SeedTurningPlanner turning;
+    return turning(o, 2);
+  };
+  const ScreenResult g = screen_candidates(order, good_first, opt);
+  EXPECT_EQ(calls, (std::vector<std::pair<std::uint64_t, int>>{{1, 0}, {2, 0}}));
+  EXPECT_EQ(g.chosen, 0U);
+  // A planner without variants offers one.
+  EXPECT_THROW(screen_candidates(order, CandidatePlanner(HandPlanner{}), opt), Error);
+  opt.variants = 0;
+  EXPECT_THROW(screen_candidates(order, plan, opt), Error);
 }
 
 TEST(Screen, RealPlannerWithFeedbackIsNoWorseAndKeepsTheBest) {

@@ -22,10 +22,11 @@
 /// - The feedback candidate is planned with the seed of the candidate it was made from (but
 ///   see below), on the order with the restricted orientation sets (the planner honours
 ///   Item::orientations).
-/// - A feedback candidate that packs fewer items than the one it was made from is not
-///   eligible (never kept: the restriction must not cost an item its place in the box).
+/// - Every candidate competes, also one packing fewer items than the one it was made from: it
+///   is kept only when more items end within tolerance (items left out count as not placed),
+///   and on a tie of those the candidate packing more items wins (better()).
 /// - When the best candidate's feedback was tried already with its seed (its feedback
-///   candidate was worse or not eligible), the next round tries only the failed items'
+///   candidate was worse), the next round tries only the failed items'
 ///   restriction (without supports and neighbours) if that differs, else the wide restriction
 ///   with the next seed not used yet (first_seed + seeds, + 1, ...).
 /// - When the best candidate's feedback restricts nothing beyond its own restrictions (its
@@ -33,10 +34,15 @@
 ///   round plans the same restrictions with the next seed not used yet (`fresh_seeds`, on by
 ///   default; off: the loop stops there, the behaviour before 21 Dec 2026).
 /// - The loop stops when the best candidate has no failure.
+/// - Planner variants (`variants` > 1; the caller's planner takes a variant index, e.g. `pack`'s
+///   fallback clearance): when variant v's seeds and rounds leave the best candidate so far with
+///   items off target, or packing fewer items than some candidate did, variant v + 1 is screened
+///   the same way (its own seeds, then its own feedback rounds from its own best candidate);
+///   the best over all variants is kept (the earlier variant on a tie).
 ///
-/// The best candidate: of the eligible ones, most items within tolerance, then fewest toppled,
-/// then the smallest largest displacement, then the larger paper objective F (better()); the
-/// earlier on a tie.
+/// The best candidate: most items within tolerance, then most items packed, then fewest
+/// toppled, then the smallest largest displacement, then the larger paper objective F
+/// (better()); the earlier on a tie.
 /// Deterministic when the caller's planner is (a fixed seed and no time budget running out):
 /// verify() is.
 ///
@@ -65,8 +71,10 @@ namespace robopack::sim {
 /// Options of screen_candidates().
 struct ScreenOptions {
   int seeds = 3;                  ///< Candidates with consecutive seeds, >= 1.
+  int variants = 1;               ///< Planner variants to screen in turn (see the file comment), >= 1; the
+                                  ///< planner without a variant argument offers 1.
   std::uint64_t first_seed = 1;   ///< Seed of the first candidate.
-  int feedback_rounds = 3;        ///< Further candidates planned with the physics feedback, >= 0 (a round
+  int feedback_rounds = 8;        ///< Further candidates planned with the physics feedback, >= 0 (a round
                                   ///< runs only while the best candidate has items off target).
   double stable_ratio = 0.4;      ///< Stable orientation: footprint's smaller side / height >= this [-], > 0
                                   ///< (0.4 = 1.3 a / g at the 3 m/s^2 transport: the planner's "at risk" bound).
@@ -94,8 +102,13 @@ struct PlannedCandidate {
 /// orientation sets restricted (same items, same indices), `seed` the seed to plan with.
 using CandidatePlanner = std::function<PlannedCandidate(const Order& order, std::uint64_t seed)>;
 
+/// The same with a planner variant 0 .. ScreenOptions::variants - 1 (the caller decides what a
+/// variant changes, e.g. the clearance).
+using VariantPlanner = std::function<PlannedCandidate(const Order& order, std::uint64_t seed, int variant)>;
+
 /// One screened candidate and how the physics check rated it.
 struct ScreenedCandidate {
+  int variant = 0;                 ///< Planner variant it was planned with.
   std::uint64_t seed = 0;          ///< Seed it was planned with.
   int feedback_round = 0;          ///< 0: a seed candidate; r: planned in feedback round r.
   int parent = -1;                 ///< Feedback: index of the candidate its feedback came from; else -1.
@@ -110,17 +123,16 @@ struct ScreenedCandidate {
   std::vector<int> failed;         ///< Items (order indices, ascending) outside the tolerance at the end (any check).
   double plan_wall_time_s = 0.0;   ///< Wall time of the caller's planner [s].
   double verify_wall_time_s = 0.0; ///< Wall time of rate_candidate() (all its checks) [s].
-  bool eligible = true;            ///< False: a feedback candidate packing fewer items than its parent (never kept).
 };
 
 /// The outcome of screen_candidates().
 struct ScreenResult {
-  std::vector<ScreenedCandidate> candidates;  ///< In the order planned: the seeds, then the feedback rounds.
+  std::vector<ScreenedCandidate> candidates;  ///< In the order planned: per variant its seeds, then its feedback rounds.
   std::size_t chosen = 0;                     ///< Index of the best.
 };
 
-/// Whether `a` is better than `b`: more items within tolerance, then fewer toppled, then the
-/// smaller largest displacement, then the larger objective F.
+/// Whether `a` is better than `b`: more items within tolerance, then more items packed, then
+/// fewer toppled, then the smaller largest displacement, then the larger objective F.
 bool better(const ScreenedCandidate& a, const ScreenedCandidate& b);
 
 /// Called before planning a candidate (`started`, with the seed, the feedback round and the
@@ -158,6 +170,10 @@ VerifyResult rate_candidate(const Order& order, const Plan& plan, const ScreenOp
 /// Plan and screen candidates (see the file comment). Throws robopack::Error on bad options;
 /// what `plan` and verify() throw passes through.
 ScreenResult screen_candidates(const Order& order, const CandidatePlanner& plan, const ScreenOptions& options = {},
+                               const ScreenProgress& progress = {});
+
+/// The same with planner variants (ScreenOptions::variants).
+ScreenResult screen_candidates(const Order& order, const VariantPlanner& plan, const ScreenOptions& options = {},
                                const ScreenProgress& progress = {});
 
 }  // namespace robopack::sim
