@@ -74,16 +74,7 @@ VerifyResult worst_of(const std::vector<VerifyResult>& checks) {
     w.steps += r.steps;
     w.wall_time += r.wall_time;
   }
-  w.items_within_tolerance = w.items_settled_within_tolerance = w.toppled_items = w.items_not_at_rest = 0;
-  w.max_displacement = w.max_tilt = 0.0;
-  for (const ItemCheck& c : w.items) {
-    w.items_within_tolerance += c.within_tolerance ? 1 : 0;
-    w.items_settled_within_tolerance += c.settled_within_tolerance ? 1 : 0;
-    w.toppled_items += c.toppled ? 1 : 0;
-    w.items_not_at_rest += c.at_rest ? 0 : 1;
-    w.max_displacement = std::max(w.max_displacement, c.position_error);
-    w.max_tilt = std::max(w.max_tilt, c.tilt);
-  }
+  count_item_totals(w);
   w.message = "worst of " + std::to_string(checks.size()) + " checks: " + std::to_string(w.items_within_tolerance) +
               " of " + std::to_string(w.items_checked) + " items within tolerance in every check, " +
               std::to_string(w.toppled_items) + " toppled in any";

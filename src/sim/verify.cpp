@@ -143,6 +143,20 @@ int steps_for(double duration, double dt) {
 
 }  // namespace
 
+void count_item_totals(VerifyResult& result) {
+  result.items_within_tolerance = result.items_settled_within_tolerance = result.toppled_items =
+      result.items_not_at_rest = 0;
+  result.max_displacement = result.max_tilt = 0.0;
+  for (const ItemCheck& c : result.items) {
+    result.items_within_tolerance += c.within_tolerance ? 1 : 0;
+    result.items_settled_within_tolerance += c.settled_within_tolerance ? 1 : 0;
+    result.toppled_items += c.toppled ? 1 : 0;
+    result.items_not_at_rest += c.at_rest ? 0 : 1;
+    result.max_displacement = std::max(result.max_displacement, c.position_error);
+    result.max_tilt = std::max(result.max_tilt, c.tilt);
+  }
+}
+
 VerifyResult verify(const Order& order, const Plan& plan, const VerifyOptions& options, std::vector<Image>* images,
                     const ProgressFn& progress) {
   const auto start = std::chrono::steady_clock::now();
@@ -231,13 +245,8 @@ VerifyResult verify(const Order& order, const Plan& plan, const VerifyOptions& o
     c.at_rest = c.final_speed < options.rest_linear_speed && c.final_angular_speed < options.rest_angular_speed;
     c.toppled = c.tilt > options.topple_tilt;
     c.within_tolerance = c.position_error <= options.position_tolerance && c.orientation_error <= options.orientation_tolerance;
-    result.items_within_tolerance += c.within_tolerance ? 1 : 0;
-    result.items_settled_within_tolerance += c.settled_within_tolerance ? 1 : 0;
-    result.toppled_items += c.toppled ? 1 : 0;
-    result.items_not_at_rest += c.at_rest ? 0 : 1;
-    result.max_displacement = std::max(result.max_displacement, c.position_error);
-    result.max_tilt = std::max(result.max_tilt, c.tilt);
   }
+  count_item_totals(result);
   result.items_checked = n;
   result.simulation_ok = !run.unstable();
   result.stable = result.simulation_ok && result.toppled_items == 0 && result.items_not_at_rest == 0 &&

@@ -44,6 +44,28 @@ VerifyOptions quick() {
   return o;
 }
 
+TEST(Verify, CountItemTotalsSumsTheItemsAndReplacesOldTotals) {
+  VerifyResult r;
+  r.items.resize(3);
+  r.items[0].within_tolerance = r.items[0].settled_within_tolerance = r.items[0].at_rest = true;
+  r.items[0].position_error = 0.001;
+  r.items[1].toppled = true;  // not within tolerance, not at rest
+  r.items[1].position_error = 0.03;
+  r.items[1].tilt = 0.8;
+  r.items[2].within_tolerance = r.items[2].at_rest = true;  // moved in the transport, back within tolerance
+  r.items[2].position_error = 0.004;
+  r.items[2].tilt = 0.01;
+  r.items_within_tolerance = 99;  // stale totals are replaced, not added to
+  r.max_displacement = 1.0;
+  count_item_totals(r);
+  EXPECT_EQ(r.items_within_tolerance, 2);
+  EXPECT_EQ(r.items_settled_within_tolerance, 1);
+  EXPECT_EQ(r.toppled_items, 1);
+  EXPECT_EQ(r.items_not_at_rest, 1);
+  EXPECT_DOUBLE_EQ(r.max_displacement, 0.03);
+  EXPECT_DOUBLE_EQ(r.max_tilt, 0.8);
+}
+
 TEST(Verify, StableStackPasses) {
   // Two boxes centred one on the other on the floor: nothing should move.
   const Order order = make_order({box_item("base", {0.2, 0.2, 0.1}, 1.0), box_item("top", {0.1, 0.1, 0.1}, 0.5)});

@@ -56,6 +56,10 @@ struct VerifyResult {
   double wall_time = 0.0;              ///< Wall time of the check, rendering included [s].
 };
 
+/// Set `result`'s per-item totals (items_within_tolerance, items_settled_within_tolerance,
+/// toppled_items, items_not_at_rest, max_displacement, max_tilt) from `result.items`. Pure.
+void count_item_totals(VerifyResult& result);
+
 /// A rendered picture: RGB, 8 bits a channel, rows top to bottom.
 struct Image {
   std::string name;                    ///< File stem, e.g. "final-iso", "step-03".
