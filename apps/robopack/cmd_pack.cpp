@@ -338,6 +338,9 @@ void add_pack_command(CLI::App& app, Io& io) {
         if (args->planning.quiet) return;
         io.err << "  " << candidate_name(c, index) << ": " << c.items_packed << " packed, "
                << (c.planned.motions ? std::to_string(c.planned.motions->succeeded) + " motions valid, " : std::string())
+               << (c.items_without_motion > 0
+                       ? std::to_string(c.items_without_motion) + " without a motion left out of the check, "
+                       : std::string())
                << "physics check " << c.items_within_tolerance << " of " << c.items_checked << " within tolerance, "
                << c.toppled_items << " toppled, largest displacement " << std::fixed << std::setprecision(1)
                << 1000.0 * c.max_displacement << " mm (plan " << std::setprecision(2) << c.plan_wall_time_s
@@ -405,6 +408,7 @@ void add_pack_command(CLI::App& app, Io& io) {
         nlohmann::json failed = nlohmann::json::array();
         for (int i : c.failed) failed.push_back(order.items[static_cast<std::size_t>(i)].id);
         j["items_off_target"] = std::move(failed);
+        j["items_without_motion"] = c.items_without_motion;
         j["items_checked"] = c.items_checked;
         j["items_within_tolerance"] = c.items_within_tolerance;
         j["toppled_items"] = c.toppled_items;

@@ -92,6 +92,20 @@ VerifyResult rate_candidate(const Order& order, const Plan& plan, const ScreenOp
   return worst_of(checks);
 }
 
+Plan placed_by_robot(const PlannedCandidate& candidate) {
+  Plan p = candidate.plan;
+  if (!candidate.motions) return p;
+  for (const motion::ItemMotion& m : candidate.motions->items) {
+    if (m.item < 0 || m.item >= static_cast<int>(p.placements.size())) continue;
+    Placement& pl = p.placements[static_cast<std::size_t>(m.item)];
+    if (!pl.packed || m.status == motion::MotionStatus::Success) continue;
+    pl.packed = false;
+    pl.reason = "no motion: " + m.message;
+    p.sequence.erase(std::remove(p.sequence.begin(), p.sequence.end(), m.item), p.sequence.end());
+  }
+  return p;
+}
+
 bool better(const ScreenedCandidate& a, const ScreenedCandidate& b) {
   if (a.items_within_tolerance != b.items_within_tolerance) return a.items_within_tolerance > b.items_within_tolerance;
   if (a.items_packed != b.items_packed) return a.items_packed > b.items_packed;
@@ -176,8 +190,12 @@ ScreenResult screen_candidates(const Order& order, const VariantPlanner& plan, c
     const arrange::Metrics m = arrange::evaluate(order, c.planned.plan);
     c.items_packed = m.items_packed;
     c.objective = m.paper.f;
+    // The robot places only the items with a motion: the check leaves the others out, so what
+    // stands on an item whose motion failed counts as falling, as in the execution.
+    const Plan checked = placed_by_robot(c.planned);
+    c.items_without_motion = c.items_packed - arrange::evaluate(order, checked).items_packed;
     t0 = std::chrono::steady_clock::now();
-    const VerifyResult r = rate_candidate(order, c.planned.plan, options);
+    const VerifyResult r = rate_candidate(order, checked, options);
     c.verify_wall_time_s = seconds_since(t0);
     c.items_checked = r.items_checked;
     c.items_within_tolerance = r.items_within_tolerance;
@@ -187,7 +205,7 @@ ScreenResult screen_candidates(const Order& order, const VariantPlanner& plan, c
       if (!ic.within_tolerance) c.failed.push_back(ic.order_index);
     std::sort(c.failed.begin(), c.failed.end());
     // The items a feedback round from this candidate looks at, while the check is at hand.
-    std::vector<int> fb = feedback_items(order, c.planned.plan, r, options.support_gap, options.neighbour_gap);
+    std::vector<int> fb = feedback_items(order, checked, r, options.support_gap, options.neighbour_gap);
     if (progress.checked) progress.checked(c, index);
     result.candidates.push_back(std::move(c));
     if (better(result.candidates.back(), result.candidates[result.chosen]))

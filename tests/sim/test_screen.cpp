@@ -390,6 +390,51 @@ TEST(Screen, AVariantIsScreenedOnlyWhileItemsStayOffTargetAndTheBestIsKept) {
   EXPECT_THROW(screen_candidates(order, plan, opt), Error);
 }
 
+TEST(Screen, AnItemWithoutAMotionIsLeftOutOfTheCheckAndWhatStandsOnItFalls) {
+  // A 100 mm cube on the base's corner; the base's motion "failed": the robot would place the
+  // cube on nothing. The check leaves the base out, so the cube falls 50 mm and is off target.
+  Order order;
+  order.name = "no-motion";
+  order.container.size = Vec3(0.4, 0.4, 0.3);
+  order.items = {box_item("base", {0.2, 0.2, 0.05}, 1.0), box_item("cube", {0.1, 0.1, 0.1}, 0.3)};
+  const auto plan = [](const Order&, std::uint64_t seed) {
+    PlannedCandidate c;
+    c.plan.placements = {at({0.1, 0.1, 0.025}, Orientation::WDH), at({0.15, 0.15, 0.1}, Orientation::WDH)};
+    c.plan.sequence = {0, 1};
+    c.plan.summary.seed = seed;
+    c.motions.emplace();
+    c.motions->items.resize(2);
+    c.motions->items[0].item = 0;
+    c.motions->items[0].status = motion::MotionStatus::NoIk;
+    c.motions->items[0].message = "no IK at the pre-place pose";
+    c.motions->items[1].item = 1;
+    c.motions->items[1].status = motion::MotionStatus::Success;
+    c.motions->succeeded = 1;
+    c.motions->attempted = 2;
+    return c;
+  };
+  const Plan placed = placed_by_robot(plan(order, 1));
+  EXPECT_FALSE(placed.placements[0].packed);
+  EXPECT_EQ(placed.placements[0].reason, "no motion: no IK at the pre-place pose");
+  EXPECT_TRUE(placed.placements[1].packed);
+  EXPECT_EQ(placed.sequence, (std::vector<int>{1}));
+  ScreenOptions opt;
+  opt.seeds = 1;
+  opt.feedback_rounds = 0;
+  opt.rating_release_gaps.clear();
+  opt.verify = quick();
+  const ScreenResult r = screen_candidates(order, CandidatePlanner(plan), opt);
+  ASSERT_EQ(r.candidates.size(), 1U);
+  const ScreenedCandidate& c = r.candidates[0];
+  EXPECT_EQ(c.items_packed, 2);
+  EXPECT_EQ(c.items_without_motion, 1);
+  EXPECT_EQ(c.items_checked, 1);
+  EXPECT_EQ(c.items_within_tolerance, 0);
+  EXPECT_EQ(c.failed, (std::vector<int>{1}));
+  EXPECT_GT(c.max_displacement, 0.04);
+  EXPECT_TRUE(c.planned.plan.placements[0].packed);  // the candidate's own plan is kept as planned
+}
+
 TEST(Screen, RealPlannerWithFeedbackIsNoWorseAndKeepsTheBest) {
   // robopack's planner (library defaults: no tipping check) on the slender order plus a few
   // boxes; whatever it does, the kept candidate is the best, and feedback never loses it.

@@ -43,6 +43,8 @@
 /// The best candidate: most items within tolerance, then most items packed, then fewest
 /// toppled, then the smallest largest displacement, then the larger paper objective F
 /// (better()); the earlier on a tie.
+/// The check rates the plan as the robot places it (placed_by_robot()): a candidate whose
+/// motions failed for some items is checked without them.
 /// Deterministic when the caller's planner is (a fixed seed and no time budget running out):
 /// verify() is.
 ///
@@ -115,6 +117,7 @@ struct ScreenedCandidate {
   std::vector<int> restricted;     ///< Items (order indices, ascending) restricted to stable orientations.
   PlannedCandidate planned;        ///< The plan (and motions).
   int items_packed = 0;            ///< Packed items.
+  int items_without_motion = 0;    ///< Packed items whose motion failed (left out of the check).
   double objective = 0.0;          ///< Paper objective F (arrange::evaluate).
   int items_checked = 0;           ///< rate_candidate(): items simulated.
   int items_within_tolerance = 0;  ///< rate_candidate(): items within tolerance after the transport in every check.
@@ -141,6 +144,12 @@ struct ScreenProgress {
   std::function<void(const ScreenedCandidate&, int index)> started;
   std::function<void(const ScreenedCandidate&, int index)> checked;
 };
+
+/// `candidate`'s plan as the robot places it: items whose motion failed (when the candidate
+/// has motions) are unpacked, with the motion's message as their reason, and left out of the
+/// sequence. screen_candidates() rates this plan, so an item standing on one the robot cannot
+/// place counts as off target. Pure.
+Plan placed_by_robot(const PlannedCandidate& candidate);
 
 /// The stable orientations of `item` among its allowed ones (see the file comment); its
 /// allowed set when it has none. Pure.
