@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 namespace robopack::arrange {
@@ -75,6 +76,29 @@ inline bool side_held(const Order& order, const Plan& plan, std::size_t i, int a
     if (gap >= -1e-9 && gap <= hold && along > 0.01 && c.max.z() >= com_z && c.min.z() <= com_z) return true;
   }
   return false;
+}
+
+/// Sides (±x, ±y) of the packed items of `plan` that could tip at `a` [m/s^2] with margin
+/// 1.3 (half the footprint width over the centre-of-mass height below 1.3 a / g) and that
+/// nothing holds (side_held() with `hold` [m]). With `push` (per axis +1 / -1; 0: neither
+/// side) only the side each push throws items to counts (the +ax side for a positive push).
+/// Computed independently of the planner (footprints as the support extent, no chains).
+inline int free_tipping_sides(const Order& order, const Plan& plan, double a, double hold,
+                              const std::optional<Vec2>& push = std::nullopt) {
+  const double limit = 1.3 * a / 9.81;
+  int count = 0;
+  for (std::size_t i = 0; i < plan.placements.size(); ++i) {
+    if (!plan.placements[i].packed) continue;
+    const Vec3 s = plan.box(order, static_cast<int>(i)).size();
+    for (int side = 0; side < 4; ++side) {
+      const int ax = side / 2;
+      const bool low = side % 2 == 0;
+      if (push && ((*push)[ax] == 0 || low != ((*push)[ax] < 0))) continue;
+      if (0.5 * s[ax] / (0.5 * s.z()) >= limit) continue;
+      count += side_held(order, plan, i, ax, low, hold) ? 0 : 1;
+    }
+  }
+  return count;
 }
 
 /// Every invariant a robopack plan must hold by construction.

@@ -16,27 +16,6 @@
 namespace robopack::arrange {
 namespace {
 
-/// Sides of the packed items of `plan` facing `push` (per axis +1 / -1; 0: neither side)
-/// along which the item could tip at `a` [m/s^2] with margin 1.3 (half the footprint width
-/// over the centre-of-mass height below 1.3 a / g) and that no wall and no other item's face
-/// within `hold` [m] holds (overlapping the side by 1 cm and reaching its centre-of-mass
-/// height). Computed here independently of the planner (footprints as the support extent,
-/// no chains).
-int free_push_sides(const Order& order, const Plan& plan, const Vec2& push, double a, double hold) {
-  const double limit = 1.3 * a / 9.81;
-  int count = 0;
-  for (std::size_t i = 0; i < plan.placements.size(); ++i) {
-    if (!plan.placements[i].packed) continue;
-    const Aabb b = plan.box(order, static_cast<int>(i));
-    const Vec3 s = b.size();
-    for (int ax = 0; ax < 2; ++ax) {
-      if (push[ax] == 0 || 0.5 * s[ax] / (0.5 * s.z()) >= limit) continue;
-      count += side_held(order, plan, i, ax, push[ax] < 0, hold) ? 0 : 1;
-    }
-  }
-  return count;
-}
-
 TEST(Brace, ThinItemGetsAHolderOnThePushSide) {
   // 35 cm wide: about 10 cm are left free along x, so the thin item has a holder on one side only.
   const Order order = thin_and_cube(0.35);
@@ -54,9 +33,9 @@ TEST(Brace, ThinItemGetsAHolderOnThePushSide) {
       ASSERT_EQ(plan.packed_count(), 2);
       // Without bracing the search leaves the thin item at its -x wall on some seeds.
       o.tip_last_push = Vec2::Zero();
-      unbraced += free_push_sides(order, plan_robopack(order, o), Vec2(push, 0.0), 3.0, hold);
+      unbraced += free_tipping_sides(order, plan_robopack(order, o), 3.0, hold, Vec2(push, 0.0));
       o.tip_last_push = Vec2(push, 0.0);
-      EXPECT_EQ(free_push_sides(order, plan, o.tip_last_push, 3.0, hold), 0)
+      EXPECT_EQ(free_tipping_sides(order, plan, 3.0, hold, o.tip_last_push), 0)
           << "thin x " << plan.box(order, 0).min.x() << ".." << plan.box(order, 0).max.x() << ", cube x "
           << plan.box(order, 1).min.x() << ".." << plan.box(order, 1).max.x();
     }
@@ -88,8 +67,8 @@ TEST(Brace, GeneratedOrdersStayValidAndFewerPushSidesAreFree) {
     EXPECT_NEAR(mon.fill_height, moff.fill_height, 1e-9);
     EXPECT_LE(mon.rule_violations, moff.rule_violations);
     const double hold = o.clearance + 0.003;
-    with += free_push_sides(order, on, o.tip_last_push, 3.0, hold);
-    without += free_push_sides(order, off, o.tip_last_push, 3.0, hold);
+    with += free_tipping_sides(order, on, 3.0, hold, o.tip_last_push);
+    without += free_tipping_sides(order, off, 3.0, hold, o.tip_last_push);
   }
   RecordProperty("free_push_sides_braced", with);
   RecordProperty("free_push_sides_unbraced", without);

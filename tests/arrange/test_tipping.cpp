@@ -39,27 +39,6 @@ TEST(Tipping, ThinItemIsHeldOnItsNarrowSide) {
   expect_valid(order, plan_robopack(order, o), o.min_support, "tipping off");
 }
 
-/// Sides (±x, ±y) of the packed items of `plan` that could tip at `a` [m/s^2] with margin
-/// 1.3 (half the footprint width over the centre-of-mass height below 1.3 a / g) and that
-/// nothing holds: no wall and no other item's face within `hold` [m] that overlaps the side
-/// and reaches the item's centre-of-mass height. Computed here independently of the planner
-/// (footprints as the support extent, no chains).
-int free_tipping_sides(const Order& order, const Plan& plan, double a, double hold) {
-  const double limit = 1.3 * a / 9.81;
-  int count = 0;
-  for (std::size_t i = 0; i < plan.placements.size(); ++i) {
-    if (!plan.placements[i].packed) continue;
-    const Aabb b = plan.box(order, static_cast<int>(i));
-    const Vec3 s = b.size();
-    for (int side = 0; side < 4; ++side) {
-      const int ax = side / 2;
-      if (0.5 * s[ax] / (0.5 * s.z()) >= limit) continue;
-      count += side_held(order, plan, i, ax, side % 2 == 0, hold) ? 0 : 1;
-    }
-  }
-  return count;
-}
-
 // The check must make a difference: over seeded generated orders (many tall, narrow retail
 // items), the plans with it leave at most two thirds of the narrow sides free that the plans
 // without it leave (measured: 33 against 63), and stay valid. Removing the check (or making it
