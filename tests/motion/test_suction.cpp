@@ -98,6 +98,12 @@ std::vector<VecX> upright_path(CollisionWorld& world, const Pose& A, const Pose&
   return path;
 }
 
+// upright_path() from above the pick station (yaw 0) to above the box (yaw 1 rad): the held
+// motion the timing tests measure.
+std::vector<VecX> pick_to_box_path(CollisionWorld& world, std::vector<std::size_t>& corners) {
+  return upright_path(world, top_down(Vec3(0.05, 0.55, -0.05), 0.0), top_down(Vec3(0.56, 0.0, 0.02), 1.0), corners);
+}
+
 TEST(Transfer, UprightTransferKeepsTheCupVerticalAndEndsInTheGoal) {
   const RobotCell& cell = default_cell();
   CollisionWorld world(cell);
@@ -122,8 +128,7 @@ TEST(Transfer, PayloadTimingBoundsTheMeasuredLoadAndSlowsHeavyItemsMore) {
   const RobotCell& cell = default_cell();
   CollisionWorld world(cell);
   std::vector<std::size_t> corners;
-  const std::vector<VecX> path =
-      upright_path(world, top_down(Vec3(0.05, 0.55, -0.05), 0.0), top_down(Vec3(0.56, 0.0, 0.02), 1.0), corners);
+  const std::vector<VecX> path = pick_to_box_path(world, corners);
   const VecX v = cell.model.velocity_limits(), a = 2.0 * v;
   const SuctionModel s = cup24(2.0);
   std::vector<TrajectoryPoint> free_run;
@@ -208,8 +213,7 @@ TEST(Suction, LoadTrackAtATimeScaleIsTheStretchedTrajectorysLoad) {
   const RobotCell& cell = default_cell();
   CollisionWorld world(cell);
   std::vector<std::size_t> corners;
-  const std::vector<VecX> path =
-      upright_path(world, top_down(Vec3(0.05, 0.55, -0.05), 0.0), top_down(Vec3(0.56, 0.0, 0.02), 1.0), corners);
+  const std::vector<VecX> path = pick_to_box_path(world, corners);
   const VecX v = cell.model.velocity_limits(), a = 2.0 * v;
   std::vector<TrajectoryPoint> traj;
   time_parameterize(path, v, a, false, 0.0, 0.02, traj);
