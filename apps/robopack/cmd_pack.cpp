@@ -73,7 +73,8 @@ void add_pack_command(CLI::App& app, Io& io) {
   CLI::Option* candidates_opt = cmd->add_option("--candidates", args->candidates,
                   "Plan this many candidates (seeds --seed, --seed + 1, ...), check each in physics (the "
                   "verify stage's simulation, no pictures) and keep the best: most items within tolerance "
-                  "after the transport, then most items packed, then fewest toppled, then the smallest largest displacement, then "
+                  "after the transport, then most items packed, then fewest toppled, then the smallest "
+                  "largest displacement, then "
                   "the paper objective; 1: plan once, no screening unless --feedback-rounds is given (the "
                   "default with --no-verify unless --candidates or --feedback-rounds is given)")
       ->capture_default_str()
@@ -168,9 +169,7 @@ void add_pack_command(CLI::App& app, Io& io) {
       if (args->fallback_clearance.empty()) {
         if (clearance > 0) fallback = 0.75 * clearance;
       } else if (args->fallback_clearance != "none") {
-        fallback = parse_length(args->fallback_clearance, "--fallback-clearance");
-        if (!(*fallback < 0.1))
-          throw Error("--fallback-clearance: '" + args->fallback_clearance + "' must be below 0.1 m");
+        fallback = parse_clearance(args->fallback_clearance, "--fallback-clearance");
         if (*fallback == clearance)
           throw Error("--fallback-clearance: '" + args->fallback_clearance +
                       "' is the clearance itself; give another length, or none");
@@ -231,25 +230,26 @@ void add_pack_command(CLI::App& app, Io& io) {
       sim::PlannedCandidate c;
       PlanningArgs pa = args->planning;
       pa.seed = seed;
-      if (variant > 0) {
-        std::ostringstream t;
-        t << std::setprecision(17) << clearances[static_cast<std::size_t>(variant)];
-        pa.clearance = t.str();
-      }
+      // robopack's options for this candidate: the variant's clearance (validated above).
+      const auto robopack_for = [&] {
+        arrange::PlannerOptions po = robopack_options(pa, io.err);
+        po.clearance = clearances[static_cast<std::size_t>(variant)];
+        return po;
+      };
       motion::MotionOptions mo;
       mo.seed = seed;
       if (cup_given) mo.suction.cup_diameter = cup;
       mo.suction.max_load = max_suction_load(pa);
       if (pa.planner == "robopack" && !motion) {
         say("planning the arrangement (robopack)");
-        c.plan = arrange::plan_robopack(o, robopack_options(pa, io.err));
+        c.plan = arrange::plan_robopack(o, robopack_for());
       } else if (!motion) {
         say("planning the arrangement (" + pa.planner + ")");
         c.plan = run_planner(o, pa, io.err, tool_cup);
       } else if (pa.planner == "robopack") {
         say("planning the arrangement and the robot's motions (robopack, up to " +
             std::to_string(args->replan_rounds) + " rounds)");
-        const arrange::PlannerOptions po = robopack_options(pa, io.err);
+        const arrange::PlannerOptions po = robopack_for();
         motion::ReplanOptions ro;
         ro.max_rounds = args->replan_rounds;
         const auto show_round = [&](const motion::ReplanRound& r) {
@@ -292,14 +292,16 @@ void add_pack_command(CLI::App& app, Io& io) {
       for (int i : items) s += (s.empty() ? "" : ", ") + order.items[static_cast<std::size_t>(i)].id;
       return s;
     };
+    // A clearance [m] as pack prints it, e.g. "1.5 mm".
+    const auto mm = [](double metres) {
+      std::ostringstream t;
+      t << 1000.0 * metres << " mm";
+      return t.str();
+    };
     const auto candidate_name = [&](const sim::ScreenedCandidate& c, int index) {
       std::string name = "candidate " + std::to_string(index + 1);
-      std::string fallback;
-      if (c.variant > 0) {
-        std::ostringstream t;
-        t << ", fallback clearance " << 1000.0 * clearances[static_cast<std::size_t>(c.variant)] << " mm";
-        fallback = t.str();
-      }
+      const std::string fallback =
+          c.variant > 0 ? ", fallback clearance " + mm(clearances[static_cast<std::size_t>(c.variant)]) : "";
       if (c.feedback_round == 0 && c.variant == 0)
         name += " of " + std::to_string(screen.seeds) + " (seed " + std::to_string(c.seed) + ")";
       else if (c.feedback_round == 0)
@@ -324,13 +326,9 @@ void add_pack_command(CLI::App& app, Io& io) {
                std::to_string(screen.first_seed) + " to " +
                std::to_string(screen.first_seed + static_cast<std::uint64_t>(screen.seeds - 1)) + ") and up to " +
                std::to_string(screen.feedback_rounds) + " with the physics feedback" +
-               (screen.variants > 1 ? [&] {
-                 std::ostringstream t;
-                 t << ", the same at a fallback clearance of " << 1000.0 * clearances[1]
-                   << " mm if items stay off target";
-                 return t.str();
-               }()
-                                    : std::string()) +
+               (screen.variants > 1
+                    ? ", the same at a fallback clearance of " + mm(clearances[1]) + " if items stay off target"
+                    : std::string()) +
                ", checking each in physics (MuJoCo)");
       sim::ScreenProgress progress;
       progress.started = [&](const sim::ScreenedCandidate& c, int index) { tag = candidate_name(c, index); };
@@ -369,7 +367,7 @@ void add_pack_command(CLI::App& app, Io& io) {
              << screen.first_seed + static_cast<std::uint64_t>(screen.seeds - 1) << ", " << with_feedback
              << " with feedback";
       if (at_fallback > 0)
-        io.out << ", " << at_fallback << " of them at the fallback clearance " << 1000.0 * clearances[1] << " mm";
+        io.out << ", " << at_fallback << " of them at the fallback clearance " << mm(clearances[1]);
       io.out << "), kept " << candidate_name(best, static_cast<int>(chosen))
              << ": " << best.items_within_tolerance << " of " << best.items_checked
              << " within tolerance in the physics check, " << std::fixed << std::setprecision(1)
@@ -381,9 +379,8 @@ void add_pack_command(CLI::App& app, Io& io) {
     if (!clearances.empty()) {
       const double kept_clearance = clearances[static_cast<std::size_t>(best.variant)];
       run_options["clearance_m"] = kept_clearance;
-      std::ostringstream c;
-      c << ", clearance " << 1000.0 * kept_clearance << " mm per side" << (best.variant > 0 ? " (the fallback)" : "");
-      clearance_text = c.str() + cup_text;
+      clearance_text =
+          ", clearance " + mm(kept_clearance) + " per side" + (best.variant > 0 ? " (the fallback)" : "") + cup_text;
     }
     if (!screening) run_options["fallback_clearance_m"] = nullptr;  // no screening, no fallback
     run_options["candidates"] = screening ? screen.seeds : 1;

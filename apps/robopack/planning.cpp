@@ -80,6 +80,12 @@ double parse_length(const std::string& text, const std::string& option) {
   return v * unit;
 }
 
+double parse_clearance(const std::string& text, const std::string& option) {
+  const double v = parse_length(text, option);
+  if (!(v < 0.1)) throw Error(option + ": '" + text + "' must be below 0.1 m");
+  return v;
+}
+
 namespace {
 /// Progress on one stderr line, updated every whole percent.
 arrange::ProgressFn progress_printer(std::ostream& err, const std::string& what) {
@@ -99,8 +105,7 @@ arrange::PlannerOptions robopack_options(const PlanningArgs& args, std::ostream&
   o.seed = args.seed;
   if (args.time_limit_s >= 0) o.time_limit_s = args.time_limit_s;
   if (args.min_support >= 0) o.min_support = args.min_support;
-  o.clearance = args.clearance.empty() ? kDefaultClearance : parse_length(args.clearance, "--clearance");
-  if (!(o.clearance < 0.1)) throw Error("--clearance: '" + args.clearance + "' must be below 0.1 m");
+  o.clearance = args.clearance.empty() ? kDefaultClearance : parse_clearance(args.clearance, "--clearance");
   o.tip_acceleration = args.tip_acceleration >= 0 ? args.tip_acceleration : kDefaultTipAcceleration;
   o.side_grasp_access = true;
   if (args.brace) o.tip_last_push = sim::last_push(sim::default_transport());

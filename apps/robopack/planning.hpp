@@ -59,6 +59,10 @@ double strip_length_unit(std::string& body);
 /// number >= 0.
 double parse_length(const std::string& text, const std::string& option);
 
+/// parse_length() of a clearance per side, which must also be below 0.1 m (--clearance,
+/// --fallback-clearance); throws robopack::Error naming `option`.
+double parse_clearance(const std::string& text, const std::string& option);
+
 /// Add --planner, --seed, --time-limit, --particles, --iterations, --min-support, --clearance,
 /// --tip-acceleration, --cup-diameter, --max-suction-load, --quiet to `cmd`.
 void add_planning_options(CLI::App& cmd, PlanningArgs& args);
