@@ -129,6 +129,14 @@ std::vector<Vec3> accelerations(const std::vector<TrajectoryPoint>& traj, const 
   return a;
 }
 
+// The tool's world pose by `model`'s forward kinematics from `X_world_base` (the planner's
+// model; the executor passes its own).
+ToolPoseFn model_tool_pose(const robot::Model& model, const Pose& X_world_base) {
+  return [&model, X_world_base, data = robot::make_data(model)](const VecX& q) mutable {
+    return Pose(X_world_base * robot::forward_kinematics(model, data, q));
+  };
+}
+
 // Peak load of the track played s times slower (s = ∞: the poses alone, at rest).
 double peak_load_ratio_of(const HeldLoadTrack& track, const SuctionModel& suction, double s) {
   double worst = 0;
@@ -144,9 +152,7 @@ double peak_load_ratio_of(const HeldLoadTrack& track, const SuctionModel& suctio
 void measure_held_load(const robot::Model& model, const Pose& X_world_base, const std::vector<TrajectoryPoint>& traj,
                        const SuctionModel& suction, const HeldPayload& payload, double& peak_acceleration,
                        double& peak_load_ratio) {
-  robot::Data data = robot::make_data(model);
-  const HeldLoadTrack track = held_load_track(
-      [&](const VecX& q) { return Pose(X_world_base * robot::forward_kinematics(model, data, q)); }, traj, payload);
+  const HeldLoadTrack track = held_load_track(model_tool_pose(model, X_world_base), traj, payload);
   peak_acceleration = 0;
   for (const Vec3& a : track.acceleration) peak_acceleration = std::max(peak_acceleration, a.norm());
   peak_load_ratio = peak_load_ratio_of(track, suction, 1.0);
@@ -213,9 +219,7 @@ HeldTiming time_parameterize_held(const robot::Model& model, const Pose& X_world
   HeldTiming r;
   std::vector<TrajectoryPoint> probe;
   timed(v_max, a_max, 0.0, probe);
-  robot::Data data = robot::make_data(model);
-  const HeldLoadTrack track = held_load_track(
-      [&](const VecX& q) { return Pose(X_world_base * robot::forward_kinematics(model, data, q)); }, probe, payload);
+  const HeldLoadTrack track = held_load_track(model_tool_pose(model, X_world_base), probe, payload);
   r.static_load_ratio = peak_load_ratio_of(track, suction, std::numeric_limits<double>::infinity());
   // The target: the capacity; or, where the poses alone overload it, 10 % over their static
   // load, but never over the load limit (the margin below F_hold) while the poses allow it.
