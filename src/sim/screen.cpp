@@ -193,7 +193,7 @@ ScreenResult screen_candidates(const Order& order, const VariantPlanner& plan, c
     // The robot places only the items with a motion: the check leaves the others out, so what
     // stands on an item whose motion failed counts as falling, as in the execution.
     const Plan checked = placed_by_robot(c.planned);
-    c.items_without_motion = c.items_packed - arrange::evaluate(order, checked).items_packed;
+    c.items_without_motion = c.items_packed - checked.packed_count();
     t0 = std::chrono::steady_clock::now();
     const VerifyResult r = rate_candidate(order, checked, options);
     c.verify_wall_time_s = seconds_since(t0);
