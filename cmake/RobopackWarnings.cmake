@@ -33,6 +33,14 @@ function(robopack_add_module name)
   robopack_use_pch(robopack_${name} lib)
 endfunction()
 
+# The environment of every test: Mesa's llvmpipe renders in the calling thread and keeps no
+# shader cache, so a test process that rendered has no threads of Mesa's left at exit. With them
+# LeakSanitizer's exit check stops a process whose driver threads are being torn down, and its
+# tracer now and then crashes ("Tracer caught signal 11", google/sanitizers#1353): a failed test
+# that passed. One variable each in ENVIRONMENT and ENVIRONMENT_MODIFICATION: a list does not
+# survive gtest_discover_tests' PROPERTIES.
+set(ROBOPACK_TEST_PROPERTIES ENVIRONMENT LP_NUM_THREADS=0 ENVIRONMENT_MODIFICATION MESA_SHADER_CACHE_DISABLE=set:true)
+
 # robopack_add_test(<name> SOURCES ... DEPS ...): a GoogleTest executable registered with CTest.
 function(robopack_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
@@ -46,5 +54,6 @@ function(robopack_add_test name)
   target_compile_definitions(${name} PRIVATE
     ROBOPACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     ROBOPACK_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 600 ${ROBOPACK_TEST_PROPERTIES})
 endfunction()

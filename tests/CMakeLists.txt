@@ -11,5 +11,5 @@ if(ROBOPACK_SYSTEM_PYTHON)
   add_test(NAME schema_check
     COMMAND ${ROBOPACK_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/schema/check_schemas.py
             ${PROJECT_SOURCE_DIR} $<TARGET_FILE:robopack> ${CMAKE_CURRENT_BINARY_DIR}/schema_work)
-  set_tests_properties(schema_check PROPERTIES TIMEOUT 300)
+  set_tests_properties(schema_check PROPERTIES TIMEOUT 300 ${ROBOPACK_TEST_PROPERTIES})
 endif()

@@ -11,5 +11,5 @@ if(ROBOPACK_BUILD_VIEWER)
   add_test(NAME report_browser
     COMMAND ${ROBOPACK_NODE} ${PROJECT_SOURCE_DIR}/viewer/tests/browser.test.mjs
             --robopack $<TARGET_FILE:robopack> --out ${CMAKE_CURRENT_BINARY_DIR}/browser)
-  set_tests_properties(report_browser PROPERTIES TIMEOUT 240 LABELS browser)
+  set_tests_properties(report_browser PROPERTIES TIMEOUT 240 LABELS browser ${ROBOPACK_TEST_PROPERTIES})
 endif()
