@@ -245,6 +245,13 @@ class PointSet {
   std::uint32_t gen_ = 0;
 };
 
+using Vec4 = Eigen::Vector4d;
+/// tipping_risk(): item `upper` (index into State::placed) rests on `lower` over `area` [m^2].
+struct TipContact {
+  int upper = 0, lower = 0;
+  double area = 0;
+};
+
 /// The mutable workspace of one decode, reused across decodes.
 struct State {
   std::vector<Aabb> box;                // Per item (valid when packed).
@@ -268,6 +275,11 @@ struct State {
   std::vector<std::uint64_t> cand_below;  // Bitset: the items below the candidate box.
   std::vector<std::array<double, 4>> tip_ratio;  // tipping_risk(): per placed item and side.
   std::vector<std::array<std::uint8_t, 4>> tip_safe;
+  std::vector<Rect> tip_sup;                     // tipping_risk() scratch: support extents,
+  std::vector<TipContact> tip_contacts;          // who rests on whom, the area under each item,
+  std::vector<double> tip_area;                  // the columns' mass and moments,
+  std::vector<Vec4> tip_column;                  // and the items from the top down.
+  std::vector<int> tip_by_height;
   PointSet seen;                        // Corners tried for the current item and shape.
   std::vector<std::pair<int, int>> cand_viol;
   std::vector<int> order;
@@ -468,6 +480,11 @@ bool wall_holds(const Problem& p, const Aabb& b, int s, const Vec2& shift = Vec2
 /// (ratio below p.tip_ratio) and that no wall or neighbour holds which is itself safe on that
 /// side (a chain of leaning items ends at a wall or a stable item), 1 + the ratio's shortfall;
 /// with the packing moved by `shift` (the centring) as far as the walls are concerned.
+/// An item's ratio on a side is the lower of its own and its *column's*: the item with the
+/// load it carries (what rests on it, and on that, each share by its contact area) tips as
+/// one body over the item's support, its centre of mass higher and off centre (MuJoCo: a toy
+/// box 134 mm wide alone safe at 3 m/s^2, with a 0.78 kg box on it 0.27 and the top box off
+/// target in the transport; docs/planner.md "Columns").
 /// `weight` (per side) multiplies each side's term; sides of weight 0 are not counted.
 double tipping_risk(const Problem& p, State& st, const Vec2& shift,
                     const std::array<double, 4>& weight = {1.0, 1.0, 1.0, 1.0}) {
@@ -478,22 +495,62 @@ double tipping_risk(const Problem& p, State& st, const Vec2& shift,
   std::vector<std::array<std::uint8_t, 4>>& safe = st.tip_safe;
   ratio.resize(static_cast<std::size_t>(n));
   safe.resize(static_cast<std::size_t>(n));
-  bool any = false;
+  std::vector<Rect>& sups = st.tip_sup;
+  std::vector<TipContact>& contacts = st.tip_contacts;  // (upper, lower, area), by upper.
+  std::vector<double>& area_under = st.tip_area;
+  std::vector<Vec4>& column = st.tip_column;  // Σ m, Σ m x, Σ m y, Σ m z of the column.
+  std::vector<int>& by_height = st.tip_by_height;
+  sups.resize(static_cast<std::size_t>(n));
+  area_under.assign(static_cast<std::size_t>(n), 0.0);
+  contacts.clear();
   for (int a = 0; a < n; ++a) {
     const Aabb& b = st.box[st.placed[a]];
     Rect sup = footprint(b);
     if (b.min.z() > p.opt->contact_tolerance) {
       Rect ext{Vec2::Constant(std::numeric_limits<double>::infinity()), Vec2::Constant(-std::numeric_limits<double>::infinity())};
-      for (int j : st.placed) {
-        const Aabb& q = st.box[j];
-        if (std::abs(q.max.z() - b.min.z()) > tol || !footprints_overlap(q, b, kMinOverlap)) continue;
+      for (int c = 0; c < n; ++c) {
+        const Aabb& q = st.box[st.placed[c]];
+        if (c == a || std::abs(q.max.z() - b.min.z()) > tol || !footprints_overlap(q, b, kMinOverlap)) continue;
         const Rect r = footprint_intersection(q, b);
         ext.min = ext.min.cwiseMin(r.min);
         ext.max = ext.max.cwiseMax(r.max);
+        const double area = (r.max - r.min).prod();
+        contacts.push_back(TipContact{a, c, area});
+        area_under[a] += area;
       }
       if (ext.max.x() > ext.min.x()) sup = ext;
     }
-    ratio[a] = tip_ratios(b, sup);
+    sups[a] = sup;
+  }
+  // Columns, top down: each item's own mass and moments plus its loads' shares.
+  if (!p.opt->tip_columns) contacts.clear();
+  by_height.resize(static_cast<std::size_t>(n));
+  for (int a = 0; a < n; ++a) by_height[a] = a;
+  std::sort(by_height.begin(), by_height.end(), [&](int x, int y) {
+    return st.box[st.placed[x]].min.z() > st.box[st.placed[y]].min.z() ||
+           (st.box[st.placed[x]].min.z() == st.box[st.placed[y]].min.z() && x < y);
+  });
+  column.resize(static_cast<std::size_t>(n));
+  for (int a = 0; a < n; ++a) {
+    const double m = p.order->items[st.placed[a]].mass;
+    const Vec3 c = st.box[st.placed[a]].centre();
+    column[a] = Vec4(m, m * c.x(), m * c.y(), m * c.z());
+  }
+  for (int a : by_height)  // Every item above a is done before a passes its column down.
+    for (const TipContact& t : contacts)
+      if (t.upper == a && area_under[a] > 0) column[t.lower] += (t.area / area_under[a]) * column[a];
+  bool any = false;
+  for (int a = 0; a < n; ++a) {
+    const Aabb& b = st.box[st.placed[a]];
+    ratio[a] = tip_ratios(b, sups[a]);
+    if (p.opt->tip_columns && column[a][0] > p.order->items[st.placed[a]].mass * (1.0 + 1e-9)) {
+      const Vec3 g = column[a].tail<3>() / column[a][0];
+      const double hc = g.z() - b.min.z();
+      const Rect& sup = sups[a];
+      const std::array<double, 4> col = {(g.x() - sup.min.x()) / hc, (sup.max.x() - g.x()) / hc,
+                                         (g.y() - sup.min.y()) / hc, (sup.max.y() - g.y()) / hc};
+      for (int s = 0; s < 4; ++s) ratio[a][s] = std::min(ratio[a][s], col[s]);
+    }
     for (int s = 0; s < 4; ++s) {
       const bool ok = ratio[a][s] >= p.tip_ratio || wall_holds(p, b, s, shift);
       safe[a][s] = ok ? 1 : 0;

@@ -9,10 +9,12 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace robopack::arrange {
 
@@ -96,6 +98,84 @@ inline int free_tipping_sides(const Order& order, const Plan& plan, double a, do
       if (push && ((*push)[ax] == 0 || low != ((*push)[ax] < 0))) continue;
       if (0.5 * s[ax] / (0.5 * s.z()) >= limit) continue;
       count += side_held(order, plan, i, ax, low, hold) ? 0 : 1;
+    }
+  }
+  return count;
+}
+
+/// Sides (±x, ±y) of the packed items of `plan` carrying a load whose *column* could tip at
+/// `a` [m/s^2] with margin 1.3 and that nothing holds (side_held() with `hold` [m]). The
+/// column is the item with what rests on it, and on that, each item's mass shared among its
+/// supports by contact area, over the item's support (the extent of its contact patches, or
+/// its footprint on the floor). Computed independently of the planner.
+inline int free_column_sides(const Order& order, const Plan& plan, double a, double hold) {
+  const double limit = 1.3 * a / 9.81;
+  const int n = static_cast<int>(plan.placements.size());
+  std::vector<Aabb> box(static_cast<std::size_t>(n));
+  std::vector<int> packed;
+  for (int i = 0; i < n; ++i)
+    if (plan.placements[static_cast<std::size_t>(i)].packed) {
+      box[static_cast<std::size_t>(i)] = plan.box(order, i);
+      packed.push_back(i);
+    }
+  // area[i][j]: item i rests on j over this area.
+  std::vector<std::vector<double>> area(static_cast<std::size_t>(n), std::vector<double>(static_cast<std::size_t>(n), 0.0));
+  for (int i : packed)
+    for (int j : packed) {
+      const Aabb &bi = box[static_cast<std::size_t>(i)], &bj = box[static_cast<std::size_t>(j)];
+      if (i == j || std::abs(bj.max.z() - bi.min.z()) > 1e-6) continue;
+      const double dx = std::min(bi.max.x(), bj.max.x()) - std::max(bi.min.x(), bj.min.x());
+      const double dy = std::min(bi.max.y(), bj.max.y()) - std::max(bi.min.y(), bj.min.y());
+      if (dx > 1e-9 && dy > 1e-9) area[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] = dx * dy;
+    }
+  // Share of item i's weight that bears on item j (through any chain), by recursion from the top.
+  std::vector<std::vector<double>> share(static_cast<std::size_t>(n), std::vector<double>(static_cast<std::size_t>(n), 0.0));
+  std::vector<int> bottom_up = packed;
+  std::sort(bottom_up.begin(), bottom_up.end(), [&](int x, int y) { return box[static_cast<std::size_t>(x)].min.z() < box[static_cast<std::size_t>(y)].min.z(); });
+  for (int i : bottom_up) {  // i's supports are done before i
+    share[static_cast<std::size_t>(i)][static_cast<std::size_t>(i)] = 1.0;
+    double total = 0;
+    for (int j : packed) total += area[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+    if (total <= 0) continue;
+    for (int j : packed) {
+      const double f = area[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] / total;
+      if (f <= 0) continue;
+      for (int k : packed) share[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)] += f * share[static_cast<std::size_t>(j)][static_cast<std::size_t>(k)];
+    }
+  }
+  int count = 0;
+  for (int j : packed) {
+    const Aabb& b = box[static_cast<std::size_t>(j)];
+    double m = 0;
+    Vec3 moment = Vec3::Zero();
+    bool loaded = false;
+    for (int i : packed) {
+      const double f = share[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+      if (f <= 0) continue;
+      loaded = loaded || i != j;
+      m += f * order.items[static_cast<std::size_t>(i)].mass;
+      moment += f * order.items[static_cast<std::size_t>(i)].mass * box[static_cast<std::size_t>(i)].centre();
+    }
+    if (!loaded) continue;
+    const Vec3 g = moment / m;
+    Vec2 lo = b.min.head<2>(), hi = b.max.head<2>();
+    if (b.min.z() > 1e-6) {
+      lo = Vec2::Constant(1e9);
+      hi = Vec2::Constant(-1e9);
+      for (int k : packed) {
+        if (area[static_cast<std::size_t>(j)][static_cast<std::size_t>(k)] <= 0) continue;
+        const Aabb& q = box[static_cast<std::size_t>(k)];
+        lo = lo.cwiseMin(b.min.head<2>().cwiseMax(q.min.head<2>()));
+        hi = hi.cwiseMax(b.max.head<2>().cwiseMin(q.max.head<2>()));
+      }
+    }
+    const double hc = g.z() - b.min.z();
+    for (int side = 0; side < 4; ++side) {
+      const int ax = side / 2;
+      const bool low = side % 2 == 0;
+      const double arm = low ? g[ax] - lo[ax] : hi[ax] - g[ax];
+      if (arm / hc >= limit) continue;
+      count += side_held(order, plan, static_cast<std::size_t>(j), ax, low, hold) ? 0 : 1;
     }
   }
   return count;

@@ -64,6 +64,34 @@ TEST(Tipping, CheckLeavesFewerNarrowSidesFree) {
   EXPECT_LE(3 * with, 2 * without) << "with the check " << with << " free narrow sides, without " << without;
 }
 
+// The column check (PlannerOptions::tip_columns) must make a difference: over seeded generated
+// orders, the plans with it leave fewer loaded items whose column (the item with what rests on
+// it) could tip on a side nothing holds than the plans that judge each item alone (measured
+// on 40 orders: 16 against 33; at the smaller budget of CheckLeavesFewerNarrowSidesFree the
+// search has no room to act on it: 8 against 7), and stay valid.
+TEST(Tipping, ColumnCheckLeavesFewerColumnsFree) {
+  int with = 0, without = 0;
+  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
+    GeneratorOptions g;
+    g.items = 5 + static_cast<int>((7 * seed) % 21);
+    g.seed = seed;
+    const Order order = generate_order(g);
+    PlannerOptions o = quick(1, 24, 30, 150);
+    o.clearance = 0.002;
+    const double hold = o.clearance + 0.003;
+    o.tip_acceleration = 3.0;
+    const Plan on = plan_robopack(order, o);
+    expect_valid(order, on, o.min_support, "columns on, seed " + std::to_string(seed));
+    with += free_column_sides(order, on, 3.0, hold);
+    o.tip_columns = false;
+    const Plan off = plan_robopack(order, o);
+    expect_valid(order, off, o.min_support, "columns off, seed " + std::to_string(seed));
+    without += free_column_sides(order, off, 3.0, hold);
+  }
+  EXPECT_GT(without, 0) << "the orders should need the check";
+  EXPECT_LE(3 * with, 2 * without) << "with the column check " << with << " free column sides, without " << without;
+}
+
 TEST(Tipping, OptionIsValidated) {
   PlannerOptions o;
   o.tip_acceleration = -1;

@@ -96,6 +96,11 @@ struct PlannerOptions {
   /// 0 (the library default, plain container loading): no tipping check. The CLI's default
   /// is 3 m/s^2, the physics check's transport (robopack plan --tip-acceleration).
   double tip_acceleration = 0.0;
+  /// With the tipping check on: an item's tipping ratio on a side is also that of its
+  /// *column*, the item with the load it carries (what rests on it, and on that, each by its
+  /// share of contact area) tipping as one body over the item's support (docs/planner.md,
+  /// "Columns"). false: each item alone, as before 21 Dec 2026.
+  bool tip_columns = true;
   /// Per axis (x, y), the side the transport's *last* push along that axis throws items
   /// towards: +1 (towards +x / +y), -1, or 0 (not known, the default). The box is brought to
   /// rest by its last phase along each axis, so an item that may tip and is held only on the
