@@ -57,6 +57,7 @@ void add_pack_command(CLI::App& app, Io& io) {
     bool no_fresh_seeds = false;
     std::string rating_release_gaps;  // empty: ScreenOptions' default
     std::string fallback_clearance;  // empty: 3/4 of the clearance; "none": no fallback
+    bool no_brace_fallback = false;
   };
   auto args = std::make_shared<Args>();
   auto* cmd = app.add_subcommand(
@@ -103,6 +104,10 @@ void add_pack_command(CLI::App& app, Io& io) {
                   "(or pack fewer items than one of them did), screen candidates planned with this clearance "
                   "per side too (seeds, then feedback rounds) and keep the best of all; a length (m, or with "
                   "a suffix mm, cm, m) or none (default: 3/4 of --clearance, 1.5mm at the default 2mm)");
+  cmd->add_flag("--no-brace-fallback", args->no_brace_fallback,
+                "robopack: do not screen braced candidates last (by default, when the candidates at --clearance "
+                "and at the fallback clearance leave items off target, the same seeds and rounds are planned with "
+                "--brace at --clearance and the best of all kept; not with --brace, which braces every candidate)");
   cmd->add_flag("--no-motion", args->no_motion, "Skip the robot motion (and so the execution)");
   cmd->add_flag("--no-verify", args->no_verify, "Skip the physics check");
   cmd->add_flag("--no-execute", args->no_execute, "Skip the execution with the simulated robot");
@@ -156,15 +161,20 @@ void add_pack_command(CLI::App& app, Io& io) {
     const double tool_cup = robot_cell ? motion::tool_cup_diameter(robot_cell->model) : kDefaultCupDiameter;
     const double cup = cup_diameter(args->planning, tool_cup);
     const bool cup_given = args->planning.cup_diameter_mm > 0;
-    // The clearance per side of each planner variant the screening may try: [0] --clearance,
-    // [1] the fallback (robopack only).
-    std::vector<double> clearances;
+    // The planner variants the screening may try in turn (robopack only): [0] --clearance,
+    // then the fallback clearance, then braced at --clearance (the brace fallback).
+    struct Variant {
+      double clearance = 0;
+      bool brace = false;
+      bool fallback_clearance = false;  // the fallback clearance's variant
+    };
+    std::vector<Variant> variants;
     std::string cup_text;
     if (args->planning.planner == "robopack") {
       PlanningArgs resolved = args->planning;
       resolved.quiet = true;
       const double clearance = robopack_options(resolved, io.err).clearance;
-      clearances.push_back(clearance);
+      variants.push_back(Variant{clearance, args->planning.brace, false});
       std::optional<double> fallback;
       if (args->fallback_clearance.empty()) {
         if (clearance > 0) fallback = 0.75 * clearance;
@@ -174,8 +184,11 @@ void add_pack_command(CLI::App& app, Io& io) {
           throw Error("--fallback-clearance: '" + args->fallback_clearance +
                       "' is the clearance itself; give another length, or none");
       }
-      if (fallback) clearances.push_back(*fallback);
+      if (fallback) variants.push_back(Variant{*fallback, args->planning.brace, true});
       run_options["fallback_clearance_m"] = fallback ? nlohmann::json(*fallback) : nlohmann::json(nullptr);
+      const bool brace_fallback = !args->no_brace_fallback && !args->planning.brace;
+      if (brace_fallback) variants.push_back(Variant{clearance, true, false});
+      run_options["brace_fallback"] = brace_fallback;
       std::ostringstream c;
       if (cup > 0)
         c << ", faces for a " << 1000.0 * cup << " mm cup (" << (cup_given ? "--cup-diameter" : "the cell's tool") << ")";
@@ -186,7 +199,9 @@ void add_pack_command(CLI::App& app, Io& io) {
     } else {
       if (!args->fallback_clearance.empty())
         throw Error("--fallback-clearance: applies to --planner robopack only");
+      if (args->no_brace_fallback) throw Error("--no-brace-fallback: applies to --planner robopack only");
       run_options["fallback_clearance_m"] = nullptr;
+      run_options["brace_fallback"] = false;
       run_options["clearance_m"] = nullptr;  // the PSO planners keep none
       run_options["cup_diameter_m"] = nullptr;  // nor filter orientations for the cup
     }
@@ -204,7 +219,7 @@ void add_pack_command(CLI::App& app, Io& io) {
     // --feedback-rounds is given explicitly.
     const bool screen_given = candidates_opt->count() > 0 || feedback_opt->count() > 0;
     sim::ScreenOptions screen;
-    screen.variants = std::max<int>(1, static_cast<int>(clearances.size()));
+    screen.variants = std::max<int>(1, static_cast<int>(variants.size()));
     screen.first_seed = args->planning.seed;
     screen.seeds = args->candidates;
     screen.feedback_rounds = args->feedback_rounds;
@@ -230,10 +245,13 @@ void add_pack_command(CLI::App& app, Io& io) {
       sim::PlannedCandidate c;
       PlanningArgs pa = args->planning;
       pa.seed = seed;
-      // robopack's options for this candidate: the variant's clearance (validated above).
+      // robopack's options for this candidate: the variant's clearance (validated above) and
+      // bracing.
       const auto robopack_for = [&] {
+        const Variant& v = variants[static_cast<std::size_t>(variant)];
+        pa.brace = v.brace;
         arrange::PlannerOptions po = robopack_options(pa, io.err);
-        po.clearance = clearances[static_cast<std::size_t>(variant)];
+        po.clearance = v.clearance;
         return po;
       };
       motion::MotionOptions mo;
@@ -298,19 +316,36 @@ void add_pack_command(CLI::App& app, Io& io) {
       t << 1000.0 * metres << " mm";
       return t.str();
     };
+    // What a candidate's variant changes, e.g. ", fallback clearance 1.5 mm" ("" for the first).
+    const auto variant_text = [&](int variant) -> std::string {
+      if (variant <= 0) return "";
+      const Variant& v = variants[static_cast<std::size_t>(variant)];
+      if (v.fallback_clearance) return ", fallback clearance " + mm(v.clearance);
+      return ", braced (the brace fallback)";
+    };
     const auto candidate_name = [&](const sim::ScreenedCandidate& c, int index) {
       std::string name = "candidate " + std::to_string(index + 1);
-      const std::string fallback =
-          c.variant > 0 ? ", fallback clearance " + mm(clearances[static_cast<std::size_t>(c.variant)]) : "";
+      const std::string fallback = variant_text(c.variant);
       if (c.feedback_round == 0 && c.variant == 0)
         name += " of " + std::to_string(screen.seeds) + " (seed " + std::to_string(c.seed) + ")";
       else if (c.feedback_round == 0)
         name += " (seed " + std::to_string(c.seed) + fallback + ")";
       else
         name += " (feedback " + std::to_string(c.feedback_round) + " from candidate " + std::to_string(c.parent + 1) +
-                ", seed " + std::to_string(c.seed) + fallback + ", stable orientations for " + item_ids(c.restricted) +
+                ", seed " + std::to_string(c.seed) + fallback +
+                (c.restricted.empty() ? std::string(", nothing restricted")
+                                      : ", stable orientations for " + item_ids(c.restricted)) +
                 ")";
       return name;
+    };
+    // The fallbacks the screening may try, as the first progress line says.
+    const auto fallback_plan_text = [&]() -> std::string {
+      std::string t;
+      for (std::size_t v = 1; v < variants.size(); ++v)
+        t += (t.empty() ? "" : ", then ") +
+             (variants[v].fallback_clearance ? "at a fallback clearance of " + mm(variants[v].clearance)
+                                             : std::string("braced"));
+      return t.empty() ? t : ", the same " + t + " if items stay off target";
     };
     sim::ScreenResult screened;
     if (!screening) {
@@ -326,9 +361,7 @@ void add_pack_command(CLI::App& app, Io& io) {
                std::to_string(screen.first_seed) + " to " +
                std::to_string(screen.first_seed + static_cast<std::uint64_t>(screen.seeds - 1)) + ") and up to " +
                std::to_string(screen.feedback_rounds) + " with the physics feedback" +
-               (screen.variants > 1
-                    ? ", the same at a fallback clearance of " + mm(clearances[1]) + " if items stay off target"
-                    : std::string()) +
+               fallback_plan_text() +
                ", checking each in physics (MuJoCo)");
       sim::ScreenProgress progress;
       progress.started = [&](const sim::ScreenedCandidate& c, int index) { tag = candidate_name(c, index); };
@@ -358,16 +391,20 @@ void add_pack_command(CLI::App& app, Io& io) {
     io.out << best.planned.note;
     const int n_candidates = static_cast<int>(screened.candidates.size());
     if (screening) {
-      int with_feedback = 0, at_fallback = 0;
+      int with_feedback = 0;
+      std::vector<int> per_variant(variants.size() + 1, 0);
       for (const sim::ScreenedCandidate& c : screened.candidates) {
         with_feedback += c.feedback_round > 0 ? 1 : 0;
-        at_fallback += c.variant > 0 ? 1 : 0;
+        ++per_variant[static_cast<std::size_t>(c.variant)];
       }
       io.out << "candidates: " << n_candidates << " (seeds " << screen.first_seed << " to "
              << screen.first_seed + static_cast<std::uint64_t>(screen.seeds - 1) << ", " << with_feedback
              << " with feedback";
-      if (at_fallback > 0)
-        io.out << ", " << at_fallback << " of them at the fallback clearance " << mm(clearances[1]);
+      for (std::size_t v = 1; v < variants.size(); ++v)
+        if (per_variant[v] > 0)
+          io.out << ", " << per_variant[v] << " of them "
+                 << (variants[v].fallback_clearance ? "at the fallback clearance " + mm(variants[v].clearance)
+                                                    : std::string("braced"));
       io.out << "), kept " << candidate_name(best, static_cast<int>(chosen))
              << ": " << best.items_within_tolerance << " of " << best.items_checked
              << " within tolerance in the physics check, " << std::fixed << std::setprecision(1)
@@ -376,13 +413,20 @@ void add_pack_command(CLI::App& app, Io& io) {
     }
     // The kept plan's clearance (the fallback's when a fallback candidate was kept).
     std::string clearance_text = cup_text;
-    if (!clearances.empty()) {
-      const double kept_clearance = clearances[static_cast<std::size_t>(best.variant)];
-      run_options["clearance_m"] = kept_clearance;
-      clearance_text =
-          ", clearance " + mm(kept_clearance) + " per side" + (best.variant > 0 ? " (the fallback)" : "") + cup_text;
+    if (!variants.empty()) {
+      const Variant& kept = variants[static_cast<std::size_t>(best.variant)];
+      run_options["clearance_m"] = kept.clearance;
+      run_options["braced"] = kept.brace;
+      clearance_text = ", clearance " + mm(kept.clearance) + " per side" +
+                       (kept.fallback_clearance ? " (the fallback)" : "") +
+                       (kept.brace ? (best.variant > 0 ? ", braced (the brace fallback)" : ", braced") : "") + cup_text;
+    } else {
+      run_options["braced"] = false;
     }
-    if (!screening) run_options["fallback_clearance_m"] = nullptr;  // no screening, no fallback
+    if (!screening) {  // no screening, no fallback
+      run_options["fallback_clearance_m"] = nullptr;
+      run_options["brace_fallback"] = false;
+    }
     run_options["candidates"] = screening ? screen.seeds : 1;
     run_options["feedback_rounds"] = screening ? screen.feedback_rounds : 0;
     run_options["fresh_seeds"] = screening && screen.fresh_seeds;
@@ -394,8 +438,9 @@ void add_pack_command(CLI::App& app, Io& io) {
       const sim::ScreenedCandidate& c = screened.candidates[k];
       nlohmann::json j = {{"seed", c.seed}, {"chosen", k == chosen}, {"items_packed", c.items_packed},
                           {"objective_F", c.objective}, {"feedback_round", c.feedback_round}};
-      j["clearance_m"] = clearances.empty() ? nlohmann::json(nullptr)
-                                            : nlohmann::json(clearances[static_cast<std::size_t>(c.variant)]);
+      j["clearance_m"] = variants.empty() ? nlohmann::json(nullptr)
+                                          : nlohmann::json(variants[static_cast<std::size_t>(c.variant)].clearance);
+      j["braced"] = !variants.empty() && variants[static_cast<std::size_t>(c.variant)].brace;
       j["motions_valid"] = c.planned.motions ? nlohmann::json(c.planned.motions->succeeded) : nlohmann::json(nullptr);
       if (screening) {
         j["parent"] = c.parent >= 0 ? nlohmann::json(c.parent) : nlohmann::json(nullptr);

@@ -79,6 +79,59 @@ TEST(Cli, PackRefusesABadFallbackClearanceNamingIt) {
   }
 }
 
+TEST(Cli, PackScreensBracedCandidatesLastWhenItemsStayOffTarget) {
+  // Order 37 of the 100-order study (docs/execute.md): the wine glass box and the glass jar,
+  // upright only, leave items off target at 2 mm and at the 1.5 mm fallback; then the same
+  // seeds are planned braced at 2 mm. --no-brace-fallback stops before them; --brace braces
+  // every candidate (and so has no brace fallback).
+  const fs::path tmp = temp_dir("pack-brace-fallback");
+  const std::string order = (kSource / "tests/cli/data/order-037.json").string();
+  const std::vector<std::string> quick = {"--no-motion", "--no-report", "--no-verify", "--candidates", "2",
+                                          "--feedback-rounds", "0", "--rating-release-gaps", "none"};
+  const auto pack = [&](const std::string& name, const std::vector<std::string>& extra) {
+    std::vector<std::string> a = {"pack", order, "-o", (tmp / name).string()};
+    a.insert(a.end(), quick.begin(), quick.end());
+    a.insert(a.end(), extra.begin(), extra.end());
+    const Result r = run(a);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return std::make_pair(r, json::parse(robopack::io::read_text_file(tmp / name / "pack.json")));
+  };
+  {
+    const auto [r, p] = pack("default", {});
+    EXPECT_TRUE(p["brace_fallback"].get<bool>());
+    const json& c = p["candidate_plans"];
+    ASSERT_EQ(c.size(), 6U) << r.out;  // 2 seeds at 2 mm, at 1.5 mm, braced at 2 mm
+    for (std::size_t k = 0; k < c.size(); ++k) {
+      EXPECT_EQ(c[k]["braced"].get<bool>(), k >= 4) << k;
+      EXPECT_DOUBLE_EQ(c[k]["clearance_m"].get<double>(), k == 2 || k == 3 ? 0.0015 : 0.002) << k;
+      EXPECT_LT(c[k]["items_within_tolerance"].get<int>(), c[k]["items_checked"].get<int>()) << k;
+    }
+    const json& kept = c[p["chosen_candidate"].get<std::size_t>()];
+    EXPECT_EQ(p["braced"], kept["braced"]);
+    EXPECT_NE(r.out.find("2 of them at the fallback clearance 1.5 mm, 2 of them braced"), std::string::npos) << r.out;
+    EXPECT_NE(r.err.find("then braced if items stay off target"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("candidate 5 (seed 1, braced (the brace fallback))"), std::string::npos) << r.err;
+  }
+  {
+    const auto [r, p] = pack("no-brace", {"--no-brace-fallback"});
+    EXPECT_FALSE(p["brace_fallback"].get<bool>());
+    EXPECT_FALSE(p["braced"].get<bool>());
+    ASSERT_EQ(p["candidate_plans"].size(), 4U) << r.out;
+    for (const json& c : p["candidate_plans"]) EXPECT_FALSE(c["braced"].get<bool>());
+  }
+  {
+    const auto [r, p] = pack("braced", {"--brace", "--fallback-clearance", "none"});
+    EXPECT_FALSE(p["brace_fallback"].get<bool>());
+    EXPECT_TRUE(p["braced"].get<bool>());
+    ASSERT_EQ(p["candidate_plans"].size(), 2U) << r.out;
+    for (const json& c : p["candidate_plans"]) EXPECT_TRUE(c["braced"].get<bool>());
+  }
+  const Result pso = run({"pack", order, "-o", (tmp / "pso").string(), "--planner", "pso", "--no-brace-fallback"});
+  EXPECT_EQ(pso.code, 1);
+  EXPECT_NE(pso.err.find("--no-brace-fallback: applies to --planner robopack only"), std::string::npos) << pso.err;
+  EXPECT_FALSE(fs::exists(tmp / "pso"));
+}
+
 TEST(Cli, MissingOrderFileIsNamed) {
   const Result r = run({"plan", "/nonexistent/order.json", "-o", "/tmp/x.json", "--quiet"});
   EXPECT_EQ(r.code, 1);
