@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <string>
+#include <utility>
 
 namespace robopack::arrange {
 namespace {
@@ -39,27 +40,38 @@ TEST(Tipping, ThinItemIsHeldOnItsNarrowSide) {
   expect_valid(order, plan_robopack(order, o), o.min_support, "tipping off");
 }
 
+/// Over generated orders 1..`orders` (5-25 items, as the motion tests use): the sum of
+/// `count` over the plans made with `on` and with `off`, each plan checked valid.
+template <typename Count>
+std::pair<int, int> count_on_and_off(int orders, const PlannerOptions& on, const PlannerOptions& off, Count count) {
+  std::pair<int, int> sums{0, 0};
+  for (std::uint64_t seed = 1; seed <= static_cast<std::uint64_t>(orders); ++seed) {
+    GeneratorOptions g;
+    g.items = 5 + static_cast<int>((7 * seed) % 21);
+    g.seed = seed;
+    const Order order = generate_order(g);
+    const Plan a = plan_robopack(order, on), b = plan_robopack(order, off);
+    expect_valid(order, a, on.min_support, "on, order " + std::to_string(seed));
+    expect_valid(order, b, off.min_support, "off, order " + std::to_string(seed));
+    sums.first += count(order, a);
+    sums.second += count(order, b);
+  }
+  return sums;
+}
+
 // The check must make a difference: over seeded generated orders (many tall, narrow retail
 // items), the plans with it leave at most two thirds of the narrow sides free that the plans
 // without it leave (measured: 33 against 63), and stay valid. Removing the check (or making it
 // a no-op) fails this test.
 TEST(Tipping, CheckLeavesFewerNarrowSidesFree) {
-  int with = 0, without = 0;
-  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
-    GeneratorOptions g;
-    g.items = 5 + static_cast<int>((7 * seed) % 21);
-    g.seed = seed;
-    const Order order = generate_order(g);
-    PlannerOptions o = quick(1, 12, 4, 20);
-    o.clearance = 0.001;
-    const double hold = o.clearance + 0.003;
-    o.tip_acceleration = 3.0;
-    const Plan on = plan_robopack(order, o);
-    expect_valid(order, on, o.min_support, "tipping on, seed " + std::to_string(seed));
-    with += free_tipping_sides(order, on, 3.0, hold);
-    o.tip_acceleration = 0;
-    without += free_tipping_sides(order, plan_robopack(order, o), 3.0, hold);
-  }
+  PlannerOptions on = quick(1, 12, 4, 20);
+  on.clearance = 0.001;
+  on.tip_acceleration = 3.0;
+  PlannerOptions off = on;
+  off.tip_acceleration = 0;
+  const double hold = on.clearance + 0.003;
+  const auto [with, without] = count_on_and_off(
+      12, on, off, [&](const Order& order, const Plan& plan) { return free_tipping_sides(order, plan, 3.0, hold); });
   EXPECT_GT(without, 0) << "the orders should need the check";
   EXPECT_LE(3 * with, 2 * without) << "with the check " << with << " free narrow sides, without " << without;
 }
@@ -70,24 +82,14 @@ TEST(Tipping, CheckLeavesFewerNarrowSidesFree) {
 // on 40 orders: 16 against 33; at the smaller budget of CheckLeavesFewerNarrowSidesFree the
 // search has no room to act on it: 8 against 7), and stay valid.
 TEST(Tipping, ColumnCheckLeavesFewerColumnsFree) {
-  int with = 0, without = 0;
-  for (std::uint64_t seed = 1; seed <= 40; ++seed) {
-    GeneratorOptions g;
-    g.items = 5 + static_cast<int>((7 * seed) % 21);
-    g.seed = seed;
-    const Order order = generate_order(g);
-    PlannerOptions o = quick(1, 24, 30, 150);
-    o.clearance = 0.002;
-    const double hold = o.clearance + 0.003;
-    o.tip_acceleration = 3.0;
-    const Plan on = plan_robopack(order, o);
-    expect_valid(order, on, o.min_support, "columns on, seed " + std::to_string(seed));
-    with += free_column_sides(order, on, 3.0, hold);
-    o.tip_columns = false;
-    const Plan off = plan_robopack(order, o);
-    expect_valid(order, off, o.min_support, "columns off, seed " + std::to_string(seed));
-    without += free_column_sides(order, off, 3.0, hold);
-  }
+  PlannerOptions on = quick(1, 24, 30, 150);
+  on.clearance = 0.002;
+  on.tip_acceleration = 3.0;
+  PlannerOptions off = on;
+  off.tip_columns = false;
+  const double hold = on.clearance + 0.003;
+  const auto [with, without] = count_on_and_off(
+      40, on, off, [&](const Order& order, const Plan& plan) { return free_column_sides(order, plan, 3.0, hold); });
   EXPECT_GT(without, 0) << "the orders should need the check";
   EXPECT_LE(3 * with, 2 * without) << "with the column check " << with << " free column sides, without " << without;
 }
