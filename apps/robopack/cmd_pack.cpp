@@ -74,7 +74,8 @@ void add_pack_command(CLI::App& app, Io& io) {
   CLI::Option* candidates_opt = cmd->add_option("--candidates", args->candidates,
                   "Plan this many candidates (seeds --seed, --seed + 1, ...), check each in physics (the "
                   "verify stage's simulation, no pictures) and keep the best: most items within tolerance "
-                  "after the transport, then most items packed, then fewest toppled, then the smallest "
+                  "after the transport, then fewest packed but off target (an item the check says falls is better "
+                  "left out), then fewest toppled, then the smallest "
                   "largest displacement, then "
                   "the paper objective; 1: plan once, no screening unless --feedback-rounds is given (the "
                   "default with --no-verify unless --candidates or --feedback-rounds is given)")

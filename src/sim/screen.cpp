@@ -108,7 +108,11 @@ Plan placed_by_robot(const PlannedCandidate& candidate) {
 
 bool better(const ScreenedCandidate& a, const ScreenedCandidate& b) {
   if (a.items_within_tolerance != b.items_within_tolerance) return a.items_within_tolerance > b.items_within_tolerance;
-  if (a.items_packed != b.items_packed) return a.items_packed > b.items_packed;
+  // Of two plans placing as many items within tolerance, the one with fewer items off target
+  // (packed but not placed: off target, toppled, or without a motion), i.e. the one that
+  // leaves out an item the check says would fall rather than packing it.
+  const int off_a = a.items_packed - a.items_within_tolerance, off_b = b.items_packed - b.items_within_tolerance;
+  if (off_a != off_b) return off_a < off_b;
   if (a.toppled_items != b.toppled_items) return a.toppled_items < b.toppled_items;
   if (a.max_displacement != b.max_displacement) return a.max_displacement < b.max_displacement;
   return a.objective > b.objective;

@@ -190,8 +190,8 @@ TEST(Cli, PackWritesTheRunFolderAndPrintsTheMetricsTable) {
 TEST(Cli, PackCandidatesKeepsThePlanThePhysicsCheckRatesBest) {
   // --candidates 2: seeds 1 and 2 planned (arrangement only, small order: fast), each checked
   // in physics, then up to one candidate with the physics feedback (--feedback-rounds 1); the
-  // kept one has the most items within tolerance (of the candidates packing as many items,
-  // the one that packs more), and the verify stage of the kept plan agrees with its screening figures (the same
+  // kept one has the most items within tolerance (of those, the one with the fewest items
+  // off target), and the verify stage of the kept plan agrees with its screening figures (the same
   // simulation, deterministic).
   const fs::path tmp = temp_dir("pack-candidates");
   const fs::path order = tmp / "order.json", run_dir = tmp / "run";

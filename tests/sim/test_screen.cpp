@@ -258,10 +258,10 @@ TEST(Screen, BetterFollowsTheDocumentedOrder) {
   a.toppled_items = 3;  // more within tolerance wins over fewer toppled
   EXPECT_TRUE(better(a, b));
   b.items_within_tolerance = 5;
-  a.items_packed = 7;
-  b.items_packed = 6;
-  EXPECT_TRUE(better(a, b));  // then more packed, before fewer toppled
+  a.items_packed = 6;
   b.items_packed = 7;
+  EXPECT_TRUE(better(a, b));  // then fewer off target (6 - 5 < 7 - 5), before fewer toppled
+  a.items_packed = 7;
   EXPECT_TRUE(better(b, a));  // then fewer toppled
   a.toppled_items = 0;
   a.max_displacement = 0.004;
@@ -340,10 +340,12 @@ TEST(Screen, ACandidatePackingFewerItemsIsKeptWhenMoreEndWithinTolerance) {
   EXPECT_NE(q.candidates[1].planned.plan.placements[2].reason.find("physics feedback allowed only its stable"),
             std::string::npos);
   // The same with the cube kept and one slender item still tipping: 3 within tolerance of 4
-  // packed against 3 of 3; the tie goes to the candidate packing more.
+  // packed against 3 of 3; the tie goes to the candidate with no item off target, the one
+  // that leaves the tipping item out.
   ScreenedCandidate all_packed = r.candidates[1];
   all_packed.items_packed = 4;
-  EXPECT_TRUE(better(all_packed, r.candidates[1]));
+  EXPECT_TRUE(better(r.candidates[1], all_packed));
+  EXPECT_FALSE(better(all_packed, r.candidates[1]));
 }
 
 TEST(Screen, AVariantIsScreenedOnlyWhileItemsStayOffTargetAndTheBestIsKept) {

@@ -24,7 +24,10 @@
 ///   Item::orientations).
 /// - Every candidate competes, also one packing fewer items than the one it was made from: it
 ///   is kept only when more items end within tolerance (items left out count as not placed),
-///   and on a tie of those the candidate packing more items wins (better()).
+///   and on a tie of those the candidate with fewer items off target wins (better()): one
+///   that leaves out an item rather than packing it to fall (until 21 Dec 2026, 20:00 UTC the
+///   one packing more; the 100-order study's order 17 kept 18 within tolerance of 19 packed
+///   over 18 of 18, and the robot then placed 14 of 19).
 /// - When the best candidate's feedback was tried already with its seed (its feedback
 ///   candidate was worse), the next round tries only the failed items'
 ///   restriction (without supports and neighbours) if that differs, else the wide restriction
@@ -40,8 +43,8 @@
 ///   the same way (its own seeds, then its own feedback rounds from its own best candidate);
 ///   the best over all variants is kept (the earlier variant on a tie).
 ///
-/// The best candidate: most items within tolerance, then most items packed, then fewest
-/// toppled, then the smallest largest displacement, then the larger paper objective F
+/// The best candidate: most items within tolerance, then fewest off target (packed but not
+/// within tolerance), then fewest toppled, then the smallest largest displacement, then the larger paper objective F
 /// (better()); the earlier on a tie.
 /// The check rates the plan as the robot places it (placed_by_robot()): a candidate whose
 /// motions failed for some items is checked without them.
@@ -134,8 +137,8 @@ struct ScreenResult {
   std::size_t chosen = 0;                     ///< Index of the best.
 };
 
-/// Whether `a` is better than `b`: more items within tolerance, then more items packed, then
-/// fewer toppled, then the smaller largest displacement, then the larger objective F.
+/// Whether `a` is better than `b`: more items within tolerance, then fewer items off target
+/// (packed but not within tolerance), then fewer toppled, then the smaller largest displacement, then the larger objective F.
 bool better(const ScreenedCandidate& a, const ScreenedCandidate& b);
 
 /// Called before planning a candidate (`started`, with the seed, the feedback round and the
