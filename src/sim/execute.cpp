@@ -615,7 +615,9 @@ double Executor::suction_load(int slot) const {
   const double torsion = std::abs(M.dot(n));
   const double pull_ratio = (pull + 2.0 * bend / r) / hold;
   const double spare = opt_.suction.shear_friction * (hold - std::max(0.0, pull));
-  const double shear_ratio = spare > 0 ? std::max(shear, 1.5 * torsion / r) / spare : 1e9;
+  // With the pull at or over the holding force no friction is left for the shear: the pull's
+  // ratio (>= 1) says how far over (was a 1e9 stand-in, reported as "suction load 1000000000 ×").
+  const double shear_ratio = spare > 0 ? std::max(shear, 1.5 * torsion / r) / spare : pull_ratio;
   return std::max(pull_ratio, shear_ratio);
 }
 
