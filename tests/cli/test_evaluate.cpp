@@ -22,14 +22,15 @@ using Result = robopack::test::CliResult;
 Result run(const std::vector<std::string>& args) { return robopack::test::run_cli(args); }
 
 /// A temporary folder with an order (3 items, the paper's rules) and a plan: a rigid can
-/// standing on a deformable pouch, and a box hovering 0.2 m above the floor.
+/// standing on a deformable pouch, and a box hovering 0.2 m above the floor. One folder per
+/// test: CTest runs the tests of this file in parallel processes, and a shared folder was
+/// removed by one while another wrote to it ("cannot remove: Directory not empty", CI 21 Dec).
 struct Files {
   fs::path dir, order, plan;
 
   Files() {
-    dir = fs::path(ROBOPACK_BINARY_DIR) / "test-tmp" / "evaluate";
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    dir = robopack::test::temp_dir(std::string("evaluate-") +
+                                   ::testing::UnitTest::GetInstance()->current_test_info()->name());
     order = dir / "order.json";
     plan = dir / "plan.json";
     const json o = json::parse(R"({
