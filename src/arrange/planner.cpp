@@ -523,22 +523,23 @@ double tipping_risk(const Problem& p, State& st, const Vec2& shift,
     sups[a] = sup;
   }
   // Columns, top down: each item's own mass and moments plus its loads' shares.
-  if (!p.opt->tip_columns) contacts.clear();
-  by_height.resize(static_cast<std::size_t>(n));
-  for (int a = 0; a < n; ++a) by_height[a] = a;
-  std::sort(by_height.begin(), by_height.end(), [&](int x, int y) {
-    return st.box[st.placed[x]].min.z() > st.box[st.placed[y]].min.z() ||
-           (st.box[st.placed[x]].min.z() == st.box[st.placed[y]].min.z() && x < y);
-  });
-  column.resize(static_cast<std::size_t>(n));
-  for (int a = 0; a < n; ++a) {
-    const double m = p.order->items[st.placed[a]].mass;
-    const Vec3 c = st.box[st.placed[a]].centre();
-    column[a] = Vec4(m, m * c.x(), m * c.y(), m * c.z());
+  if (p.opt->tip_columns) {
+    by_height.resize(static_cast<std::size_t>(n));
+    for (int a = 0; a < n; ++a) by_height[a] = a;
+    std::sort(by_height.begin(), by_height.end(), [&](int x, int y) {
+      return st.box[st.placed[x]].min.z() > st.box[st.placed[y]].min.z() ||
+             (st.box[st.placed[x]].min.z() == st.box[st.placed[y]].min.z() && x < y);
+    });
+    column.resize(static_cast<std::size_t>(n));
+    for (int a = 0; a < n; ++a) {
+      const double m = p.order->items[st.placed[a]].mass;
+      const Vec3 c = st.box[st.placed[a]].centre();
+      column[a] = Vec4(m, m * c.x(), m * c.y(), m * c.z());
+    }
+    for (int a : by_height)  // Every item above a is done before a passes its column down.
+      for (const TipContact& t : contacts)
+        if (t.upper == a && area_under[a] > 0) column[t.lower] += (t.area / area_under[a]) * column[a];
   }
-  for (int a : by_height)  // Every item above a is done before a passes its column down.
-    for (const TipContact& t : contacts)
-      if (t.upper == a && area_under[a] > 0) column[t.lower] += (t.area / area_under[a]) * column[a];
   bool any = false;
   for (int a = 0; a < n; ++a) {
     const Aabb& b = st.box[st.placed[a]];

@@ -110,51 +110,50 @@ inline int free_tipping_sides(const Order& order, const Plan& plan, double a, do
 /// its footprint on the floor). Computed independently of the planner.
 inline int free_column_sides(const Order& order, const Plan& plan, double a, double hold) {
   const double limit = 1.3 * a / 9.81;
-  const int n = static_cast<int>(plan.placements.size());
-  std::vector<Aabb> box(static_cast<std::size_t>(n));
-  std::vector<int> packed;
-  for (int i = 0; i < n; ++i)
-    if (plan.placements[static_cast<std::size_t>(i)].packed) {
-      box[static_cast<std::size_t>(i)] = plan.box(order, i);
+  const std::size_t n = plan.placements.size();
+  std::vector<Aabb> box(n);
+  std::vector<std::size_t> packed;
+  for (std::size_t i = 0; i < n; ++i)
+    if (plan.placements[i].packed) {
+      box[i] = plan.box(order, static_cast<int>(i));
       packed.push_back(i);
     }
   // area[i][j]: item i rests on j over this area.
-  std::vector<std::vector<double>> area(static_cast<std::size_t>(n), std::vector<double>(static_cast<std::size_t>(n), 0.0));
-  for (int i : packed)
-    for (int j : packed) {
-      const Aabb &bi = box[static_cast<std::size_t>(i)], &bj = box[static_cast<std::size_t>(j)];
-      if (i == j || std::abs(bj.max.z() - bi.min.z()) > 1e-6) continue;
-      const double dx = std::min(bi.max.x(), bj.max.x()) - std::max(bi.min.x(), bj.min.x());
-      const double dy = std::min(bi.max.y(), bj.max.y()) - std::max(bi.min.y(), bj.min.y());
-      if (dx > 1e-9 && dy > 1e-9) area[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] = dx * dy;
+  std::vector<std::vector<double>> area(n, std::vector<double>(n, 0.0));
+  for (std::size_t i : packed)
+    for (std::size_t j : packed) {
+      if (i == j || std::abs(box[j].max.z() - box[i].min.z()) > 1e-6) continue;
+      const Rect r = footprint_intersection(box[i], box[j]);
+      if ((r.max - r.min).minCoeff() > 1e-9) area[i][j] = r.area();
     }
-  // Share of item i's weight that bears on item j (through any chain), by recursion from the top.
-  std::vector<std::vector<double>> share(static_cast<std::size_t>(n), std::vector<double>(static_cast<std::size_t>(n), 0.0));
-  std::vector<int> bottom_up = packed;
-  std::sort(bottom_up.begin(), bottom_up.end(), [&](int x, int y) { return box[static_cast<std::size_t>(x)].min.z() < box[static_cast<std::size_t>(y)].min.z(); });
-  for (int i : bottom_up) {  // i's supports are done before i
-    share[static_cast<std::size_t>(i)][static_cast<std::size_t>(i)] = 1.0;
+  // share[i][j]: the part of item i's weight that bears on item j (through any chain).
+  std::vector<std::vector<double>> share(n, std::vector<double>(n, 0.0));
+  std::vector<std::size_t> bottom_up = packed;
+  std::sort(bottom_up.begin(), bottom_up.end(),
+            [&](std::size_t x, std::size_t y) { return box[x].min.z() < box[y].min.z(); });
+  for (std::size_t i : bottom_up) {  // i's supports are done before i
+    share[i][i] = 1.0;
     double total = 0;
-    for (int j : packed) total += area[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+    for (std::size_t j : packed) total += area[i][j];
     if (total <= 0) continue;
-    for (int j : packed) {
-      const double f = area[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)] / total;
+    for (std::size_t j : packed) {
+      const double f = area[i][j] / total;
       if (f <= 0) continue;
-      for (int k : packed) share[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)] += f * share[static_cast<std::size_t>(j)][static_cast<std::size_t>(k)];
+      for (std::size_t k : packed) share[i][k] += f * share[j][k];
     }
   }
   int count = 0;
-  for (int j : packed) {
-    const Aabb& b = box[static_cast<std::size_t>(j)];
+  for (std::size_t j : packed) {
+    const Aabb& b = box[j];
     double m = 0;
     Vec3 moment = Vec3::Zero();
     bool loaded = false;
-    for (int i : packed) {
-      const double f = share[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+    for (std::size_t i : packed) {
+      const double f = share[i][j];
       if (f <= 0) continue;
       loaded = loaded || i != j;
-      m += f * order.items[static_cast<std::size_t>(i)].mass;
-      moment += f * order.items[static_cast<std::size_t>(i)].mass * box[static_cast<std::size_t>(i)].centre();
+      m += f * order.items[i].mass;
+      moment += f * order.items[i].mass * box[i].centre();
     }
     if (!loaded) continue;
     const Vec3 g = moment / m;
@@ -162,11 +161,11 @@ inline int free_column_sides(const Order& order, const Plan& plan, double a, dou
     if (b.min.z() > 1e-6) {
       lo = Vec2::Constant(1e9);
       hi = Vec2::Constant(-1e9);
-      for (int k : packed) {
-        if (area[static_cast<std::size_t>(j)][static_cast<std::size_t>(k)] <= 0) continue;
-        const Aabb& q = box[static_cast<std::size_t>(k)];
-        lo = lo.cwiseMin(b.min.head<2>().cwiseMax(q.min.head<2>()));
-        hi = hi.cwiseMax(b.max.head<2>().cwiseMin(q.max.head<2>()));
+      for (std::size_t k : packed) {
+        if (area[j][k] <= 0) continue;
+        const Rect r = footprint_intersection(b, box[k]);
+        lo = lo.cwiseMin(r.min);
+        hi = hi.cwiseMax(r.max);
       }
     }
     const double hc = g.z() - b.min.z();
@@ -175,7 +174,7 @@ inline int free_column_sides(const Order& order, const Plan& plan, double a, dou
       const bool low = side % 2 == 0;
       const double arm = low ? g[ax] - lo[ax] : hi[ax] - g[ax];
       if (arm / hc >= limit) continue;
-      count += side_held(order, plan, static_cast<std::size_t>(j), ax, low, hold) ? 0 : 1;
+      count += side_held(order, plan, j, ax, low, hold) ? 0 : 1;
     }
   }
   return count;

@@ -44,8 +44,8 @@
 ///   the best over all variants is kept (the earlier variant on a tie).
 ///
 /// The best candidate: most items within tolerance, then fewest off target (packed but not
-/// within tolerance), then fewest toppled, then the smallest largest displacement, then the larger paper objective F
-/// (better()); the earlier on a tie.
+/// within tolerance), then fewest toppled, then the smallest largest displacement, then the
+/// larger paper objective F (better()); the earlier on a tie.
 /// The check rates the plan as the robot places it (placed_by_robot()): a candidate whose
 /// motions failed for some items is checked without them.
 /// Deterministic when the caller's planner is (a fixed seed and no time budget running out):
@@ -138,7 +138,8 @@ struct ScreenResult {
 };
 
 /// Whether `a` is better than `b`: more items within tolerance, then fewer items off target
-/// (packed but not within tolerance), then fewer toppled, then the smaller largest displacement, then the larger objective F.
+/// (packed but not within tolerance), then fewer toppled, then the smaller largest
+/// displacement, then the larger objective F.
 bool better(const ScreenedCandidate& a, const ScreenedCandidate& b);
 
 /// Called before planning a candidate (`started`, with the seed, the feedback round and the
