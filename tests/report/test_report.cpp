@@ -74,12 +74,7 @@ int count_nocase(std::string hay, std::string needle) {
 using Result = robopack::test::CliResult;
 Result run(const std::vector<std::string>& args) { return robopack::test::run_cli(args); }
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::path(ROBOPACK_BINARY_DIR) / "test-tmp" / "report" / name;
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+fs::path temp_dir(const std::string& name) { return robopack::test::temp_dir("report/" + name); }
 
 }  // namespace
 
