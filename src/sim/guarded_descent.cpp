@@ -425,10 +425,15 @@ bool GuardedDescent::sense(const DescentSense& s) {
         return false;
       }
       // Away from the side the contact is on (the centre of pressure towards an edge of the
-      // footprint), or along the horizontal force of a contact on a side face.
+      // footprint), or along the horizontal force of a contact on a side face. A force more
+      // horizontal than vertical is a side face's (its normal force, with the friction of the
+      // slide down it upward): its line of action says nothing about the side (a yawed item's
+      // corner against a wall puts the centre of pressure at the corner, as near the edge
+      // across the wall as the one along it), its horizontal direction says which way is free.
+      const bool side_face = F.head<2>().norm() >= std::abs(F.z());
       int axis = 0;
       double sign = 1.0;
-      if (vertical && !inside) {
+      if (vertical && !inside && !side_face) {
         axis = std::abs(side.x()) >= std::abs(side.y()) ? 0 : 1;
         sign = cop(axis) > 0.0 ? -1.0 : 1.0;
       } else {

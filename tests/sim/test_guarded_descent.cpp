@@ -234,6 +234,35 @@ TEST(GuardedDescent, EdgeContactStopsMovesAwayAndGoesOn) {
             std::string::npos);
 }
 
+// A slightly yawed item's bottom corner (-x, -y) rubs down a wall on its -y side: the wall
+// pushes +y, the friction of the slide (mu 0.5) upward. The centre of pressure is at the
+// corner, as near the -x edge as the -y one (the study's order 1 with noise: its canned food
+// was moved along x four times and set aside); the horizontal force says the way out is +y.
+TEST(GuardedDescent, SideFaceAgainstAWallMovesAlongItsForceNotToTheCornersOtherEdge) {
+  const ItemTrajectory tr = toy_trajectory();
+  ToyRun run{GuardedDescent({}, tr, toy_kinematics, 0.002), {}, false, -1.0};
+  const double z_edge = 0.020;
+  play_with(run, tr, [&](const VectorXd& q, double bottom, DescentSense& s) {
+    if (bottom < z_edge && q(1) < 0.001) {
+      const double normal = 10000.0 * (z_edge - bottom);
+      s.force = Eigen::Vector3d(0, normal, 0.5 * normal);
+      const Eigen::Vector3d corner(-0.05, -0.0395, -0.03);  // relative to the item's centre
+      s.moment = corner.cross(s.force);
+      s.other = "the wall";
+    }
+  });
+  EXPECT_FALSE(run.guard.aborted());
+  const auto& cs = run.guard.corrections();
+  ASSERT_EQ(cs.size(), 1U);
+  EXPECT_EQ(cs[0].kind, DescentCorrection::Kind::Touch);
+  EXPECT_EQ(cs[0].move.x(), 0.0);
+  EXPECT_NEAR(cs[0].move.y(), 0.0015, 1e-12);
+  double lowest = 1;
+  for (const VectorXd& p : run.q) lowest = std::min(lowest, p(2));
+  EXPECT_NEAR(lowest, 0.0, 1e-6);  // reached the release height
+  EXPECT_NE(describe_corrections("item 3 (can)", cs).find("moved 1.5 mm away (+y)"), std::string::npos);
+}
+
 TEST(GuardedDescent, PersistentContactLiftsTheItemBackAndReportsIt) {
   const ItemTrajectory tr = toy_trajectory();
   GuardedDescentOptions o;
