@@ -130,6 +130,7 @@ nlohmann::json result_to_json(const sim::ExecutionResult& r, const sim::ExecuteO
           {"guarded_descent", o.guard.enabled},
           {"descent_touches", r.descent_touches},
           {"early_releases", r.early_releases},
+          {"phantom_contacts", r.phantom_contacts},
           {"descent_aborts", r.descent_aborts},
           {"descent_reports", r.descent_reports},
           {"success", r.success},

@@ -57,6 +57,7 @@ nlohmann::json result_to_json(const sim::VerifyResult& r, const sim::VerifyOptio
           {"message", r.message},
           {"simulated_time_s", r.simulated_time},
           {"steps", r.steps},
+          {"phantom_contacts", r.phantom_contacts},
           {"wall_time_s", r.wall_time},
           {"options",
            {{"timestep_s", o.timestep},

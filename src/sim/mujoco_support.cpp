@@ -2,6 +2,7 @@
 
 #include "robopack/core/error.hpp"
 
+#include <cmath>
 #include <cstring>
 
 namespace robopack::sim::detail {
@@ -92,6 +93,52 @@ void drive_container(mjData* d, const ContainerIds& c, double mass, const double
       mass * (acceleration[0] + kp * (position[0] - d->qpos[c.qpos_x]) + kv * (velocity[0] - d->qvel[c.dof_x]));
   d->qfrc_applied[c.dof_y] =
       mass * (acceleration[1] + kp * (position[1] - d->qpos[c.qpos_y]) + kv * (velocity[1] - d->qvel[c.dof_y]));
+}
+
+namespace {
+
+/// How far boxes g1 and g2 overlap along the unit vector n (the separating-axis projection:
+/// the sum of their half extents along n less the distance of their centres along n) [m].
+double box_overlap_along(const mjModel* m, const mjData* d, int g1, int g2, const mjtNum n[3]) {
+  double reach = 0.0;
+  for (int g : {g1, g2}) {
+    const mjtNum* R = d->geom_xmat + 9 * g;  // row-major: column a is the box's axis a
+    for (int a = 0; a < 3; ++a)
+      reach += m->geom_size[3 * g + a] * std::abs(n[0] * R[a] + n[1] * R[3 + a] + n[2] * R[6 + a]);
+  }
+  const mjtNum* c1 = d->geom_xpos + 3 * g1;
+  const mjtNum* c2 = d->geom_xpos + 3 * g2;
+  return reach - std::abs(n[0] * (c2[0] - c1[0]) + n[1] * (c2[1] - c1[1]) + n[2] * (c2[2] - c1[2]));
+}
+
+}  // namespace
+
+int drop_phantom_contacts(const mjModel* m, mjData* d, const std::vector<char>& applies, double depth) {
+  const auto applies_to = [&](int g) {
+    return g >= 0 && static_cast<std::size_t>(g) < applies.size() && applies[static_cast<std::size_t>(g)] != 0;
+  };
+  int kept = 0, dropped = 0;
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& c = d->contact[i];
+    // A phantom: deeper than `depth`, between two boxes (one of them an item's), and deeper
+    // than the boxes overlap along the contact's own normal by more than `depth` (a true
+    // contact, an impact at 5 m/s 11 mm deep in one step included, is at most that overlap).
+    const bool phantom = c.dist < -depth && (applies_to(c.geom1) || applies_to(c.geom2)) &&
+                         m->geom_type[c.geom1] == mjGEOM_BOX && m->geom_type[c.geom2] == mjGEOM_BOX &&
+                         -c.dist > box_overlap_along(m, d, c.geom1, c.geom2, c.frame) + depth;
+    if (phantom) {
+      ++dropped;
+      continue;
+    }
+    if (kept != i) d->contact[kept] = c;
+    ++kept;
+  }
+  if (dropped == 0) return 0;
+  d->ncon = kept;
+  mj_makeConstraint(m, d);
+  mj_projectConstraint(m, d);
+  mj_fwdVelocity(m, d);
+  return dropped;
 }
 
 }  // namespace robopack::sim::detail

@@ -72,6 +72,7 @@ VerifyResult worst_of(const std::vector<VerifyResult>& checks) {
     w.simulation_ok = w.simulation_ok && r.simulation_ok;
     w.simulated_time += r.simulated_time;
     w.steps += r.steps;
+    w.phantom_contacts += r.phantom_contacts;
     w.wall_time += r.wall_time;
   }
   count_item_totals(w);

@@ -30,8 +30,11 @@ class Run {
     const mjModel* m = model_.get();
     box_ = detail::container_ids(m);
     for (const SceneItem& item : scene.items) slots_.push_back(detail::item_ids(m, item.body));
+    item_geom_.assign(static_cast<std::size_t>(m->ngeom), 0);
+    for (const ItemSlot& s : slots_) item_geom_[static_cast<std::size_t>(s.geom)] = 1;
     mj_forward(model_.get(), data_.get());
   }
+  int phantom_contacts() const { return phantom_contacts_; }
 
   mjModel* model() { return model_.get(); }
   mjData* data() { return data_.get(); }
@@ -56,7 +59,9 @@ class Run {
     for (std::size_t k = static_cast<std::size_t>(released_); k < slots_.size(); ++k)
       set_pose(slots_[k], scene_.items[k].park_position);
     detail::drive_container(d, box_, options_.container_mass, position.data(), velocity.data(), acceleration.data());
-    mj_step(model_.get(), d);
+    mj_step1(model_.get(), d);
+    phantom_contacts_ += detail::drop_phantom_contacts(model_.get(), d, item_geom_);
+    mj_step2(model_.get(), d);
     ++steps_;
   }
 
@@ -120,6 +125,8 @@ class Run {
   detail::ContainerIds box_;
   int released_ = 0;
   std::int64_t steps_ = 0;
+  std::vector<char> item_geom_;  // per geom: an item's (detail::drop_phantom_contacts())
+  int phantom_contacts_ = 0;
 };
 
 /// Viewpoints of the final state, centred on the container wherever it is.
@@ -252,6 +259,7 @@ VerifyResult verify(const Order& order, const Plan& plan, const VerifyOptions& o
   result.stable = result.simulation_ok && result.toppled_items == 0 && result.items_not_at_rest == 0 &&
                   result.max_displacement <= options.stable_displacement;
   result.steps = run.steps();
+  result.phantom_contacts = run.phantom_contacts();
   result.simulated_time = static_cast<double>(run.steps()) * dt;
   char msg[200];
   if (!result.simulation_ok)

@@ -510,10 +510,12 @@ TEST(Screen, WorstOfTakesEachItemsWorstCheck) {
 }
 
 // Generated order 86 of the 100-order study (robopack generate --items 18 --seed 86) and the plan
-// pack kept for it at 8ab0c85: the plain check (2 mm release gap) finds all 18 items within
-// tolerance (item-15, a wine glass box, 1.5 mm off), the robot's execution tips item-15 (74.8
-// mm, 34 deg off). Released from 5 or 10 mm the check tips it too (73-76 mm).
-TEST(Screen, MoreReleaseGapsRateTheCandidateByTheItemThePlainCheckPasses) {
+// pack kept for it at 8ab0c85: the robot's execution tips item-15 (a wine glass box; 74.8 mm,
+// 34 deg off), and so do the checks released from 5 and 10 mm (73-76 mm). Until 22 Dec 2026 the
+// plain check (2 mm) found it 1.5 mm off, within tolerance: one of MuJoCo 2.2.2's box-box
+// phantom contacts (sim/mujoco_support.hpp, drop_phantom_contacts()) kept it up. Without the
+// phantom the plain check tips it as well, and the rating of every check agrees.
+TEST(Screen, EveryReleaseGapRatesTheItemTheRobotTipsOnceThePhantomIsGone) {
   const std::filesystem::path data = std::filesystem::path(ROBOPACK_SOURCE_DIR) / "tests/sim/data";
   const Order order = io::read_order_file(data / "order-086.json");
   const Plan plan = io::read_plan_file(data / "order-086-plan.json", order);
@@ -533,8 +535,10 @@ TEST(Screen, MoreReleaseGapsRateTheCandidateByTheItemThePlainCheckPasses) {
   const ScreenResult plain = screen_candidates(order, fixed, opt);
   ASSERT_EQ(plain.candidates.size(), 1U);
   EXPECT_EQ(plain.candidates[0].items_checked, 18);
-  EXPECT_EQ(plain.candidates[0].items_within_tolerance, 18);
-  EXPECT_TRUE(plain.candidates[0].failed.empty());
+  EXPECT_EQ(plain.candidates[0].items_within_tolerance, 17);
+  EXPECT_EQ(plain.candidates[0].failed, std::vector<int>{wine});
+  const VerifyResult v = verify(order, plan, opt.verify);
+  EXPECT_GT(v.phantom_contacts, 0);  // the phantom is there, and taken out
 
   opt.rating_release_gaps = {0.005, 0.01};
   const ScreenResult rated = screen_candidates(order, fixed, opt);
@@ -544,15 +548,14 @@ TEST(Screen, MoreReleaseGapsRateTheCandidateByTheItemThePlainCheckPasses) {
   EXPECT_EQ(c.items_within_tolerance, 17);
   EXPECT_EQ(c.failed, std::vector<int>{wine});
   EXPECT_GT(c.max_displacement, 0.05);
-  EXPECT_TRUE(better(plain.candidates[0], c));
   // The default rating is this one; without gaps rate_candidate() is verify().
   EXPECT_EQ(ScreenOptions{}.rating_release_gaps, opt.rating_release_gaps);
-  const VerifyResult v = verify(order, plan, opt.verify);
   ScreenOptions none = opt;
   none.rating_release_gaps.clear();
   const VerifyResult r = rate_candidate(order, plan, none);
   EXPECT_EQ(r.items_within_tolerance, v.items_within_tolerance);
   EXPECT_DOUBLE_EQ(r.max_displacement, v.max_displacement);
+  EXPECT_EQ(r.phantom_contacts, v.phantom_contacts);
 }
 
 TEST(Screen, BadOptionsThrowNamingTheField) {
