@@ -300,7 +300,7 @@ struct ExecutionResult {
   int descent_aborts = 0;              ///< ... items lifted back and set aside.
   int phantom_contacts = 0;            ///< Contacts of an item taken out of the simulation as MuJoCo 2.2.2's box-box
                                        ///< phantoms (google-deepmind/mujoco#3476): deeper than the two boxes overlap
-                                       ///< (sim/mujoco_support.hpp); counted per step.
+                                       ///< (sim/mujoco_support.hpp); summed over the steps (one lasting 10 steps counts 10).
   std::vector<std::string> descent_reports;  ///< Each item's ItemExecution::descent_report (non-empty ones).
   bool success = false;                ///< All placed ok, no unintended contact, no drop.
   bool simulation_ok = true;           ///< False if MuJoCo reported instability.

@@ -54,7 +54,7 @@ struct VerifyResult {
   double simulated_time = 0.0;         ///< Simulated time [s].
   std::int64_t steps = 0;              ///< Simulation steps.
   int phantom_contacts = 0;            ///< Contacts taken out as MuJoCo 2.2.2's box-box phantoms (sim/mujoco_support.hpp;
-                                       ///< google-deepmind/mujoco#3476), counted per step.
+                                       ///< google-deepmind/mujoco#3476), summed over the steps.
   double wall_time = 0.0;              ///< Wall time of the check, rendering included [s].
 };
 
