@@ -247,6 +247,15 @@ class Executor {
     mj_step2(m_.get(), d_.get());
     ++steps_;
   }
+  /// Whether item `slot` touches the pick station's support now.
+  bool on_pick_support(int slot) const {
+    const int g = slots_[slot].geom;
+    for (int i = 0; i < d_->ncon; ++i) {
+      const mjContact& c = d_->contact[i];
+      if ((c.geom1 == g && c.geom2 == pick_support_) || (c.geom2 == g && c.geom1 == pick_support_)) return true;
+    }
+    return false;
+  }
   std::string phase_at(const ItemTrajectory& tr, double t) const {
     for (const auto& [name, end] : tr.phases)
       if (t <= end + 1e-9) return name;
@@ -1064,8 +1073,13 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
           const mjtNum* acc = d_->qacc + slots_[k].dof;
           ex.peak_acceleration = std::max(ex.peak_acceleration, std::sqrt(acc[0] * acc[0] + acc[1] * acc[1] + acc[2] * acc[2]));
         }
-        // The first steps after the switch-on settle the weld: not judged.
-        if (t > tr.t_grasp + 0.02) {
+        // The first steps after the switch-on settle the weld: not judged. Nor while the item
+        // still bears on the pick station: the table carries it there, and the moment the load
+        // model reads is the rigid weld's reaction to a cup pressing it flat from a fraction of
+        // a degree off its face (the study's order 68 with noise: 1.3 N m with the cup pressing
+        // 44 N, read as 1.3 x the holding force, a "drop" at the start of the lift); a real
+        // cup's bellows conform.
+        if (t > tr.t_grasp + 0.02 && !on_pick_support(k)) {
           ex.peak_suction_load = std::max(ex.peak_suction_load, load);
           for (HeldSegmentTiming& h : ex.held_timing)
             if (h.phase == phase) h.simulated_load = std::max(h.simulated_load, load);

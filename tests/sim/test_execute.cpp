@@ -103,12 +103,13 @@ struct Motion {
 };
 
 /// Pick the item of one_item_order() at the cell's pick station, place it at its plan.
-/// `lift_time` sets how hard the item is accelerated upwards.
+/// `lift_time` sets how hard the item is accelerated upwards; `press` puts the pick pose that
+/// far into the item's top face (the cup presses the item onto the pick table).
 Motion pick_and_place(Kinematics& k, const ExecutionCell& cell, const Order& order, const Plan& plan,
-                      double lift_time = 0.6, bool place = true) {
+                      double lift_time = 0.6, bool place = true, double press = 0.0) {
   Motion m;
   const double h = order.items[0].size.z();
-  m.pick = cell.X_world_pick * Vec3(0, 0, h);
+  m.pick = cell.X_world_pick * Vec3(0, 0, h - press);
   m.prepick = m.pick + Vec3(0, 0, 0.15);
   m.place = cell.X_world_container * (plan.placements[0].position + Vec3(0, 0, 0.5 * h + 0.005));
   m.preplace = m.place + Vec3(0, 0, 0.25);
@@ -364,6 +365,29 @@ TEST(Execute, HeavyItemAcceleratedHardDropsButHoldsWhenLiftedGently) {
   // A 60 mm cup (170 N) holds it.
   o.suction.cup_diameter = 0.060;
   EXPECT_FALSE(execute(order, plan, cell, {hard.tr}, o).items[0].dropped);
+}
+
+// The cup pressing the item onto the pick table (its pick pose 4 mm into the face, as a servo
+// offset or a size error leaves it; the study's order 68 with noise: 44 N): while the item
+// bears on the table the rigid weld's reaction to the press reads as a peel moment, about
+// 2 x the holding force here for a 300 g box, and until 22 Dec the cup "dropped" it at the
+// start of the lift. A real cup's bellows conform: the seal is judged once the item has left
+// the table, where it hangs at a tenth of the holding force.
+TEST(Execute, ACupPressingTheItemOnThePickTableDoesNotPeelIt) {
+  const ExecutionCell cell = test_cell();
+  Order order = one_item_order(0.3);
+  order.items[0].size = Vec3(0.25, 0.20, 0.05);
+  Plan plan = one_item_plan();
+  plan.placements[0].position = Vec3(0.15, 0.125, 0.025);
+  Kinematics k;
+  const Motion pressing = pick_and_place(k, cell, order, plan, 0.6, true, 0.004);
+  const ExecutionResult r = execute(order, plan, cell, {pressing.tr}, quick_options());
+  ASSERT_EQ(r.items.size(), 1U);
+  EXPECT_TRUE(r.items[0].picked);
+  EXPECT_FALSE(r.items[0].dropped) << r.items[0].explanation;
+  EXPECT_TRUE(r.items[0].placed_ok) << r.items[0].explanation;
+  EXPECT_GT(r.items[0].peak_suction_load, 0.03);  // judged once lifted: its weight and the lift
+  EXPECT_LT(r.items[0].peak_suction_load, 0.3);
 }
 
 TEST(Execute, ItemOffTheExpectedPickPoseIsNotPicked) {
@@ -921,3 +945,4 @@ TEST(Execute, MeasuredSizeMovesThePlaceTargetOffTheWall) {
 
 }  // namespace
 }  // namespace robopack::sim
+
