@@ -242,7 +242,7 @@ class Executor {
       d_->qvel[box_.dof_x] = d_->qvel[box_.dof_y] = 0.0;
     }
     mj_step1(m_.get(), d_.get());
-    phantom_contacts_ += detail::drop_phantom_contacts(m_.get(), d_.get(), item_geom_);
+    phantom_contacts_ += detail::drop_phantom_contacts(m_.get(), d_.get());
     control(t_item, ref);
     mj_step2(m_.get(), d_.get());
     ++steps_;
@@ -312,8 +312,7 @@ class Executor {
   std::vector<ItemSlot> slots_;
   std::vector<char> parked_;
   std::vector<GeomOwner> owner_;
-  std::vector<char> item_geom_;  // per geom: an item's (detail::drop_phantom_contacts())
-  int phantom_contacts_ = 0;     // ExecuteResult::phantom_contacts
+  int phantom_contacts_ = 0;  // ExecuteResult::phantom_contacts
   std::vector<int> arm_qpos_, arm_dof_;
   VectorXd kp_, kd_, q_offset_, v_max_, effort_;
   int tcp_body_ = 0, pick_support_ = -1;
@@ -437,8 +436,6 @@ void Executor::build_model() {
     mass_.push_back(m->body_mass[s.body]);
   }
   parked_.assign(slots_.size(), 1);
-  item_geom_.assign(static_cast<std::size_t>(m->ngeom), 0);
-  for (const ItemSlot& s : slots_) item_geom_[static_cast<std::size_t>(s.geom)] = 1;
   tcp_body_ = detail::object_id(m, mjOBJ_BODY, cell_.tcp_link);
   for (const ToolJoint& tj : robot_.tool_joints) tool_body_.push_back(detail::object_id(m, mjOBJ_BODY, tj.body));
   tool_now_ = VectorXd::Zero(static_cast<Eigen::Index>(tool_body_.size()));

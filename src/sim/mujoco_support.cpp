@@ -111,19 +111,23 @@ double box_overlap_along(const mjModel* m, const mjData* d, int g1, int g2, cons
   return reach - std::abs(n[0] * (c2[0] - c1[0]) + n[1] * (c2[1] - c1[1]) + n[2] * (c2[2] - c1[2]));
 }
 
+/// Whether geom g belongs to a body with a free joint.
+bool on_free_body(const mjModel* m, int g) {
+  const int b = m->geom_bodyid[g];
+  return m->body_jntnum[b] > 0 && m->jnt_type[m->body_jntadr[b]] == mjJNT_FREE;
+}
+
 }  // namespace
 
-int drop_phantom_contacts(const mjModel* m, mjData* d, const std::vector<char>& applies, double depth) {
-  const auto applies_to = [&](int g) {
-    return g >= 0 && static_cast<std::size_t>(g) < applies.size() && applies[static_cast<std::size_t>(g)] != 0;
-  };
+int drop_phantom_contacts(const mjModel* m, mjData* d, double depth) {
   int kept = 0, dropped = 0;
   for (int i = 0; i < d->ncon; ++i) {
     const mjContact& c = d->contact[i];
-    // A phantom: deeper than `depth`, between two boxes (one of them an item's), and deeper
-    // than the boxes overlap along the contact's own normal by more than `depth` (a true
-    // contact, an impact at 5 m/s 11 mm deep in one step included, is at most that overlap).
-    const bool phantom = c.dist < -depth && (applies_to(c.geom1) || applies_to(c.geom2)) &&
+    // A phantom: deeper than `depth`, between two boxes (one of them on a free body, an
+    // item's), and deeper than the boxes overlap along the contact's own normal by more than
+    // `depth` (a true contact, an impact at 5 m/s 11 mm deep in one step included, is at most
+    // that overlap).
+    const bool phantom = c.dist < -depth && (on_free_body(m, c.geom1) || on_free_body(m, c.geom2)) &&
                          m->geom_type[c.geom1] == mjGEOM_BOX && m->geom_type[c.geom2] == mjGEOM_BOX &&
                          -c.dist > box_overlap_along(m, d, c.geom1, c.geom2, c.frame) + depth;
     if (phantom) {

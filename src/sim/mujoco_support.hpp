@@ -89,14 +89,14 @@ inline constexpr double kPhantomDepth = 0.005;
 /// as deep as a box is wide (google-deepmind/mujoco#3476, still open in 3.11): the solver
 /// throws the resting box off. (The 100-order study's order 43 with noise: a 292 mm snack bag
 /// at rest on the 300 mm pick table got contacts 55 and 288 mm deep, was thrown 80 mm up and
-/// landed 27 mm off.) Takes out of this step's contacts those between two boxes, one with
-/// applies[g] != 0 (the items), that are deeper than `depth` and deeper by more than `depth`
-/// than the two boxes overlap along the contact's normal (a true contact, however fast the
-/// impact, is at most that overlap; the phantoms there were 55-311 mm deep where the boxes
-/// overlapped 0.004 mm) and, when it took any, makes the
-/// constraints again (mj_makeConstraint, mj_projectConstraint) and recomputes the velocity
-/// stage (mj_fwdVelocity): call it between mj_step1() and mj_step2() (Euler integrator).
-/// Returns how many it took out.
-int drop_phantom_contacts(const mjModel* m, mjData* d, const std::vector<char>& applies, double depth = kPhantomDepth);
+/// landed 27 mm off.) Takes out of this step's contacts those between two boxes, one of them
+/// on a free body (the items: no other body of these scenes has a free joint), that are
+/// deeper than `depth` and deeper by more than `depth` than the two boxes overlap along the
+/// contact's normal (a true contact, however fast the impact, is at most that overlap; the
+/// phantoms there were 55-311 mm deep where the boxes overlapped 0.004 mm) and, when it took
+/// any, makes the constraints again (mj_makeConstraint, mj_projectConstraint) and recomputes
+/// the velocity stage (mj_fwdVelocity): call it between mj_step1() and mj_step2() (Euler
+/// integrator). Returns how many it took out.
+int drop_phantom_contacts(const mjModel* m, mjData* d, double depth = kPhantomDepth);
 
 }  // namespace robopack::sim::detail

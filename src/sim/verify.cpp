@@ -30,8 +30,6 @@ class Run {
     const mjModel* m = model_.get();
     box_ = detail::container_ids(m);
     for (const SceneItem& item : scene.items) slots_.push_back(detail::item_ids(m, item.body));
-    item_geom_.assign(static_cast<std::size_t>(m->ngeom), 0);
-    for (const ItemSlot& s : slots_) item_geom_[static_cast<std::size_t>(s.geom)] = 1;
     mj_forward(model_.get(), data_.get());
   }
   int phantom_contacts() const { return phantom_contacts_; }
@@ -60,7 +58,7 @@ class Run {
       set_pose(slots_[k], scene_.items[k].park_position);
     detail::drive_container(d, box_, options_.container_mass, position.data(), velocity.data(), acceleration.data());
     mj_step1(model_.get(), d);
-    phantom_contacts_ += detail::drop_phantom_contacts(model_.get(), d, item_geom_);
+    phantom_contacts_ += detail::drop_phantom_contacts(model_.get(), d);
     mj_step2(model_.get(), d);
     ++steps_;
   }
@@ -125,8 +123,7 @@ class Run {
   detail::ContainerIds box_;
   int released_ = 0;
   std::int64_t steps_ = 0;
-  std::vector<char> item_geom_;  // per geom: an item's (detail::drop_phantom_contacts())
-  int phantom_contacts_ = 0;
+  int phantom_contacts_ = 0;  // VerifyResult::phantom_contacts
 };
 
 /// Viewpoints of the final state, centred on the container wherever it is.

@@ -31,30 +31,30 @@ std::string scene(double x, double y, double yaw, double z = 0.18012910846009667
 }
 
 struct BagRun {
-  double moved = 0.0;   // largest distance of the bag from where it started [m]
-  int dropped = 0;      // contacts drop_phantom_contacts() took out
-  double deepest = 0.0; // deepest contact the collider returned [m] (> 0: penetration)
+  double moved = 0.0;    // largest distance of the bag from where it started [m]
+  int dropped = 0;       // contacts drop_phantom_contacts() took out
+  double deepest = 0.0;  // deepest contact the collider returned [m] (> 0: penetration)
+  double final_z = 0.0;  // the bag's centre height at the end [m]
 };
 
-// One simulated second, the bag's contacts filtered or not.
-BagRun simulate(const std::string& mjcf, bool filter) {
+// `steps` steps of 2 ms (one simulated second by default), the contacts filtered or not.
+BagRun simulate(const std::string& mjcf, bool filter, int steps = 500) {
   MujocoScope scope;
   ModelPtr m = load_model(mjcf);
   DataPtr d(mj_makeData(m.get()));
-  std::vector<char> applies(static_cast<std::size_t>(m->ngeom), 0);
-  applies[static_cast<std::size_t>(object_id(m.get(), mjOBJ_GEOM, "bag"))] = 1;
   const int body = object_id(m.get(), mjOBJ_BODY, "bag");
   mj_forward(m.get(), d.get());
   const double x0 = d->xpos[3 * body], y0 = d->xpos[3 * body + 1], z0 = d->xpos[3 * body + 2];
   BagRun r;
-  for (int k = 0; k < 500; ++k) {
+  for (int k = 0; k < steps; ++k) {
     mj_step1(m.get(), d.get());
     for (int i = 0; i < d->ncon; ++i) r.deepest = std::max(r.deepest, -d->contact[i].dist);
-    if (filter) r.dropped += drop_phantom_contacts(m.get(), d.get(), applies);
+    if (filter) r.dropped += drop_phantom_contacts(m.get(), d.get());
     mj_step2(m.get(), d.get());
     const double dx = d->xpos[3 * body] - x0, dy = d->xpos[3 * body + 1] - y0, dz = d->xpos[3 * body + 2] - z0;
     r.moved = std::max(r.moved, std::sqrt(dx * dx + dy * dy + dz * dz));
   }
+  r.final_z = d->xpos[3 * body + 2];
   return r;
 }
 
@@ -85,23 +85,10 @@ TEST(PhantomContacts, AFastImpactIsNotAPhantom) {
   // The bag falls 1.5 m onto the table (5.4 m/s: up to 11 mm in one step, the first contact
   // that deep): deeper than 5 mm but no deeper than the boxes overlap; kept, and the bag ends
   // on the table instead of falling through it.
-  MujocoScope scope;
-  ModelPtr m = load_model(scene(-0.4, 0.685, 0.0, 0.18012910846009667 + 1.5));
-  DataPtr d(mj_makeData(m.get()));
-  std::vector<char> applies(static_cast<std::size_t>(m->ngeom), 0);
-  applies[static_cast<std::size_t>(object_id(m.get(), mjOBJ_GEOM, "bag"))] = 1;
-  const int body = object_id(m.get(), mjOBJ_BODY, "bag");
-  int dropped = 0;
-  double deepest = 0.0;
-  for (int k = 0; k < 1500; ++k) {
-    mj_step1(m.get(), d.get());
-    for (int i = 0; i < d->ncon; ++i) deepest = std::max(deepest, -d->contact[i].dist);
-    dropped += drop_phantom_contacts(m.get(), d.get(), applies);
-    mj_step2(m.get(), d.get());
-  }
-  EXPECT_GT(deepest, kPhantomDepth);  // the impact went deeper than the bound in a step
-  EXPECT_EQ(dropped, 0);
-  EXPECT_NEAR(d->xpos[3 * body + 2], 0.15 + 0.030132524272867802, 0.003);  // on the table top
+  const BagRun r = simulate(scene(-0.4, 0.685, 0.0, 0.18012910846009667 + 1.5), true, 1500);
+  EXPECT_GT(r.deepest, kPhantomDepth);  // the impact went deeper than the bound in a step
+  EXPECT_EQ(r.dropped, 0);
+  EXPECT_NEAR(r.final_z, 0.15 + 0.030132524272867802, 0.003);  // on the table top
 }
 
 }  // namespace

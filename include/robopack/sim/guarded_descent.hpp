@@ -16,8 +16,8 @@
 /// - towards an edge of the footprint (a neighbour's or a wall's top edge), or a side force
 ///   (one more horizontal than vertical: a side face's, whose direction, not its centre of
 ///   pressure, says the way out): the tool backs up by `backoff`, moves away from that side by
-///   `step` along the box's x or y axis (touched on both sides along an axis: to the middle of the room between the two
-///   contacts), comes back down and the descent goes on; at most `max_tries` times and
+///   `step` along the box's x or y axis (touched on both sides along an axis: to the middle of
+///   the room between the two contacts), comes back down and the descent goes on; at most `max_tries` times and
 ///   `max_offset` along an axis. If the contact persists after that, the force reaches
 ///   `force_limit`, or the item rests flat on something far above its planned height, it is
 ///   not released (releasing it there tilts it or leaves it high): the arm lifts it back up
