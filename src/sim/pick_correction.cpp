@@ -49,8 +49,19 @@ std::optional<CorrectionRamp> pick_correction_ramp(const ItemTrajectory& tr) {
   // In during the approach; a short approach (the motion starts near the pre-pick) also
   // uses the first half of the pick descent, still well above the item.
   r.in_end = approach - r.in_start >= 0.5 ? approach : approach + 0.5 * (pick - approach);
-  r.out_start = lift;
-  r.out_end = transfer;
+  // Out during the lift, from a quarter of it (the item clear of the table): a transfer can
+  // pass near a singularity of the arm, where the same small tool correction needs joint
+  // changes that vary fast along the path (order 65 of the study: 3.5 mm took 0.18 rad and
+  // 5.7 rad/s more in a 164° turn of the wrist, 66 m/s² on the item, and it dropped). The
+  // lift is a short straight move near the grasp's configuration. A lift under 0.2 s (not
+  // the motion planner's) keeps the correction until the end of the transfer.
+  if (lift - pick >= 0.2) {
+    r.out_start = pick + 0.25 * (lift - pick);
+    r.out_end = lift;
+  } else {
+    r.out_start = lift;
+    r.out_end = transfer;
+  }
   return r;
 }
 

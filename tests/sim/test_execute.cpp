@@ -511,8 +511,10 @@ TEST(PickCorrection, ToolPosesAreTheCorrectedOnesOnTheArmsKinematics) {
   ItemTrajectory no_phases = m.tr;
   no_phases.phases.clear();
   EXPECT_FALSE(pick_correction_ramp(no_phases).has_value());
-  EXPECT_EQ(ramp.out_end, m.tr.phases[3].second);  // out by the end of the transfer
-  EXPECT_EQ(ramp.out_start, m.tr.phases[2].second);  // held through the lift
+  // Held through the grasp and the first quarter of the lift, out by the end of the lift.
+  const double pick = m.tr.phases[1].second, lift = m.tr.phases[2].second;
+  EXPECT_DOUBLE_EQ(ramp.out_start, pick + 0.25 * (lift - pick));
+  EXPECT_EQ(ramp.out_end, lift);
   EXPECT_EQ(ramp.in_end, m.tr.phases[0].second);  // in during the (1.2 s) approach
   const CorrectedTrajectory c = correct_tool_path(m.tr, C, ramp, fk, k.model.lower(), k.model.upper());
   ASSERT_EQ(c.trajectory.t, m.tr.t);
@@ -532,15 +534,79 @@ TEST(PickCorrection, ToolPosesAreTheCorrectedOnesOnTheArmsKinematics) {
     }
     if (s == 1.0) ++held;
     if (s == 0.0 && m.tr.t[i] > ramp.out_end) {
-      EXPECT_EQ(c.trajectory.q[i], m.tr.q[i]);  // the descent and the retreat are the planned ones
+      EXPECT_EQ(c.trajectory.q[i], m.tr.q[i]);  // the transfer, the descent and the retreat are the planned ones
       EXPECT_EQ(c.trajectory.qd[i], m.tr.qd[i]);
       ++untouched;
     }
     max_dqd = std::max(max_dqd, (c.trajectory.qd[i] - m.tr.qd[i]).cwiseAbs().maxCoeff());
   }
-  EXPECT_GT(held, 50);  // the pick descent and the lift
-  EXPECT_GT(untouched, 50);
-  EXPECT_LT(max_dqd, 0.1);  // a smooth, small correction [rad/s] (the joints move at up to ~1 rad/s)
+  EXPECT_GT(held, 50);  // the pick descent and a quarter of the lift
+  EXPECT_GT(untouched, 250);  // the transfer (1.6 s), the descent and the retreat
+  // A smooth, small correction [rad/s] (the joints move at up to ~1 rad/s): the 1.5° turned
+  // back in 0.45 s of the lift peaks at 1.875 x 0.026 rad / 0.45 s = 0.11 rad/s.
+  EXPECT_LT(max_dqd, 0.2);
+}
+
+// Why the correction is ramped out in the lift and not in the transfer: a transfer may turn the
+// wrist through a singularity (joint 6 through 0, the axes of joints 5 and 7 in line; the
+// study's order 65 turned its cup 164° that way), where the same small tool correction needs
+// joint changes that vary fast along the path. Ramped out during such a transfer, a 3 mm,
+// 0.5° correction puts rad/s into the joints (the study's item dropped at 66 m/s²); ramped
+// out in the lift, the transfer is played as planned.
+TEST(PickCorrection, ATransferThroughAWristSingularityIsPlayedAsPlanned) {
+  const auto [cell, order, plan, m] = one_item_run();
+  Kinematics k;
+  const ToolKinematicsFn fk = [&k](const VectorXd& q, Pose3& X, Eigen::Matrix<double, 6, Eigen::Dynamic>& J) {
+    X = robot::forward_kinematics(k.model, k.data, q);
+    robot::compute_jacobian(k.model, k.data);
+    J = k.data.J;
+  };
+  // The trajectory up to the end of the lift, then a transfer that takes joint 6 from its
+  // value through 0 to minus it, joint 7 turning with it.
+  ItemTrajectory tr;
+  std::size_t lifted = 0;
+  while (m.tr.t[lifted] < m.tr.phases[2].second - 1e-9) ++lifted;
+  tr.t.assign(m.tr.t.begin(), m.tr.t.begin() + static_cast<long>(lifted) + 1);
+  tr.q.assign(m.tr.q.begin(), m.tr.q.begin() + static_cast<long>(lifted) + 1);
+  tr.qd.assign(m.tr.qd.begin(), m.tr.qd.begin() + static_cast<long>(lifted) + 1);
+  tr.phases.assign(m.tr.phases.begin(), m.tr.phases.begin() + 3);
+  tr.t_grasp = m.tr.t_grasp;
+  const VectorXd q_lifted = tr.q.back();
+  ASSERT_GT(std::abs(q_lifted(5)), 0.3);
+  VectorXd q_turned = q_lifted;
+  q_turned(4) += std::numbers::pi;
+  q_turned(5) = -q_lifted(5);
+  q_turned(6) += std::numbers::pi;
+  segment(tr, {q_lifted, q_turned}, 1.6, "transfer");
+  segment(tr, {q_turned, q_turned}, 0.5, "descent");
+  tr.t_release = tr.t.back();
+  Pose3 X_grasp;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J;
+  std::size_t g = 0;
+  while (tr.t[g] < tr.t_grasp - 1e-9) ++g;
+  fk(tr.q[g], X_grasp, J);
+  Pose3 X_item = cell.X_world_pick, X_measured = cell.X_world_pick;
+  X_measured.translate(Vec3(0.003, -0.001, 0.0));
+  X_measured.rotate(Eigen::AngleAxisd(0.5 * std::numbers::pi / 180, Vec3::UnitZ()));
+  const Pose3 C = pick_correction(X_grasp, X_item, X_measured);
+  const auto max_dqd = [&](const CorrectedTrajectory& c, double from, double to) {
+    double v = 0;
+    for (std::size_t i = 0; i < tr.t.size(); ++i)
+      if (tr.t[i] >= from && tr.t[i] <= to) v = std::max(v, (c.trajectory.qd[i] - tr.qd[i]).cwiseAbs().maxCoeff());
+    return v;
+  };
+  const double lift = tr.phases[2].second, transfer = tr.phases[3].second;
+  ASSERT_TRUE(pick_correction_ramp(tr).has_value());
+  const CorrectionRamp ramp = *pick_correction_ramp(tr);
+  CorrectionRamp in_transfer = ramp;  // the ramp until 23 Dec 2026
+  in_transfer.out_start = lift;
+  in_transfer.out_end = transfer;
+  const CorrectedTrajectory before = correct_tool_path(tr, C, in_transfer, fk, k.model.lower(), k.model.upper());
+  const CorrectedTrajectory now = correct_tool_path(tr, C, ramp, fk, k.model.lower(), k.model.upper());
+  EXPECT_GT(max_dqd(before, lift, transfer), 1.0);  // rad/s of correction in the transfer
+  EXPECT_EQ(max_dqd(now, lift + 1e-9, transfer), 0.0);  // the transfer as planned
+  EXPECT_LT(max_dqd(now, 0.0, lift), 0.1);              // a small, smooth correction before it
+  EXPECT_LT(now.max_position_residual, 1e-8);
 }
 
 TEST(Execute, GraspAtTheMeasuredPosePutsTheItemOnPlan) {

@@ -5,8 +5,9 @@
 /// robot's planned joint trajectory is corrected so that the tool meets the item where it
 /// was measured. The correction is a small rigid motion of the tool, constant in the tool
 /// frame (X_tool → X_tool · C), ramped in smoothly before the grasp, held through the grasp
-/// and the lift, and ramped out again during the transfer: the item leaves the pick station
-/// held as the plan assumed, and the descent into the box is the planned one. Each corrected
+/// and the start of the lift, and ramped out again by the end of the lift: the item leaves the
+/// pick station held as the plan assumed, and the transfer and the descent into the box are
+/// the planned ones. Each corrected
 /// sample is solved on the arm's kinematics (Newton steps with the damped least-squares
 /// inverse of the geometric Jacobian, from the planned configuration), so the correction is
 /// exact to the solver's tolerance, not a first-order guess; its residual is reported.
@@ -40,7 +41,8 @@ struct CorrectionRamp {
 
 /// The ramp for a grasp at the measured pose on a trajectory with the executor's phases
 /// (mark_phases()): in during the approach (if it lasts at least 0.5 s; else until halfway
-/// down the pick descent), held through the grasp and the lift, out during the transfer.
+/// down the pick descent), held through the grasp and the first quarter of the lift, out by
+/// the end of the lift (a lift under 0.2 s: held through it, out during the transfer).
 /// Empty if the trajectory lacks these phases (then it cannot be corrected).
 std::optional<CorrectionRamp> pick_correction_ramp(const ItemTrajectory& trajectory);
 
