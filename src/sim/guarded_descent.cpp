@@ -114,6 +114,7 @@ void GuardedDescentOptions::validate() const {
   guard_require(braking > 0, "guard.braking", braking, "> 0");
   guard_require(near >= 0, "guard.near", near, ">= 0");
   guard_require(final_zone >= 0, "guard.final_zone", final_zone, ">= 0");
+  guard_require(slide_speed >= 0, "guard.slide_speed", slide_speed, ">= 0");
 }
 
 GuardedDescent::GuardedDescent(const GuardedDescentOptions& options, const ItemTrajectory& tr,
@@ -179,7 +180,10 @@ double GuardedDescent::speed_cap(double tau) const {
   if (dh <= 1e-9) return 1.0;
   double v = std::numeric_limits<double>::infinity();
   const auto zone = [&](double low, double high) {
-    if (h < low) return;  // passed
+    if (h < low) {  // passed: beside the face from here on
+      if (opt_.slide_speed > 0.0) v = std::min(v, opt_.slide_speed);
+      return;
+    }
     const double above = std::max(0.0, h - high);
     v = std::min(v, std::sqrt(opt_.approach_speed * opt_.approach_speed + 2.0 * opt_.braking * above));
   };
@@ -450,10 +454,13 @@ bool GuardedDescent::sense(const DescentSense& s) {
       } else {
         hi_(axis) = std::min(hi_(axis), o);
       }
+      // The room left is tried while it is at least a fifth of a step wide (the tool, at one
+      // end of it, moves half of that). Until 23 Dec 2026 a move under a quarter step gave up
+      // as well, so that a room under half a step (0.75 mm) was never tried.
       double target = o + sign * opt_.step;
       if (lo_(axis) > -1.0 && hi_(axis) < 1.0) {
         target = 0.5 * (lo_(axis) + hi_(axis));
-        if (hi_(axis) - lo_(axis) < 0.25 * opt_.step || std::abs(target - o) < 0.25 * opt_.step) {
+        if (hi_(axis) - lo_(axis) < 0.2 * opt_.step) {
           abort("touched on both sides along " + std::string(axis == 0 ? "x" : "y") + " " +
                 guard_num(1000 * std::max(0.0, hi_(axis) - lo_(axis))) + " mm apart: no room");
           return false;
@@ -463,7 +470,7 @@ bool GuardedDescent::sense(const DescentSense& s) {
       next.z() = 0.0;
       next(axis) = std::clamp(target, -opt_.max_offset, opt_.max_offset);
       const double moved = next(axis) - offset_(axis);
-      if (std::abs(moved) < 0.25 * opt_.step) {
+      if (next(axis) != target && std::abs(moved) < 0.25 * opt_.step) {
         abort("the correction reached its bound of " + std::to_string(opt_.max_offset * 1000).substr(0, 3) + " mm");
         return false;
       }

@@ -198,6 +198,33 @@ TEST(GuardedDescent, ReferenceVelocityInAnApproachZoneChangesSmoothly) {
   EXPECT_LT(max_accel, 2.0);
 }
 
+// Below a neighbour's or a wall's top the item slides down along its face (or just off it):
+// with slide_speed set the tool goes no faster there (off by default). MuJoCo's pyramidal
+// cone pushes a sliding item off the face in proportion to its speed: the study's order 14
+// dropped a 1.9 kg bottle kicked 44 N off a wall at 0.45 m/s. Above the top, and with nothing beside it, the planned
+// speed.
+TEST(GuardedDescent, BesideAFaceTheToolSlidesDownAtMostTheSlideSpeed) {
+  const ItemTrajectory tr = toy_trajectory();
+  const auto fastest = [&](double slide_speed, double low, double high) {
+    GuardedDescentOptions o;
+    o.slide_speed = slide_speed;
+    ToyRun run{GuardedDescent(o, tr, toy_kinematics, 0.002), {}, false, -1.0};
+    run.guard.set_slow_zones({{0.15, 0.162}});  // a neighbour's top 0.15 m above the release
+    play(run, tr, -1.0, 0.0);
+    EXPECT_TRUE(run.guard.corrections().empty());
+    EXPECT_NEAR(run.q.back()(2), 0.3, 1e-12);
+    double v = 0;
+    for (std::size_t k = 1; k < run.q.size(); ++k) {
+      const double z = run.q[k](2);
+      if (z > low && z < high && run.q[k](2) < run.q[k - 1](2)) v = std::max(v, (run.q[k - 1](2) - z) / 0.002);
+    }
+    return v;
+  };
+  EXPECT_LT(fastest(0.1, 0.01, 0.14), 0.1 + 1e-6);  // below the top: at most the slide speed
+  EXPECT_GT(fastest(0.1, 0.17, 0.3), 0.2);          // above it the planned speed (up to 0.225 m/s)
+  EXPECT_GT(fastest(0.0, 0.01, 0.14), 0.15);        // off (the default): the path's
+}
+
 TEST(GuardedDescent, EdgeContactStopsMovesAwayAndGoesOn) {
   const ItemTrajectory tr = toy_trajectory();
   ToyRun run{GuardedDescent({}, tr, toy_kinematics, 0.002), {}, false, -1.0};
@@ -329,6 +356,32 @@ TEST(GuardedDescent, SqueezedBetweenTwoEdgesGoesToTheMiddleOfTheRoom) {
       << tight.guard.corrections().back().reason;
 }
 
+// The bisection goes on while the bracketed room is at least a fifth of a step wide: free
+// between 1.15 and 1.45 mm, the tool touches at 0 (-> 1.5), 1.5 (-> 0.75, the middle of
+// [0, 1.5]), 0.75 (-> 1.125) and 1.125, where 0.375 mm of room is left: it moves to the middle,
+// 1.3125 mm, and is placed. (Until 23 Dec 2026 the 0.19 mm move gave up: "no room".)
+TEST(GuardedDescent, SqueezedRoomAQuarterStepWideIsStillTried) {
+  const ItemTrajectory tr = toy_trajectory();
+  ToyRun run{GuardedDescent({}, tr, toy_kinematics, 0.002), {}, false, -1.0};
+  const double z_edge = 0.020;
+  play_with(run, tr, [&](const VectorXd& q, double bottom, DescentSense& s) {
+    if (bottom < z_edge && (q(0) < 0.00115 || q(0) > 0.00145)) {
+      const double side = q(0) < 0.00115 ? -0.04 : 0.04;
+      s.force = Eigen::Vector3d(0, 0, 5000.0 * (z_edge - bottom));
+      s.moment = Eigen::Vector3d(0, -side * s.force.z(), 0);
+    }
+  });
+  EXPECT_FALSE(run.guard.aborted());
+  const auto& cs = run.guard.corrections();
+  ASSERT_EQ(cs.size(), 4U);
+  EXPECT_NEAR(cs[2].move.x(), 0.000375, 1e-12);
+  EXPECT_NEAR(cs[3].move.x(), 0.0001875, 1e-12);
+  EXPECT_NEAR(run.q.back()(0), 0.0, 1e-9);  // the offset ramped out after the release
+  double lowest = 1;
+  for (const VectorXd& p : run.q) lowest = std::min(lowest, p(2));
+  EXPECT_NEAR(lowest, 0.0, 1e-6);
+}
+
 TEST(GuardedDescent, SupportMetEarlyReleasesThere) {
   const ItemTrajectory tr = toy_trajectory();
   ToyRun run{GuardedDescent({}, tr, toy_kinematics, 0.002), {}, false, -1.0};
@@ -456,6 +509,14 @@ TEST(GuardedDescent, BadOptionsThrowNamingTheField) {
     FAIL();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("guard.force_limit"), std::string::npos);
+  }
+  o = {};
+  o.slide_speed = -0.1;
+  try {
+    o.validate();
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("guard.slide_speed"), std::string::npos);
   }
 }
 

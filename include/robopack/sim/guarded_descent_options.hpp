@@ -47,6 +47,14 @@ struct GuardedDescentOptions {
   double braking = 1.0;
   double near = 0.004;          ///< [m], >= 0.
   double final_zone = 0.008;    ///< [m], >= 0.
+  /// Below the top of such a neighbour or wall the item slides down along its face (or just
+  /// off it): with slide_speed > 0 the tool goes down at most this fast there [m/s] (>= 0;
+  /// 0, the default: the planned speed). MuJoCo's pyramidal friction cone turns a sliding
+  /// contact's speed into a push off the face (about m mu v 2/timeconst: 44 N on a 1.9 kg
+  /// bottle sliding down a wall at 0.45 m/s, in one step), which the cup's weld takes as a
+  /// peel. Off by default: 0.1 m/s cost 11 % more robot time in the 100-order study and
+  /// placed no more items (docs/execute.md, "Guarded descent").
+  double slide_speed = 0.0;
 
   /// Throws robopack::Error naming the first bad field and its value.
   void validate() const;
