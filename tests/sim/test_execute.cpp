@@ -481,16 +481,22 @@ TEST(PickCorrection, RampRisesHoldsAndFallsSmoothly) {
   }
 }
 
+/// The tool pose and Jacobian on the robot module's own kinematics (independent of the
+/// executor's MuJoCo model), for checking the pick correction.
+ToolKinematicsFn robot_module_kinematics(Kinematics& k) {
+  return [&k](const VectorXd& q, Pose3& X, Eigen::Matrix<double, 6, Eigen::Dynamic>& J) {
+    X = robot::forward_kinematics(k.model, k.data, q);
+    robot::compute_jacobian(k.model, k.data);
+    J = k.data.J;
+  };
+}
+
 TEST(PickCorrection, ToolPosesAreTheCorrectedOnesOnTheArmsKinematics) {
   // The correction is solved on the executor's kinematics; checked here on the robot
   // module's independent forward kinematics.
   const auto [cell, order, plan, m] = one_item_run();
   Kinematics k;
-  const ToolKinematicsFn fk = [&k](const VectorXd& q, Pose3& X, Eigen::Matrix<double, 6, Eigen::Dynamic>& J) {
-    X = robot::forward_kinematics(k.model, k.data, q);
-    robot::compute_jacobian(k.model, k.data);
-    J = k.data.J;
-  };
+  const ToolKinematicsFn fk = robot_module_kinematics(k);
   // The item sat 3 mm, −2 mm and 1.5° off its nominal pose at the pick station.
   Pose3 X_item = cell.X_world_pick;
   X_item.translate(Vec3(0, 0, 0.03));
@@ -556,11 +562,7 @@ TEST(PickCorrection, ToolPosesAreTheCorrectedOnesOnTheArmsKinematics) {
 TEST(PickCorrection, ATransferThroughAWristSingularityIsPlayedAsPlanned) {
   const auto [cell, order, plan, m] = one_item_run();
   Kinematics k;
-  const ToolKinematicsFn fk = [&k](const VectorXd& q, Pose3& X, Eigen::Matrix<double, 6, Eigen::Dynamic>& J) {
-    X = robot::forward_kinematics(k.model, k.data, q);
-    robot::compute_jacobian(k.model, k.data);
-    J = k.data.J;
-  };
+  const ToolKinematicsFn fk = robot_module_kinematics(k);
   // The trajectory up to the end of the lift, then a transfer that takes joint 6 from its
   // value through 0 to minus it, joint 7 turning with it.
   ItemTrajectory tr;
