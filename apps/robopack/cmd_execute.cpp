@@ -238,7 +238,8 @@ void add_execute_command(CLI::App& app, Io& io) {
   cmd->add_option("--guard-step", args->options.guard.step, "Guarded descent: the tool's move per correction [m]")
       ->capture_default_str();
   cmd->add_option("--guard-slide-speed", args->options.guard.slide_speed,
-                  "Guarded descent: the tool's top speed below a neighbour's or a wall's top beside the item [m/s]; 0: the planned speed")
+                  "Guarded descent: the tool's top speed below the top of a neighbour or a wall beside the "
+                  "item [m/s]; 0: the planned speed")
       ->capture_default_str();
   cmd->add_option("--monte-carlo", args->monte_carlo, "Run K seeds with noise and report success rates per item");
   cmd->callback([args, &io] {

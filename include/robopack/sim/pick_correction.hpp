@@ -7,10 +7,10 @@
 /// frame (X_tool → X_tool · C), ramped in smoothly before the grasp, held through the grasp
 /// and the start of the lift, and ramped out again by the end of the lift: the item leaves the
 /// pick station held as the plan assumed, and the transfer and the descent into the box are
-/// the planned ones. Each corrected
-/// sample is solved on the arm's kinematics (Newton steps with the damped least-squares
-/// inverse of the geometric Jacobian, from the planned configuration), so the correction is
-/// exact to the solver's tolerance, not a first-order guess; its residual is reported.
+/// the planned ones. Each corrected sample is solved on the arm's kinematics (Newton steps
+/// with the damped least-squares inverse of the geometric Jacobian, from the planned
+/// configuration), so the correction is exact to the solver's tolerance, not a first-order
+/// guess; its residual is reported.
 
 #include "robopack/sim/execute.hpp"
 
