@@ -144,7 +144,7 @@ struct NoiseOptions {
 /// these errors (zero-mean normal, drawn from their own stream seeded by NoiseOptions::seed,
 /// so the noise itself is the same with and without the camera), and the robot grasps at
 /// the measured pose: the planned trajectory is corrected by a small rigid motion of the
-/// tool, ramped in during the approach and out during the transfer
+/// tool, ramped in during the approach and out during the lift
 /// (robopack/sim/pick_correction.hpp). It acts only with the noise on: without it the item
 /// sits where the plan expects it and the trajectories are played unchanged.
 struct PerceptionOptions {
