@@ -553,10 +553,10 @@ TEST(PickCorrection, ToolPosesAreTheCorrectedOnesOnTheArmsKinematics) {
   EXPECT_LT(max_dqd, 0.2);
 }
 
-// Why the correction is ramped out in the lift and not in the transfer: a transfer may turn the
-// wrist through a singularity (joint 6 through 0, the axes of joints 5 and 7 in line; the
-// study's order 65 turned its cup 164° that way), where the same small tool correction needs
-// joint changes that vary fast along the path. Ramped out during such a transfer, a 3 mm,
+// Why the correction is ramped out in the lift and not in the transfer: a transfer may pass
+// through a singularity of the arm (here the wrist's: joint 6 through 0, the axes of joints 5
+// and 7 in line; the study's order 65 passed the elbow's, joint 4 through 0, the arm stretched
+// out), where the same small tool correction needs joint changes that vary fast along the path. Ramped out during such a transfer, a 3 mm,
 // 0.5° correction puts rad/s into the joints (the study's item dropped at 66 m/s²); ramped
 // out in the lift, the transfer is played as planned.
 TEST(PickCorrection, ATransferThroughAWristSingularityIsPlayedAsPlanned) {
