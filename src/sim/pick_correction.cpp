@@ -53,9 +53,9 @@ std::optional<CorrectionRamp> pick_correction_ramp(const ItemTrajectory& tr) {
   // pass near a singularity of the arm, where the same small tool correction needs joint
   // changes that vary fast along the path (order 65 of the study: 3.5 mm took 0.18 rad and
   // 5.7 rad/s more in a transfer that stretches the arm out, joint 4, the elbow, through 0,
-  // while the cup turns 164°; 66 m/s² on the item, and it dropped). The
-  // lift is a short straight move near the grasp's configuration. A lift under 0.2 s (not
-  // the motion planner's) keeps the correction until the end of the transfer.
+  // while the cup turns 164°; 66 m/s² on the item, and it dropped). The lift is a short
+  // straight move near the grasp's configuration. A lift under 0.2 s (not the motion
+  // planner's) keeps the correction until the end of the transfer.
   if (lift - pick >= 0.2) {
     r.out_start = pick + 0.25 * (lift - pick);
     r.out_end = lift;

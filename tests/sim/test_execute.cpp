@@ -556,9 +556,10 @@ TEST(PickCorrection, ToolPosesAreTheCorrectedOnesOnTheArmsKinematics) {
 // Why the correction is ramped out in the lift and not in the transfer: a transfer may pass
 // through a singularity of the arm (here the wrist's: joint 6 through 0, the axes of joints 5
 // and 7 in line; the study's order 65 passed the elbow's, joint 4 through 0, the arm stretched
-// out), where the same small tool correction needs joint changes that vary fast along the path. Ramped out during such a transfer, a 3 mm,
-// 0.5° correction puts rad/s into the joints (the study's item dropped at 66 m/s²); ramped
-// out in the lift, the transfer is played as planned.
+// out), where the same small tool correction needs joint changes that vary fast along the
+// path. Ramped out during such a transfer, a 3 mm, 0.5° correction puts rad/s into the joints
+// (the study's item dropped at 66 m/s²); ramped out in the lift, the transfer is played as
+// planned.
 TEST(PickCorrection, ATransferThroughAWristSingularityIsPlayedAsPlanned) {
   const auto [cell, order, plan, m] = one_item_run();
   Kinematics k;

@@ -125,6 +125,19 @@ void play(ToyRun& run, const ItemTrajectory& tr, double z_edge, double reach, do
   });
 }
 
+/// play_with() the item between two top edges at height z_edge, a wall's on its -x side and a
+/// neighbour's on its +x side: free while the tool's x offset is in [lo, hi].
+void play_between(ToyRun& run, const ItemTrajectory& tr, double z_edge, double lo, double hi) {
+  play_with(run, tr, [&](const VectorXd& q, double bottom, DescentSense& s) {
+    if (bottom < z_edge && (q(0) < lo || q(0) > hi)) {
+      const double side = q(0) < lo ? -0.04 : 0.04;  // the edge's side of the footprint
+      s.force = Eigen::Vector3d(0, 0, 5000.0 * (z_edge - bottom));
+      s.moment = Eigen::Vector3d(0, -side * s.force.z(), 0);  // (side, 0, -0.03) x F
+      s.other = side < 0 ? "the wall" : "the neighbour";
+    }
+  });
+}
+
 /// The largest change of the reference from one period to the next [m].
 double max_jump(const std::vector<VectorXd>& q) {
   double m = 0;
@@ -201,8 +214,8 @@ TEST(GuardedDescent, ReferenceVelocityInAnApproachZoneChangesSmoothly) {
 // Below a neighbour's or a wall's top the item slides down along its face (or just off it):
 // with slide_speed set the tool goes no faster there (off by default). MuJoCo's pyramidal
 // cone pushes a sliding item off the face in proportion to its speed: the study's order 14
-// dropped a 1.9 kg bottle kicked 44 N off a wall at 0.45 m/s. Above the top, and with nothing beside it, the planned
-// speed.
+// dropped a 1.9 kg bottle kicked 44 N off a wall at 0.45 m/s. Above the top, and with nothing
+// beside it, the planned speed.
 TEST(GuardedDescent, BesideAFaceTheToolSlidesDownAtMostTheSlideSpeed) {
   const ItemTrajectory tr = toy_trajectory();
   const auto fastest = [&](double slide_speed, double low, double high) {
@@ -216,7 +229,7 @@ TEST(GuardedDescent, BesideAFaceTheToolSlidesDownAtMostTheSlideSpeed) {
     double v = 0;
     for (std::size_t k = 1; k < run.q.size(); ++k) {
       const double z = run.q[k](2);
-      if (z > low && z < high && run.q[k](2) < run.q[k - 1](2)) v = std::max(v, (run.q[k - 1](2) - z) / 0.002);
+      if (z > low && z < high && z < run.q[k - 1](2)) v = std::max(v, (run.q[k - 1](2) - z) / 0.002);
     }
     return v;
   };
@@ -323,14 +336,7 @@ TEST(GuardedDescent, SqueezedBetweenTwoEdgesGoesToTheMiddleOfTheRoom) {
   const ItemTrajectory tr = toy_trajectory();
   ToyRun run{GuardedDescent({}, tr, toy_kinematics, 0.002), {}, false, -1.0};
   const double z_edge = 0.020;
-  play_with(run, tr, [&](const VectorXd& q, double bottom, DescentSense& s) {
-    if (bottom < z_edge && (q(0) < 0.0020 || q(0) > 0.0028)) {
-      const double side = q(0) < 0.0020 ? -0.04 : 0.04;  // the edge's side of the footprint
-      s.force = Eigen::Vector3d(0, 0, 5000.0 * (z_edge - bottom));
-      s.moment = Eigen::Vector3d(0, -side * s.force.z(), 0);  // (side, 0, -0.03) x F
-      s.other = side < 0 ? "the wall" : "the neighbour";
-    }
-  });
+  play_between(run, tr, z_edge, 0.0020, 0.0028);
   EXPECT_FALSE(run.guard.aborted());
   const auto& cs = run.guard.corrections();
   ASSERT_EQ(cs.size(), 3U);
@@ -363,14 +369,7 @@ TEST(GuardedDescent, SqueezedBetweenTwoEdgesGoesToTheMiddleOfTheRoom) {
 TEST(GuardedDescent, SqueezedRoomAQuarterStepWideIsStillTried) {
   const ItemTrajectory tr = toy_trajectory();
   ToyRun run{GuardedDescent({}, tr, toy_kinematics, 0.002), {}, false, -1.0};
-  const double z_edge = 0.020;
-  play_with(run, tr, [&](const VectorXd& q, double bottom, DescentSense& s) {
-    if (bottom < z_edge && (q(0) < 0.00115 || q(0) > 0.00145)) {
-      const double side = q(0) < 0.00115 ? -0.04 : 0.04;
-      s.force = Eigen::Vector3d(0, 0, 5000.0 * (z_edge - bottom));
-      s.moment = Eigen::Vector3d(0, -side * s.force.z(), 0);
-    }
-  });
+  play_between(run, tr, 0.020, 0.00115, 0.00145);
   EXPECT_FALSE(run.guard.aborted());
   const auto& cs = run.guard.corrections();
   ASSERT_EQ(cs.size(), 4U);
@@ -502,22 +501,20 @@ TEST(GuardedDescent, BadOptionsThrowNamingTheField) {
   GuardedDescentOptions o;
   o.step = 0;
   EXPECT_THROW(o.validate(), Error);
+  const auto expect_naming = [](const GuardedDescentOptions& bad, const std::string& field) {
+    try {
+      bad.validate();
+      ADD_FAILURE() << "no error naming " << field;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
   o = {};
   o.force_limit = 1.0;
-  try {
-    o.validate();
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("guard.force_limit"), std::string::npos);
-  }
+  expect_naming(o, "guard.force_limit");
   o = {};
   o.slide_speed = -0.1;
-  try {
-    o.validate();
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("guard.slide_speed"), std::string::npos);
-  }
+  expect_naming(o, "guard.slide_speed");
 }
 
 // ---------------------------------------------------------------------------------------
