@@ -56,6 +56,8 @@ void add_pack_command(CLI::App& app, Io& io) {
     bool no_motion = false, no_verify = false, no_execute = false, no_report = false;
     bool no_fresh_seeds = false;
     std::string rating_release_gaps;  // empty: ScreenOptions' default
+    int rating_size_samples = sim::ScreenOptions{}.rating_size_samples;
+    std::string rating_size_noise;  // empty: ScreenOptions' default
     std::string fallback_clearance;  // empty: 3/4 of the clearance; "none": no fallback
     bool no_brace_fallback = false;
   };
@@ -100,6 +102,15 @@ void add_pack_command(CLI::App& app, Io& io) {
                   "gap listed here (comma-separated lengths, in m or with a unit suffix mm, cm or m, e.g. "
                   "5mm,10mm, the default; 'none': the plain check alone): an item counts off target if any check "
                   "finds it so (the verify stage stays the plain check)");
+  cmd->add_option("--rating-size-samples", args->rating_size_samples,
+                  "Rate each candidate also by this many checks with the item sizes drawn as the execution's "
+                  "noise draws them (sigma --rating-size-noise per dimension), the plan restacked on the drawn "
+                  "sizes; 0: none, the default (docs/physics.md, 'Rating with the size noise')")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 16));
+  cmd->add_option("--rating-size-noise", args->rating_size_noise,
+                  "Sigma of each item dimension in the size checks of --rating-size-samples (a length, m or with "
+                  "a suffix mm, cm, m; default 1mm, the execution's --noise-size)");
   cmd->add_option("--fallback-clearance", args->fallback_clearance,
                   "robopack: when the candidates at --clearance leave items off target in the physics check "
                   "(or pack fewer items than one of them did), screen candidates planned with this clearance "
@@ -126,6 +137,9 @@ void add_pack_command(CLI::App& app, Io& io) {
       for (std::string gap; std::getline(list, gap, ',');)
         rating_release_gaps->push_back(parse_length(gap, "--rating-release-gaps"));
     }
+    std::optional<double> rating_size_noise;  // unset: ScreenOptions' default
+    if (!args->rating_size_noise.empty())
+      rating_size_noise = parse_length(args->rating_size_noise, "--rating-size-noise");
     const Order order = io::read_order_file(args->order);
     const fs::path dir = args->output;
     const std::string plan_path = (dir / "plan.json").string();
@@ -226,6 +240,8 @@ void add_pack_command(CLI::App& app, Io& io) {
     screen.feedback_rounds = args->feedback_rounds;
     screen.fresh_seeds = !args->no_fresh_seeds;
     if (rating_release_gaps) screen.rating_release_gaps = *rating_release_gaps;
+    screen.rating_size_samples = args->rating_size_samples;
+    if (rating_size_noise) screen.rating_size_noise = *rating_size_noise;
     // --candidates 1 alone plans once (no feedback unless --feedback-rounds is given too).
     if (screen.seeds == 1 && feedback_opt->count() == 0) screen.feedback_rounds = 0;
     const bool screening = !(args->no_verify && !screen_given) && (screen.seeds > 1 || screen.feedback_rounds > 0);
@@ -432,6 +448,8 @@ void add_pack_command(CLI::App& app, Io& io) {
     run_options["feedback_rounds"] = screening ? screen.feedback_rounds : 0;
     run_options["fresh_seeds"] = screening && screen.fresh_seeds;
     run_options["rating_release_gaps_m"] = screening ? screen.rating_release_gaps : std::vector<double>{};
+    run_options["rating_size_samples"] = screening ? screen.rating_size_samples : 0;
+    run_options["rating_size_noise_m"] = screening ? screen.rating_size_noise : 0.0;
     run_options["chosen_seed"] = best.seed;
     run_options["chosen_candidate"] = chosen;
     nlohmann::json cand_json = nlohmann::json::array();

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <random>
 #include <set>
 #include <utility>
 
@@ -37,7 +38,56 @@ void ScreenOptions::validate() const {
     if (!(rating_release_gaps[k] >= 0) || !std::isfinite(rating_release_gaps[k]))
       throw Error("ScreenOptions::rating_release_gaps[" + std::to_string(k) + "]: must be a finite number >= 0 [m], got " +
                   std::to_string(rating_release_gaps[k]));
+  if (rating_size_samples < 0)
+    throw Error("ScreenOptions::rating_size_samples: must be >= 0, got " + std::to_string(rating_size_samples));
+  if (!(rating_size_noise >= 0) || !std::isfinite(rating_size_noise))
+    throw Error("ScreenOptions::rating_size_noise: must be a finite number >= 0 [m], got " +
+                std::to_string(rating_size_noise));
   verify.validate();
+}
+
+SizeDraw draw_sizes(const Order& order, const Plan& plan, double sigma, std::uint64_t seed, double support_gap) {
+  SizeDraw d{order, plan};
+  if (sigma > 0) {
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<double> draw(0.0, sigma);
+    for (Item& item : d.order.items)
+      for (int a = 0; a < 3; ++a) item.size(a) = std::max(0.5 * item.size(a), item.size(a) + draw(rng));
+  }
+  // Bottom up: each packed item on the drawn top of its highest support.
+  const std::size_t n = std::min(order.items.size(), plan.placements.size());
+  std::vector<std::size_t> up;
+  std::vector<Aabb> box(n);
+  for (std::size_t i = 0; i < n; ++i)
+    if (plan.placements[i].packed) {
+      up.push_back(i);
+      box[i] = plan.box(order, static_cast<int>(i));
+    }
+  std::stable_sort(up.begin(), up.end(),
+                   [&](std::size_t a, std::size_t b) { return box[a].min.z() < box[b].min.z(); });
+  std::vector<double> top(n, 0.0);  // drawn tops of the items restacked so far
+  for (std::size_t k = 0; k < up.size(); ++k) {
+    const std::size_t i = up[k];
+    const Aabb& bi = box[i];
+    double bottom = bi.min.z();  // on the floor, or with no support found: where planned
+    if (bi.min.z() > support_gap) {
+      bool found = false;
+      for (std::size_t m = 0; m < k; ++m) {
+        const std::size_t j = up[m];
+        const Aabb& bj = box[j];
+        const double ox = std::min(bi.max.x(), bj.max.x()) - std::max(bi.min.x(), bj.min.x());
+        const double oy = std::min(bi.max.y(), bj.max.y()) - std::max(bi.min.y(), bj.min.y());
+        if (ox <= 0 || oy <= 0 || std::abs(bj.max.z() - bi.min.z()) > support_gap) continue;
+        const double drawn = top[j] + (bi.min.z() - bj.max.z());
+        bottom = found ? std::max(bottom, drawn) : drawn;
+        found = true;
+      }
+    }
+    const double h = d.plan.placed_size(d.order, static_cast<int>(i)).z();
+    d.plan.placements[i].position.z() = bottom + 0.5 * h;
+    top[i] = bottom + h;
+  }
+  return d;
 }
 
 VerifyResult worst_of(const std::vector<VerifyResult>& checks) {
@@ -89,6 +139,11 @@ VerifyResult rate_candidate(const Order& order, const Plan& plan, const ScreenOp
     VerifyOptions v = options.verify;
     v.release_gap = gap;
     checks.push_back(verify(order, plan, v));
+  }
+  for (int k = 0; k < options.rating_size_samples; ++k) {
+    const SizeDraw d = draw_sizes(order, plan, options.rating_size_noise, static_cast<std::uint64_t>(k) + 1,
+                                  options.support_gap);
+    checks.push_back(verify(d.order, d.plan, options.verify));
   }
   return worst_of(checks);
 }

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -548,7 +549,7 @@ TEST(Screen, EveryReleaseGapRatesTheItemTheRobotTipsOnceThePhantomIsGone) {
   EXPECT_EQ(c.items_within_tolerance, 17);
   EXPECT_EQ(c.failed, std::vector<int>{wine});
   EXPECT_GT(c.max_displacement, 0.05);
-  // The default rating is this one; without gaps rate_candidate() is verify().
+  // The default rating's gaps are these; without gaps and size draws rate_candidate() is verify().
   EXPECT_EQ(ScreenOptions{}.rating_release_gaps, opt.rating_release_gaps);
   ScreenOptions none = opt;
   none.rating_release_gaps.clear();
@@ -556,6 +557,102 @@ TEST(Screen, EveryReleaseGapRatesTheItemTheRobotTipsOnceThePhantomIsGone) {
   EXPECT_EQ(r.items_within_tolerance, v.items_within_tolerance);
   EXPECT_DOUBLE_EQ(r.max_displacement, v.max_displacement);
   EXPECT_EQ(r.phantom_contacts, v.phantom_contacts);
+}
+
+TEST(Screen, SizeNoiseDrawsEachDimensionAroundTheOrdersSize) {
+  Order order;
+  order.container.size = Vec3(0.5, 0.4, 0.4);
+  for (int k = 0; k < 200; ++k)
+    order.items.push_back(box_item("i" + std::to_string(k), {0.1, 0.06, 0.2}, 0.3));
+  Plan none;
+  none.placements.resize(order.items.size());  // nothing packed: only the sizes are drawn
+  const Order a = draw_sizes(order, none, 0.001, 7).order;
+  ASSERT_EQ(a.items.size(), order.items.size());
+  double sum = 0, sum2 = 0;
+  for (std::size_t i = 0; i < a.items.size(); ++i) {
+    EXPECT_EQ(a.items[i].id, order.items[i].id);
+    EXPECT_DOUBLE_EQ(a.items[i].mass, order.items[i].mass);
+    for (int d = 0; d < 3; ++d) {
+      const double e = a.items[i].size(d) - order.items[i].size(d);
+      sum += e;
+      sum2 += e * e;
+    }
+  }
+  const double n = 3.0 * static_cast<double>(a.items.size());
+  EXPECT_LT(std::abs(sum / n), 0.0002);              // zero mean (600 draws: 4 standard errors)
+  EXPECT_NEAR(std::sqrt(sum2 / n), 0.001, 0.00015);  // sigma 1 mm
+  // Same seed, same sizes; another seed, other sizes; sigma 0: the order's own.
+  EXPECT_EQ(draw_sizes(order, none, 0.001, 7).order.items[5].size, a.items[5].size);
+  EXPECT_NE(draw_sizes(order, none, 0.001, 8).order.items[5].size, a.items[5].size);
+  EXPECT_EQ(draw_sizes(order, none, 0.0, 7).order.items[5].size, order.items[5].size);
+  // A draw never shrinks an item below half its size.
+  for (const Item& it : draw_sizes(order, none, 0.5, 3).order.items)
+    for (int d = 0; d < 3; ++d) EXPECT_GE(it.size(d), 0.5 * order.items[0].size(d));
+}
+
+/// A base slab, a box on it 1 mm above its top, a cube on that box, and a column on the floor
+/// beside them.
+std::pair<Order, Plan> stacked_order() {
+  Order order;
+  order.container.size = Vec3(0.4, 0.4, 0.3);
+  order.items = {box_item("base", {0.2, 0.2, 0.05}, 1.0), box_item("box", {0.1, 0.1, 0.1}, 0.5),
+                 box_item("cube", {0.05, 0.05, 0.05}, 0.2), box_item("column", {0.08, 0.08, 0.15}, 0.6)};
+  Plan plan;
+  plan.placements = {at({0.1, 0.1, 0.025}, Orientation::WDH), at({0.1, 0.1, 0.101}, Orientation::WDH),
+                     at({0.1, 0.1, 0.176}, Orientation::WDH), at({0.3, 0.3, 0.075}, Orientation::WDH)};
+  plan.sequence = {0, 3, 1, 2};
+  return {order, plan};
+}
+
+TEST(Screen, DrawnSizesAreRestackedBottomUp) {
+  const auto [order, plan] = stacked_order();
+  const SizeDraw d = draw_sizes(order, plan, 0.003, 11);
+  const auto h = [&](int i) { return d.order.items[static_cast<std::size_t>(i)].size.z(); };
+  const auto p = [&](int i) { return d.plan.placements[static_cast<std::size_t>(i)].position; };
+  EXPECT_NE(h(0), 0.05);
+  // On the floor: on the floor; on a support: on its drawn top, with the planned gap (1 mm).
+  EXPECT_DOUBLE_EQ(p(0).z(), 0.5 * h(0));
+  EXPECT_DOUBLE_EQ(p(3).z(), 0.5 * h(3));
+  EXPECT_NEAR(p(1).z(), h(0) + 0.001 + 0.5 * h(1), 1e-12);
+  EXPECT_NEAR(p(2).z(), h(0) + 0.001 + h(1) + 0.5 * h(2), 1e-12);
+  // Horizontal centres and everything else of the plan as planned.
+  for (int i = 0; i < 4; ++i) {
+    EXPECT_DOUBLE_EQ(p(i).x(), plan.placements[static_cast<std::size_t>(i)].position.x());
+    EXPECT_DOUBLE_EQ(p(i).y(), plan.placements[static_cast<std::size_t>(i)].position.y());
+  }
+  EXPECT_EQ(d.plan.sequence, plan.sequence);
+  // Sigma 0: the plan as it is.
+  const SizeDraw same = draw_sizes(order, plan, 0.0, 11);
+  for (int i = 0; i < 4; ++i)
+    EXPECT_NEAR((same.plan.placements[static_cast<std::size_t>(i)].position -
+                 plan.placements[static_cast<std::size_t>(i)].position).norm(), 0.0, 1e-12);
+}
+
+TEST(Screen, TheRatingAddsOneCheckPerSizeDrawMeasuredOnTheRestackedPlan) {
+  const auto [order, plan] = stacked_order();
+  ScreenOptions opt;
+  opt.verify = quick();
+  opt.rating_release_gaps.clear();
+  opt.rating_size_samples = 0;
+  const VerifyResult plain = rate_candidate(order, plan, opt);
+  EXPECT_EQ(plain.items_within_tolerance, 4);
+  // Two draws: three checks; at sigma 0 each is the plain check.
+  opt.rating_size_samples = 2;
+  opt.rating_size_noise = 0.0;
+  const VerifyResult same_size = rate_candidate(order, plan, opt);
+  EXPECT_NE(same_size.message.find("worst of 3 checks"), std::string::npos) << same_size.message;
+  ASSERT_EQ(same_size.items.size(), plain.items.size());
+  for (std::size_t i = 0; i < plain.items.size(); ++i)
+    EXPECT_DOUBLE_EQ(same_size.items[i].position_error, plain.items[i].position_error) << i;
+  // Drawn with sigma 3 mm the cube sits millimetres higher or lower than planned, yet it is
+  // measured against the restacked plan: nothing moves, every item stays within tolerance.
+  opt.rating_size_noise = 0.003;
+  const SizeDraw d1 = draw_sizes(order, plan, 0.003, 1);
+  ASSERT_GT(std::abs(d1.plan.placements[2].position.z() - plan.placements[2].position.z()), 0.002);
+  const VerifyResult drawn = rate_candidate(order, plan, opt);
+  EXPECT_EQ(drawn.items_checked, 4);
+  EXPECT_EQ(drawn.items_within_tolerance, 4);
+  EXPECT_LT(drawn.max_displacement, 0.002);
 }
 
 TEST(Screen, BadOptionsThrowNamingTheField) {
@@ -582,6 +679,18 @@ TEST(Screen, BadOptionsThrowNamingTheField) {
     FAIL() << "no throw";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("rating_release_gaps[1]"), std::string::npos) << e.what();
+  }
+  for (const auto& [field, bad] : std::vector<std::pair<std::string, std::function<void(ScreenOptions&)>>>{
+           {"rating_size_samples", [](ScreenOptions& o) { o.rating_size_samples = -1; }},
+           {"rating_size_noise", [](ScreenOptions& o) { o.rating_size_noise = std::nan(""); }}}) {
+    opt = ScreenOptions{};
+    bad(opt);
+    try {
+      screen_candidates(order, std::ref(planner), opt);
+      FAIL() << field << ": no throw";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("ScreenOptions::" + field + ":"), std::string::npos) << e.what();
+    }
   }
   EXPECT_TRUE(planner.seeds.empty());
 }

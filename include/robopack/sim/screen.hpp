@@ -57,6 +57,13 @@
 /// chaotic near an item's tipping or sliding limit: the robot's release differs from the
 /// check's by fractions of a millimetre and such an item then goes either way. The extra
 /// checks sample that spread (docs/physics.md, "Rating a candidate with more than one check").
+/// On request the rating also checks the plan with the order's item sizes drawn as the
+/// execution's noise draws them (`rating_size_samples` draws of sigma `rating_size_noise` per
+/// dimension, draw_sizes()): the real items differ from the order's sizes, so gaps narrow or
+/// widen and stacks grow or shrink. Each such check places the items restacked on the drawn
+/// sizes and measures against that plan, so an item counts as off target for what the
+/// transport does to it, not for the height its supports were drawn with (docs/physics.md,
+/// "Rating with the size noise").
 
 #include "robopack/core/order.hpp"
 #include "robopack/core/plan.hpp"
@@ -90,6 +97,11 @@ struct ScreenOptions {
   /// each finite and >= 0; empty: the plain check alone, the behaviour before 21 Dec 2026 (see
   /// rate_candidate(); 5 and 10 mm: docs/physics.md, "Rating a candidate with more than one check").
   std::vector<double> rating_release_gaps = {0.005, 0.01};
+  /// Further checks with the item sizes drawn (draw_sizes(), draw k with seed k + 1), >= 0;
+  /// 0: none, the default (two draws did not help in the 100-order study with the noise:
+  /// docs/physics.md, "Rating with the size noise").
+  int rating_size_samples = 0;
+  double rating_size_noise = 0.001;  ///< Sigma of each item dimension in those checks [m], finite, >= 0.
   VerifyOptions verify;           ///< The physics check (default: the verify stage's, no pictures).
 
   /// Throws robopack::Error naming the bad field.
@@ -175,9 +187,25 @@ std::vector<int> feedback_items(const Order& order, const Plan& plan, const Veri
 /// the same items. Pure.
 VerifyResult worst_of(const std::vector<VerifyResult>& checks);
 
+/// An order with drawn item sizes and the plan restacked on them (draw_sizes()).
+struct SizeDraw {
+  Order order;  ///< The order with every item's dimensions drawn.
+  Plan plan;    ///< The plan with each packed item's height restacked on the drawn sizes.
+};
+
+/// `order` with every item dimension drawn normal around its size with sigma `sigma` [m] (a
+/// std::mt19937_64 seeded with `seed`, the items in order, each item's three dimensions in
+/// order), kept at least half the order's size (the execution's size noise,
+/// ExecuteOptions::noise.size, draws from the same distribution); and `plan` restacked on those
+/// sizes: bottom up, a packed item on the floor stays on it, any other keeps its horizontal
+/// centre and its gap to the highest of its supports (the packed items whose top is within
+/// `support_gap` of its bottom and whose footprint overlaps its own) and rises or sinks with
+/// that support's drawn top. Pure.
+SizeDraw draw_sizes(const Order& order, const Plan& plan, double sigma, std::uint64_t seed, double support_gap = 0.003);
+
 /// The rating of a candidate (see the file comment): worst_of() the plain check verify(order,
-/// plan, options.verify) and one check per options.rating_release_gaps. Throws what verify()
-/// throws.
+/// plan, options.verify), one check per options.rating_release_gaps, and one per size draw
+/// (options.rating_size_samples). Throws what verify() throws.
 VerifyResult rate_candidate(const Order& order, const Plan& plan, const ScreenOptions& options);
 
 /// Plan and screen candidates (see the file comment). Throws robopack::Error on bad options;
