@@ -579,7 +579,7 @@ TEST(Screen, SizeNoiseDrawsEachDimensionAroundTheOrdersSize) {
     }
   }
   const double n = 3.0 * static_cast<double>(a.items.size());
-  EXPECT_LT(std::abs(sum / n), 0.0002);              // zero mean (600 draws: 4 standard errors)
+  EXPECT_LT(std::abs(sum / n), 0.0002);              // zero mean (600 draws: about 5 standard errors)
   EXPECT_NEAR(std::sqrt(sum2 / n), 0.001, 0.00015);  // sigma 1 mm
   // Same seed, same sizes; another seed, other sizes; sigma 0: the order's own.
   EXPECT_EQ(draw_sizes(order, none, 0.001, 7).order.items[5].size, a.items[5].size);
