@@ -21,6 +21,18 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 /// Half width over COM height of a box of `size` (container axes) standing on its base.
 double stability_ratio(const Vec3& size) { return std::min(size.x(), size.y()) / size.z(); }
 
+/// Signed overlap of two boxes along horizontal axis `a` (negative: the gap between them) [m].
+double overlap_along(const Aabb& p, const Aabb& q, int a) {
+  return std::min(p.max(a), q.max(a)) - std::max(p.min(a), q.min(a));
+}
+
+/// Whether `upper` stands on `lower`: `lower`'s top within `support_gap` of `upper`'s bottom,
+/// the footprints overlapping (feedback_items() and draw_sizes() share this).
+bool stands_on(const Aabb& upper, const Aabb& lower, double support_gap) {
+  return std::abs(lower.max.z() - upper.min.z()) <= support_gap && overlap_along(upper, lower, 0) > 0 &&
+         overlap_along(upper, lower, 1) > 0;
+}
+
 }  // namespace
 
 void ScreenOptions::validate() const {
@@ -75,9 +87,7 @@ SizeDraw draw_sizes(const Order& order, const Plan& plan, double sigma, std::uin
       for (std::size_t m = 0; m < k; ++m) {
         const std::size_t j = up[m];
         const Aabb& bj = box[j];
-        const double ox = std::min(bi.max.x(), bj.max.x()) - std::max(bi.min.x(), bj.min.x());
-        const double oy = std::min(bi.max.y(), bj.max.y()) - std::max(bi.min.y(), bj.min.y());
-        if (ox <= 0 || oy <= 0 || std::abs(bj.max.z() - bi.min.z()) > support_gap) continue;
+        if (!stands_on(bi, bj, support_gap)) continue;
         const double drawn = top[j] + (bi.min.z() - bj.max.z());
         bottom = found ? std::max(bottom, drawn) : drawn;
         found = true;
@@ -203,10 +213,9 @@ std::vector<int> feedback_items(const Order& order, const Plan& plan, const Veri
     for (int j = 0; j < n; ++j) {
       if (j == i || !plan.placements[static_cast<std::size_t>(j)].packed) continue;
       const Aabb bj = plan.box(order, j);
-      const double ox = std::min(bi.max.x(), bj.max.x()) - std::max(bi.min.x(), bj.min.x());
-      const double oy = std::min(bi.max.y(), bj.max.y()) - std::max(bi.min.y(), bj.min.y());
+      const double ox = overlap_along(bi, bj, 0), oy = overlap_along(bi, bj, 1);
       const double oz = std::min(bi.max.z(), bj.max.z()) - std::max(bi.min.z(), bj.min.z());
-      const bool supports = std::abs(bj.max.z() - bi.min.z()) <= support_gap && ox > 0 && oy > 0;
+      const bool supports = stands_on(bi, bj, support_gap);
       // Beside it: overlapping in height and along one horizontal axis, at most neighbour_gap
       // apart along the other (a rocking or tipping neighbour shoves it, or it shoves them).
       const bool beside = oz > 0 && ((ox > 0 && oy > -neighbour_gap) || (oy > 0 && ox > -neighbour_gap));

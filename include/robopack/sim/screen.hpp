@@ -196,7 +196,8 @@ struct SizeDraw {
 /// `order` with every item dimension drawn normal around its size with sigma `sigma` [m] (a
 /// std::mt19937_64 seeded with `seed`, the items in order, each item's three dimensions in
 /// order), kept at least half the order's size (the execution's size noise,
-/// ExecuteOptions::noise.size, draws from the same distribution); and `plan` restacked on those
+/// ExecuteOptions::noise.size, draws from the same normal distribution; it keeps at least a
+/// quarter of the size, a bound that neither reaches at sigma 1 mm); and `plan` restacked on those
 /// sizes: bottom up, a packed item on the floor stays on it, any other keeps its horizontal
 /// centre and its gap to the highest of its supports (the packed items whose top is within
 /// `support_gap` of its bottom and whose footprint overlaps its own) and rises or sinks with
