@@ -1016,6 +1016,7 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
       for (int j = 0; j < k; ++j) before.push_back({scene_.items[j].planned_position, scene_.items[j].size});
       guard.set_slow_zones(contact_zones({planned, scene_.items[k].size}, before, scene_.container_size,
                                          opt_.release_gap, opt_.guard.near));
+      guard.set_side_room(side_room({planned, scene_.items[k].size}, before, scene_.container_size));
     }
     Vec3 release_offset = Vec3::Zero();  // the guard's move at the release
     const double item_start = time_;

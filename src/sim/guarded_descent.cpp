@@ -100,6 +100,25 @@ std::vector<std::pair<double, double>> contact_zones(const PlannedBox& item, con
   return zones;
 }
 
+Eigen::Matrix2d side_room(const PlannedBox& item, const std::vector<PlannedBox>& placed, const Vector3d& container) {
+  const Vector3d lo = item.centre - 0.5 * item.size, hi = item.centre + 0.5 * item.size;
+  Eigen::Matrix2d room;
+  room << lo.x(), container.x() - hi.x(), lo.y(), container.y() - hi.y();
+  for (const PlannedBox& b : placed) {
+    const Vector3d blo = b.centre - 0.5 * b.size, bhi = b.centre + 0.5 * b.size;
+    if (bhi.z() <= lo.z() + 1e-9) continue;  // below it
+    // The separation along each axis (< 0: the intervals overlap by that much at least).
+    const Eigen::Vector2d gap(std::max(blo.x() - hi.x(), lo.x() - bhi.x()), std::max(blo.y() - hi.y(), lo.y() - bhi.y()));
+    if (gap.x() > 0.0 && gap.y() > 0.0) continue;  // diagonal to it
+    // Beside it along the axis it is apart on; overlapping both ways (planned into it), along
+    // the axis of the smaller overlap.
+    const int a = gap.x() >= gap.y() ? 0 : 1;
+    const int side = b.centre(a) >= item.centre(a) ? 1 : 0;
+    room(a, side) = std::min(room(a, side), gap(a));
+  }
+  return room;
+}
+
 void GuardedDescentOptions::validate() const {
   guard_require(contact_force > 0, "guard.contact_force", contact_force, "> 0");
   guard_require(force_limit > contact_force, "guard.force_limit", force_limit, "> contact_force");
@@ -443,6 +462,20 @@ bool GuardedDescent::sense(const DescentSense& s) {
       } else {
         axis = std::abs(F.x()) >= std::abs(F.y()) ? 0 : 1;
         sign = F(axis) >= 0.0 ? 1.0 : -1.0;
+      }
+      // The plan's word on it (set_side_room()): a contact on a side where the plan puts nothing
+      // near, while a neighbour or a wall stands close along the other axis, is that one's.
+      // (Order 89 of the study, with noise: a cookie box 2 mm from a powder pouch along y and 34
+      // and 25 mm from anything along x met the pouch's top edge with its bottom edge; the force
+      // pointed along x, and three moves along x ended at the 4 mm bound.)
+      if (side_room_) {
+        const Eigen::Matrix2d& room = *side_room_;
+        const int other = 1 - axis;
+        const int contact_side = sign > 0.0 ? 0 : 1;  // moving + means the contact is on the - side
+        if (room(axis, contact_side) > 2.0 * opt_.near && room.row(other).minCoeff() <= opt_.near) {
+          axis = other;
+          sign = room(other, 0) <= room(other, 1) ? 1.0 : -1.0;
+        }
       }
       // Bracket the room along the axis: a contact that sends the tool + at offset o says the
       // item is blocked at o and below (lo_), one that sends it − at o, at o and above (hi_).

@@ -303,6 +303,70 @@ TEST(GuardedDescent, SideFaceAgainstAWallMovesAlongItsForceNotToTheCornersOtherE
   EXPECT_NE(describe_corrections("item 3 (can)", cs).find("moved 1.5 mm away (+y)"), std::string::npos);
 }
 
+// An edge-on-edge contact (the study's order 89 with noise): the item's bottom edge along x
+// on its -y side meets a neighbour's top edge, and the sensed force points along +x. Moving
+// along x never clears it; the plan puts the neighbour 2 mm away along -y (a wall 4 mm along
+// +y) and nothing within 25 mm along x, so with the plan's room the guard moves +y.
+TEST(GuardedDescent, AContactOnASideThePlanLeavesFreeIsTakenForTheTightNeighbours) {
+  const ItemTrajectory tr = toy_trajectory();
+  const double z_edge = 0.020;
+  const auto edge_on_edge = [&](const VectorXd& q, double bottom, DescentSense& s) {
+    if (bottom < z_edge && q(1) < 0.001) {
+      const double normal = 10000.0 * (z_edge - bottom);
+      s.force = Eigen::Vector3d(normal, 0, 0.5 * normal);
+      s.moment = Eigen::Vector3d(0, -0.0395, -0.03).cross(s.force);
+      s.other = "the pouch";
+    }
+  };
+  ToyRun sensed{GuardedDescent({}, tr, toy_kinematics, 0.002), {}, false, -1.0};
+  play_with(sensed, tr, edge_on_edge);
+  EXPECT_TRUE(sensed.guard.aborted());  // along x to the 4 mm bound
+  ASSERT_FALSE(sensed.guard.corrections().empty());
+  EXPECT_GT(sensed.guard.corrections()[0].move.x(), 0.0);
+
+  ToyRun planned{GuardedDescent({}, tr, toy_kinematics, 0.002), {}, false, -1.0};
+  Eigen::Matrix2d room;
+  room << 0.034, 0.025, 0.002, 0.004;
+  planned.guard.set_side_room(room);
+  play_with(planned, tr, edge_on_edge);
+  EXPECT_FALSE(planned.guard.aborted());
+  const auto& cs = planned.guard.corrections();
+  ASSERT_EQ(cs.size(), 1U);
+  EXPECT_EQ(cs[0].move.x(), 0.0);
+  EXPECT_NEAR(cs[0].move.y(), 0.0015, 1e-12);  // away from the nearer neighbour
+  double lowest = 1;
+  for (const VectorXd& q : planned.q) lowest = std::min(lowest, q(2));
+  EXPECT_NEAR(lowest, 0.0, 1e-6);  // reached the release height
+
+  // With something close along x as well, the sensed direction stands.
+  ToyRun both{GuardedDescent({}, tr, toy_kinematics, 0.002), {}, false, -1.0};
+  room << 0.002, 0.025, 0.002, 0.004;
+  both.guard.set_side_room(room);
+  play_with(both, tr, edge_on_edge);
+  ASSERT_FALSE(both.guard.corrections().empty());
+  EXPECT_GT(both.guard.corrections()[0].move.x(), 0.0);
+}
+
+TEST(GuardedDescent, SideRoomIsThePlannedGapToTheNearestNeighbourOrWall) {
+  const Eigen::Vector3d container(0.5, 0.4, 0.4);
+  const PlannedBox item{{0.357, 0.3065, 0.126}, {0.236, 0.179, 0.034}};  // x 0.239-0.475, y 0.217-0.396
+  std::vector<PlannedBox> placed = {
+      {{0.359, 0.1895, 0.082}, {0.240, 0.051, 0.164}},  // beside it along -y, 2 mm, taller
+      {{0.3685, 0.3075, 0.0885}, {0.259, 0.181, 0.041}},  // under it (top 0.109 at its bottom)
+      {{0.100, 0.100, 0.200}, {0.050, 0.050, 0.400}},    // diagonal to it
+  };
+  Eigen::Matrix2d r = side_room(item, placed, container);
+  EXPECT_NEAR(r(0, 0), 0.239, 1e-12);  // the walls along x
+  EXPECT_NEAR(r(0, 1), 0.025, 1e-12);
+  EXPECT_NEAR(r(1, 0), 0.002, 1e-12);  // the pouch, not the wall
+  EXPECT_NEAR(r(1, 1), 0.004, 1e-12);  // the wall
+  // A box planned 1 mm into its +x side (overlapping along y by 100 mm): a gap of -1 mm there.
+  placed.push_back({{0.475 + 0.020 - 0.001, 0.300, 0.126}, {0.040, 0.100, 0.034}});
+  r = side_room(item, placed, container);
+  EXPECT_NEAR(r(0, 1), -0.001, 1e-12);
+  EXPECT_NEAR(r(1, 0), 0.002, 1e-12);
+}
+
 TEST(GuardedDescent, PersistentContactLiftsTheItemBackAndReportsIt) {
   const ItemTrajectory tr = toy_trajectory();
   GuardedDescentOptions o;

@@ -43,6 +43,7 @@
 
 #include <Eigen/Core>
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -75,6 +76,12 @@ class GuardedDescent {
   /// Where a contact may come, as tool heights above the planned release [m] (low, high):
   /// the descent goes at the approach speed there (GuardedDescentOptions::approach_speed).
   void set_slow_zones(std::vector<std::pair<double, double>> zones) { zones_ = std::move(zones); }
+  /// The plan's room beside the item (side_room()): room(axis, side), axis 0 x or 1 y, side 0
+  /// (-) or 1 (+) [m]. With it, a contact the sensed force puts on a side where the plan has
+  /// nothing within 2 `near`, while something stands within `near` of a side along the other
+  /// axis, is taken for that neighbour's: the item moves away from the nearer one along that
+  /// axis. An edge-on-edge contact's force, or a yawed corner's, can point along the free axis.
+  void set_side_room(const Eigen::Matrix2d& room) { side_room_ = room; }
   /// The planned path's time now [s].
   double time() const { return tau_; }
   /// Advance one control period; returns the planned path's time for the next reference.
@@ -124,6 +131,7 @@ class GuardedDescent {
   double blend_t0_ = 0.0, blend_T_ = 1.0;
   double t_descent_ = 0.0, t_release_ = 0.0, t_end_ = 0.0;
   std::vector<std::pair<double, double>> zones_;
+  std::optional<Eigen::Matrix2d> side_room_;
   double speed_cap(double tau) const;
   double path_speed(double tau) const;  // the planned path's vertical speed per unit of its time
   std::vector<double> h_t_, h_z_;  // planned tool height above the release along the descent
@@ -168,6 +176,15 @@ struct PlannedBox {
 /// widened by 4 mm below and 8 mm above (the heights of real stacks vary).
 std::vector<std::pair<double, double>> contact_zones(const PlannedBox& item, const std::vector<PlannedBox>& placed,
                                                      const Eigen::Vector3d& container, double release_gap, double near);
+
+/// The planned gap beside `item` on each side [m]: room(axis, side) for axis 0 (x) or 1 (y),
+/// side 0 (towards -) or 1 (towards +), to the nearest container wall (inner sizes `container`)
+/// or `placed` box that overlaps it along the other axis and reaches above its bottom (a box
+/// entirely below it is not beside it, one diagonal to it neither); the wall's when nothing is
+/// nearer. A box the plan puts into it (overlapping it along both axes) counts, with a
+/// negative gap, along the axis of the smaller overlap, on the side of its centre.
+Eigen::Matrix2d side_room(const PlannedBox& item, const std::vector<PlannedBox>& placed,
+                          const Eigen::Vector3d& container);
 
 /// The reactions in words: "item 8 (Tissue box) touched item 5 (Snack) during descent at
 /// t = 41.2 s, 3.1 N, 12.0 mm above the planned release; moved 1.5 mm away (-y)", joined by
