@@ -212,7 +212,7 @@ TEST(GuardedDescent, ReferenceVelocityInAnApproachZoneChangesSmoothly) {
 }
 
 // Below a neighbour's or a wall's top the item slides down along its face (or just off it):
-// with slide_speed set the tool goes no faster there (off by default). MuJoCo's pyramidal
+// with slide_speed set (0.1 m/s by default) the tool goes no faster there. MuJoCo's pyramidal
 // cone pushes a sliding item off the face in proportion to its speed: the study's order 14
 // dropped a 1.9 kg bottle kicked 44 N off a wall at 0.45 m/s. Above the top, and with nothing
 // beside it, the planned speed.
@@ -235,7 +235,8 @@ TEST(GuardedDescent, BesideAFaceTheToolSlidesDownAtMostTheSlideSpeed) {
   };
   EXPECT_LT(fastest(0.1, 0.01, 0.14), 0.1 + 1e-6);  // below the top: at most the slide speed
   EXPECT_GT(fastest(0.1, 0.17, 0.3), 0.2);          // above it the planned speed (up to 0.225 m/s)
-  EXPECT_GT(fastest(0.0, 0.01, 0.14), 0.15);        // off (the default): the path's
+  EXPECT_GT(fastest(0.0, 0.01, 0.14), 0.15);        // off: the path's
+  EXPECT_DOUBLE_EQ(GuardedDescentOptions{}.slide_speed, 0.1);
 }
 
 TEST(GuardedDescent, EdgeContactStopsMovesAwayAndGoesOn) {

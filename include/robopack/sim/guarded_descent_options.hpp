@@ -49,12 +49,13 @@ struct GuardedDescentOptions {
   double final_zone = 0.008;    ///< [m], >= 0.
   /// Below the top of such a neighbour or wall the item slides down along its face (or just
   /// off it): with slide_speed > 0 the tool goes down at most this fast there [m/s] (>= 0;
-  /// 0, the default: the planned speed). MuJoCo's pyramidal friction cone turns a sliding
-  /// contact's speed into a push off the face (about m mu v 2/timeconst: 44 N on a 1.9 kg
-  /// bottle sliding down a wall at 0.45 m/s, in one step), which the cup's weld takes as a
-  /// peel. Off by default: 0.1 m/s cost 11 % more robot time in the 100-order study and
-  /// placed no more items (docs/execute.md, "Guarded descent").
-  double slide_speed = 0.0;
+  /// 0: the planned speed). MuJoCo's pyramidal friction cone turns a sliding contact's speed
+  /// into a push off the face (about m mu v 2/timeconst: 44 N on a 1.9 kg bottle sliding down
+  /// a wall at 0.45 m/s, in one step), which the cup's weld takes as a peel. 0.1 m/s by
+  /// default since 24 Dec 2026 (0 before): over three noise seeds of the 100-order study it
+  /// placed 10 more items per seed on average (no drop in any), for 11 % more robot time
+  /// (docs/execute.md, "Guarded descent" and "Three noise seeds").
+  double slide_speed = 0.1;
 
   /// Throws robopack::Error naming the first bad field and its value.
   void validate() const;
