@@ -241,6 +241,10 @@ void add_execute_command(CLI::App& app, Io& io) {
                   "Guarded descent: the tool's top speed below the top of a neighbour or a wall beside the "
                   "item [m/s]; 0: the planned speed")
       ->capture_default_str();
+  cmd->add_option("--guard-squeeze-force", args->options.guard.squeeze_force,
+                  "Guarded descent: touched on both sides with no room, press the item down between the "
+                  "contacts up to this sensed force [N] before giving up; 0: give up at once")
+      ->capture_default_str();
   cmd->add_option("--monte-carlo", args->monte_carlo, "Run K seeds with noise and report success rates per item");
   cmd->callback([args, &io] {
     const Order order = io::read_order_file(args->order);

@@ -134,6 +134,8 @@ void GuardedDescentOptions::validate() const {
   guard_require(near >= 0, "guard.near", near, ">= 0");
   guard_require(final_zone >= 0, "guard.final_zone", final_zone, ">= 0");
   guard_require(slide_speed >= 0, "guard.slide_speed", slide_speed, ">= 0");
+  guard_require(squeeze_force == 0 || (squeeze_force > contact_force && squeeze_force < force_limit),
+                "guard.squeeze_force", squeeze_force, "0 or > contact_force and < force_limit");
 }
 
 GuardedDescent::GuardedDescent(const GuardedDescentOptions& options, const ItemTrajectory& tr,
@@ -367,6 +369,7 @@ bool GuardedDescent::sense(const DescentSense& s) {
   if (!active_) return false;
   const double f = s.force.norm();
   const bool window = s.held && tau_ > t_descent_ && tau_ < t_release_ - 1e-9;
+  const double stop_force = squeezing_ ? opt_.squeeze_force : opt_.contact_force;
   const auto abort = [&](const std::string& why) {
     DescentCorrection c;
     c.kind = DescentCorrection::Kind::Abort;
@@ -387,14 +390,14 @@ bool GuardedDescent::sense(const DescentSense& s) {
   switch (state_) {
     case State::Follow:
     case State::Resume:
-      if (window && s.force.z() > opt_.contact_force) {
+      if (window && s.force.z() > stop_force) {
         touch();
         set_rate(0.0, opt_.stop_time);
         if (f >= opt_.force_limit) abort("the force reached " + std::to_string(f) + " N");
       }
       return false;
     case State::Down:
-      if (window && s.force.z() > opt_.contact_force) {
+      if (window && s.force.z() > stop_force) {
         touch();
         start_offset(offset_, opt_.stop_time);  // stop the move down where it is
       }
@@ -436,6 +439,11 @@ bool GuardedDescent::sense(const DescentSense& s) {
         state_ = State::Released;
         state_t0_ = clock_;
         return true;
+      }
+      if (squeezing_) {  // pressed in between the contacts and stopped again
+        abort("touched on both sides with no room, and pressed in with up to " + guard_num(opt_.squeeze_force, 0) +
+              " N it did not go down");
+        return false;
       }
       const bool sideways = F.head<2>().norm() >= 0.2 * F.norm();
       if (inside && !sideways) {
@@ -494,9 +502,13 @@ bool GuardedDescent::sense(const DescentSense& s) {
       if (lo_(axis) > -1.0 && hi_(axis) < 1.0) {
         target = 0.5 * (lo_(axis) + hi_(axis));
         if (hi_(axis) - lo_(axis) < 0.2 * opt_.step) {
-          abort("touched on both sides along " + std::string(axis == 0 ? "x" : "y") + " " +
-                guard_num(1000 * std::max(0.0, hi_(axis) - lo_(axis))) + " mm apart: no room");
-          return false;
+          if (opt_.squeeze_force > 0.0 && !squeezing_) {
+            squeezing_ = true;  // to the middle, and down again pressing up to squeeze_force
+          } else {
+            abort("touched on both sides along " + std::string(axis == 0 ? "x" : "y") + " " +
+                  guard_num(1000 * std::max(0.0, hi_(axis) - lo_(axis))) + " mm apart: no room");
+            return false;
+          }
         }
       }
       Vector3d next = offset_;

@@ -412,7 +412,8 @@ TEST(GuardedDescent, SqueezedBetweenTwoEdgesGoesToTheMiddleOfTheRoom) {
   double lowest = 1;
   for (const VectorXd& p : run.q) lowest = std::min(lowest, p(2));
   EXPECT_NEAR(lowest, 0.0, 1e-6);  // reached the release height
-  // Room narrower than a quarter step: given up, not pushed on.
+  // Room narrower than a fifth of a step against rigid edges: pressed in up to the squeeze
+  // force (NoRoomPressesTheItemInUpToTheSqueezeForce), then given up, not pushed on.
   ToyRun tight{GuardedDescent({}, tr, toy_kinematics, 0.002), {}, false, -1.0};
   play_with(tight, tr, [&](const VectorXd& q, double bottom, DescentSense& s) {
     if (bottom < z_edge) {  // blocked below 1.5 mm on one side, above it on the other
@@ -423,8 +424,52 @@ TEST(GuardedDescent, SqueezedBetweenTwoEdgesGoesToTheMiddleOfTheRoom) {
   });
   EXPECT_TRUE(tight.guard.aborted());
   ASSERT_FALSE(tight.guard.corrections().empty());
-  EXPECT_NE(tight.guard.corrections().back().reason.find("touched on both sides along x"), std::string::npos)
+  EXPECT_NE(tight.guard.corrections().back().reason.find("touched on both sides"), std::string::npos)
       << tight.guard.corrections().back().reason;
+  EXPECT_LT(tight.guard.corrections().back().force, GuardedDescentOptions{}.force_limit);
+}
+
+// No room between two edges (the size noise made the item a fraction of a millimetre wider
+// than the gap): with squeeze_force the item goes down between them anyway, stopping only at
+// that force. Neighbours that give way (their edges push back at most 10 N: they slide on the
+// floor) let it in; rigid ones stop it at 20 N and it gives up, saying so.
+TEST(GuardedDescent, NoRoomPressesTheItemInUpToTheSqueezeForce) {
+  const ItemTrajectory tr = toy_trajectory();
+  const double z_edge = 0.020;
+  const auto edges = [&](double cap) {
+    return [=](const VectorXd& q, double bottom, DescentSense& s) {
+      if (bottom < z_edge) {  // blocked below 1.5 mm on one side, above it on the other
+        const double side = q(0) < 0.0015 - 1e-9 ? -0.04 : 0.04;
+        s.force = Eigen::Vector3d(0, 0, std::min(cap, 5000.0 * (z_edge - bottom)));
+        s.moment = Eigen::Vector3d(0, -side * s.force.z(), 0);
+      }
+    };
+  };
+  GuardedDescentOptions o;
+  EXPECT_DOUBLE_EQ(o.squeeze_force, 20.0);  // the default
+  ToyRun yielding{GuardedDescent(o, tr, toy_kinematics, 0.002), {}, false, -1.0};
+  play_with(yielding, tr, edges(10.0));
+  EXPECT_FALSE(yielding.guard.aborted());
+  double lowest = 1;
+  for (const VectorXd& p : yielding.q) lowest = std::min(lowest, p(2));
+  EXPECT_NEAR(lowest, 0.0, 1e-6);  // reached the release height
+
+  ToyRun rigid{GuardedDescent(o, tr, toy_kinematics, 0.002), {}, false, -1.0};
+  play_with(rigid, tr, edges(1e9));
+  EXPECT_TRUE(rigid.guard.aborted());
+  ASSERT_FALSE(rigid.guard.corrections().empty());
+  const DescentCorrection& last = rigid.guard.corrections().back();
+  EXPECT_NE(last.reason.find("no room, and pressed in with up to 20 N it did not go down"), std::string::npos)
+      << last.reason;
+  EXPECT_GE(last.force, 20.0);
+  EXPECT_LT(last.force, o.force_limit);
+
+  // Off: given up at the first "no room", at the contact force.
+  o.squeeze_force = 0.0;
+  ToyRun off{GuardedDescent(o, tr, toy_kinematics, 0.002), {}, false, -1.0};
+  play_with(off, tr, edges(10.0));
+  EXPECT_TRUE(off.guard.aborted());
+  EXPECT_LT(off.guard.corrections().back().force, 10.0 + 1e-9);
 }
 
 // The bisection goes on while the bracketed room is at least a fifth of a step wide: free
@@ -580,6 +625,11 @@ TEST(GuardedDescent, BadOptionsThrowNamingTheField) {
   o = {};
   o.slide_speed = -0.1;
   expect_naming(o, "guard.slide_speed");
+  o = {};
+  o.squeeze_force = 2.0;  // below the contact force
+  expect_naming(o, "guard.squeeze_force");
+  o.squeeze_force = 90.0;  // above the force limit
+  expect_naming(o, "guard.squeeze_force");
 }
 
 // ---------------------------------------------------------------------------------------

@@ -157,6 +157,7 @@ class GuardedDescent {
   // The room found along x, y: blocked at and below lo_, at and above hi_ (offsets) [m].
   Eigen::Vector2d lo_ = Eigen::Vector2d::Constant(-2.0), hi_ = Eigen::Vector2d::Constant(2.0);
   bool aborted_ = false, ramped_out_ = false;
+  bool squeezing_ = false;  // no room found: going down between the contacts (squeeze_force)
   double peak_ = 0.0;
   DescentSense peak_sense_;
   double touch_time_ = 0.0, touch_height_ = 0.0;

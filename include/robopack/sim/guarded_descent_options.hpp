@@ -56,6 +56,14 @@ struct GuardedDescentOptions {
   /// placed 10 more items per seed on average (no drop in any), for 11 % more robot time
   /// (docs/execute.md, "Guarded descent" and "Three noise seeds").
   double slide_speed = 0.1;
+  /// Touched on both sides with no room left between the contacts (less than a fifth of a
+  /// step): with squeeze_force > 0 the item goes to the middle and down again, stopping only at
+  /// this sensed upward force [N] (> contact_force and < force_limit, or 0), so that it pushes
+  /// apart the neighbours it is a fraction of a millimetre too wide for; stopped again, it gives
+  /// up. 0: it gives up at once (the behaviour before 24 Dec 2026). 20 N by default: a quarter
+  /// of the cup's holding force, four times what slides a 1 kg neighbour (mu 0.5); over three
+  /// noise seeds of the 100-order study it placed 3.3 items more per seed (docs/execute.md).
+  double squeeze_force = 20.0;
 
   /// Throws robopack::Error naming the first bad field and its value.
   void validate() const;
