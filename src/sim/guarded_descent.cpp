@@ -53,6 +53,12 @@ std::string guard_num(double v, int decimals = 1) {
   return b;
 }
 
+/// The gap between two boxes along each axis (< 0: they overlap along it by at least that much;
+/// contact_zones() and side_room() share it).
+Vector3d separation(const PlannedBox& p, const PlannedBox& q) {
+  return (p.centre - q.centre).cwiseAbs() - 0.5 * (p.size + q.size);
+}
+
 }  // namespace
 
 std::string describe_corrections(const std::string& subject, const std::vector<DescentCorrection>& cs) {
@@ -92,7 +98,7 @@ std::vector<std::pair<double, double>> contact_zones(const PlannedBox& item, con
     if (h > 0.0) zones.emplace_back(h - 0.004, h + 0.008);
   };
   for (const PlannedBox& b : placed) {
-    const Vector3d gap = (item.centre - b.centre).cwiseAbs() - 0.5 * (item.size + b.size);
+    const Vector3d gap = separation(item, b);
     if (gap.x() < near && gap.y() < near && std::max(gap.x(), gap.y()) > -1e-9) add(b.centre.z() + 0.5 * b.size.z());
   }
   const Vector3d lo = item.centre - 0.5 * item.size, hi = item.centre + 0.5 * item.size;
@@ -105,10 +111,8 @@ Eigen::Matrix2d side_room(const PlannedBox& item, const std::vector<PlannedBox>&
   Eigen::Matrix2d room;
   room << lo.x(), container.x() - hi.x(), lo.y(), container.y() - hi.y();
   for (const PlannedBox& b : placed) {
-    const Vector3d blo = b.centre - 0.5 * b.size, bhi = b.centre + 0.5 * b.size;
-    if (bhi.z() <= lo.z() + 1e-9) continue;  // below it
-    // The separation along each axis (< 0: the intervals overlap by that much at least).
-    const Eigen::Vector2d gap(std::max(blo.x() - hi.x(), lo.x() - bhi.x()), std::max(blo.y() - hi.y(), lo.y() - bhi.y()));
+    if (b.centre.z() + 0.5 * b.size.z() <= lo.z() + 1e-9) continue;  // below it
+    const Vector3d gap = separation(item, b);
     if (gap.x() > 0.0 && gap.y() > 0.0) continue;  // diagonal to it
     // Beside it along the axis it is apart on; overlapping both ways (planned into it), along
     // the axis of the smaller overlap.

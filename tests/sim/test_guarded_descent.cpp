@@ -138,6 +138,13 @@ void play_between(ToyRun& run, const ItemTrajectory& tr, double z_edge, double l
   });
 }
 
+/// The lowest tool height the reference reached [m].
+double lowest_z(const std::vector<VectorXd>& q) {
+  double m = 1;
+  for (const VectorXd& p : q) m = std::min(m, p(2));
+  return m;
+}
+
 /// The largest change of the reference from one period to the next [m].
 double max_jump(const std::vector<VectorXd>& q) {
   double m = 0;
@@ -256,8 +263,7 @@ TEST(GuardedDescent, EdgeContactStopsMovesAwayAndGoesOn) {
   EXPECT_EQ(c.other, "the edge");
   EXPECT_FALSE(run.guard.aborted());
   // It reached the release height displaced by the step, went back up, and ramped the offset out.
-  double lowest = 1;
-  for (const VectorXd& q : run.q) lowest = std::min(lowest, q(2));
+  const double lowest = lowest_z(run.q);
   EXPECT_NEAR(lowest, 0.0, 1e-6);
   EXPECT_NEAR(run.q.back()(0), 0.0, 1e-12);
   EXPECT_NEAR(run.q.back()(2), 0.3, 1e-9);
@@ -298,8 +304,7 @@ TEST(GuardedDescent, SideFaceAgainstAWallMovesAlongItsForceNotToTheCornersOtherE
   EXPECT_EQ(cs[0].kind, DescentCorrection::Kind::Touch);
   EXPECT_EQ(cs[0].move.x(), 0.0);
   EXPECT_NEAR(cs[0].move.y(), 0.0015, 1e-12);
-  double lowest = 1;
-  for (const VectorXd& p : run.q) lowest = std::min(lowest, p(2));
+  const double lowest = lowest_z(run.q);
   EXPECT_NEAR(lowest, 0.0, 1e-6);  // reached the release height
   EXPECT_NE(describe_corrections("item 3 (can)", cs).find("moved 1.5 mm away (+y)"), std::string::npos);
 }
@@ -335,8 +340,7 @@ TEST(GuardedDescent, AContactOnASideThePlanLeavesFreeIsTakenForTheTightNeighbour
   ASSERT_EQ(cs.size(), 1U);
   EXPECT_EQ(cs[0].move.x(), 0.0);
   EXPECT_NEAR(cs[0].move.y(), 0.0015, 1e-12);  // away from the nearer neighbour
-  double lowest = 1;
-  for (const VectorXd& q : planned.q) lowest = std::min(lowest, q(2));
+  const double lowest = lowest_z(planned.q);
   EXPECT_NEAR(lowest, 0.0, 1e-6);  // reached the release height
 
   // With something close along x as well, the sensed direction stands.
@@ -382,8 +386,7 @@ TEST(GuardedDescent, PersistentContactLiftsTheItemBackAndReportsIt) {
   EXPECT_NE(cs.back().reason.find("persisted after 3 corrections"), std::string::npos) << cs.back().reason;
   EXPECT_FALSE(run.released);
   // Never pushed on: the tool stayed above the edge's contact by the few mm of the stops.
-  double lowest = 1;
-  for (const VectorXd& q : run.q) lowest = std::min(lowest, q(2));
+  const double lowest = lowest_z(run.q);
   EXPECT_GT(lowest, 0.020);
   // Lifted back to the pre-place; the offset (at most max_offset) ramped out.
   EXPECT_NEAR(run.q.back()(2), 0.3, 1e-9);
@@ -409,8 +412,7 @@ TEST(GuardedDescent, SqueezedBetweenTwoEdgesGoesToTheMiddleOfTheRoom) {
   EXPECT_NEAR(cs[1].move.x(), 0.0015, 1e-12);
   EXPECT_NEAR(cs[2].move.x(), -0.00075, 1e-12);  // back to the middle of [1.5, 3.0] mm
   EXPECT_EQ(cs[2].other, "the neighbour");
-  double lowest = 1;
-  for (const VectorXd& p : run.q) lowest = std::min(lowest, p(2));
+  const double lowest = lowest_z(run.q);
   EXPECT_NEAR(lowest, 0.0, 1e-6);  // reached the release height
   // Room narrower than a fifth of a step against rigid edges: pressed in up to the squeeze
   // force (NoRoomPressesTheItemInUpToTheSqueezeForce), then given up, not pushed on.
@@ -450,8 +452,7 @@ TEST(GuardedDescent, NoRoomPressesTheItemInUpToTheSqueezeForce) {
   ToyRun yielding{GuardedDescent(o, tr, toy_kinematics, 0.002), {}, false, -1.0};
   play_with(yielding, tr, edges(10.0));
   EXPECT_FALSE(yielding.guard.aborted());
-  double lowest = 1;
-  for (const VectorXd& p : yielding.q) lowest = std::min(lowest, p(2));
+  const double lowest = lowest_z(yielding.q);
   EXPECT_NEAR(lowest, 0.0, 1e-6);  // reached the release height
 
   ToyRun rigid{GuardedDescent(o, tr, toy_kinematics, 0.002), {}, false, -1.0};
@@ -486,8 +487,7 @@ TEST(GuardedDescent, SqueezedRoomAQuarterStepWideIsStillTried) {
   EXPECT_NEAR(cs[2].move.x(), 0.000375, 1e-12);
   EXPECT_NEAR(cs[3].move.x(), 0.0001875, 1e-12);
   EXPECT_NEAR(run.q.back()(0), 0.0, 1e-9);  // the offset ramped out after the release
-  double lowest = 1;
-  for (const VectorXd& p : run.q) lowest = std::min(lowest, p(2));
+  const double lowest = lowest_z(run.q);
   EXPECT_NEAR(lowest, 0.0, 1e-6);
 }
 
@@ -499,8 +499,7 @@ TEST(GuardedDescent, SupportMetEarlyReleasesThere) {
   ASSERT_EQ(run.guard.corrections().size(), 1U);
   EXPECT_EQ(run.guard.corrections()[0].kind, DescentCorrection::Kind::Support);
   EXPECT_LT(run.release_tau, tr.t_release);
-  double lowest = 1;
-  for (const VectorXd& q : run.q) lowest = std::min(lowest, q(2));
+  const double lowest = lowest_z(run.q);
   EXPECT_GT(lowest, 0.0);  // not pushed down to the planned height
   EXPECT_NEAR(run.q.back()(2), 0.3, 1e-9);  // the retreat went back up
 }
@@ -551,8 +550,7 @@ TEST(GuardedDescent, SideGraspSupportMetEarlyBacksOffTheFaceThenGoesUp) {
   ASSERT_EQ(run.guard.corrections().size(), 1U);
   EXPECT_EQ(run.guard.corrections()[0].kind, DescentCorrection::Kind::Support);
   EXPECT_LT(run.release_tau, tr.t_release);
-  double lowest = 1;
-  for (const VectorXd& q : run.q) lowest = std::min(lowest, q(2));
+  const double lowest = lowest_z(run.q);
   EXPECT_GT(lowest, 0.0);  // not pushed down to the planned height
   // Off the face before going up: while the tool is within 10 mm of the lowest point after
   // the release, x goes from 0 to -50 mm; above 20 mm it is at -50 mm (the planned column).
@@ -588,8 +586,7 @@ TEST(GuardedDescent, SideGraspPersistentContactLiftsBackAndBlendsToTheRetreatsEn
   ASSERT_FALSE(run.guard.corrections().empty());
   EXPECT_EQ(run.guard.corrections().back().kind, DescentCorrection::Kind::Abort);
   EXPECT_FALSE(run.released);
-  double lowest = 1;
-  for (const VectorXd& q : run.q) lowest = std::min(lowest, q(2));
+  const double lowest = lowest_z(run.q);
   EXPECT_GT(lowest, 0.020);
   // Back up at the pre-place height before it moves along -x to the retreat's end.
   for (const VectorXd& q : run.q)
