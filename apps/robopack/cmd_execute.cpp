@@ -87,6 +87,7 @@ nlohmann::json result_to_json(const sim::ExecutionResult& r, const sim::ExecuteO
                      {"pick_offset_m", e.pick_offset},
                      {"pick_yaw_offset_rad", e.pick_yaw_offset},
                      {"pick_corrected", e.pick_corrected},
+                     {"pick_retries", e.pick_retries},
                      {"measurement_error_m", e.measurement_error},
                      {"correction_residual_m", e.correction_residual},
                      {"size_measurement_error_m", e.size_measurement_error},
@@ -119,6 +120,7 @@ nlohmann::json result_to_json(const sim::ExecutionResult& r, const sim::ExecuteO
           {"collisions", r.collisions},
           {"dropped", r.dropped},
           {"not_picked", r.not_picked},
+          {"pick_retries", r.pick_retries},
           {"max_pose_error_m", finite_or_null(r.max_pose_error)},
           {"max_orientation_error_rad", r.max_orientation_error},
           {"max_tracking_error_rad", r.max_tracking_error},
@@ -245,6 +247,10 @@ void add_execute_command(CLI::App& app, Io& io) {
                   "Guarded descent: touched on both sides with no room, press the item down between the "
                   "contacts up to this sensed force [N] before giving up; 0: give up at once")
       ->capture_default_str();
+  cmd->add_option("--pick-retries", args->options.pick_retries,
+                  "How often a pick the cup does not seal on is tried again (the arm backs up along its approach "
+                  "and the camera measures the item again); 0: not picked at once")
+      ->capture_default_str();
   cmd->add_option("--monte-carlo", args->monte_carlo, "Run K seeds with noise and report success rates per item");
   cmd->callback([args, &io] {
     const Order order = io::read_order_file(args->order);
@@ -337,7 +343,10 @@ void add_execute_command(CLI::App& app, Io& io) {
              << "\n";
     for (const sim::ItemExecution& e : r.items)
       io.out << "  item " << e.order_index + 1 << " " << e.id << ": " << (e.placed_ok ? "ok" : "FAILED")
-             << (e.picked ? "" : ", not picked") << (e.dropped ? ", dropped" : "")
+             << (e.picked ? "" : ", not picked")
+             << (e.pick_retries > 0 ? ", tried again " + std::to_string(e.pick_retries) + " x after a failed seal"
+                                    : "")
+             << (e.dropped ? ", dropped" : "")
              << ", error " << (std::isfinite(e.position_error) ? fixed(1000 * e.position_error, 1) : std::string("-"))
              << " mm " << fixed(e.orientation_error * 180 / std::numbers::pi, 1) << " deg, suction load "
              << fixed(100 * e.peak_suction_load, 0) << " % (cup tilt up to "

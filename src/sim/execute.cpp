@@ -164,6 +164,31 @@ ItemTrajectory transition(const VectorXd& a, const VectorXd& b, const VectorXd& 
   return tr;
 }
 
+/// The motion `tr` played backwards from its time `until` to its start: the samples before
+/// `until` in reverse order, velocities negated, from rest at the configuration at `until`.
+ItemTrajectory reversed_before(const ItemTrajectory& tr, double until) {
+  ItemTrajectory back;
+  back.item = tr.item;
+  VectorXd q, qd, qdd;
+  Reference(&tr).at(until, q, qd, qdd);
+  back.t.push_back(0.0);
+  back.q.push_back(q);
+  back.qd.push_back(VectorXd::Zero(q.size()));
+  for (std::size_t i = tr.t.size(); i-- > 0;) {
+    if (tr.t[i] > until - 1e-6) continue;
+    back.t.push_back(until - tr.t[i]);
+    back.q.push_back(tr.q[i]);
+    back.qd.push_back(-tr.qd[i]);
+  }
+  if (back.t.size() < 2) {  // stopped at the very start: stay
+    back.t.push_back(1e-3);
+    back.q.push_back(q);
+    back.qd.push_back(VectorXd::Zero(q.size()));
+  }
+  back.t_grasp = back.t_release = back.t.back();
+  return back;
+}
+
 /// What a geom belongs to.
 struct GeomOwner {
   enum class Kind { Other, Robot, Tool, Item, Container, Fixed } kind = Kind::Other;
@@ -216,6 +241,9 @@ class Executor {
   /// Put item `slot` at the pick station (with the pick and size noise); returns its offset
   /// from the nominal pick pose (x, y [m], yaw [rad]).
   Vec3 appear(int slot, std::mt19937_64& rng);
+  /// Where item `slot` stands at the pick station now: x, y [m] and yaw [rad] off its nominal
+  /// pick pose (appear()'s offsets, measured).
+  Vec3 standing_offset(int slot) const;
   /// Tool pose and Jacobian at arm configuration q (a scratch mjData; the simulation's is untouched).
   void tool_kinematics(const VectorXd& q, Pose3& X, Eigen::Matrix<double, 6, Eigen::Dynamic>& J);
   /// The item's nominal pose at the pick station (its nominal size; the world is the container frame).
@@ -508,6 +536,11 @@ Vec3 Executor::appear(int slot, std::mt19937_64& rng) {
   return Vec3(dx, dy, yaw);
 }
 
+Vec3 Executor::standing_offset(int slot) const {
+  const Pose3 X = X_c_pick_.inverse() * body_pose(slots_[slot].body);
+  return Vec3(X.translation().x(), X.translation().y(), std::atan2(X.linear()(1, 0), X.linear()(0, 0)));
+}
+
 void Executor::control(double t_item, Reference& ref) {
   const int n = static_cast<int>(arm_qpos_.size());
   VectorXd q, qd, qdd;
@@ -722,6 +755,10 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
   std::seed_seq size_seed{static_cast<std::uint32_t>(opt_.noise.seed), static_cast<std::uint32_t>(opt_.noise.seed >> 32),
                           0x73697a65u};
   std::mt19937_64 size_rng(size_seed);
+  // ... and the camera's second looks after a failed seal a third.
+  std::seed_seq retry_seed{static_cast<std::uint32_t>(opt_.noise.seed),
+                           static_cast<std::uint32_t>(opt_.noise.seed >> 32), 0x72657472u};
+  std::mt19937_64 retry_rng(retry_seed);
   VectorXd q_lower(n_joints), q_upper(n_joints);
   for (int j = 0; j < n_joints; ++j) q_lower(j) = robot_.joints[j].lower, q_upper(j) = robot_.joints[j].upper;
   if (opt_.noise.enabled) {
@@ -817,9 +854,13 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
     images->push_back(render(name));
     render_wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
   };
+  // Set when the cup did not seal and the pick is to be tried again: the motion stops there
+  // (at `retry_from`, the item's motion time).
+  bool retry_pick = false;
+  double retry_from = 0.0;
   const auto advance = [&](const ItemTrajectory& tr, double duration, Reference& ref, auto&& each_step) {
     const int steps = static_cast<int>(std::ceil(duration / dt - 1e-9));
-    for (int s = 0; s < steps; ++s) {
+    for (int s = 0; s < steps && !retry_pick; ++s) {
       const double t_item = (s + 1) * dt;
       step(t_item, ref);
       time_ += dt;
@@ -843,334 +884,369 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
     }
     ex.has_trajectory = true;
     const ItemTrajectory& planned_tr = *found->second;
-    // Join smoothly if the arm is not where this motion starts.
-    if ((planned_tr.q.front() - q_now).cwiseAbs().maxCoeff() > 1e-3) {
-      const ItemTrajectory join = transition(q_now, planned_tr.q.front(), v_max_, 0.02);
-      Reference jr(&join);
-      advance(join, join.duration(), jr, [](double) {});
-    }
-    const Vec3 offset = appear(k, rng);
-    ex.pick_offset = offset.head<2>().norm();
-    ex.pick_yaw_offset = std::abs(offset.z());
-    mj_forward(m_.get(), d_.get());
-    const Vec3 appeared = body_pose(slots_[k].body).translation();
-    // The tool's kinematics below (the pick correction) with the tool's joints of this motion.
-    const VectorXd tool_from = tool_now_;
-    const VectorXd tool_to = planned_tr.tool_q.size() != 0 ? planned_tr.tool_q : VectorXd::Zero(tool_now_.size());
-    set_tool(tool_to);
-    // The planned tool pose at the grasp and the item's nominal pose at the pick station.
-    Pose3 X_tool_grasp;
-    {
-      std::size_t g = 0;
-      while (g + 1 < planned_tr.t.size() && planned_tr.t[g] < planned_tr.t_grasp - 1e-9) ++g;
-      Eigen::Matrix<double, 6, Eigen::Dynamic> J;
-      tool_kinematics(planned_tr.q[g], X_tool_grasp, J);
-    }
-    const Pose3 X_item_nominal = nominal_pick_pose(k);
-    // The camera also measures the item's size; the robot grasps at the measured face and
-    // corrects the place target (place_correction.hpp). Its own stream, drawn for every item.
-    const bool sized = opt_.noise.enabled && opt_.perception.enabled && opt_.perception.place_correction;
-    Vec3 measured_half = 0.5 * scene_.items[k].size;
-    GraspOnMeasuredFace on_face;
-    if (opt_.noise.enabled) {
-      std::normal_distribution<double> err(0.0, opt_.perception.size);
-      Vec3 m;
-      for (int a = 0; a < 3; ++a) {
-        const double truth = m_->geom_size[3 * slots_[k].geom + a];
-        m(a) = std::max(0.5 * truth, truth + 0.5 * err(size_rng));
-        ex.size_measurement_error = std::max(ex.size_measurement_error, 2.0 * std::abs(m(a) - truth));
+    // A pick the cup does not seal on is tried again (ExecuteOptions::pick_retries): the arm
+    // backs up along the approach it came down, the camera measures the item again where it
+    // now stands, and the motion, corrected anew, is played from its start.
+    std::optional<Vec3> size_measured;  // the camera measures the size once per item
+    for (int attempt = 0;; ++attempt) {
+      // Join smoothly if the arm is not where this motion starts.
+      if ((planned_tr.q.front() - q_now).cwiseAbs().maxCoeff() > 1e-3) {
+        const ItemTrajectory join = transition(q_now, planned_tr.q.front(), v_max_, 0.02);
+        Reference jr(&join);
+        advance(join, join.duration(), jr, [](double) {});
       }
+      const Vec3 offset = attempt == 0 ? appear(k, rng) : standing_offset(k);
+      ex.pick_offset = offset.head<2>().norm();
+      ex.pick_yaw_offset = std::abs(offset.z());
+      mj_forward(m_.get(), d_.get());
+      const Vec3 appeared = body_pose(slots_[k].body).translation();
+      // The tool's kinematics below (the pick correction) with the tool's joints of this motion.
+      const VectorXd tool_from = tool_now_;
+      const VectorXd tool_to = planned_tr.tool_q.size() != 0 ? planned_tr.tool_q : VectorXd::Zero(tool_now_.size());
+      set_tool(tool_to);
+      // The planned tool pose at the grasp and the item's nominal pose at the pick station.
+      Pose3 X_tool_grasp;
+      {
+        std::size_t g = 0;
+        while (g + 1 < planned_tr.t.size() && planned_tr.t[g] < planned_tr.t_grasp - 1e-9) ++g;
+        Eigen::Matrix<double, 6, Eigen::Dynamic> J;
+        tool_kinematics(planned_tr.q[g], X_tool_grasp, J);
+      }
+      const Pose3 X_item_nominal = nominal_pick_pose(k);
+      // The camera also measures the item's size; the robot grasps at the measured face and
+      // corrects the place target (place_correction.hpp). Its own stream, drawn for every item.
+      const bool sized = opt_.noise.enabled && opt_.perception.enabled && opt_.perception.place_correction;
+      Vec3 measured_half = 0.5 * scene_.items[k].size;
+      GraspOnMeasuredFace on_face;
+      if (opt_.noise.enabled) {
+        if (!size_measured) {
+          std::normal_distribution<double> err(0.0, opt_.perception.size);
+          Vec3 m;
+          for (int a = 0; a < 3; ++a) {
+            const double truth = m_->geom_size[3 * slots_[k].geom + a];
+            m(a) = std::max(0.5 * truth, truth + 0.5 * err(size_rng));
+            ex.size_measurement_error = std::max(ex.size_measurement_error, 2.0 * std::abs(m(a) - truth));
+          }
+          size_measured = m;
+        }
+        const Vec3 m = *size_measured;
+        if (sized) {
+          measured_half = m;
+          const Vec3 cup_axis = X_item_nominal.linear().transpose() * X_tool_grasp.linear().col(2);
+          on_face = grasp_on_measured_face(cup_axis, 0.5 * scene_.items[k].size, measured_half);
+        } else {
+          ex.size_measurement_error = 0.0;
+        }
+      }
+      // The camera measures the item's pose; the robot grasps it there (pick_correction.hpp).
+      std::optional<CorrectedTrajectory> corrected;
+      if (opt_.noise.enabled) {
+        std::normal_distribution<double> pos(0.0, opt_.perception.position), ang(0.0, opt_.perception.yaw);
+        // yaw, y, x: a fixed order of the draws; a second look after a failed seal draws from a
+        // stream of its own, so that the other items' measurements stay those without retries
+        std::mt19937_64& camera = attempt == 0 ? perception_rng : retry_rng;
+        Vec3 error;
+        error.z() = ang(camera);
+        error.y() = pos(camera);
+        error.x() = pos(camera);
+        const Vec3 measured = offset + error;
+        const std::optional<CorrectionRamp> ramp = pick_correction_ramp(planned_tr);
+        if (opt_.perception.enabled && (measured != Vec3::Zero() || on_face.grasp_shift != Vec3::Zero()) && ramp) {
+          Pose3 X_item_measured = X_c_pick_;
+          X_item_measured.translate(Vec3(measured.x(), measured.y(), 0.5 * scene_.items[k].size.z() + opt_.appear_gap));
+          X_item_measured.rotate(Eigen::AngleAxisd(measured.z(), Vec3::UnitZ()));
+          X_item_measured.translate(on_face.grasp_shift);  // the cup meets the measured face
+          corrected = correct_tool_path(planned_tr, pick_correction(X_tool_grasp, X_item_nominal, X_item_measured),
+                                        *ramp,
+                                        [this](const VectorXd& q, Pose3& X, Eigen::Matrix<double, 6, Eigen::Dynamic>& J) {
+                                          tool_kinematics(q, X, J);
+                                        },
+                                        q_lower, q_upper);
+          ex.pick_corrected = true;
+          ex.measurement_error = (measured - offset).head<2>().norm();
+          ex.correction_residual = corrected->max_position_residual;
+        }
+      }
+      if (!corrected) on_face = GraspOnMeasuredFace{};  // grasped as planned
+      // Where the item sits in the cup (by the grasp, the measured size) and where the cell
+      // believes it will be at the place: the planned target plus that offset; the target is
+      // shifted to keep the gaps to what is already in the box (place_correction.hpp).
+      const Pose3 T_tool_item = X_tool_grasp.inverse() * X_item_nominal * Eigen::Translation3d(on_face.centre_offset);
+      Vec3 believed_centre = scene_.items[k].planned_position;
+      Vec3 believed_size = scene_.items[k].size;
+      std::optional<CorrectedTrajectory> shifted;
       if (sized) {
-        measured_half = m;
-        const Vec3 cup_axis = X_item_nominal.linear().transpose() * X_tool_grasp.linear().col(2);
-        on_face = grasp_on_measured_face(cup_axis, 0.5 * scene_.items[k].size, measured_half);
-      } else {
-        ex.size_measurement_error = 0.0;
-      }
-    }
-    // The camera measures the item's pose; the robot grasps it there (pick_correction.hpp).
-    std::optional<CorrectedTrajectory> corrected;
-    if (opt_.noise.enabled) {
-      std::normal_distribution<double> pos(0.0, opt_.perception.position), ang(0.0, opt_.perception.yaw);
-      Vec3 error;  // yaw, y, x: a fixed order of the draws
-      error.z() = ang(perception_rng);
-      error.y() = pos(perception_rng);
-      error.x() = pos(perception_rng);
-      const Vec3 measured = offset + error;
-      const std::optional<CorrectionRamp> ramp = pick_correction_ramp(planned_tr);
-      if (opt_.perception.enabled && (measured != Vec3::Zero() || on_face.grasp_shift != Vec3::Zero()) && ramp) {
-        Pose3 X_item_measured = X_c_pick_;
-        X_item_measured.translate(Vec3(measured.x(), measured.y(), 0.5 * scene_.items[k].size.z() + opt_.appear_gap));
-        X_item_measured.rotate(Eigen::AngleAxisd(measured.z(), Vec3::UnitZ()));
-        X_item_measured.translate(on_face.grasp_shift);  // the cup meets the measured face
-        corrected = correct_tool_path(planned_tr, pick_correction(X_tool_grasp, X_item_nominal, X_item_measured),
-                                      *ramp,
+        std::size_t r = 0;
+        while (r + 1 < planned_tr.t.size() && planned_tr.t[r] < planned_tr.t_release - 1e-9) ++r;
+        Pose3 X_tool_release;
+        Eigen::Matrix<double, 6, Eigen::Dynamic> J_release;
+        tool_kinematics(planned_tr.q[r], X_tool_release, J_release);
+        const Pose3 X_item_release = X_tool_release * X_tool_grasp.inverse() * X_item_nominal;  // as planned
+        const Eigen::Matrix3d R = X_item_release.linear();
+        believed_centre += R * on_face.centre_offset;
+        believed_size = R.cwiseAbs() * (2.0 * measured_half);
+        std::vector<BelievedBox> placed;
+        for (int j = 0; j < k; ++j)
+          if (in_box[static_cast<std::size_t>(j)]) placed.push_back(believed[static_cast<std::size_t>(j)]);
+        BelievedBox me;
+        me.planned_centre = scene_.items[k].planned_position;
+        me.planned_size = scene_.items[k].size;
+        me.centre = believed_centre;
+        me.size = believed_size;
+        PlaceShiftOptions po;
+        po.margin = opt_.perception.place_margin;
+        po.max_shift = opt_.perception.max_place_shift;
+        const Vec2 d = place_shift(me, placed, scene_.container_size, po);
+        const double lift = planned_tr.phase_end("lift"), transfer = planned_tr.phase_end("transfer");
+        if (d.norm() > 1e-5 && lift >= 0 && transfer > lift) {
+          // In during the transfer, held through the descent, the release and the retreat (a top
+          // grasp's retreat stays the descent reversed); the next motion joins from there.
+          CorrectionRamp ramp;
+          ramp.in_start = lift, ramp.in_end = transfer;
+          ramp.out_start = ramp.out_end = planned_tr.t.back() + 1.0;
+          Pose3 X_target = X_item_release;
+          X_target.pretranslate(Vec3(d.x(), d.y(), 0.0));
+          shifted = correct_tool_path(corrected ? corrected->trajectory : planned_tr,
+                                      pick_correction(X_tool_release, X_item_release, X_target), ramp,
                                       [this](const VectorXd& q, Pose3& X, Eigen::Matrix<double, 6, Eigen::Dynamic>& J) {
                                         tool_kinematics(q, X, J);
                                       },
                                       q_lower, q_upper);
-        ex.pick_corrected = true;
-        ex.measurement_error = (measured - offset).head<2>().norm();
-        ex.correction_residual = corrected->max_position_residual;
+          ex.place_shift = d;
+          believed_centre.head<2>() += d;
+          ex.correction_residual = std::max(ex.correction_residual, shifted->max_position_residual);
+        }
       }
-    }
-    if (!corrected) on_face = GraspOnMeasuredFace{};  // grasped as planned
-    // Where the item sits in the cup (by the grasp, the measured size) and where the cell
-    // believes it will be at the place: the planned target plus that offset; the target is
-    // shifted to keep the gaps to what is already in the box (place_correction.hpp).
-    const Pose3 T_tool_item = X_tool_grasp.inverse() * X_item_nominal * Eigen::Translation3d(on_face.centre_offset);
-    Vec3 believed_centre = scene_.items[k].planned_position;
-    Vec3 believed_size = scene_.items[k].size;
-    std::optional<CorrectedTrajectory> shifted;
-    if (sized) {
-      std::size_t r = 0;
-      while (r + 1 < planned_tr.t.size() && planned_tr.t[r] < planned_tr.t_release - 1e-9) ++r;
-      Pose3 X_tool_release;
-      Eigen::Matrix<double, 6, Eigen::Dynamic> J_release;
-      tool_kinematics(planned_tr.q[r], X_tool_release, J_release);
-      const Pose3 X_item_release = X_tool_release * X_tool_grasp.inverse() * X_item_nominal;  // as planned
-      const Eigen::Matrix3d R = X_item_release.linear();
-      believed_centre += R * on_face.centre_offset;
-      believed_size = R.cwiseAbs() * (2.0 * measured_half);
-      std::vector<BelievedBox> placed;
-      for (int j = 0; j < k; ++j)
-        if (in_box[static_cast<std::size_t>(j)]) placed.push_back(believed[static_cast<std::size_t>(j)]);
-      BelievedBox me;
-      me.planned_centre = scene_.items[k].planned_position;
-      me.planned_size = scene_.items[k].size;
-      me.centre = believed_centre;
-      me.size = believed_size;
-      PlaceShiftOptions po;
-      po.margin = opt_.perception.place_margin;
-      po.max_shift = opt_.perception.max_place_shift;
-      const Vec2 d = place_shift(me, placed, scene_.container_size, po);
-      const double lift = planned_tr.phase_end("lift"), transfer = planned_tr.phase_end("transfer");
-      if (d.norm() > 1e-5 && lift >= 0 && transfer > lift) {
-        // In during the transfer, held through the descent, the release and the retreat (a top
-        // grasp's retreat stays the descent reversed); the next motion joins from there.
-        CorrectionRamp ramp;
-        ramp.in_start = lift, ramp.in_end = transfer;
-        ramp.out_start = ramp.out_end = planned_tr.t.back() + 1.0;
-        Pose3 X_target = X_item_release;
-        X_target.pretranslate(Vec3(d.x(), d.y(), 0.0));
-        shifted = correct_tool_path(corrected ? corrected->trajectory : planned_tr,
-                                    pick_correction(X_tool_release, X_item_release, X_target), ramp,
-                                    [this](const VectorXd& q, Pose3& X, Eigen::Matrix<double, 6, Eigen::Dynamic>& J) {
-                                      tool_kinematics(q, X, J);
-                                    },
-                                    q_lower, q_upper);
-        ex.place_shift = d;
-        believed_centre.head<2>() += d;
-        ex.correction_residual = std::max(ex.correction_residual, shifted->max_position_residual);
+      // The corrected trajectory measured again with the motion planner's load model, the item
+      // where the robot believes it holds it; a held segment over the limit is slowed down
+      // (held_retiming.hpp).
+      // With the re-timing off the corrected trajectory is measured only (a largest time scale
+      // of 1), for the report; the planned one is the planner's own, not measured again.
+      std::optional<ItemTrajectory> retimed;
+      if (shifted || corrected) {
+        const bool apply = opt_.perception.retime_held;
+        Eigen::Matrix<double, 6, Eigen::Dynamic> J;
+        const motion::ToolPoseFn X_world_tool = [&](const VectorXd& q) {
+          Pose3 X;
+          tool_kinematics(q, X, J);
+          return X;
+        };
+        std::vector<HeldSegmentTiming> timing;
+        ItemTrajectory played = retime_held_segments(
+            shifted ? shifted->trajectory : corrected->trajectory, X_world_tool, T_tool_item,
+            mass_[k], opt_.suction.capacity(), opt_.perception.retime_max_load,
+            apply ? opt_.perception.retime_max_time_scale : 1.0, opt_.physics.timestep, timing);
+        ex.held_timing = std::move(timing);
+        if (apply) retimed = std::move(played);
       }
-    }
-    // The corrected trajectory measured again with the motion planner's load model, the item
-    // where the robot believes it holds it; a held segment over the limit is slowed down
-    // (held_retiming.hpp).
-    // With the re-timing off the corrected trajectory is measured only (a largest time scale
-    // of 1), for the report; the planned one is the planner's own, not measured again.
-    std::optional<ItemTrajectory> retimed;
-    if (shifted || corrected) {
-      const bool apply = opt_.perception.retime_held;
-      Eigen::Matrix<double, 6, Eigen::Dynamic> J;
-      const motion::ToolPoseFn X_world_tool = [&](const VectorXd& q) {
-        Pose3 X;
-        tool_kinematics(q, X, J);
-        return X;
+      set_tool(tool_from);  // it turns during the motion's first tool_turn seconds
+      const ItemTrajectory& tr =
+          retimed ? *retimed : shifted ? shifted->trajectory : corrected ? corrected->trajectory : planned_tr;
+      Reference ref(&tr);
+      Cup cup = Cup::Idle;
+      double overload_since = -1.0;
+      std::string overload_phase;  // the phase the overload began in (a drop is reported there)
+      const double lift_end = tr.phase_end("lift", tr.t_grasp);
+      const Vec3 planned = scene_.items[k].planned_position;
+      bool grasp_checked = false, release_done = false;
+      const double dwell = 0.2;
+      // The tool's joints turn during the first tool_turn seconds (quintic blend), no item held.
+      const bool tool_turns = (tool_to - tool_from).cwiseAbs().maxCoeff() > 0;
+      // The cup's tilt is judged from its direction at the grasp: down for a top grasp, the
+      // horizontal for a sideways cup.
+      Vec3 cup_ref(0, 0, -1);
+      const auto cup_tilt = [&]() {
+        const Vec3 n(d_->xmat[9 * tcp_body_ + 2], d_->xmat[9 * tcp_body_ + 5], d_->xmat[9 * tcp_body_ + 8]);
+        return std::acos(std::clamp(n.dot(cup_ref), -1.0, 1.0));
       };
-      ItemTrajectory played = retime_held_segments(
-          shifted ? shifted->trajectory : corrected->trajectory, X_world_tool, T_tool_item,
-          mass_[k], opt_.suction.capacity(), opt_.perception.retime_max_load,
-          apply ? opt_.perception.retime_max_time_scale : 1.0, opt_.physics.timestep, ex.held_timing);
-      if (apply) retimed = std::move(played);
-    }
-    set_tool(tool_from);  // it turns during the motion's first tool_turn seconds
-    const ItemTrajectory& tr =
-        retimed ? *retimed : shifted ? shifted->trajectory : corrected ? corrected->trajectory : planned_tr;
-    Reference ref(&tr);
-    Cup cup = Cup::Idle;
-    double overload_since = -1.0;
-    std::string overload_phase;  // the phase the overload began in (a drop is reported there)
-    const double lift_end = tr.phase_end("lift", tr.t_grasp);
-    const Vec3 planned = scene_.items[k].planned_position;
-    bool grasp_checked = false, release_done = false;
-    const double dwell = 0.2;
-    // The tool's joints turn during the first tool_turn seconds (quintic blend), no item held.
-    const bool tool_turns = (tool_to - tool_from).cwiseAbs().maxCoeff() > 0;
-    // The cup's tilt is judged from its direction at the grasp: down for a top grasp, the
-    // horizontal for a sideways cup.
-    Vec3 cup_ref(0, 0, -1);
-    const auto cup_tilt = [&]() {
-      const Vec3 n(d_->xmat[9 * tcp_body_ + 2], d_->xmat[9 * tcp_body_ + 5], d_->xmat[9 * tcp_body_ + 8]);
-      return std::acos(std::clamp(n.dot(cup_ref), -1.0, 1.0));
-    };
-    // The guarded descent (guarded_descent.hpp): the item sits in the cup as the grasp planned it.
-    GuardedDescent guard(
-        opt_.guard, tr,
-        [this](const VectorXd& q, Pose3& X, Eigen::Matrix<double, 6, Eigen::Dynamic>& J) { tool_kinematics(q, X, J); }, dt,
-        q_lower, q_upper);
-    if (guard.active()) {  // where contacts may come, from the plan: the tops of the items before it and the walls
-      // (the planned boxes, not the believed ones: a neighbour the believed boxes overlap is
-      // the one most likely met, and contact_zones() takes overlapping boxes for supports)
-      std::vector<PlannedBox> before;
-      for (int j = 0; j < k; ++j) before.push_back({scene_.items[j].planned_position, scene_.items[j].size});
-      guard.set_slow_zones(contact_zones({planned, scene_.items[k].size}, before, scene_.container_size,
-                                         opt_.release_gap, opt_.guard.near));
-      guard.set_side_room(side_room({planned, scene_.items[k].size}, before, scene_.container_size));
-    }
-    Vec3 release_offset = Vec3::Zero();  // the guard's move at the release
-    const double item_start = time_;
-    const auto each_step = [&](double t) {
-      if (tool_turns && tool_now_ != tool_to) {
-        const double s = tr.tool_turn > 0 ? std::clamp(t / tr.tool_turn, 0.0, 1.0) : 1.0;
-        set_tool(s >= 1.0 ? tool_to : VectorXd(tool_from + s * s * s * (10 - 15 * s + 6 * s * s) * (tool_to - tool_from)));
+      // The guarded descent (guarded_descent.hpp): the item sits in the cup as the grasp planned it.
+      GuardedDescent guard(
+          opt_.guard, tr,
+          [this](const VectorXd& q, Pose3& X, Eigen::Matrix<double, 6, Eigen::Dynamic>& J) { tool_kinematics(q, X, J); }, dt,
+          q_lower, q_upper);
+      if (guard.active()) {  // where contacts may come, from the plan: the tops of the items before it and the walls
+        // (the planned boxes, not the believed ones: a neighbour the believed boxes overlap is
+        // the one most likely met, and contact_zones() takes overlapping boxes for supports)
+        std::vector<PlannedBox> before;
+        for (int j = 0; j < k; ++j) before.push_back({scene_.items[j].planned_position, scene_.items[j].size});
+        guard.set_slow_zones(contact_zones({planned, scene_.items[k].size}, before, scene_.container_size,
+                                           opt_.release_gap, opt_.guard.near));
+        guard.set_side_room(side_room({planned, scene_.items[k].size}, before, scene_.container_size));
       }
-      const std::string phase =
-          guard.reversing() ? (guard.aborted() ? "lift after the guarded stop" : "retreat") : phase_at(tr, t);
-      if (!grasp_checked && t + 0.5 * dt >= tr.t_grasp) {
-        grasp_checked = true;
-        const std::string why = seal(k);
-        if (why.empty()) {
-          const Vec3 n(d_->xmat[9 * tcp_body_ + 2], d_->xmat[9 * tcp_body_ + 5], d_->xmat[9 * tcp_body_ + 8]);
-          if (std::abs(n.z()) < 0.7 && n.head<2>().norm() > 0) cup_ref = Vec3(n.x(), n.y(), 0).normalized();
-          // Weld at the current relative pose: relpos = R_tcp^T (x_item − x_tcp), relquat = q_tcp⁻¹ q_item.
-          const int eq = slots_[k].eq;
-          mjtNum* data = m_->eq_data + mjNEQDATA * eq;
-          mjtNum dp[3], rq[4], qi[4];
-          for (int a = 0; a < 3; ++a) dp[a] = d_->xpos[3 * slots_[k].body + a] - d_->xpos[3 * tcp_body_ + a];
-          for (int a = 0; a < 3; ++a) data[a] = 0.0;  // anchor
-          mju_rotVecMatT(data + 3, dp, d_->xmat + 9 * tcp_body_);
-          mju_negQuat(qi, d_->xquat + 4 * tcp_body_);
-          mju_mulQuat(rq, qi, d_->xquat + 4 * slots_[k].body);
-          for (int a = 0; a < 4; ++a) data[6 + a] = rq[a];
-          data[10] = 1.0;
-          m_->eq_active[eq] = 1;
-          cup = Cup::Held;
-          held_slot_ = k;
-          ex.picked = true;
-          // The item in the cup against the planned grasp (item frame at the pick station).
-          const Pose3 D = (X_tool_grasp.inverse() * X_item_nominal).inverse() *
-                          (body_pose(tcp_body_).inverse() * body_pose(slots_[k].body));
-          ex.grasp_offset = D.translation().head<2>().norm();
-          ex.grasp_yaw_offset = Eigen::AngleAxisd(D.linear()).angle();
-          keyframe("key-" + std::to_string(k + 1) + "-grasp");
-        } else {
-          cup = Cup::NotSealed;
-          // Knocked before the grasp (by the arm on its way to the pick, say): where it went.
-          const double pushed = (body_pose(slots_[k].body).translation() - appeared).head<2>().norm();
-          const std::string moved = pushed > 0.002 ? "; the item was pushed " + num(1000 * pushed) +
-                                                         " mm from where it stood at the pick station before the grasp"
-                                                   : "";
-          ex.explanation = item_label(k) + " was not picked: the cup did not seal (" + why + moved + ")";
+      Vec3 release_offset = Vec3::Zero();  // the guard's move at the release
+      const double item_start = time_;
+      const auto each_step = [&](double t) {
+        if (tool_turns && tool_now_ != tool_to) {
+          const double s = tr.tool_turn > 0 ? std::clamp(t / tr.tool_turn, 0.0, 1.0) : 1.0;
+          set_tool(s >= 1.0 ? tool_to : VectorXd(tool_from + s * s * s * (10 - 15 * s + 6 * s * s) * (tool_to - tool_from)));
         }
-      }
-      if (cup == Cup::Held) {
-        const double load = suction_load(k);
-        ex.max_cup_tilt = std::max(ex.max_cup_tilt, cup_tilt());
-        if (t > tr.t_grasp + 0.02) {
-          const mjtNum* acc = d_->qacc + slots_[k].dof;
-          ex.peak_acceleration = std::max(ex.peak_acceleration, std::sqrt(acc[0] * acc[0] + acc[1] * acc[1] + acc[2] * acc[2]));
-        }
-        // The first steps after the switch-on settle the weld: not judged. Nor while the item
-        // still bears on the pick station: the table carries it there, and the moment the load
-        // model reads is the rigid weld's reaction to a cup pressing it flat from a fraction of
-        // a degree off its face (the study's order 68 with noise: 1.3 N m with the cup pressing
-        // 44 N, read as 1.3 x the holding force, a "drop" at the start of the lift); a real
-        // cup's bellows conform.
-        if (t > tr.t_grasp + 0.02 && !on_pick_support(k)) {
-          ex.peak_suction_load = std::max(ex.peak_suction_load, load);
-          for (HeldSegmentTiming& h : ex.held_timing)
-            if (h.phase == phase) h.simulated_load = std::max(h.simulated_load, load);
-          if (load > 1.0) {
-            if (overload_since < 0) overload_since = t, overload_phase = phase;
-            if (t - overload_since + dt >= opt_.suction.breakaway_time - 1e-12) {
-              m_->eq_active[slots_[k].eq] = 0;
-              cup = Cup::Dropped;
-              held_slot_ = -1;
-              ex.dropped = true;
-              ex.drop_time = time_;
-              ex.drop_phase = overload_phase;
-              ex.explanation = item_label(k) + " dropped from the cup during " + overload_phase + " at t = " + num(time_) +
-                               " s: suction load " + num(load, 2) + " × the " + num(opt_.suction.holding_force(), 0) +
-                               " N holding force, the cup axis " + num(cup_tilt() * 180 / std::numbers::pi, 0) +
-                               "° from " + (cup_ref.z() < -0.5 ? "vertical" : "its horizontal direction at the grasp") +
-                               held_off(ex);
-            }
+        const std::string phase =
+            guard.reversing() ? (guard.aborted() ? "lift after the guarded stop" : "retreat") : phase_at(tr, t);
+        if (!grasp_checked && t + 0.5 * dt >= tr.t_grasp) {
+          grasp_checked = true;
+          const std::string why = seal(k);
+          if (why.empty()) {
+            const Vec3 n(d_->xmat[9 * tcp_body_ + 2], d_->xmat[9 * tcp_body_ + 5], d_->xmat[9 * tcp_body_ + 8]);
+            if (std::abs(n.z()) < 0.7 && n.head<2>().norm() > 0) cup_ref = Vec3(n.x(), n.y(), 0).normalized();
+            // Weld at the current relative pose: relpos = R_tcp^T (x_item − x_tcp), relquat = q_tcp⁻¹ q_item.
+            const int eq = slots_[k].eq;
+            mjtNum* data = m_->eq_data + mjNEQDATA * eq;
+            mjtNum dp[3], rq[4], qi[4];
+            for (int a = 0; a < 3; ++a) dp[a] = d_->xpos[3 * slots_[k].body + a] - d_->xpos[3 * tcp_body_ + a];
+            for (int a = 0; a < 3; ++a) data[a] = 0.0;  // anchor
+            mju_rotVecMatT(data + 3, dp, d_->xmat + 9 * tcp_body_);
+            mju_negQuat(qi, d_->xquat + 4 * tcp_body_);
+            mju_mulQuat(rq, qi, d_->xquat + 4 * slots_[k].body);
+            for (int a = 0; a < 4; ++a) data[6 + a] = rq[a];
+            data[10] = 1.0;
+            m_->eq_active[eq] = 1;
+            cup = Cup::Held;
+            held_slot_ = k;
+            ex.picked = true;
+            // The item in the cup against the planned grasp (item frame at the pick station).
+            const Pose3 D = (X_tool_grasp.inverse() * X_item_nominal).inverse() *
+                            (body_pose(tcp_body_).inverse() * body_pose(slots_[k].body));
+            ex.grasp_offset = D.translation().head<2>().norm();
+            ex.grasp_yaw_offset = Eigen::AngleAxisd(D.linear()).angle();
+            keyframe("key-" + std::to_string(k + 1) + "-grasp");
           } else {
-            overload_since = -1.0;
+            cup = Cup::NotSealed;
+            if (attempt < opt_.pick_retries) {  // the vacuum does not build up: back up and look again
+              retry_pick = true;
+              retry_from = t;
+            } else {
+              // Knocked before the grasp (by the arm on its way to the pick, say): where it went.
+              const double pushed = (body_pose(slots_[k].body).translation() - appeared).head<2>().norm();
+              const std::string moved = pushed > 0.002 ? "; the item was pushed " + num(1000 * pushed) +
+                                                             " mm from where it stood at the pick station before the grasp"
+                                                       : "";
+              ex.explanation = item_label(k) + " was not picked: the cup did not seal (" + why + moved + ")" +
+                               (attempt > 0 ? ", at the last of " + std::to_string(attempt + 1) + " tries" : "");
+            }
           }
         }
-      }
-      bool release_now = false;
-      if (guard.active()) release_now = guard.sense(cup == Cup::Held ? descent_sense(k, T_tool_item, measured_half) : DescentSense{});
-      if (!release_done && (release_now || (t + 0.5 * dt >= tr.t_release && !guard.aborted()))) {
-        release_done = true;
-        if (guard.active()) release_offset = guard.offset();
         if (cup == Cup::Held) {
-          const Vec3 c(d_->xpos[3 * slots_[k].body], d_->xpos[3 * slots_[k].body + 1], d_->xpos[3 * slots_[k].body + 2]);
-          const double bottom = c.z() - m_->geom_size[3 * slots_[k].geom + 2];
-          const double intended = planned.z() - 0.5 * scene_.items[k].size.z() + opt_.release_gap;
-          ex.release_height_error = bottom - intended;
-          ex.released_at_height = std::abs(ex.release_height_error) <= opt_.release_height_tolerance;
+          const double load = suction_load(k);
+          ex.max_cup_tilt = std::max(ex.max_cup_tilt, cup_tilt());
+          if (t > tr.t_grasp + 0.02) {
+            const mjtNum* acc = d_->qacc + slots_[k].dof;
+            ex.peak_acceleration = std::max(ex.peak_acceleration, std::sqrt(acc[0] * acc[0] + acc[1] * acc[1] + acc[2] * acc[2]));
+          }
+          // The first steps after the switch-on settle the weld: not judged. Nor while the item
+          // still bears on the pick station: the table carries it there, and the moment the load
+          // model reads is the rigid weld's reaction to a cup pressing it flat from a fraction of
+          // a degree off its face (the study's order 68 with noise: 1.3 N m with the cup pressing
+          // 44 N, read as 1.3 x the holding force, a "drop" at the start of the lift); a real
+          // cup's bellows conform.
+          if (t > tr.t_grasp + 0.02 && !on_pick_support(k)) {
+            ex.peak_suction_load = std::max(ex.peak_suction_load, load);
+            for (HeldSegmentTiming& h : ex.held_timing)
+              if (h.phase == phase) h.simulated_load = std::max(h.simulated_load, load);
+            if (load > 1.0) {
+              if (overload_since < 0) overload_since = t, overload_phase = phase;
+              if (t - overload_since + dt >= opt_.suction.breakaway_time - 1e-12) {
+                m_->eq_active[slots_[k].eq] = 0;
+                cup = Cup::Dropped;
+                held_slot_ = -1;
+                ex.dropped = true;
+                ex.drop_time = time_;
+                ex.drop_phase = overload_phase;
+                ex.explanation = item_label(k) + " dropped from the cup during " + overload_phase + " at t = " + num(time_) +
+                                 " s: suction load " + num(load, 2) + " × the " + num(opt_.suction.holding_force(), 0) +
+                                 " N holding force, the cup axis " + num(cup_tilt() * 180 / std::numbers::pi, 0) +
+                                 "° from " + (cup_ref.z() < -0.5 ? "vertical" : "its horizontal direction at the grasp") +
+                                 held_off(ex);
+              }
+            } else {
+              overload_since = -1.0;
+            }
+          }
+        }
+        bool release_now = false;
+        if (guard.active()) release_now = guard.sense(cup == Cup::Held ? descent_sense(k, T_tool_item, measured_half) : DescentSense{});
+        if (!release_done && (release_now || (t + 0.5 * dt >= tr.t_release && !guard.aborted()))) {
+          release_done = true;
+          if (guard.active()) release_offset = guard.offset();
+          if (cup == Cup::Held) {
+            const Vec3 c(d_->xpos[3 * slots_[k].body], d_->xpos[3 * slots_[k].body + 1], d_->xpos[3 * slots_[k].body + 2]);
+            const double bottom = c.z() - m_->geom_size[3 * slots_[k].geom + 2];
+            const double intended = planned.z() - 0.5 * scene_.items[k].size.z() + opt_.release_gap;
+            ex.release_height_error = bottom - intended;
+            ex.released_at_height = std::abs(ex.release_height_error) <= opt_.release_height_tolerance;
+            m_->eq_active[slots_[k].eq] = 0;
+            cup = Cup::Released;
+            held_slot_ = -1;
+            keyframe("key-" + std::to_string(k + 1) + "-release");
+          }
+        }
+        record_contacts(k, cup, t, phase, t <= lift_end + 1e-9, t > tr.t_release + 0.3);
+      };
+      if (!guard.active()) {
+        advance(tr, tr.duration() + dwell, ref, each_step);
+      } else {
+        guard_ = &guard;
+        while (!retry_pick && !guard.finished(dwell)) {
+          const double t = guard.advance();
+          step(t, ref);
+          time_ += dt;
+          each_step(t);
+          maybe_frame();
+        }
+        guard_ = nullptr;
+        for (DescentCorrection c : guard.corrections()) {
+          c.time += item_start;
+          ex.descent_corrections.push_back(c);
+        }
+        // Given up: the item is still in the cup, lifted back to the pre-place; the operator
+        // takes it from there.
+        if (guard.aborted() && cup == Cup::Held) {
           m_->eq_active[slots_[k].eq] = 0;
-          cup = Cup::Released;
           held_slot_ = -1;
-          keyframe("key-" + std::to_string(k + 1) + "-release");
+          cup = Cup::Idle;
+          ex.descent_aborted = true;
+          ex.explanation = describe_corrections(item_label(k), ex.descent_corrections) +
+                           ": lifted back and set aside, not placed";
         }
       }
-      record_contacts(k, cup, t, phase, t <= lift_end + 1e-9, t > tr.t_release + 0.3);
-    };
-    if (!guard.active()) {
-      advance(tr, tr.duration() + dwell, ref, each_step);
-    } else {
-      guard_ = &guard;
-      while (!guard.finished(dwell)) {
-        const double t = guard.advance();
-        step(t, ref);
-        time_ += dt;
-        each_step(t);
-        maybe_frame();
+      if (retry_pick) {
+        // The cup backs up along the approach it came down (the played motion reversed from
+        // where it stopped), then the item is measured again and the motion replayed.
+        retry_pick = false;
+        ++ex.pick_retries;
+        const ItemTrajectory back = reversed_before(tr, retry_from);
+        Reference br(&back);
+        advance(back, back.duration(), br, [&](double t) {
+          record_contacts(k, Cup::NotSealed, t, "retreat from the failed pick", true, false);
+        });
+        q_now = back.q.back();
+        continue;
       }
-      guard_ = nullptr;
-      for (DescentCorrection c : guard.corrections()) {
-        c.time += item_start;
-        ex.descent_corrections.push_back(c);
+      // The operator takes away an item the cup did not seal on, and an item that fell outside
+      // the box (so that it does not clutter the pick station for the next ones).
+      const Vec3 at(d_->xpos[3 * slots_[k].body], d_->xpos[3 * slots_[k].body + 1], d_->xpos[3 * slots_[k].body + 2]);
+      const bool outside = at.x() < 0 || at.y() < 0 || at.z() < 0 || at.x() > scene_.container_size.x() ||
+                           at.y() > scene_.container_size.y() || at.z() > scene_.container_size.z();
+      if (cup == Cup::Dropped && outside) ex.explanation += " and fell outside the box (taken away)";
+      if (cup == Cup::NotSealed || cup == Cup::Idle || (cup == Cup::Dropped && outside)) {
+        m_->geom_contype[slots_[k].geom] = 0;
+        m_->geom_conaffinity[slots_[k].geom] = 0;
+        parked_[k] = 1;
       }
-      // Given up: the item is still in the cup, lifted back to the pre-place; the operator
-      // takes it from there.
-      if (guard.aborted() && cup == Cup::Held) {
-        m_->eq_active[slots_[k].eq] = 0;
-        held_slot_ = -1;
-        cup = Cup::Idle;
-        ex.descent_aborted = true;
-        ex.explanation = describe_corrections(item_label(k), ex.descent_corrections) +
-                         ": lifted back and set aside, not placed";
+      if (!parked_[k]) std::tie(ex.placed_position_error, ex.placed_orientation_error) = pose_error(k);
+      if (sized && cup == Cup::Released) {  // in the box, where the cell put it
+        BelievedBox& b = believed[static_cast<std::size_t>(k)];
+        b.centre = believed_centre + Vec3(release_offset.x(), release_offset.y(), 0.0);
+        b.size = believed_size;
+        in_box[static_cast<std::size_t>(k)] = 1;
       }
+      if (ex.place_shift.norm() > 1e-5) {
+        ++result.place_corrections;
+        result.max_place_shift = std::max(result.max_place_shift, ex.place_shift.norm());
+      }
+      q_now = tr.q.back();
+      if (progress) progress("item", k + 1, n_items);
+      break;
     }
-    // The operator takes away an item the cup did not seal on, and an item that fell outside
-    // the box (so that it does not clutter the pick station for the next ones).
-    const Vec3 at(d_->xpos[3 * slots_[k].body], d_->xpos[3 * slots_[k].body + 1], d_->xpos[3 * slots_[k].body + 2]);
-    const bool outside = at.x() < 0 || at.y() < 0 || at.z() < 0 || at.x() > scene_.container_size.x() ||
-                         at.y() > scene_.container_size.y() || at.z() > scene_.container_size.z();
-    if (cup == Cup::Dropped && outside) ex.explanation += " and fell outside the box (taken away)";
-    if (cup == Cup::NotSealed || cup == Cup::Idle || (cup == Cup::Dropped && outside)) {
-      m_->geom_contype[slots_[k].geom] = 0;
-      m_->geom_conaffinity[slots_[k].geom] = 0;
-      parked_[k] = 1;
-    }
-    if (!parked_[k]) std::tie(ex.placed_position_error, ex.placed_orientation_error) = pose_error(k);
-    if (sized && cup == Cup::Released) {  // in the box, where the cell put it
-      BelievedBox& b = believed[static_cast<std::size_t>(k)];
-      b.centre = believed_centre + Vec3(release_offset.x(), release_offset.y(), 0.0);
-      b.size = believed_size;
-      in_box[static_cast<std::size_t>(k)] = 1;
-    }
-    if (ex.place_shift.norm() > 1e-5) {
-      ++result.place_corrections;
-      result.max_place_shift = std::max(result.max_place_shift, ex.place_shift.norm());
-    }
-    q_now = tr.q.back();
-    if (progress) progress("item", k + 1, n_items);
   }
   // Settle, then transport (the physics check's profile, an exact discrete integration).
   ItemTrajectory hold;
@@ -1286,6 +1362,7 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
     result.items_placed_ok += ex.placed_ok ? 1 : 0;
     result.dropped += ex.dropped ? 1 : 0;
     result.not_picked += ex.picked ? 0 : 1;
+    result.pick_retries += ex.pick_retries;
     if (std::isfinite(ex.position_error)) result.max_pose_error = std::max(result.max_pose_error, ex.position_error);
     else result.max_pose_error = std::numeric_limits<double>::infinity();
     result.max_orientation_error = std::max(result.max_orientation_error, ex.orientation_error);
@@ -1357,6 +1434,7 @@ void ExecuteOptions::validate() const {
   require(render.width >= 16 && render.width <= 4096, "render.width", render.width, "in [16, 4096]");
   require(render.height >= 16 && render.height <= 4096, "render.height", render.height, "in [16, 4096]");
   require(render.frame_period >= 0, "render.frame_period", render.frame_period, ">= 0");
+  require(pick_retries >= 0 && pick_retries <= 10, "pick_retries", pick_retries, "in [0, 10]");
   require(release_gap >= 0, "release_gap", release_gap, ">= 0");
   require(release_height_tolerance > 0, "release_height_tolerance", release_height_tolerance, "> 0");
   require(contact_force_threshold >= 0, "contact_force_threshold", contact_force_threshold, ">= 0");

@@ -403,6 +403,69 @@ TEST(Execute, ItemOffTheExpectedPickPoseIsNotPicked) {
   EXPECT_EQ(r.items_placed_ok, 0);
   EXPECT_NE(r.items[0].explanation.find("did not seal"), std::string::npos) << r.items[0].explanation;
   EXPECT_NE(r.items[0].explanation.find("overhangs the face edge by 15.0 mm"), std::string::npos) << r.items[0].explanation;
+  // Tried again three times by default; without the noise the camera sees it where the plan
+  // expects it, so each try fails the same way, after the arm has backed up along its approach.
+  EXPECT_EQ(r.items[0].pick_retries, 3);
+  EXPECT_EQ(r.pick_retries, 3);
+  EXPECT_NE(r.items[0].explanation.find("at the last of 4 tries"), std::string::npos) << r.items[0].explanation;
+  ExecuteOptions once = quick_options();
+  once.pick_retries = 0;
+  const ExecutionResult r0 = execute(order, plan, cell, {m.tr}, once);
+  EXPECT_FALSE(r0.items[0].picked);
+  EXPECT_EQ(r0.items[0].pick_retries, 0);
+  EXPECT_EQ(r0.items[0].explanation.find("tries"), std::string::npos) << r0.items[0].explanation;
+  EXPECT_GT(r.robot_time, r0.robot_time + 3.0);  // three retreats and approaches
+}
+
+TEST(Execute, APickTheCupDoesNotSealOnIsMeasuredAgainAndTriedAgain) {
+  const auto [cell, order, plan, m] = one_item_run();
+  ExecuteOptions o = quick_options();
+  o.noise.enabled = true;
+  o.noise.pick_position = o.noise.pick_yaw = o.noise.size = o.noise.joint_offset = o.noise.gain_scale = 0.0;
+  // A 78 mm cup on the 100 x 80 mm face, 1 mm from its edges along y (the study's 40 mm cup on
+  // 42 mm faces): a camera error of 1 mm sigma makes it overhang about one time in three.
+  o.suction.cup_diameter = 0.078;
+  o.perception.position = 0.001;
+  o.perception.yaw = 0.0;
+  int failed_first = 0;
+  bool recovered = false;
+  for (std::uint64_t seed = 1; seed <= 40 && !recovered; ++seed) {
+    o.noise.seed = seed;
+    o.pick_retries = 0;
+    const ExecutionResult once = execute(order, plan, cell, {m.tr}, o);
+    if (once.items[0].picked) continue;
+    ++failed_first;
+    EXPECT_NE(once.items[0].explanation.find("did not seal"), std::string::npos) << once.items[0].explanation;
+    o.pick_retries = 1;
+    const ExecutionResult twice = execute(order, plan, cell, {m.tr}, o);
+    const ItemExecution& e = twice.items[0];
+    EXPECT_EQ(e.pick_retries, 1) << "seed " << seed;  // the first try is the same
+    for (const ContactEvent& c : twice.contacts)
+      ADD_FAILURE() << "seed " << seed << ": " << c.subject << " touched " << c.other << " in " << c.phase;
+    if (!e.picked) continue;  // the second look was off too
+    recovered = true;
+    EXPECT_TRUE(e.placed_ok) << "seed " << seed << ": " << e.explanation;
+    EXPECT_TRUE(e.explanation.empty()) << e.explanation;
+    EXPECT_EQ(twice.not_picked, 0);
+    EXPECT_GT(twice.robot_time, once.robot_time + 1.0);
+  }
+  EXPECT_GT(failed_first, 0) << "a seed whose first look makes the cup miss expected";
+  EXPECT_TRUE(recovered) << "a seed whose second look is good expected";
+}
+
+TEST(Execute, PickRetriesOutsideTheirRangeAreRejectedByName) {
+  ExecuteOptions o;
+  o.pick_retries = -1;
+  try {
+    o.validate();
+    ADD_FAILURE() << "pick_retries = -1 accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("pick_retries"), std::string::npos) << e.what();
+  }
+  o.pick_retries = 11;
+  EXPECT_THROW(o.validate(), Error);
+  o.pick_retries = 3;
+  EXPECT_NO_THROW(o.validate());
 }
 
 TEST(Execute, ObstacleInTheWayIsReportedWithPhaseAndForce) {

@@ -202,6 +202,12 @@ struct ExecuteOptions {
   /// The robot controller's speed override in (0, 1]: the trajectories are played along the
   /// same paths s times as fast (accelerations s² times), as a real controller's override does.
   double speed_override = 1.0;
+  /// How often a pick the cup does not seal on is tried again, in [0, 10]: the vacuum does not
+  /// build up, so the arm backs up along its approach, the camera measures the item again where
+  /// it stands (a draw of its own), and the corrected motion is replayed from its start. 3 by
+  /// default (docs/execute.md, "Trying a pick again"); without the noise a second try meets the
+  /// same pose, so it only costs time.
+  int pick_retries = 3;
 
   /// Throws robopack::Error naming the first bad field and its value.
   void validate() const;
@@ -249,6 +255,7 @@ struct ItemExecution {
   double peak_contact_force = 0.0;  ///< Largest of their forces [N].
   double pick_offset = 0.0;      ///< How far the item sat from its nominal pick pose, horizontally [m] (the pick noise).
   double pick_yaw_offset = 0.0;  ///< ... and its yaw off the nominal [rad].
+  int pick_retries = 0;          ///< Picks tried again after the cup did not seal (ExecuteOptions::pick_retries).
   bool pick_corrected = false;   ///< The robot grasped at the measured pose (PerceptionOptions).
   double measurement_error = 0.0;  ///< |measured − true| position at the pick station [m] (with the correction).
   double correction_residual = 0.0;  ///< Largest tool-pose residual of the corrected trajectory [m] (solver accuracy).
@@ -287,6 +294,7 @@ struct ExecutionResult {
   int collisions = 0;                  ///< Unintended contact events.
   int dropped = 0;                     ///< Items that fell from the cup.
   int not_picked = 0;                  ///< Items the cup did not seal on, or without trajectory.
+  int pick_retries = 0;                ///< Picks tried again after a failed seal, over all items.
   double max_pose_error = 0.0;         ///< Largest position error of a packed item [m].
   double max_orientation_error = 0.0;  ///< Largest orientation error [rad].
   double max_tracking_error = 0.0;     ///< Largest joint tracking error [rad].
