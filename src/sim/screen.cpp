@@ -179,6 +179,11 @@ bool better(const ScreenedCandidate& a, const ScreenedCandidate& b) {
   // leaves out an item the check says would fall rather than packing it.
   const int off_a = a.items_packed - a.items_within_tolerance, off_b = b.items_packed - b.items_within_tolerance;
   if (off_a != off_b) return off_a < off_b;
+  // Of those, the one with fewer items without a motion: such an item is lost for certain,
+  // one the check puts off target only by the check's word (a chaotic transport), and the
+  // largest displacement below is measured on the checked items only. (The study's order 62:
+  // an eraser without a motion and 4.4 mm against every item moved and one 12.7 mm off.)
+  if (a.items_without_motion != b.items_without_motion) return a.items_without_motion < b.items_without_motion;
   if (a.toppled_items != b.toppled_items) return a.toppled_items < b.toppled_items;
   if (a.max_displacement != b.max_displacement) return a.max_displacement < b.max_displacement;
   return a.objective > b.objective;

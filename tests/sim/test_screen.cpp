@@ -263,6 +263,13 @@ TEST(Screen, BetterFollowsTheDocumentedOrder) {
   b.items_packed = 7;
   EXPECT_TRUE(better(a, b));  // then fewer off target (6 - 5 < 7 - 5), before fewer toppled
   a.items_packed = 7;
+  a.items_without_motion = 1;  // one of a's two off target has no motion, b's are checked
+  b.toppled_items = 4;         // more than a's 3
+  b.max_displacement = 0.02;
+  EXPECT_TRUE(better(b, a));  // then fewer without a motion, before fewer toppled and the displacement
+  a.items_without_motion = 0;
+  b.toppled_items = 0;
+  b.max_displacement = 0.0;
   EXPECT_TRUE(better(b, a));  // then fewer toppled
   a.toppled_items = 0;
   a.max_displacement = 0.004;

@@ -150,7 +150,8 @@ struct ScreenResult {
 };
 
 /// Whether `a` is better than `b`: more items within tolerance, then fewer items off target
-/// (packed but not within tolerance), then fewer toppled, then the smaller largest
+/// (packed but not within tolerance), then fewer items without a motion (a certain loss; the
+/// largest displacement below does not see them), then fewer toppled, then the smaller largest
 /// displacement, then the larger objective F.
 bool better(const ScreenedCandidate& a, const ScreenedCandidate& b);
 
