@@ -165,7 +165,8 @@ ItemTrajectory transition(const VectorXd& a, const VectorXd& b, const VectorXd& 
 }
 
 /// The motion `tr` played backwards from its time `until` to its start: the samples before
-/// `until` in reverse order, velocities negated, from rest at the configuration at `until`.
+/// `until` in reverse order, velocities negated, from rest at the configuration at `until`
+/// (with none before it, that configuration alone: Reference holds it, duration 0).
 ItemTrajectory reversed_before(const ItemTrajectory& tr, double until) {
   ItemTrajectory back;
   back.item = tr.item;
@@ -179,11 +180,6 @@ ItemTrajectory reversed_before(const ItemTrajectory& tr, double until) {
     back.t.push_back(until - tr.t[i]);
     back.q.push_back(tr.q[i]);
     back.qd.push_back(-tr.qd[i]);
-  }
-  if (back.t.size() < 2) {  // stopped at the very start: stay
-    back.t.push_back(1e-3);
-    back.q.push_back(q);
-    back.qd.push_back(VectorXd::Zero(q.size()));
   }
   back.t_grasp = back.t_release = back.t.back();
   return back;
