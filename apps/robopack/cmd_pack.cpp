@@ -9,6 +9,8 @@
 #include "robopack/io/plan_json.hpp"
 #include "robopack/io/trajectory_json.hpp"
 #include "robopack/motion/replan.hpp"
+#include "robopack/sim/execute.hpp"
+#include "robopack/sim/execute_io.hpp"
 #include "robopack/sim/screen.hpp"
 #include "robopack/sim/verify.hpp"
 
@@ -37,6 +39,10 @@ void run_stage(const std::string& name, const std::vector<std::string>& args, st
   if (code != 0) throw Error("pack: the " + name + " stage failed (exit code " + std::to_string(code) + ")");
 }
 
+/// First noise seed of the screening's executions with noise (--rating-noise-executions): far from
+/// the seeds a study gives the execute stage (the order's seed, + 1000, + 2000).
+constexpr std::uint64_t kRatingNoiseSeed = 1000001;
+
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -60,6 +66,8 @@ void add_pack_command(CLI::App& app, Io& io) {
     std::string rating_size_noise;  // empty: ScreenOptions' default
     std::string fallback_clearance;  // empty: 3/4 of the clearance; "none": no fallback
     bool no_brace_fallback = false;
+    bool rating_execution = false;
+    int rating_noise_executions = 0;
   };
   auto args = std::make_shared<Args>();
   auto* cmd = app.add_subcommand(
@@ -111,6 +119,17 @@ void add_pack_command(CLI::App& app, Io& io) {
   cmd->add_option("--rating-size-noise", args->rating_size_noise,
                   "Sigma of each item dimension in the size checks of --rating-size-samples (a length, m or with "
                   "a suffix mm, cm, m; default 1mm, the execution's --noise-size)");
+  CLI::Option* rating_execution_opt = cmd->add_flag("--rating-execution", args->rating_execution,
+                "Execute the best candidates with the simulated robot in the screening, without noise as the "
+                "execute stage does: an item the robot does not place counts off target in the candidate's "
+                "rating, and a candidate the execution rates worse gives its place to another, which is then "
+                "executed in turn (off by default: docs/physics.md, 'Executed candidates')");
+  CLI::Option* noise_executions_opt = cmd->add_option("--rating-noise-executions", args->rating_noise_executions,
+                  "With --rating-execution (implied), execute each of those candidates also this many times with "
+                  "the execute stage's --noise (noise seeds 1000001, 1000002, ...; none a study uses), an item any "
+                  "execution loses counting off target; 0: without noise only")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 8));
   cmd->add_option("--fallback-clearance", args->fallback_clearance,
                   "robopack: when the candidates at --clearance leave items off target in the physics check "
                   "(or pack fewer items than one of them did), screen candidates planned with this clearance "
@@ -125,7 +144,7 @@ void add_pack_command(CLI::App& app, Io& io) {
   cmd->add_flag("--no-execute", args->no_execute, "Skip the execution with the simulated robot");
   cmd->add_flag("--no-report", args->no_report, "Skip the HTML report");
   add_planning_options(*cmd, args->planning);
-  cmd->callback([args, &io, candidates_opt, feedback_opt] {
+  cmd->callback([args, &io, candidates_opt, feedback_opt, rating_execution_opt, noise_executions_opt] {
     namespace fs = std::filesystem;
     // Read and check everything before writing anything.
     std::optional<std::vector<double>> rating_release_gaps;  // unset: ScreenOptions' default
@@ -137,6 +156,9 @@ void add_pack_command(CLI::App& app, Io& io) {
       for (std::string gap; std::getline(list, gap, ',');)
         rating_release_gaps->push_back(parse_length(gap, "--rating-release-gaps"));
     }
+    if (args->no_motion && (rating_execution_opt->count() > 0 || noise_executions_opt->count() > 0))
+      throw Error(std::string(rating_execution_opt->count() > 0 ? "--rating-execution" : "--rating-noise-executions") +
+                  ": executes the candidates' motions, and --no-motion plans none");
     std::optional<double> rating_size_noise;  // unset: ScreenOptions' default
     if (!args->rating_size_noise.empty())
       rating_size_noise = parse_length(args->rating_size_noise, "--rating-size-noise");
@@ -364,6 +386,35 @@ void add_pack_command(CLI::App& app, Io& io) {
                                              : std::string("braced"));
       return t.empty() ? t : ", the same " + t + " if items stay off target";
     };
+    // The screening executes its best candidates with the simulated robot (sim::CandidateExecutor):
+    // the execute stage's simulation (its defaults, the cell and cup given here), without noise and
+    // with --rating-noise-executions noise seeds (--no-execute skips the execute stage only, as
+    // --no-verify leaves the screening's checks when --candidates is given).
+    const bool rate_by_execution =
+        screening && motion && (args->rating_execution || args->rating_noise_executions > 0);
+    std::optional<sim::ExecutionCell> execution_cell;
+    if (rate_by_execution)
+      execution_cell = sim::read_execution_cell(args->cell.empty() ? sim::default_execution_cell_path() : cell_path);
+    std::vector<std::uint64_t> rating_noise_seeds;
+    for (int k = 0; rate_by_execution && k < args->rating_noise_executions; ++k)
+      rating_noise_seeds.push_back(kRatingNoiseSeed + static_cast<std::uint64_t>(k));
+    sim::CandidateExecutor executor;
+    if (rate_by_execution)
+      executor = [&](const Order& o, const sim::PlannedCandidate& c) {
+        std::vector<sim::VerifyResult> runs;
+        if (!c.motions) return runs;
+        const std::vector<sim::ItemTrajectory> trajectories =
+            sim::parse_trajectories(io::motion_to_json(o, *robot_cell, *c.motions).dump(), o, "candidate motions");
+        sim::ExecuteOptions eo;
+        if (cup_given) eo.suction.cup_diameter = cup;
+        runs.push_back(sim::execution_check(sim::execute(o, c.plan, *execution_cell, trajectories, eo), eo.physics));
+        for (const std::uint64_t seed : rating_noise_seeds) {
+          eo.noise.enabled = true;
+          eo.noise.seed = seed;
+          runs.push_back(sim::execution_check(sim::execute(o, c.plan, *execution_cell, trajectories, eo), eo.physics));
+        }
+        return runs;
+      };
     sim::ScreenResult screened;
     if (!screening) {
       sim::ScreenedCandidate c;
@@ -395,7 +446,21 @@ void add_pack_command(CLI::App& app, Io& io) {
                << " s, check " << c.verify_wall_time_s << " s)\n"
                << std::defaultfloat << std::flush;
       };
-      screened = sim::screen_candidates(base, plan_candidate, screen, progress);
+      progress.executed = [&](const sim::ScreenedCandidate& c, int index) {
+        if (args->planning.quiet) return;
+        if (c.executions_within_tolerance.empty()) return;  // no motions to execute
+        io.err << "  " << candidate_name(c, index) << ": executed with the robot, "
+               << c.executions_within_tolerance.front() << " of " << c.items_checked << " placed ok without noise";
+        if (c.executions_within_tolerance.size() > 1) {
+          io.err << ", with noise seeds " << rating_noise_seeds.front() << " to " << rating_noise_seeds.back() << ":";
+          for (std::size_t k = 1; k < c.executions_within_tolerance.size(); ++k)
+            io.err << (k > 1 ? "," : "") << " " << c.executions_within_tolerance[k];
+        }
+        io.err << "; rating now " << c.items_within_tolerance << " of " << c.items_checked << " within tolerance ("
+               << std::fixed << std::setprecision(2) << c.execution_wall_time_s << " s)\n"
+               << std::defaultfloat << std::flush;
+      };
+      screened = sim::screen_candidates(base, plan_candidate, screen, progress, executor);
     }
     const std::size_t chosen = screened.chosen;
     sim::ScreenedCandidate& best = screened.candidates[chosen];
@@ -424,7 +489,9 @@ void add_pack_command(CLI::App& app, Io& io) {
                                                     : std::string("braced"));
       io.out << "), kept " << candidate_name(best, static_cast<int>(chosen))
              << ": " << best.items_within_tolerance << " of " << best.items_checked
-             << " within tolerance in the physics check, " << std::fixed << std::setprecision(1)
+             << (best.executed ? " within tolerance in the physics checks and the robot's executions, "
+                               : " within tolerance in the physics check, ")
+             << std::fixed << std::setprecision(1)
              << 1000.0 * best.max_displacement << " mm largest displacement\n"
              << std::defaultfloat;
     }
@@ -450,6 +517,8 @@ void add_pack_command(CLI::App& app, Io& io) {
     run_options["rating_release_gaps_m"] = screening ? screen.rating_release_gaps : std::vector<double>{};
     run_options["rating_size_samples"] = screening ? screen.rating_size_samples : 0;
     run_options["rating_size_noise_m"] = screening ? screen.rating_size_noise : 0.0;
+    run_options["rating_execution"] = rate_by_execution;
+    run_options["rating_noise_seeds"] = rating_noise_seeds;
     run_options["chosen_seed"] = best.seed;
     run_options["chosen_candidate"] = chosen;
     nlohmann::json cand_json = nlohmann::json::array();
@@ -476,6 +545,9 @@ void add_pack_command(CLI::App& app, Io& io) {
         j["max_displacement_m"] = c.max_displacement;
         j["plan_wall_time_s"] = c.plan_wall_time_s;
         j["verify_wall_time_s"] = c.verify_wall_time_s;
+        j["executed"] = c.executed;
+        j["executions_within_tolerance"] = c.executions_within_tolerance;
+        j["execution_wall_time_s"] = c.execution_wall_time_s;
       }
       cand_json.push_back(std::move(j));
     }

@@ -1485,6 +1485,43 @@ ExecutionResult execute(const Order& order, const Plan& plan, const ExecutionCel
   return ex.run(trajectories, images, progress);
 }
 
+VerifyResult execution_check(const ExecutionResult& execution, const VerifyOptions& physics) {
+  VerifyResult v;
+  for (const ItemExecution& e : execution.items) {
+    if (!e.has_trajectory) continue;
+    ItemCheck c;
+    c.order_index = e.order_index;
+    c.id = e.id;
+    const bool placed = std::isfinite(e.position_error);
+    if (placed) {
+      c.final_position = e.final_position;
+      c.position_error = e.position_error;
+      c.orientation_error = e.orientation_error;
+      c.tilt = e.tilt;
+      c.settled_position_error = e.settled_position_error;
+      c.settled_orientation_error = e.settled_orientation_error;
+    }
+    c.at_rest = true;
+    c.toppled = e.tipped;
+    c.within_tolerance = e.placed_ok;
+    c.settled_within_tolerance = placed && e.picked && !e.dropped &&
+                                 e.settled_position_error <= physics.position_tolerance &&
+                                 e.settled_orientation_error <= physics.orientation_tolerance;
+    v.items.push_back(std::move(c));
+  }
+  count_item_totals(v);
+  v.items_checked = static_cast<int>(v.items.size());
+  v.simulation_ok = execution.simulation_ok;
+  v.stable = v.toppled_items == 0;
+  v.simulated_time = execution.simulated_time;
+  v.steps = execution.steps;
+  v.phantom_contacts = execution.phantom_contacts;
+  v.wall_time = execution.wall_time;
+  v.message = "execution: " + std::to_string(execution.items_placed_ok) + " of " +
+              std::to_string(execution.items_total) + " items placed ok";
+  return v;
+}
+
 MonteCarloResult monte_carlo(const Order& order, const Plan& plan, const ExecutionCell& cell,
                              const std::vector<ItemTrajectory>& trajectories, const ExecuteOptions& options, int runs,
                              const ExecuteProgressFn& progress) {

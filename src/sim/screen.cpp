@@ -33,6 +33,38 @@ bool stands_on(const Aabb& upper, const Aabb& lower, double support_gap) {
          overlap_along(upper, lower, 1) > 0;
 }
 
+/// `execution` on the items of `rating` (see with_executions()).
+VerifyResult aligned_to(const VerifyResult& rating, const VerifyResult& execution) {
+  VerifyResult a = rating;
+  for (ItemCheck& c : a.items) {
+    const auto it = std::find_if(execution.items.begin(), execution.items.end(),
+                                 [&](const ItemCheck& o) { return o.order_index == c.order_index; });
+    if (it == execution.items.end()) {
+      c.within_tolerance = c.settled_within_tolerance = false;
+      continue;
+    }
+    c.final_position = it->final_position;
+    c.position_error = it->position_error;
+    c.orientation_error = it->orientation_error;
+    c.tilt = it->tilt;
+    c.settled_position_error = it->settled_position_error;
+    c.settled_orientation_error = it->settled_orientation_error;
+    c.toppled = it->toppled;
+    c.at_rest = it->at_rest;
+    c.settled_within_tolerance = it->settled_within_tolerance;
+    c.within_tolerance = it->within_tolerance;
+  }
+  count_item_totals(a);
+  a.stable = execution.stable;
+  a.simulation_ok = execution.simulation_ok;
+  a.simulated_time = execution.simulated_time;
+  a.steps = execution.steps;
+  a.phantom_contacts = execution.phantom_contacts;
+  a.wall_time = execution.wall_time;
+  a.message = execution.message;
+  return a;
+}
+
 }  // namespace
 
 void ScreenOptions::validate() const {
@@ -142,6 +174,13 @@ VerifyResult worst_of(const std::vector<VerifyResult>& checks) {
   return w;
 }
 
+VerifyResult with_executions(const VerifyResult& rating, const std::vector<VerifyResult>& executions) {
+  if (executions.empty()) return rating;
+  std::vector<VerifyResult> checks{rating};
+  for (const VerifyResult& e : executions) checks.push_back(aligned_to(rating, e));
+  return worst_of(checks);
+}
+
 VerifyResult rate_candidate(const Order& order, const Plan& plan, const ScreenOptions& options) {
   std::vector<VerifyResult> checks;
   checks.push_back(verify(order, plan, options.verify));
@@ -231,10 +270,23 @@ std::vector<int> feedback_items(const Order& order, const Plan& plan, const Veri
 }
 
 ScreenResult screen_candidates(const Order& order, const VariantPlanner& plan, const ScreenOptions& options,
-                               const ScreenProgress& progress) {
+                               const ScreenProgress& progress, const CandidateExecutor& execute) {
   options.validate();
   if (!plan) throw Error("screen_candidates: no planner given");
   ScreenResult result;
+  std::vector<VerifyResult> ratings;  // per candidate: its rating (with its executions once executed)
+  std::vector<Plan> checked_plans;    // per candidate: placed_by_robot() of its plan
+  // A candidate's figures from its rating.
+  const auto take_rating = [](ScreenedCandidate& c, const VerifyResult& r) {
+    c.items_checked = r.items_checked;
+    c.items_within_tolerance = r.items_within_tolerance;
+    c.toppled_items = r.toppled_items;
+    c.max_displacement = r.max_displacement;
+    c.failed.clear();
+    for (const ItemCheck& ic : r.items)
+      if (!ic.within_tolerance) c.failed.push_back(ic.order_index);
+    std::sort(c.failed.begin(), c.failed.end());
+  };
   // Plan candidate `c` (variant, seed, round, parent and restrictions filled in) on `order`
   // with its restrictions, check it, and append it.
   const auto run = [&](ScreenedCandidate c) {
@@ -271,23 +323,50 @@ ScreenResult screen_candidates(const Order& order, const VariantPlanner& plan, c
     t0 = std::chrono::steady_clock::now();
     const VerifyResult r = rate_candidate(order, checked, options);
     c.verify_wall_time_s = seconds_since(t0);
-    c.items_checked = r.items_checked;
-    c.items_within_tolerance = r.items_within_tolerance;
-    c.toppled_items = r.toppled_items;
-    c.max_displacement = r.max_displacement;
-    for (const ItemCheck& ic : r.items)
-      if (!ic.within_tolerance) c.failed.push_back(ic.order_index);
-    std::sort(c.failed.begin(), c.failed.end());
+    take_rating(c, r);
     // The items a feedback round from this candidate looks at, while the check is at hand.
     std::vector<int> fb = feedback_items(order, checked, r, options.support_gap, options.neighbour_gap);
     if (progress.checked) progress.checked(c, index);
     result.candidates.push_back(std::move(c));
+    ratings.push_back(r);
+    checked_plans.push_back(checked);
     if (better(result.candidates.back(), result.candidates[result.chosen]))
       result.chosen = result.candidates.size() - 1;
     return fb;
   };
 
   std::vector<std::vector<int>> feedback;  // per candidate: feedback_items() of its check
+  // The best of candidates [from, end): the first on a tie.
+  const auto best_of = [&](std::size_t from) {
+    std::size_t b = from;
+    for (std::size_t k = from + 1; k < result.candidates.size(); ++k)
+      if (better(result.candidates[k], result.candidates[b])) b = k;
+    return b;
+  };
+  // Execute the best candidate (overall, and of the variant's candidates from `first`) until
+  // both have been executed; an execution can only lower a rating (see the file comment).
+  const auto settle = [&](std::size_t first, std::size_t& vbest) {
+    if (!execute) return;
+    for (;;) {
+      std::size_t k = result.chosen;
+      if (result.candidates[k].executed) k = vbest;
+      if (result.candidates[k].executed) return;
+      ScreenedCandidate& c = result.candidates[k];
+      const auto t0 = std::chrono::steady_clock::now();
+      const std::vector<VerifyResult> runs = execute(order, c.planned);
+      c.execution_wall_time_s = seconds_since(t0);
+      c.executed = true;
+      const VerifyResult r = with_executions(ratings[k], runs);
+      for (const VerifyResult& e : runs)
+        c.executions_within_tolerance.push_back(aligned_to(ratings[k], e).items_within_tolerance);
+      ratings[k] = r;
+      take_rating(c, r);
+      feedback[k] = feedback_items(order, checked_plans[k], r, options.support_gap, options.neighbour_gap);
+      if (progress.executed) progress.executed(c, static_cast<int>(k));
+      result.chosen = best_of(0);
+      vbest = best_of(first);
+    }
+  };
   for (int variant = 0; variant < options.variants; ++variant) {
     if (variant > 0) {
       // The next variant only while the best so far has items off target or packs fewer
@@ -310,6 +389,7 @@ ScreenResult screen_candidates(const Order& order, const VariantPlanner& plan, c
       c.seed = options.first_seed + static_cast<std::uint64_t>(k);
       add(std::move(c));
     }
+    settle(first, vbest);
     std::set<std::pair<std::uint64_t, std::vector<int>>> tried;
     for (std::size_t k = first; k < result.candidates.size(); ++k)
       tried.insert({result.candidates[k].seed, result.candidates[k].restricted});
@@ -354,18 +434,19 @@ ScreenResult screen_candidates(const Order& order, const VariantPlanner& plan, c
         tried.insert({c.seed, w});
       }
       add(std::move(c));
+      settle(first, vbest);
     }
   }
   return result;
 }
 
 ScreenResult screen_candidates(const Order& order, const CandidatePlanner& plan, const ScreenOptions& options,
-                               const ScreenProgress& progress) {
+                               const ScreenProgress& progress, const CandidateExecutor& execute) {
   if (!plan) throw Error("screen_candidates: no planner given");
   if (options.variants != 1)
     throw Error("ScreenOptions::variants: a planner without variants offers 1, got " + std::to_string(options.variants));
   return screen_candidates(
-      order, [&plan](const Order& o, std::uint64_t seed, int) { return plan(o, seed); }, options, progress);
+      order, [&plan](const Order& o, std::uint64_t seed, int) { return plan(o, seed); }, options, progress, execute);
 }
 
 }  // namespace robopack::sim

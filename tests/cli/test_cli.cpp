@@ -325,6 +325,58 @@ TEST(Cli, PackRatingReleaseGapsAreValidatedAndRecorded) {
   EXPECT_DOUBLE_EQ(pack["rating_release_gaps_m"][1].get<double>(), 0.01);
 }
 
+TEST(Cli, PackExecutesTheBestCandidateInTheScreeningOnRequestAndRecordsIt) {
+  // A 5-item order, one candidate screened (--candidates 1 --feedback-rounds 1). With
+  // --rating-noise-executions 1 (implying --rating-execution) the best candidate is executed
+  // with the robot without noise and once with the noise seed 1000001; pack.json records both
+  // executions. By default no candidate is executed.
+  const fs::path tmp = temp_dir("pack-rating-execution");
+  const fs::path order = tmp / "order.json";
+  ASSERT_EQ(run({"generate", "--items", "5", "--seed", "3", "--paper-box", "-o", order.string()}).code, 0);
+  const std::vector<std::string> quick = {"--no-verify", "--no-execute", "--no-report", "--candidates", "1",
+                                          "--feedback-rounds", "1", "--rating-release-gaps", "none"};
+  const auto pack = [&](const std::string& name, const std::vector<std::string>& extra) {
+    std::vector<std::string> a = {"pack", order.string(), "-o", (tmp / name).string()};
+    a.insert(a.end(), quick.begin(), quick.end());
+    a.insert(a.end(), extra.begin(), extra.end());
+    const Result r = run(a);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return std::make_pair(r, json::parse(robopack::io::read_text_file(tmp / name / "pack.json")));
+  };
+  {
+    const auto [r, p] = pack("noise", {"--rating-noise-executions", "1"});
+    EXPECT_TRUE(p["rating_execution"].get<bool>());
+    EXPECT_EQ(p["rating_noise_seeds"], json::array({1000001}));
+    const json& kept = p["candidate_plans"][p["chosen_candidate"].get<std::size_t>()];
+    EXPECT_TRUE(kept["executed"].get<bool>());
+    ASSERT_EQ(kept["executions_within_tolerance"].size(), 2U);
+    // The rating is the worst of the check and the executions.
+    for (const json& n : kept["executions_within_tolerance"])
+      EXPECT_LE(kept["items_within_tolerance"].get<int>(), n.get<int>());
+    EXPECT_GT(kept["execution_wall_time_s"].get<double>(), 0.0);
+    EXPECT_NE(r.err.find("executed with the robot, "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("with noise seeds 1000001 to 1000001:"), std::string::npos) << r.err;
+  }
+  {
+    const auto [r, p] = pack("default", {});
+    EXPECT_FALSE(p["rating_execution"].get<bool>());
+    for (const json& c : p["candidate_plans"]) EXPECT_FALSE(c["executed"].get<bool>());
+    EXPECT_EQ(r.err.find("executed with the robot"), std::string::npos) << r.err;
+  }
+  for (const std::string flag : {"--rating-execution", "--rating-noise-executions"}) {
+    std::vector<std::string> a = {"pack", order.string(), "-o", (tmp / "no-motion").string(), "--no-motion", flag};
+    if (flag == "--rating-noise-executions") a.push_back("1");
+    const Result r = run(a);
+    EXPECT_EQ(r.code, 1) << flag;
+    EXPECT_NE(r.err.find(flag + ": executes the candidates' motions, and --no-motion plans none"), std::string::npos)
+        << r.err;
+    EXPECT_FALSE(fs::exists(tmp / "no-motion"));
+  }
+  const Result range = run({"pack", order.string(), "-o", (tmp / "range").string(), "--rating-noise-executions", "9"});
+  EXPECT_NE(range.code, 0);
+  EXPECT_NE(range.err.find("--rating-noise-executions"), std::string::npos) << range.err;
+}
+
 TEST(Cli, PlanOptionValuesAreValidated) {
   const std::string order = (kSource / "examples/paper/order.json").string();
   const std::string plan = (temp_dir("plan-bad-options") / "plan.json").string();

@@ -4,6 +4,7 @@
 #include "robopack/core/error.hpp"
 #include "robopack/io/order_json.hpp"
 #include "robopack/io/plan_json.hpp"
+#include "robopack/sim/execute.hpp"
 #include "robopack/sim/screen.hpp"
 
 #include <gtest/gtest.h>
@@ -11,6 +12,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -515,6 +517,141 @@ TEST(Screen, WorstOfTakesEachItemsWorstCheck) {
   EXPECT_EQ(worst_of({a}).items_within_tolerance, 1);
   EXPECT_THROW(worst_of({}), Error);
   EXPECT_THROW(worst_of({a, check_of({item_check(1, true, 0.0, false), item_check(4, true, 0.0, false)}, 0.0)}), Error);
+}
+
+TEST(Screen, AnExecutionIsACheckOfTheItemsWithATrajectory) {
+  ExecutionResult e;
+  ItemExecution placed, off, set_aside, no_motion;
+  placed.order_index = 2;
+  placed.has_trajectory = placed.picked = placed.placed_ok = true;
+  placed.position_error = 0.001;
+  placed.settled_position_error = 0.0005;
+  placed.final_position = Vec3(0.1, 0.2, 0.05);
+  off.order_index = 0;
+  off.has_trajectory = off.picked = off.tipped = true;
+  off.position_error = 0.05;
+  off.tilt = 1.2;
+  off.settled_position_error = 0.001;  // moved in the transport
+  set_aside.order_index = 1;
+  set_aside.has_trajectory = set_aside.picked = true;
+  set_aside.position_error = std::numeric_limits<double>::infinity();  // lifted back, not placed
+  no_motion.order_index = 3;
+  e.items = {placed, off, set_aside, no_motion};
+  e.items_total = 4;
+  e.items_placed_ok = 1;
+  const VerifyResult c = execution_check(e, VerifyOptions{});
+  ASSERT_EQ(c.items.size(), 3U);  // not the item without a trajectory
+  EXPECT_EQ(c.items_checked, 3);
+  EXPECT_EQ(c.items[0].order_index, 2);
+  EXPECT_TRUE(c.items[0].within_tolerance);
+  EXPECT_TRUE(c.items[0].settled_within_tolerance);
+  EXPECT_DOUBLE_EQ(c.items[0].final_position.y(), 0.2);
+  EXPECT_FALSE(c.items[1].within_tolerance);
+  EXPECT_TRUE(c.items[1].settled_within_tolerance);
+  EXPECT_TRUE(c.items[1].toppled);
+  EXPECT_FALSE(c.items[2].within_tolerance);
+  EXPECT_FALSE(c.items[2].settled_within_tolerance);
+  EXPECT_DOUBLE_EQ(c.items[2].position_error, 0.0);  // no pose to compare: finite figures
+  EXPECT_EQ(c.items_within_tolerance, 1);
+  EXPECT_EQ(c.toppled_items, 1);
+  EXPECT_DOUBLE_EQ(c.max_displacement, 0.05);
+  EXPECT_FALSE(c.stable);
+}
+
+TEST(Screen, ExecutionsJoinTheRatingItemByItem) {
+  const VerifyResult rating = check_of({item_check(0, true, 0.001, false), item_check(1, true, 0.002, false),
+                                        item_check(2, true, 0.001, false)}, 1.0);
+  // The robot loses item 1 in one execution; another execution has no item 2 (not placed).
+  const VerifyResult lost = check_of({item_check(1, false, 0.012, false), item_check(0, true, 0.003, false),
+                                      item_check(2, true, 0.0, false), item_check(7, false, 0.5, true)}, 2.0);
+  const VerifyResult short_of_one = check_of({item_check(0, true, 0.0, false), item_check(1, true, 0.0, false)}, 3.0);
+  EXPECT_EQ(with_executions(rating, {}).items_within_tolerance, 3);
+  const VerifyResult w = with_executions(rating, {lost, short_of_one});
+  ASSERT_EQ(w.items.size(), 3U);  // the rating's items: item 7 of an execution is ignored
+  EXPECT_TRUE(w.items[0].within_tolerance);
+  EXPECT_DOUBLE_EQ(w.items[0].position_error, 0.003);
+  EXPECT_FALSE(w.items[1].within_tolerance);
+  EXPECT_DOUBLE_EQ(w.items[1].position_error, 0.012);
+  EXPECT_FALSE(w.items[2].within_tolerance);  // the second execution did not place it
+  EXPECT_EQ(w.items_within_tolerance, 1);
+  EXPECT_EQ(w.toppled_items, 0);
+  EXPECT_DOUBLE_EQ(w.max_displacement, 0.012);
+  EXPECT_DOUBLE_EQ(w.wall_time, 6.0);
+}
+
+/// A fake robot for screen_candidates(): every item placed ok except the slender item (index 1)
+/// when it stands (its height vertical), which the robot tips. Counts calls.
+struct StandingTipsExecutor {
+  std::vector<std::uint64_t> seeds;
+  std::vector<VerifyResult> operator()(const Order&, const PlannedCandidate& c) {
+    seeds.push_back(c.plan.summary.seed);
+    const bool standing = vertical_dimension(c.plan.placements[1].orientation) == 2;
+    return {check_of({item_check(0, true, 0.001, false), item_check(1, !standing, standing ? 0.3 : 0.001, standing)},
+                     0.5)};
+  }
+};
+
+TEST(Screen, TheBestCandidateIsExecutedAndTheRobotsLossFeedsTheRounds) {
+  // Seed 2 stands the slender item along the transport: the physics check keeps it (tips only
+  // at 4.9 m/s^2), but the robot tips it. Executed, the candidate has an item off target, so
+  // the feedback round lays it down; that candidate is executed too, places both and is kept.
+  const Order order = slender_order();
+  SeedTurningPlanner planner;
+  StandingTipsExecutor robot;
+  ScreenOptions opt;
+  opt.seeds = 1;
+  opt.first_seed = 2;
+  opt.feedback_rounds = 3;
+  opt.verify = quick();
+  std::vector<int> executed;
+  ScreenProgress progress;
+  progress.executed = [&](const ScreenedCandidate& c, int index) {
+    executed.push_back(index);
+    EXPECT_TRUE(c.executed);
+  };
+  const ScreenResult r = screen_candidates(order, std::ref(planner), opt, progress, std::ref(robot));
+  ASSERT_EQ(r.candidates.size(), 2U);
+  EXPECT_EQ(executed, (std::vector<int>{0, 1}));
+  const ScreenedCandidate& standing = r.candidates[0];
+  EXPECT_TRUE(standing.executed);
+  EXPECT_EQ(standing.executions_within_tolerance, (std::vector<int>{1}));
+  EXPECT_EQ(standing.items_within_tolerance, 1);  // 2 of 2 in the physics check
+  EXPECT_EQ(standing.toppled_items, 1);
+  EXPECT_EQ(standing.failed, (std::vector<int>{1}));
+  const ScreenedCandidate& lying = r.candidates[1];
+  EXPECT_EQ(lying.feedback_round, 1);
+  EXPECT_EQ(lying.restricted, (std::vector<int>{1}));
+  EXPECT_TRUE(lying.executed);
+  EXPECT_EQ(lying.executions_within_tolerance, (std::vector<int>{2}));
+  EXPECT_EQ(lying.items_within_tolerance, 2);
+  EXPECT_EQ(r.chosen, 1U);
+  // Without the robot the standing candidate passes and no round runs.
+  const ScreenResult unexecuted = screen_candidates(order, std::ref(planner), opt);
+  ASSERT_EQ(unexecuted.candidates.size(), 1U);
+  EXPECT_FALSE(unexecuted.candidates[0].executed);
+  EXPECT_EQ(unexecuted.candidates[0].items_within_tolerance, 2);
+}
+
+TEST(Screen, ACandidateTheExecutionRatesWorseGivesWayAndTheNextIsExecuted) {
+  // Seeds 1 and 2: the check tips seed 1's upright item (1 of 2) and keeps seed 2's standing
+  // along the transport (2 of 2), which the robot tips. Executed, seed 2 ties seed 1 on the
+  // counts and loses on the displacement (0.3 m against the check's tipped item), so seed 1 is
+  // the best and is executed in turn; the rounds start from it. Each candidate is executed once.
+  const Order order = slender_order();
+  SeedTurningPlanner planner;
+  StandingTipsExecutor robot;
+  ScreenOptions opt;
+  opt.seeds = 2;
+  opt.first_seed = 1;
+  opt.feedback_rounds = 1;
+  opt.verify = quick();
+  const ScreenResult r = screen_candidates(order, std::ref(planner), opt, {}, std::ref(robot));
+  ASSERT_EQ(r.candidates.size(), 3U);
+  EXPECT_EQ(robot.seeds, (std::vector<std::uint64_t>{2, 1, 1}));  // seed 2, seed 1, then the round's (seed 1's)
+  for (const ScreenedCandidate& c : r.candidates) EXPECT_TRUE(c.executed);
+  EXPECT_EQ(r.candidates[2].parent, 0);
+  EXPECT_EQ(r.candidates[2].items_within_tolerance, 2);  // laid down
+  EXPECT_EQ(r.chosen, 2U);
 }
 
 // Generated order 86 of the 100-order study (robopack generate --items 18 --seed 86) and the plan

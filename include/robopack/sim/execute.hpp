@@ -346,6 +346,15 @@ ExecutionResult execute(const Order& order, const Plan& plan, const ExecutionCel
                         const std::vector<ItemTrajectory>& trajectories, const ExecuteOptions& options,
                         std::vector<Image>* images = nullptr, const ExecuteProgressFn& progress = {});
 
+/// The execution as a physics check, so that pack's screening can rate a candidate by what the
+/// robot did (screen_candidates() with a CandidateExecutor): one ItemCheck per item with a
+/// trajectory, in packing order; within tolerance = placed ok, toppled = tipped, the errors,
+/// tilt and final position after the transport, the settled errors before it (settled within
+/// tolerance by `physics`' tolerances, the execution's ExecuteOptions::physics). An item the
+/// robot did not place (not picked, set aside) has no pose to compare: its errors stay 0 and
+/// its within_tolerance says it. at_rest is true (the execution does not judge it). Pure.
+VerifyResult execution_check(const ExecutionResult& execution, const VerifyOptions& physics);
+
 /// Monte-Carlo summary: the execution repeated with noise over K seeds.
 struct MonteCarloResult {
   int runs = 0;                         ///< K.

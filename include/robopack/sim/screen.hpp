@@ -43,6 +43,18 @@
 ///   the same way (its own seeds, then its own feedback rounds from its own best candidate);
 ///   the best over all variants is kept (the earlier variant on a tie).
 ///
+/// Executed by the robot (a CandidateExecutor given; pack --rating-execution): the physics check drops
+/// each item from its planned pose, the robot lowers it along its motion and releases it where
+/// the guarded descent stops it, and the two can disagree (the 100-order study at bb1f552: the
+/// kept plans of orders 11 and 52 passed every check of the rating, and the robot lost an item
+/// of each in the transport without noise). So the best candidate is executed too, and the
+/// executions' outcomes (execution_check(): placed ok = within tolerance) join its rating item
+/// by item (with_executions(): the worst of the rating and the executions). A candidate whose
+/// rating the executions made worse may lose its place to another, which is then executed in
+/// turn, until the best candidate has been executed: each candidate at most once, only those
+/// that were the best when the seeds or a round had been planned. The feedback rounds then see
+/// the items the robot lost as failed items.
+///
 /// The best candidate: most items within tolerance, then fewest off target (packed but not
 /// within tolerance), then fewest toppled, then the smallest largest displacement, then the
 /// larger paper objective F (better()); the earlier on a tie.
@@ -141,7 +153,16 @@ struct ScreenedCandidate {
   std::vector<int> failed;         ///< Items (order indices, ascending) outside the tolerance at the end (any check).
   double plan_wall_time_s = 0.0;   ///< Wall time of the caller's planner [s].
   double verify_wall_time_s = 0.0; ///< Wall time of rate_candidate() (all its checks) [s].
+  bool executed = false;           ///< The CandidateExecutor ran; the counts above include its executions.
+  std::vector<int> executions_within_tolerance;  ///< Per execution: items within tolerance (of items_checked).
+  double execution_wall_time_s = 0.0;  ///< Wall time of the executions [s].
 };
+
+/// Executes a candidate with the robot (pack: sim::execute() of its plan and motions, without
+/// noise, and with noise seeds of its own if asked) and returns each execution as a check
+/// (execution_check()). `order` is the order screen_candidates() was given.
+using CandidateExecutor =
+    std::function<std::vector<VerifyResult>(const Order& order, const PlannedCandidate& candidate)>;
 
 /// The outcome of screen_candidates().
 struct ScreenResult {
@@ -160,6 +181,7 @@ bool better(const ScreenedCandidate& a, const ScreenedCandidate& b);
 struct ScreenProgress {
   std::function<void(const ScreenedCandidate&, int index)> started;
   std::function<void(const ScreenedCandidate&, int index)> checked;
+  std::function<void(const ScreenedCandidate&, int index)> executed;  ///< After a CandidateExecutor ran.
 };
 
 /// `candidate`'s plan as the robot places it: items whose motion failed (when the candidate
@@ -188,6 +210,13 @@ std::vector<int> feedback_items(const Order& order, const Plan& plan, const Veri
 /// the same items. Pure.
 VerifyResult worst_of(const std::vector<VerifyResult>& checks);
 
+/// `rating` joined with `executions` of the same candidate, item by item the worst (worst_of()):
+/// each execution's items matched to the rating's by ItemCheck::order_index; an item of the
+/// rating an execution does not have counts as not within tolerance there (the robot did not
+/// place it), with the rating's errors; items only an execution has are ignored. No
+/// executions: `rating` as it is. Pure.
+VerifyResult with_executions(const VerifyResult& rating, const std::vector<VerifyResult>& executions);
+
 /// An order with drawn item sizes and the plan restacked on them (draw_sizes()).
 struct SizeDraw {
   Order order;  ///< The order with every item's dimensions drawn.
@@ -212,11 +241,12 @@ VerifyResult rate_candidate(const Order& order, const Plan& plan, const ScreenOp
 
 /// Plan and screen candidates (see the file comment). Throws robopack::Error on bad options;
 /// what `plan` and verify() throw passes through.
+/// `execute` (optional): executes the best candidates (see the file comment).
 ScreenResult screen_candidates(const Order& order, const CandidatePlanner& plan, const ScreenOptions& options = {},
-                               const ScreenProgress& progress = {});
+                               const ScreenProgress& progress = {}, const CandidateExecutor& execute = {});
 
 /// The same with planner variants (ScreenOptions::variants).
 ScreenResult screen_candidates(const Order& order, const VariantPlanner& plan, const ScreenOptions& options = {},
-                               const ScreenProgress& progress = {});
+                               const ScreenProgress& progress = {}, const CandidateExecutor& execute = {});
 
 }  // namespace robopack::sim
