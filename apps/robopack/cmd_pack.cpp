@@ -246,12 +246,6 @@ void add_pack_command(CLI::App& app, Io& io) {
     // 1. Arrange, and plan the robot's motions: with robopack's planner, in rounds that keep
     // an item away from where its motion failed (motion::plan_with_robot). With --candidates
     // K > 1, K times with seeds seed .. seed + K - 1, each candidate checked in physics.
-    std::optional<motion::ReachabilityMap> reach;
-    if (motion) {
-      const fs::path cache = fs::temp_directory_path() / "robopack-reachability.bin";
-      reach = motion::ReachabilityMap::load_or_compute(
-          *robot_cell, motion::default_reachability_grid(robot_cell->cell, order.container.size), cache);
-    }
     // The screening is a physics check: --no-verify turns it off too, unless --candidates or
     // --feedback-rounds is given explicitly.
     const bool screen_given = candidates_opt->count() > 0 || feedback_opt->count() > 0;
@@ -267,6 +261,16 @@ void add_pack_command(CLI::App& app, Io& io) {
     // --candidates 1 alone plans once (no feedback unless --feedback-rounds is given too).
     if (screen.seeds == 1 && feedback_opt->count() == 0) screen.feedback_rounds = 0;
     const bool screening = !(args->no_verify && !screen_given) && (screen.seeds > 1 || screen.feedback_rounds > 0);
+    if (!screening && (rating_execution_opt->count() > 0 || noise_executions_opt->count() > 0))
+      throw Error(std::string(rating_execution_opt->count() > 0 ? "--rating-execution" : "--rating-noise-executions") +
+                  ": executes the screening's candidates, and this run screens none (--candidates 1 without "
+                  "--feedback-rounds, or --no-verify without --candidates)");
+    std::optional<motion::ReachabilityMap> reach;
+    if (motion) {
+      const fs::path cache = fs::temp_directory_path() / "robopack-reachability.bin";
+      reach = motion::ReachabilityMap::load_or_compute(
+          *robot_cell, motion::default_reachability_grid(robot_cell->cell, order.container.size), cache);
+    }
     // robopack's planner plans the order with the cup filter applied, so that the feedback's
     // stable orientations are chosen among those the cup can hold.
     std::optional<arrange::CupFilter> cup_filtered;

@@ -372,6 +372,13 @@ TEST(Cli, PackExecutesTheBestCandidateInTheScreeningOnRequestAndRecordsIt) {
         << r.err;
     EXPECT_FALSE(fs::exists(tmp / "no-motion"));
   }
+  const Result once = run({"pack", order.string(), "-o", (tmp / "once").string(), "--candidates", "1",
+                           "--rating-execution"});
+  EXPECT_EQ(once.code, 1);
+  EXPECT_NE(once.err.find("--rating-execution: executes the screening's candidates, and this run screens none"),
+            std::string::npos)
+      << once.err;
+  EXPECT_FALSE(fs::exists(tmp / "once"));
   const Result range = run({"pack", order.string(), "-o", (tmp / "range").string(), "--rating-noise-executions", "9"});
   EXPECT_NE(range.code, 0);
   EXPECT_NE(range.err.find("--rating-noise-executions"), std::string::npos) << range.err;
