@@ -156,9 +156,12 @@ void add_pack_command(CLI::App& app, Io& io) {
       for (std::string gap; std::getline(list, gap, ',');)
         rating_release_gaps->push_back(parse_length(gap, "--rating-release-gaps"));
     }
-    if (args->no_motion && (rating_execution_opt->count() > 0 || noise_executions_opt->count() > 0))
-      throw Error(std::string(rating_execution_opt->count() > 0 ? "--rating-execution" : "--rating-noise-executions") +
-                  ": executes the candidates' motions, and --no-motion plans none");
+    // The screening's execution option given ("" if none), for the checks below.
+    const std::string execution_option = rating_execution_opt->count() > 0     ? "--rating-execution"
+                                         : noise_executions_opt->count() > 0 ? "--rating-noise-executions"
+                                                                             : "";
+    if (args->no_motion && !execution_option.empty())
+      throw Error(execution_option + ": executes the candidates' motions, and --no-motion plans none");
     std::optional<double> rating_size_noise;  // unset: ScreenOptions' default
     if (!args->rating_size_noise.empty())
       rating_size_noise = parse_length(args->rating_size_noise, "--rating-size-noise");
@@ -261,8 +264,8 @@ void add_pack_command(CLI::App& app, Io& io) {
     // --candidates 1 alone plans once (no feedback unless --feedback-rounds is given too).
     if (screen.seeds == 1 && feedback_opt->count() == 0) screen.feedback_rounds = 0;
     const bool screening = !(args->no_verify && !screen_given) && (screen.seeds > 1 || screen.feedback_rounds > 0);
-    if (!screening && (rating_execution_opt->count() > 0 || noise_executions_opt->count() > 0))
-      throw Error(std::string(rating_execution_opt->count() > 0 ? "--rating-execution" : "--rating-noise-executions") +
+    if (!screening && !execution_option.empty())
+      throw Error(execution_option +
                   ": executes the screening's candidates, and this run screens none (--candidates 1 without "
                   "--feedback-rounds, or --no-verify without --candidates)");
     std::optional<motion::ReachabilityMap> reach;
@@ -393,9 +396,9 @@ void add_pack_command(CLI::App& app, Io& io) {
     // The screening executes its best candidates with the simulated robot (sim::CandidateExecutor):
     // the execute stage's simulation (its defaults, the cell and cup given here), without noise and
     // with --rating-noise-executions noise seeds (--no-execute skips the execute stage only, as
-    // --no-verify leaves the screening's checks when --candidates is given).
-    const bool rate_by_execution =
-        screening && motion && (args->rating_execution || args->rating_noise_executions > 0);
+    // --no-verify leaves the screening's checks when --candidates is given). The checks above
+    // refused either option without a screening or without motions.
+    const bool rate_by_execution = args->rating_execution || args->rating_noise_executions > 0;
     std::optional<sim::ExecutionCell> execution_cell;
     if (rate_by_execution)
       execution_cell = sim::read_execution_cell(args->cell.empty() ? sim::default_execution_cell_path() : cell_path);

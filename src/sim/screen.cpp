@@ -43,16 +43,11 @@ VerifyResult aligned_to(const VerifyResult& rating, const VerifyResult& executio
       c.within_tolerance = c.settled_within_tolerance = false;
       continue;
     }
-    c.final_position = it->final_position;
-    c.position_error = it->position_error;
-    c.orientation_error = it->orientation_error;
-    c.tilt = it->tilt;
-    c.settled_position_error = it->settled_position_error;
-    c.settled_orientation_error = it->settled_orientation_error;
-    c.toppled = it->toppled;
-    c.at_rest = it->at_rest;
-    c.settled_within_tolerance = it->settled_within_tolerance;
-    c.within_tolerance = it->within_tolerance;
+    // Everything the execution measured; the item's id and planned position stay the rating's.
+    const ItemCheck rated = c;
+    c = *it;
+    c.id = rated.id;
+    c.planned_position = rated.planned_position;
   }
   count_item_totals(a);
   a.stable = execution.stable;
