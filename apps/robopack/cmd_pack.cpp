@@ -64,6 +64,7 @@ void add_pack_command(CLI::App& app, Io& io) {
     std::string rating_release_gaps;  // empty: ScreenOptions' default
     int rating_size_samples = sim::ScreenOptions{}.rating_size_samples;
     std::string rating_size_noise;  // empty: ScreenOptions' default
+    std::string rating_margin;      // empty: ScreenOptions' default (off)
     std::string fallback_clearance;  // empty: 3/4 of the clearance; "none": no fallback
     bool no_brace_fallback = false;
     bool rating_execution = false;
@@ -97,7 +98,7 @@ void add_pack_command(CLI::App& app, Io& io) {
                   "orientations (footprint's smaller side / height >= 0.4, else the most stable), same seed (the "
                   "next unused seed when that restricts nothing new); "
                   "kept if the physics check rates it better (also when it packs fewer items); rounds run only "
-                  "while the best candidate has items off target; 0: none (and with "
+                  "while the best candidate has items off target (or at risk: --rating-margin); 0: none (and with "
                   "--candidates 1 unless given)")
       ->capture_default_str()
       ->check(CLI::Range(0, 16));
@@ -119,6 +120,11 @@ void add_pack_command(CLI::App& app, Io& io) {
   cmd->add_option("--rating-size-noise", args->rating_size_noise,
                   "Sigma of each item dimension in the size checks of --rating-size-samples (a length, m or with "
                   "a suffix mm, cm, m; default 1mm, the execution's --noise-size)");
+  cmd->add_option("--rating-margin", args->rating_margin,
+                  "An item within tolerance that moved more than this in a candidate's rating is at risk: of "
+                  "candidates tied down to their toppled items the one with fewer at risk is kept, and the "
+                  "feedback rounds run also while the best candidate has items at risk, feeding them back as "
+                  "items off target (a length, m or with a suffix mm, cm, m; default 0: off)");
   CLI::Option* rating_execution_opt = cmd->add_flag("--rating-execution", args->rating_execution,
                 "Execute the best candidates with the simulated robot in the screening, without noise as the "
                 "execute stage does: an item the robot does not place counts off target in the candidate's "
@@ -165,6 +171,8 @@ void add_pack_command(CLI::App& app, Io& io) {
     std::optional<double> rating_size_noise;  // unset: ScreenOptions' default
     if (!args->rating_size_noise.empty())
       rating_size_noise = parse_length(args->rating_size_noise, "--rating-size-noise");
+    std::optional<double> rating_margin;  // unset: ScreenOptions' default
+    if (!args->rating_margin.empty()) rating_margin = parse_length(args->rating_margin, "--rating-margin");
     const Order order = io::read_order_file(args->order);
     const fs::path dir = args->output;
     const std::string plan_path = (dir / "plan.json").string();
@@ -261,6 +269,7 @@ void add_pack_command(CLI::App& app, Io& io) {
     if (rating_release_gaps) screen.rating_release_gaps = *rating_release_gaps;
     screen.rating_size_samples = args->rating_size_samples;
     if (rating_size_noise) screen.rating_size_noise = *rating_size_noise;
+    if (rating_margin) screen.rating_margin = *rating_margin;
     // --candidates 1 alone plans once (no feedback unless --feedback-rounds is given too).
     if (screen.seeds == 1 && feedback_opt->count() == 0) screen.feedback_rounds = 0;
     const bool screening = !(args->no_verify && !screen_given) && (screen.seeds > 1 || screen.feedback_rounds > 0);
@@ -524,6 +533,7 @@ void add_pack_command(CLI::App& app, Io& io) {
     run_options["rating_release_gaps_m"] = screening ? screen.rating_release_gaps : std::vector<double>{};
     run_options["rating_size_samples"] = screening ? screen.rating_size_samples : 0;
     run_options["rating_size_noise_m"] = screening ? screen.rating_size_noise : 0.0;
+    run_options["rating_margin_m"] = screening ? screen.rating_margin : 0.0;
     run_options["rating_execution"] = rate_by_execution;
     run_options["rating_noise_seeds"] = rating_noise_seeds;
     run_options["chosen_seed"] = best.seed;
@@ -550,6 +560,7 @@ void add_pack_command(CLI::App& app, Io& io) {
         j["items_within_tolerance"] = c.items_within_tolerance;
         j["toppled_items"] = c.toppled_items;
         j["max_displacement_m"] = c.max_displacement;
+        j["items_at_risk"] = c.items_at_risk;
         j["plan_wall_time_s"] = c.plan_wall_time_s;
         j["verify_wall_time_s"] = c.verify_wall_time_s;
         j["executed"] = c.executed;

@@ -82,6 +82,8 @@ void ScreenOptions::validate() const {
   if (!(rating_size_noise >= 0) || !std::isfinite(rating_size_noise))
     throw Error("ScreenOptions::rating_size_noise: must be a finite number >= 0 [m], got " +
                 std::to_string(rating_size_noise));
+  if (!(rating_margin >= 0) || !std::isfinite(rating_margin))
+    throw Error("ScreenOptions::rating_margin: must be a finite number >= 0 [m], got " + std::to_string(rating_margin));
   verify.validate();
 }
 
@@ -219,6 +221,8 @@ bool better(const ScreenedCandidate& a, const ScreenedCandidate& b) {
   // an eraser without a motion and 4.4 mm against every item moved and one 12.7 mm off.)
   if (a.items_without_motion != b.items_without_motion) return a.items_without_motion < b.items_without_motion;
   if (a.toppled_items != b.toppled_items) return a.toppled_items < b.toppled_items;
+  // Of those, the one with fewer items near the tolerance (0 each without a margin).
+  if (a.items_at_risk != b.items_at_risk) return a.items_at_risk < b.items_at_risk;
   if (a.max_displacement != b.max_displacement) return a.max_displacement < b.max_displacement;
   return a.objective > b.objective;
 }
@@ -272,15 +276,30 @@ ScreenResult screen_candidates(const Order& order, const VariantPlanner& plan, c
   std::vector<VerifyResult> ratings;  // per candidate: its rating (with its executions once executed)
   std::vector<Plan> checked_plans;    // per candidate: placed_by_robot() of its plan
   // A candidate's figures from its rating.
-  const auto take_rating = [](ScreenedCandidate& c, const VerifyResult& r) {
+  const auto take_rating = [&options](ScreenedCandidate& c, const VerifyResult& r) {
     c.items_checked = r.items_checked;
     c.items_within_tolerance = r.items_within_tolerance;
     c.toppled_items = r.toppled_items;
     c.max_displacement = r.max_displacement;
     c.failed.clear();
-    for (const ItemCheck& ic : r.items)
+    c.at_risk.clear();
+    for (const ItemCheck& ic : r.items) {
       if (!ic.within_tolerance) c.failed.push_back(ic.order_index);
+      else if (options.rating_margin > 0 && ic.position_error > options.rating_margin) c.at_risk.push_back(ic.order_index);
+    }
     std::sort(c.failed.begin(), c.failed.end());
+    std::sort(c.at_risk.begin(), c.at_risk.end());
+    c.items_at_risk = static_cast<int>(c.at_risk.size());
+  };
+  // The items a feedback round from a candidate looks at: those off target and those at risk,
+  // with what they stand on and what is beside them.
+  const auto feedback_of = [&](const Plan& checked, const VerifyResult& r) {
+    if (!(options.rating_margin > 0))
+      return feedback_items(order, checked, r, options.support_gap, options.neighbour_gap);
+    VerifyResult marked = r;
+    for (ItemCheck& ic : marked.items)
+      if (ic.position_error > options.rating_margin) ic.within_tolerance = false;
+    return feedback_items(order, checked, marked, options.support_gap, options.neighbour_gap);
   };
   // Plan candidate `c` (variant, seed, round, parent and restrictions filled in) on `order`
   // with its restrictions, check it, and append it.
@@ -320,7 +339,7 @@ ScreenResult screen_candidates(const Order& order, const VariantPlanner& plan, c
     c.verify_wall_time_s = seconds_since(t0);
     take_rating(c, r);
     // The items a feedback round from this candidate looks at, while the check is at hand.
-    std::vector<int> fb = feedback_items(order, checked, r, options.support_gap, options.neighbour_gap);
+    std::vector<int> fb = feedback_of(checked, r);
     if (progress.checked) progress.checked(c, index);
     result.candidates.push_back(std::move(c));
     ratings.push_back(r);
@@ -356,7 +375,7 @@ ScreenResult screen_candidates(const Order& order, const VariantPlanner& plan, c
         c.executions_within_tolerance.push_back(aligned_to(ratings[k], e).items_within_tolerance);
       ratings[k] = r;
       take_rating(c, r);
-      feedback[k] = feedback_items(order, checked_plans[k], r, options.support_gap, options.neighbour_gap);
+      feedback[k] = feedback_of(checked_plans[k], r);
       if (progress.executed) progress.executed(c, static_cast<int>(k));
       result.chosen = best_of(0);
       vbest = best_of(first);
@@ -392,11 +411,12 @@ ScreenResult screen_candidates(const Order& order, const VariantPlanner& plan, c
     for (int round = 1; round <= options.feedback_rounds; ++round) {
       const std::size_t from = vbest;
       const ScreenedCandidate& best = result.candidates[from];
-      if (best.failed.empty()) break;
+      if (best.failed.empty() && best.at_risk.empty()) break;
       // The wide restriction (failed items, supports, neighbours) first; if that was tried (or
-      // lost an item), only the failed items themselves.
+      // lost an item), only the failed items themselves (and those at risk).
       std::set<int> wide(best.restricted.begin(), best.restricted.end()), narrow = wide;
-      const std::set<int> failed(best.failed.begin(), best.failed.end());
+      std::set<int> failed(best.failed.begin(), best.failed.end());
+      failed.insert(best.at_risk.begin(), best.at_risk.end());
       for (int i : feedback[from]) {
         const Item& item = order.items[static_cast<std::size_t>(i)];
         const Placement& p = best.planned.plan.placements[static_cast<std::size_t>(i)];

@@ -309,16 +309,24 @@ TEST(Cli, PackRatingReleaseGapsAreValidatedAndRecorded) {
       {{"--rating-size-noise", "-1mm"}, "--rating-size-noise: '-1mm' must be >= 0"},
       {{"--rating-size-noise", "big"}, "--rating-size-noise: 'big' is not a length"},
       {{"--rating-size-samples", "-1"}, "--rating-size-samples"},
+      {{"--rating-margin", "-2mm"}, "--rating-margin: '-2mm' must be >= 0"},
+      {{"--rating-margin", "wide"}, "--rating-margin: 'wide' is not a length"},
   };
   robopack::test::expect_option_errors({"pack", order.string(), "-o", run_dir.string(), "--no-motion", "--no-report"},
                                        cases);
   EXPECT_FALSE(fs::exists(run_dir));
   const Result r = run({"pack", order.string(), "-o", run_dir.string(), "--no-motion", "--no-report", "--candidates",
                         "2", "--feedback-rounds", "0", "--rating-release-gaps", "5mm,1cm", "--rating-size-samples",
-                        "1", "--rating-size-noise", "2mm"});
+                        "1", "--rating-size-noise", "2mm", "--rating-margin", "3mm"});
   ASSERT_EQ(r.code, 0) << r.err;
   const json pack = json::parse(robopack::io::read_text_file(run_dir / "pack.json"));
   EXPECT_EQ(pack["rating_size_samples"].get<int>(), 1);
+  EXPECT_DOUBLE_EQ(pack["rating_margin_m"].get<double>(), 0.003);
+  ASSERT_EQ(pack["candidate_plans"].size(), 2U);
+  for (const json& c : pack["candidate_plans"]) {
+    EXPECT_GE(c["items_at_risk"].get<int>(), 0);
+    EXPECT_LE(c["items_at_risk"].get<int>(), c["items_within_tolerance"].get<int>());
+  }
   EXPECT_DOUBLE_EQ(pack["rating_size_noise_m"].get<double>(), 0.002);
   ASSERT_EQ(pack["rating_release_gaps_m"].size(), 2U);
   EXPECT_DOUBLE_EQ(pack["rating_release_gaps_m"][0].get<double>(), 0.005);

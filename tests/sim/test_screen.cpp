@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -274,6 +275,11 @@ TEST(Screen, BetterFollowsTheDocumentedOrder) {
   b.max_displacement = 0.0;
   EXPECT_TRUE(better(b, a));  // then fewer toppled
   a.toppled_items = 0;
+  b.items_at_risk = 1;
+  b.max_displacement = 0.004;
+  EXPECT_TRUE(better(a, b));  // then fewer at risk (a: 0), before the displacement
+  b.items_at_risk = 0;
+  b.max_displacement = 0.0;
   a.max_displacement = 0.004;
   b.max_displacement = 0.002;
   EXPECT_TRUE(better(b, a));  // then the smaller largest displacement
@@ -315,6 +321,56 @@ struct LeaveOutPlanner {
     return c;
   }
 };
+
+TEST(Screen, AMarginCountsTheItemsWithinToleranceThatMovedMoreThanItAsAtRisk) {
+  // The slender item lying flat (seed 2 of the turning planner): both items hold. Their
+  // rating's position errors, from rate_candidate() itself, decide the count.
+  Order order = slender_order();
+  order.items[1].orientations = OrientationSet::keeping_vertical(2);
+  ScreenOptions opt;
+  opt.seeds = 1;
+  opt.feedback_rounds = 0;
+  opt.first_seed = 2;
+  opt.verify = quick();
+  const auto screened = [&](double margin) {
+    opt.rating_margin = margin;
+    SeedTurningPlanner planner;
+    return screen_candidates(order, std::ref(planner), opt).candidates.at(0);
+  };
+  EXPECT_EQ(screened(0.0).items_at_risk, 0);  // off
+  SeedTurningPlanner planner;
+  const VerifyResult rating = rate_candidate(order, planner(order, 2).plan, opt);
+  ASSERT_EQ(rating.items_within_tolerance, 2);
+  ASSERT_EQ(rating.items.size(), 2U);
+  const double e0 = rating.items.front().position_error, e1 = rating.items.back().position_error;
+  const double lo = std::min(e0, e1), hi = std::max(e0, e1);
+  ASSERT_GT(hi, lo);
+  ASSERT_GT(lo, 0.0);
+  EXPECT_EQ(screened(0.5 * lo).items_at_risk, 2);
+  EXPECT_EQ(screened(0.5 * (lo + hi)).items_at_risk, 1);
+  EXPECT_EQ(screened(hi).items_at_risk, 0);  // moved more than the margin, not as much
+  EXPECT_EQ(screened(0.004).items_at_risk, 0);
+  const ScreenedCandidate one = screened(0.5 * (lo + hi));
+  ASSERT_EQ(one.at_risk.size(), 1U);
+  EXPECT_TRUE(one.failed.empty());
+
+  // The feedback rounds run while the best candidate has items at risk: nothing new to
+  // restrict (the slender item may only stand), so each round plans a fresh seed.
+  opt.feedback_rounds = 2;
+  for (const double margin : {0.0, 0.5 * lo}) {
+    opt.rating_margin = margin;
+    SeedTurningPlanner counting;
+    const ScreenResult r = screen_candidates(order, std::ref(counting), opt);
+    if (margin > 0) {
+      EXPECT_EQ(counting.seeds, (std::vector<std::uint64_t>{2, 3, 4}));
+      ASSERT_EQ(r.candidates.size(), 3U);
+      EXPECT_EQ(r.candidates[1].feedback_round, 1);
+      EXPECT_EQ(r.candidates[1].parent, 0);
+    } else {
+      EXPECT_EQ(counting.seeds, (std::vector<std::uint64_t>{2}));  // nothing off target: no round
+    }
+  }
+}
 
 TEST(Screen, ACandidatePackingFewerItemsIsKeptWhenMoreEndWithinTolerance) {
   // Seed 1 packs all 4 and loses both slender items (2 within tolerance); the feedback lays
@@ -826,6 +882,7 @@ TEST(Screen, BadOptionsThrowNamingTheField) {
   }
   for (const auto& [field, bad] : std::vector<std::pair<std::string, std::function<void(ScreenOptions&)>>>{
            {"rating_size_samples", [](ScreenOptions& o) { o.rating_size_samples = -1; }},
+           {"rating_margin", [](ScreenOptions& o) { o.rating_margin = -0.001; }},
            {"rating_size_noise", [](ScreenOptions& o) { o.rating_size_noise = std::nan(""); }}}) {
     opt = ScreenOptions{};
     bad(opt);

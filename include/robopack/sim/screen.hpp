@@ -56,8 +56,9 @@
 /// the items the robot lost as failed items.
 ///
 /// The best candidate: most items within tolerance, then fewest off target (packed but not
-/// within tolerance), then fewest toppled, then the smallest largest displacement, then the
-/// larger paper objective F (better()); the earlier on a tie.
+/// within tolerance), then fewest toppled, then fewest at risk (with a `rating_margin`), then
+/// the smallest largest displacement, then the larger paper objective F (better()); the
+/// earlier on a tie.
 /// The check rates the plan as the robot places it (placed_by_robot()): a candidate whose
 /// motions failed for some items is checked without them.
 /// Deterministic when the caller's planner is (a fixed seed and no time budget running out):
@@ -114,6 +115,12 @@ struct ScreenOptions {
   /// docs/physics.md, "Rating with the size noise").
   int rating_size_samples = 0;
   double rating_size_noise = 0.001;  ///< Sigma of each item dimension in those checks [m], finite, >= 0.
+  /// An item within tolerance whose position error in the rating exceeds this is "at risk"
+  /// (ScreenedCandidate::at_risk) [m], finite, >= 0; 0: off, the default. Of two candidates
+  /// otherwise tied down to their toppled items, the one with fewer at risk is rated better,
+  /// and the feedback rounds run also while the best candidate has items at risk, feeding them
+  /// back as they do the items off target.
+  double rating_margin = 0.0;
   VerifyOptions verify;           ///< The physics check (default: the verify stage's, no pictures).
 
   /// Throws robopack::Error naming the bad field.
@@ -150,6 +157,8 @@ struct ScreenedCandidate {
   int items_within_tolerance = 0;  ///< rate_candidate(): items within tolerance after the transport in every check.
   int toppled_items = 0;           ///< rate_candidate(): items toppled in any check.
   double max_displacement = 0.0;   ///< rate_candidate(): largest position error of any check [m].
+  int items_at_risk = 0;           ///< Items within tolerance but moved more than ScreenOptions::rating_margin.
+  std::vector<int> at_risk;        ///< Those items (order indices, ascending).
   std::vector<int> failed;         ///< Items (order indices, ascending) outside the tolerance at the end (any check).
   double plan_wall_time_s = 0.0;   ///< Wall time of the caller's planner [s].
   double verify_wall_time_s = 0.0; ///< Wall time of rate_candidate() (all its checks) [s].
@@ -172,8 +181,9 @@ struct ScreenResult {
 
 /// Whether `a` is better than `b`: more items within tolerance, then fewer items off target
 /// (packed but not within tolerance), then fewer items without a motion (a certain loss; the
-/// largest displacement below does not see them), then fewer toppled, then the smaller largest
-/// displacement, then the larger objective F.
+/// largest displacement below does not see them), then fewer toppled, then fewer at risk
+/// (ScreenOptions::rating_margin; none without one), then the smaller largest displacement,
+/// then the larger objective F.
 bool better(const ScreenedCandidate& a, const ScreenedCandidate& b);
 
 /// Called before planning a candidate (`started`, with the seed, the feedback round and the
