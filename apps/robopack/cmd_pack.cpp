@@ -412,7 +412,7 @@ void add_pack_command(CLI::App& app, Io& io) {
     if (rate_by_execution)
       execution_cell = sim::read_execution_cell(args->cell.empty() ? sim::default_execution_cell_path() : cell_path);
     std::vector<std::uint64_t> rating_noise_seeds;
-    for (int k = 0; rate_by_execution && k < args->rating_noise_executions; ++k)
+    for (int k = 0; k < args->rating_noise_executions; ++k)
       rating_noise_seeds.push_back(kRatingNoiseSeed + static_cast<std::uint64_t>(k));
     sim::CandidateExecutor executor;
     if (rate_by_execution)
@@ -560,7 +560,7 @@ void add_pack_command(CLI::App& app, Io& io) {
         j["items_within_tolerance"] = c.items_within_tolerance;
         j["toppled_items"] = c.toppled_items;
         j["max_displacement_m"] = c.max_displacement;
-        j["items_at_risk"] = c.items_at_risk;
+        j["items_at_risk"] = c.at_risk.size();
         j["plan_wall_time_s"] = c.plan_wall_time_s;
         j["verify_wall_time_s"] = c.verify_wall_time_s;
         j["executed"] = c.executed;

@@ -33,9 +33,12 @@ bool stands_on(const Aabb& upper, const Aabb& lower, double support_gap) {
          overlap_along(upper, lower, 1) > 0;
 }
 
-/// `execution` on the items of `rating` (see with_executions()).
+/// `execution` on the items of `rating` (see with_executions()): the execution's totals, the
+/// rating's items and count of items checked.
 VerifyResult aligned_to(const VerifyResult& rating, const VerifyResult& execution) {
-  VerifyResult a = rating;
+  VerifyResult a = execution;
+  a.items = rating.items;
+  a.items_checked = rating.items_checked;
   for (ItemCheck& c : a.items) {
     const auto it = std::find_if(execution.items.begin(), execution.items.end(),
                                  [&](const ItemCheck& o) { return o.order_index == c.order_index; });
@@ -50,13 +53,6 @@ VerifyResult aligned_to(const VerifyResult& rating, const VerifyResult& executio
     c.planned_position = rated.planned_position;
   }
   count_item_totals(a);
-  a.stable = execution.stable;
-  a.simulation_ok = execution.simulation_ok;
-  a.simulated_time = execution.simulated_time;
-  a.steps = execution.steps;
-  a.phantom_contacts = execution.phantom_contacts;
-  a.wall_time = execution.wall_time;
-  a.message = execution.message;
   return a;
 }
 
@@ -222,7 +218,7 @@ bool better(const ScreenedCandidate& a, const ScreenedCandidate& b) {
   if (a.items_without_motion != b.items_without_motion) return a.items_without_motion < b.items_without_motion;
   if (a.toppled_items != b.toppled_items) return a.toppled_items < b.toppled_items;
   // Of those, the one with fewer items near the tolerance (0 each without a margin).
-  if (a.items_at_risk != b.items_at_risk) return a.items_at_risk < b.items_at_risk;
+  if (a.at_risk.size() != b.at_risk.size()) return a.at_risk.size() < b.at_risk.size();
   if (a.max_displacement != b.max_displacement) return a.max_displacement < b.max_displacement;
   return a.objective > b.objective;
 }
@@ -276,7 +272,11 @@ ScreenResult screen_candidates(const Order& order, const VariantPlanner& plan, c
   std::vector<VerifyResult> ratings;  // per candidate: its rating (with its executions once executed)
   std::vector<Plan> checked_plans;    // per candidate: placed_by_robot() of its plan
   // A candidate's figures from its rating.
-  const auto take_rating = [&options](ScreenedCandidate& c, const VerifyResult& r) {
+  // An item within tolerance that moved more than the margin (none without one).
+  const auto at_risk = [&options](const ItemCheck& ic) {
+    return options.rating_margin > 0 && ic.within_tolerance && ic.position_error > options.rating_margin;
+  };
+  const auto take_rating = [&](ScreenedCandidate& c, const VerifyResult& r) {
     c.items_checked = r.items_checked;
     c.items_within_tolerance = r.items_within_tolerance;
     c.toppled_items = r.toppled_items;
@@ -285,11 +285,10 @@ ScreenResult screen_candidates(const Order& order, const VariantPlanner& plan, c
     c.at_risk.clear();
     for (const ItemCheck& ic : r.items) {
       if (!ic.within_tolerance) c.failed.push_back(ic.order_index);
-      else if (options.rating_margin > 0 && ic.position_error > options.rating_margin) c.at_risk.push_back(ic.order_index);
+      if (at_risk(ic)) c.at_risk.push_back(ic.order_index);
     }
     std::sort(c.failed.begin(), c.failed.end());
     std::sort(c.at_risk.begin(), c.at_risk.end());
-    c.items_at_risk = static_cast<int>(c.at_risk.size());
   };
   // The items a feedback round from a candidate looks at: those off target and those at risk,
   // with what they stand on and what is beside them.
@@ -298,7 +297,7 @@ ScreenResult screen_candidates(const Order& order, const VariantPlanner& plan, c
       return feedback_items(order, checked, r, options.support_gap, options.neighbour_gap);
     VerifyResult marked = r;
     for (ItemCheck& ic : marked.items)
-      if (ic.position_error > options.rating_margin) ic.within_tolerance = false;
+      if (at_risk(ic)) ic.within_tolerance = false;
     return feedback_items(order, checked, marked, options.support_gap, options.neighbour_gap);
   };
   // Plan candidate `c` (variant, seed, round, parent and restrictions filled in) on `order`

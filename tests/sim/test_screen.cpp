@@ -275,10 +275,10 @@ TEST(Screen, BetterFollowsTheDocumentedOrder) {
   b.max_displacement = 0.0;
   EXPECT_TRUE(better(b, a));  // then fewer toppled
   a.toppled_items = 0;
-  b.items_at_risk = 1;
+  b.at_risk = {1};
   b.max_displacement = 0.004;
-  EXPECT_TRUE(better(a, b));  // then fewer at risk (a: 0), before the displacement
-  b.items_at_risk = 0;
+  EXPECT_TRUE(better(a, b));  // then fewer at risk (a: none), before the displacement
+  b.at_risk.clear();
   b.max_displacement = 0.0;
   a.max_displacement = 0.004;
   b.max_displacement = 0.002;
@@ -337,7 +337,7 @@ TEST(Screen, AMarginCountsTheItemsWithinToleranceThatMovedMoreThanItAsAtRisk) {
     SeedTurningPlanner planner;
     return screen_candidates(order, std::ref(planner), opt).candidates.at(0);
   };
-  EXPECT_EQ(screened(0.0).items_at_risk, 0);  // off
+  EXPECT_EQ(screened(0.0).at_risk.size(), 0U);  // off
   SeedTurningPlanner planner;
   const VerifyResult rating = rate_candidate(order, planner(order, 2).plan, opt);
   ASSERT_EQ(rating.items_within_tolerance, 2);
@@ -346,10 +346,10 @@ TEST(Screen, AMarginCountsTheItemsWithinToleranceThatMovedMoreThanItAsAtRisk) {
   const double lo = std::min(e0, e1), hi = std::max(e0, e1);
   ASSERT_GT(hi, lo);
   ASSERT_GT(lo, 0.0);
-  EXPECT_EQ(screened(0.5 * lo).items_at_risk, 2);
-  EXPECT_EQ(screened(0.5 * (lo + hi)).items_at_risk, 1);
-  EXPECT_EQ(screened(hi).items_at_risk, 0);  // moved more than the margin, not as much
-  EXPECT_EQ(screened(0.004).items_at_risk, 0);
+  EXPECT_EQ(screened(0.5 * lo).at_risk.size(), 2U);
+  EXPECT_EQ(screened(0.5 * (lo + hi)).at_risk.size(), 1U);
+  EXPECT_EQ(screened(hi).at_risk.size(), 0U);  // moved more than the margin, not as much
+  EXPECT_EQ(screened(0.004).at_risk.size(), 0U);
   const ScreenedCandidate one = screened(0.5 * (lo + hi));
   ASSERT_EQ(one.at_risk.size(), 1U);
   EXPECT_TRUE(one.failed.empty());

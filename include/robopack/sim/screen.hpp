@@ -157,8 +157,8 @@ struct ScreenedCandidate {
   int items_within_tolerance = 0;  ///< rate_candidate(): items within tolerance after the transport in every check.
   int toppled_items = 0;           ///< rate_candidate(): items toppled in any check.
   double max_displacement = 0.0;   ///< rate_candidate(): largest position error of any check [m].
-  int items_at_risk = 0;           ///< Items within tolerance but moved more than ScreenOptions::rating_margin.
-  std::vector<int> at_risk;        ///< Those items (order indices, ascending).
+  std::vector<int> at_risk;        ///< Items (order indices, ascending) within tolerance but moved more than
+                                   ///< ScreenOptions::rating_margin in the rating (none without one).
   std::vector<int> failed;         ///< Items (order indices, ascending) outside the tolerance at the end (any check).
   double plan_wall_time_s = 0.0;   ///< Wall time of the caller's planner [s].
   double verify_wall_time_s = 0.0; ///< Wall time of rate_candidate() (all its checks) [s].
