@@ -15,6 +15,7 @@ option(ROBOPACK_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(ROBOPACK_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 include(cmake/RobopackWarnings.cmake)
+include(cmake/RobopackInstall.cmake)  # the installable package, docs/build.md
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)

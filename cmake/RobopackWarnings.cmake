@@ -19,15 +19,18 @@ if(ROBOPACK_SANITIZE)
 endif()
 
 # robopack_add_module(<name> SOURCES ... DEPS ...): a static library robopack_<name>,
-# aliased robopack::<name>, with the public include folder and the warning set.
+# aliased robopack::<name>, with the public include folder and the warning set. Every module is
+# installed and exported as robopack::<name> and linked by the umbrella robopack::robopack
+# (cmake/RobopackInstall.cmake, which reads the list ROBOPACK_MODULES).
 function(robopack_add_module name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(robopack_${name} STATIC ${ARG_SOURCES})
   add_library(robopack::${name} ALIAS robopack_${name})
   target_include_directories(robopack_${name} PUBLIC
-    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
   target_link_libraries(robopack_${name} PUBLIC ${ARG_DEPS} PRIVATE robopack::options ${ARG_PRIVATE_DEPS})
-  set_target_properties(robopack_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  set_target_properties(robopack_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME ${name})
+  set_property(GLOBAL APPEND PROPERTY ROBOPACK_MODULES ${name})
   robopack_pch_group(lib PIC HEADERS <Eigen/Core> <Eigen/Geometry> <nlohmann/json.hpp>
                      LINK Eigen3::Eigen nlohmann_json::nlohmann_json)
   robopack_use_pch(robopack_${name} lib)

@@ -13,3 +13,6 @@ if(ROBOPACK_SYSTEM_PYTHON)
             ${PROJECT_SOURCE_DIR} $<TARGET_FILE:robopack> ${CMAKE_CURRENT_BINARY_DIR}/schema_work)
   set_tests_properties(schema_check PROPERTIES TIMEOUT 300 ${ROBOPACK_TEST_PROPERTIES})
 endif()
+
+# The installed package and a consumer project built against it (examples/api/).
+add_subdirectory(install)

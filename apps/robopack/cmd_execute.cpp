@@ -158,7 +158,7 @@ nlohmann::json result_to_json(const sim::ExecutionResult& r, const sim::ExecuteO
 // executed by the simulated robot in MuJoCo (docs/execute.md).
 void add_execute_command(CLI::App& app, Io& io) {
   struct Args {
-    std::string order, plan, trajectory, cell = sim::default_execution_cell_path().string(), animation;
+    std::string order, plan, trajectory, cell, animation;
     double animation_period = 1.0;
     int animation_delay_ms = 100;
     bool noise = false, no_perception = false, no_guard = false, place_correction = false, no_retime = false;
@@ -173,7 +173,7 @@ void add_execute_command(CLI::App& app, Io& io) {
   cmd->add_option("ORDER", args->order, "Order file (JSON)")->required();
   cmd->add_option("PLAN", args->plan, "Plan file (JSON)")->required();
   cmd->add_option("TRAJ", args->trajectory, "Trajectory file of `robopack motion` (JSON)")->required();
-  cmd->add_option("--cell", args->cell, "Cell file (JSON)")->capture_default_str();
+  cmd->add_option("--cell", args->cell, "Cell file (JSON; default: the bundled cells/default.json)");
   add_physics_options(cmd, args->shared, args->options.physics, args->options.render.width, args->options.render.height,
                       "Write PNG keyframes (and with --frame-period an image sequence) here");
   cmd->add_option("--frame-period", args->frame_period, "With --render: one frame every this many simulated seconds");
@@ -255,7 +255,8 @@ void add_execute_command(CLI::App& app, Io& io) {
   cmd->callback([args, &io] {
     const Order order = io::read_order_file(args->order);
     const Plan plan = io::read_plan_file(args->plan, order);
-    const sim::ExecutionCell cell = sim::read_execution_cell(args->cell);
+    const sim::ExecutionCell cell =
+        sim::read_execution_cell(args->cell.empty() ? sim::default_execution_cell_path() : std::filesystem::path(args->cell));
     const std::vector<sim::ItemTrajectory> trajectories = sim::read_trajectory_file(args->trajectory, order);
     sim::ExecuteOptions options = args->options;
     options.suction.cup_diameter = args->cup_mm / 1000.0;

@@ -1,6 +1,7 @@
 #include "robopack/io/cell_json.hpp"
 
 #include "robopack/core/error.hpp"
+#include "robopack/io/data_dir.hpp"
 #include "robopack/io/order_json.hpp"
 
 #include <cmath>
@@ -99,6 +100,6 @@ motion::Cell read_cell_file(const std::filesystem::path& path) {
   return parse_cell(j, path.parent_path(), path.string());
 }
 
-std::filesystem::path default_cell_path() { return std::filesystem::path(ROBOPACK_DATA_DIR) / "cells" / "default.json"; }
+std::filesystem::path default_cell_path() { return data_dir() / "cells" / "default.json"; }
 
 }  // namespace robopack::io

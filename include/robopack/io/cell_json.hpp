@@ -20,7 +20,8 @@ motion::Cell parse_cell(const nlohmann::json& j, const std::filesystem::path& ba
 /// Read, parse and validate a cell file.
 motion::Cell read_cell_file(const std::filesystem::path& path);
 
-/// The bundled default cell (`data/cells/default.json` of the source tree).
+/// The bundled default cell: `cells/default.json` in io::data_dir() (robopack/io/data_dir.hpp).
+/// Throws robopack::Error, saying how to fix it, when the data folder is not found.
 std::filesystem::path default_cell_path();
 
 }  // namespace robopack::io
