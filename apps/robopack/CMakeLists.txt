@@ -5,8 +5,8 @@ add_library(robopack_cli STATIC
   cmd_execute.cpp)
 target_include_directories(robopack_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(robopack_cli
-  PUBLIC CLI11::CLI11
-  PRIVATE robopack::core robopack::rules robopack::arrange robopack::io robopack::robot robopack::motion robopack::io_motion robopack::report robopack::sim robopack::options)
+  PUBLIC CLI11::CLI11 robopack::core
+  PRIVATE robopack::core robopack::rules robopack::arrange robopack::io robopack::robot robopack::motion robopack::io_motion robopack::report robopack::sim robopack::pack robopack::options)
 
 add_executable(robopack main.cpp)
 target_link_libraries(robopack PRIVATE robopack_cli robopack::options)

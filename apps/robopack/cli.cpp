@@ -5,13 +5,32 @@
 #include <nlohmann/json.hpp>
 
 #include <ostream>
+#include <string_view>
+#include <vector>
 
 namespace robopack::cli {
 
-int run(int argc, const char* const* argv, Io& io) {
+namespace {
+bool g_show_all = false;  // --help-all on the command line being parsed
+}  // namespace
+
+bool show_all_options() { return g_show_all; }
+
+int run(int argc, const char* const* argv_in, Io& io) {
+  // --help-all is --help with the hidden options shown: they are registered in their groups.
+  std::vector<const char*> args(argv_in, argv_in + argc);
+  g_show_all = false;
+  for (const char*& a : args)
+    if (std::string_view(a) == "--help-all") {
+      g_show_all = true;
+      a = "--help";
+    }
+  const char* const* argv = args.data();
   CLI::App app{"robopack: plan how to pack an order into a box, and drive a robot arm to do it"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "robopack 0.1.0");
+  app.footer("Exit codes: 0 ok, 1 error (bad input; nothing written), 2 partial (the result falls short), "
+             "3 failed (nothing usable), 130 interrupted. --help-all shows every option.");
   add_plan_command(app, io);
   add_evaluate_command(app, io);
   add_pack_command(app, io);
@@ -23,11 +42,16 @@ int run(int argc, const char* const* argv, Io& io) {
   add_execute_command(app, io);
   add_motion_command(app, io);
   add_report_command(app, io);
+  io.status = Status::ok;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    // --help and --version are "errors" with exit code 0.
-    return app.exit(e, io.out, io.err);
+    // --help and --version are "errors" with exit code 0; every other parse error is bad
+    // input: exit code 1, whatever CLI11's own code.
+    const int code = app.exit(e, io.out, io.err);
+    return code == 0 ? kExitOk : kExitError;
+  } catch (const Interrupted&) {
+    return kExitInterrupted;
   } catch (const robopack::Error& e) {
     io.err << "robopack: error: " << e.what() << "\n";
     return 1;
@@ -36,9 +60,9 @@ int run(int argc, const char* const* argv, Io& io) {
     return 1;
   } catch (const std::exception& e) {
     io.err << "robopack: internal error: " << e.what() << "\n";
-    return 2;
+    return kExitError;
   }
-  return 0;
+  return exit_code(io.status);
 }
 
 int run(const std::vector<std::string>& args, Io& io) {

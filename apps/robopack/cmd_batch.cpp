@@ -75,6 +75,9 @@ void add_batch_command(CLI::App& app, Io& io) {
     io.out << "planned " << lines.size() - static_cast<std::size_t>(errors) << " of " << lines.size()
            << " orders on " << workers << " threads; wrote " << args->output << "\n";
     if (errors > 0) io.err << errors << " line(s) failed; see their \"error\" entries\n";
+    // Lines that failed make the batch partial (all of them: failed); a line's own plan says
+    // in its "status" whether every item of that order was packed.
+    io.report(status_of_count(static_cast<long>(lines.size()) - errors, static_cast<long>(lines.size())));
   });
 }
 

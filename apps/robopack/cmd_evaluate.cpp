@@ -4,6 +4,8 @@
 #include "robopack/io/order_json.hpp"
 #include "robopack/io/plan_json.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <memory>
 #include <ostream>
 #include <string>
@@ -27,10 +29,15 @@ void add_evaluate_command(CLI::App& app, Io& io) {
     const Order order = io::read_order_file(args->order);
     const Plan plan = io::read_plan_file(args->plan, order);
     const arrange::Metrics metrics = arrange::evaluate(order, plan);
-    if (args->json)
-      io.out << io::metrics_to_json(order, metrics).dump(2) << "\n";
-    else
-      io.out << io::metrics_table(order, metrics);
+    const Status status = arrange::status_of(metrics);
+    io.report(status);
+    if (args->json) {
+      nlohmann::json j = io::metrics_to_json(order, metrics);
+      j["status"] = std::string(to_string(status));
+      io.out << j.dump(2) << "\n";
+    } else {
+      io.out << io::metrics_table(order, metrics) << "status: " << to_string(status) << "\n";
+    }
   });
 }
 

@@ -7,6 +7,7 @@
 #include "robopack/sim/execute.hpp"
 #include "robopack/sim/execute_animation.hpp"
 #include "robopack/sim/execute_io.hpp"
+#include "robopack/sim/result_json.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -21,138 +22,6 @@
 
 namespace robopack::cli {
 
-namespace {
-
-nlohmann::json finite_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
-
-nlohmann::json noise_to_json(const sim::ExecuteOptions& o) {
-  return {{"enabled", o.noise.enabled},
-          {"seed", o.noise.seed},
-          {"pick_position_m", o.noise.pick_position},
-          {"pick_yaw_rad", o.noise.pick_yaw},
-          {"size_m", o.noise.size},
-          {"joint_offset_rad", o.noise.joint_offset},
-          {"gain_scale", o.noise.gain_scale},
-          {"perception", o.perception.enabled},
-          {"perception_position_m", o.perception.position},
-          {"perception_yaw_rad", o.perception.yaw},
-          {"perception_size_m", o.perception.size},
-          {"place_correction", o.perception.place_correction},
-          {"place_margin_m", o.perception.place_margin},
-          {"max_place_shift_m", o.perception.max_place_shift},
-          {"retime_held", o.perception.retime_held},
-          {"retime_max_load", o.perception.retime_max_load}};
-}
-
-nlohmann::json held_timing_to_json(const std::vector<sim::HeldSegmentTiming>& hs) {
-  nlohmann::json out = nlohmann::json::array();
-  for (const sim::HeldSegmentTiming& h : hs)
-    out.push_back({{"phase", h.phase}, {"model_load", h.load}, {"time_scale", h.time_scale},
-                   {"retimed_model_load", h.retimed_load}, {"simulated_load", h.simulated_load}});
-  return out;
-}
-
-nlohmann::json corrections_to_json(const std::vector<sim::DescentCorrection>& cs) {
-  nlohmann::json out = nlohmann::json::array();
-  for (const sim::DescentCorrection& c : cs)
-    out.push_back({{"kind", c.kind == sim::DescentCorrection::Kind::Touch     ? "touch"
-                            : c.kind == sim::DescentCorrection::Kind::Support ? "support"
-                                                                               : "abort"},
-                   {"time_s", c.time},
-                   {"force_n", c.force},
-                   {"height_above_release_m", c.height},
-                   {"move_m", {c.move.x(), c.move.y()}},
-                   {"other", c.other},
-                   {"reason", c.reason}});
-  return out;
-}
-
-nlohmann::json result_to_json(const sim::ExecutionResult& r, const sim::ExecuteOptions& o,
-                              const std::vector<std::string>& pictures) {
-  nlohmann::json items = nlohmann::json::array();
-  for (const sim::ItemExecution& e : r.items) {
-    items.push_back({{"id", e.id},
-                     {"index", e.order_index},
-                     {"name", e.name},
-                     {"has_trajectory", e.has_trajectory},
-                     {"picked", e.picked},
-                     {"dropped", e.dropped},
-                     {"released_at_height", e.released_at_height},
-                     {"release_height_error_m", e.release_height_error},
-                     {"peak_suction_load", e.peak_suction_load},
-                     {"max_cup_tilt_rad", e.max_cup_tilt},
-                     {"peak_acceleration_m_s2", e.peak_acceleration},
-                     {"unintended_contacts", e.unintended_contacts},
-                     {"peak_contact_force_n", e.peak_contact_force},
-                     {"pick_offset_m", e.pick_offset},
-                     {"pick_yaw_offset_rad", e.pick_yaw_offset},
-                     {"pick_corrected", e.pick_corrected},
-                     {"pick_retries", e.pick_retries},
-                     {"measurement_error_m", e.measurement_error},
-                     {"correction_residual_m", e.correction_residual},
-                     {"size_measurement_error_m", e.size_measurement_error},
-                     {"place_shift_m", {e.place_shift.x(), e.place_shift.y()}},
-                     {"held_timing", held_timing_to_json(e.held_timing)},
-                     {"grasp_offset_m", e.grasp_offset},
-                     {"grasp_yaw_offset_rad", e.grasp_yaw_offset},
-                     {"placed_position_error_m", e.placed_position_error},
-                     {"placed_orientation_error_rad", e.placed_orientation_error},
-                     {"settled_position_error_m", e.settled_position_error},
-                     {"settled_orientation_error_rad", e.settled_orientation_error},
-                     {"final_position_m", {e.final_position.x(), e.final_position.y(), e.final_position.z()}},
-                     {"position_error_m", finite_or_null(e.position_error)},
-                     {"orientation_error_rad", e.orientation_error},
-                     {"tilt_rad", e.tilt},
-                     {"tipped", e.tipped},
-                     {"placed_ok", e.placed_ok},
-                     {"descent_corrections", corrections_to_json(e.descent_corrections)},
-                     {"descent_aborted", e.descent_aborted},
-                     {"descent_report", e.descent_report},
-                     {"explanation", e.explanation}});
-  }
-  nlohmann::json contacts = nlohmann::json::array();
-  for (const sim::ContactEvent& c : r.contacts)
-    contacts.push_back({{"item", c.item}, {"subject", c.subject}, {"other", c.other}, {"phase", c.phase},
-                        {"time_s", c.time}, {"peak_force_n", c.peak_force},
-                        {"planned_gap_m", finite_or_null(c.planned_gap)}});
-  return {{"items_total", r.items_total},
-          {"items_placed_ok", r.items_placed_ok},
-          {"collisions", r.collisions},
-          {"dropped", r.dropped},
-          {"not_picked", r.not_picked},
-          {"pick_retries", r.pick_retries},
-          {"max_pose_error_m", finite_or_null(r.max_pose_error)},
-          {"max_orientation_error_rad", r.max_orientation_error},
-          {"max_tracking_error_rad", r.max_tracking_error},
-          {"corrected_picks", r.corrected_picks},
-          {"max_correction_residual_m", r.max_correction_residual},
-          {"place_corrections", r.place_corrections},
-          {"max_place_shift_m", r.max_place_shift},
-          {"max_grasp_offset_m", r.max_grasp_offset},
-          {"guarded_descent", o.guard.enabled},
-          {"descent_touches", r.descent_touches},
-          {"early_releases", r.early_releases},
-          {"phantom_contacts", r.phantom_contacts},
-          {"descent_aborts", r.descent_aborts},
-          {"descent_reports", r.descent_reports},
-          {"success", r.success},
-          {"simulation_ok", r.simulation_ok},
-          {"message", r.message},
-          {"failures", r.failures},
-          {"simulated_time_s", r.simulated_time},
-          {"robot_time_s", r.robot_time},
-          {"wall_time_s", r.wall_time},
-          {"real_time_factor", r.real_time_factor},
-          {"cup_diameter_m", r.cup_diameter},
-          {"holding_force_n", r.holding_force},
-          {"noise", noise_to_json(o)},
-          {"steps", r.steps},
-          {"pictures", pictures},
-          {"contacts", contacts},
-          {"items", items}};
-}
-
-}  // namespace
 
 // robopack execute ORDER PLAN TRAJ [--cell CELL] [--json] [--render DIR]: the whole plan
 // executed by the simulated robot in MuJoCo (docs/execute.md).
@@ -277,16 +146,9 @@ void add_execute_command(CLI::App& app, Io& io) {
     if (args->monte_carlo > 0) {
       const sim::MonteCarloResult mc = sim::monte_carlo(order, plan, cell, trajectories, options, args->monte_carlo, progress);
       if (!args->shared.quiet && terminal) io.err << "\n";
+      io.report(sim::status_of(mc));
       if (args->shared.json) {
-        nlohmann::json items = nlohmann::json::array();
-        for (std::size_t k = 0; k < mc.order_index.size(); ++k)
-          items.push_back({{"index", mc.order_index[k]}, {"id", order.items[mc.order_index[k]].id},
-                           {"success_rate", mc.item_success_rate[k]}});
-        io.out << nlohmann::json{{"runs", mc.runs}, {"placed_ok_share", mc.placed_ok_share}, {"noise", noise_to_json(options)},
-                                 {"successful_runs", mc.successful_runs}, {"failures", mc.failures},
-                                 {"wall_time_s", mc.wall_time}, {"items", items}}
-                      .dump(2)
-               << "\n";
+        io.out << sim::monte_carlo_to_json(order, mc, options).dump(2) << "\n";
       } else {
         io.out << "Monte Carlo over " << mc.runs << " seeds: " << fixed(100 * mc.placed_ok_share, 1)
                << " % of items placed within tolerance, " << mc.successful_runs << " runs fully successful\n";
@@ -309,7 +171,7 @@ void add_execute_command(CLI::App& app, Io& io) {
                                           options.render.enabled() ? &images : nullptr, progress);
     sim::explain_missing_motions(r, sim::read_motion_failures(args->trajectory, order));
     if (!args->shared.quiet && terminal) io.err << "\n";
-    if (!args->shared.render_dir.empty()) pictures = write_pictures(args->shared.render_dir, images);
+    if (!args->shared.render_dir.empty()) pictures = sim::write_pictures(args->shared.render_dir, images);
     if (!args->animation.empty()) {
       std::vector<const sim::Image*> frames;
       for (const sim::Image& im : images)
@@ -320,8 +182,9 @@ void add_execute_command(CLI::App& app, Io& io) {
       if (!f) throw Error("--animation: cannot write '" + args->animation + "'");
       pictures.push_back(args->animation);
     }
+    io.report(sim::status_of(r));
     if (args->shared.json) {
-      io.out << result_to_json(r, options, pictures).dump(2) << "\n";
+      io.out << sim::execution_to_json(r, options, pictures).dump(2) << "\n";
       return;
     }
     io.out << r.message << "\n"

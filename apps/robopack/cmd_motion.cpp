@@ -98,6 +98,7 @@ void add_motion_command(CLI::App& app, Io& io) {
     io::write_text_file(args->output, io::motion_to_json(order, cell, result).dump(1) + "\n");
     io.out << "motion: " << result.succeeded << " of " << result.attempted << " packed items with valid motions in "
            << result.time_s << " s; wrote " << args->output << "\n";
+    io.report(motion::status_of(result));
     if (args->validate) {
       const std::string problems = motion::validate_motions(cell, order, plan, result, args->options);
       io.out << "validation: " << (problems.empty() ? "every trajectory is collision-free and within limits" : problems)

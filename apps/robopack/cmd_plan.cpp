@@ -126,6 +126,7 @@ void add_plan_command(CLI::App& app, Io& io) {
                << size_mm(chosen.container.size) << ") takes " << m.items_packed;
       io.out << "; utilisation " << std::lround(100 * m.utilization) << " %; wrote " << out.string() << " and "
              << order_out.string() << "\n";
+      io.report(arrange::status_of(m));
       return;
     }
     if (args->max_boxes > 0) {
@@ -138,6 +139,7 @@ void add_plan_command(CLI::App& app, Io& io) {
         const arrange::Metrics m = arrange::evaluate(mp.orders[k], mp.plans[k]);
         io::write_text_file(plan_out, io::plan_to_json(mp.orders[k], mp.plans[k], &m).dump(2) + "\n");
         io::write_text_file(order_out, io::order_to_json(mp.orders[k]).dump(2) + "\n");
+        if (arrange::status_of(m) == Status::failed) io.report(Status::failed);
         io.out << "box " << k + 1 << ": " << m.items_packed << " items, utilisation "
                << std::lround(100 * m.utilization) << " %; wrote " << plan_out.string() << " and "
                << order_out.string() << "\n";
@@ -145,6 +147,7 @@ void add_plan_command(CLI::App& app, Io& io) {
       io.out << mp.plans.size() << " box" << (mp.plans.size() == 1 ? "" : "es") << " used for "
              << order.items.size() - mp.unpacked.size() << " of " << order.items.size() << " items";
       if (!mp.unpacked.empty()) {
+        io.report(mp.unpacked.size() >= order.items.size() ? Status::failed : Status::partial);
         io.out << "; not packed:";
         for (int i : mp.unpacked) io.out << " " << order.items[static_cast<std::size_t>(i)].id;
       }
@@ -158,6 +161,7 @@ void add_plan_command(CLI::App& app, Io& io) {
            << metrics.items_total << " items in " << plan.summary.time_s << " s"
            << (plan.summary.success ? "" : " (FAILED: " + plan.summary.message + ")") << "; wrote "
            << args->output << "\n";
+    io.report(arrange::status_of(metrics));
   });
 }
 

@@ -4,6 +4,7 @@
 #include "robopack/core/error.hpp"
 #include "robopack/io/order_json.hpp"
 #include "robopack/io/plan_json.hpp"
+#include "robopack/sim/result_json.hpp"
 #include "robopack/sim/verify.hpp"
 
 #include <nlohmann/json.hpp>
@@ -16,64 +17,6 @@
 
 namespace robopack::cli {
 
-namespace {
-
-nlohmann::json vec(const Vec3& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
-
-nlohmann::json result_to_json(const sim::VerifyResult& r, const sim::VerifyOptions& o,
-                              const std::vector<std::string>& pictures) {
-  nlohmann::json items = nlohmann::json::array();
-  for (const sim::ItemCheck& c : r.items) {
-    items.push_back({{"id", c.id},
-                     {"index", c.order_index},
-                     {"planned_position_m", vec(c.planned_position)},
-                     {"final_position_m", vec(c.final_position)},
-                     {"position_error_m", c.position_error},
-                     {"orientation_error_rad", c.orientation_error},
-                     {"tilt_rad", c.tilt},
-                     {"settled_position_error_m", c.settled_position_error},
-                     {"settled_orientation_error_rad", c.settled_orientation_error},
-                     {"final_speed_m_s", c.final_speed},
-                     {"final_angular_speed_rad_s", c.final_angular_speed},
-                     {"at_rest", c.at_rest},
-                     {"toppled", c.toppled},
-                     {"settled_within_tolerance", c.settled_within_tolerance},
-                     {"within_tolerance", c.within_tolerance}});
-  }
-  nlohmann::json transport = nlohmann::json::array();
-  for (const sim::TransportPhase& p : o.transport)
-    transport.push_back({{"acceleration_m_s2", {p.acceleration.x(), p.acceleration.y()}}, {"duration_s", p.duration}});
-  return {{"items_checked", r.items_checked},
-          {"items_within_tolerance", r.items_within_tolerance},
-          {"items_settled_within_tolerance", r.items_settled_within_tolerance},
-          {"share_within_tolerance",
-           r.items_checked > 0 ? static_cast<double>(r.items_within_tolerance) / r.items_checked : 1.0},
-          {"max_displacement_m", r.max_displacement},
-          {"max_tilt_rad", r.max_tilt},
-          {"toppled_items", r.toppled_items},
-          {"items_not_at_rest", r.items_not_at_rest},
-          {"stable", r.stable},
-          {"simulation_ok", r.simulation_ok},
-          {"message", r.message},
-          {"simulated_time_s", r.simulated_time},
-          {"steps", r.steps},
-          {"phantom_contacts", r.phantom_contacts},
-          {"wall_time_s", r.wall_time},
-          {"options",
-           {{"timestep_s", o.timestep},
-            {"friction", o.friction},
-            {"impratio", o.impratio},
-            {"release_gap_m", o.release_gap},
-            {"transport", transport},
-            {"position_tolerance_m", o.position_tolerance},
-            {"orientation_tolerance_rad", o.orientation_tolerance},
-            {"topple_tilt_rad", o.topple_tilt},
-            {"stable_displacement_m", o.stable_displacement}}},
-          {"pictures", pictures},
-          {"items", items}};
-}
-
-}  // namespace
 
 // robopack verify ORDER PLAN [--json] [--render DIR]: the physics check in MuJoCo
 // (docs/physics.md).
@@ -117,10 +60,12 @@ void add_verify_command(CLI::App& app, Io& io) {
     };
     const sim::VerifyResult r = sim::verify(order, plan, options, &images, progress);
 
-    const std::vector<std::string> pictures =
-        args->shared.render_dir.empty() ? std::vector<std::string>{} : write_pictures(args->shared.render_dir, images);
+    const std::vector<std::string> pictures = args->shared.render_dir.empty()
+                                                  ? std::vector<std::string>{}
+                                                  : sim::write_pictures(args->shared.render_dir, images);
+    io.report(sim::status_of(r));
     if (args->shared.json) {
-      io.out << result_to_json(r, options, pictures).dump(2) << "\n";
+      io.out << sim::verify_to_json(r, options, pictures).dump(2) << "\n";
       return;
     }
     io.out << "item                     pos.err[mm] angle[deg] tilt[deg] rest  ok\n";

@@ -2,7 +2,11 @@
 /// @file
 /// The robopack command-line tool: one file per subcommand, each a thin layer over the
 /// library. A subcommand's callback throws robopack::Error on bad input; `run()` turns it
-/// into "robopack: error: ..." on stderr and exit code 1.
+/// into "robopack: error: ..." on stderr and exit code 1. A callback reports its result's
+/// status (Io::report); `run()` returns its exit code (core/status.hpp: 0 ok, 2 partial,
+/// 3 failed).
+
+#include "robopack/core/status.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -16,6 +20,10 @@ namespace robopack::cli {
 struct Io {
   std::ostream& out;  ///< Results (tables, JSON).
   std::ostream& err;  ///< Progress and diagnostics.
+  Status status = Status::ok;  ///< The command's result (set by its callback; run() maps it to the exit code).
+
+  /// Record a result's status: the command's status is the worst of those it reported.
+  void report(Status s) { status = worst(status, s); }
 };
 
 void add_plan_command(CLI::App& app, Io& io);      // robopack plan ORDER -o PLAN
@@ -29,6 +37,14 @@ void add_verify_command(CLI::App& app, Io& io);    // robopack verify ORDER PLAN
 void add_execute_command(CLI::App& app, Io& io);   // robopack execute ORDER PLAN TRAJ (MuJoCo robot)
 void add_motion_command(CLI::App& app, Io& io);    // robopack motion ORDER PLAN -o TRAJ
 void add_report_command(CLI::App& app, Io& io);    // robopack report ORDER PLAN -o report.html
+
+/// Thrown by a command stopped by SIGINT or SIGTERM after writing what it had: run() returns
+/// kExitInterrupted.
+struct Interrupted {};
+
+/// Whether the command line asks for --help-all: the options hidden from --help (a command's
+/// advanced and experiment options) are then shown, each in its group.
+bool show_all_options();
 
 /// Run the tool with `args` (args[0] is the program name). Returns the exit code.
 int run(int argc, const char* const* argv, Io& io);

@@ -71,16 +71,4 @@ inline void apply_transport(const PhysicsArgs& a, sim::VerifyOptions& o) {
   if (g > 0.0) o.transport = {{Vec2(g, 0.0), 0.3}, {Vec2(-g, 0.0), 0.3}, {Vec2(0.0, g), 0.3}, {Vec2(0.0, -g), 0.3}};
 }
 
-/// Write `images` as DIR/NAME.png; returns the paths.
-inline std::vector<std::string> write_pictures(const std::string& dir, const std::vector<sim::Image>& images) {
-  std::vector<std::string> paths;
-  std::filesystem::create_directories(dir);
-  for (const sim::Image& im : images) {
-    const std::string path = (std::filesystem::path(dir) / (im.name + ".png")).string();
-    sim::write_png(path, im);
-    paths.push_back(path);
-  }
-  return paths;
-}
-
 }  // namespace robopack::cli

@@ -1,10 +1,14 @@
 #include "planning.hpp"
 
+#include "commands.hpp"
+
 #include "robopack/arrange/planner.hpp"
 #include "robopack/arrange/pso.hpp"
 #include "robopack/core/error.hpp"
 #include "robopack/motion/suction.hpp"
-#include "robopack/sim/options.hpp"
+#include "robopack/pack/plan.hpp"
+
+#include <iostream>
 
 #include <cmath>
 #include <exception>
@@ -14,38 +18,57 @@
 
 namespace robopack::cli {
 
-void add_planning_options(CLI::App& cmd, PlanningArgs& args) {
+void add_planning_options(CLI::App& cmd, PlanningArgs& args, bool hide_advanced) {
+  // The planner's finer settings: shown by --help, or (hide_advanced) by --help-all only.
+  const std::string main = "Planner";
+  const std::string advanced = !hide_advanced ? main : show_all_options() ? "Planner (advanced)" : "";
   cmd.add_option("--planner", args.planner, "Planner: robopack (default), pso, pso-compared")
-      ->check(CLI::IsMember({"robopack", "pso", "pso-compared"}));
-  cmd.add_option("--seed", args.seed, "Random seed (same seed, same plan)");
-  cmd.add_option("--time-limit", args.time_limit_s, "Planning time budget [s]");
-  cmd.add_option("--particles", args.particles, "PSO: swarm size");
-  cmd.add_option("--iterations", args.iterations, "PSO: iterations");
+      ->check(CLI::IsMember({"robopack", "pso", "pso-compared"}))
+      ->group(main);
+  cmd.add_option("--seed", args.seed, "Random seed (same seed, same plan)")
+      ->group(main);
+  cmd.add_option("--time-limit", args.time_limit_s, "Planning time budget [s]")
+      ->group(advanced);
+  cmd.add_option("--particles", args.particles, "PSO: swarm size")
+      ->group(advanced);
+  cmd.add_option("--iterations", args.iterations, "PSO: iterations")
+      ->group(advanced);
   cmd.add_option("--min-support", args.min_support,
-                 "robopack: minimum supported fraction of every item's base, 0..1 (default 0.75)")
-      ->check(CLI::Range(0.0, 1.0));
+                 "robopack: minimum supported fraction of every item's base, 0..1 (default " +
+                     std::to_string(pack::PlanOptions{}.min_support).substr(0, 4) + ")")
+      ->check(CLI::Range(0.0, 1.0))
+      ->group(advanced);
   cmd.add_option("--clearance", args.clearance,
                  "robopack: gap kept per side between items and to the walls, in m or with a unit suffix "
-                 "mm, cm or m (default 2mm; 0 for plain container loading)");
+                 "mm, cm or m (default " + std::to_string(static_cast<int>(1000 * pack::PlanOptions{}.clearance)) +
+                     "mm; 0 for plain container loading)")
+      ->group(main);
   cmd.add_option("--tip-acceleration", args.tip_acceleration,
                  "robopack: horizontal transport acceleration [m/s^2] the packing must bear without items "
-                 "tipping (default 3; 0: no tipping check)")
-      ->check(CLI::Range(0.0, 50.0));
+                 "tipping (default " + std::to_string(static_cast<int>(pack::PlanOptions{}.tip_acceleration)) +
+                     "; 0: no tipping check)")
+      ->check(CLI::Range(0.0, 50.0))
+      ->group(main);
   cmd.add_flag("--brace", args.brace,
                "robopack: brace the arrangement against the physics check's transport: whole groups are "
                "mirrored or slid so that items that may tip have a holder on the side the transport's last "
-               "push throws them to (+x and +y); raises the COG offset (off by default)");
+               "push throws them to (+x and +y); raises the COG offset (off by default)")
+      ->group(advanced);
   cmd.add_option("--cup-diameter", args.cup_diameter_mm,
                  "robopack: suction cup lip diameter [mm]; only orientations whose grasp face (top, or for items "
                  "not graspable from above a vertical face) is at least this plus 1 mm per side are used "
                  "(default: pack: the cell's tool cup; plan, batch: 40, the bundled tool's; 0: no cup filter)")
-      ->check(CLI::Range(0.0, 1000.0));
+      ->check(CLI::Range(0.0, 1000.0))
+      ->group(main);
   cmd.add_option("--max-suction-load", args.max_suction_load,
                  "The largest load a held motion may put on the suction cup, as a share of its holding force, (0, 1] "
-                 "(default 0.85: the margin for the dynamics the motion planner does not model); side faces whose "
+                 "(default " + std::to_string(pack::PlanOptions{}.max_suction_load).substr(0, 4) +
+                     ": the margin for the dynamics the motion planner does not model); side faces whose "
                  "static load is over it are used neither by robopack's cup filter nor by the motion planner")
-      ->check(CLI::Range(0.0, 1.0));
-  cmd.add_flag("--quiet,-q", args.quiet, "Do not show progress");
+      ->check(CLI::Range(0.0, 1.0))
+      ->group(advanced);
+  cmd.add_flag("--quiet,-q", args.quiet, "Do not show progress")
+      ->group("Input and output");
 }
 
 double strip_length_unit(std::string& body) {
@@ -99,19 +122,36 @@ arrange::ProgressFn progress_printer(std::ostream& err, const std::string& what)
 }
 }  // namespace
 
-arrange::PlannerOptions robopack_options(const PlanningArgs& args, std::ostream& err) {
-  if (args.planner != "robopack") throw Error("--planner: '" + args.planner + "' is not robopack's planner");
-  arrange::PlannerOptions o;
+pack::PlanOptions plan_options(const PlanningArgs& args, std::ostream& err) {
+  pack::PlanOptions o;
+  o.planner = pack::parse_planner(args.planner);
   o.seed = args.seed;
   if (args.time_limit_s >= 0) o.time_limit_s = args.time_limit_s;
-  if (args.min_support >= 0) o.min_support = args.min_support;
-  o.clearance = args.clearance.empty() ? kDefaultClearance : parse_clearance(args.clearance, "--clearance");
-  o.tip_acceleration = args.tip_acceleration >= 0 ? args.tip_acceleration : kDefaultTipAcceleration;
-  o.side_grasp_access = true;
-  if (args.brace) o.tip_last_push = sim::last_push(sim::default_transport());
-  if (!args.quiet) o.progress = progress_printer(err, "planning (robopack)");
+  if (args.particles >= 0) o.particles = args.particles;
+  if (args.iterations >= 0) o.iterations = args.iterations;
+  if (o.planner == pack::Planner::robopack) {
+    if (args.min_support >= 0) o.min_support = args.min_support;
+    if (!args.clearance.empty()) o.clearance = parse_clearance(args.clearance, "--clearance");
+    if (args.tip_acceleration >= 0) o.tip_acceleration = args.tip_acceleration;
+    o.brace = args.brace;
+    if (args.cup_diameter_mm >= 0) o.cup_diameter = args.cup_diameter_mm * 1e-3;
+  } else {
+    if (args.cup_diameter_mm >= 0) throw Error("--cup-diameter: applies to --planner robopack only");
+    if (args.min_support >= 0)
+      throw Error("--min-support: applies to --planner robopack only (PSO minimises unsupported area instead)");
+    if (!args.clearance.empty()) throw Error("--clearance: applies to --planner robopack only");
+    if (args.tip_acceleration >= 0) throw Error("--tip-acceleration: applies to --planner robopack only");
+    if (args.brace) throw Error("--brace: applies to --planner robopack only");
+  }
+  o.max_suction_load = max_suction_load(args);
+  if (!args.quiet) o.progress = progress_printer(err, "planning (" + args.planner + ")");
   o.validate();
   return o;
+}
+
+arrange::PlannerOptions robopack_options(const PlanningArgs& args, std::ostream& err) {
+  if (args.planner != "robopack") throw Error("--planner: '" + args.planner + "' is not robopack's planner");
+  return pack::planner_options(plan_options(args, err));
 }
 
 double cup_diameter(const PlanningArgs& args, double default_diameter) {
@@ -121,58 +161,19 @@ double cup_diameter(const PlanningArgs& args, double default_diameter) {
 }
 
 double max_suction_load(const PlanningArgs& args) {
-  if (args.max_suction_load < 0) return motion::SuctionModel{}.max_load;
+  if (args.max_suction_load < 0) return pack::PlanOptions{}.max_suction_load;
   if (!(args.max_suction_load > 0)) throw Error("--max-suction-load: must be in (0, 1], got 0");
   return args.max_suction_load;
 }
 
 arrange::CupFilter cup_filter(const Order& order, const PlanningArgs& args, double default_diameter) {
-  const double max_load = max_suction_load(args);
-  const double d = cup_diameter(args, default_diameter);
-  if (!(d > 0)) {
-    arrange::CupFilter off;
-    off.order = order;
-    off.reasons.assign(order.items.size(), std::string());
-    return off;
-  }
-  arrange::CupOptions cup;
-  cup.diameter = d;
-  // Side faces must hold the item's weight: the cup of the motion planner and the executor at
-  // their default vacuum, within the motion planner's load limit (its margin).
-  motion::SuctionModel suction;
-  suction.cup_diameter = d;
-  suction.max_load = max_load;
-  cup.holding_force = suction.holding_force();
-  cup.friction = suction.friction;
-  cup.max_load = suction.max_load;
-  return arrange::filter_for_cup(order, cup);
+  PlanningArgs quiet = args;
+  quiet.quiet = true;
+  return pack::cup_filter(order, plan_options(quiet, std::cerr), default_diameter);
 }
 
 Plan run_planner(const Order& order, const PlanningArgs& args, std::ostream& err, double default_diameter) {
-  if (args.planner == "robopack") {
-    const arrange::CupFilter f = cup_filter(order, args, default_diameter);
-    Plan plan = arrange::plan_robopack(f.order, robopack_options(args, err));
-    arrange::explain_cup_exclusions(f, plan);
-    return plan;
-  }
-  if (args.planner == "pso" || args.planner == "pso-compared") {
-    cup_diameter(args, default_diameter);  // --cup-diameter: robopack only
-    if (args.min_support >= 0)
-      throw Error("--min-support: applies to --planner robopack only (PSO minimises unsupported area instead)");
-    if (!args.clearance.empty()) throw Error("--clearance: applies to --planner robopack only");
-    if (args.tip_acceleration >= 0) throw Error("--tip-acceleration: applies to --planner robopack only");
-    if (args.brace) throw Error("--brace: applies to --planner robopack only");
-    arrange::PsoOptions o;
-    o.seed = args.seed;
-    o.compared = args.planner == "pso-compared";
-    if (args.time_limit_s >= 0) o.time_limit_s = args.time_limit_s;
-    if (args.particles >= 0) o.particles = args.particles;
-    if (args.iterations >= 0) o.iterations = args.iterations;
-    if (!args.quiet) o.progress = progress_printer(err, "planning (" + args.planner + ")");
-    o.validate();
-    return arrange::plan_pso(order, o);
-  }
-  throw Error("--planner: unknown planner '" + args.planner + "'");
+  return pack::plan(order, plan_options(args, err), default_diameter);
 }
 
 }  // namespace robopack::cli

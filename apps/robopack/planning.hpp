@@ -6,6 +6,7 @@
 #include "robopack/arrange/planner.hpp"
 #include "robopack/core/order.hpp"
 #include "robopack/core/plan.hpp"
+#include "robopack/pack/plan.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -15,7 +16,8 @@
 
 namespace robopack::cli {
 
-/// Planner choice and budget, as given on the command line.
+/// Planner choice and budget, as given on the command line; a negative number or an empty
+/// string means "not given" (the library's default, pack::PlanOptions, applies).
 struct PlanningArgs {
   std::string planner = "robopack";  ///< robopack | pso | pso-compared
   std::uint64_t seed = 1;            ///< Random seed.
@@ -36,19 +38,8 @@ struct PlanningArgs {
   bool quiet = false;                ///< No progress on stderr.
 };
 
-/// robopack's clearance per side on the command line when --clearance is not given [m]: a
-/// robot lowers items into the gaps (the library's default is 0, plain container loading).
-inline constexpr double kDefaultClearance = 0.002;
-
-/// robopack's tipping check on the command line when --tip-acceleration is not given [m/s^2]:
-/// the physics check's transport (the library's default is 0, no check).
-inline constexpr double kDefaultTipAcceleration = 3.0;
-
-/// The suction cup the arrangement leaves a face for when the command knows no cell (`plan`,
-/// `batch`) and --cup-diameter is not given [m]: the bundled tool's cup (the cylinder named
-/// "cup" of data/robots/suction_tool.urdf; a CLI test checks that they agree) and the issue's
-/// default cup. `pack` takes its cell's tool cup instead.
-inline constexpr double kDefaultCupDiameter = 0.040;
+/// The bundled tool's cup (pack::kDefaultCupDiameter), for the commands that know no cell.
+inline constexpr double kDefaultCupDiameter = pack::kDefaultCupDiameter;
 
 /// Remove a trailing unit suffix "mm", "cm" or "m" from `body`; returns its factor to metres
 /// (1 without a suffix).
@@ -64,8 +55,15 @@ double parse_length(const std::string& text, const std::string& option);
 double parse_clearance(const std::string& text, const std::string& option);
 
 /// Add --planner, --seed, --time-limit, --particles, --iterations, --min-support, --clearance,
-/// --tip-acceleration, --cup-diameter, --max-suction-load, --quiet to `cmd`.
-void add_planning_options(CLI::App& cmd, PlanningArgs& args);
+/// --tip-acceleration, --brace, --cup-diameter, --max-suction-load, --quiet to `cmd`, in the
+/// group "Planner"; with `hide_advanced` the finer ones (--time-limit, --particles,
+/// --iterations, --min-support, --brace, --max-suction-load) only under --help-all.
+void add_planning_options(CLI::App& cmd, PlanningArgs& args, bool hide_advanced = false);
+
+/// The library's plan options from `args` (progress on `err` unless quiet): what is not given
+/// keeps pack::PlanOptions' default. Throws robopack::Error naming the option if an option
+/// does not apply to the chosen planner or is out of range.
+pack::PlanOptions plan_options(const PlanningArgs& args, std::ostream& err);
 
 /// robopack's planner options from `args` (progress on `err` unless quiet), with the side-grasp
 /// access veto on (PlannerOptions::side_grasp_access: items not graspable from above keep a

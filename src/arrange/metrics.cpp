@@ -230,4 +230,11 @@ Metrics evaluate(const Order& order, const Plan& plan, const MetricsOptions& opt
   return m;
 }
 
+Status status_of(const Metrics& m) {
+  // 1e-9 m^3 = 1 mm^3: below it, overlaps are the numerics of touching faces.
+  constexpr double kVolume = 1e-9;
+  if (m.items_packed <= 0 || m.overlap_volume > kVolume || m.outside_volume > kVolume) return Status::failed;
+  return m.items_packed >= m.items_total ? Status::ok : Status::partial;
+}
+
 }  // namespace robopack::arrange

@@ -76,8 +76,16 @@ Order parse_order(const json& j, const std::string& source) {
   }
   Order order;
   if (root.has("name")) order.name = root.member("name").string();
-  const double lf = root.has("units") ? length_factor(root.member("units")) : 1.0;
-  const double mf = root.has("mass_units") ? mass_factor(root.member("mass_units")) : 1.0;
+  // Units are never guessed: a shop order in millimetres read as metres would be a 350 m box.
+  root.require_object();
+  if (!root.has("units"))
+    throw Error(source + ": units: missing: robopack never guesses units; say which unit every size is in, "
+                         "e.g. \"units\": \"mm\" (mm, cm or m)");
+  if (!root.has("mass_units"))
+    throw Error(source + ": mass_units: missing: robopack never guesses units; say which unit every mass is in, "
+                         "e.g. \"mass_units\": \"g\" (g or kg)");
+  const double lf = length_factor(root.member("units"));
+  const double mf = mass_factor(root.member("mass_units"));
 
   // Container.
   const Node c = root.member("container");

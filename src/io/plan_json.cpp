@@ -46,13 +46,16 @@ json plan_to_json(const Order& order, const Plan& plan, const arrange::Metrics* 
                   {"time_s", s.time_s},       {"iterations", s.iterations},
                   {"evaluations", s.evaluations}, {"success", s.success},
                   {"message", s.message}};
-  if (metrics) j["metrics"] = metrics_to_json(order, *metrics);
+  if (metrics) {
+    j["status"] = std::string(to_string(arrange::status_of(*metrics)));
+    j["metrics"] = metrics_to_json(order, *metrics);
+  }
   return j;
 }
 
 Plan parse_plan(const json& j, const Order& order, const std::string& source) {
   const Node root(j, source, "");
-  root.allow_only({"format", "order", "units", "container", "items", "sequence", "summary", "metrics"});
+  root.allow_only({"format", "order", "units", "status", "container", "items", "sequence", "summary", "metrics"});
   if (root.has("format")) {
     const Node f = root.member("format");
     if (f.string() != "robopack.plan/1") f.fail("unsupported format '" + f.string() + "' (expected \"robopack.plan/1\")");

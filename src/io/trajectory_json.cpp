@@ -34,6 +34,7 @@ nlohmann::json motion_to_json(const Order& order, const motion::RobotCell& cell,
   for (const auto& jt : cell.tool.joints) tool_joints.push_back(jt.name);
   j["tool_joints"] = tool_joints;
   j["units"] = {{"time", "s"}, {"angle", "rad"}, {"length", "m"}};
+  j["status"] = std::string(to_string(motion::status_of(result)));
   j["summary"] = {{"items_attempted", result.attempted},
                   {"items_succeeded", result.succeeded},
                   {"time_s", result.time_s},

@@ -12,6 +12,8 @@ target_sources(robopack_sim PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/place_correction.cpp
   ${CMAKE_CURRENT_LIST_DIR}/guarded_descent.cpp
   ${CMAKE_CURRENT_LIST_DIR}/execute_animation.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/robot_mjcf.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/robot_mjcf.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/result_json.cpp)
 # The cell file is read with the motion planner's reader (robopack::io_motion).
-target_link_libraries(robopack_sim PUBLIC robopack::robot robopack::motion PRIVATE robopack::io_motion ZLIB::ZLIB urdfdom::urdfdom_model nlohmann_json::nlohmann_json)
+# result_json.hpp hands out nlohmann::json: a public dependency.
+target_link_libraries(robopack_sim PUBLIC robopack::robot robopack::motion nlohmann_json::nlohmann_json PRIVATE robopack::io_motion ZLIB::ZLIB urdfdom::urdfdom_model)

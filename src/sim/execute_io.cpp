@@ -62,7 +62,10 @@ const json& trajectory_items(const json& j, const std::string& source) {
 
 std::vector<ItemTrajectory> parse_trajectories(const std::string& json_text, const Order& order,
                                                const std::string& source) {
-  const json j = parse_text(json_text, source);
+  return trajectories_from_json(parse_text(json_text, source), order, source);
+}
+
+std::vector<ItemTrajectory> trajectories_from_json(const json& j, const Order& order, const std::string& source) {
   const json& items = trajectory_items(j, source);
   std::vector<ItemTrajectory> out;
   for (std::size_t k = 0; k < items.size(); ++k) {
@@ -135,7 +138,10 @@ std::vector<ItemTrajectory> read_trajectory_file(const std::filesystem::path& pa
 
 std::map<int, std::string> parse_motion_failures(const std::string& json_text, const Order& order,
                                                  const std::string& source) {
-  const json j = parse_text(json_text, source);
+  return motion_failures_from_json(parse_text(json_text, source), order, source);
+}
+
+std::map<int, std::string> motion_failures_from_json(const json& j, const Order& order, const std::string& source) {
   const json& items = trajectory_items(j, source);
   std::map<int, std::string> out;
   for (std::size_t k = 0; k < items.size(); ++k) {

@@ -1,6 +1,7 @@
 // The command-line tool end to end, driven in-process.
 #include "cli_runner.hpp"
 
+#include "robopack/core/status.hpp"
 #include "robopack/io/order_json.hpp"
 
 #include <gtest/gtest.h>
@@ -93,8 +94,9 @@ TEST(Cli, PackScreensBracedCandidatesLastWhenItemsStayOffTarget) {
     a.insert(a.end(), quick.begin(), quick.end());
     a.insert(a.end(), extra.begin(), extra.end());
     const Result r = run(a);
-    EXPECT_EQ(r.code, 0) << r.err;
-    return std::make_pair(r, json::parse(robopack::io::read_text_file(tmp / name / "pack.json")));
+    const json p = json::parse(robopack::io::read_text_file(tmp / name / "pack.json"));
+    EXPECT_EQ(r.code, robopack::exit_code(robopack::parse_status(p["status"].get<std::string>()))) << r.err;
+    return std::make_pair(r, p);
   };
   {
     const auto [r, p] = pack("default", {});
@@ -145,11 +147,17 @@ TEST(Cli, PlanThenEvaluatePrintsTheKeysScriptsRelyOn) {
   for (const std::string planner : {"pso", "robopack"}) {
     const Result p = run({"plan", order, "--planner", planner, "--seed", "1", "--particles", "20",
                           "--iterations", "50", "-o", plan, "--quiet"});
-    ASSERT_EQ(p.code, 0) << p.err;
-    ASSERT_TRUE(fs::exists(plan));
+    ASSERT_TRUE(fs::exists(plan)) << p.err;
+    // A short PSO run leaves items overlapping: a failed plan (exit 3), written all the same.
+    const std::string status = json::parse(robopack::io::read_text_file(plan))["status"].get<std::string>();
+    EXPECT_EQ(p.code, robopack::exit_code(robopack::parse_status(status))) << p.err;
+    if (planner == "robopack") {
+      EXPECT_EQ(status, "ok");
+    }
     const Result e = run({"evaluate", order, plan, "--json"});
-    ASSERT_EQ(e.code, 0) << e.err;
+    EXPECT_EQ(e.code, p.code) << e.err;
     const json m = json::parse(e.out);
+    EXPECT_EQ(m["status"], status);
     for (const char* key :
          {"items_total", "items_packed", "overlap_volume_m3", "outside_volume_m3",
           "unsupported_area_m2", "paper_unsupported_area_m2", "rule_violations", "violations",
@@ -169,7 +177,12 @@ TEST(Cli, PackWritesTheRunFolderAndPrintsTheMetricsTable) {
   const fs::path run_dir = tmp / "run";
   const Result r = run({"pack", (kSource / "examples/paper/order.json").string(), "-o",
                         run_dir.string(), "--no-execute", "--candidates", "1"});
-  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_NE(r.code, 1) << r.err;
+  // The exit code is the run's status: seed 1 unscreened leaves items off target in physics.
+  const json pj = json::parse(robopack::io::read_text_file(run_dir / "pack.json"));
+  EXPECT_EQ(r.code, robopack::exit_code(robopack::parse_status(pj["status"].get<std::string>())));
+  EXPECT_EQ(pj["run"], "complete");
+  EXPECT_EQ(pj["stages"]["verify"], json::parse(robopack::io::read_text_file(run_dir / "verify.json"))["status"]);
   for (const char* f : {"plan.json", "metrics.json", "trajectories.json", "verify.json", "report.html", "pack.json"})
     EXPECT_TRUE(fs::exists(run_dir / f)) << f;
   EXPECT_FALSE(fs::exists(run_dir / "execute.json"));
@@ -292,8 +305,10 @@ TEST(Cli, PlanMinSupportBoxListAndMultiBox) {
     const fs::path ok = tmp / ("plan-box" + std::to_string(k) + ".order.json");
     ASSERT_TRUE(fs::exists(ok));
     r = run({"evaluate", ok.string(), pk.string(), "--json"});
-    ASSERT_EQ(r.code, 0) << r.err;
-    total += json::parse(r.out)["items_packed"].get<int>();
+    ASSERT_NE(r.code, 1) << r.err;
+    const json m = json::parse(r.out);
+    EXPECT_EQ(r.code, robopack::exit_code(robopack::parse_status(m["status"].get<std::string>())));
+    total += m["items_packed"].get<int>();
   }
   EXPECT_GE(total, 20);
   EXPECT_LE(total, 25);
@@ -306,90 +321,28 @@ TEST(Cli, PackRatingReleaseGapsAreValidatedAndRecorded) {
   const std::vector<robopack::test::BadOptions> cases{
       {{"--rating-release-gaps", "5mm,abc"}, "--rating-release-gaps: 'abc' is not a length"},
       {{"--rating-release-gaps", "-1mm"}, "--rating-release-gaps: '-1mm' must be >= 0"},
-      {{"--rating-size-noise", "-1mm"}, "--rating-size-noise: '-1mm' must be >= 0"},
-      {{"--rating-size-noise", "big"}, "--rating-size-noise: 'big' is not a length"},
-      {{"--rating-size-samples", "-1"}, "--rating-size-samples"},
-      {{"--rating-margin", "-2mm"}, "--rating-margin: '-2mm' must be >= 0"},
-      {{"--rating-margin", "wide"}, "--rating-margin: 'wide' is not a length"},
   };
   robopack::test::expect_option_errors({"pack", order.string(), "-o", run_dir.string(), "--no-motion", "--no-report"},
                                        cases);
   EXPECT_FALSE(fs::exists(run_dir));
   const Result r = run({"pack", order.string(), "-o", run_dir.string(), "--no-motion", "--no-report", "--candidates",
-                        "2", "--feedback-rounds", "0", "--rating-release-gaps", "5mm,1cm", "--rating-size-samples",
-                        "1", "--rating-size-noise", "2mm", "--rating-margin", "3mm"});
-  ASSERT_EQ(r.code, 0) << r.err;
+                        "2", "--feedback-rounds", "0", "--rating-release-gaps", "5mm,1cm"});
   const json pack = json::parse(robopack::io::read_text_file(run_dir / "pack.json"));
-  EXPECT_EQ(pack["rating_size_samples"].get<int>(), 1);
-  EXPECT_DOUBLE_EQ(pack["rating_margin_m"].get<double>(), 0.003);
+  EXPECT_EQ(r.code, robopack::exit_code(robopack::parse_status(pack["status"].get<std::string>()))) << r.err;
   ASSERT_EQ(pack["candidate_plans"].size(), 2U);
-  for (const json& c : pack["candidate_plans"]) {
-    EXPECT_GE(c["items_at_risk"].get<int>(), 0);
-    EXPECT_LE(c["items_at_risk"].get<int>(), c["items_within_tolerance"].get<int>());
-  }
-  EXPECT_DOUBLE_EQ(pack["rating_size_noise_m"].get<double>(), 0.002);
   ASSERT_EQ(pack["rating_release_gaps_m"].size(), 2U);
   EXPECT_DOUBLE_EQ(pack["rating_release_gaps_m"][0].get<double>(), 0.005);
   EXPECT_DOUBLE_EQ(pack["rating_release_gaps_m"][1].get<double>(), 0.01);
 }
 
-TEST(Cli, PackExecutesTheBestCandidateInTheScreeningOnRequestAndRecordsIt) {
-  // A 5-item order, one candidate screened (--candidates 1 --feedback-rounds 1). With
-  // --rating-noise-executions 1 (implying --rating-execution) the best candidate is executed
-  // with the robot without noise and once with the noise seed 1000001; pack.json records both
-  // executions. By default no candidate is executed.
-  const fs::path tmp = temp_dir("pack-rating-execution");
-  const fs::path order = tmp / "order.json";
-  ASSERT_EQ(run({"generate", "--items", "5", "--seed", "3", "--paper-box", "-o", order.string()}).code, 0);
-  const std::vector<std::string> quick = {"--no-verify", "--no-execute", "--no-report", "--candidates", "1",
-                                          "--feedback-rounds", "1", "--rating-release-gaps", "none"};
-  const auto pack = [&](const std::string& name, const std::vector<std::string>& extra) {
-    std::vector<std::string> a = {"pack", order.string(), "-o", (tmp / name).string()};
-    a.insert(a.end(), quick.begin(), quick.end());
-    a.insert(a.end(), extra.begin(), extra.end());
-    const Result r = run(a);
-    EXPECT_EQ(r.code, 0) << r.err;
-    return std::make_pair(r, json::parse(robopack::io::read_text_file(tmp / name / "pack.json")));
-  };
-  {
-    const auto [r, p] = pack("noise", {"--rating-noise-executions", "1"});
-    EXPECT_TRUE(p["rating_execution"].get<bool>());
-    EXPECT_EQ(p["rating_noise_seeds"], json::array({1000001}));
-    const json& kept = p["candidate_plans"][p["chosen_candidate"].get<std::size_t>()];
-    EXPECT_TRUE(kept["executed"].get<bool>());
-    ASSERT_EQ(kept["executions_within_tolerance"].size(), 2U);
-    // The rating is the worst of the check and the executions.
-    for (const json& n : kept["executions_within_tolerance"])
-      EXPECT_LE(kept["items_within_tolerance"].get<int>(), n.get<int>());
-    EXPECT_GT(kept["execution_wall_time_s"].get<double>(), 0.0);
-    EXPECT_NE(r.err.find("executed with the robot, "), std::string::npos) << r.err;
-    EXPECT_NE(r.err.find("with noise seeds 1000001 to 1000001:"), std::string::npos) << r.err;
-  }
-  {
-    const auto [r, p] = pack("default", {});
-    EXPECT_FALSE(p["rating_execution"].get<bool>());
-    for (const json& c : p["candidate_plans"]) EXPECT_FALSE(c["executed"].get<bool>());
-    EXPECT_EQ(r.err.find("executed with the robot"), std::string::npos) << r.err;
-  }
-  for (const std::string flag : {"--rating-execution", "--rating-noise-executions"}) {
-    std::vector<std::string> a = {"pack", order.string(), "-o", (tmp / "no-motion").string(), "--no-motion", flag};
-    if (flag == "--rating-noise-executions") a.push_back("1");
-    const Result r = run(a);
+TEST(Cli, TheRemovedExperimentsAreRefusedByName) {
+  // Levers measured as not helping are gone from the product (docs/experiments.md).
+  const std::string order = (kSource / "examples/paper/order.json").string();
+  for (const std::string flag : {"--rating-execution", "--rating-margin", "--rating-size-samples"}) {
+    const Result r = run({"pack", order, "-o", (temp_dir("pack-removed") / "run").string(), flag, "1"});
     EXPECT_EQ(r.code, 1) << flag;
-    EXPECT_NE(r.err.find(flag + ": executes the candidates' motions, and --no-motion plans none"), std::string::npos)
-        << r.err;
-    EXPECT_FALSE(fs::exists(tmp / "no-motion"));
+    EXPECT_NE(r.err.find(flag), std::string::npos) << r.err;
   }
-  const Result once = run({"pack", order.string(), "-o", (tmp / "once").string(), "--candidates", "1",
-                           "--rating-execution"});
-  EXPECT_EQ(once.code, 1);
-  EXPECT_NE(once.err.find("--rating-execution: executes the screening's candidates, and this run screens none"),
-            std::string::npos)
-      << once.err;
-  EXPECT_FALSE(fs::exists(tmp / "once"));
-  const Result range = run({"pack", order.string(), "-o", (tmp / "range").string(), "--rating-noise-executions", "9"});
-  EXPECT_NE(range.code, 0);
-  EXPECT_NE(range.err.find("--rating-noise-executions"), std::string::npos) << range.err;
 }
 
 TEST(Cli, PlanOptionValuesAreValidated) {

@@ -56,7 +56,7 @@ TEST(CliPlanCup, ItemsWithoutAFaceForTheCupAreLeftOutWithAReason) {
   const std::string order = write_order(tmp);
   const std::string plan = (tmp / "plan.json").string();
   auto r = run_cli({"plan", order, "-o", plan, "--quiet"});
-  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_EQ(r.code, 2) << r.err;  // partial: the stick is left out
   const nlohmann::json stick = item(plan, "stick");
   EXPECT_FALSE(stick.at("packed").get<bool>());
   const std::string reason = stick.value("reason", "");
@@ -73,7 +73,7 @@ TEST(CliPlanCup, ItemsWithoutAFaceForTheCupAreLeftOutWithAReason) {
   // pack takes the cell's tool cup (the bundled one: 40 mm) and records it.
   const fs::path run = tmp / "run";
   r = run_cli({"pack", order, "-o", run.string(), "--no-motion", "--no-verify", "--no-report", "--quiet"});
-  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.out.find("faces for a 40 mm cup (the cell's tool)"), std::string::npos) << r.out;
   EXPECT_FALSE(item((run / "plan.json").string(), "stick").at("packed").get<bool>());
   std::ifstream pj(run / "pack.json");
@@ -102,7 +102,7 @@ TEST(CliPlanCup, MaxSuctionLoadBoundsTheSideFaces) {
     "items": [{"id": "heavy", "size": [80, 80, 150], "mass": 1750, "graspable_from_top": false}]})";
   const std::string plan = (tmp / "plan.json").string();
   auto r = run_cli({"plan", order, "-o", plan, "--quiet"});
-  ASSERT_EQ(r.code, 0) << r.err;
+  ASSERT_EQ(r.code, 3) << r.err;  // failed: the order's only item is left out
   EXPECT_FALSE(item(plan, "heavy").at("packed").get<bool>());
   const std::string reason = item(plan, "heavy").value("reason", "");
   EXPECT_NE(reason.find("0.91 x the cup's holding force (a held motion may load it up to 0.85 x)"), std::string::npos)

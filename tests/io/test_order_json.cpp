@@ -22,10 +22,25 @@ std::string error_of(const json& j) {
 }
 
 json minimal() {
-  return json::parse(R"({"units":"mm","container":{"size":[300,200,100]},
+  return json::parse(R"({"units":"mm","mass_units":"kg","container":{"size":[300,200,100]},
     "items":[{"id":"a","size":[100,50,20],"mass":0.5,"types":["rigid"]}]})");
 }
 }  // namespace
+
+TEST(OrderJson, UnitsAreNeverGuessed) {
+  for (const char* key : {"units", "mass_units"}) {
+    json j = minimal();
+    j.erase(key);
+    try {
+      io::parse_order(j, "shop.json");
+      ADD_FAILURE() << "accepted an order without " << key;
+    } catch (const Error& e) {
+      const std::string m = e.what();
+      EXPECT_EQ(m.rfind(std::string("shop.json: ") + key + ": missing", 0), 0u) << m;
+      EXPECT_NE(m.find("never guesses"), std::string::npos) << m;
+    }
+  }
+}
 
 TEST(OrderJson, PaperOrderIsReadInSiUnits) {
   const Order o = io::read_order_file(kSource / "examples/paper/order.json");
@@ -154,7 +169,7 @@ TEST(OrderJson, RoundTripThroughJsonKeepsTheOrder) {
 }
 
 TEST(PlanJson, RoundTripAndValidation) {
-  const Order order = io::parse_order(json::parse(R"({"container":{"size":[0.3,0.2,0.1]},
+  const Order order = io::parse_order(json::parse(R"({"units":"m","mass_units":"kg","container":{"size":[0.3,0.2,0.1]},
     "items":[{"id":"a","size":[0.1,0.05,0.02],"mass":0.5},{"id":"b","size":[0.1,0.1,0.1],"mass":1}]})"));
   Plan plan;
   plan.placements.resize(2);

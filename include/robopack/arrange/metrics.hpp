@@ -29,6 +29,7 @@
 
 #include "robopack/core/order.hpp"
 #include "robopack/core/plan.hpp"
+#include "robopack/core/status.hpp"
 #include "robopack/rules/engine.hpp"
 
 #include <vector>
@@ -113,6 +114,12 @@ struct Metrics {
 /// Evaluate `plan` for `order`. Throws robopack::Error if the plan does not have one
 /// placement per order item.
 Metrics evaluate(const Order& order, const Plan& plan, const MetricsOptions& options = {});
+
+/// A plan's status (core/status.hpp): failed when no item is packed, or when items overlap or
+/// stick out of the container (more than 1 mm^3 in all: below that it is the numerics of
+/// touching faces); partial when some items are left out; ok when every item is packed.
+/// Rule violations, support and the centre of gravity are measures, not part of the status.
+Status status_of(const Metrics& metrics);
 
 /// The paper's terms only (faster; used by optimisers). If `contact_and_type` is false,
 /// F is the "compared method": ω1·F_overlap + ω2·F_COG (S_contact, C and their F terms are

@@ -23,6 +23,7 @@
 
 #include "robopack/core/order.hpp"
 #include "robopack/core/plan.hpp"
+#include "robopack/core/status.hpp"
 #include "robopack/motion/cell.hpp"
 #include "robopack/motion/collision.hpp"
 #include "robopack/motion/reachability.hpp"
@@ -156,6 +157,10 @@ struct MotionResult {
   double time_s = 0.0;            ///< Wall time [s].
   long collision_checks = 0;      ///< Collision queries.
 };
+
+/// The motions' status (core/status.hpp): ok when every attempted item has a valid motion,
+/// failed when none has (or none was attempted), partial in between.
+Status status_of(const MotionResult& result);
 
 /// Progress: called after each item.
 using MotionProgress = std::function<void(const ItemMotion&)>;

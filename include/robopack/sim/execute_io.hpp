@@ -8,6 +8,8 @@
 #include "robopack/core/order.hpp"
 #include "robopack/sim/execute.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <filesystem>
 #include <map>
 #include <string>
@@ -20,6 +22,12 @@ namespace robopack::sim {
 std::vector<ItemTrajectory> parse_trajectories(const std::string& json_text, const Order& order,
                                                const std::string& source = "trajectory");
 
+/// The same from the trajectory document as a JSON value (io::motion_to_json() of the motion
+/// planner's result): the executor plays the motions exactly as the trajectory file holds them
+/// (6 decimals), so `robopack execute` of a run folder's files reproduces `pack`'s execution.
+std::vector<ItemTrajectory> trajectories_from_json(const nlohmann::json& document, const Order& order,
+                                                   const std::string& source = "trajectory");
+
 /// Read a trajectory file (see parse_trajectories()).
 std::vector<ItemTrajectory> read_trajectory_file(const std::filesystem::path& path, const Order& order);
 
@@ -28,6 +36,10 @@ std::vector<ItemTrajectory> read_trajectory_file(const std::filesystem::path& pa
 /// <message>". `order` checks the indices.
 std::map<int, std::string> parse_motion_failures(const std::string& json_text, const Order& order,
                                                  const std::string& source = "trajectory");
+
+/// The same from the trajectory document as a JSON value.
+std::map<int, std::string> motion_failures_from_json(const nlohmann::json& document, const Order& order,
+                                                     const std::string& source = "trajectory");
 
 /// Read a trajectory file's motion failures (see parse_motion_failures()).
 std::map<int, std::string> read_motion_failures(const std::filesystem::path& path, const Order& order);

@@ -1,0 +1,102 @@
+// prepare(): the job's fixed inputs, and PackOptions::validate().
+#include "robopack/core/error.hpp"
+#include "robopack/io/cell_json.hpp"
+#include "robopack/motion/suction.hpp"
+#include "robopack/pack/run.hpp"
+
+#include <cmath>
+#include <string>
+
+namespace robopack::pack {
+
+namespace {
+[[noreturn]] void bad(const std::string& field, const std::string& value, const std::string& want) {
+  throw Error("pack options: " + field + ": " + value + " " + want);
+}
+}  // namespace
+
+void PackOptions::validate() const {
+  plan.validate();
+  if (replan_rounds < 1) bad("replan_rounds", std::to_string(replan_rounds), "must be >= 1");
+  if (candidates < 1 || candidates > 64) bad("candidates", std::to_string(candidates), "must be in [1, 64]");
+  if (feedback_rounds < 0 || feedback_rounds > 16)
+    bad("feedback_rounds", std::to_string(feedback_rounds), "must be in [0, 16]");
+  if (execute && !motion) bad("execute", "true", "needs the motion stage (motion is false)");
+  if (fallback_clearance) {
+    const double f = *fallback_clearance;
+    if (!(f >= 0 && f < 0.1)) bad("fallback_clearance", std::to_string(f), "must be in [0, 0.1) m");
+    if (f == plan.clearance) bad("fallback_clearance", std::to_string(f), "is the clearance itself; give another length");
+  }
+  for (const double g : experiments.rating_release_gaps)
+    if (!(std::isfinite(g) && g >= 0)) bad("experiments.rating_release_gaps", std::to_string(g), "must be finite and >= 0");
+}
+
+int Setup::stages() const {
+  return 1 + (options.motion ? 1 : 0) + (options.verify ? 1 : 0) + (options.execute ? 1 : 0) + (options.report ? 1 : 0);
+}
+
+int Setup::number(Stage stage) const {
+  int n = 1;
+  if (stage == Stage::arrange) return n;
+  if (options.motion && ++n && stage == Stage::motion) return n;
+  if (options.verify && ++n && stage == Stage::verify) return n;
+  if (options.execute && ++n && stage == Stage::execute) return n;
+  if (options.report && ++n && stage == Stage::report) return n;
+  return n;
+}
+
+namespace {
+
+/// robopack's planner variants: the clearance, then the fallback clearance, then braced.
+std::vector<Variant> planner_variants(const PackOptions& o) {
+  std::vector<Variant> variants;
+  if (o.plan.planner != Planner::robopack) return variants;
+  const double clearance = o.plan.clearance;
+  variants.push_back(Variant{clearance, o.plan.brace, false});
+  if (o.clearance_fallback) {
+    std::optional<double> fallback = o.fallback_clearance;
+    if (!fallback && clearance > 0) fallback = 0.75 * clearance;
+    if (fallback) variants.push_back(Variant{*fallback, o.plan.brace, true});
+  }
+  if (o.brace_fallback && !o.plan.brace) variants.push_back(Variant{clearance, true, false});
+  return variants;
+}
+
+}  // namespace
+
+Setup prepare(const Order& order, const PackOptions& options) {
+  options.validate();
+  Setup s;
+  s.order = order;
+  s.options = options;
+  const bool robopack = options.plan.planner == Planner::robopack;
+  s.cell_path = options.cell.empty() ? io::default_cell_path() : options.cell;
+  if (options.motion || robopack) s.robot_cell = motion::load_robot_cell(io::read_cell_file(s.cell_path));
+  // The cup the arrangement leaves a face for: the cell's tool cup unless the options say
+  // otherwise (then the motion planner and the executor use that cup too); 0: no cup filter.
+  s.tool_cup = s.robot_cell ? motion::tool_cup_diameter(s.robot_cell->model) : kDefaultCupDiameter;
+  s.cup = cup_diameter(options.plan, s.tool_cup);
+  s.cup_given = options.plan.cup_diameter.has_value();
+  s.variants = planner_variants(options);
+  // The screening: seeds, feedback rounds, variants in turn.
+  s.screen.variants = std::max<int>(1, static_cast<int>(s.variants.size()));
+  s.screen.first_seed = options.plan.seed;
+  s.screen.seeds = options.candidates;
+  s.screen.feedback_rounds = options.feedback_rounds;
+  s.screen.fresh_seeds = options.experiments.fresh_seeds;
+  s.screen.rating_release_gaps = options.experiments.rating_release_gaps;
+  s.screen.validate();
+  if (options.motion) {
+    const std::filesystem::path cache = options.reach_cache.empty()
+                                            ? std::filesystem::temp_directory_path() / "robopack-reachability.bin"
+                                            : options.reach_cache;
+    s.reach = motion::ReachabilityMap::load_or_compute(
+        *s.robot_cell, motion::default_reachability_grid(s.robot_cell->cell, order.container.size), cache);
+  }
+  // robopack's planner plans the order with the cup filter applied, so that the feedback's
+  // stable orientations are chosen among those the cup can hold.
+  if (robopack) s.cup_filtered = cup_filter(order, options.plan, s.tool_cup);
+  return s;
+}
+
+}  // namespace robopack::pack

@@ -1,0 +1,5 @@
+file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(_src ${_tests})
+  get_filename_component(_name ${_src} NAME_WE)
+  robopack_add_test(pack_${_name} SOURCES ${_src} DEPS robopack::robopack)
+endforeach()
