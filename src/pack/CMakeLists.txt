@@ -4,8 +4,4 @@ robopack_add_module(pack
   SOURCES plan.cpp setup.cpp arrange_stage.cpp stages.cpp run.cpp run_folder.cpp
   DEPS robopack::core robopack::arrange robopack::io robopack::io_motion robopack::motion robopack::sim
        robopack::report nlohmann_json::nlohmann_json)
-
-# robopack::robopack: every module, for `#include "robopack/robopack.hpp"`.
-add_library(robopack_all INTERFACE)
-add_library(robopack::robopack ALIAS robopack_all)
-target_link_libraries(robopack_all INTERFACE robopack::pack)
+# robopack::robopack (every module, for robopack/robopack.hpp) is cmake/RobopackInstall.cmake's.
