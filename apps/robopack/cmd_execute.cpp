@@ -1,5 +1,6 @@
 #include "commands.hpp"
 #include "physics_options.hpp"
+#include "planning.hpp"
 
 #include "robopack/core/error.hpp"
 #include "robopack/io/order_json.hpp"
@@ -34,7 +35,7 @@ void add_execute_command(CLI::App& app, Io& io) {
     PhysicsArgs shared;
     int monte_carlo = 0;
     double frame_period = 0.0;
-    double cup_mm = 0.0, vacuum_kpa = 60.0;
+    std::string cup, vacuum = "60kPa";
     sim::ExecuteOptions options;
   };
   auto args = std::make_shared<Args>();
@@ -52,10 +53,11 @@ void add_execute_command(CLI::App& app, Io& io) {
       ->capture_default_str();
   cmd->add_option("--animation-delay", args->animation_delay_ms, "With --animation: each frame shown this long [ms]")
       ->capture_default_str();
-  cmd->add_option("--cup-diameter", args->cup_mm,
-                  "Suction cup diameter [mm]; 0: the tool URDF's cup (40 mm in the default cell), else 40")
+  cmd->add_option("--cup-diameter", args->cup,
+                  "Suction cup diameter, a length with a unit suffix (e.g. 40mm); default: the tool URDF's cup (40 mm "
+                  "in the default cell), else 40mm");
+  cmd->add_option("--vacuum", args->vacuum, "Vacuum below ambient, a pressure with a unit suffix (Pa or kPa)")
       ->capture_default_str();
-  cmd->add_option("--vacuum", args->vacuum_kpa, "Vacuum below ambient [kPa]")->capture_default_str();
   cmd->add_option("--servo-bandwidth", args->options.servo.bandwidth_hz, "Joint servo bandwidth [Hz]")
       ->capture_default_str();
   cmd->add_option("--speed-override", args->options.speed_override,
@@ -128,8 +130,8 @@ void add_execute_command(CLI::App& app, Io& io) {
         sim::read_execution_cell(args->cell.empty() ? sim::default_execution_cell_path() : std::filesystem::path(args->cell));
     const std::vector<sim::ItemTrajectory> trajectories = sim::read_trajectory_file(args->trajectory, order);
     sim::ExecuteOptions options = args->options;
-    options.suction.cup_diameter = args->cup_mm / 1000.0;
-    options.suction.vacuum = args->vacuum_kpa * 1000.0;
+    if (!args->cup.empty()) options.suction.cup_diameter = parse_cup_diameter(args->cup, "--cup-diameter");
+    options.suction.vacuum = parse_vacuum(args->vacuum, "--vacuum");
     options.noise.enabled = args->noise;
     options.perception.enabled = !args->no_perception;
     options.perception.place_correction = args->place_correction;

@@ -1,4 +1,5 @@
 #include "commands.hpp"
+#include "planning.hpp"
 
 #include "robopack/core/error.hpp"
 #include "robopack/io/cell_json.hpp"
@@ -58,7 +59,9 @@ void add_motion_command(CLI::App& app, Io& io) {
                          "Do not slow held-item segments down to what the suction cup holds");
   cmd->add_option_function<double>("--max-tilt", [args](double deg) { args->options.max_tilt = deg * 3.14159265358979323846 / 180; },
                                    "Tilt limit of the held item in the fallback transfer planner [deg] (default 5)");
-  cmd->add_option("--vacuum", args->options.suction.vacuum, "Suction vacuum [Pa]")->capture_default_str();
+  cmd->add_option_function<std::string>(
+      "--vacuum", [args](const std::string& v) { args->options.suction.vacuum = parse_vacuum(v, "--vacuum"); },
+      "Suction vacuum below ambient, a pressure with a unit suffix (Pa or kPa; default 60kPa)");
   cmd->add_option("--safety-factor", args->options.suction.safety_factor, "Suction safety factor (capacity = F_hold / k)")
       ->capture_default_str();
   cmd->add_option("--max-suction-load", args->options.suction.max_load,

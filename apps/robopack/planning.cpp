@@ -54,11 +54,10 @@ void add_planning_options(CLI::App& cmd, PlanningArgs& args, bool hide_advanced)
                "mirrored or slid so that items that may tip have a holder on the side the transport's last "
                "push throws them to (+x and +y); raises the COG offset (off by default)")
       ->group(advanced);
-  cmd.add_option("--cup-diameter", args.cup_diameter_mm,
-                 "robopack: suction cup lip diameter [mm]; only orientations whose grasp face (top, or for items "
+  cmd.add_option("--cup-diameter", args.cup_diameter,
+                 "robopack: suction cup lip diameter, a length with a unit suffix (e.g. 40mm); only orientations whose grasp face (top, or for items "
                  "not graspable from above a vertical face) is at least this plus 1 mm per side are used "
-                 "(default: pack: the cell's tool cup; plan, batch: 40, the bundled tool's; 0: no cup filter)")
-      ->check(CLI::Range(0.0, 1000.0))
+                 "(default: pack: the cell's tool cup; plan, batch: 40mm, the bundled tool's; 0: no cup filter)")
       ->group(main);
   cmd.add_option("--max-suction-load", args.max_suction_load,
                  "The largest load a held motion may put on the suction cup, as a share of its holding force, (0, 1] "
@@ -103,6 +102,43 @@ double parse_length(const std::string& text, const std::string& option) {
   return v * unit;
 }
 
+double parse_cup_diameter(const std::string& text, const std::string& option) {
+  const double v = parse_length(text, option);
+  if (!(v <= 1.0))
+    throw Error(option + ": '" + text + "' is " + std::to_string(v) +
+                " m, over 1 m (a number without a unit is in metres: did you mean " + text + "mm?)");
+  return v;
+}
+
+double parse_vacuum(const std::string& text, const std::string& option) {
+  std::string body = text;
+  double unit = 1.0;
+  const auto ends_with = [&](const std::string& suf) {
+    return body.size() > suf.size() && body.compare(body.size() - suf.size(), suf.size(), suf) == 0;
+  };
+  if (ends_with("kPa")) {
+    body.resize(body.size() - 3);
+    unit = 1e3;
+  } else if (ends_with("Pa")) {
+    body.resize(body.size() - 2);
+  }
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(body, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != body.size() || !std::isfinite(v))
+    throw Error(option + ": '" + text + "' is not a pressure (expected e.g. 60kPa or 60000Pa)");
+  v *= unit;
+  if (v < 1e3)
+    throw Error(option + ": '" + text + "' is " + std::to_string(v) +
+                " Pa below ambient, under 1 kPa (a number without a unit is in Pa: did you mean " + text + "kPa?)");
+  if (v > 1e5) throw Error(option + ": '" + text + "' is over 100 kPa: a vacuum cannot be lower than no air at all");
+  return v;
+}
+
 double parse_clearance(const std::string& text, const std::string& option) {
   const double v = parse_length(text, option);
   if (!(v < 0.1)) throw Error(option + ": '" + text + "' must be below 0.1 m");
@@ -134,9 +170,9 @@ pack::PlanOptions plan_options(const PlanningArgs& args, std::ostream& err) {
     if (!args.clearance.empty()) o.clearance = parse_clearance(args.clearance, "--clearance");
     if (args.tip_acceleration >= 0) o.tip_acceleration = args.tip_acceleration;
     o.brace = args.brace;
-    if (args.cup_diameter_mm >= 0) o.cup_diameter = args.cup_diameter_mm * 1e-3;
+    if (!args.cup_diameter.empty()) o.cup_diameter = parse_cup_diameter(args.cup_diameter, "--cup-diameter");
   } else {
-    if (args.cup_diameter_mm >= 0) throw Error("--cup-diameter: applies to --planner robopack only");
+    if (!args.cup_diameter.empty()) throw Error("--cup-diameter: applies to --planner robopack only");
     if (args.min_support >= 0)
       throw Error("--min-support: applies to --planner robopack only (PSO minimises unsupported area instead)");
     if (!args.clearance.empty()) throw Error("--clearance: applies to --planner robopack only");
@@ -155,9 +191,9 @@ arrange::PlannerOptions robopack_options(const PlanningArgs& args, std::ostream&
 }
 
 double cup_diameter(const PlanningArgs& args, double default_diameter) {
-  if (args.cup_diameter_mm >= 0 && args.planner != "robopack")
+  if (!args.cup_diameter.empty() && args.planner != "robopack")
     throw Error("--cup-diameter: applies to --planner robopack only");
-  return args.cup_diameter_mm >= 0 ? args.cup_diameter_mm * 1e-3 : default_diameter;
+  return !args.cup_diameter.empty() ? parse_cup_diameter(args.cup_diameter, "--cup-diameter") : default_diameter;
 }
 
 double max_suction_load(const PlanningArgs& args) {

@@ -30,8 +30,9 @@ struct PlanningArgs {
                                      ///< [m/s^2]; < 0: kDefaultTipAcceleration.
   bool brace = false;                ///< robopack: brace against the default transport's last push
                                      ///< (PlannerOptions::tip_last_push); off by default.
-  double cup_diameter_mm = -1;       ///< robopack: the suction cup the arrangement leaves a face for
-                                     ///< [mm]; < 0: not given (the command's default); 0: no cup filter.
+  std::string cup_diameter;          ///< robopack: the suction cup the arrangement leaves a face for, a length
+                                     ///< with a unit suffix (e.g. 40mm); empty: not given (the command's default);
+                                     ///< 0: no cup filter.
   double max_suction_load = -1;      ///< The share of the cup's holding force a held motion
                                      ///< may reach (motion::SuctionModel::max_load, also the cup
                                      ///< filter's for side faces); < 0: not given (its default).
@@ -49,6 +50,15 @@ double strip_length_unit(std::string& body);
 /// "1mm", "0.1cm", "0.001"). Throws robopack::Error naming the option if it is not a finite
 /// number >= 0.
 double parse_length(const std::string& text, const std::string& option);
+
+/// parse_length() of a suction cup's lip diameter, at most 1 m; a bare number is in metres, so
+/// "40" is refused with the hint "did you mean 40mm?". Throws robopack::Error naming `option`.
+double parse_cup_diameter(const std::string& text, const std::string& option);
+
+/// Parse a pressure for `option`: a number in Pa or with a unit suffix Pa or kPa (e.g. "60kPa").
+/// A vacuum (below ambient) must be in [1 kPa, 100 kPa]: a bare "60" (60 Pa) is refused with
+/// the hint "did you mean 60kPa?". Throws robopack::Error naming `option`.
+double parse_vacuum(const std::string& text, const std::string& option);
 
 /// parse_length() of a clearance per side, which must also be below 0.1 m (--clearance,
 /// --fallback-clearance); throws robopack::Error naming `option`.

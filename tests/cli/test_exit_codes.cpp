@@ -126,3 +126,16 @@ TEST(ExitCodes, AnOrderWithoutUnitsIsRefusedWithAFix) {
   EXPECT_NE(r.err.find("\"units\": \"mm\""), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(tmp / "plan.json"));
 }
+
+TEST(ExitCodes, LengthsAndPressuresTakeAUnitAndBareNumbersAreSi) {
+  const fs::path tmp = temp_dir("exit-cli-units");
+  const auto plan = run_cli({"plan", kPaper, "-o", (tmp / "p.json").string(), "--cup-diameter", "40"});
+  EXPECT_EQ(plan.code, 1);
+  EXPECT_NE(plan.err.find("did you mean 40mm?"), std::string::npos) << plan.err;
+  EXPECT_EQ(run_cli({"plan", kPaper, "-o", (tmp / "p.json").string(), "--cup-diameter", "4cm", "-q"}).code, 0);
+  const auto motion = run_cli({"motion", kPaper, (tmp / "p.json").string(), "-o", (tmp / "t.json").string(),
+                               "--vacuum", "60"});
+  EXPECT_EQ(motion.code, 1);
+  EXPECT_NE(motion.err.find("did you mean 60kPa?"), std::string::npos) << motion.err;
+  EXPECT_FALSE(fs::exists(tmp / "t.json"));
+}

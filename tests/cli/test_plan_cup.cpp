@@ -64,7 +64,7 @@ TEST(CliPlanCup, ItemsWithoutAFaceForTheCupAreLeftOutWithAReason) {
   EXPECT_NE(reason.find("41 x 60 mm"), std::string::npos) << reason;
   EXPECT_TRUE(item(plan, "box").at("packed").get<bool>());
   // A smaller cup, or no cup filter: both packed.
-  for (const char* d : {"30", "0"}) {
+  for (const char* d : {"30mm", "0"}) {
     r = run_cli({"plan", order, "-o", plan, "--quiet", "--cup-diameter", d});
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_TRUE(item(plan, "stick").at("packed").get<bool>()) << d;
@@ -86,7 +86,9 @@ TEST(CliPlanCup, ErrorsNameTheOption) {
   const std::string plan = (tmp / "plan.json").string();
   const std::vector<robopack::test::BadOptions> cases{
       {{"--cup-diameter", "-1"}, "--cup-diameter"},
-      {{"--cup-diameter", "40", "--planner", "pso"}, "--cup-diameter: applies to --planner robopack only"},
+      {{"--cup-diameter", "40mm", "--planner", "pso"}, "--cup-diameter: applies to --planner robopack only"},
+      {{"--cup-diameter", "40"}, "did you mean 40mm?"},
+      {{"--cup-diameter", "nan"}, "--cup-diameter: 'nan' is not a length"},
   };
   robopack::test::expect_option_errors({"plan", order, "-o", plan, "--quiet"}, cases);
 }
