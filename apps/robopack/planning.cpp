@@ -27,7 +27,9 @@ void add_planning_options(CLI::App& cmd, PlanningArgs& args, bool hide_advanced)
       ->group(main);
   cmd.add_option("--seed", args.seed, "Random seed (same seed, same plan)")
       ->group(main);
-  cmd.add_option("--time-limit", args.time_limit_s, "Planning time budget [s]")
+  cmd.add_option("--time-limit", args.time_limit_s,
+                 "Wall-time cap of the planning [s] (default: none; the planner's work budget bounds it, so the same "
+                 "seed gives the same plan on any machine; a cap that binds does not)")
       ->group(advanced);
   cmd.add_option("--particles", args.particles, "PSO: swarm size")
       ->group(advanced);

@@ -45,6 +45,10 @@ TEST(PackOptions, DefaultsAreTheProductsNotPlainContainerLoadings) {
   EXPECT_DOUBLE_EQ(mapped.clearance, 0.002);
   EXPECT_DOUBLE_EQ(mapped.tip_acceleration, 3.0);
   EXPECT_TRUE(mapped.side_grasp_access);
+  // A work budget, not a wall-time cap: the same seed, the same plan on a loaded machine.
+  EXPECT_GT(algorithm.time_limit_s, 0.0);
+  EXPECT_DOUBLE_EQ(mapped.time_limit_s, 0.0);
+  EXPECT_GT(mapped.max_generations, 0);
   const PackOptions o;
   EXPECT_TRUE(o.motion && o.verify && o.execute && o.report);
   EXPECT_EQ(o.candidates, 3);

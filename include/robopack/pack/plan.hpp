@@ -43,8 +43,10 @@ inline constexpr double kDefaultCupDiameter = 0.040;
 struct PlanOptions {
   Planner planner = Planner::robopack;  ///< Which planner.
   std::uint64_t seed = 1;               ///< Random seed: same seed, same plan.
-  /// Planning budget [s]; unset: the planner's own (robopack: 1 s cap, far above the few
-  /// milliseconds it needs; PSO: none, its iterations bound it).
+  /// Wall-time cap of the planning [s], >= 0; unset: none, the planner's work budget
+  /// (robopack: BRKGA generations; PSO: iterations) bounds it, so that the same seed gives the
+  /// same plan however loaded the machine is. A cap that binds makes the plan depend on the
+  /// machine's speed.
   std::optional<double> time_limit_s;
   std::optional<int> particles;   ///< PSO: swarm size, >= 2; unset: arrange::PsoOptions' 100.
   std::optional<int> iterations;  ///< PSO: iterations, >= 1; unset: arrange::PsoOptions' 2000.
