@@ -11,6 +11,10 @@
 #include <iostream>
 
 #include <cmath>
+#include <initializer_list>
+#include <optional>
+#include <string_view>
+#include <utility>
 #include <exception>
 #include <memory>
 #include <ostream>
@@ -72,36 +76,43 @@ void add_planning_options(CLI::App& cmd, PlanningArgs& args, bool hide_advanced)
       ->group("Input and output");
 }
 
-double strip_length_unit(std::string& body) {
-  const auto ends_with = [&](const std::string& suf) {
-    return body.size() > suf.size() && body.compare(body.size() - suf.size(), suf.size(), suf) == 0;
-  };
-  if (ends_with("mm")) {
-    body.resize(body.size() - 2);
-    return 1e-3;
-  }
-  if (ends_with("cm")) {
-    body.resize(body.size() - 2);
-    return 1e-2;
-  }
-  if (ends_with("m")) body.resize(body.size() - 1);
+namespace {
+
+/// Remove the first of `suffixes` (name, factor) that ends `body` and return its factor; 1
+/// when none does (the suffixes are tried in order: longer ones first).
+double strip_unit(std::string& body, std::initializer_list<std::pair<std::string_view, double>> suffixes) {
+  for (const auto& [suffix, factor] : suffixes)
+    if (body.size() > suffix.size() && body.compare(body.size() - suffix.size(), suffix.size(), suffix) == 0) {
+      body.resize(body.size() - suffix.size());
+      return factor;
+    }
   return 1.0;
 }
 
-double parse_length(const std::string& text, const std::string& option) {
-  std::string body = text;
-  const double unit = strip_length_unit(body);
+/// The whole of `body` as a finite number; nullopt if it is not one.
+std::optional<double> finite_number(const std::string& body) {
   std::size_t used = 0;
   double v = 0;
   try {
     v = std::stod(body, &used);
   } catch (const std::exception&) {
-    used = 0;
+    return std::nullopt;
   }
-  if (used == 0 || used != body.size() || !std::isfinite(v))
-    throw Error(option + ": '" + text + "' is not a length (expected e.g. 1mm, 0.1cm or 0.001)");
-  if (v < 0) throw Error(option + ": '" + text + "' must be >= 0");
-  return v * unit;
+  if (used == 0 || used != body.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+}  // namespace
+
+double strip_length_unit(std::string& body) { return strip_unit(body, {{"mm", 1e-3}, {"cm", 1e-2}, {"m", 1.0}}); }
+
+double parse_length(const std::string& text, const std::string& option) {
+  std::string body = text;
+  const double unit = strip_length_unit(body);
+  const std::optional<double> v = finite_number(body);
+  if (!v) throw Error(option + ": '" + text + "' is not a length (expected e.g. 1mm, 0.1cm or 0.001)");
+  if (*v < 0) throw Error(option + ": '" + text + "' must be >= 0");
+  return *v * unit;
 }
 
 double parse_cup_diameter(const std::string& text, const std::string& option) {
@@ -114,26 +125,10 @@ double parse_cup_diameter(const std::string& text, const std::string& option) {
 
 double parse_vacuum(const std::string& text, const std::string& option) {
   std::string body = text;
-  double unit = 1.0;
-  const auto ends_with = [&](const std::string& suf) {
-    return body.size() > suf.size() && body.compare(body.size() - suf.size(), suf.size(), suf) == 0;
-  };
-  if (ends_with("kPa")) {
-    body.resize(body.size() - 3);
-    unit = 1e3;
-  } else if (ends_with("Pa")) {
-    body.resize(body.size() - 2);
-  }
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(body, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != body.size() || !std::isfinite(v))
-    throw Error(option + ": '" + text + "' is not a pressure (expected e.g. 60kPa or 60000Pa)");
-  v *= unit;
+  const double unit = strip_unit(body, {{"kPa", 1e3}, {"Pa", 1.0}});
+  const std::optional<double> number = finite_number(body);
+  if (!number) throw Error(option + ": '" + text + "' is not a pressure (expected e.g. 60kPa or 60000Pa)");
+  const double v = *number * unit;
   if (v < 1e3)
     throw Error(option + ": '" + text + "' is " + std::to_string(v) +
                 " Pa below ambient, under 1 kPa (a number without a unit is in Pa: did you mean " + text + "kPa?)");

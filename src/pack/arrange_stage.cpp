@@ -3,6 +3,7 @@
 #include "robopack/core/error.hpp"
 #include "robopack/io/trajectory_json.hpp"
 #include "robopack/motion/replan.hpp"
+#include "event.hpp"
 #include "robopack/pack/run.hpp"
 
 #include <iomanip>
@@ -28,18 +29,8 @@ struct Say {
   const Setup& setup;
   const Callbacks& callbacks;
   Stage stage;
-  void start(const std::string& text) const { emit(true, text); }
-  void line(const std::string& text) const { emit(false, text); }
-  void emit(bool started, const std::string& text) const {
-    if (!callbacks.progress) return;
-    Event e;
-    e.stage = stage;
-    e.stage_number = setup.number(stage);
-    e.stages = setup.stages();
-    e.stage_started = started;
-    e.text = text;
-    callbacks.progress(e);
-  }
+  void start(const std::string& text) const { detail::emit(setup, callbacks, stage, true, text); }
+  void line(const std::string& text) const { detail::emit(setup, callbacks, stage, false, text); }
 };
 
 std::string item_ids(const Order& order, const std::vector<int>& items) {

@@ -2,6 +2,7 @@
 #include "robopack/core/error.hpp"
 #include "robopack/io/report.hpp"
 #include "robopack/io/report_robot.hpp"
+#include "event.hpp"
 #include "robopack/pack/run.hpp"
 #include "robopack/sim/execute_io.hpp"
 #include "robopack/sim/result_json.hpp"
@@ -13,16 +14,7 @@ namespace robopack::pack {
 
 namespace {
 
-void emit(const Setup& s, const Callbacks& cb, Stage stage, bool started, const std::string& text) {
-  if (!cb.progress) return;
-  Event e;
-  e.stage = stage;
-  e.stage_number = s.number(stage);
-  e.stages = s.stages();
-  e.stage_started = started;
-  e.text = text;
-  cb.progress(e);
-}
+using detail::emit;
 
 /// Forwards a simulation's progress ("placing 3/11") as lines of `stage`.
 sim::ProgressFn sim_progress(const Setup& s, const Callbacks& cb, Stage stage, const std::string& what) {
