@@ -31,6 +31,7 @@ add_subdirectory(src/motion)
 add_subdirectory(src/sim)
 add_subdirectory(src/report)
 add_subdirectory(src/pack)
+add_subdirectory(src/serve)
 
 add_subdirectory(apps/robopack)
 

@@ -42,6 +42,7 @@ int run(int argc, const char* const* argv_in, Io& io) {
   add_execute_command(app, io);
   add_motion_command(app, io);
   add_report_command(app, io);
+  add_serve_command(app, io);
   io.status = Status::ok;
   try {
     app.parse(argc, argv);

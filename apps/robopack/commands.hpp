@@ -37,6 +37,7 @@ void add_verify_command(CLI::App& app, Io& io);    // robopack verify ORDER PLAN
 void add_execute_command(CLI::App& app, Io& io);   // robopack execute ORDER PLAN TRAJ (MuJoCo robot)
 void add_motion_command(CLI::App& app, Io& io);    // robopack motion ORDER PLAN -o TRAJ
 void add_report_command(CLI::App& app, Io& io);    // robopack report ORDER PLAN -o report.html
+void add_serve_command(CLI::App& app, Io& io);     // robopack serve [--bind H:P] [--data DIR] (HTTP service)
 
 /// Thrown by a command stopped by SIGINT or SIGTERM after writing what it had: run() returns
 /// kExitInterrupted.

@@ -1,0 +1,11 @@
+# Module 'serve': the packing service over HTTP (docs/serve.md), on Debian's cpp-httplib
+# (compiled libcpp-httplib.so, no CMake config: pkg-config) and SQLite (job store, WAL).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+find_package(SQLite3 REQUIRED)
+find_package(Threads REQUIRED)
+
+robopack_add_module(serve
+  SOURCES server.cpp routes.cpp job_store.cpp metrics.cpp requests.cpp jobs.cpp
+  DEPS robopack::core robopack::arrange robopack::io nlohmann_json::nlohmann_json
+  PRIVATE_DEPS robopack::report robopack::motion robopack::sim PkgConfig::HTTPLIB SQLite::SQLite3 Threads::Threads)
