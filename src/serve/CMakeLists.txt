@@ -9,3 +9,10 @@ robopack_add_module(serve
   SOURCES server.cpp routes.cpp job_store.cpp metrics.cpp requests.cpp jobs.cpp
   DEPS robopack::core robopack::arrange robopack::io nlohmann_json::nlohmann_json
   PRIVATE_DEPS robopack::report robopack::motion robopack::sim PkgConfig::HTTPLIB SQLite::SQLite3 Threads::Threads)
+# What a consumer of the installed package needs for this module (cmake/RobopackInstall.cmake).
+robopack_package_dependency(
+  "find_dependency(SQLite3)"
+  "find_dependency(Threads)"
+  "if(NOT TARGET PkgConfig::HTTPLIB)"
+  "  pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)  # Debian's libcpp-httplib-dev"
+  "endif()")
