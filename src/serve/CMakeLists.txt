@@ -7,8 +7,8 @@ find_package(Threads REQUIRED)
 
 robopack_add_module(serve
   SOURCES server.cpp routes.cpp job_store.cpp metrics.cpp requests.cpp jobs.cpp
-  DEPS robopack::core robopack::arrange robopack::io nlohmann_json::nlohmann_json
-  PRIVATE_DEPS robopack::report robopack::motion robopack::sim PkgConfig::HTTPLIB SQLite::SQLite3 Threads::Threads)
+  DEPS robopack::core robopack::arrange robopack::io robopack::pack nlohmann_json::nlohmann_json
+  PRIVATE_DEPS PkgConfig::HTTPLIB SQLite::SQLite3 Threads::Threads)
 # What a consumer of the installed package needs for this module (cmake/RobopackInstall.cmake).
 robopack_package_dependency(
   "find_dependency(SQLite3)"

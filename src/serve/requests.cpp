@@ -1,14 +1,10 @@
 #include "robopack/serve/requests.hpp"
 
-#include "robopack/arrange/grasp_filter.hpp"
 #include "robopack/arrange/metrics.hpp"
-#include "robopack/arrange/planner.hpp"
-#include "robopack/arrange/pso.hpp"
 #include "robopack/core/error.hpp"
 #include "robopack/io/order_json.hpp"
 #include "robopack/io/plan_json.hpp"
-#include "robopack/motion/suction.hpp"
-#include "robopack/sim/options.hpp"
+#include "robopack/pack/plan.hpp"
 
 #include <cmath>
 #include <cstdlib>
@@ -50,12 +46,14 @@ bool boolean(const nlohmann::json& v, const std::string& path) {
 }
 
 /// Apply one plan setting; false if `key` is not one.
-bool plan_setting(PlanSettings& s, const std::string& key, const nlohmann::json& v, const std::string& path,
+bool plan_setting(pack::PlanOptions& s, const std::string& key, const nlohmann::json& v, const std::string& path,
                   const RequestLimits& limits) {
   if (key == "planner") {
-    if (!v.is_string() || (v != "robopack" && v != "pso" && v != "pso_compared"))
-      throw BadRequest(400, path, "must be \"robopack\", \"pso\" or \"pso_compared\" (got " + v.dump() + ")");
-    s.planner = v.get<std::string>();
+    try {
+      s.planner = pack::parse_planner(v.is_string() ? v.get<std::string>() : v.dump());
+    } catch (const Error&) {
+      throw BadRequest(400, path, "must be \"robopack\", \"pso\" or \"pso-compared\" (got " + v.dump() + ")");
+    }
   } else if (key == "seed") {
     if (!v.is_number_unsigned() && !(v.is_number_integer() && v.get<long long>() >= 0))
       throw BadRequest(400, path, "must be an integer >= 0 (got " + v.dump() + ")");
@@ -84,10 +82,13 @@ bool plan_setting(PlanSettings& s, const std::string& key, const nlohmann::json&
   return true;
 }
 
-void check_planner_options(const PlanSettings& s, const std::string& path) {
-  if (s.planner == "robopack") {
-    if (s.particles || s.iterations)
-      throw BadRequest(400, child(path, s.particles ? "particles" : "iterations"), "applies to the PSO planners only");
+void check_planner_options(const pack::PlanOptions& s, const std::string& path) {
+  if (s.planner == pack::Planner::robopack && (s.particles || s.iterations))
+    throw BadRequest(400, child(path, s.particles ? "particles" : "iterations"), "applies to the PSO planners only");
+  try {
+    s.validate();
+  } catch (const Error& e) {
+    throw BadRequest(400, path, e.what());
   }
 }
 
@@ -142,9 +143,9 @@ nlohmann::json query_to_json(const std::multimap<std::string, std::string>& para
   return j;
 }
 
-PlanSettings read_plan_settings(const nlohmann::json& options, const std::string& path, const RequestLimits& limits) {
+pack::PlanOptions read_plan_options(const nlohmann::json& options, const std::string& path, const RequestLimits& limits) {
   if (!options.is_object()) throw BadRequest(400, path, "must be an object (got " + type_name(options) + ")");
-  PlanSettings s;
+  pack::PlanOptions s;
   for (auto it = options.begin(); it != options.end(); ++it)
     if (!plan_setting(s, it.key(), it.value(), child(path, it.key()), limits))
       throw BadRequest(400, child(path, it.key()), "unknown option");
@@ -152,9 +153,9 @@ PlanSettings read_plan_settings(const nlohmann::json& options, const std::string
   return s;
 }
 
-JobSettings read_job_settings(const nlohmann::json& options, const std::string& path, const RequestLimits& limits) {
+pack::PackOptions read_pack_options(const nlohmann::json& options, const std::string& path, const RequestLimits& limits) {
   if (!options.is_object()) throw BadRequest(400, path, "must be an object (got " + type_name(options) + ")");
-  JobSettings s;
+  pack::PackOptions s;
   for (auto it = options.begin(); it != options.end(); ++it) {
     const std::string& key = it.key();
     const std::string p = child(path, key);
@@ -171,51 +172,16 @@ JobSettings read_job_settings(const nlohmann::json& options, const std::string& 
   }
   check_planner_options(s.plan, path);
   if (s.execute && !s.motion) throw BadRequest(400, child(path, "execute"), "needs \"motion\": true (it plays the motions)");
+  try {
+    s.validate();
+  } catch (const Error& e) {
+    throw BadRequest(400, path, e.what());
+  }
   return s;
 }
 
-nlohmann::json plan_json(const Order& order, const PlanSettings& s, const std::function<void(double)>& progress) {
-  Plan plan;
-  if (s.planner == "robopack") {
-    arrange::CupFilter filter;
-    const double d = s.cup_diameter.value_or(0.040);
-    if (d > 0) {
-      motion::SuctionModel suction;
-      suction.cup_diameter = d;
-      suction.max_load = s.max_suction_load;
-      arrange::CupOptions cup;
-      cup.diameter = d;
-      cup.holding_force = suction.holding_force();
-      cup.friction = suction.friction;
-      cup.max_load = suction.max_load;
-      filter = arrange::filter_for_cup(order, cup);
-    } else {
-      filter.order = order;
-      filter.reasons.assign(order.items.size(), std::string());
-    }
-    arrange::PlannerOptions o;
-    o.seed = s.seed;
-    if (s.time_limit_s) o.time_limit_s = *s.time_limit_s;
-    o.min_support = s.min_support;
-    o.clearance = s.clearance;
-    o.tip_acceleration = s.tip_acceleration;
-    o.side_grasp_access = true;
-    if (s.brace) o.tip_last_push = sim::last_push(sim::default_transport());
-    o.progress = progress;
-    o.validate();
-    plan = arrange::plan_robopack(filter.order, o);
-    arrange::explain_cup_exclusions(filter, plan);
-  } else {
-    arrange::PsoOptions o;
-    o.seed = s.seed;
-    o.compared = s.planner == "pso_compared";
-    if (s.time_limit_s) o.time_limit_s = *s.time_limit_s;
-    if (s.particles) o.particles = *s.particles;
-    if (s.iterations) o.iterations = *s.iterations;
-    o.progress = progress;
-    o.validate();
-    plan = arrange::plan_pso(order, o);
-  }
+nlohmann::json plan_json(const Order& order, const pack::PlanOptions& options) {
+  const Plan plan = pack::plan(order, options);
   const arrange::Metrics metrics = arrange::evaluate(order, plan);
   return io::plan_to_json(order, plan, &metrics);
 }

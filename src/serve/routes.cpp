@@ -34,6 +34,7 @@ const std::vector<Route>& routes() {
       {std::regex("/v1/jobs/[^/]+/plan"), "/v1/jobs/{id}/plan", {"GET"}},
       {std::regex("/v1/jobs/[^/]+/trajectories"), "/v1/jobs/{id}/trajectories", {"GET"}},
       {std::regex("/v1/jobs/[^/]+/report"), "/v1/jobs/{id}/report", {"GET"}},
+      {std::regex("/v1/jobs/[^/]+/pictures/[^/]+"), "/v1/jobs/{id}/pictures/{name}", {"GET"}},
   };
   return table;
 }
@@ -84,7 +85,7 @@ std::string read_file(const std::filesystem::path& p) {
 /// The body's order and the plan options (body "options" merged over the query's), for /v1/plan.
 struct PlanCall {
   Order order;
-  PlanSettings settings;
+  pack::PlanOptions settings;
 };
 
 PlanCall read_plan_call(const httplib::Request& req, const RequestLimits& limits) {
@@ -104,7 +105,7 @@ PlanCall read_plan_call(const httplib::Request& req, const RequestLimits& limits
     }
   }
   PlanCall call;
-  call.settings = read_plan_settings(options, where, limits);
+  call.settings = read_plan_options(options, where, limits);
   call.order = read_order(wrapped ? body["order"] : body, wrapped ? "order" : "", limits);
   return call;
 }
@@ -289,7 +290,7 @@ void Server::Impl::install_job_routes() {
         if (it.key() != "order" && it.key() != "options") throw BadRequest(400, it.key(), "unknown field (expected order, options)");
       if (!body.contains("order")) throw BadRequest(400, "order", "missing (required)");
       (void)read_order(body["order"], "order", options.limits);
-      (void)read_job_settings(body.value("options", nlohmann::json::object()), "options", options.limits);
+      (void)read_pack_options(body.value("options", nlohmann::json::object()), "options", options.limits);
       const std::string id = new_job_id();
       if (!store->insert(id, body.dump(), options.max_queued_jobs)) {
         res.set_header("Retry-After", "10");
@@ -357,6 +358,18 @@ void Server::Impl::install_job_routes() {
   http.Get(R"(/v1/jobs/([^/]+)/plan)", result_route("plan.json", "plan", kJson));
   http.Get(R"(/v1/jobs/([^/]+)/trajectories)", result_route("trajectories.json", "trajectories", kJson));
   http.Get(R"(/v1/jobs/([^/]+)/report)", result_route("report.html", "report", "text/html; charset=utf-8"));
+  // The report's pictures (it links them as pictures/NAME.png, next to itself).
+  http.Get(R"(/v1/jobs/([^/]+)/pictures/([A-Za-z0-9_-]+\.png))",
+           [this, find_job](const httplib::Request& req, httplib::Response& res) {
+    const auto r = find_job(req, res);
+    if (!r) return;
+    const std::filesystem::path p = job_folder(r->id) / "pictures" / std::string(req.matches[2]);
+    if (r->state != "done" || !std::filesystem::exists(p)) {
+      send_error(res, 404, "job " + r->id + " has no picture " + std::string(req.matches[2]), "name");
+      return;
+    }
+    res.set_content(read_file(p), "image/png");
+  });
 }
 
 nlohmann::json job_json(const JobRecord& r, const std::filesystem::path& folder) {

@@ -185,6 +185,7 @@ void Server::Impl::run_one(const std::string& id) {
   bool timed_out = false;
   JobContext context;
   context.folder = job_folder(id);
+  context.reach_cache = options.data / "reachability.bin";
   const std::filesystem::path partial = context.folder.string() + ".partial";
   std::string last_stage;
   double last_fraction = -1;

@@ -167,10 +167,10 @@ def check_openapi():
         checked(base, "GET", "/nothing/here", expect=404)
         checked(base, "GET", "/v1/jobs/feedfeed", expect=404)
         checked(base, "DELETE", "/v1/jobs/feedfeed", expect=404)
-        for r in ("plan", "trajectories", "report"):
+        for r in ("plan", "trajectories", "report", "pictures/top.png"):
             checked(base, "GET", f"/v1/jobs/feedfeed/{r}", expect=404)
 
-        light = {"motion": False, "execute": False, "verify": False}
+        light = {"motion": False, "execute": False, "verify": False, "candidates": 1, "feedback_rounds": 0}
         _, hdrs, raw = checked(base, "POST", "/v1/jobs", {"order": o, "options": light}, expect=202)
         job = json.loads(raw)
         if hdrs.get("Location") != job["url"]:
@@ -216,7 +216,7 @@ def check_openapi():
         checked(base, "POST", "/v1/plan", order(), expect=401)
         checked(base, "POST", "/v1/evaluate", {}, expect=401)
         checked(base, "POST", "/v1/jobs", {}, expect=401)
-        for r in ("", "/plan", "/trajectories", "/report"):
+        for r in ("", "/plan", "/trajectories", "/report", "/pictures/top.png"):
             checked(base, "GET", "/v1/jobs/x" + r, expect=401)
         checked(base, "DELETE", "/v1/jobs/x", expect=401)
         checked(base, "POST", "/v1/plan", order(), headers={"Authorization": "Bearer t0k3n"}, expect=200)
@@ -237,7 +237,7 @@ def check_openapi():
 def check_kill9():
     data = os.path.join(work, "data")
     p, base = start(data, "--workers", "1")
-    light = {"motion": False, "execute": False, "verify": False}
+    light = {"motion": False, "execute": False, "verify": False, "candidates": 1, "feedback_rounds": 0}
     accepted = []
     for k in range(12):
         # Every fourth job plans for about a second (PSO with a time budget): one is running when killed.

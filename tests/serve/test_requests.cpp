@@ -55,37 +55,37 @@ TEST(ServeRequests, PlanSettingsFromTheQueryAreTypedAndChecked) {
   EXPECT_EQ(q["seed"], 7);
   EXPECT_EQ(q["brace"], true);
   const RequestLimits limits;
-  const PlanSettings s = read_plan_settings(q, "query", limits);
+  const pack::PlanOptions s = read_plan_options(q, "query", limits);
   EXPECT_EQ(s.seed, 7U);
   EXPECT_TRUE(s.brace);
   EXPECT_DOUBLE_EQ(s.clearance, 0.001);
-  EXPECT_EQ(s.planner, "pso");
-  EXPECT_EQ(refusal([&] { read_plan_settings({{"sead", 1}}, "query", limits); }),
+  EXPECT_EQ(s.planner, pack::Planner::pso);
+  EXPECT_EQ(refusal([&] { read_plan_options({{"sead", 1}}, "query", limits); }),
             std::make_pair(400, std::string("query.sead")));
-  EXPECT_EQ(refusal([&] { read_plan_settings({{"clearance", "2mm"}}, "options", limits); }),
+  EXPECT_EQ(refusal([&] { read_plan_options({{"clearance", "2mm"}}, "options", limits); }),
             std::make_pair(400, std::string("options.clearance")));
-  EXPECT_EQ(refusal([&] { read_plan_settings({{"time_limit_s", 1e6}}, "options", limits); }),
+  EXPECT_EQ(refusal([&] { read_plan_options({{"time_limit_s", 1e6}}, "options", limits); }),
             std::make_pair(400, std::string("options.time_limit_s")));
-  EXPECT_EQ(refusal([&] { read_plan_settings({{"particles", 10}}, "options", limits); }),
+  EXPECT_EQ(refusal([&] { read_plan_options({{"particles", 10}}, "options", limits); }),
             std::make_pair(400, std::string("options.particles")));
   // Job options are not plan options.
-  EXPECT_EQ(refusal([&] { read_plan_settings({{"motion", false}}, "options", limits); }),
+  EXPECT_EQ(refusal([&] { read_plan_options({{"motion", false}}, "options", limits); }),
             std::make_pair(400, std::string("options.motion")));
-  const JobSettings j = read_job_settings({{"motion", false}, {"execute", false}, {"seed", 3}}, "options", limits);
+  const pack::PackOptions j = read_pack_options({{"motion", false}, {"execute", false}, {"seed", 3}}, "options", limits);
   EXPECT_FALSE(j.motion);
   EXPECT_EQ(j.plan.seed, 3U);
-  EXPECT_EQ(refusal([&] { read_job_settings({{"motion", false}}, "options", limits); }),
+  EXPECT_EQ(refusal([&] { read_pack_options({{"motion", false}}, "options", limits); }),
             std::make_pair(400, std::string("options.execute")));
 }
 
 TEST(ServeRequests, PlanJsonIsThePlanFileWithItsMetrics) {
   const Order order = read_order(paper_order(), "", RequestLimits{});
-  const nlohmann::json plan = plan_json(order, PlanSettings{});
+  const nlohmann::json plan = plan_json(order, pack::PlanOptions{});
   ASSERT_TRUE(plan.contains("metrics"));
   EXPECT_EQ(plan["metrics"]["items_total"], 8);
   EXPECT_EQ(plan["items"].size(), 8U);
   // Same seed, same plan.
-  EXPECT_EQ(plan_json(order, PlanSettings{})["items"], plan["items"]);
+  EXPECT_EQ(plan_json(order, pack::PlanOptions{})["items"], plan["items"]);
 }
 
 TEST(ServeMetrics, PrometheusTextCountsAndBuckets) {

@@ -84,7 +84,7 @@ class ServeTest : public ::testing::Test {
     ADD_FAILURE() << "job " << id << " never reached the state asked for";
     return {};
   }
-  std::string submit(const json& options = {{"motion", false}, {"execute", false}, {"verify", false}}) {
+  std::string submit(const json& options = {{"motion", false}, {"execute", false}, {"verify", false}, {"candidates", 1}, {"feedback_rounds", 0}}) {
     auto r = post("/v1/jobs", json{{"order", json::parse(order_text())}, {"options", options}}.dump());
     EXPECT_TRUE(r);
     if (!r) return "";

@@ -5,10 +5,13 @@
 
 #include "robopack/core/order.hpp"
 #include "robopack/core/plan.hpp"
+#include "robopack/pack/options.hpp"
+#include "robopack/pack/plan.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -37,28 +40,6 @@ struct RequestLimits {
   double max_plan_time_s = 10.0;  ///< Largest planning budget a request may ask for [s].
 };
 
-/// The planner and its options, as a request gives them (body "options" or query parameters),
-/// defaults those of `robopack plan`.
-struct PlanSettings {
-  std::string planner = "robopack";           ///< robopack | pso | pso_compared
-  std::uint64_t seed = 1;
-  double clearance = 0.002;                   ///< [m] per side
-  double tip_acceleration = 3.0;              ///< [m/s^2]; 0: no tipping check
-  double min_support = 0.75;
-  std::optional<double> cup_diameter;         ///< [m]; unset: 0.040; 0: no cup filter
-  double max_suction_load = 0.85;
-  bool brace = false;
-  std::optional<double> time_limit_s;         ///< unset: the planner's default
-  std::optional<int> particles, iterations;   ///< PSO
-};
-
-/// The stages and screening of a whole job (POST /v1/jobs "options"), besides the plan's.
-struct JobSettings {
-  PlanSettings plan;
-  bool motion = true, verify = true, execute = true, report = true;
-  int replan_rounds = 3, candidates = 3, feedback_rounds = 8;
-};
-
 /// Parse `text` as JSON; BadRequest 400 at "" if it is not, or is not an object.
 nlohmann::json parse_body(const std::string& text);
 
@@ -71,18 +52,24 @@ Order read_order(const nlohmann::json& value, const std::string& path, const Req
 /// strings.
 nlohmann::json query_to_json(const std::multimap<std::string, std::string>& params);
 
-/// Plan settings from the object `options` at `path` (BadRequest 400 on an unknown key or a bad
-/// value, naming it). Keys of JobSettings are refused here unless `job` is given, which gets them.
-PlanSettings read_plan_settings(const nlohmann::json& options, const std::string& path,
-                                const RequestLimits& limits);
-JobSettings read_job_settings(const nlohmann::json& options, const std::string& path, const RequestLimits& limits);
+/// The plan options of a request, from the object `options` at `path` (a request's "options", or
+/// its query parameters): planner ("robopack", "pso", "pso-compared"), seed, clearance [m],
+/// tip_acceleration [m/s^2], min_support, cup_diameter [m], max_suction_load, brace,
+/// time_limit_s, particles, iterations; the library's defaults for the rest. BadRequest 400
+/// naming an unknown key or a bad value.
+pack::PlanOptions read_plan_options(const nlohmann::json& options, const std::string& path,
+                                    const RequestLimits& limits);
 
-/// Plan the order (cup filter and planner, as `robopack plan`), evaluated: the plan file's JSON
-/// with its "metrics".
-nlohmann::json plan_json(const Order& order, const PlanSettings& settings,
-                         const std::function<void(double)>& progress = {});
+/// The whole job's options: the plan options and motion, verify, execute, report (the stages),
+/// replan_rounds, candidates, feedback_rounds.
+pack::PackOptions read_pack_options(const nlohmann::json& options, const std::string& path,
+                                    const RequestLimits& limits);
 
-/// The metrics of `plan` for `order` (as `robopack evaluate --json`), and its status.
+/// Plan the order (pack::plan, as `robopack plan`), evaluated: the plan file's JSON with its
+/// "metrics" and "status".
+nlohmann::json plan_json(const Order& order, const pack::PlanOptions& options);
+
+/// The metrics of `plan` for `order`, as `robopack evaluate --json` prints them.
 nlohmann::json evaluate_json(const Order& order, const Plan& plan);
 
 /// The library's Error message "source: path: what" split into the path (prefixed by `prefix`)
