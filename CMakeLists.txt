@@ -46,3 +46,6 @@ if(ROBOPACK_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+
+# The Python package robopack (python/, docs/python.md): ON when pybind11 and Python's headers are found.
+add_subdirectory(python)

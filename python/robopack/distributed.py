@@ -1,0 +1,156 @@
+"""Many orders across processes or machines, on Dask (dask.distributed).
+
+    import robopack.distributed as rd
+    plans = rd.plan_many(orders)                    # a LocalCluster on this machine
+    plans = rd.plan_many(orders, client=client)     # an existing dask.distributed.Client
+
+One task per order; the results come back in the orders' order, one per order. An order that
+cannot be read or planned gives its exception (robopack.OrderError, ValueError) in its slot
+instead of a result (errors="raise" raises the first instead), and the rest goes on. A worker
+that dies or is lost mid-task has its tasks run again by Dask's scheduler (up to its
+`distributed.scheduler.allowed-failures`, default 3, then dask's KilledWorker in that slot);
+every slot holds the result of exactly one run of its own task.
+
+On a real cluster, connect a Client to its scheduler (`Client("tcp://scheduler:8786")`, or
+one of dask's deployment tools: dask-ssh, dask-jobqueue, dask-kubernetes) and pass it as
+`client`; every worker needs the same robopack package importable. Orders given as paths are
+read here and sent as text, so the workers need not see this machine's files. docs/python.md.
+
+Scripts that start a LocalCluster (client=None) must guard their top level with
+`if __name__ == "__main__":`, as Dask's worker processes import the main module again.
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Any, Iterable, List, Optional
+
+from . import _robopack
+
+__all__ = ["plan_many", "local_client"]
+
+
+class _Failed:
+    """An order's own error, returned by a task as a value (so Dask does not retry it)."""
+
+    __slots__ = ("error",)
+
+    def __init__(self, error: BaseException):
+        self.error = error
+
+    def __reduce__(self):
+        return (_Failed, (self.error,))
+
+
+def _spec(order: Any) -> Any:
+    """What is sent to a worker for one order: an Order, a dict, or JSON text (paths read here)."""
+    if isinstance(order, (_robopack.Order, dict)):
+        return order
+    if isinstance(order, str) and order.lstrip().startswith("{"):
+        return order
+    if isinstance(order, (str, os.PathLike)):
+        path = os.fspath(order)
+        try:
+            with open(path, encoding="utf-8") as f:
+                return ("path", path, f.read())
+        except OSError as e:  # The task reports it, in its slot.
+            return ("unreadable", path, str(e))
+    return order  # The task raises TypeError for it, in its slot.
+
+
+def _order_of(spec: Any) -> "_robopack.Order":
+    if isinstance(spec, tuple) and len(spec) == 3 and spec[0] == "path":
+        return _robopack.Order.from_json(spec[2], source=spec[1])
+    if isinstance(spec, tuple) and len(spec) == 3 and spec[0] == "unreadable":
+        raise _robopack.OrderError(f"{spec[1]}: cannot read: {spec[2]}")
+    return _robopack.Order(spec)
+
+
+def _plan_task(spec: Any, options: dict) -> Any:
+    """One order's task on a worker: its Plan, or _Failed with the order's own error."""
+    try:
+        return _robopack.plan(_order_of(spec), **options)
+    except (ValueError, TypeError) as e:  # OrderError is a ValueError
+        return _Failed(e)
+
+
+def local_client(n_workers: Optional[int] = None, threads_per_worker: int = 1):
+    """A dask.distributed Client on a new LocalCluster of `n_workers` processes (default: one
+    per core), no dashboard. Close it (it is a context manager) to stop the cluster."""
+    from dask.distributed import Client, LocalCluster
+
+    cluster = LocalCluster(
+        n_workers=n_workers or os.cpu_count() or 1,
+        threads_per_worker=threads_per_worker,
+        processes=True,
+        dashboard_address=":0",  # a free port: never collides with another cluster
+    )
+    client = Client(cluster)
+    # Closing the client also closes the cluster it started.
+    client._robopack_cluster = cluster  # type: ignore[attr-defined]
+    return client
+
+
+def _close(client) -> None:
+    cluster = getattr(client, "_robopack_cluster", None)
+    client.close()
+    if cluster is not None:
+        cluster.close()
+
+
+def _run_many(task, orders: Iterable[Any], options: dict, client, n_workers, retries: int, errors: str) -> List[Any]:
+    if errors not in ("return", "raise"):
+        raise ValueError(f"errors: must be 'return' or 'raise', got {errors!r}")
+    specs = [_spec(o) for o in orders]
+    if not specs:
+        return []
+    own = client is None
+    if own:
+        client = local_client(n_workers)
+    try:
+        # pure=False: one task per order, even for equal orders; retries for failures of the
+        # task itself other than the order's own errors (which come back as values).
+        futures = client.map(task, specs, options=options, pure=False, retries=retries)
+        from dask.distributed import wait
+
+        wait(futures)
+        results: List[Any] = []
+        for f in futures:
+            if f.status == "error":
+                value: Any = f.exception()
+            else:
+                value = f.result()
+                if isinstance(value, _Failed):
+                    value = value.error
+            if errors == "raise" and isinstance(value, BaseException):
+                raise value
+            results.append(value)
+        return results
+    finally:
+        if own:
+            _close(client)
+
+
+def plan_many(
+    orders: Iterable[Any],
+    client=None,
+    *,
+    n_workers: Optional[int] = None,
+    retries: int = 1,
+    errors: str = "return",
+    **options: Any,
+) -> List[Any]:
+    """robopack.plan() of every order, one Dask task each; a list with one Plan (or, for an
+    order that cannot be read or planned, its exception) per order, in order.
+
+    orders: robopack.Order objects, dicts, JSON strings or paths (read here, sent as text).
+    client: a dask.distributed.Client; None: a LocalCluster of `n_workers` processes (default
+    one per core) is started and stopped around the call.
+    retries: how often Dask runs a task again that failed for a reason other than its order
+    (a lost worker is rescheduled by Dask regardless).
+    errors: "return" (default): errors in their slots; "raise": raise the first.
+    options: robopack.plan()'s keywords (seed, clearance, ...), checked before any task starts:
+    an unknown one raises TypeError, a bad value ValueError.
+    """
+    _robopack._check_plan_options(**options)
+    return _run_many(_plan_task, orders, options, client, n_workers, retries, errors)

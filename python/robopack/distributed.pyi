@@ -1,0 +1,16 @@
+"""Type stubs of robopack.distributed."""
+
+from typing import Any, Iterable, List, Optional, Union
+
+from . import OrderLike, Plan
+
+def local_client(n_workers: Optional[int] = None, threads_per_worker: int = 1) -> Any: ...
+def plan_many(
+    orders: Iterable[OrderLike],
+    client: Any = None,
+    *,
+    n_workers: Optional[int] = None,
+    retries: int = 1,
+    errors: str = "return",
+    **options: Any,
+) -> List[Union[Plan, BaseException]]: ...
