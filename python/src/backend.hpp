@@ -27,6 +27,11 @@ struct PlanOptions {
   std::optional<int> particles, iterations;
 };
 
+class Kwargs;
+/// robopack.plan()'s options read from keywords, checked (the rest of `kw` left to the caller;
+/// python/src/functions.cpp).
+PlanOptions plan_options_from(Kwargs& kw);
+
 /// Plan as `robopack plan` does (cup filter, then the planner). Throws robopack::Error naming
 /// the option when an option is out of range or does not apply to the planner.
 Plan plan(const Order& order, const PlanOptions& options);

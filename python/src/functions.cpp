@@ -1,6 +1,7 @@
 // robopack.plan, evaluate, generate and report.
 
 #include "backend.hpp"
+#include "kwargs.hpp"
 #include "objects.hpp"
 
 #include "robopack/arrange/generate.hpp"
@@ -14,6 +15,9 @@
 namespace py = pybind11;
 
 namespace robopack::python {
+
+// The planner's name in PlanOptions (a string until issue 25's API, then pack::Planner).
+#define PLANNER_NAME(p) std::string(p)
 
 namespace {
 
@@ -69,6 +73,22 @@ PlanOptions plan_options(std::uint64_t seed, const std::string& planner, py::han
   return o;
 }
 
+}  // namespace
+
+PlanOptions plan_options_from(Kwargs& kw) {
+  const PlanOptions d;
+  const auto length = [&](const char* name, py::object fallback) { return kw.has(name) ? kw.object(name) : fallback; };
+  return plan_options(kw.get<std::uint64_t>("seed", d.seed), kw.get<std::string>("planner", PLANNER_NAME(d.planner)),
+                      length("clearance", py::float_(d.clearance)), kw.get<double>("tip_acceleration", d.tip_acceleration),
+                      kw.get<double>("min_support", d.min_support), length("cup_diameter", py::none()),
+                      kw.get<double>("max_suction_load", d.max_suction_load), kw.get<bool>("brace", d.brace),
+                      kw.get<std::optional<double>>("time_limit", std::nullopt),
+                      kw.get<std::optional<int>>("particles", std::nullopt),
+                      kw.get<std::optional<int>>("iterations", std::nullopt));
+}
+
+namespace {
+
 PlanObj plan_fn(py::handle order_in, std::uint64_t seed, const std::string& planner, py::handle clearance,
                 double tip_acceleration, double min_support, py::handle cup_diameter, double max_suction_load,
                 bool brace, std::optional<double> time_limit, std::optional<int> particles,
@@ -95,7 +115,7 @@ OrderObj generate_fn(int items, std::uint64_t seed, bool paper_box, double not_g
   g.paper_box = paper_box;
   g.not_graspable_share = not_graspable;
   g.validate();
-  return OrderObj{std::make_shared<const Order>(arrange::generate_order(g))};
+  return OrderObj{std::make_shared<const Order>(arrange::generate_order(g)), "generated"};
 }
 
 std::string report_fn(py::handle order_in, py::handle plan_in, py::handle path, const std::string& title) {

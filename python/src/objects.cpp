@@ -74,17 +74,22 @@ path and the problem, e.g. "order.json: items[3].size[1]: must be > 0 (got -70)"
 
 void bind_order(py::module_& m) {
   py::class_<OrderObj>(m, "Order", kOrderDoc)
-      .def(py::init([](py::handle source) { return OrderObj{order_arg(source)}; }), py::arg("source"))
-      .def_static("from_dict", [](py::dict d, const std::string& source) { return OrderObj{order_from_dict(d, source)}; },
+      .def(py::init([](py::handle source) { return OrderObj{order_arg(source), order_source(source)}; }),
+           py::arg("source"))
+      .def_static("from_dict", [](py::dict d, const std::string& source) { return OrderObj{order_from_dict(d, source), source}; },
                   py::arg("data"), py::arg("source") = "order",
                   "An order from a dict in the order format; `source` names it in error messages.")
       .def_static("from_json", [](const std::string& text, const std::string& source) {
-                    return OrderObj{order_from_json(text, source)};
+                    return OrderObj{order_from_json(text, source), source};
                   }, py::arg("text"), py::arg("source") = "order",
                   "An order from JSON text; `source` names it in error messages.")
-      .def_static("from_path", [](py::handle path) { return OrderObj{order_from_path(fspath(path))}; }, py::arg("path"),
+      .def_static("from_path", [](py::handle path) {
+        const std::string p = fspath(path);
+        return OrderObj{order_from_path(p), p};
+      }, py::arg("path"),
                   "An order from a JSON file (str or os.PathLike); errors name the file.")
       .def_property_readonly("name", [](const OrderObj& o) { return o.order->name; }, "The order's name (free text).")
+      .def_readonly("source", &OrderObj::source, "Its file's path, or the source it was given (\"order\").")
       .def_property_readonly("container_size", [](const OrderObj& o) { return vec(o.order->container.size); },
                              "The box's inner size (W, D, H) [m].")
       .def_property_readonly("item_ids", [](const OrderObj& o) {
@@ -105,8 +110,11 @@ void bind_order(py::module_& m) {
         return "<robopack.Order '" + o.order->name + "': " + std::to_string(o.order->items.size()) + " items, box " +
                mm(o.order->container.size) + ">";
       })
-      .def(py::pickle([](const OrderObj& o) { return io::order_to_json(*o.order).dump(); },
-                      [](const std::string& s) { return OrderObj{order_from_json(s, "pickled order")}; }));
+      .def(py::pickle([](const OrderObj& o) { return py::make_tuple(io::order_to_json(*o.order).dump(), o.source); },
+                      [](const py::tuple& t) {
+                        return OrderObj{order_from_json(t[0].cast<std::string>(), "pickled order"),
+                                        t[1].cast<std::string>()};
+                      }));
 }
 
 const char* kMetricsDoc = R"doc(Everything measured about a plan: the paper's objective terms and robopack's measures.
@@ -224,7 +232,7 @@ void bind_plan(py::module_& m) {
         const std::string p = fspath(path);
         return make_plan(o, as_order_input([&] { return io::read_plan_file(p, *o); }));
       }, py::arg("path"), py::arg("order"), "A plan for `order` from a JSON file.")
-      .def_property_readonly("order", [](const PlanObj& p) { return OrderObj{p.order}; }, "The order planned.")
+      .def_property_readonly("order", [](const PlanObj& p) { return OrderObj{p.order, "order"}; }, "The order planned.")
       .def_property_readonly("items", &placements, "One Placement per order item, in the order's item order.")
       .def_property_readonly("sequence", [](const PlanObj& p) {
         std::vector<std::string> ids;
@@ -277,6 +285,16 @@ std::shared_ptr<const Order> order_arg(py::handle obj) {
   if (is_path(obj)) return order_from_path(fspath(obj));
   throw py::type_error("order: expected a robopack.Order, a dict, a JSON string or a path, got " +
                        py::str(py::type::handle_of(obj).attr("__name__")).cast<std::string>());
+}
+
+std::string order_source(py::handle obj) {
+  if (py::isinstance<OrderObj>(obj)) return obj.cast<const OrderObj&>().source;
+  if (py::isinstance<py::str>(obj)) {
+    const std::string s = obj.cast<std::string>();
+    return looks_like_json(s) ? "order" : s;
+  }
+  if (is_path(obj)) return fspath(obj);
+  return "order";
 }
 
 Plan plan_arg(py::handle obj, const Order& order) {

@@ -24,6 +24,7 @@ class OrderInputError : public Error {
 /// robopack.Order: an immutable, validated order.
 struct OrderObj {
   std::shared_ptr<const Order> order;
+  std::string source = "order";  ///< Its file, or the `source` it was given; pack.json names it.
 };
 
 /// robopack.Metrics: everything measured about a plan of an order.
@@ -56,6 +57,9 @@ auto as_order_input(F&& f) -> decltype(f()) {
 /// An order from what robopack.Order() takes: an Order, a dict, a JSON string or a path.
 std::shared_ptr<const Order> order_arg(pybind11::handle obj);
 
+/// What names the order given as `obj` in results: the file's path, the Order's source, "order".
+std::string order_source(pybind11::handle obj);
+
 /// A plan for `order` from a robopack.Plan (whose items must be the order's) or a plan dict.
 Plan plan_arg(pybind11::handle obj, const Order& order);
 
@@ -67,6 +71,7 @@ PlanObj make_plan(std::shared_ptr<const Order> order, Plan plan);
 double length_arg(pybind11::handle value, const std::string& name);
 
 void bind_objects(pybind11::module_& m);
+void bind_pack(pybind11::module_& m);
 void bind_functions(pybind11::module_& m);
 
 }  // namespace robopack::python
