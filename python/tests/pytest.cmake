@@ -2,8 +2,10 @@
 # by side). Included by python/CMakeLists.txt when pytest is there.
 #
 # In the sanitizer build the module carries ASan: Python itself does not, so ASan's runtime must
-# be loaded first (LD_PRELOAD; the interpreter's own allocations at exit are not leaks of ours,
-# hence detect_leaks=0). Dask's worker processes inherit the environment.
+# be loaded first (LD_PRELOAD), and libstdc++ with it (else ASan's __cxa_throw interceptor finds
+# no real __cxa_throw: python3 does not link libstdc++, and the first C++ exception aborts).
+# The interpreter's own allocations at exit are not leaks of ours: detect_leaks=0. Dask's
+# worker processes and the CLI the tests run inherit the environment.
 
 set(_env
   "PYTHONPATH=${PROJECT_BINARY_DIR}/python"
@@ -14,7 +16,9 @@ set(_env
 if(ROBOPACK_SANITIZE)
   execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
                   OUTPUT_VARIABLE _libasan OUTPUT_STRIP_TRAILING_WHITESPACE)
-  list(APPEND _env "LD_PRELOAD=${_libasan}" "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so
+                  OUTPUT_VARIABLE _libstdcxx OUTPUT_STRIP_TRAILING_WHITESPACE)
+  list(APPEND _env "LD_PRELOAD=${_libasan} ${_libstdcxx}" "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1")
 endif()
 
 file(GLOB _pytest_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
