@@ -31,13 +31,10 @@ set(ROBOPACK_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VE
     CACHE STRING "Where `cmake --install` puts the package robopack/, relative to the prefix")
 
 set(_pkg ${PROJECT_BINARY_DIR}/python/robopack)
+# Over the library's public API only (robopack/robopack.hpp, target robopack::robopack).
 pybind11_add_module(robopack_python MODULE
-  src/module.cpp src/objects.cpp src/functions.cpp src/json_py.cpp src/backend.cpp
-  ${PROJECT_SOURCE_DIR}/apps/robopack/planning.cpp)
-target_include_directories(robopack_python PRIVATE ${PROJECT_SOURCE_DIR}/apps/robopack)
-target_link_libraries(robopack_python PRIVATE
-  robopack::core robopack::rules robopack::arrange robopack::io robopack::motion robopack::sim robopack::report
-  CLI11::CLI11 nlohmann_json::nlohmann_json robopack::options)
+  src/module.cpp src/objects.cpp src/functions.cpp src/pack.cpp src/json_py.cpp)
+target_link_libraries(robopack_python PRIVATE robopack::robopack nlohmann_json::nlohmann_json robopack::options)
 set_target_properties(robopack_python PROPERTIES
   OUTPUT_NAME _robopack
   LIBRARY_OUTPUT_DIRECTORY ${_pkg}

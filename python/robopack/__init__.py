@@ -5,12 +5,14 @@
     plan = robopack.plan(order, seed=1, clearance="2mm")
     print(plan.metrics)            # the table `robopack evaluate` prints
     plan.to_dict()                 # exactly the JSON `robopack plan` writes
+    job = robopack.pack(order, "out/paper", execute=False)   # the whole job, as `robopack pack`
+    job.status, job.summary, job.to_dict()                   # pack.json
 
 Orders come from a dict, a JSON string or a path (robopack.Order); options are keyword
 arguments with the CLI's names, defaults and units (lengths in metres, or strings with a unit
 suffix such as "2mm"). Bad input raises robopack.OrderError (a ValueError) naming the JSON
-path; unknown keywords raise TypeError. The GIL is released while planning, so Python threads
-plan in parallel. Many orders across processes or machines: robopack.distributed (Dask).
+path; unknown keywords raise TypeError. The GIL is released while planning, checking and
+packing, so Python threads work in parallel; Ctrl-C stops a long pack (KeyboardInterrupt). Many orders across processes or machines: robopack.distributed (Dask).
 Reference: docs/python.md.
 """
 
@@ -18,12 +20,16 @@ from ._robopack import (  # noqa: F401  (re-exported)
     Metrics,
     Order,
     OrderError,
+    PackResult,
     Placement,
     Plan,
+    VerifyResult,
     evaluate,
     generate,
+    pack,
     plan,
     report,
+    verify,
 )
 
 __version__ = "0.1.0"
@@ -32,12 +38,16 @@ __all__ = [
     "Metrics",
     "Order",
     "OrderError",
+    "PackResult",
     "Placement",
     "Plan",
+    "VerifyResult",
     "evaluate",
     "generate",
+    "pack",
     "plan",
     "report",
+    "verify",
 ]
 
 # Shown as robopack.X (help(), repr, tracebacks); pickle finds them here too.

@@ -1,7 +1,7 @@
 """Type stubs of robopack (the native module robopack._robopack, re-exported)."""
 
 import os
-from typing import Any, Dict, List, Optional, Tuple, Union
+from typing import Any, Callable, Dict, List, Optional, Tuple, Union
 
 __version__: str
 
@@ -133,3 +133,86 @@ def plan(
 def evaluate(order: OrderLike, plan: PlanLike) -> Metrics: ...
 def generate(*, items: int = 10, seed: int = 1, paper_box: bool = False, not_graspable: float = 0.1) -> Order: ...
 def report(order: OrderLike, plan: PlanLike, path: Union[str, "os.PathLike[str]"], *, title: str = "") -> str: ...
+
+class VerifyResult:
+    @property
+    def status(self) -> str: ...
+    @property
+    def items_checked(self) -> int: ...
+    @property
+    def items_within_tolerance(self) -> int: ...
+    @property
+    def toppled_items(self) -> int: ...
+    @property
+    def max_displacement(self) -> float: ...
+    @property
+    def stable(self) -> bool: ...
+    @property
+    def message(self) -> str: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+
+class PackResult:
+    @property
+    def status(self) -> str: ...
+    @property
+    def summary(self) -> str: ...
+    @property
+    def plan(self) -> Plan: ...
+    @property
+    def metrics(self) -> Metrics: ...
+    @property
+    def stages(self) -> Dict[str, str]: ...
+    @property
+    def files(self) -> List[str]: ...
+    @property
+    def verify(self) -> Optional[Dict[str, Any]]: ...
+    @property
+    def execution(self) -> Optional[Dict[str, Any]]: ...
+    @property
+    def trajectories(self) -> Optional[Dict[str, Any]]: ...
+    @property
+    def report_html(self) -> Optional[str]: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+    def write(self, out_dir: Union[str, "os.PathLike[str]"]) -> List[str]: ...
+
+def verify(
+    order: OrderLike,
+    plan: PlanLike,
+    *,
+    friction: float = 0.5,
+    impratio: float = 10.0,
+    timestep: float = 0.002,
+    acceleration: float = 3.0,
+    transport: bool = True,
+    tolerance: float = 0.005,
+    angle_tolerance: float = 0.05236,
+    release_gap: Length = 0.002,
+) -> VerifyResult: ...
+def pack(
+    order: OrderLike,
+    out_dir: Optional[Union[str, "os.PathLike[str]"]] = None,
+    *,
+    seed: int = 1,
+    planner: str = "robopack",
+    clearance: Length = 0.002,
+    tip_acceleration: float = 3.0,
+    min_support: float = 0.75,
+    cup_diameter: Optional[Length] = None,
+    max_suction_load: float = 0.85,
+    brace: bool = False,
+    time_limit: Optional[float] = None,
+    particles: Optional[int] = None,
+    iterations: Optional[int] = None,
+    cell: Optional[Union[str, "os.PathLike[str]"]] = None,
+    motion: bool = True,
+    verify: bool = True,
+    execute: bool = True,
+    report: bool = True,
+    replan_rounds: int = 3,
+    candidates: Optional[int] = None,
+    feedback_rounds: Optional[int] = None,
+    fallback_clearance: Optional[Length] = None,
+    brace_fallback: bool = True,
+    reach_cache: Optional[Union[str, "os.PathLike[str]"]] = None,
+    progress: Optional[Callable[[Dict[str, Any]], None]] = None,
+) -> PackResult: ...

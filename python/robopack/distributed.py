@@ -27,7 +27,7 @@ from typing import Any, Iterable, List, Optional
 
 from . import _robopack
 
-__all__ = ["plan_many", "local_client"]
+__all__ = ["plan_many", "pack_many", "local_client"]
 
 
 class _Failed:
@@ -74,6 +74,14 @@ def _plan_task(spec: Any, options: dict) -> Any:
         return _Failed(e)
 
 
+def _pack_task(spec: Any, out_dir: Optional[str], options: dict) -> Any:
+    """One order's whole job on a worker: its PackResult, or _Failed with the order's own error."""
+    try:
+        return _robopack.pack(_order_of(spec), out_dir, **options)
+    except (ValueError, TypeError) as e:
+        return _Failed(e)
+
+
 def local_client(n_workers: Optional[int] = None, threads_per_worker: int = 1):
     """A dask.distributed Client on a new LocalCluster of `n_workers` processes (default: one
     per core), no dashboard. Close it (it is a context manager) to stop the cluster."""
@@ -98,10 +106,10 @@ def _close(client) -> None:
         cluster.close()
 
 
-def _run_many(task, orders: Iterable[Any], options: dict, client, n_workers, retries: int, errors: str) -> List[Any]:
+def _run_many(task, specs: List[Any], extra: List[Any], options: dict, client, n_workers, retries: int,
+              errors: str) -> List[Any]:
     if errors not in ("return", "raise"):
         raise ValueError(f"errors: must be 'return' or 'raise', got {errors!r}")
-    specs = [_spec(o) for o in orders]
     if not specs:
         return []
     own = client is None
@@ -110,7 +118,7 @@ def _run_many(task, orders: Iterable[Any], options: dict, client, n_workers, ret
     try:
         # pure=False: one task per order, even for equal orders; retries for failures of the
         # task itself other than the order's own errors (which come back as values).
-        futures = client.map(task, specs, options=options, pure=False, retries=retries)
+        futures = client.map(task, specs, *extra, options=options, pure=False, retries=retries)
         from dask.distributed import wait
 
         wait(futures)
@@ -153,4 +161,30 @@ def plan_many(
     an unknown one raises TypeError, a bad value ValueError.
     """
     _robopack._check_plan_options(**options)
-    return _run_many(_plan_task, orders, options, client, n_workers, retries, errors)
+    return _run_many(_plan_task, [_spec(o) for o in orders], [], options, client, n_workers, retries, errors)
+
+
+def pack_many(
+    orders: Iterable[Any],
+    client=None,
+    *,
+    out_dir: Optional[Any] = None,
+    n_workers: Optional[int] = None,
+    retries: int = 1,
+    errors: str = "return",
+    **options: Any,
+) -> List[Any]:
+    """robopack.pack() of every order, one Dask task each; a list with one PackResult (or, for
+    an order that cannot be read or packed, its exception) per order, in order.
+
+    out_dir: None: nothing is written (each PackResult holds its files' JSON and report);
+    else a folder in which each order's run folder is written by the worker that packs it, as
+    out_dir/NNNN (0001 for the first order, ...): on a real cluster it must be a folder every
+    worker sees at the same path (a shared file system).
+    The other arguments as plan_many(); options are robopack.pack()'s keywords (seed, execute,
+    candidates, ...), checked before any task starts.
+    """
+    _robopack._check_pack_options(**options)
+    specs = [_spec(o) for o in orders]
+    dirs = [None if out_dir is None else os.path.join(os.fspath(out_dir), f"{k + 1:04d}") for k in range(len(specs))]
+    return _run_many(_pack_task, specs, [dirs], options, client, n_workers, retries, errors)

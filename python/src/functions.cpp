@@ -16,8 +16,6 @@ namespace py = pybind11;
 
 namespace robopack::python {
 
-// The planner's name in PlanOptions (a string until issue 25's API, then pack::Planner).
-#define PLANNER_NAME(p) std::string(p)
 
 namespace {
 
@@ -47,7 +45,7 @@ PlanOptions plan_options(std::uint64_t seed, const std::string& planner, py::han
                          double max_suction_load, bool brace, std::optional<double> time_limit,
                          std::optional<int> particles, std::optional<int> iterations) {
   PlanOptions o;
-  o.planner = planner == "pso_compared" ? "pso-compared" : planner;
+  o.planner = pack::parse_planner(planner == "pso_compared" ? "pso-compared" : planner);
   o.seed = seed;
   o.clearance = length_arg(clearance, "clearance");
   o.tip_acceleration = tip_acceleration;
@@ -58,18 +56,7 @@ PlanOptions plan_options(std::uint64_t seed, const std::string& planner, py::han
   o.time_limit_s = time_limit;
   o.particles = particles;
   o.iterations = iterations;
-  // The ranges `robopack plan` checks on its command line.
-  const auto range = [](double v, double lo, double hi, const char* name, bool open_low = false) {
-    if (!(v >= lo && v <= hi) || (open_low && !(v > lo)))
-      throw Error(std::string(name) + ": " + py::repr(py::float_(v)).cast<std::string>() + " is not in " +
-                  (open_low ? "(" : "[") + py::repr(py::float_(lo)).cast<std::string>() + ", " +
-                  py::repr(py::float_(hi)).cast<std::string>() + "]");
-  };
-  range(o.tip_acceleration, 0, 50, "tip_acceleration");
-  range(o.min_support, 0, 1, "min_support");
-  range(o.max_suction_load, 0, 1, "max_suction_load", true);
-  if (o.cup_diameter) range(*o.cup_diameter, 0, 1, "cup_diameter");
-  validate(o);
+  o.validate();
   return o;
 }
 
@@ -78,7 +65,7 @@ PlanOptions plan_options(std::uint64_t seed, const std::string& planner, py::han
 PlanOptions plan_options_from(Kwargs& kw) {
   const PlanOptions d;
   const auto length = [&](const char* name, py::object fallback) { return kw.has(name) ? kw.object(name) : fallback; };
-  return plan_options(kw.get<std::uint64_t>("seed", d.seed), kw.get<std::string>("planner", PLANNER_NAME(d.planner)),
+  return plan_options(kw.get<std::uint64_t>("seed", d.seed), kw.get<std::string>("planner", std::string(pack::to_string(d.planner))),
                       length("clearance", py::float_(d.clearance)), kw.get<double>("tip_acceleration", d.tip_acceleration),
                       kw.get<double>("min_support", d.min_support), length("cup_diameter", py::none()),
                       kw.get<double>("max_suction_load", d.max_suction_load), kw.get<bool>("brace", d.brace),
@@ -97,7 +84,7 @@ PlanObj plan_fn(py::handle order_in, std::uint64_t seed, const std::string& plan
                                      max_suction_load, brace, time_limit, particles, iterations);
   std::shared_ptr<const Order> order = order_arg(order_in);
   py::gil_scoped_release release;
-  Plan p = plan(*order, o);
+  Plan p = robopack::plan(*order, o);  // as `robopack plan`: the cup filter, then the planner
   return make_plan(std::move(order), std::move(p));
 }
 
@@ -135,7 +122,7 @@ void bind_functions(py::module_& m) {
   const PlanOptions d;
 // robopack.plan()'s keywords after `seed` (shared with _check_plan_options).
 #define ROBOPACK_PLAN_KWARGS                                                                                 \
-  py::kw_only(), py::arg("planner") = d.planner, py::arg("clearance") = d.clearance,                        \
+  py::kw_only(), py::arg("planner") = std::string(pack::to_string(d.planner)), py::arg("clearance") = d.clearance,                        \
       py::arg("tip_acceleration") = d.tip_acceleration, py::arg("min_support") = d.min_support,             \
       py::arg("cup_diameter") = py::none(), py::arg("max_suction_load") = d.max_suction_load,               \
       py::arg("brace") = d.brace, py::arg("time_limit") = py::none(), py::arg("particles") = py::none(),    \

@@ -22,4 +22,5 @@ PYBIND11_MODULE(_robopack, m) {
   py::register_exception<robopack::python::OrderInputError>(m, "OrderError", PyExc_ValueError);
   robopack::python::bind_objects(m);
   robopack::python::bind_functions(m);
+  robopack::python::bind_pack(m);
 }

@@ -13,9 +13,11 @@ BAD_ORDERS = SOURCE_DIR / "tests" / "data" / "bad-orders"
 
 
 def without_times(value):
-    """`value` with every wall-clock figure (keys time_s, wall_time_s, *_time_s...) removed."""
+    """`value` with every wall-clock figure (keys time_s, *wall_time_s, *planning_time_s) removed;
+    simulated times stay."""
     if isinstance(value, dict):
-        return {k: without_times(v) for k, v in value.items() if not (k == "time_s" or k.endswith("wall_time_s"))}
+        return {k: without_times(v) for k, v in value.items()
+                if not (k == "time_s" or k.endswith("wall_time_s") or k.endswith("planning_time_s"))}
     if isinstance(value, list):
         return [without_times(v) for v in value]
     return value
@@ -31,9 +33,10 @@ def cli():
 
 
 def run_cli(cli_path, *args):
-    """Run the CLI; returns its stdout; fails the test with its stderr when it fails."""
+    """Run the CLI; returns its stdout; fails the test with its stderr when it fails (exit 1 or
+    130; 0 ok, 2 partial and 3 failed are results: the command ran and wrote them)."""
     r = subprocess.run([cli_path, *map(str, args)], capture_output=True, text=True)
-    assert r.returncode == 0, f"robopack {' '.join(map(str, args))} exited {r.returncode}: {r.stderr}"
+    assert r.returncode in (0, 2, 3), f"robopack {' '.join(map(str, args))} exited {r.returncode}: {r.stderr}"
     return r.stdout
 
 

@@ -59,3 +59,25 @@ def test_plan_many_starts_its_own_local_cluster():
     results = rd.plan_many([PAPER_ORDER, "{not json"], n_workers=2)
     assert isinstance(results[0], robopack.Plan) and results[0].metrics.items_total == 11
     assert isinstance(results[1], robopack.OrderError) and "malformed JSON" in str(results[1])
+
+
+def test_pack_many_equals_serial_calls(client, tmp_path):
+    quick = {"execute": False, "candidates": 1, "report": False}
+    bad = json.loads((BAD_ORDERS / "zero-mass.json").read_text())
+    orders = [PAPER_ORDER, bad, robopack.generate(items=6, seed=3)]
+    results = rd.pack_many(orders, client=client, out_dir=tmp_path / "runs", **quick)
+    assert isinstance(results[1], robopack.OrderError) and "items[0].mass: must be > 0" in str(results[1])
+    for k in (0, 2):
+        expected = robopack.pack(orders[k], **quick)
+        got = results[k]
+        assert isinstance(got, robopack.PackResult), got
+        assert got.status == expected.status and got.summary == expected.summary
+        assert without_times(got.plan.to_dict()) == without_times(expected.plan.to_dict())
+        assert without_times(got.verify) == without_times(expected.verify)
+        run = tmp_path / "runs" / f"{k + 1:04d}"
+        assert without_times(json.loads((run / "pack.json").read_text())) == without_times(got.to_dict())
+        with pytest.raises(ValueError, match="another process"):
+            got.write(tmp_path / "again")
+    assert not (tmp_path / "runs" / "0002").exists()
+    with pytest.raises(TypeError):
+        rd.pack_many([PAPER_ORDER], client=client, no_execute=True)
