@@ -7,8 +7,9 @@ Plans N generated orders (default 200, `robopack generate --items 10 --seed 1..N
 CLI's default options in (a) a Python loop over robopack.plan, (b) a ThreadPoolExecutor,
 (c) `robopack batch` (one process, its threads, file I/O and start-up included), (d)
 robopack.distributed.plan_many on a LocalCluster of 1 and of 2 worker processes (cluster
-start-up timed apart, not in the rate). With --pack-orders M > 0 (the pack stage, once the
-module has robopack.pack) the same for M orders with execute off. Then the binding's overhead
+start-up timed apart, not in the rate). Then the same for the first --pack-orders M orders
+(default 10: each takes seconds) with robopack.pack(execute=False), `robopack pack
+--no-execute` run once per order, and pack_many. Then the binding's overhead
 per call on the paper order: the wall time of robopack.plan() against the planner's own time
 in the same call (plan.time_s, the time `robopack plan` reports), the median over --repeat calls.
 Prints figures, not pass/fail: a benchmark, not a test. Every mode's plans are checked equal.
@@ -90,6 +91,53 @@ def bench_plan(orders, cli, threads):
           f"batch / loop: {base / rows[2][1]:.2f}x")
 
 
+def bench_pack(orders, cli, threads):
+    """pack with execute off (as `robopack pack --no-execute`), in memory (no run folder)."""
+    import robopack.distributed as rd
+
+    n = len(orders)
+    opts = {"execute": False}
+    rows = []
+    robopack.pack(orders[0], **opts)  # warm: the reachability map's cache file is made once
+    t, results = timed(lambda: [robopack.pack(o, **opts) for o in orders])
+    ref = [canonical(r.plan.to_dict()) for r in results]
+    rows.append(("python loop", t))
+    with ThreadPoolExecutor(max_workers=threads) as pool:
+        t, results = timed(lambda: list(pool.map(lambda o: robopack.pack(o, **opts), orders)))
+    assert [canonical(r.plan.to_dict()) for r in results] == ref, "pack threads: plans differ"
+    rows.append((f"python threads ({threads})", t))
+    with tempfile.TemporaryDirectory() as tmp:
+        paths = []
+        for k, o in enumerate(orders):
+            paths.append(pathlib.Path(tmp) / f"o{k}.json")
+            paths[-1].write_text(o.to_json())
+
+        def cli_loop():
+            for k, p in enumerate(paths):
+                subprocess.run([cli, "pack", str(p), "-o", str(pathlib.Path(tmp) / f"run{k}"), "-q", "--no-execute"],
+                               capture_output=True)
+
+        t, _ = timed(cli_loop)
+        got = [canonical(json.loads((pathlib.Path(tmp) / f"run{k}" / "plan.json").read_text())) for k in range(n)]
+    assert got == ref, "robopack pack: plans differ"
+    rows.append(("robopack pack --no-execute, one process per order", t))
+    for workers in (1, 2):
+        t_start, client = timed(lambda: rd.local_client(n_workers=workers))
+        try:
+            client.wait_for_workers(workers)
+            t, results = timed(lambda: rd.pack_many(orders, client=client, **opts))
+        finally:
+            rd._close(client)
+        assert [canonical(r.plan.to_dict()) for r in results] == ref, f"pack_many ({workers}): plans differ"
+        rows.append((f"pack_many, {workers} worker{'s' if workers > 1 else ''} (start-up {t_start:.1f} s)", t))
+    print(f"\npack (execute off): {n} generated orders of 10 items, CLI defaults otherwise")
+    print(f"  {'mode':52s} {'time [s]':>9s} {'orders/s':>9s} {'vs loop':>8s}")
+    base = rows[0][1]
+    for name, t in rows:
+        print(f"  {name:52s} {t:9.2f} {n / t:9.2f} {base / t:8.2f}x")
+    print(f"  pack_many 2 workers / 1 worker: {rows[3][1] / rows[4][1]:.2f}x;  threads / loop: {base / rows[1][1]:.2f}x")
+
+
 def bench_overhead(repeat):
     order = robopack.Order.from_path(HERE.parent / "examples" / "paper" / "order.json")
     robopack.plan(order)  # warm
@@ -113,12 +161,16 @@ def main():
     ap.add_argument("--orders", type=int, default=200)
     ap.add_argument("--threads", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--repeat", type=int, default=30, help="calls for the overhead figure")
+    ap.add_argument("--pack-orders", type=int, default=10,
+                    help="orders for the pack figures (each a few seconds; 0: skip)")
     args = ap.parse_args()
     print(f"robopack {robopack.__version__} from {pathlib.Path(robopack.__file__).parent}; Python "
           f"{platform.python_version()}; {os.cpu_count()} cores; load average "
           f"{' '.join(f'{x:.2f}' for x in os.getloadavg())}; {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}")
     orders = [robopack.generate(items=10, seed=s) for s in range(1, args.orders + 1)]
     bench_plan(orders, args.cli, args.threads)
+    if args.pack_orders > 0:
+        bench_pack(orders[: args.pack_orders], args.cli, args.threads)
     bench_overhead(args.repeat)
     print(f"load average at the end: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     return 0
