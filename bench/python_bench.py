@@ -161,6 +161,7 @@ def main():
     ap.add_argument("--orders", type=int, default=200)
     ap.add_argument("--threads", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--repeat", type=int, default=30, help="calls for the overhead figure")
+    ap.add_argument("--no-plan", action="store_true", help="skip the plan figures (the pack and overhead ones only)")
     ap.add_argument("--pack-orders", type=int, default=10,
                     help="orders for the pack figures (each a few seconds; 0: skip)")
     args = ap.parse_args()
@@ -168,7 +169,8 @@ def main():
           f"{platform.python_version()}; {os.cpu_count()} cores; load average "
           f"{' '.join(f'{x:.2f}' for x in os.getloadavg())}; {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}")
     orders = [robopack.generate(items=10, seed=s) for s in range(1, args.orders + 1)]
-    bench_plan(orders, args.cli, args.threads)
+    if not args.no_plan:
+        bench_plan(orders, args.cli, args.threads)
     if args.pack_orders > 0:
         bench_pack(orders[: args.pack_orders], args.cli, args.threads)
     bench_overhead(args.repeat)
