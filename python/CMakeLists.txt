@@ -31,10 +31,10 @@ set(ROBOPACK_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VE
     CACHE STRING "Where `cmake --install` puts the package robopack/, relative to the prefix")
 
 set(_pkg ${PROJECT_BINARY_DIR}/python/robopack)
-# Over the library's public API only (robopack/robopack.hpp, target robopack::robopack).
+# Over the library's public API only (robopack/robopack.hpp: robopack::pack and the modules below it; not serve).
 pybind11_add_module(robopack_python MODULE
   src/module.cpp src/objects.cpp src/functions.cpp src/pack.cpp src/json_py.cpp)
-target_link_libraries(robopack_python PRIVATE robopack::robopack nlohmann_json::nlohmann_json robopack::options)
+target_link_libraries(robopack_python PRIVATE robopack::pack nlohmann_json::nlohmann_json robopack::options)
 set_target_properties(robopack_python PROPERTIES
   OUTPUT_NAME _robopack
   LIBRARY_OUTPUT_DIRECTORY ${_pkg}
