@@ -1,47 +1,68 @@
-// IK benchmark (issue 5): 10,000 random reachable poses of the iiwa 14 + suction tool (FK of
-// uniform random configurations within the joint limits, seed 2026), solved from the zero
-// configuration by the analytical S-R-S solver and by damped least squares. Prints each
-// solver's solve rate and mean time side by side, then runs the Google Benchmark loops.
+// IK benchmark (issues 5, 27): per arm (iiwa 14, UR10, the KR 16-like spherical-wrist arm of
+// data/robots/kr16, each with the suction tool) 10,000
+// random reachable poses (FK of uniform random configurations within the joint limits, seed
+// 2026), solved from the zero configuration by every solver that fits the arm: the analytical
+// S-R-S (iiwa), the closed-form UR (UR10), the general numerical solver (both) and the former
+// damped least squares (both). Prints the solve rate and the median and mean time per call,
+// then runs the Google Benchmark loops.
+#include "robopack/robot/arm_ik.hpp"
 #include "robopack/robot/dls_ik.hpp"
 #include "robopack/robot/kinematics.hpp"
-#include "robopack/robot/srs_ik.hpp"
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
-#include <ctime>
 #include <cstdio>
+#include <functional>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace {
 
 using namespace robopack::robot;
 
-struct Fixture {
+struct Arm {
+  std::string name;
   Model model;
-  SrsKinematics kin;
   std::vector<Pose> poses;
 };
 
-const Fixture& fixture() {
-  static const Fixture f = [] {
-    Fixture x;
-    x.model = attach_tool(load_urdf(ROBOPACK_SOURCE_DIR "/data/robots/iiwa14.urdf"),
-                          load_urdf(ROBOPACK_SOURCE_DIR "/data/robots/suction_tool.urdf"), VecX::Zero(2));
-    x.kin = make_srs_kinematics(x.model);
-    Data d = make_data(x.model);
-    std::mt19937_64 rng(2026);
-    VecX q(7);
-    for (int i = 0; i < 10000; ++i) {
-      for (int k = 0; k < 7; ++k) {
-        q(k) = std::uniform_real_distribution<double>(x.model.joints[k].lower, x.model.joints[k].upper)(rng);
-      }
-      x.poses.push_back(forward_kinematics(x.model, d, q));
+Model tool() { return load_urdf(ROBOPACK_SOURCE_DIR "/data/robots/suction_tool.urdf"); }
+
+Arm make_arm(const std::string& name, const Model& model) {
+  Arm a{name, model, {}};
+  Data d = make_data(model);
+  std::mt19937_64 rng(2026);
+  VecX q(model.nq());
+  for (int i = 0; i < 10000; ++i) {
+    for (int k = 0; k < model.nq(); ++k) {
+      q(k) = std::uniform_real_distribution<double>(model.joints[k].lower, model.joints[k].upper)(rng);
     }
-    return x;
+    a.poses.push_back(forward_kinematics(model, d, q));
+  }
+  return a;
+}
+
+const std::vector<Arm>& arms() {
+  static const std::vector<Arm> a = [] {
+    std::vector<Arm> out;
+    out.push_back(make_arm("iiwa14", attach_tool(load_urdf(ROBOPACK_SOURCE_DIR "/data/robots/iiwa14.urdf"), tool(),
+                                                 VecX::Zero(2))));
+    UrdfOptions o;
+    o.base_link = "base_link";
+    o.tip_link = "tool0";
+    o.packages["example-robot-data/robots/ur_description"] = ROBOPACK_SOURCE_DIR "/data/robots/ur10";
+    out.push_back(make_arm(
+        "ur10", attach_tool(load_urdf(ROBOPACK_SOURCE_DIR "/data/robots/ur10/urdf/ur10_robot.urdf", o), tool(),
+                            VecX::Zero(2))));
+    out.push_back(make_arm("kr16", attach_tool(load_urdf(ROBOPACK_SOURCE_DIR "/data/robots/kr16/kr16_spherical_wrist.urdf",
+                                                         "base_link", "tool0"),
+                                               tool(), VecX::Zero(2))));
+    return out;
   }();
-  return f;
+  return a;
 }
 
 bool check(const Model& m, Data& d, const VecX& q, const Pose& X) {
@@ -49,70 +70,66 @@ bool check(const Model& m, Data& d, const VecX& q, const Pose& X) {
   return m.within_limits(q) && e.head<3>().norm() < 1e-4 && e.tail<3>().norm() < 1e-3;
 }
 
-template <class Solve>
-void report(const char* name, Solve&& solve) {
-  const Fixture& f = fixture();
-  Data d = make_data(f.model);
-  VecX q(7);
+using Solve = std::function<bool(const Pose&, VecX&)>;
+
+void report(const Arm& arm, const char* solver, const Solve& solve) {
+  Data d = make_data(arm.model);
+  VecX q(arm.model.nq());
   int solved = 0;
-  const auto t0 = std::chrono::steady_clock::now();
-  const std::clock_t c0 = std::clock();
-  std::vector<char> ok(f.poses.size());
-  for (std::size_t i = 0; i < f.poses.size(); ++i) ok[i] = solve(f.poses[i], q) ? 1 : 0;
-  const std::clock_t c1 = std::clock();
-  const auto t1 = std::chrono::steady_clock::now();
-  // Verify separately so the timing holds only the solver.
-  for (std::size_t i = 0; i < f.poses.size(); ++i) {
-    if (ok[i] && solve(f.poses[i], q) && check(f.model, d, q, f.poses[i])) ++solved;
+  std::vector<double> us(arm.poses.size());
+  for (std::size_t i = 0; i < arm.poses.size(); ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const bool ok = solve(arm.poses[i], q);
+    const auto t1 = std::chrono::steady_clock::now();
+    us[i] = std::chrono::duration<double, std::micro>(t1 - t0).count();
+    if (ok && check(arm.model, d, q, arm.poses[i])) ++solved;
   }
-  const double n = static_cast<double>(f.poses.size());
-  const double mean_us = std::chrono::duration<double, std::micro>(t1 - t0).count() / n;
-  const double cpu_us = 1e6 * static_cast<double>(c1 - c0) / CLOCKS_PER_SEC / n;
-  std::printf("%-24s %8.2f %% %10.2f us %10.2f us\n", name, 100.0 * solved / n, mean_us, cpu_us);
+  double mean = 0;
+  for (const double u : us) mean += u / static_cast<double>(us.size());
+  std::nth_element(us.begin(), us.begin() + static_cast<std::ptrdiff_t>(us.size() / 2), us.end());
+  std::printf("%-8s %-24s %8.2f %% %10.2f us %10.2f us\n", arm.name.c_str(), solver,
+              100.0 * solved / static_cast<double>(arm.poses.size()), us[us.size() / 2], mean);
 }
 
-void BM_SrsIk(benchmark::State& state) {
-  const Fixture& f = fixture();
-  VecX q(7);
-  const VecX seed = VecX::Zero(7);
+void BM_Ik(benchmark::State& state, int arm_index, IkSolver solver) {
+  const Arm& arm = arms()[static_cast<std::size_t>(arm_index)];
+  const ArmIk ik = make_arm_ik(arm.model, solver);
+  VecX q(arm.model.nq());
+  const VecX seed = VecX::Zero(arm.model.nq());
   std::size_t i = 0, solved = 0, calls = 0;
   for (auto _ : state) {
-    solved += srs_ik(f.kin, f.poses[i], seed, q) ? 1 : 0;
+    solved += ik.solve(arm.poses[i], seed, q) ? 1 : 0;
     benchmark::DoNotOptimize(q.data());
-    i = (i + 1) % f.poses.size();
+    i = (i + 1) % arm.poses.size();
     ++calls;
   }
   state.counters["solve_rate"] = static_cast<double>(solved) / static_cast<double>(calls);
 }
-BENCHMARK(BM_SrsIk);
-
-void BM_DlsIk(benchmark::State& state) {
-  const Fixture& f = fixture();
-  DlsIkWorkspace ws = make_dls_workspace(f.model, 1);
-  VecX q(7);
-  const VecX seed = VecX::Zero(7);
-  std::size_t i = 0, solved = 0, calls = 0;
-  for (auto _ : state) {
-    solved += dls_ik(f.model, ws, f.poses[i], seed, q) ? 1 : 0;
-    benchmark::DoNotOptimize(q.data());
-    i = (i + 1) % f.poses.size();
-    ++calls;
-  }
-  state.counters["solve_rate"] = static_cast<double>(solved) / static_cast<double>(calls);
-}
-BENCHMARK(BM_DlsIk);
+BENCHMARK_CAPTURE(BM_Ik, iiwa14_srs, 0, IkSolver::Srs);
+BENCHMARK_CAPTURE(BM_Ik, iiwa14_numeric, 0, IkSolver::Numeric);
+BENCHMARK_CAPTURE(BM_Ik, ur10_ur, 1, IkSolver::Ur);
+BENCHMARK_CAPTURE(BM_Ik, ur10_numeric, 1, IkSolver::Numeric);
+BENCHMARK_CAPTURE(BM_Ik, kr16_numeric, 2, IkSolver::Numeric);
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const Fixture& f = fixture();
-  std::printf("IK over %zu random reachable poses (iiwa14 + suction tool, seed 2026, solved from q = 0)\n",
-              f.poses.size());
-  std::printf("%-24s %10s %13s %13s\n", "solver", "solve rate", "mean (wall)", "mean (CPU)");
-  const VecX seed = VecX::Zero(7);
-  report("analytical S-R-S (psi)", [&](const Pose& X, VecX& q) { return srs_ik(f.kin, X, seed, q); });
-  DlsIkWorkspace ws = make_dls_workspace(f.model, 1);
-  report("damped least squares", [&](const Pose& X, VecX& q) { return dls_ik(f.model, ws, X, seed, q); });
+  std::printf("IK over 10,000 random reachable poses per arm (+ suction tool, seed 2026, solved from q = 0)\n");
+  std::printf("%-8s %-24s %10s %13s %13s\n", "arm", "solver", "solve rate", "median", "mean");
+  for (const Arm& arm : arms()) {
+    const VecX seed = VecX::Zero(arm.model.nq());
+    for (const IkSolver s : {IkSolver::Srs, IkSolver::Ur, IkSolver::Numeric}) {
+      ArmIk ik;
+      try {
+        ik = make_arm_ik(arm.model, s);
+      } catch (const std::exception&) {
+        continue;  // the structure does not fit this solver
+      }
+      report(arm, std::string(to_string(s)).c_str(), [&](const Pose& X, VecX& q) { return ik.solve(X, seed, q); });
+    }
+    DlsIkWorkspace ws = make_dls_workspace(arm.model, 1);
+    report(arm, "damped least squares", [&](const Pose& X, VecX& q) { return dls_ik(arm.model, ws, X, seed, q); });
+  }
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -36,9 +36,22 @@ const char* kind_name(robot::Shape::Kind k) {
     case robot::Shape::Kind::Capsule:
       return "capsule";
     case robot::Shape::Kind::Box:
+    case robot::Shape::Kind::Mesh:  // drawn as its bounding box (mesh_box())
       return "box";
   }
   return "sphere";
+}
+
+// A mesh shape as the viewer draws it: its axis-aligned bounding box in the shape frame.
+robot::Shape mesh_box(const robot::Shape& s) {
+  if (s.kind != robot::Shape::Kind::Mesh || !s.mesh) return s;
+  Eigen::AlignedBox3d b;
+  for (const auto& v : s.mesh->vertices) b.extend(v);
+  robot::Shape out = s;
+  out.kind = robot::Shape::Kind::Box;
+  out.size = b.sizes();
+  out.X_link_shape = s.X_link_shape * Eigen::Translation3d(b.center());
+  return out;
 }
 
 }  // namespace
@@ -58,10 +71,12 @@ json robot_animation_json(const motion::RobotCell& cell, const json& trajectorie
   out["links"] = json::array();
   for (const robot::Link& link : model.links) {
     json shapes = json::array();
-    for (const robot::Shape& s : link.shapes)
+    for (const robot::Shape& shape : link.shapes) {
+      const robot::Shape s = mesh_box(shape);
       shapes.push_back({{"kind", kind_name(s.kind)},
                         {"size", {s.size.x(), s.size.y(), s.size.z()}},
                         {"pose", pose_json(s.X_link_shape)}});
+    }
     out["links"].push_back({{"name", link.name}, {"shapes", shapes}});
   }
   out["obstacles"] = json::array();

@@ -1,12 +1,14 @@
 #include "robopack/motion/collision.hpp"
 
 #include "robopack/core/error.hpp"
+#include "robopack/robot/convex_hull.hpp"
 #include "robopack/robot/kinematics.hpp"
 
 #include <fcl/math/bv/AABB.h>
 #include <fcl/narrowphase/collision_object.h>
 #include <fcl/geometry/shape/box.h>
 #include <fcl/geometry/shape/capsule.h>
+#include <fcl/geometry/shape/convex.h>
 #include <fcl/geometry/shape/cylinder.h>
 #include <fcl/geometry/shape/sphere.h>
 #include <fcl/narrowphase/collision.h>
@@ -14,6 +16,8 @@
 #include <algorithm>
 #include <cstdlib>
 #include <deque>
+#include <map>
+#include <mutex>
 
 namespace robopack::motion {
 namespace {
@@ -31,8 +35,30 @@ struct RobotObject {
   std::unique_ptr<ObjectInfo> info;
 };
 
+// A mesh link as FCL sees it: the convex hull of its mesh grown by the margin (grow_hull():
+// conservative, at most 1.26 margin beyond the hull), shared by every world (the hulls of a
+// mesh and margin are computed once per process).
+std::shared_ptr<fcl::CollisionGeometryd> mesh_geometry(const std::shared_ptr<const robot::Mesh>& mesh, double margin) {
+  static std::mutex mutex;
+  static std::map<std::pair<const robot::Mesh*, double>,
+                  std::pair<std::shared_ptr<const robot::Mesh>, std::shared_ptr<fcl::CollisionGeometryd>>>
+      cache;
+  const std::lock_guard<std::mutex> lock(mutex);
+  auto& entry = cache[{mesh.get(), margin}];
+  if (!entry.second) {
+    const robot::ConvexHull h = robot::grow_hull(robot::convex_hull(mesh->vertices), margin);
+    auto vertices = std::make_shared<std::vector<fcl::Vector3d>>(h.vertices.begin(), h.vertices.end());
+    auto faces = std::make_shared<std::vector<int>>();
+    for (const auto& t : h.triangles) faces->insert(faces->end(), {3, t.x(), t.y(), t.z()});
+    entry = {mesh, std::make_shared<fcl::Convexd>(vertices, static_cast<int>(h.triangles.size()), faces)};
+  }
+  return entry.second;
+}
+
 std::shared_ptr<fcl::CollisionGeometryd> make_geometry(const robot::Shape& s, double margin) {
   switch (s.kind) {
+    case robot::Shape::Kind::Mesh:
+      return mesh_geometry(s.mesh, margin);
     case robot::Shape::Kind::Sphere:
       return std::make_shared<fcl::Sphered>(s.size.x() + margin);
     case robot::Shape::Kind::Cylinder:

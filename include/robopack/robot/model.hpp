@@ -8,10 +8,13 @@
 /// `joints[k].X_parent_joint` in link k's frame, rotating about `joints[k].axis`. Fixed URDF
 /// joints are merged into their parent link. Poses are named X_AB (pose of B in A), in [m].
 
+#include "robopack/robot/mesh.hpp"
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -21,12 +24,14 @@ using Vec3 = Eigen::Vector3d;
 using Pose = Eigen::Isometry3d;
 using VecX = Eigen::VectorXd;
 
-/// A primitive collision shape, in its link's frame. Cylinders and capsules lie along the
-/// shape frame's z axis, centred on its origin.
+/// A collision shape, in its link's frame: a primitive or a triangle mesh. Cylinders and
+/// capsules lie along the shape frame's z axis, centred on its origin.
 struct Shape {
-  enum class Kind { Sphere, Cylinder, Capsule, Box };
+  enum class Kind { Sphere, Cylinder, Capsule, Box, Mesh };
   Kind kind = Kind::Sphere;
-  Vec3 size = Vec3::Zero();  ///< Sphere: (r, 0, 0); cylinder/capsule: (r, length, 0); box: full sizes [m].
+  Vec3 size = Vec3::Zero();  ///< Sphere: (r, 0, 0); cylinder/capsule: (r, length, 0); box: full sizes [m];
+                             ///< mesh: the URDF scale.
+  std::shared_ptr<const Mesh> mesh;  ///< Mesh: its triangles in the shape frame, scaled.
   Pose X_link_shape = Pose::Identity();  ///< Pose of the shape in its link's frame.
   std::string name;          ///< The URDF collision element's name (may be empty).
   bool from_tool = false;    ///< Added by attach_tool() (an end-effector shape).
@@ -85,14 +90,34 @@ struct Data {
 /// A workspace sized for `model`.
 Data make_data(const Model& model);
 
-/// Build a chain from URDF text, from link `base_link` to link `tip_link` (empty: the root
-/// link, and the chain's only leaf). Revolute and continuous joints move; fixed joints are
-/// merged; other joint types and mesh collisions throw robopack::Error naming them.
-/// Continuous joints get limits of ±π; `source` names the text in error messages.
+/// How to read a URDF: the chain's ends and where its mesh files lie.
+struct UrdfOptions {
+  std::string base_link;           ///< First link of the chain (empty: the root link, or below a root
+                                   ///< without geometry fixed to a single child, e.g. `world`, that child).
+  std::string tip_link;            ///< Last link (empty: the only leaf below the base).
+  PackageMap packages;             ///< `package://NAME/...` -> folder.
+  std::filesystem::path base_dir;  ///< Relative mesh paths are resolved against it (load_urdf(): the file's folder).
+  std::vector<std::string>* warnings = nullptr;  ///< Receives warnings (a visual mesh file that is absent).
+};
+
+/// Build a chain from URDF text, from link `base_link` to link `tip_link`. A tree is reduced
+/// to that chain: links off it hanging by fixed joints are merged into their chain link, off-chain
+/// moving parts are ignored; with no tip link named and more than one leaf below the base the
+/// error lists the candidate tips. Revolute and continuous joints move; fixed joints are merged;
+/// other joint types throw robopack::Error naming them. Collision meshes are read (mesh.hpp) and
+/// scaled; a collision mesh that cannot be read is an error, a visual mesh file that is absent only a
+/// warning. Continuous joints get limits of ±π; `source` names the text in error messages.
+Model parse_urdf(const std::string& urdf_text, const UrdfOptions& options, const std::string& source = "urdf");
+
+/// parse_urdf() with only the chain's ends given (meshes relative to the working directory).
 Model parse_urdf(const std::string& urdf_text, const std::string& base_link = "",
                  const std::string& tip_link = "", const std::string& source = "urdf");
 
-/// Read and parse a URDF file (see parse_urdf()).
+/// Read and parse a URDF file (see parse_urdf()); relative mesh paths against its folder when
+/// options.base_dir is empty.
+Model load_urdf(const std::filesystem::path& path, const UrdfOptions& options);
+
+/// load_urdf() with only the chain's ends given.
 Model load_urdf(const std::filesystem::path& path, const std::string& base_link = "",
                 const std::string& tip_link = "");
 
