@@ -1,6 +1,6 @@
 // Motion-planning benchmark (issue 5): the paper order (robopack arrangement, default cell and
 // options, cached reachability map) planned with motion seeds 1..R (R = 5, or the first
-// argument). Prints per-item CPU time (this thread's CPU clock, so the figures do not depend on
+// argument; a cell file as the second, e.g. data/cells/ur10.json). Prints per-item CPU time (this thread's CPU clock, so the figures do not depend on
 // the machine's load): median, 90th percentile and max over all items of all runs; the whole
 // order's CPU time per run (median, max); collision checks per item; items with valid motions
 // and the dense re-validation; transfers by method; per item of the first run its transfer
@@ -34,8 +34,10 @@ double thread_cpu_s() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
+std::filesystem::path g_cell = io::default_cell_path();  // the second argument, if given
+
 const motion::RobotCell& cell() {
-  static const motion::RobotCell c = motion::load_robot_cell(io::read_cell_file(io::default_cell_path()));
+  static const motion::RobotCell c = motion::load_robot_cell(io::read_cell_file(g_cell));
   return c;
 }
 
@@ -63,7 +65,7 @@ const Plan& plan() {
 const motion::ReachabilityMap& map() {
   static const motion::ReachabilityMap m = motion::ReachabilityMap::load_or_compute(
       cell(), motion::default_reachability_grid(cell().cell, order().container.size),
-      std::filesystem::temp_directory_path() / "robopack-bench-motion-reach.bin");
+      std::filesystem::temp_directory_path() / ("robopack-bench-motion-reach-" + g_cell.stem().string() + ".bin"));
   return m;
 }
 
@@ -145,6 +147,13 @@ int main(int argc, char** argv) {
     --argc;
     ++argv;
   }
+  if (argc > 1 && argv[1][0] != '-') {  // a cell file (default: the bundled default cell)
+    g_cell = argv[1];
+    argv[1] = argv[0];
+    --argc;
+    ++argv;
+  }
+  std::printf("cell: %s\n", g_cell.string().c_str());
   map();
   report(runs);
   benchmark::Initialize(&argc, argv);

@@ -41,6 +41,7 @@ int run(int argc, const char* const* argv_in, Io& io) {
   add_verify_command(app, io);
   add_execute_command(app, io);
   add_motion_command(app, io);
+  add_cell_command(app, io);
   add_report_command(app, io);
   add_serve_command(app, io);
   io.status = Status::ok;

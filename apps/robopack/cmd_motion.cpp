@@ -6,6 +6,7 @@
 #include "robopack/io/order_json.hpp"
 #include "robopack/io/plan_json.hpp"
 #include "robopack/io/trajectory_json.hpp"
+#include "robopack/motion/cell_check.hpp"
 #include "robopack/motion/planner.hpp"
 #include "robopack/motion/reachability.hpp"
 
@@ -74,6 +75,7 @@ void add_motion_command(CLI::App& app, Io& io) {
     const Plan plan = io::read_plan_file(args->plan, order);
     const std::filesystem::path cell_path = args->cell.empty() ? io::default_cell_path() : std::filesystem::path(args->cell);
     const motion::RobotCell cell = motion::load_robot_cell(io::read_cell_file(cell_path));
+    motion::refuse_unworkable_cell(cell, order.container.size, cell_path.string(), args->options.collision);
     std::optional<motion::ReachabilityMap> reach;
     if (!args->no_reach) {
       const std::filesystem::path cache = args->reach_cache.empty()

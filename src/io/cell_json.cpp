@@ -63,10 +63,31 @@ motion::Cell parse_cell(const nlohmann::json& j, const std::filesystem::path& ba
   const auto& robot = r.member(j, "", "robot");
   auto resolve = [&](const std::string& p) {
     const std::filesystem::path path(p);
-    return path.is_absolute() ? path : base_dir / path;
+    return (path.is_absolute() ? path : base_dir / path).lexically_normal();
   };
   cell.robot_urdf = resolve(r.text(r.member(robot, "robot", "urdf"), "robot.urdf"));
   cell.tool_urdf = resolve(r.text(r.member(robot, "robot", "tool_urdf"), "robot.tool_urdf"));
+  if (robot.contains("base_link")) cell.base_link = r.text(robot.at("base_link"), "robot.base_link");
+  if (robot.contains("tip_link")) cell.tip_link = r.text(robot.at("tip_link"), "robot.tip_link");
+  if (robot.contains("packages")) {
+    const auto& p = robot.at("packages");
+    if (!p.is_object()) r.fail("robot.packages", "must be an object {\"package name\": \"folder\"}");
+    for (const auto& [name, dir] : p.items()) {
+      const std::string path = "robot.packages." + name;
+      if (name.empty() || name.front() == '/' || name.back() == '/') r.fail(path, "a package name must not be empty or start or end with '/'");
+      const std::filesystem::path folder = resolve(r.text(dir, path));
+      if (!std::filesystem::is_directory(folder)) r.fail(path, "folder '" + folder.string() + "' does not exist");
+      cell.packages[name] = folder;
+    }
+  }
+  if (robot.contains("ik")) {
+    const std::string ik = r.text(robot.at("ik"), "robot.ik");
+    try {
+      cell.ik = robot::ik_solver_from_string(ik);
+    } catch (const Error& e) {
+      r.fail("robot.ik", e.what());
+    }
+  }
   if (robot.contains("base")) cell.X_world_base = r.pose(robot.at("base"), "robot.base");
   if (robot.contains("home_deg")) {
     const auto& h = robot.at("home_deg");

@@ -3,7 +3,7 @@ find_package(fcl REQUIRED)
 find_package(ompl REQUIRED)
 include(${PROJECT_SOURCE_DIR}/cmake/RobopackOmpl.cmake)  # the target robopack_ompl
 robopack_add_module(motion
-  SOURCES cell.cpp collision.cpp timing.cpp suction.cpp transfer.cpp reachability.cpp planner.cpp replan.cpp result.cpp
+  SOURCES cell.cpp cell_check.cpp collision.cpp timing.cpp suction.cpp transfer.cpp reachability.cpp planner.cpp replan.cpp result.cpp
   DEPS robopack::robot robopack::arrange robopack::core
   PRIVATE_DEPS fcl robopack_ompl)  # OMPL privately: not part of the public headers
 

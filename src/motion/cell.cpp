@@ -6,14 +6,43 @@
 
 namespace robopack::motion {
 
+robot::UrdfOptions urdf_options(const Cell& cell, bool tool, std::vector<std::string>* warnings) {
+  robot::UrdfOptions o;
+  if (!tool) {
+    o.base_link = cell.base_link;
+    o.tip_link = cell.tip_link;
+  }
+  o.packages = cell.packages;
+  o.warnings = warnings;
+  return o;
+}
+
+namespace {
+
+// The IK of the arm + tool model, with the cell's field named in an error.
+robot::ArmIk cell_ik(const robot::Model& model, robot::IkSolver solver) {
+  try {
+    return robot::make_arm_ik(model, solver);
+  } catch (const Error& e) {
+    throw Error(std::string("cell: robot.ik: \"") + std::string(robot::to_string(solver)) + "\" does not fit: " + e.what());
+  }
+}
+
+}  // namespace
+
 RobotCell load_robot_cell(const Cell& cell) {
   RobotCell out;
   out.cell = cell;
-  out.arm = robot::load_urdf(cell.robot_urdf);
-  out.tool = robot::load_urdf(cell.tool_urdf);
+  out.arm = robot::load_urdf(cell.robot_urdf, urdf_options(cell, false, &out.warnings));
+  out.tool = robot::load_urdf(cell.tool_urdf, urdf_options(cell, true, &out.warnings));
+  if (out.arm.nq() < 6 || out.arm.nq() > 7) {
+    throw Error("cell: robot.urdf: the chain " + out.arm.links.front().name + " .. " + out.arm.tip_name + " has " +
+                std::to_string(out.arm.nq()) + " moving joints; robopack plans for arms of 6 or 7");
+  }
   out.q_tool = VecX::Zero(out.tool.nq());
   out.model = robot::attach_tool(out.arm, out.tool, out.q_tool);
-  out.kin = robot::make_srs_kinematics(out.model);
+  out.ik = cell_ik(out.model, cell.ik);
+  if (out.ik.solver == robot::IkSolver::Srs) out.kin = out.ik.srs;
   for (int k = 0; k < out.tool.nq(); ++k)
     if (out.tool.joints[k].name == kCupPitchJoint) out.cup_pitch = k;
   if (out.cell.home.size() == 0) out.cell.home = VecX::Zero(out.model.nq());
@@ -49,7 +78,8 @@ RobotCell with_tool_joints(const RobotCell& cell, const VecX& q_tool) {
   RobotCell out = cell;
   out.q_tool = q_tool;
   out.model = robot::attach_tool(cell.arm, cell.tool, q_tool);
-  out.kin = robot::make_srs_kinematics(out.model);
+  out.ik = cell_ik(out.model, cell.ik.solver);
+  if (out.ik.solver == robot::IkSolver::Srs) out.kin = out.ik.srs;
   return out;
 }
 

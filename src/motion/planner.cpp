@@ -260,9 +260,9 @@ PlanOutcome plan_rrt(const RobotCell& cell, CollisionWorld& world, const MotionC
 }
 
 bool ik_world(const RobotCell& cell, const Pose& X_world_tip, const VecX& seed, VecX& q) {
-  robot::SrsIkOptions o;
+  robot::ArmIkOptions o;
   o.limit_margin = kIkLimitMargin;
-  return robot::srs_ik(cell.kin, cell.cell.X_world_base.inverse() * X_world_tip, seed, q, o);
+  return cell.ik.solve(cell.cell.X_world_base.inverse() * X_world_tip, seed, q, o);
 }
 
 // A straight tool move from X_from (at q_from) to the same orientation at p_to, IK every

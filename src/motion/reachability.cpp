@@ -28,10 +28,21 @@ Pose top_down(const Vec3& p, double theta) {
 std::string make_key(const RobotCell& cell, const ReachabilityGrid& g) {
   std::ostringstream s;
   s.precision(9);
-  const auto& k = cell.kin;
-  s << k.d_bs << ' ' << k.d_se << ' ' << k.d_ew << ' ' << k.d_w7 << ' ';
-  for (int i = 0; i < 7; ++i) s << k.sign[i] << ' ' << k.lower[i] << ' ' << k.upper[i] << ' ';
-  s << k.X_7_tip.matrix().reshaped().transpose() << ' ' << cell.cell.X_world_base.matrix().reshaped().transpose()
+  if (cell.ik.solver == robot::IkSolver::Srs) {
+    const auto& k = cell.kin;
+    s << k.d_bs << ' ' << k.d_se << ' ' << k.d_ew << ' ' << k.d_w7 << ' ';
+    for (int i = 0; i < 7; ++i) s << k.sign[i] << ' ' << k.lower[i] << ' ' << k.upper[i] << ' ';
+    s << k.X_7_tip.matrix().reshaped().transpose() << ' ';
+  } else {
+    // Other arms: the solver and the chain (joint frames, axes, limits, tip).
+    s << robot::to_string(cell.ik.solver) << ' ';
+    for (const robot::Joint& j : cell.model.joints) {
+      s << j.X_parent_joint.matrix().reshaped().transpose() << ' ' << j.axis.transpose() << ' ' << j.lower << ' '
+        << j.upper << ' ';
+    }
+    s << cell.model.X_last_tip.matrix().reshaped().transpose() << ' ';
+  }
+  s << cell.cell.X_world_base.matrix().reshaped().transpose()
     << ' ' << g.min.transpose() << ' ' << g.max.transpose() << ' ' << g.resolution << ' ' << g.theta_steps << ' '
     << g.limit_margin;
   return s.str();
@@ -75,12 +86,12 @@ ReachabilityMap ReachabilityMap::compute(const RobotCell& cell, const Reachabili
   m.key_ = make_key(cell, grid);
   m.bits_.assign(static_cast<std::size_t>(m.nx_) * m.ny_ * m.nz_, 0U);
   const Pose X_base_world = cell.cell.X_world_base.inverse();
-  robot::SrsIkOptions ik;
+  robot::ArmIkOptions ik;
   ik.coarse_samples = 36;
   ik.fine_samples = 180;
   ik.limit_margin = grid.limit_margin;
-  VecX q(7);
-  const VecX seed = VecX::Zero(7);
+  VecX q(cell.ik.nq());
+  const VecX seed = VecX::Zero(cell.ik.nq());
   for (int iz = 0; iz < m.nz_; ++iz) {
     for (int iy = 0; iy < m.ny_; ++iy) {
       for (int ix = 0; ix < m.nx_; ++ix) {
@@ -88,7 +99,7 @@ ReachabilityMap ReachabilityMap::compute(const RobotCell& cell, const Reachabili
         std::uint32_t b = 0;
         for (int t = 0; t < grid.theta_steps; ++t) {
           const double theta = 2 * std::numbers::pi * t / grid.theta_steps;
-          if (robot::srs_ik(cell.kin, X_base_world * top_down(p, theta), seed, q, ik)) b |= 1U << t;
+          if (cell.ik.solve(X_base_world * top_down(p, theta), seed, q, ik)) b |= 1U << t;
         }
         m.bits_[(static_cast<std::size_t>(iz) * m.ny_ + iy) * m.nx_ + ix] = b;
       }

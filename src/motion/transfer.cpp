@@ -1,7 +1,7 @@
 #include "robopack/motion/transfer.hpp"
 
 #include "robopack/robot/kinematics.hpp"
-#include "robopack/robot/srs_ik.hpp"
+#include "robopack/robot/arm_ik.hpp"
 
 #include <algorithm>
 #include <array>
@@ -23,14 +23,14 @@ bool straight_tool_move(const RobotCell& cell, CollisionWorld& world, const Pose
   const Pose X_base_world = cell.cell.X_world_base.inverse();
   Pose X = X_from;
   VecX q(q_from.size());
-  robot::SrsIkOptions o;
+  robot::ArmIkOptions o;
   o.coarse_samples = 36;
   o.fine_samples = 360;
   for (int i = 1; i <= n; ++i) {
     const double f = static_cast<double>(i) / n;
     if (yaw != 0.0) X.linear() = Eigen::AngleAxisd(f * yaw, Vec3::UnitZ()).toRotationMatrix() * X_from.linear();
     X.translation() = p0 + f * (p_to - p0);
-    if (!robot::srs_ik(cell.kin, X_base_world * X, path.back(), q, o)) {
+    if (!cell.ik.solve(X_base_world * X, path.back(), q, o)) {
       why = "no IK on the straight move at step " + std::to_string(i) + " of " + std::to_string(n);
       return false;
     }
@@ -57,10 +57,11 @@ namespace {
 
 using Solutions = std::array<std::array<double, 7>, 8>;
 
-// Largest joint difference between a and b, or +inf as soon as one exceeds `limit`.
-double joint_gap(const std::array<double, 7>& a, const double* b, double limit, double& l2) {
+// Largest joint difference between a and b (their first n joints), or +inf as soon as one
+// exceeds `limit`.
+double joint_gap(const std::array<double, 7>& a, const double* b, double limit, double& l2, int n) {
   double worst = 0, sum = 0;
-  for (int k = 0; k < 7; ++k) {
+  for (int k = 0; k < n; ++k) {
     const double d = std::abs(a[static_cast<std::size_t>(k)] - b[k]);
     if (d > limit) return std::numeric_limits<double>::infinity();
     worst = std::max(worst, d);
@@ -75,10 +76,40 @@ double joint_gap(const std::array<double, 7>& a, const double* b, double limit, 
 bool ik_config(const RobotCell& cell, const Pose& X_base_tip, double psi, int b, VecX& q) {
   Solutions one{};
   std::array<bool, 8> valid{};
-  robot::srs_ik_at_arm_angles(cell.kin, X_base_tip, &psi, 1, &one, &valid);
-  q.resize(7);
-  for (int k = 0; k < 7; ++k) q(k) = one[static_cast<std::size_t>(b)][static_cast<std::size_t>(k)];
+  const VecX reference = q.size() == cell.ik.nq() ? q : VecX::Zero(cell.ik.nq());
+  cell.ik.branches(X_base_tip, &psi, 1, reference, &one, &valid);
+  q.resize(cell.ik.nq());
+  for (int k = 0; k < q.size(); ++k) q(k) = one[static_cast<std::size_t>(b)][static_cast<std::size_t>(k)];
   return valid[static_cast<std::size_t>(b)];
+}
+
+// The branches at the arm angles `psis` for one pose. Without redundancy the joints that may
+// wrap (a UR's ±2π) are taken next to the same branch at the pose before when it was reached
+// (`prev`, `prev_cost`), else next to q_from, so that a branch stays continuous along the way.
+bool branches_at(const RobotCell& cell, const Pose& X_base_tip, const std::vector<double>& psis, const VecX& q_from,
+                 const std::vector<Solutions>* prev, const std::vector<double>* prev_cost, std::vector<Solutions>& out,
+                 std::vector<std::array<bool, 8>>& valid) {
+  const int n = static_cast<int>(psis.size());
+  if (cell.ik.redundant() || !prev) return cell.ik.branches(X_base_tip, psis.data(), n, q_from, out.data(), valid.data());
+  bool any = false;
+  VecX reference(cell.ik.nq());
+  Solutions one{};
+  std::array<bool, 8> ok{};
+  for (int b = 0; b < 8; ++b) {
+    const bool reached = (*prev_cost)[static_cast<std::size_t>(b)] < std::numeric_limits<double>::infinity();
+    for (int k = 0; k < reference.size(); ++k) {
+      reference(k) = reached ? (*prev)[0][static_cast<std::size_t>(b)][static_cast<std::size_t>(k)] : q_from(k);
+    }
+    cell.ik.branches(X_base_tip, psis.data(), 1, reference, &one, &ok);
+    out[0][static_cast<std::size_t>(b)] = one[static_cast<std::size_t>(b)];
+    valid[0][static_cast<std::size_t>(b)] = ok[static_cast<std::size_t>(b)];
+    any = any || ok[static_cast<std::size_t>(b)];
+    if (cell.ik.solver == robot::IkSolver::Numeric) {  // one branch: solved once, from the branch before
+      for (int c = 1; c < 8; ++c) valid[0][static_cast<std::size_t>(c)] = false;
+      break;
+    }
+  }
+  return any;
 }
 
 // The grid path's arm angle is a staircase (one grid step at some poses, none at others): the
@@ -89,7 +120,7 @@ bool ik_config(const RobotCell& cell, const Pose& X_base_tip, double psi, int b,
 void smooth_arm_angle(const RobotCell& cell, const std::vector<Pose>& X_base, const std::vector<int>& nodes,
                       const std::vector<double>& psi_grid, int last, const VecX* q_to, const IkPathOptions& options,
                       std::vector<VecX>& path) {
-  if (options.smoothing_window < 1 || last < 1) return;
+  if (options.smoothing_window < 1 || last < 1 || !cell.ik.redundant()) return;
   const int M = static_cast<int>(psi_grid.size());
   const double step = 2 * std::numbers::pi / M;
   // Unwrapped arm angles of path[0 .. last + 1] (path[0] = q_from at grid index 0).
@@ -103,7 +134,7 @@ void smooth_arm_angle(const RobotCell& cell, const std::vector<Pose>& X_base, co
   }
   const std::size_t n = psi.size();
   if (q_to) {
-    const double psi_goal = robot::arm_angle(cell.kin, *q_to);
+    const double psi_goal = cell.ik.redundancy(*q_to);
     psi.push_back(psi[n - 1] + std::remainder(psi_goal - psi[n - 1], 2 * std::numbers::pi));
   }
   const int count = static_cast<int>(psi.size());
@@ -141,11 +172,13 @@ IkPathResult ik_path(const RobotCell& cell, CollisionWorld& world, const std::ve
   path = {q_from};
   const int N = static_cast<int>(X_world_tips.size());
   if (N == 0) return q_to && (*q_to - q_from).cwiseAbs().maxCoeff() == 0 ? IkPathResult::AtGoal : IkPathResult::Elsewhere;
-  const int M = std::max(3, options.arm_angle_samples);
+  // Without redundancy (6 joints) one "arm angle": the branches at the pose.
+  const int M = cell.ik.redundant() ? std::max(3, options.arm_angle_samples) : 1;
+  const int nq = cell.ik.nq();
   const int K = M * 8;  // nodes per pose: arm angle j, global configuration b -> j * 8 + b
   const double jump = options.max_joint_jump;
   const Pose X_base_world = cell.cell.X_world_base.inverse();
-  const double psi0 = robot::arm_angle(cell.kin, q_from);
+  const double psi0 = cell.ik.redundancy(q_from);
   std::vector<double> psi_grid(static_cast<std::size_t>(M));
   for (int j = 0; j < M; ++j) psi_grid[static_cast<std::size_t>(j)] = psi0 + 2 * std::numbers::pi * j / M;
   std::vector<Pose> X_base(X_world_tips.size());
@@ -188,8 +221,8 @@ IkPathResult ik_path(const RobotCell& cell, CollisionWorld& world, const std::ve
       val_tmp.resize(js.size());
       std::fill(cost_cur.begin(), cost_cur.end(), kInf);
       bool reached = false;
-      if (robot::srs_ik_at_arm_angles(cell.kin, X_base[static_cast<std::size_t>(i)], psis.data(),
-                                      static_cast<int>(psis.size()), sol_tmp.data(), val_tmp.data())) {
+      if (branches_at(cell, X_base[static_cast<std::size_t>(i)], psis, q_from, i == 0 ? nullptr : &sol_prev,
+                      i == 0 ? nullptr : &cost_prev, sol_tmp, val_tmp)) {
         for (std::size_t t = 0; t < js.size(); ++t) {
           const int j = js[t];
           sol_cur[static_cast<std::size_t>(j)] = sol_tmp[t];
@@ -203,15 +236,15 @@ IkPathResult ik_path(const RobotCell& cell, CollisionWorld& world, const std::ve
             double best = kInf, l2 = 0;
             int from = -1;
             if (i == 0) {
-              if (joint_gap(q, q_from.data(), jump, l2) < kInf) best = l2;
+              if (joint_gap(q, q_from.data(), jump, l2, nq) < kInf) best = l2;
             } else {
               for (int dj = -1; dj <= 1; ++dj) {
                 const int jp = (j + dj + M) % M;
                 for (int bp = 0; bp < 8; ++bp) {
                   const double c = cost_prev[static_cast<std::size_t>(jp * 8 + bp)];
                   if (!(c < best)) continue;
-                  if (joint_gap(q, sol_prev[static_cast<std::size_t>(jp)][static_cast<std::size_t>(bp)].data(), jump, l2) ==
-                          kInf ||
+                  if (joint_gap(q, sol_prev[static_cast<std::size_t>(jp)][static_cast<std::size_t>(bp)].data(), jump, l2,
+                                nq) == kInf ||
                       !(c + l2 < best)) {
                     continue;
                   }
@@ -231,16 +264,16 @@ IkPathResult ik_path(const RobotCell& cell, CollisionWorld& world, const std::ve
       // The goal configuration at the last pose, from any node of the pose before.
       if (i == N - 1 && q_to) {
         std::array<double, 7> g{};
-        for (int k = 0; k < 7; ++k) g[static_cast<std::size_t>(k)] = (*q_to)(k);
+        for (int k = 0; k < nq; ++k) g[static_cast<std::size_t>(k)] = (*q_to)(k);
         double l2 = 0;
         if (N == 1) {
-          if (joint_gap(g, q_from.data(), jump, l2) < kInf) goal_cost = l2;
+          if (joint_gap(g, q_from.data(), jump, l2, nq) < kInf) goal_cost = l2;
         } else {
           for (int node = 0; node < K; ++node) {
             const double c = cost_prev[static_cast<std::size_t>(node)];
             if (!(c < goal_cost)) continue;
             if (joint_gap(g, sol_prev[static_cast<std::size_t>(node / 8)][static_cast<std::size_t>(node % 8)].data(), jump,
-                          l2) == kInf ||
+                          l2, nq) == kInf ||
                 !(c + l2 < goal_cost)) {
               continue;
             }
@@ -280,9 +313,10 @@ IkPathResult ik_path(const RobotCell& cell, CollisionWorld& world, const std::ve
       node = parent[static_cast<std::size_t>(i) * static_cast<std::size_t>(K) + static_cast<std::size_t>(node)];
     }
     path.assign(1, q_from);
-    VecX q(7);
+    VecX q = q_from;
     for (int i = 0; i <= last; ++i) {
       const int nd = nodes[static_cast<std::size_t>(i)];
+      // Solved again (the S-R-S at the node's arm angle; the UR's joints wrapped next to the previous configuration).
       ik_config(cell, X_base[static_cast<std::size_t>(i)], psi_grid[static_cast<std::size_t>(nd / 8)], nd % 8, q);
       path.push_back(q);
     }

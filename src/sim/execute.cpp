@@ -378,6 +378,11 @@ void Executor::build_model() {
   ro.armature = opt_.servo.armature;
   ro.joint_damping = opt_.servo.joint_damping;
   ro.friction = opt_.physics.friction;
+  ro.base_link = cell_.base_link;
+  ro.tip_link = cell_.tip_link;
+  ro.packages = cell_.packages;
+  ro.arm_dir = cell_.robot_urdf.parent_path();
+  ro.tool_dir = cell_.tool_urdf.parent_path();
   robot_ = robot_mjcf(read_file(cell_.robot_urdf, "robot URDF"),
                       cell_.tool_urdf.empty() ? std::string() : read_file(cell_.tool_urdf, "tool URDF"),
                       X_c_w * cell_.X_world_base, ro, cell_.robot_urdf.filename().string());
@@ -412,6 +417,11 @@ void Executor::build_model() {
   if (at == std::string::npos) throw Error("execute: the physics-check scene has no </worldbody>");
   mjcf.insert(at + end_world.size(), tail.str());
   mjcf.insert(at, w.str());
+  if (!robot_.assets.empty()) {  // the arm's meshes, before the world body
+    const std::size_t world = mjcf.find("  <worldbody>");
+    if (world == std::string::npos) throw Error("execute: the physics-check scene has no <worldbody>");
+    mjcf.insert(world, "  <asset>\n" + robot_.assets + "  </asset>\n");
+  }
 
   m_ = detail::load_model(mjcf);
   d_.reset(mj_makeData(m_.get()));

@@ -183,6 +183,9 @@ ExecutionCell parse_execution_cell(const std::string& json_text, const std::file
   ExecutionCell cell;
   cell.robot_urdf = c.robot_urdf;
   cell.tool_urdf = c.tool_urdf;
+  cell.base_link = c.base_link;
+  cell.tip_link = c.tip_link;
+  cell.packages = c.packages;
   cell.X_world_base = c.X_world_base;
   cell.X_world_container = c.X_world_container;
   cell.X_world_pick = c.X_world_pick;

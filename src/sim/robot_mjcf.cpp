@@ -2,10 +2,13 @@
 
 #include "robopack/core/error.hpp"
 #include "robopack/motion/suction.hpp"
+#include "robopack/robot/convex_hull.hpp"
 #include "robopack/robot/model.hpp"
 
 #include <urdf_parser/urdf_parser.h>
 
+#include <cmath>
+#include <filesystem>
 #include <locale>
 #include <sstream>
 
@@ -42,12 +45,38 @@ std::string pose_attrs(const Eigen::Isometry3d& X) {
 
 class Writer {
  public:
-  Writer(RobotMjcf& out, const RobotMjcfOptions& options, std::string source)
-      : out_(out), options_(options), source_(std::move(source)) {}
+  Writer(RobotMjcf& out, const RobotMjcfOptions& options, std::string source, std::string tip)
+      : out_(out), options_(options), source_(std::move(source)), tip_(std::move(tip)) {}
+
+  /// Whether the tip link is `link` or below it.
+  bool leads_to_tip(const urdf::LinkConstSharedPtr& link) const {
+    if (link->name == tip_) return true;
+    for (const auto& c : link->child_links)
+      if (leads_to_tip(c)) return true;
+    return false;
+  }
+
+  /// The MuJoCo mesh asset of a URDF collision mesh: its convex hull (the motion planner's
+  /// collision shape without margin), named after the geom.
+  std::string mesh_asset(const urdf::Mesh& m, const std::string& geom, bool in_tool) {
+    const std::filesystem::path file =
+        robot::resolve_mesh_path(m.filename, options_.packages, in_tool ? options_.tool_dir : options_.arm_dir);
+    const auto mesh = robot::load_mesh(file, robot::Vec3(m.scale.x, m.scale.y, m.scale.z));
+    const robot::ConvexHull hull = robot::convex_hull(mesh->vertices);
+    const std::string name = "mesh:" + geom;
+    std::ostringstream a = make_stream();
+    a << "    <mesh name=\"" << name << "\" vertex=\"";
+    for (const auto& v : hull.vertices) a << v.x() << ' ' << v.y() << ' ' << v.z() << ' ';
+    a << "\" face=\"";
+    for (const auto& t : hull.triangles) a << t.x() << ' ' << t.y() << ' ' << t.z() << ' ';
+    a << "\"/>\n";
+    out_.assets += a.str();
+    return name;
+  }
 
   /// Write link `link` and its chain below; `tool` continues at the arm's leaf.
   void link(const urdf::LinkConstSharedPtr& link, const urdf::ModelInterface* tool, bool in_tool, int depth,
-            std::ostringstream& s) {
+            std::ostringstream& s, bool off_chain = false) {
     const std::string indent(static_cast<std::size_t>(2 * depth), ' ');
     // Inertia: mass and full tensor about the inertial frame.
     if (link->inertial && link->inertial->mass > 0.0) {
@@ -85,9 +114,11 @@ class Writer {
           s << "type=\"sphere\" size=\"" << sp.radius << "\"";
           break;
         }
+        case urdf::Geometry::MESH:
+          s << "type=\"mesh\" mesh=\"" << mesh_asset(dynamic_cast<const urdf::Mesh&>(*c->geometry), name, in_tool) << "\"";
+          break;
         default:
-          throw Error(source_ + ": link '" + link->name + "' collision '" + name +
-                      "': only box, cylinder and sphere collisions are supported");
+          throw Error(source_ + ": link '" + link->name + "' collision '" + name + "': unknown geometry type");
       }
       // Mass comes from <inertial>; geoms are massless. Grey arm, dark tool.
       s << " mass=\"0\" friction=\"" << options_.friction << " 0.005 0.0001\" contype=\"" << CollisionBits::robot_type
@@ -96,19 +127,38 @@ class Writer {
       out_.geoms.push_back(name);
       if (in_tool) out_.tool_geoms.push_back(name);
     }
-    std::vector<urdf::JointSharedPtr> children = link->child_joints;
-    if (children.size() > 1) throw Error(source_ + ": link '" + link->name + "' branches: only serial chains are supported");
-    if (children.empty()) {
-      if (tool == nullptr) return;
-      // The tool's root at this leaf, identity mount.
+    // The chain goes on through the child that leads to the tip; other children hanging by
+    // fixed joints are written as fixed bodies (no tool), off-chain moving parts are left out.
+    const bool at_tip = !in_tool && !off_chain && link->name == tip_;
+    urdf::JointSharedPtr next;
+    urdf::LinkConstSharedPtr next_link;
+    for (std::size_t c = 0; c < link->child_joints.size(); ++c) {
+      const urdf::JointSharedPtr& cj = link->child_joints[c];
+      const urdf::LinkConstSharedPtr child = link->child_links[c];
+      if (!at_tip && !off_chain && (in_tool || leads_to_tip(child))) {
+        next = cj;
+        next_link = child;
+        continue;
+      }
+      if (cj->type != urdf::Joint::FIXED) continue;
+      s << indent << "  <body name=\"" << child->name << "\" " << pose_attrs(cj->parent_to_joint_origin_transform) << ">\n";
+      this->link(child, nullptr, in_tool, depth + 1, s, true);
+      s << indent << "  </body>\n";
+    }
+    if (in_tool && link->child_joints.size() > 1) {
+      throw Error(source_ + ": link '" + link->name + "' branches: only serial tools are supported");
+    }
+    if (!next) {
+      if (tool == nullptr || !at_tip) return;
+      // The tool's root at the tip, identity mount.
       const urdf::LinkConstSharedPtr root = tool->getRoot();
       s << indent << "  <body name=\"" << root->name << "\">\n";
       this->link(root, nullptr, true, depth + 1, s);
       s << indent << "  </body>\n";
       return;
     }
-    const urdf::Joint& j = *children.front();
-    const urdf::LinkConstSharedPtr child = link->child_links.front();
+    const urdf::Joint& j = *next;
+    const urdf::LinkConstSharedPtr child = next_link;
     s << indent << "  <body name=\"" << child->name << "\" " << pose_attrs(j.parent_to_joint_origin_transform) << ">\n";
     if (!in_tool && (j.type == urdf::Joint::REVOLUTE || j.type == urdf::Joint::CONTINUOUS)) {
       RobotJoint rj;
@@ -156,7 +206,18 @@ class Writer {
   RobotMjcf& out_;
   const RobotMjcfOptions& options_;
   std::string source_;
+  std::string tip_;  // the arm's link the tool is mounted at
 };
+
+// The leaves below `link`.
+void leaves(const urdf::LinkConstSharedPtr& link, std::vector<std::string>& out) {
+  if (link->child_links.empty()) out.push_back(link->name);
+  for (const auto& c : link->child_links) leaves(c, out);
+}
+
+bool empty_link(const urdf::Link& l) {
+  return l.collision_array.empty() && l.visual_array.empty() && !(l.inertial && l.inertial->mass > 0);
+}
 
 }  // namespace
 
@@ -172,19 +233,47 @@ RobotMjcf robot_mjcf(const std::string& arm_urdf, const std::string& tool_urdf, 
     if (!tool) throw Error(source + ": the tool URDF cannot be parsed");
   }
   RobotMjcf out;
-  const urdf::LinkConstSharedPtr root = arm->getRoot();
+  // The chain's base: the named link, or the root (a geometry-less root fixed to one child at
+  // the identity, such as `world`, skipped as robot::parse_urdf() does).
+  urdf::LinkConstSharedPtr root = options.base_link.empty() ? arm->getRoot() : arm->getLink(options.base_link);
+  if (!root) throw Error(source + ": base_link: no link named '" + options.base_link + "'");
+  while (options.base_link.empty() && empty_link(*root) && root->child_links.size() == 1 &&
+         root->child_joints.front()->type == urdf::Joint::FIXED) {
+    const urdf::Pose& o = root->child_joints.front()->parent_to_joint_origin_transform;
+    double qx = 0, qy = 0, qz = 0, qw = 1;
+    o.rotation.getQuaternion(qx, qy, qz, qw);
+    if (std::abs(o.position.x) + std::abs(o.position.y) + std::abs(o.position.z) > 1e-12 || std::abs(qw) < 1 - 1e-12) break;
+    root = root->child_links.front();
+  }
+  std::string tip = options.tip_link;
+  if (tip.empty()) {
+    std::vector<std::string> found;
+    leaves(root, found);
+    if (found.size() != 1) throw Error(source + ": link '" + root->name + "' branches: name the tip link");
+    tip = found.front();
+  } else if (!arm->getLink(tip)) {
+    throw Error(source + ": tip_link: no link named '" + tip + "'");
+  }
   out.root_body = root->name;
   std::ostringstream s = make_stream();
   s << "    <body name=\"" << root->name << "\" " << pose_attrs(X_world_base) << ">\n";
-  Writer w(out, options, source);
+  Writer w(out, options, source, tip);
   w.link(root, tool.get(), false, 2, s);
   s << "    </body>\n";
   out.bodies = s.str();
   if (out.joints.empty()) throw Error(source + ": the arm has no revolute joint");
   // The cup as the motion planner finds it: the tool's collision cylinder named "cup".
   if (tool) {
-    const robot::Model arm_model = robot::parse_urdf(arm_urdf, "", "", source);
-    const robot::Model tool_model = robot::parse_urdf(tool_urdf, "", "", source);
+    robot::UrdfOptions ao;
+    ao.base_link = options.base_link;
+    ao.tip_link = options.tip_link;
+    ao.packages = options.packages;
+    ao.base_dir = options.arm_dir;
+    robot::UrdfOptions to;
+    to.packages = options.packages;
+    to.base_dir = options.tool_dir;
+    const robot::Model arm_model = robot::parse_urdf(arm_urdf, ao, source);
+    const robot::Model tool_model = robot::parse_urdf(tool_urdf, to, source);
     out.cup_diameter = motion::tool_cup_diameter(
         robot::attach_tool(arm_model, tool_model, robot::VecX::Zero(tool_model.nq())), 0.0);
   }

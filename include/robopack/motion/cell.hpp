@@ -8,6 +8,7 @@
 /// station standing as they will stand in the box: the item's bottom-face centre at the
 /// pick frame's origin, its oriented axes along the pick frame's axes.
 
+#include "robopack/robot/arm_ik.hpp"
 #include "robopack/robot/model.hpp"
 #include "robopack/robot/srs_ik.hpp"
 
@@ -33,6 +34,10 @@ struct Cell {
   std::filesystem::path robot_urdf;  ///< The arm's URDF.
   std::filesystem::path tool_urdf;   ///< The end effector's URDF (its joints held at 0 for top grasps;
                                      ///< a joint named "cup_pitch_joint" turns the cup sideways for side grasps).
+  std::string base_link;              ///< First link of the arm's chain (empty: the URDF's root, a `world` root skipped).
+  std::string tip_link;               ///< Last link, where the tool is mounted (empty: the only leaf).
+  robot::PackageMap packages;         ///< `package://NAME/...` of the URDFs' meshes -> folder.
+  robot::IkSolver ik = robot::IkSolver::Auto;  ///< The arm's IK solver (Auto: by its structure).
   Pose X_world_base = Pose::Identity();       ///< Robot base in the world.
   Pose X_world_container = Pose::Identity();  ///< Container frame in the world (z must be up).
   Pose X_world_pick = Pose::Identity();       ///< Pick station frame in the world (z must be up).
@@ -45,18 +50,24 @@ struct Cell {
 /// upper limit sideways (side grasps, the tube kept vertical).
 inline constexpr const char* kCupPitchJoint = "cup_pitch_joint";
 
-/// A cell with its robot loaded: the arm with the tool attached and its analytical solver.
+/// A cell with its robot loaded: the arm with the tool attached and its IK solver.
 /// The tool's own joints are held at `q_tool` while the arm moves; `model` and `kin` are
 /// those of the arm with the tool at q_tool.
 struct RobotCell {
   Cell cell;                  ///< The description.
   robot::Model model;         ///< Arm + tool, tip = tool centre point.
-  robot::SrsKinematics kin;   ///< Analytical IK of `model`.
+  robot::ArmIk ik;            ///< IK of `model` (the cell's solver, or the one its structure allows).
+  robot::SrsKinematics kin;   ///< S-R-S structure of `model` (ik.srs; only meaningful when ik.solver is Srs).
   robot::Model arm;           ///< The arm alone.
   robot::Model tool;          ///< The tool alone (its joints movable).
   VecX q_tool;                ///< The tool's joint values in `model` [rad] (size tool.nq(); load_robot_cell: 0).
   int cup_pitch = -1;         ///< Index of kCupPitchJoint among the tool's joints; -1: the tool has none.
+  std::vector<std::string> warnings;  ///< What loading noticed (absent visual meshes).
 };
+
+/// The URDF reading options of the cell's arm (its chain ends and package map) or, with
+/// `tool`, of its tool (the tool's root to its only leaf).
+robot::UrdfOptions urdf_options(const Cell& cell, bool tool, std::vector<std::string>* warnings = nullptr);
 
 /// Load the robot and tool of `cell` and check the cell (home within limits, frames with z
 /// up). Throws robopack::Error naming the bad field.

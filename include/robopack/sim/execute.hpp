@@ -37,6 +37,7 @@
 #include <functional>
 #include <limits>
 #include <string>
+#include <map>
 #include <string_view>
 #include <vector>
 
@@ -54,7 +55,10 @@ struct CellBox {
 /// The cell as the executor needs it (the same content as robopack::motion::Cell).
 struct ExecutionCell {
   std::filesystem::path robot_urdf;    ///< The arm's URDF.
-  std::filesystem::path tool_urdf;     ///< The tool's URDF, mounted at the arm's leaf link; its joints held at 0.
+  std::filesystem::path tool_urdf;     ///< The tool's URDF, mounted at the arm's tip link; its joints held at 0.
+  std::string base_link;               ///< The arm's first link (empty: the URDF's root).
+  std::string tip_link;                ///< The arm's link the tool is mounted at (empty: the only leaf).
+  std::map<std::string, std::filesystem::path> packages;  ///< `package://` folders of the URDFs' meshes.
   Pose3 X_world_base = Pose3::Identity();       ///< Robot base in the cell's world.
   Pose3 X_world_container = Pose3::Identity();  ///< Container frame (z up).
   Pose3 X_world_pick = Pose3::Identity();       ///< Pick station frame (z up): an item's bottom-face centre.

@@ -6,6 +6,8 @@
 /// and the collision primitives (box, cylinder, sphere) as geoms. MJCF angles are written
 /// in radians (the model must use `<compiler angle="radian"/>`).
 
+#include "robopack/robot/mesh.hpp"
+
 #include <Eigen/Geometry>
 
 #include <string>
@@ -47,6 +49,7 @@ struct ToolJoint {
 /// The arm as MJCF fragments.
 struct RobotMjcf {
   std::string bodies;            ///< `<body>` tree to put in `<worldbody>`.
+  std::string assets;            ///< `<mesh>` elements to put in `<asset>` (the collision meshes' convex hulls).
   std::string actuators;         ///< `<motor>` elements to put in `<actuator>`.
   std::vector<RobotJoint> joints;  ///< Actuated joints, root to tip.
   std::vector<std::string> geoms;  ///< Names of all robot geoms.
@@ -62,13 +65,21 @@ struct RobotMjcfOptions {
   double armature = 0.1;       ///< Added to every actuated joint [kg m^2].
   double joint_damping = 0.5;  ///< [N m s/rad]
   double friction = 0.5;       ///< Geom sliding friction [-].
+  std::string base_link;       ///< The arm's first link (empty: the root, a `world` root skipped, as robot::parse_urdf()).
+  std::string tip_link;        ///< The arm's link the tool is mounted at (empty: the only leaf).
+  robot::PackageMap packages;  ///< `package://` folders of the meshes.
+  std::filesystem::path arm_dir;   ///< Relative mesh paths of the arm against this folder.
+  std::filesystem::path tool_dir;  ///< ... of the tool.
 };
 
-/// Write the arm of `arm_urdf` (URDF text; its chain from the root link to its only leaf)
-/// with the tool of `tool_urdf` mounted at the leaf (tool root frame = leaf frame; tool
-/// joints as fixed bodies at 0, listed in RobotMjcf::tool_joints), its root at `X_world_base`. Revolute joints become hinges; fixed
-/// joints nested bodies; other joint types, meshes and branching chains throw
-/// robopack::Error naming them. `source` names the texts in errors.
+/// Write the arm of `arm_urdf` (URDF text; its chain from options.base_link to options.tip_link,
+/// by default the root link and its only leaf) with the tool of `tool_urdf` mounted at the tip
+/// (tool root frame = tip frame; tool joints as fixed bodies at 0, listed in
+/// RobotMjcf::tool_joints), its base at `X_world_base`. Revolute joints become hinges; fixed
+/// joints nested bodies; links off the chain hanging by fixed joints are kept as bodies; a
+/// collision mesh becomes a MuJoCo mesh of its convex hull (as the motion planner's collision
+/// world sees it) in RobotMjcf::assets. Other joint types throw robopack::Error naming them.
+/// `source` names the texts in errors.
 RobotMjcf robot_mjcf(const std::string& arm_urdf, const std::string& tool_urdf,
                      const Eigen::Isometry3d& X_world_base, const RobotMjcfOptions& options = {},
                      const std::string& source = "urdf");
