@@ -94,17 +94,22 @@ CellReport check_cell(const RobotCell& cell, const Vec3& s, const CollisionOptio
   // The box's corners, on the floor (lowest item) and above the rim (tallest item).
   const double in = o.corner_inset;
   const char* names[4] = {"x- y-", "x+ y-", "x- y+", "x+ y+"};
+  std::vector<std::string> corners;  // the corners out of reach
   for (int c = 0; c < 4; ++c) {
     for (const double h : {o.low_item, s.z() + o.high_item}) {
       const Vec3 p = Xc * Vec3((c & 1) ? s.x() - in : in, (c & 2) ? s.y() - in : in, h);
       if (top_down_ik(cell, cell.ik, p, o.yaw_steps)) continue;
       const double d = shortfall(cell, p, o.yaw_steps);
-      r.problems.push_back(std::string("container corner ") + names[c] + (h < s.z() ? " at the floor" : " above the rim") +
+      corners.push_back(std::string("container corner ") + names[c] + (h < s.z() ? " at the floor" : " above the rim") +
                            " " + point(p) + ": no top-down tool pose reaches it" +
                            (d > 0 ? " (out of reach by " + mm(d) + ": reachable that much nearer the base)"
                                   : " (nor anywhere on the way to the base)"));
     }
   }
+  // A box partly out of reach still takes items where the arm reaches (the arrangement's
+  // reachability filter keeps them there): a warning; entirely out of reach, a refusal.
+  auto& sink = corners.size() == 8 ? r.problems : r.warnings;
+  sink.insert(sink.end(), corners.begin(), corners.end());
   // The pick station: the lowest and the tallest item's top.
   for (const double h : {o.low_item, o.high_item}) {
     const Vec3 p = cell.cell.X_world_pick * Vec3(0, 0, h);

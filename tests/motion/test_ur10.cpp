@@ -82,11 +82,22 @@ std::string problems_of(const RobotCell& c) {
 
 TEST(CellCheck, ABoxOutOfReachNamesTheCornerAndByHowMuch) {
   RobotCell c = ur10_cell();
-  c.cell.X_world_container.translation().x() += 0.8;  // far corner 1.7 m out
+  c.cell.X_world_container.translation().x() += 1.0;  // near corners 1.5 m out
   const std::string p = problems_of(c);
-  EXPECT_NE(p.find("container corner x+ y-"), std::string::npos) << p;
+  EXPECT_NE(p.find("container corner x+ y- at the floor"), std::string::npos) << p;
   EXPECT_NE(p.find("out of reach by"), std::string::npos) << p;
   EXPECT_THROW(refuse_unworkable_cell(c, kPaperBox, "moved"), Error);
+  // Partly out of reach: its far corners are warnings, the cell still works.
+  c = ur10_cell();
+  c.cell.X_world_container.translation().x() += 0.45;
+  const CellReport r = check_cell(c, kPaperBox);
+  EXPECT_TRUE(r.problems.empty()) << r.problems.front();
+  bool warned = false;
+  for (const std::string& w : r.warnings) warned = warned || w.find("container corner x+") != std::string::npos;
+  EXPECT_TRUE(warned);
+  EXPECT_GT(r.box_share, 0.0);
+  EXPECT_LT(r.box_share, 1.0);
+  EXPECT_NO_THROW(refuse_unworkable_cell(c, kPaperBox, "partly"));
 }
 
 TEST(CellCheck, APickStationOutOfReach) {

@@ -1,8 +1,9 @@
 #pragma once
 /// @file
-/// Whether a cell can work at all, checked before any planning: the arm reaches the box and
-/// the pick station top-down, its joint limits leave a top-down pose over the box, and the
-/// robot at home (with its tool) is free of collision. `robopack cell check` prints the report;
+/// Whether a cell can work at all, checked before any planning: the arm reaches the box (some
+/// corner of it; corners out of reach while others are not are warnings) and the pick station
+/// top-down, its joint limits leave a top-down pose over the box, and the robot at home (with
+/// its tool) is free of collision. `robopack cell check` prints the report;
 /// the planner's callers refuse a cell with problems (refuse_unworkable_cell()).
 
 #include "robopack/motion/cell.hpp"
@@ -35,7 +36,7 @@ struct CellReport {
   double box_share = 0.0;          ///< Share of the box's grid points (tool centre from low_item above the floor to
                                    ///< high_item above the rim) with a top-down IK solution at some yaw.
   std::vector<std::string> problems;  ///< Why the cell cannot work (empty: it can).
-  std::vector<std::string> warnings;  ///< What loading noticed.
+  std::vector<std::string> warnings;  ///< What loading noticed, and box corners out of reach while others are not.
 };
 
 /// Check `cell` for a container of inner size `container_size` [m].
