@@ -1,6 +1,7 @@
 // prepare(): the job's fixed inputs, and PackOptions::validate().
 #include "robopack/core/error.hpp"
 #include "robopack/io/cell_json.hpp"
+#include "robopack/motion/cell_check.hpp"
 #include "robopack/motion/suction.hpp"
 #include "robopack/pack/run.hpp"
 
@@ -72,6 +73,9 @@ Setup prepare(const Order& order, const PackOptions& options) {
   const bool robopack = options.plan.planner == Planner::robopack;
   s.cell_path = options.cell.empty() ? io::default_cell_path() : options.cell;
   if (options.motion || robopack) s.robot_cell = motion::load_robot_cell(io::read_cell_file(s.cell_path));
+  // A cell that cannot work (box or pick station out of reach, the robot colliding at home, no
+  // top-down pose over the box) is refused before any planning, saying why (motion/cell_check.hpp).
+  if (options.motion) motion::refuse_unworkable_cell(*s.robot_cell, order.container.size, s.cell_path.string());
   // The cup the arrangement leaves a face for: the cell's tool cup unless the options say
   // otherwise (then the motion planner and the executor use that cup too); 0: no cup filter.
   s.tool_cup = s.robot_cell ? motion::tool_cup_diameter(s.robot_cell->model) : kDefaultCupDiameter;
