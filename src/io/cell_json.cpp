@@ -2,10 +2,13 @@
 
 #include "robopack/core/error.hpp"
 #include "robopack/io/data_dir.hpp"
+#include "robopack/io/limits.hpp"
 #include "robopack/io/order_json.hpp"
 
 #include <cmath>
+#include <initializer_list>
 #include <numbers>
+#include <sstream>
 
 namespace robopack::io {
 namespace {
@@ -19,6 +22,15 @@ struct Reader {
   [[noreturn]] void fail(const std::string& path, const std::string& what) const {
     throw Error(source + ": " + path + ": " + what);
   }
+  /// Refuse members of object `j` not in `allowed` (catches typos, as the order reader does).
+  void allow_only(const nlohmann::json& j, const std::string& path, std::initializer_list<const char*> allowed) const {
+    if (!j.is_object()) fail(path.empty() ? "(root)" : path, "must be an object");
+    for (auto it = j.begin(); it != j.end(); ++it) {
+      bool ok = false;
+      for (const char* a : allowed) ok = ok || it.key() == a;
+      if (!ok) fail(path.empty() ? it.key() : path + "." + it.key(), "unknown field");
+    }
+  }
   const nlohmann::json& member(const nlohmann::json& j, const std::string& path, const char* key) const {
     if (!j.is_object() || !j.contains(key)) fail(path.empty() ? key : path + "." + key, "missing");
     return j.at(key);
@@ -27,6 +39,11 @@ struct Reader {
     if (!j.is_number()) fail(path, "must be a number");
     const double v = j.get<double>();
     if (!std::isfinite(v)) fail(path, "must be finite");
+    if (!(std::abs(v) <= 1e4)) {
+      std::ostringstream o;
+      o << v;
+      fail(path, "must be within +-10000 (got " + o.str() + ")");
+    }
     return v;
   }
   Vec3 vec3(const nlohmann::json& j, const std::string& path) const {
@@ -42,6 +59,8 @@ struct Reader {
     if (!j.is_object()) fail(path, "must be an object with xyz and rpy_deg");
     Pose X = Pose::Identity();
     X.translation() = vec3(member(j, path, "xyz"), path + ".xyz");
+    if (!(X.translation().cwiseAbs().maxCoeff() <= limits::kMaxCoordinate))
+      fail(path + ".xyz", "must lie within 100 m of the world origin");
     if (j.contains("rpy_deg")) {
       const Vec3 r = vec3(j.at("rpy_deg"), path + ".rpy_deg") * (std::numbers::pi / 180.0);
       X.linear() = (Eigen::AngleAxisd(r.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(r.y(), Vec3::UnitY()) *
@@ -57,10 +76,14 @@ struct Reader {
 motion::Cell parse_cell(const nlohmann::json& j, const std::filesystem::path& base_dir, const std::string& source) {
   const Reader r{source};
   if (!j.is_object()) r.fail("(root)", "must be an object");
+  r.allow_only(j, "", {"format", "description", "units", "angle_units", "robot", "container", "pick_station", "obstacles"});
   if (j.contains("format") && j.at("format") != "robopack.cell/1") r.fail("format", "must be \"robopack.cell/1\"");
   if (j.contains("units") && j.at("units") != "m") r.fail("units", "must be \"m\"");
+  if (j.contains("angle_units") && j.at("angle_units") != "deg") r.fail("angle_units", "must be \"deg\"");
+  if (j.contains("description")) r.text(j.at("description"), "description");
   motion::Cell cell;
   const auto& robot = r.member(j, "", "robot");
+  r.allow_only(robot, "robot", {"urdf", "tool_urdf", "base", "home_deg", "base_link", "tip_link", "packages", "ik"});
   auto resolve = [&](const std::string& p) {
     const std::filesystem::path path(p);
     return (path.is_absolute() ? path : base_dir / path).lexically_normal();
@@ -88,28 +111,37 @@ motion::Cell parse_cell(const nlohmann::json& j, const std::filesystem::path& ba
       r.fail("robot.ik", e.what());
     }
   }
-  if (robot.contains("base")) cell.X_world_base = r.pose(robot.at("base"), "robot.base");
+  if (robot.contains("base")) {
+    r.allow_only(robot.at("base"), "robot.base", {"xyz", "rpy_deg"});
+    cell.X_world_base = r.pose(robot.at("base"), "robot.base");
+  }
   if (robot.contains("home_deg")) {
     const auto& h = robot.at("home_deg");
     if (!h.is_array() || h.empty()) r.fail("robot.home_deg", "must be an array of numbers");
+    if (h.size() > limits::kMaxJoints) r.fail("robot.home_deg", "lists more than 64 joints");
     cell.home.resize(static_cast<Eigen::Index>(h.size()));
     for (std::size_t k = 0; k < h.size(); ++k) {
       cell.home(static_cast<Eigen::Index>(k)) =
           r.number(h[k], "robot.home_deg[" + std::to_string(k) + "]") * std::numbers::pi / 180.0;
     }
   }
+  r.allow_only(r.member(j, "", "container"), "container", {"xyz", "rpy_deg"});
   cell.X_world_container = r.pose(r.member(j, "", "container"), "container");
+  r.allow_only(r.member(j, "", "pick_station"), "pick_station", {"xyz", "rpy_deg"});
   cell.X_world_pick = r.pose(r.member(j, "", "pick_station"), "pick_station");
   if (j.contains("obstacles")) {
     const auto& obs = j.at("obstacles");
     if (!obs.is_array()) r.fail("obstacles", "must be an array");
+    if (obs.size() > limits::kMaxObstacles) r.fail("obstacles", "lists more than 1000 obstacles");
     for (std::size_t k = 0; k < obs.size(); ++k) {
       const std::string path = "obstacles[" + std::to_string(k) + "]";
+      r.allow_only(obs[k], path, {"name", "xyz", "rpy_deg", "size"});
       motion::BoxObstacle b;
       b.name = obs[k].contains("name") ? r.text(obs[k].at("name"), path + ".name") : path;
       b.X_world_box = r.pose(obs[k], path);
       b.size = r.vec3(r.member(obs[k], path, "size"), path + ".size");
       if (!(b.size.minCoeff() > 0)) r.fail(path + ".size", "every size must be > 0");
+      if (!(b.size.maxCoeff() <= 1000)) r.fail(path + ".size", "every size must be <= 1000 m");
       cell.obstacles.push_back(b);
     }
   }

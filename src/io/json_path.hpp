@@ -46,6 +46,12 @@ class Node {
   void require_array() const {
     if (!v_->is_array()) fail("must be an array (got " + type_name() + ")");
   }
+  /// An array of at most `max` entries ("what" names them in the error).
+  void require_array(std::size_t max, const char* what) const {
+    require_array();
+    if (v_->size() > max)
+      fail("lists " + std::to_string(v_->size()) + " " + what + ", more than the " + std::to_string(max) + " allowed");
+  }
   /// Reject members not in `allowed` (catches typos).
   void allow_only(std::initializer_list<std::string_view> allowed) const {
     require_object();
@@ -75,6 +81,20 @@ class Node {
   std::string string() const {
     if (!v_->is_string()) fail("must be a string (got " + type_name() + ")");
     return v_->get<std::string>();
+  }
+  /// A string of at most `max` characters.
+  std::string string(std::size_t max) const {
+    std::string s = string();
+    if (s.size() > max) fail("is " + std::to_string(s.size()) + " characters long, more than the " + std::to_string(max) + " allowed");
+    return s;
+  }
+  /// number() * factor (a value converted to SI), which must lie in [lo, hi]; `range` says
+  /// the bounds for the message ("between 0.1 g and 2 t").
+  double bounded(double factor, double lo, double hi, const std::string& unit, const std::string& range) const {
+    const double d = number();
+    const double si = d * factor;
+    if (!(si >= lo && si <= hi)) fail("must be between " + range + " (got " + format(d) + (unit.empty() ? "" : " " + unit) + ")");
+    return si;
   }
   bool boolean() const {
     if (!v_->is_boolean()) fail("must be true or false (got " + type_name() + ")");

@@ -2,10 +2,12 @@
 
 #include "json_path.hpp"
 #include "robopack/core/error.hpp"
+#include "robopack/io/limits.hpp"
 
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <vector>
 
 namespace robopack::io {
 
@@ -14,33 +16,45 @@ using nlohmann::json;
 
 namespace {
 
-/// Length unit factor to metres.
-double length_factor(const Node& n) {
+namespace lim = limits;
+
+/// A unit: its factor to SI and its name as written in the order.
+struct Unit {
+  double factor = 1.0;
+  std::string name;
+};
+
+/// Length unit (factor to metres).
+Unit length_unit(const Node& n) {
   const std::string u = n.string();
-  if (u == "m") return 1.0;
-  if (u == "cm") return 0.01;
-  if (u == "mm") return 0.001;
+  if (u == "m") return {1.0, u};
+  if (u == "cm") return {0.01, u};
+  if (u == "mm") return {0.001, u};
   n.fail("unknown length unit '" + u + "' (use \"mm\", \"cm\" or \"m\")");
 }
 
-double mass_factor(const Node& n) {
+Unit mass_unit(const Node& n) {
   const std::string u = n.string();
-  if (u == "kg") return 1.0;
-  if (u == "g") return 0.001;
+  if (u == "kg") return {1.0, u};
+  if (u == "g") return {0.001, u};
   n.fail("unknown mass unit '" + u + "' (use \"g\" or \"kg\")");
 }
 
-Vec3 size3(const Node& n, double factor) {
+/// W, D, H converted to metres, each > 0 and then within [lo, hi] ("range" for the message).
+Vec3 size3(const Node& n, const Unit& u, double lo, double hi, const std::string& range) {
   n.require_array();
   if (n.value().size() != 3) n.fail("must hold 3 numbers (W, D, H), got " + std::to_string(n.value().size()));
   Vec3 s;
-  for (int k = 0; k < 3; ++k) s[k] = n.at(k).positive() * factor;
+  for (int k = 0; k < 3; ++k) {
+    n.at(k).positive();
+    s[k] = n.at(k).bounded(u.factor, lo, hi, u.name, range);
+  }
   return s;
 }
 
 /// A type list: names of handling types; "any" (selectors only) means every type.
 TypeSet type_list(const Node& n, bool selector) {
-  n.require_array();
+  n.require_array(lim::kMaxListEntries, "types");
   TypeSet t;
   for (std::size_t k = 0; k < n.value().size(); ++k) {
     const Node e = n.at(k);
@@ -75,7 +89,7 @@ Order parse_order(const json& j, const std::string& source) {
     if (f.string() != "robopack.order/1") f.fail("unsupported format '" + f.string() + "' (expected \"robopack.order/1\")");
   }
   Order order;
-  if (root.has("name")) order.name = root.member("name").string();
+  if (root.has("name")) order.name = root.member("name").string(lim::kMaxTextLength);
   // Units are never guessed: a shop order in millimetres read as metres would be a 350 m box.
   root.require_object();
   if (!root.has("units"))
@@ -84,20 +98,30 @@ Order parse_order(const json& j, const std::string& source) {
   if (!root.has("mass_units"))
     throw Error(source + ": mass_units: missing: robopack never guesses units; say which unit every mass is in, "
                          "e.g. \"mass_units\": \"g\" (g or kg)");
-  const double lf = length_factor(root.member("units"));
-  const double mf = mass_factor(root.member("mass_units"));
+  const Unit lu = length_unit(root.member("units"));
+  const Unit mu = mass_unit(root.member("mass_units"));
+  const double lf = lu.factor, mf = mu.factor;
 
   // Container.
   const Node c = root.member("container");
   c.allow_only({"size", "wall_thickness", "max_payload"});
-  order.container.size = size3(c.member("size"), lf);
-  if (c.has("wall_thickness")) order.container.wall_thickness = c.member("wall_thickness").positive() * lf;
-  if (c.has("max_payload")) order.container.max_payload = c.member("max_payload").non_negative() * mf;
+  order.container.size = size3(c.member("size"), lu, lim::kMinContainerSide, lim::kMaxContainerSide, "1 cm and 20 m");
+  if (c.has("wall_thickness")) {
+    const Node w = c.member("wall_thickness");
+    w.positive();
+    order.container.wall_thickness = w.bounded(lf, 1e-9, lim::kMaxWallThickness, lu.name, "0 and 20 cm");
+  }
+  if (c.has("max_payload")) {
+    const Node p = c.member("max_payload");
+    p.non_negative();
+    order.container.max_payload = p.bounded(mf, 0.0, lim::kMaxPayload, mu.name, "0 (no limit) and 20 t");
+  }
 
   // Items, quantities expanded.
   const Node items = root.member("items");
-  items.require_array();
+  items.require_array(lim::kMaxItems, "items");
   if (items.value().empty()) items.fail("must list at least one item");
+  double total_mass = 0.0;
   std::set<std::string> ids;
   for (std::size_t i = 0; i < items.value().size(); ++i) {
     const Node n = items.at(i);
@@ -105,17 +129,19 @@ Order parse_order(const json& j, const std::string& source) {
                   "graspable_from_top"});
     Item item;
     const Node idn = n.member("id");
-    item.id = idn.string();
+    item.id = idn.string(lim::kMaxIdLength);
     if (item.id.empty()) idn.fail("must not be empty");
-    item.name = n.has("name") ? n.member("name").string() : item.id;
-    item.size = size3(n.member("size"), lf);
-    item.mass = n.member("mass").positive() * mf;
+    item.name = n.has("name") ? n.member("name").string(lim::kMaxTextLength) : item.id;
+    item.size = size3(n.member("size"), lu, lim::kMinItemSide, lim::kMaxContainerSide, "1 mm and 20 m");
+    const Node mn = n.member("mass");
+    mn.positive();
+    item.mass = mn.bounded(mf, lim::kMinMass, lim::kMaxMass, mu.name, "0.1 g and 2 t");
     item.types = normalized_types(n.has("types") ? type_list(n.member("types"), false) : TypeSet{});
     if (n.has("orientations") && n.has("this_side_up"))
       n.member("this_side_up").fail("give either 'orientations' or 'this_side_up', not both");
     if (n.has("orientations")) {
       const Node os = n.member("orientations");
-      os.require_array();
+      os.require_array(lim::kMaxListEntries, "orientations");
       item.orientations = OrientationSet::none();
       for (std::size_t k = 0; k < os.value().size(); ++k) {
         const Node e = os.at(k);
@@ -137,6 +163,10 @@ Order parse_order(const json& j, const std::string& source) {
     if (!fits_somehow(item, order.container))
       n.fail("item '" + item.id + "' (" + mm_size(item.size) + ") is larger than the container (" +
              mm_size(order.container.size) + ") in every allowed orientation");
+    if (order.items.size() + static_cast<std::size_t>(quantity) > lim::kMaxItems)
+      n.fail("the order would hold " + std::to_string(order.items.size() + static_cast<std::size_t>(quantity)) +
+             " items with this quantity, more than the " + std::to_string(lim::kMaxItems) + " allowed");
+    total_mass += static_cast<double>(quantity) * item.mass;
     for (long long q = 1; q <= quantity; ++q) {
       Item copy = item;
       if (quantity > 1) copy.id = item.id + "#" + std::to_string(q);
@@ -145,22 +175,28 @@ Order parse_order(const json& j, const std::string& source) {
     }
   }
 
+  // max_payload: an order heavier than its container may carry is refused (docs/validation.md).
+  if (order.container.max_payload > 0 && total_mass > order.container.max_payload * (1 + 1e-9))
+    c.member("max_payload")
+        .fail("the items weigh " + Node::format(total_mass / mf) + " " + mu.name + " together, more than the " +
+              Node::format(order.container.max_payload / mf) + " " + mu.name + " the container may carry");
+
   // Rules: the paper's three unless the order lists its own (an empty list means none).
   if (!root.has("rules")) {
     order.rules = paper_rules();
   } else {
     const Node rules = root.member("rules");
-    rules.require_array();
+    rules.require_array(lim::kMaxRules, "rules");
     std::set<std::string> rule_ids;
     for (std::size_t k = 0; k < rules.value().size(); ++k) {
       const Node n = rules.at(k);
       n.allow_only({"id", "description", "subject", "relation", "object", "penalty", "hard", "margin"});
       Rule r;
       const Node idn = n.member("id");
-      r.id = idn.string();
+      r.id = idn.string(lim::kMaxIdLength);
       if (r.id.empty()) idn.fail("must not be empty");
       if (!rule_ids.insert(r.id).second) idn.fail("duplicate rule id '" + r.id + "'");
-      if (n.has("description")) r.description = n.member("description").string();
+      if (n.has("description")) r.description = n.member("description").string(lim::kMaxTextLength);
       r.subject = type_list(n.member("subject"), true);
       const Node rel = n.member("relation");
       const auto relation = parse_relation(rel.string());
@@ -168,18 +204,86 @@ Order parse_order(const json& j, const std::string& source) {
         rel.fail("unknown relation '" + rel.string() + "' (use on_top_of, under, above, below, around)");
       r.relation = *relation;
       r.object = type_list(n.member("object"), true);
-      r.penalty = n.has("penalty") ? n.member("penalty").non_negative() : 1.0;
+      if (n.has("penalty")) {
+        n.member("penalty").non_negative();
+        r.penalty = n.member("penalty").bounded(1.0, 0.0, lim::kMaxPenalty, "", "0 and 1e6");
+      } else {
+        r.penalty = 1.0;
+      }
       r.hard = n.has("hard") ? n.member("hard").boolean() : false;
-      if (n.has("margin")) r.margin = n.member("margin").non_negative() * lf;
+      if (n.has("margin")) {
+        n.member("margin").non_negative();
+        r.margin = n.member("margin").bounded(lf, 0.0, lim::kMaxRuleMargin, lu.name, "0 and 1 m");
+      }
       order.rules.push_back(std::move(r));
     }
   }
   return order;
 }
 
+namespace {
+
+/// Refuses a key that appears twice in one object (nlohmann keeps the last silently): a
+/// parser callback that tracks the path of the value being read.
+class DuplicateKeyCheck {
+ public:
+  explicit DuplicateKeyCheck(std::string source) : source_(std::move(source)) {}
+
+  bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
+    using E = json::parse_event_t;
+    switch (event) {
+      case E::object_start: frames_.push_back({false, 0, {}, {}}); break;
+      case E::array_start: frames_.push_back({true, 0, {}, {}}); break;
+      case E::key: {
+        Frame& f = frames_.back();
+        f.key = parsed.get<std::string>();
+        if (!f.keys.insert(f.key).second)
+          throw Error(source_ + ": " + path() + ": duplicate key (a JSON object may name each field once)");
+        break;
+      }
+      case E::object_end:
+      case E::array_end:
+        frames_.pop_back();
+        element_done();
+        break;
+      case E::value: element_done(); break;
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool array;
+    std::size_t count;  // Elements done (arrays).
+    std::string key;    // The current key (objects).
+    std::set<std::string> keys;
+  };
+
+  void element_done() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().count;
+  }
+
+  std::string path() const {
+    std::string p;
+    for (const Frame& f : frames_) {
+      if (f.array) p += "[" + std::to_string(f.count) + "]";
+      else p += (p.empty() ? "" : ".") + f.key;
+    }
+    return p;
+  }
+
+  std::string source_;
+  std::vector<Frame> frames_;
+};
+
+}  // namespace
+
 json parse_json_text(const std::string& text, const std::string& source) {
+  if (text.size() > limits::kMaxFileBytes)
+    throw Error(source + ": " + std::to_string(text.size()) + " bytes, more than the " +
+                std::to_string(limits::kMaxFileBytes) + " an input may hold");
   try {
-    return json::parse(text);
+    return json::parse(text, DuplicateKeyCheck(source));
   } catch (const json::parse_error& e) {
     // e.byte is the 1-based offset of the error; give line and column too.
     std::size_t line = 1, col = 1;
@@ -198,9 +302,32 @@ json parse_json_text(const std::string& text, const std::string& source) {
   }
 }
 
+std::vector<NumberedLine> jsonl_lines(const std::string& text, const std::string& source) {
+  std::vector<NumberedLine> lines;
+  std::size_t number = 0, from = 0;
+  while (from < text.size()) {
+    std::size_t end = text.find('\n', from);
+    if (end == std::string::npos) end = text.size();
+    ++number;
+    std::string line = text.substr(from, end - from);
+    from = end + 1;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    if (lines.size() == limits::kMaxBatchLines)
+      throw Error(source + ": more than " + std::to_string(limits::kMaxBatchLines) + " orders (one a line); split the file");
+    lines.push_back({number, std::move(line)});
+  }
+  return lines;
+}
+
 std::string read_text_file(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw Error(path.string() + ": is a folder, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path.string() + ": cannot open file");
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > limits::kMaxFileBytes)
+    throw Error(path.string() + ": " + std::to_string(size) + " bytes, more than the " +
+                std::to_string(limits::kMaxFileBytes) + " an input may hold");
   std::ostringstream s;
   s << in.rdbuf();
   if (in.bad()) throw Error(path.string() + ": cannot read file");
@@ -226,6 +353,19 @@ void write_text_file(const std::filesystem::path& path, const std::string& text)
   if (ec) {
     fs::remove(tmp, ec);
     throw Error(path.string() + ": cannot write file");
+  }
+}
+
+void refuse_overwriting_inputs(const std::filesystem::path& output, const std::vector<std::filesystem::path>& inputs,
+                               const std::string& what) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (output.empty() || !fs::exists(output, ec)) return;
+  for (const fs::path& in : inputs) {
+    if (in.empty() || !fs::exists(in, ec)) continue;
+    if (fs::equivalent(output, in, ec) && !ec)
+      throw Error(what + " '" + output.string() + "' is the input file '" + in.string() +
+                  "': refusing to overwrite it (name another output)");
   }
 }
 

@@ -3,8 +3,11 @@
 #include "json_path.hpp"
 #include "robopack/arrange/sequence.hpp"
 #include "robopack/core/error.hpp"
+#include "robopack/io/limits.hpp"
 #include "robopack/io/order_json.hpp"
 
+#include <cstdint>
+#include <cstdio>
 #include <map>
 #include <set>
 
@@ -15,6 +18,29 @@ using nlohmann::json;
 
 namespace {
 json vec(const Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+/// A plan's 3-vector [m] ("what" names its axes for the message), each |x| <= kMaxCoordinate.
+Vec3 vec3(const Node& n, const char* what) {
+  n.require_array();
+  if (n.value().size() != 3) n.fail(std::string("must hold 3 numbers (") + what + ") [m]");
+  Vec3 v;
+  for (int a = 0; a < 3; ++a) v[a] = n.at(a).bounded(1.0, -limits::kMaxCoordinate, limits::kMaxCoordinate, "m", "-100 m and 100 m");
+  return v;
+}
+
+std::string names(OrientationSet set) {
+  std::string s;
+  for (Orientation o : kAllOrientations)
+    if (set.contains(o)) s += (s.empty() ? "" : ", ") + std::string(to_string(o));
+  return s;
+}
+
+std::string mm3(const Vec3& v) {
+  return Node::format(1e3 * v.x()) + " x " + Node::format(1e3 * v.y()) + " x " + Node::format(1e3 * v.z()) + " mm";
+}
+
+/// Whether two sizes written by robopack agree (the file keeps full precision; 1 um slack).
+bool same_size(const Vec3& a, const Vec3& b) { return (a - b).cwiseAbs().maxCoeff() <= 1e-6; }
 }  // namespace
 
 json plan_to_json(const Order& order, const Plan& plan, const arrange::Metrics* metrics) {
@@ -31,6 +57,8 @@ json plan_to_json(const Order& order, const Plan& plan, const arrange::Metrics* 
     const Placement& p = plan.placements[i];
     json ji = {{"id", order.items[i].id}, {"packed", p.packed}};
     if (p.packed) {
+      if (!p.position.allFinite())
+        throw Error("plan_to_json: item '" + order.items[i].id + "' has a position that is not finite");
       ji["position"] = vec(p.position);
       ji["orientation"] = std::string(to_string(p.orientation));
       ji["size"] = vec(plan.placed_size(order, static_cast<int>(i)));
@@ -63,11 +91,21 @@ Plan parse_plan(const json& j, const Order& order, const std::string& source) {
   if (root.has("units") && root.member("units").string() != "m")
     root.member("units").fail("plans are in metres: must be \"m\"");
 
+  if (root.has("container")) {
+    const Node c = root.member("container");
+    c.allow_only({"size"});
+    const Vec3 size = vec3(c.member("size"), "W, D, H");
+    if (!same_size(size, order.container.size))
+      c.member("size").fail("the plan is for a container of " + mm3(size) + ", the order's is " +
+                            mm3(order.container.size));
+  }
+  if (root.has("order")) root.member("order").string(limits::kMaxTextLength);
+
   Plan plan;
   plan.placements.resize(order.items.size());
   std::vector<bool> seen(order.items.size(), false);
   const Node items = root.member("items");
-  items.require_array();
+  items.require_array(order.items.size(), "items (the order's count)");
   for (std::size_t k = 0; k < items.value().size(); ++k) {
     const Node n = items.at(k);
     n.allow_only({"id", "packed", "position", "orientation", "size", "reason"});
@@ -79,16 +117,24 @@ Plan parse_plan(const json& j, const Order& order, const std::string& source) {
     Placement& p = plan.placements[*idx];
     p.packed = n.member("packed").boolean();
     if (p.packed) {
-      const Node pos = n.member("position");
-      pos.require_array();
-      if (pos.value().size() != 3) pos.fail("must hold 3 numbers (x, y, z) [m]");
-      for (int a = 0; a < 3; ++a) p.position[a] = pos.at(a).number();
+      p.position = vec3(n.member("position"), "x, y, z");
       const Node on = n.member("orientation");
       const auto o = parse_orientation(on.string());
       if (!o) on.fail("unknown orientation '" + on.string() + "' (use WDH, DWH, WHD, HWD, DHW, HDW)");
+      const Item& item = order.items[*idx];
+      if (!item.orientations.contains(*o))
+        on.fail("item '" + item.id + "' may not stand " + on.string() + ": its order allows " +
+                names(item.orientations) + (item.orientations == OrientationSet::keeping_vertical(2) ? " (this_side_up)" : ""));
       p.orientation = *o;
+      if (n.has("size")) {
+        const Vec3 placed = oriented_size(item.size, *o);
+        const Vec3 size = vec3(n.member("size"), "along x, y, z");
+        if (!same_size(size, placed))
+          n.member("size").fail("item '" + item.id + "' stands " + mm3(placed) + " in " + on.string() +
+                                " by its order, the plan says " + mm3(size));
+      }
     } else if (n.has("reason")) {
-      p.reason = n.member("reason").string();
+      p.reason = n.member("reason").string(limits::kMaxTextLength);
     }
   }
   for (std::size_t i = 0; i < order.items.size(); ++i)
@@ -96,7 +142,7 @@ Plan parse_plan(const json& j, const Order& order, const std::string& source) {
 
   if (root.has("sequence")) {
     const Node seq = root.member("sequence");
-    seq.require_array();
+    seq.require_array(order.items.size(), "items (the order's count)");
     std::set<int> in_seq;
     for (std::size_t k = 0; k < seq.value().size(); ++k) {
       const Node e = seq.at(k);
@@ -135,6 +181,29 @@ Plan parse_plan(const json& j, const Order& order, const std::string& source) {
 Plan read_plan_file(const std::filesystem::path& path, const Order& order) {
   const std::string source = path.string();
   return parse_plan(parse_json_text(read_text_file(path), source), order, source);
+}
+
+std::string plan_digest(const Order& order, const Plan& plan) {
+  json j = json::array();
+  j.push_back(vec(order.container.size));
+  for (std::size_t i = 0; i < order.items.size() && i < plan.placements.size(); ++i) {
+    const Placement& p = plan.placements[i];
+    j.push_back({order.items[i].id, vec(order.items[i].size), p.packed});
+    if (p.packed) {
+      j.back().push_back(vec(p.position));
+      j.back().push_back(std::string(to_string(p.orientation)));
+    }
+  }
+  j.push_back(plan.sequence);
+  const std::string text = j.dump();  // doubles in their shortest round-trip form
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "fnv1a64:%016llx", static_cast<unsigned long long>(h));
+  return buf;
 }
 
 json metrics_to_json(const Order& order, const arrange::Metrics& m) {

@@ -115,6 +115,8 @@ json robot_animation_json(const motion::RobotCell& cell, const json& trajectorie
       if (!tr["t"][i].is_number())
         throw Error(path + ".t[" + std::to_string(i) + "]: must be a number [s]");
       t[i] = tr["t"][i].get<double>();
+      if (!std::isfinite(t[i]) || std::abs(t[i]) > 1e5)
+        throw Error(path + ".t[" + std::to_string(i) + "]: must be a finite time within 1e5 s");
       if (i > 0 && t[i] < t[i - 1])
         throw Error(path + ".t[" + std::to_string(i) + "]: times must not decrease");
       const json& qi = tr["q"][i];
@@ -125,6 +127,7 @@ json robot_animation_json(const motion::RobotCell& cell, const json& trajectorie
         if (!qi[a].is_number())
           throw Error(path + ".q[" + std::to_string(i) + "]: must hold numbers [rad]");
         q[i][a] = qi[a].get<double>();
+        if (!std::isfinite(q[i][a])) throw Error(path + ".q[" + std::to_string(i) + "]: must hold finite numbers [rad]");
       }
     }
     // Sample every sample_dt, joint values interpolated linearly, and the last point.

@@ -142,6 +142,56 @@ TEST(OrderJson, BadOrderFilesGiveTheDocumentedMessages) {
   }
 }
 
+TEST(OrderJson, ValuesAreCheckedAfterTheUnitConversion) {
+  json j = minimal();
+  j["mass_units"] = "g";
+  j["items"][0]["mass"] = 5e-324;  // > 0, but 0 kg once converted
+  EXPECT_EQ(error_of(j), "o.json: items[0].mass: must be between 0.1 g and 2 t (got 4.94066e-324 g)");
+  j = minimal();
+  j["units"] = "m";
+  j["container"]["size"] = {1e308, 1, 1};
+  EXPECT_EQ(error_of(j), "o.json: container.size[0]: must be between 1 cm and 20 m (got 1e+308 m)");
+  j = minimal();
+  j["container"]["max_payload"] = 0.4;  // kg; the item weighs 0.5
+  EXPECT_EQ(error_of(j), "o.json: container.max_payload: the items weigh 0.5 kg together, more than the 0.4 kg the "
+                         "container may carry");
+  j["container"]["max_payload"] = 0.5;
+  EXPECT_EQ(error_of(j), "(no error)");
+  j = minimal();
+  j["items"][0]["quantity"] = 2001;
+  EXPECT_EQ(error_of(j), "o.json: items[0]: the order would hold 2001 items with this quantity, more than the 2000 allowed");
+  j = minimal();
+  j["items"] = json::array();
+  for (int k = 0; k < 2001; ++k) j["items"].push_back({{"id", std::to_string(k)}, {"size", {1, 1, 1}}, {"mass", 1}});
+  EXPECT_EQ(error_of(j), "o.json: items: lists 2001 items, more than the 2000 allowed");
+}
+
+TEST(OrderJson, DuplicateKeysAreRefusedWithTheirPath) {
+  const auto error = [](const std::string& text) {
+    try {
+      io::parse_json_text(text, "d.json");
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_EQ(error(R"({"items": [], "items": [1]})"), "d.json: items: duplicate key (a JSON object may name each field once)");
+  EXPECT_EQ(error(R"({"items": [{"id": "a"}, {"id": "b", "mass": 1, "mass": 2}]})"),
+            "d.json: items[1].mass: duplicate key (a JSON object may name each field once)");
+  EXPECT_EQ(error(R"({"a": [[1, 2], [3, {"x": 1, "y": {"z": 1, "z": 2}}]]})"),
+            "d.json: a[1][1].y.z: duplicate key (a JSON object may name each field once)");
+  EXPECT_EQ(error(R"({"a": {"x": 1}, "b": {"x": 1}, "c": [{"x": 1}, {"x": 1}]})"), "(no error)");
+}
+
+TEST(OrderJson, JsonLinesKeepTheirLineNumbers) {
+  const std::vector<io::NumberedLine> lines = io::jsonl_lines("{}\n\n  \n{\"a\": 1}\r\n\n{}", "b.jsonl");
+  ASSERT_EQ(lines.size(), 3U);
+  EXPECT_EQ(lines[0].number, 1U);
+  EXPECT_EQ(lines[1].number, 4U);
+  EXPECT_EQ(lines[2].number, 6U);
+  EXPECT_EQ(lines[2].text, "{}");
+}
+
 TEST(OrderJson, MissingFileIsAnError) {
   EXPECT_THROW(io::read_order_file("/nonexistent/order.json"), Error);
 }

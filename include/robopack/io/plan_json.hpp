@@ -25,6 +25,12 @@ Plan parse_plan(const nlohmann::json& j, const Order& order, const std::string& 
 /// Read, parse and validate a plan file.
 Plan read_plan_file(const std::filesystem::path& path, const Order& order);
 
+/// A digest of what a trajectory depends on: the container, each item's id, size, whether it
+/// is packed, its position and orientation, and the sequence ("fnv1a64:<16 hex digits>"; not
+/// cryptographic). `motion` stores it in the trajectory file as "plan_digest", `execute`
+/// refuses a trajectory whose digest is not its plan's.
+std::string plan_digest(const Order& order, const Plan& plan);
+
 /// The metrics as JSON, with at least the keys scripts rely on: items_total, items_packed,
 /// overlap_volume_m3, outside_volume_m3, unsupported_area_m2, paper_unsupported_area_m2,
 /// rule_violations, violations, cog_height_m, cog_offset_m, min_support_ratio,
