@@ -7,6 +7,8 @@ find_package(ZLIB REQUIRED)  # the animated PNG (execute_animation.cpp)
 target_sources(robopack_sim PRIVATE
   ${CMAKE_CURRENT_LIST_DIR}/execute.cpp
   ${CMAKE_CURRENT_LIST_DIR}/execute_io.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/trajectory_check.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/trajectory_limits.cpp
   ${CMAKE_CURRENT_LIST_DIR}/pick_correction.cpp
   ${CMAKE_CURRENT_LIST_DIR}/held_retiming.cpp
   ${CMAKE_CURRENT_LIST_DIR}/place_correction.cpp

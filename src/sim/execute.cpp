@@ -1450,41 +1450,6 @@ void ExecuteOptions::validate() const {
   guard.validate();
 }
 
-void mark_phases(ItemTrajectory& tr, const std::vector<Eigen::VectorXd>& keys, double tolerance) {
-  if (keys.size() != 4 && keys.size() != 5)
-    throw Error("mark_phases: needs the pre-pick, pick, (lifted,) pre-place and place configurations");
-  // Passage order: pre-pick, pick, the lift's end (pre-pick again unless given: a side grasp
-  // lifts straight up from the face), pre-place, place.
-  const bool lifted = keys.size() == 5;
-  const std::vector<std::pair<std::string, const VectorXd*>> passes = {
-      {"approach", &keys[0]}, {"pick-descent", &keys[1]}, {"lift", &keys[lifted ? 2 : 0]},
-      {"transfer", &keys[lifted ? 3 : 2]}, {"descent", &keys[lifted ? 4 : 3]}};
-  tr.phases.clear();
-  std::size_t from = 0;
-  for (const auto& [name, q] : passes) {
-    std::size_t best = tr.t.size();
-    double best_d = tolerance;
-    for (std::size_t k = from; k < tr.q.size(); ++k) {
-      if (tr.q[k].size() != q->size()) throw Error("mark_phases: joint count mismatch");
-      const double dist = (tr.q[k] - *q).cwiseAbs().maxCoeff();
-      if (dist <= best_d) {
-        best_d = dist;
-        best = k;
-        if (dist < 1e-7) break;  // the exact vertex: the first passage
-      } else if (best < tr.t.size() && dist > 10 * tolerance) {
-        break;  // left the neighbourhood of the first passage
-      }
-    }
-    if (best == tr.t.size())
-      throw Error("trajectory of item " + std::to_string(tr.item) + ": the " + name + " does not reach its key configuration");
-    tr.phases.emplace_back(name, tr.t[best]);
-    from = best + 1;
-  }
-  tr.phases.emplace_back("retreat", tr.t.back());
-  tr.t_grasp = tr.phases[1].second;
-  tr.t_release = tr.phases[4].second;
-}
-
 ExecutionResult execute(const Order& order, const Plan& plan, const ExecutionCell& cell,
                         const std::vector<ItemTrajectory>& trajectories, const ExecuteOptions& options,
                         std::vector<Image>* images, const ExecuteProgressFn& progress) {

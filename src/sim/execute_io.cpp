@@ -2,6 +2,8 @@
 
 #include "robopack/core/error.hpp"
 #include "robopack/io/cell_json.hpp"
+#include "robopack/io/limits.hpp"
+#include "robopack/io/order_json.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -16,46 +18,136 @@ namespace robopack::sim {
 namespace {
 
 using nlohmann::json;
+namespace lim = io::limits;
 
-std::string read_text(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path.string() + ": cannot read the file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string read_text(const std::filesystem::path& path) { return io::read_text_file(path); }
 
-json parse_text(const std::string& text, const std::string& source) {
-  try {
-    return json::parse(text);
-  } catch (const json::exception& e) {
-    throw Error(source + ": not valid JSON: " + e.what());
-  }
+/// The JSON reader of orders and plans (duplicate keys refused, input size capped).
+json parse_text(const std::string& text, const std::string& source) { return io::parse_json_text(text, source); }
+
+[[noreturn]] void fail(const std::string& source, const std::string& where, const std::string& what) {
+  throw Error(source + ": " + where + ": " + what);
 }
 
 const json& at(const json& j, const std::string& key, const std::string& where, const std::string& source) {
-  if (!j.is_object() || !j.contains(key)) throw Error(source + ": " + where + ": missing '" + key + "'");
+  if (!j.is_object()) fail(source, where, "must be an object");
+  if (!j.contains(key)) fail(source, where, "missing '" + key + "'");
   return j.at(key);
 }
 
+/// A finite number within +-bound (1e6: joint values, velocities; times get 1e9 s, so that a
+/// trajectory 10^6 times too slow is refused for its duration, by the trajectory checks).
+double number(const json& j, const std::string& where, const std::string& source, double bound = 1e6) {
+  if (!j.is_number()) fail(source, where, "must be a number");
+  const double v = j.get<double>();
+  if (!std::isfinite(v) || std::abs(v) > bound)
+    fail(source, where, bound == 1e6 ? "must be a finite number within +-1e6" : "must be a finite number within +-1e9");
+  return v;
+}
+
+bool boolean(const json& j, const std::string& key, bool absent, const std::string& where, const std::string& source) {
+  if (!j.is_object()) fail(source, where, "must be an object");
+  const auto it = j.find(key);
+  if (it == j.end()) return absent;
+  if (!it->is_boolean()) fail(source, where + "." + key, "must be true or false");
+  return it->get<bool>();
+}
+
+std::string text(const json& j, const std::string& key, const std::string& where, const std::string& source) {
+  const auto it = j.find(key);
+  if (it == j.end()) return {};
+  if (!it->is_string()) fail(source, where.empty() ? key : where + "." + key, "must be a string");
+  return it->get<std::string>();
+}
+
+int item_index(const json& it, const Order& order, const std::string& where, const std::string& source) {
+  const json& index = at(it, "index", where, source);
+  if (!index.is_number_integer() || index.get<long long>() < 0 ||
+      index.get<long long>() >= static_cast<long long>(order.items.size()))
+    fail(source, where + ".index", index.dump() + " is not an item of the order");
+  return static_cast<int>(index.get<long long>());
+}
+
 Eigen::VectorXd vec(const json& j, const std::string& where, const std::string& source) {
-  if (!j.is_array()) throw Error(source + ": " + where + ": must be an array of numbers");
+  if (!j.is_array()) fail(source, where, "must be an array of numbers");
+  if (j.size() > lim::kMaxJoints) fail(source, where, "more than 64 values");
   Eigen::VectorXd v(static_cast<Eigen::Index>(j.size()));
-  for (std::size_t k = 0; k < j.size(); ++k) {
-    if (!j[k].is_number()) throw Error(source + ": " + where + "[" + std::to_string(k) + "]: must be a number");
-    v(static_cast<Eigen::Index>(k)) = j[k].get<double>();
-    if (!std::isfinite(v(static_cast<Eigen::Index>(k)))) throw Error(source + ": " + where + ": not finite");
-  }
+  for (std::size_t k = 0; k < j.size(); ++k)
+    v(static_cast<Eigen::Index>(k)) = number(j[k], where + "[" + std::to_string(k) + "]", source);
   return v;
 }
 
 /// The checked "items" array of a robopack.trajectory/1 document `j` (read from `source`).
 const json& trajectory_items(const json& j, const std::string& source) {
-  if (!j.is_object() || j.value("format", "") != "robopack.trajectory/1")
+  if (!j.is_object() || !j.contains("format") || j.at("format") != "robopack.trajectory/1")
     throw Error(source + ": format: expected \"robopack.trajectory/1\"");
-  const json& items = at(j, "items", "$", source);
+  const json& items = at(j, "items", "(top level)", source);
   if (!items.is_array()) throw Error(source + ": items: must be an array");
+  if (items.size() > lim::kMaxItems) throw Error(source + ": items: more entries than an order may hold");
   return items;
+}
+
+/// The samples of one item's "trajectory" {t, q, qd}, repeated samples kept once.
+void read_samples(const json& it, ItemTrajectory& tr, const std::string& where, const std::string& source) {
+  const json& traj = at(it, "trajectory", where, source);
+  const std::string w = where + ".trajectory";
+  const json& t = at(traj, "t", w, source);
+  const json& q = at(traj, "q", w, source);
+  const json& qd = at(traj, "qd", w, source);
+  if (!t.is_array() || !q.is_array() || !qd.is_array() || q.size() != t.size() || qd.size() != t.size())
+    fail(source, w, "t, q and qd must be arrays of the same length");
+  if (t.size() > lim::kMaxSamples) fail(source, w, "more than " + std::to_string(lim::kMaxSamples) + " samples");
+  for (std::size_t s = 0; s < t.size(); ++s) {
+    const double ts = number(t[s], w + ".t[" + std::to_string(s) + "]", source, 1e9);
+    Eigen::VectorXd qs = vec(q[s], w + ".q[" + std::to_string(s) + "]", source);
+    Eigen::VectorXd qds = vec(qd[s], w + ".qd[" + std::to_string(s) + "]", source);
+    if (!tr.q.empty() && (qs.size() != tr.q.front().size() || qds.size() != qs.size()))
+      fail(source, w + ".q[" + std::to_string(s) + "]", "has " + std::to_string(qs.size()) + " joints, sample 0 has " +
+                                                            std::to_string(tr.q.front().size()));
+    // A repeated sample (the same time and configuration, as the file's 6 decimals can make
+    // of a zero-length piece at a rest vertex) is the same point: kept once.
+    if (!tr.t.empty() && std::abs(ts - tr.t.back()) <= 1e-9 && qs.size() == tr.q.back().size() &&
+        (qs.size() == 0 || ((qs - tr.q.back()).cwiseAbs().maxCoeff() <= 1e-6 &&
+                            (qds - tr.qd.back()).cwiseAbs().maxCoeff() <= 1e-5)))
+      continue;
+    if (!tr.t.empty() && !(ts > tr.t.back()))
+      fail(source, w + ".t[" + std::to_string(s) + "]", "time does not increase (" + std::to_string(ts) + " s after " +
+                                                            std::to_string(tr.t.back()) + " s)");
+    tr.t.push_back(ts);
+    tr.q.push_back(std::move(qs));
+    tr.qd.push_back(std::move(qds));
+  }
+  if (tr.t.size() < 2) fail(source, w, "needs at least 2 distinct samples");
+  if (tr.q.front().size() == 0) fail(source, w + ".q[0]", "has no joint values");
+}
+
+/// The key configurations of one item's waypoints, in passage order (see mark_phases()).
+std::vector<Eigen::VectorXd> key_configurations(const json& it, const std::string& where, const std::string& source) {
+  std::map<std::string, Eigen::VectorXd> wp;
+  const json& wps = at(it, "waypoints", where, source);
+  if (!wps.is_array()) fail(source, where + ".waypoints", "must be an array");
+  for (std::size_t k = 0; k < wps.size(); ++k) {
+    const std::string w = where + ".waypoints[" + std::to_string(k) + "]";
+    wp[text(wps[k].is_object() ? wps[k] : json::object(), "name", w, source)] = vec(at(wps[k], "q", w, source), w + ".q", source);
+  }
+  for (const char* name : {"pre-pick", "pick", "pre-place", "place"})
+    if (!wp.count(name)) fail(source, where + ".waypoints", std::string("missing '") + name + "'");
+  // The lift's end: the last vertex of the "lift" segment when it is not pre-pick (a side grasp).
+  std::optional<Eigen::VectorXd> lifted;
+  const auto segs = it.find("segments");
+  if (segs != it.end() && segs->is_array())
+    for (const json& sg : *segs) {
+      if (!sg.is_object()) continue;
+      const auto nm = sg.find("name");
+      const auto path = sg.find("path");
+      if (nm == sg.end() || !nm->is_string() || *nm != "lift" || path == sg.end() || !path->is_array() || path->empty())
+        continue;
+      Eigen::VectorXd e = vec(path->back(), where + ".segments.lift.path", source);
+      if (e.size() == wp["pre-pick"].size() && e.size() > 0 && (e - wp["pre-pick"]).cwiseAbs().maxCoeff() > 1e-4)
+        lifted = std::move(e);
+    }
+  if (lifted) return {wp["pre-pick"], wp["pick"], *lifted, wp["pre-place"], wp["place"]};
+  return {wp["pre-pick"], wp["pick"], wp["pre-place"], wp["place"]};
 }
 
 }  // namespace
@@ -68,65 +160,36 @@ std::vector<ItemTrajectory> parse_trajectories(const std::string& json_text, con
 std::vector<ItemTrajectory> trajectories_from_json(const json& j, const Order& order, const std::string& source) {
   const json& items = trajectory_items(j, source);
   std::vector<ItemTrajectory> out;
+  std::vector<char> seen(order.items.size(), 0);
   for (std::size_t k = 0; k < items.size(); ++k) {
     const std::string where = "items[" + std::to_string(k) + "]";
     const json& it = items[k];
-    if (!it.value("success", false)) continue;
+    if (!boolean(it, "success", false, where, source)) continue;
     ItemTrajectory tr;
-    tr.item = at(it, "index", where, source).get<int>();
-    if (tr.item < 0 || tr.item >= static_cast<int>(order.items.size()))
-      throw Error(source + ": " + where + ".index: " + std::to_string(tr.item) + " is not an item of the order");
-    const std::string id = it.value("id", "");
+    tr.item = item_index(it, order, where, source);
+    const std::string id = text(it, "id", where, source);
     if (id != order.items[tr.item].id)
-      throw Error(source + ": " + where + ".id: '" + id + "', the order's item " + std::to_string(tr.item) + " is '" +
-                  order.items[tr.item].id + "'");
-    const json& traj = at(it, "trajectory", where, source);
-    const json& t = at(traj, "t", where + ".trajectory", source);
-    const json& q = at(traj, "q", where + ".trajectory", source);
-    const json& qd = at(traj, "qd", where + ".trajectory", source);
-    if (!t.is_array() || !q.is_array() || !qd.is_array() || q.size() != t.size() || qd.size() != t.size())
-      throw Error(source + ": " + where + ".trajectory: t, q and qd must be arrays of the same length");
-    for (std::size_t s = 0; s < t.size(); ++s) {
-      const double ts = t[s].get<double>();
-      Eigen::VectorXd qs = vec(q[s], where + ".trajectory.q[" + std::to_string(s) + "]", source);
-      Eigen::VectorXd qds = vec(qd[s], where + ".trajectory.qd[" + std::to_string(s) + "]", source);
-      // A repeated sample (the same time and configuration, as the file's 6 decimals can make
-      // of a zero-length piece at a rest vertex) is the same point: kept once.
-      if (!tr.t.empty() && std::abs(ts - tr.t.back()) <= 1e-9 && qs.size() == tr.q.back().size() &&
-          (qs - tr.q.back()).cwiseAbs().maxCoeff() <= 1e-6 && (qds - tr.qd.back()).cwiseAbs().maxCoeff() <= 1e-5)
-        continue;
-      tr.t.push_back(ts);
-      tr.q.push_back(std::move(qs));
-      tr.qd.push_back(std::move(qds));
-    }
+      fail(source, where + ".id", "'" + id + "', the order's item " + std::to_string(tr.item) + " is '" +
+                                      order.items[tr.item].id + "'");
+    if (seen[tr.item]) fail(source, where, "a second trajectory for item '" + id + "'");
+    seen[tr.item] = 1;
+    read_samples(it, tr, where, source);
     if (it.contains("tool_q")) tr.tool_q = vec(it["tool_q"], where + ".tool_q", source);
     if (it.contains("tool_turn_s")) {
-      if (!it["tool_turn_s"].is_number() || !(it["tool_turn_s"].get<double>() >= 0))
-        throw Error(source + ": " + where + ".tool_turn_s: must be a number >= 0");
-      tr.tool_turn = it["tool_turn_s"].get<double>();
+      tr.tool_turn = number(it["tool_turn_s"], where + ".tool_turn_s", source);
+      if (!(tr.tool_turn >= 0)) fail(source, where + ".tool_turn_s", "must be >= 0");
     }
-    std::map<std::string, Eigen::VectorXd> wp;
-    for (const json& w : at(it, "waypoints", where, source))
-      wp[w.value("name", "")] = vec(at(w, "q", where + ".waypoints", source), where + ".waypoints.q", source);
-    for (const char* name : {"pre-pick", "pick", "pre-place", "place"})
-      if (!wp.count(name)) throw Error(source + ": " + where + ".waypoints: missing '" + name + "'");
-    // The lift's end: the last vertex of the "lift" segment when it is not pre-pick (a side grasp).
-    std::optional<Eigen::VectorXd> lifted;
-    const auto segs = it.find("segments");
-    if (segs != it.end() && segs->is_array())
-      for (const json& sg : *segs) {
-        const auto nm = sg.find("name");
-        const auto path = sg.find("path");
-        if (nm == sg.end() || !nm->is_string() || *nm != "lift" || path == sg.end() || !path->is_array() || path->empty())
-          continue;
-        Eigen::VectorXd e = vec(path->back(), where + ".segments.lift.path", source);
-        if (e.size() == wp["pre-pick"].size() && (e - wp["pre-pick"]).cwiseAbs().maxCoeff() > 1e-4) lifted = std::move(e);
-      }
+    const std::vector<Eigen::VectorXd> keys = key_configurations(it, where, source);
+    for (const Eigen::VectorXd& key : keys)
+      if (key.size() != tr.q.front().size())
+        fail(source, where + ".waypoints", "a waypoint has " + std::to_string(key.size()) + " joints, the samples " +
+                                               std::to_string(tr.q.front().size()));
     // The file keeps 6 decimals: match within 1e-4 rad.
-    if (lifted)
-      mark_phases(tr, {wp["pre-pick"], wp["pick"], *lifted, wp["pre-place"], wp["place"]}, 1e-4);
-    else
-      mark_phases(tr, {wp["pre-pick"], wp["pick"], wp["pre-place"], wp["place"]}, 1e-4);
+    try {
+      mark_phases(tr, keys, 1e-4);
+    } catch (const Error& e) {
+      fail(source, where, e.what());
+    }
     out.push_back(std::move(tr));
   }
   return out;
@@ -134,6 +197,16 @@ std::vector<ItemTrajectory> trajectories_from_json(const json& j, const Order& o
 
 std::vector<ItemTrajectory> read_trajectory_file(const std::filesystem::path& path, const Order& order) {
   return parse_trajectories(read_text(path), order, path.string());
+}
+
+std::string parse_trajectory_plan_digest(const std::string& json_text, const std::string& source) {
+  const json j = parse_text(json_text, source);
+  trajectory_items(j, source);
+  return text(j, "plan_digest", "", source);
+}
+
+std::string read_trajectory_plan_digest(const std::filesystem::path& path) {
+  return parse_trajectory_plan_digest(read_text(path), path.string());
 }
 
 std::map<int, std::string> parse_motion_failures(const std::string& json_text, const Order& order,
@@ -147,14 +220,13 @@ std::map<int, std::string> motion_failures_from_json(const json& j, const Order&
   for (std::size_t k = 0; k < items.size(); ++k) {
     const std::string where = "items[" + std::to_string(k) + "]";
     const json& it = items[k];
-    if (!it.is_object() || it.value("success", false)) continue;
-    const std::string status = it.value("status", "failed");
+    if (!it.is_object() || boolean(it, "success", false, where, source)) continue;
+    std::string status = text(it, "status", where, source);
+    if (status.empty()) status = "failed";
     if (status == "not-packed") continue;
-    const json& index = at(it, "index", where, source);
-    if (!index.is_number_integer() || index.get<int>() < 0 || index.get<int>() >= static_cast<int>(order.items.size()))
-      throw Error(source + ": " + where + ".index: not an item of the order");
-    const std::string message = it.contains("message") && it["message"].is_string() ? it["message"].get<std::string>() : "";
-    out[index.get<int>()] = message.empty() ? status : status + ": " + message;
+    const int index = item_index(it, order, where, source);
+    const std::string message = text(it, "message", where, source);
+    out[index] = message.empty() ? status : status + ": " + message;
   }
   return out;
 }

@@ -67,4 +67,16 @@ void VerifyOptions::validate() const {
   require(render.height >= 16 && render.height <= 4096, "render.height", render.height, "must be in [16, 4096] px");
 }
 
+double verify_steps(std::size_t items, const VerifyOptions& o) {
+  double transport = 0.0;
+  for (const TransportPhase& p : o.transport) transport += p.duration;
+  const double simulated =
+      static_cast<double>(items) * o.settle_max_time + transport + o.final_settle_time + o.settle_max_time;
+  const double steps = simulated / o.timestep;
+  if (!(steps <= kMaxVerifySteps))
+    throw Error("verify options: up to " + num(simulated) + " s simulated in steps of " + num(o.timestep) + " s: " +
+                num(steps) + " steps, more than the " + num(kMaxVerifySteps) + " allowed (a larger timestep)");
+  return steps;
+}
+
 }  // namespace robopack::sim

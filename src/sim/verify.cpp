@@ -167,6 +167,7 @@ VerifyResult verify(const Order& order, const Plan& plan, const VerifyOptions& o
   if (options.render.enabled() && images == nullptr)
     throw Error("verify: render options enabled but no image list given");
   const Scene scene = build_scene(order, plan, options);  // validates options and plan
+  verify_steps(scene.items.size(), options);              // a bounded amount of work
   const auto report = [&](std::string_view stage, int done, int total) {
     if (progress) progress(stage, done, total);
   };

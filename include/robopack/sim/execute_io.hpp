@@ -31,6 +31,13 @@ std::vector<ItemTrajectory> trajectories_from_json(const nlohmann::json& documen
 /// Read a trajectory file (see parse_trajectories()).
 std::vector<ItemTrajectory> read_trajectory_file(const std::filesystem::path& path, const Order& order);
 
+/// The trajectory file's "plan_digest" (io::plan_digest() of the plan `motion` planned for);
+/// empty if the file has none (older files). Throws robopack::Error if it is not a string.
+std::string parse_trajectory_plan_digest(const std::string& json_text, const std::string& source = "trajectory");
+
+/// Read a trajectory file's plan digest (see parse_trajectory_plan_digest()).
+std::string read_trajectory_plan_digest(const std::filesystem::path& path);
+
 /// The motion planner's reason for each item it gave no trajectory: the trajectory file's
 /// items with "success" false (not those the plan leaves out), order index -> "<status>:
 /// <message>". `order` checks the indices.

@@ -5,6 +5,7 @@
 
 #include "robopack/core/geometry.hpp"
 
+#include <cstddef>
 #include <optional>
 #include <vector>
 
@@ -78,5 +79,14 @@ struct VerifyOptions {
   /// Throws robopack::Error naming the first bad field and its value.
   void validate() const;
 };
+
+/// The most simulation steps the physics check runs (docs/validation.md): about 100x those of
+/// a 40-item plan at the default time step and settling.
+inline constexpr double kMaxVerifySteps = 5e6;
+
+/// The most steps verify() of `items` items with `options` can take (each item's settling at
+/// most settle_max_time, the transport, the final settling). Throws robopack::Error if it is
+/// above kMaxVerifySteps, naming the time step.
+double verify_steps(std::size_t items, const VerifyOptions& options);
 
 }  // namespace robopack::sim
