@@ -4,14 +4,48 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
 #include <ostream>
 #include <string_view>
 #include <vector>
+#include <string>
 
 namespace robopack::cli {
 
 namespace {
 bool g_show_all = false;  // --help-all on the command line being parsed
+
+/// Every numeric option of every subcommand refuses what its type lets through: a float
+/// option "nan", "inf" or an overflow (1e999), an unsigned option a negative number (which
+/// would wrap around: --seed -1). Ranges that depend on the option are each option's own.
+void refuse_nonsense_numbers(CLI::App& app) {
+  const CLI::Validator finite(
+      [](std::string& v) -> std::string {
+        errno = 0;
+        char* end = nullptr;
+        const double d = std::strtod(v.c_str(), &end);
+        if (end != v.c_str() && (!std::isfinite(d) || errno == ERANGE)) return "must be a finite number (got " + v + ")";
+        return {};
+      },
+      "");
+  const CLI::Validator unsigned_number(
+      [](std::string& v) -> std::string {
+        const auto k = v.find_first_not_of(" \t");
+        if (k != std::string::npos && v[k] == '-') return "must not be negative (got " + v + ")";
+        return {};
+      },
+      "");
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+    for (CLI::Option* o : sub->get_options([](CLI::Option*) { return true; })) {
+      const std::string type = o->get_type_name();
+      if (type.rfind("FLOAT", 0) == 0) o->check(finite);
+      if (type.rfind("UINT", 0) == 0) o->check(unsigned_number);
+    }
+  }
+}
+
 }  // namespace
 
 bool show_all_options() { return g_show_all; }
@@ -45,6 +79,7 @@ int run(int argc, const char* const* argv_in, Io& io) {
   add_report_command(app, io);
   add_serve_command(app, io);
   io.status = Status::ok;
+  refuse_nonsense_numbers(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

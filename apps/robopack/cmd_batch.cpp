@@ -32,12 +32,9 @@ void add_batch_command(CLI::App& app, Io& io) {
   cmd->add_option("--threads,-j", args->threads, "Worker threads (default: all cores)")->check(CLI::Range(0, 1024));
   add_planning_options(*cmd, args->planning);
   cmd->callback([args, &io] {
-    std::vector<std::string> lines;
-    {
-      std::istringstream in(io::read_text_file(args->input));
-      for (std::string line; std::getline(in, line);)
-        if (line.find_first_not_of(" \t\r") != std::string::npos) lines.push_back(line);
-    }
+    io::refuse_overwriting_inputs(args->output, {args->input}, "-o");
+    // The non-blank lines and their numbers in the file (blank lines are skipped but counted).
+    const std::vector<io::NumberedLine> lines = io::jsonl_lines(io::read_text_file(args->input), args->input);
     const unsigned hw = std::max(1U, std::thread::hardware_concurrency());
     const unsigned workers = args->threads > 0 ? static_cast<unsigned>(args->threads) : hw;
     PlanningArgs planning = args->planning;
@@ -48,14 +45,14 @@ void add_batch_command(CLI::App& app, Io& io) {
     auto work = [&] {
       std::ostringstream sink;
       for (std::size_t k = next++; k < lines.size(); k = next++) {
-        const std::string source = args->input + ":" + std::to_string(k + 1);
+        const std::string source = args->input + ":" + std::to_string(lines[k].number);
         try {
-          const Order order = io::parse_order(io::parse_json_text(lines[k], source), source);
+          const Order order = io::parse_order(io::parse_json_text(lines[k].text, source), source);
           const Plan plan = run_planner(order, planning, sink);
           const arrange::Metrics metrics = arrange::evaluate(order, plan);
           out[k] = io::plan_to_json(order, plan, &metrics).dump();
         } catch (const std::exception& e) {
-          out[k] = nlohmann::json{{"line", k + 1}, {"error", e.what()}}.dump();
+          out[k] = nlohmann::json{{"line", lines[k].number}, {"error", e.what()}}.dump();
           failed[k] = 1;
         }
       }

@@ -9,6 +9,7 @@
 #include "robopack/sim/execute_animation.hpp"
 #include "robopack/sim/execute_io.hpp"
 #include "robopack/sim/result_json.hpp"
+#include "robopack/sim/trajectory_check.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -50,9 +51,11 @@ void add_execute_command(CLI::App& app, Io& io) {
   cmd->add_option("--animation", args->animation, "Write an animated PNG (APNG) of the execution to this file");
   cmd->add_option("--animation-period", args->animation_period,
                   "With --animation: one frame every this many simulated seconds (unless --frame-period)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--animation-delay", args->animation_delay_ms, "With --animation: each frame shown this long [ms]")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Range(1, 60000));
   cmd->add_option("--cup-diameter", args->cup,
                   "Suction cup diameter, a length with a unit suffix (e.g. 40mm); default: the tool URDF's cup (40 mm "
                   "in the default cell), else 40mm");
@@ -122,13 +125,27 @@ void add_execute_command(CLI::App& app, Io& io) {
                   "How often a pick the cup does not seal on is tried again (the arm backs up along its approach "
                   "and the camera measures the item again); 0: not picked at once")
       ->capture_default_str();
-  cmd->add_option("--monte-carlo", args->monte_carlo, "Run K seeds with noise and report success rates per item");
+  cmd->add_option("--monte-carlo", args->monte_carlo, "Run K seeds with noise and report success rates per item")
+      ->check(CLI::Range(0, 1000));
   cmd->callback([args, &io] {
     const Order order = io::read_order_file(args->order);
     const Plan plan = io::read_plan_file(args->plan, order);
     const sim::ExecutionCell cell =
         sim::read_execution_cell(args->cell.empty() ? sim::default_execution_cell_path() : std::filesystem::path(args->cell));
     const std::vector<sim::ItemTrajectory> trajectories = sim::read_trajectory_file(args->trajectory, order);
+    const std::vector<std::filesystem::path> inputs = {args->order, args->plan, args->trajectory, args->cell,
+                                                       cell.robot_urdf, cell.tool_urdf};
+    if (!args->animation.empty()) io::refuse_overwriting_inputs(args->animation, inputs, "--animation");
+    // The trajectory must be the one `motion` planned for this plan, and within the robot's limits.
+    const std::string digest = sim::read_trajectory_plan_digest(args->trajectory);
+    if (digest.empty())
+      io.err << "robopack: warning: " << args->trajectory
+             << ": has no plan_digest (written before robopack checked it): cannot tell whether it is for " << args->plan
+             << "\n";
+    else if (digest != io::plan_digest(order, plan))
+      throw Error(args->trajectory + ": plan_digest: the trajectory was planned for another plan than " + args->plan +
+                  " (run `robopack motion` for this plan)");
+    sim::check_trajectories(order, plan, trajectories, sim::arm_joint_limits(cell.robot_urdf));
     sim::ExecuteOptions options = args->options;
     if (!args->cup.empty()) options.suction.cup_diameter = parse_cup_diameter(args->cup, "--cup-diameter");
     options.suction.vacuum = parse_vacuum(args->vacuum, "--vacuum");
@@ -138,6 +155,14 @@ void add_execute_command(CLI::App& app, Io& io) {
     options.perception.retime_held = !args->no_retime;
     options.guard.enabled = !args->no_guard;
     apply_transport(args->shared, options.physics);
+    options.validate();
+    const double steps = sim::execution_steps(trajectories, options);  // refuses unbounded work
+    const double period = args->frame_period > 0.0 ? args->frame_period : args->animation.empty() ? 0.0 : args->animation_period;
+    if ((!args->shared.render_dir.empty() || !args->animation.empty()) && period > 0.0 &&
+        !(steps * options.physics.timestep / period <= 10000.0))
+      throw Error(std::string(args->frame_period > 0.0 ? "--frame-period" : "--animation-period") + ": " +
+                  fixed(period, 6) + " s would make more than 10000 frames of " +
+                  fixed(steps * options.physics.timestep, 1) + " s simulated");
     // Progress: one line updated in place on a terminal; one line per step otherwise (logs).
     const bool terminal = is_terminal(io.err);
     const auto progress = [&](std::string_view stage, int done, int total) {
@@ -179,9 +204,7 @@ void add_execute_command(CLI::App& app, Io& io) {
       for (const sim::Image& im : images)
         if (im.name.rfind("frame-", 0) == 0) frames.push_back(&im);
       const std::vector<std::uint8_t> apng = sim::encode_apng(frames, args->animation_delay_ms);
-      std::ofstream f(args->animation, std::ios::binary);
-      f.write(reinterpret_cast<const char*>(apng.data()), static_cast<std::streamsize>(apng.size()));
-      if (!f) throw Error("--animation: cannot write '" + args->animation + "'");
+      io::write_text_file(args->animation, std::string(apng.begin(), apng.end()));  // temporary, then rename
       pictures.push_back(args->animation);
     }
     io.report(sim::status_of(r));

@@ -10,6 +10,8 @@
 #include "robopack/motion/planner.hpp"
 #include "robopack/motion/reachability.hpp"
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
@@ -74,7 +76,15 @@ void add_motion_command(CLI::App& app, Io& io) {
     const Order order = io::read_order_file(args->order);
     const Plan plan = io::read_plan_file(args->plan, order);
     const std::filesystem::path cell_path = args->cell.empty() ? io::default_cell_path() : std::filesystem::path(args->cell);
-    const motion::RobotCell cell = motion::load_robot_cell(io::read_cell_file(cell_path));
+    const motion::Cell cell_file = io::read_cell_file(cell_path);
+    const std::vector<std::filesystem::path> inputs = {args->order, args->plan, cell_path, cell_file.robot_urdf,
+                                                       cell_file.tool_urdf};
+    io::refuse_overwriting_inputs(args->output, inputs, "-o");
+    if (!args->reach_cache.empty()) io::refuse_overwriting_inputs(args->reach_cache, inputs, "--reach-cache");
+    if (!args->reach_cache.empty() &&
+        std::filesystem::weakly_canonical(args->output) == std::filesystem::weakly_canonical(args->reach_cache))
+      throw Error("--reach-cache: '" + args->reach_cache + "' is the trajectory file (-o)");
+    const motion::RobotCell cell = motion::load_robot_cell(cell_file);
     motion::refuse_unworkable_cell(cell, order.container.size, cell_path.string(), args->options.collision);
     std::optional<motion::ReachabilityMap> reach;
     if (!args->no_reach) {
@@ -82,8 +92,10 @@ void add_motion_command(CLI::App& app, Io& io) {
                                               ? std::filesystem::temp_directory_path() / "robopack-reachability.bin"
                                               : std::filesystem::path(args->reach_cache);
       bool cached = false;
+      std::string warning;
       reach = motion::ReachabilityMap::load_or_compute(
-          cell, motion::default_reachability_grid(cell.cell, order.container.size), cache, &cached);
+          cell, motion::default_reachability_grid(cell.cell, order.container.size), cache, &cached, &warning);
+      if (!warning.empty()) io.err << "robopack: warning: " << warning << "\n";
       if (!args->quiet) io.err << "reachability map: " << (cached ? "read from " : "computed and cached in ") << cache << "\n";
     }
     const auto progress = [&](const motion::ItemMotion& m) {
@@ -100,7 +112,9 @@ void add_motion_command(CLI::App& app, Io& io) {
     };
     const motion::MotionResult result =
         motion::plan_motions(cell, order, plan, args->options, reach ? &*reach : nullptr, progress);
-    io::write_text_file(args->output, io::motion_to_json(order, cell, result).dump(1) + "\n");
+    nlohmann::json traj = io::motion_to_json(order, cell, result);
+    traj["plan_digest"] = io::plan_digest(order, plan);  // execute checks that it runs this plan
+    io::write_text_file(args->output, traj.dump(1) + "\n");
     io.out << "motion: " << result.succeeded << " of " << result.attempted << " packed items with valid motions in "
            << result.time_s << " s; wrote " << args->output << "\n";
     io.report(motion::status_of(result));

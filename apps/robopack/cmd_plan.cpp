@@ -75,7 +75,7 @@ std::filesystem::path with_suffix(const std::filesystem::path& plan, const std::
 
 void add_plan_command(CLI::App& app, Io& io) {
   struct Args {
-    std::string order, output, boxes;
+    std::string order, output, boxes, order_output;
     int max_boxes = 0;
     PlanningArgs planning;
   };
@@ -87,7 +87,11 @@ void add_plan_command(CLI::App& app, Io& io) {
   auto* boxes = cmd->add_option("--boxes", args->boxes,
                                 "Offered box sizes W x D x H, comma-separated, in m or with a unit suffix "
                                 "(e.g. 320x270x360mm,0.4x0.3x0.3): use the smallest that takes every item; "
-                                "also writes PLAN's order in that box as <PLAN>.order.json");
+                                "also writes PLAN's order in that box as <PLAN>.order.json (or --order-output)");
+  auto* order_output = cmd->add_option("--order-output", args->order_output,
+                                       "With --boxes: the file to write the order in the chosen box to (default: "
+                                       "<PLAN>.order.json beside the plan)");
+  order_output->needs(boxes);
   auto* multi = cmd->add_option("--max-boxes", args->max_boxes,
                                 "Split the order over at most N boxes of its container's size; writes "
                                 "<PLAN>-boxK.json and <PLAN>-boxK.order.json for each box K used")
@@ -96,6 +100,8 @@ void add_plan_command(CLI::App& app, Io& io) {
   cmd->callback([args, &io] {
     const Order order = io::read_order_file(args->order);
     const std::filesystem::path out = args->output;
+    const std::vector<std::filesystem::path> inputs = {args->order};
+    io::refuse_overwriting_inputs(out, inputs, "-o");
     if (!args->boxes.empty() || args->max_boxes > 0) {
       const std::string opt = !args->boxes.empty() ? "--boxes" : "--max-boxes";
       if (args->planning.planner != "robopack")
@@ -103,6 +109,14 @@ void add_plan_command(CLI::App& app, Io& io) {
     }
     if (!args->boxes.empty()) {
       const std::vector<Vec3> sizes = parse_box_list(args->boxes);
+      const std::filesystem::path order_out =
+          args->order_output.empty() ? with_suffix(out, ".order") : std::filesystem::path(args->order_output);
+      io::refuse_overwriting_inputs(order_out, inputs,
+                                    args->order_output.empty() ? "--boxes: the chosen box's order (name another "
+                                                                 "with --order-output)"
+                                                               : "--order-output");
+      if (std::filesystem::weakly_canonical(order_out) == std::filesystem::weakly_canonical(out))
+        throw Error("--order-output: '" + order_out.string() + "' is the plan's own file (-o)");
       const arrange::CupFilter cup = cup_filter(order, args->planning);
       arrange::BoxChoice c = arrange::plan_smallest_box(cup.order, sizes, robopack_options(args->planning, io.err));
       arrange::explain_cup_exclusions(cup, c.plan);
@@ -115,7 +129,6 @@ void add_plan_command(CLI::App& app, Io& io) {
           if (s.prod() >= chosen.container.size.prod()) chosen.container.size = s;
       }
       const arrange::Metrics m = arrange::evaluate(chosen, c.plan);
-      const std::filesystem::path order_out = with_suffix(out, ".order");
       io::write_text_file(out, io::plan_to_json(chosen, c.plan, &m).dump(2) + "\n");
       io::write_text_file(order_out, io::order_to_json(chosen).dump(2) + "\n");
       if (c.box >= 0)
@@ -130,6 +143,12 @@ void add_plan_command(CLI::App& app, Io& io) {
       return;
     }
     if (args->max_boxes > 0) {
+      for (int k = 1; k <= args->max_boxes; ++k) {
+        const std::string suffix = "-box" + std::to_string(k);
+        io::refuse_overwriting_inputs(with_suffix(out, suffix), inputs, "--max-boxes: box " + std::to_string(k) + "'s plan");
+        io::refuse_overwriting_inputs(with_suffix(out, suffix + ".order"), inputs,
+                                      "--max-boxes: box " + std::to_string(k) + "'s order");
+      }
       // The boxes' orders carry the orientations the cup filter leaves.
       const arrange::MultiPlan mp = arrange::plan_multi(cup_filter(order, args->planning).order,
                                                         robopack_options(args->planning, io.err), args->max_boxes);

@@ -34,8 +34,9 @@ void add_report_command(CLI::App& app, Io& io) {
                   "With --trajectories: the cell the arm stands in (default: the bundled "
                   "data/cells/default.json)");
   cmd->add_option("--robot-dt", args->robot_dt,
-                  "With --trajectories: animation sample interval [s]")
-      ->capture_default_str();
+                  "With --trajectories: animation sample interval [s], 0.01 .. 10")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 10.0));
   cmd->add_option("--verify", args->verify, "Physics check (JSON, from 'robopack verify')");
   cmd->add_option("-o,--output", args->output, "HTML file to write")->capture_default_str();
   cmd->add_option("--title", args->title, "Page title (default: 'robopack report: <order name>')");
@@ -45,6 +46,9 @@ void add_report_command(CLI::App& app, Io& io) {
   cmd->callback([args, &io] {
     const Order order = io::read_order_file(args->order);
     const Plan plan = io::read_plan_file(args->plan, order);
+    io::refuse_overwriting_inputs(args->output,
+                                  {args->order, args->plan, args->trajectories, args->cell, args->verify, args->viewer_js},
+                                  "-o");
     io::ReportOptions options;
     options.title = args->title;
     if (!args->trajectories.empty()) {

@@ -52,6 +52,8 @@ void add_verify_command(CLI::App& app, Io& io) {
     options.render.width = args->width;
     options.render.height = args->height;
     options.validate();
+    sim::verify_steps(plan.placements.size(), options);  // refuses unbounded work before anything is written
+    if (!args->mjcf.empty()) io::refuse_overwriting_inputs(args->mjcf, {args->order, args->plan}, "--mjcf");
     if (!args->mjcf.empty()) io::write_text_file(args->mjcf, sim::build_scene(order, plan, options).mjcf);
 
     std::vector<sim::Image> images;

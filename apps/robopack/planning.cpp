@@ -32,12 +32,15 @@ void add_planning_options(CLI::App& cmd, PlanningArgs& args, bool hide_advanced)
   cmd.add_option("--seed", args.seed, "Random seed (same seed, same plan)")
       ->group(main);
   cmd.add_option("--time-limit", args.time_limit_s,
-                 "Wall-time cap of the planning [s] (default: none; the planner's work budget bounds it, so the same "
-                 "seed gives the same plan on any machine; a cap that binds does not)")
+                 "Wall-time cap of the planning [s], 0 .. 86400 (default: none; the planner's work budget bounds it, so "
+                 "the same seed gives the same plan on any machine; a cap that binds does not)")
+      ->check(CLI::Range(0.0, 86400.0))
       ->group(advanced);
-  cmd.add_option("--particles", args.particles, "PSO: swarm size")
+  cmd.add_option("--particles", args.particles, "PSO: swarm size, 2 .. 100000")
+      ->check(CLI::Range(2, 100000))
       ->group(advanced);
-  cmd.add_option("--iterations", args.iterations, "PSO: iterations")
+  cmd.add_option("--iterations", args.iterations, "PSO: iterations, 1 .. 10000000")
+      ->check(CLI::Range(1, 10000000))
       ->group(advanced);
   cmd.add_option("--min-support", args.min_support,
                  "robopack: minimum supported fraction of every item's base, 0..1 (default " +

@@ -157,39 +157,68 @@ void ReachabilityMap::save(const std::filesystem::path& path) const {
   std::filesystem::rename(tmp, path);
 }
 
+namespace {
+
+/// What a cache file holds: nothing, a map of `key` (read into `m`), a robopack map of
+/// another key, a corrupted map of `key`, or something that is not a robopack map.
+enum class CacheFile { Absent, Loaded, OtherKey, Corrupted, Foreign };
+
+}  // namespace
+
 ReachabilityMap ReachabilityMap::load_or_compute(const RobotCell& cell, const ReachabilityGrid& grid,
-                                                 const std::filesystem::path& path, bool* cached) {
+                                                 const std::filesystem::path& path, bool* cached,
+                                                 std::string* warning) {
   grid.validate();
   const std::string key = make_key(cell, grid);
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) throw Error(path.string() + ": the reachability cache is a folder, not a file");
+  const Vec3 n = ((grid.max - grid.min) / grid.resolution).array().ceil();
+  const std::int32_t want[3] = {static_cast<std::int32_t>(n.x()), static_cast<std::int32_t>(n.y()),
+                                static_cast<std::int32_t>(n.z())};
+  const std::uintmax_t cells = static_cast<std::uintmax_t>(want[0]) * want[1] * want[2];
+  CacheFile state = CacheFile::Absent;
+  ReachabilityMap m;
   std::ifstream in(path, std::ios::binary);
-  if (in) {
+  const std::uintmax_t size = in ? fs::file_size(path, ec) : 0;
+  if (in && !ec && size > 0) {
     char magic[sizeof kMagic] = {};
     std::uint64_t key_len = 0;
     in.read(magic, sizeof magic);
-    in.read(reinterpret_cast<char*>(&key_len), sizeof key_len);
-    if (in && std::memcmp(magic, kMagic, sizeof kMagic) == 0 && key_len == key.size()) {
-      std::string file_key(key_len, '\0');
-      in.read(file_key.data(), static_cast<std::streamsize>(key_len));
-      std::int32_t dims[3] = {};
-      in.read(reinterpret_cast<char*>(dims), sizeof dims);
-      if (in && file_key == key && dims[0] > 0 && dims[1] > 0 && dims[2] > 0) {
-        ReachabilityMap m;
-        m.grid_ = grid;
-        m.key_ = key;
-        m.nx_ = dims[0];
-        m.ny_ = dims[1];
-        m.nz_ = dims[2];
-        m.bits_.resize(static_cast<std::size_t>(m.nx_) * m.ny_ * m.nz_);
-        in.read(reinterpret_cast<char*>(m.bits_.data()),
-                static_cast<std::streamsize>(m.bits_.size() * sizeof(std::uint32_t)));
-        if (in) {
-          if (cached) *cached = true;
-          return m;
+    if (!in || std::memcmp(magic, kMagic, sizeof kMagic) != 0) {
+      state = CacheFile::Foreign;
+    } else {
+      in.read(reinterpret_cast<char*>(&key_len), sizeof key_len);
+      std::string file_key(key_len == key.size() ? key_len : 0, '\0');
+      if (in && key_len == key.size()) in.read(file_key.data(), static_cast<std::streamsize>(key_len));
+      if (!in || key_len != key.size() || file_key != key) {
+        state = CacheFile::OtherKey;
+      } else {
+        std::int32_t dims[3] = {};
+        in.read(reinterpret_cast<char*>(dims), sizeof dims);
+        const std::uintmax_t expected = sizeof kMagic + sizeof key_len + key_len + sizeof dims + cells * sizeof(std::uint32_t);
+        state = CacheFile::Corrupted;
+        if (in && dims[0] == want[0] && dims[1] == want[1] && dims[2] == want[2] && size == expected) {
+          m.bits_.resize(static_cast<std::size_t>(cells));
+          in.read(reinterpret_cast<char*>(m.bits_.data()), static_cast<std::streamsize>(cells * sizeof(std::uint32_t)));
+          if (in) state = CacheFile::Loaded;
         }
       }
     }
   }
-  ReachabilityMap m = compute(cell, grid);
+  if (state == CacheFile::Foreign)
+    throw Error(path.string() + ": exists and is not a robopack reachability map (it does not start with \"" +
+                std::string(kMagic) + "\"): not overwritten; choose another cache file");
+  if (state == CacheFile::Loaded) {
+    m.grid_ = grid;
+    m.key_ = key;
+    m.nx_ = want[0], m.ny_ = want[1], m.nz_ = want[2];
+    if (cached) *cached = true;
+    return m;
+  }
+  if (state == CacheFile::Corrupted && warning)
+    *warning = path.string() + ": the reachability map there is corrupted (truncated or of another grid): computed anew";
+  m = compute(cell, grid);
   try {
     m.save(path);
   } catch (const std::exception&) {

@@ -70,5 +70,41 @@ TEST(Reachability, AnUnwritableCacheStillGivesTheMap) {
   std::filesystem::remove(file);
 }
 
+TEST(Reachability, AFileThatIsNotACacheIsNotOverwritten) {
+  const auto path = std::filesystem::temp_directory_path() / ("robopack-test-not-a-cache-" + std::to_string(::getpid()));
+  { std::ofstream(path) << "the user's notes, not a reachability map\n"; }
+  try {
+    ReachabilityMap::load_or_compute(default_cell(), small_grid(), path);
+    ADD_FAILURE() << "a foreign file was taken for a cache";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("is not a robopack reachability map"), std::string::npos) << e.what();
+  }
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "the user's notes, not a reachability map");
+  std::filesystem::remove(path);
+}
+
+TEST(Reachability, ACorruptedCacheIsComputedAnewWithAWarning) {
+  const auto path = std::filesystem::temp_directory_path() / ("robopack-test-corrupt-" + std::to_string(::getpid()));
+  std::filesystem::remove(path);
+  const ReachabilityMap a = ReachabilityMap::load_or_compute(default_cell(), small_grid(), path);
+  // Cut the map short (a crash while writing, a full disk): same magic and key, missing cells.
+  std::filesystem::resize_file(path, std::filesystem::file_size(path) - 8);
+  bool cached = true;
+  std::string warning;
+  const ReachabilityMap b = ReachabilityMap::load_or_compute(default_cell(), small_grid(), path, &cached, &warning);
+  EXPECT_FALSE(cached);
+  EXPECT_NE(warning.find("corrupted"), std::string::npos) << warning;
+  EXPECT_EQ(a.query({0.6, 0.01, 0.01}), b.query({0.6, 0.01, 0.01}));
+  // Now whole again: read from the cache, no warning.
+  warning.clear();
+  ReachabilityMap::load_or_compute(default_cell(), small_grid(), path, &cached, &warning);
+  EXPECT_TRUE(cached);
+  EXPECT_TRUE(warning.empty()) << warning;
+  std::filesystem::remove(path);
+}
+
 }  // namespace
 }  // namespace robopack::motion

@@ -45,9 +45,13 @@ class ReachabilityMap {
   /// Read a cached map from `path` if its key matches (same robot, base, grid); otherwise
   /// compute it and write it there (best effort: the file is only a cache, a failed write is
   /// ignored; written under a name of this process's own, then renamed, so parallel runs with
-  /// different cells do not break each other's write). `cached` tells which happened.
+  /// different cells do not break each other's write). `cached` tells which happened. A file
+  /// that is not a robopack map (it does not start with the map's magic "robopack.reachability/1";
+  /// an empty file aside) is not overwritten: robopack::Error. A map of this key that is
+  /// corrupted (its size or grid not the key's) is computed anew and `warning` (if given) says so.
   static ReachabilityMap load_or_compute(const RobotCell& cell, const ReachabilityGrid& grid,
-                                         const std::filesystem::path& path, bool* cached = nullptr);
+                                         const std::filesystem::path& path, bool* cached = nullptr,
+                                         std::string* warning = nullptr);
 
   /// Bitmask of the reachable θz steps at world point p; 0 outside the grid.
   std::uint32_t query(const Vec3& p_world) const;
