@@ -19,12 +19,11 @@ add_library(robopack_readers STATIC
   ${ROOT}/src/core/geometry.cpp ${ROOT}/src/core/item.cpp ${ROOT}/src/core/order.cpp
   ${ROOT}/src/core/orientation.cpp ${ROOT}/src/core/rule.cpp ${ROOT}/src/rules/engine.cpp
   ${ROOT}/src/arrange/sequence.cpp ${ROOT}/src/arrange/metrics.cpp
-  ${ROOT}/src/io/order_json.cpp ${ROOT}/src/io/plan_json.cpp ${ROOT}/src/io/cell_json.cpp
+  ${ROOT}/src/io/order_json.cpp ${ROOT}/src/io/plan_json.cpp ${ROOT}/src/io/cell_json.cpp ${ROOT}/src/io/data_dir.cpp
   ${ROOT}/src/sim/execute_io.cpp ${ROOT}/src/sim/trajectory_check.cpp ${ROOT}/src/sim/options.cpp)
 target_include_directories(robopack_readers PUBLIC ${ROOT}/include)
-target_compile_definitions(robopack_readers PRIVATE ROBOPACK_DATA_DIR="${ROOT}/data")
 target_compile_options(robopack_readers PUBLIC -O1 -g ${SANITIZE} PRIVATE -fsanitize=fuzzer-no-link)
-target_link_libraries(robopack_readers PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_link_libraries(robopack_readers PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 
 foreach(target order plan cell trajectory batch)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
