@@ -17,7 +17,7 @@ set(ROOT ${CMAKE_CURRENT_SOURCE_DIR}/..)
 set(SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
 add_library(robopack_readers STATIC
   ${ROOT}/src/core/geometry.cpp ${ROOT}/src/core/item.cpp ${ROOT}/src/core/order.cpp
-  ${ROOT}/src/core/orientation.cpp ${ROOT}/src/core/rule.cpp ${ROOT}/src/rules/engine.cpp
+  ${ROOT}/src/core/orientation.cpp ${ROOT}/src/core/rule.cpp ${ROOT}/src/core/status.cpp ${ROOT}/src/rules/engine.cpp
   ${ROOT}/src/arrange/sequence.cpp ${ROOT}/src/arrange/metrics.cpp
   ${ROOT}/src/io/order_json.cpp ${ROOT}/src/io/plan_json.cpp ${ROOT}/src/io/cell_json.cpp ${ROOT}/src/io/data_dir.cpp
   ${ROOT}/src/sim/execute_io.cpp ${ROOT}/src/sim/trajectory_check.cpp ${ROOT}/src/sim/options.cpp)

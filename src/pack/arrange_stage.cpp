@@ -1,6 +1,7 @@
 // Stage 1, arrange: candidates planned (arrangement and motions together) and screened in physics.
 #include "robopack/arrange/metrics.hpp"
 #include "robopack/core/error.hpp"
+#include "robopack/io/plan_json.hpp"
 #include "robopack/io/trajectory_json.hpp"
 #include "robopack/motion/replan.hpp"
 #include "event.hpp"
@@ -213,7 +214,10 @@ void arrange(const Setup& s, PackResult& r, const Callbacks& cb) {
   r.motions = std::move(best.planned.motions);
   r.note = best.planned.note;
   r.metrics = arrange::evaluate(s.order, r.plan);
-  if (r.motions) r.trajectories = io::motion_to_json(s.order, *s.robot_cell, *r.motions);
+  if (r.motions) {
+    r.trajectories = io::motion_to_json(s.order, *s.robot_cell, *r.motions);
+    (*r.trajectories)["plan_digest"] = io::plan_digest(s.order, r.plan);  // execute checks it runs this plan
+  }
   r.stage_status.emplace_back(Stage::arrange, arrange::status_of(r.metrics));
 }
 
