@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <filesystem>
@@ -252,6 +253,14 @@ void add_pack_command(CLI::App& app, Io& io) {
     const pack::PackOptions options = pack_options(given, io.err);
     const Order order = io::read_order_file(given.order);
     const std::filesystem::path dir = given.output;
+    // The run folder is replaced as a whole: an input inside it would be lost with it.
+    for (const std::string& in : {given.order, given.cell}) {
+      if (in.empty()) continue;
+      const std::filesystem::path f = std::filesystem::weakly_canonical(in), d = std::filesystem::weakly_canonical(dir);
+      if (std::mismatch(d.begin(), d.end(), f.begin(), f.end()).first == d.end())
+        throw Error("-o '" + dir.string() + "': the input '" + in +
+                    "' lies inside the run folder, which is replaced as a whole; keep inputs outside it");
+    }
     pack::Callbacks cb;
     if (!given.planning.quiet)
       cb.progress = [&io](const pack::Event& e) {
