@@ -11,7 +11,7 @@ using nlohmann::json;
 namespace {
 
 Order order() {
-  return io::parse_order(json::parse(R"({"units": "mm", "container": {"size": [300, 200, 100]},
+  return io::parse_order(json::parse(R"({"units": "mm", "mass_units": "kg", "container": {"size": [300, 200, 100]},
     "items": [{"id": "up", "size": [100, 50, 20], "mass": 0.5, "this_side_up": true},
               {"id": "any", "size": [60, 40, 30], "mass": 0.2}]})"));
 }

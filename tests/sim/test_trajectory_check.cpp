@@ -15,7 +15,7 @@ const std::filesystem::path kSource = ROBOPACK_SOURCE_DIR;
 
 Order one_item() {
   return io::parse_order(nlohmann::json::parse(
-      R"({"units": "mm", "container": {"size": [300, 200, 100]}, "items": [{"id": "can", "size": [70, 70, 90], "mass": 0.3}]})"));
+      R"({"units": "mm", "mass_units": "kg", "container": {"size": [300, 200, 100]}, "items": [{"id": "can", "size": [70, 70, 90], "mass": 0.3}]})"));
 }
 
 Plan packed(const Order& o) {
