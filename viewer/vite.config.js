@@ -14,6 +14,9 @@ export default defineConfig({
     sourcemap: false,
     reportCompressedSize: false,
     cssCodeSplit: false,
+    // Keep the bundled libraries' license headers (three.js: MIT, whose notice must stay with
+    // every copy; the report pages inline this script).
+    rolldownOptions: { output: { comments: { legal: true } } },
     lib: {
       entry: fileURLToPath(new URL('./src/main.js', import.meta.url)),
       formats: ['iife'],
