@@ -2,7 +2,7 @@
 add_library(robopack_cli STATIC
   cli.cpp planning.cpp cmd_plan.cpp cmd_evaluate.cpp cmd_pack.cpp cmd_table7.cpp
   cmd_generate.cpp cmd_bench.cpp cmd_batch.cpp cmd_verify.cpp cmd_motion.cpp cmd_report.cpp
-  cmd_execute.cpp cmd_serve.cpp cmd_cell.cpp)
+  cmd_execute.cpp cmd_serve.cpp cmd_cell.cpp cmd_import_order.cpp)
 target_include_directories(robopack_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(robopack_cli
   PUBLIC CLI11::CLI11 robopack::core

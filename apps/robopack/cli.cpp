@@ -78,6 +78,7 @@ int run(int argc, const char* const* argv_in, Io& io) {
   add_cell_command(app, io);
   add_report_command(app, io);
   add_serve_command(app, io);
+  add_import_order_command(app, io);
   io.status = Status::ok;
   refuse_nonsense_numbers(app);
   try {

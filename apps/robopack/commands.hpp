@@ -39,6 +39,7 @@ void add_motion_command(CLI::App& app, Io& io);    // robopack motion ORDER PLAN
 void add_report_command(CLI::App& app, Io& io);    // robopack report ORDER PLAN -o report.html
 void add_serve_command(CLI::App& app, Io& io);     // robopack serve [--bind H:P] [--data DIR] (HTTP service)
 void add_cell_command(CLI::App& app, Io& io);      // robopack cell check CELL
+void add_import_order_command(CLI::App& app, Io& io);  // robopack import-order FILE -o ORDER
 
 /// Thrown by a command stopped by SIGINT or SIGTERM after writing what it had: run() returns
 /// kExitInterrupted.

@@ -38,7 +38,15 @@ def run(*args):
 
 # 1. Bundled orders: valid by the schema, accepted by robopack, and their plans valid too.
 orders = sorted(glob.glob(os.path.join(src, "examples/**/*.json"), recursive=True))
-orders = [o for o in orders if json.load(open(o)).get("format") == "robopack.order/1"]
+orders = [o for o in orders if (lambda d: isinstance(d, dict) and d.get("format") == "robopack.order/1")(json.load(open(o)))]
+# The external orders (examples/external/, not robopack's format) as `import-order` converts them.
+for name in ("order_0100.json", "order_0150.json", "order_0199.json"):
+    converted = os.path.join(work, "external-" + name)
+    r = run("import-order", os.path.join(src, "examples/external", name), "-o", converted)
+    if r.returncode != 0:
+        fail(f"robopack import-order {name} failed: {r.stderr.strip()}")
+    else:
+        orders.append(converted)
 if len(orders) < 10:
     fail(f"expected the paper order and 9 simulation orders, found {len(orders)}")
 for path in orders:
