@@ -1,9 +1,6 @@
 // robopack as a library: read an order, plan it, measure the plan, print (docs/build.md).
 // Usage: robopack_api_example ORDER.json
-#include "robopack/arrange/metrics.hpp"
-#include "robopack/arrange/planner.hpp"
-#include "robopack/core/error.hpp"
-#include "robopack/io/order_json.hpp"
+#include "robopack/robopack.hpp"
 
 #include <cstdio>
 #include <iostream>
@@ -11,23 +8,24 @@
 int main(int argc, char** argv) {
   if (argc != 2) {
     std::cerr << "usage: " << argv[0] << " ORDER.json\n";
-    return 1;
+    return robopack::kExitError;
   }
   try {
-    const robopack::Order order = robopack::io::read_order_file(argv[1]);  // SI units inside
-    const robopack::Plan plan = robopack::arrange::plan_robopack(order, {});
-    const robopack::arrange::Metrics m = robopack::arrange::evaluate(order, plan);
-    std::printf("%s: packed %d of %d items, utilization %.1f %%, COG height %.1f mm, %s\n",
-                order.name.c_str(), m.items_packed, m.items_total, 100.0 * m.utilization,
-                1000.0 * m.cog_height, m.valid(order) ? "valid" : "not valid");
+    const robopack::Order order = robopack::read_order(argv[1]);  // SI units inside
+    const robopack::Plan plan = robopack::plan(order);            // the CLI's defaults
+    const robopack::Metrics m = robopack::evaluate(order, plan);
+    const robopack::Status status = robopack::status_of(m);
+    std::printf("%s: %s, packed %d of %d items, utilization %.1f %%, COG height %.1f mm\n",
+                order.name.c_str(), std::string(robopack::to_string(status)).c_str(), m.items_packed,
+                m.items_total, 100.0 * m.utilization, 1000.0 * m.cog_height);
     for (const int i : plan.sequence) {
       const robopack::Vec3 c = plan.box(order, i).centre();
       std::printf("  %-18s at (%.0f, %.0f, %.0f) mm\n", order.items[static_cast<std::size_t>(i)].id.c_str(),
                   1000 * c.x(), 1000 * c.y(), 1000 * c.z());
     }
-    return m.items_packed == m.items_total ? 0 : 2;
+    return robopack::exit_code(status);  // 0 ok, 2 partial, 3 failed
   } catch (const robopack::Error& e) {
     std::cerr << "error: " << e.what() << "\n";
-    return 1;
+    return robopack::kExitError;
   }
 }

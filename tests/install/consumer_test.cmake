@@ -1,5 +1,5 @@
-# cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DGENERATOR=... -DCXX=... -DBUILD_TYPE=... [-DLAUNCHER=...]
-#       -P consumer_test.cmake
+# cmake -DBUILD_DIR=... -DSOURCE_DIR=... -DGENERATOR=... -DCXX=... -DBUILD_TYPE=... -DMODULES=a,b,...
+#       [-DLAUNCHER=...] -P consumer_test.cmake
 # 1. `cmake --install BUILD_DIR --prefix P` into a fresh folder under the temporary folder (out
 #    of reach of the build and source trees), then P is moved: the package must be relocatable.
 # 2. The layout: libraries, headers, config + version file, bin/robopack, the data.
@@ -51,7 +51,11 @@ file(RENAME "${work}/installed" "${prefix}")
 file(GLOB libs "${prefix}/lib*/librobopack_*.a" "${prefix}/lib*/*/librobopack_*.a")
 file(GLOB configs "${prefix}/lib*/cmake/robopack/robopackConfig.cmake"
      "${prefix}/lib*/*/cmake/robopack/robopackConfig.cmake")
-foreach(module core rules arrange io robot motion io_motion sim report)
+string(REPLACE "," ";" modules "${MODULES}")
+if(NOT modules)
+  fail("-DMODULES=... (the modules, comma-separated) is missing")
+endif()
+foreach(module IN LISTS modules)
   if(NOT libs MATCHES "librobopack_${module}\\.a")
     fail("no librobopack_${module}.a under ${prefix}")
   endif()
@@ -97,7 +101,7 @@ endif()
 run(build ${CMAKE_COMMAND} --build "${work}/consumer")
 run(example "${work}/consumer/robopack_api_example" order.json)
 message(STATUS "robopack_api_example:\n${example_out}")
-if(NOT example_out MATCHES "packed 11 of 11 items" OR NOT example_out MATCHES "canned-food")
+if(NOT example_out MATCHES ": ok, packed 11 of 11 items" OR NOT example_out MATCHES "canned-food")
   fail("unexpected output of robopack_api_example:\n${example_out}")
 endif()
 
