@@ -27,12 +27,27 @@ def test_bad_order_file(case):
         robopack.plan(str(path))
 
 
+def has_duplicate_keys(text):
+    """Whether a JSON text names a key twice in one object (a dict cannot hold that)."""
+    def check(pairs):
+        keys = [k for k, _ in pairs]
+        if len(keys) != len(set(keys)):
+            raise KeyError("duplicate")
+        return dict(pairs)
+    try:
+        json.loads(text, object_pairs_hook=check)
+    except KeyError:
+        return True
+    return False
+
+
 @pytest.mark.parametrize("case", [c for c in CASES if c["file"] != "malformed.json"], ids=lambda c: c["file"])
 def test_bad_order_as_dict_and_text(case):
     text = (BAD_ORDERS / case["file"]).read_text()
-    with pytest.raises(robopack.OrderError) as e:
-        robopack.Order(json.loads(text))
-    assert str(e.value).startswith("order: " + case["expect"])
+    if not has_duplicate_keys(text):  # as a dict the second value has replaced the first
+        with pytest.raises(robopack.OrderError) as e:
+            robopack.Order(json.loads(text))
+        assert str(e.value).startswith("order: " + case["expect"])
     with pytest.raises(robopack.OrderError) as e:
         robopack.Order.from_json(text, source="wms-export")
     assert str(e.value).startswith("wms-export: " + case["expect"])
