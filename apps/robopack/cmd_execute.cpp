@@ -85,19 +85,25 @@ void add_execute_command(CLI::App& app, Io& io) {
   cmd->add_option("--perception-yaw", args->options.perception.yaw,
                   "Sigma of the camera's yaw measurement at the pick station [rad]")
       ->capture_default_str();
+  // Measured and not kept (docs/experiments.md): under --help-all only.
+  const std::string experiments = show_all_options() ? "Experiments (measured, not kept: docs/experiments.md)" : "";
   cmd->add_option("--perception-size", args->options.perception.size,
                   "Sigma of the camera's measurement of each item size at the pick station [m]")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->group(experiments);
   cmd->add_flag("--place-correction", args->place_correction,
                 "With --noise and the camera: the camera also measures each item's size, the cup meets the measured "
                 "face and the place target is moved to keep a gap to the walls and to what is already in the box "
-                "(docs/execute.md, 'Size measurement and the place correction'); off by default");
+                "(docs/execute.md, 'Size measurement and the place correction'); off by default")
+      ->group(experiments);
   cmd->add_option("--place-margin", args->options.perception.place_margin,
                   "Place correction: the gap kept to each side, at most the plan's [m]")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->group(experiments);
   cmd->add_option("--max-place-shift", args->options.perception.max_place_shift,
                   "Place correction: bound of the target's shift along x and y [m]")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->group(experiments);
   cmd->add_flag("--no-held-retiming", args->no_retime,
                 "With --noise and the camera: play the corrected trajectory with the planned timing; by default "
                 "its held segments are measured again with the motion planner's load model and a segment over "
