@@ -434,6 +434,787 @@ void MotionOptions::validate() const {
   }
 }
 
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+// Top grasps: the deepest reason of a cup rotation tried (ties: the latest), for the message
+// when none works.
+struct RotationReason {
+  int degrees = 0;
+  int rank = 0;
+  std::string message;
+};
+
+// One item's attempt: the geometry the same for every face and rotation, and what the failed
+// tries left (the deepest reason so far, each rotation's, each face's).
+struct ItemAttempt {
+  int i = -1;
+  ItemMotion m;
+  std::chrono::steady_clock::time_point t_item;
+  long checks_item = 0;          // collision checks before the item
+  Vec3 size = Vec3::Zero();      // placed size
+  double h = 0;
+  bool from_top = true;
+  bool pitched = false;          // side grasp with the cup pitched sideways
+  const RobotCell* rc = nullptr;  // the tool for this item's grasp, and its world
+  CollisionWorld* wd = nullptr;
+  Vec3 p_target = Vec3::Zero();
+  Pose X_world_item_place = Pose::Identity();
+  Pose X_world_item_pick = Pose::Identity();
+  double raise = 0;
+  Vec3 p_place = Vec3::Zero();
+  Vec3 p_preplace = Vec3::Zero();
+  std::vector<double> thetas;     // cup rotations, in the order tried
+  bool tool_turns = false;        // the tool's joints change at the start of the motion
+  MotionStatus worst = MotionStatus::NoIk;
+  std::vector<RotationReason> rotation_reasons;
+  int rotation = -1;  // the rotation being tried [°]; -1: none
+  std::string face_reasons;  // side grasps: why each face failed
+  std::mt19937_64 gen;
+  bool done = false, out_of_time = false;
+
+  void fail(MotionStatus s, const std::string& msg) {
+    if (failure_rank(s) >= failure_rank(worst)) {
+      worst = s;
+      m.message = msg;
+    }
+    if (!from_top || rotation < 0) return;
+    auto r = std::find_if(rotation_reasons.begin(), rotation_reasons.end(),
+                          [&](const RotationReason& x) { return x.degrees == rotation; });
+    if (r == rotation_reasons.end()) {
+      rotation_reasons.push_back(RotationReason{rotation, failure_rank(s), msg});
+    } else if (failure_rank(s) >= r->rank) {
+      r->rank = failure_rank(s);
+      r->message = msg;
+    }
+  }
+};
+
+// One cup rotation of an item on one face: its key poses, and the descent to the place, planned
+// once and shared by the symmetry turns at the pick.
+struct RotationAttempt {
+  const GraspFace* face = nullptr;
+  double theta = 0;
+  bool upright_pass = false;  // the upright transfer only (the fallbacks in a second pass)
+  int* upright_failures = nullptr;
+  std::string tag;            // "θz 45°", "face +x, θz 90°"
+  Vec3 n_place = Vec3::Zero();  // the face's outward normal at the place, world
+  Pose X_item_tip = Pose::Identity();
+  Pose X_place = Pose::Identity();
+  Pose X_preplace = Pose::Identity();
+  VecX q_preplace;
+  std::vector<VecX> descent;
+  int descent_state = 0;  // 0: not planned yet, 1: planned, -1: impossible
+};
+
+// Every rotation's reason, the rotations with the same reason (the text after their "θz N°: ")
+// together, the deepest first: "θz 0°, 45°: ...; θz 90°: ...".
+std::string rotations_message(std::vector<RotationReason> reasons, bool out_of_time, int theta_tried) {
+  struct Group {
+    int rank = 0;
+    std::string degrees, reason;
+  };
+  std::vector<Group> groups;
+  std::sort(reasons.begin(), reasons.end(),
+            [](const RotationReason& a, const RotationReason& b) { return a.degrees < b.degrees; });
+  for (const RotationReason& r : reasons) {
+    const std::size_t tag_end = r.message.find("°: ");
+    const std::string reason = tag_end == std::string::npos ? r.message : r.message.substr(tag_end + 4);
+    auto g = std::find_if(groups.begin(), groups.end(), [&](const Group& x) { return x.reason == reason; });
+    if (g == groups.end()) {
+      groups.push_back(Group{r.rank, std::to_string(r.degrees) + "°", reason});
+    } else {
+      g->rank = std::max(g->rank, r.rank);
+      g->degrees += ", " + std::to_string(r.degrees) + "°";
+    }
+  }
+  std::stable_sort(groups.begin(), groups.end(), [](const Group& a, const Group& b) { return a.rank > b.rank; });
+  std::string message = out_of_time ? "item budget spent after " + std::to_string(theta_tried) + " cup rotations: "
+                        : groups.size() == 1 ? "every cup rotation tried, " : "";
+  for (std::size_t k = 0; k < groups.size(); ++k) {
+    message += (k == 0 ? "" : "; ") + ("θz " + groups[k].degrees) + ": " + groups[k].reason;
+  }
+  return message;
+}
+
+Segment make_segment(const char* name, bool with_item, bool planned, std::vector<VecX> path) {
+  Segment sg;
+  sg.name = name;
+  sg.with_item = with_item;
+  sg.planned = planned;
+  sg.path = std::move(path);
+  return sg;
+}
+
+// The work of one plan_motions() call: the collision worlds and limits set up once, and the
+// state each item's motion leaves for the next (the placed items, the arm's and the tool's
+// configuration). Items are planned one by one (plan_item), each over its grasp faces
+// (try_face), cup rotations (try_rotation) and symmetry turns at the pick (try_turn).
+class MotionPlanning {
+ public:
+  MotionPlanning(const RobotCell& cell, const Order& order, const Plan& plan, const MotionOptions& options,
+                 const ReachabilityMap* reach);
+  MotionPlanning(const MotionPlanning&) = delete;
+  MotionPlanning& operator=(const MotionPlanning&) = delete;
+
+  // Items in the plan's sequence, then any item the sequence misses (packed ones first).
+  std::vector<int> sequence() const;
+  // The motion of item i, after the items planned before it (a success is added to the placed).
+  ItemMotion plan_item(int i);
+  // Work done so far: every world's collision queries (the item budget's unit).
+  long collision_checks() const;
+
+ private:
+  ItemAttempt start_item(int i);
+  std::optional<std::uint32_t> place_bits(const ItemAttempt& a) const;
+  std::vector<double> rotation_order(std::uint32_t place_bits) const;
+  std::vector<GraspFace> grasp_faces(const ItemAttempt& a) const;
+  std::string tool_turn_blocked(const ItemAttempt& a);
+  bool face_usable(ItemAttempt& a, const GraspFace& face) const;
+  void try_face(ItemAttempt& a, const GraspFace& face);
+  void try_rotation(ItemAttempt& a, RotationAttempt& r);
+  bool try_turn(ItemAttempt& a, RotationAttempt& r, double turn);
+  bool plan_descent(const ItemAttempt& a, const RotationAttempt& r, const VecX& q_from, const HeldItem& held,
+                    std::vector<VecX>& path, std::string& why) const;
+  bool plan_retreat(const ItemAttempt& a, const RotationAttempt& r, const std::vector<VecX>& down,
+                    std::vector<VecX>& back, std::string& why) const;
+  std::optional<PlanOutcome> plan_transfer(ItemAttempt& a, RotationAttempt& r, const HeldItem& held,
+                                           const std::vector<VecX>& lift, std::vector<VecX>& retreat,
+                                           std::vector<VecX>& transfer, std::vector<std::size_t>& stops,
+                                           std::string& why) const;
+  bool finish_motion(ItemAttempt& a, const RotationAttempt& r, const Pose& X_tip_item) const;
+  void add_placed(const BoxObstacle& b);
+
+  const RobotCell& cell_;
+  const Order& order_;
+  const Plan& plan_;
+  const MotionOptions& options_;
+  const ReachabilityMap* reach_;
+  CollisionWorld world_;
+  // The top grasps' descent inside the box with the smaller tool margin (only when the full
+  // margin collides there; MotionOptions::descent_tool_margin).
+  std::unique_ptr<CollisionWorld> fine_world_;
+  VecX v_max_, a_max_;
+  SuctionModel suction_;
+  double yaw_container_ = 0, yaw_pick_ = 0, rim_z_ = 0;
+  double placed_top_ = -1e9;
+  VecX q_current_;
+  // The side-grasp tool (the cup pitched sideways), its collision world, and the worlds at
+  // intermediate pitches that check the cup's turn at the start of a motion: only when the
+  // order has an item not graspable from above.
+  std::optional<RobotCell> side_cell_;
+  std::unique_ptr<CollisionWorld> side_world_;
+  std::vector<std::unique_ptr<RobotCell>> turn_cells_;  // the worlds keep references to their cells
+  std::vector<std::unique_ptr<CollisionWorld>> turn_worlds_;
+  VecX q_tool_current_;
+  std::vector<Aabb> placed_boxes_;  // container frame, for the side-grasp access
+};
+
+MotionPlanning::MotionPlanning(const RobotCell& cell, const Order& order, const Plan& plan,
+                               const MotionOptions& options, const ReachabilityMap* reach)
+    : cell_(cell), order_(order), plan_(plan), options_(options), reach_(reach), world_(cell, options.collision) {
+  world_.add_container(order.container.size, order.container.wall_thickness);
+  {
+    std::string why;
+    if (world_.in_collision(cell.cell.home, &why)) throw Error("cell: robot.home: in collision: " + why);
+  }
+  if (options.descent_tool_margin < options.collision.tool_margin) {
+    CollisionOptions fine = options.collision;
+    fine.tool_margin = options.descent_tool_margin;
+    fine_world_ = std::make_unique<CollisionWorld>(cell, fine);
+    fine_world_->add_container(order.container.size, order.container.wall_thickness);
+  }
+  v_max_ = cell.model.velocity_limits() * options.velocity_scale;
+  a_max_ = cell.model.velocity_limits() * options.acceleration_ratio;
+  suction_ = options.suction;
+  if (!(suction_.cup_diameter > 0)) suction_.cup_diameter = tool_cup_diameter(cell.model);
+  yaw_container_ = yaw_of(cell.cell.X_world_container);
+  yaw_pick_ = yaw_of(cell.cell.X_world_pick);
+  rim_z_ = (cell.cell.X_world_container * Vec3(0, 0, order.container.size.z())).z();
+  q_current_ = cell.cell.home;
+  const VecX q_side = side_grasp_tool_joints(cell);
+  if (q_side.size() > 0 && std::any_of(order.items.begin(), order.items.end(),
+                                       [](const Item& it) { return !it.graspable_from_top; })) {
+    side_cell_ = with_tool_joints(cell, q_side);
+    side_world_ = std::make_unique<CollisionWorld>(*side_cell_, options.collision);
+    side_world_->add_container(order.container.size, order.container.wall_thickness);
+    for (const double f : {1.0 / 3.0, 2.0 / 3.0}) {
+      turn_cells_.push_back(std::make_unique<RobotCell>(with_tool_joints(cell, cell.q_tool + f * (q_side - cell.q_tool))));
+      turn_worlds_.push_back(std::make_unique<CollisionWorld>(*turn_cells_.back(), options.collision));
+      turn_worlds_.back()->add_container(order.container.size, order.container.wall_thickness);
+    }
+  }
+  q_tool_current_ = cell.q_tool;
+}
+
+void MotionPlanning::add_placed(const BoxObstacle& b) {
+  world_.add_box(b);
+  if (fine_world_) fine_world_->add_box(b);
+  if (side_world_) side_world_->add_box(b);
+  for (auto& w : turn_worlds_) w->add_box(b);
+}
+
+long MotionPlanning::collision_checks() const {
+  long n = world_.queries() + (side_world_ ? side_world_->queries() : 0) + (fine_world_ ? fine_world_->queries() : 0);
+  for (const auto& w : turn_worlds_) n += w->queries();
+  return n;
+}
+
+std::vector<int> MotionPlanning::sequence() const {
+  std::vector<int> sequence = plan_.sequence;
+  for (const bool packed : {true, false}) {
+    for (int i = 0; i < static_cast<int>(order_.items.size()); ++i) {
+      if (plan_.placements[i].packed == packed && std::find(sequence.begin(), sequence.end(), i) == sequence.end()) {
+        sequence.push_back(i);
+      }
+    }
+  }
+  return sequence;
+}
+
+// The item's grasp geometry: the tool, the place and pick frames, the pre-place height.
+ItemAttempt MotionPlanning::start_item(int i) {
+  ItemAttempt a;
+  a.i = i;
+  a.size = plan_.placed_size(order_, i);
+  a.h = a.size.z();
+  a.from_top = order_.items[i].graspable_from_top;
+  // Side grasps with the cup pitched sideways (tube vertical) when the tool can; else the
+  // rigid tool turned horizontal.
+  a.pitched = !a.from_top && side_cell_.has_value();
+  a.rc = a.pitched ? &*side_cell_ : &cell_;
+  a.wd = a.pitched ? side_world_.get() : &world_;
+  a.p_target = cell_.cell.X_world_container * plan_.placements[i].position;
+  // The item's frame at the place (container axes, centre on the target plus the release gap)
+  // and at the pick (pick-station axes, bottom-face centre on the station).
+  a.X_world_item_place = cell_.cell.X_world_container *
+                         Eigen::Translation3d(plan_.placements[i].position + Vec3(0, 0, options_.release_gap));
+  a.X_world_item_pick = cell_.cell.X_world_pick * Eigen::Translation3d(Vec3(0, 0, a.h / 2));
+  // Pre-place: the item's bottom `clearance` above the rim and every placed item.
+  a.raise = std::max(0.0, std::max(rim_z_, placed_top_) + options_.clearance -
+                              (a.p_target.z() - a.h / 2 + options_.release_gap));
+  a.p_place = a.p_target + Vec3(0, 0, a.h / 2 + options_.release_gap);  // the top grasp's tool point
+  a.p_preplace = a.p_place + Vec3(0, 0, a.raise);
+  return a;
+}
+
+// Reachability (top grasps; the map is of top-down poses): the map rejects quickly; an exact
+// IK check over every rotation confirms (the map samples cell centres, so it may miss a
+// reachable point near its border). The map's bits of the rotations it calls reachable (all
+// set: no map, or no verdict); none: unreachable for every rotation.
+std::optional<std::uint32_t> MotionPlanning::place_bits(const ItemAttempt& a) const {
+  std::uint32_t bits = ~0U;
+  if (a.from_top && reach_ && reach_->covers(a.p_place) && reach_->covers(a.p_preplace)) {
+    bits = reach_->query(a.p_place) & reach_->query(a.p_preplace);
+    if (bits == 0) {
+      bool any = false;
+      VecX q_probe(7);
+      for (int k = 0; k < options_.theta_steps && !any; ++k) {
+        const double yaw = yaw_container_ + 2 * kPi * k / options_.theta_steps;
+        any = ik_world(cell_, top_down(a.p_place, yaw), cell_.cell.home, q_probe) &&
+              ik_world(cell_, top_down(a.p_preplace, yaw), cell_.cell.home, q_probe);
+      }
+      if (!any) return std::nullopt;
+    }
+  }
+  return bits;
+}
+
+// Candidate rotations, those the map calls reachable first.
+std::vector<double> MotionPlanning::rotation_order(std::uint32_t place_bits) const {
+  std::vector<double> thetas;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int k = 0; k < options_.theta_steps; ++k) {
+      const double theta = 2 * kPi * k / options_.theta_steps;
+      const bool ok =
+          place_bits == ~0U || ((place_bits >> (reach_ ? reach_step(*reach_, yaw_container_ + theta) : 0)) & 1U);
+      if (ok == (pass == 0)) thetas.push_back(theta);
+    }
+  }
+  return thetas;
+}
+
+// Grasp faces: the top, or, for an item not graspable from above, its vertical faces, the
+// one with the most room in front of it (to the container's wall) first.
+std::vector<GraspFace> MotionPlanning::grasp_faces(const ItemAttempt& a) const {
+  std::vector<GraspFace> faces;
+  if (a.from_top) {
+    faces.push_back(GraspFace{"top", Vec3::UnitZ(), 0.0});
+    return faces;
+  }
+  const Aabb b = plan_.box(order_, a.i);
+  const Vec3& s = order_.container.size;
+  faces = {GraspFace{"+x", Vec3::UnitX(), s.x() - b.max.x()}, GraspFace{"-x", -Vec3::UnitX(), b.min.x()},
+           GraspFace{"+y", Vec3::UnitY(), s.y() - b.max.y()}, GraspFace{"-y", -Vec3::UnitY(), b.min.y()}};
+  if (a.pitched) {
+    // The pitched cup lowers the item with the tube beside the face: faces whose column
+    // is free of the walls and the placed items first (arrange/grasp_access.hpp).
+    for (const int f : arrange::free_side_faces(b, s, placed_boxes_)) faces[static_cast<std::size_t>(f)].access = true;
+  }
+  // The cup holds the item on a face only if its weight alone, the cup axis horizontal
+  // and the centre of mass half the item's depth behind the face, is within the share
+  // suction.max_load of the cup's holding force (the capacity without the safety factor,
+  // as the executor judges it, less the margin for the dynamics the model leaves out):
+  // faces it holds first (docs/motion.md "Side grasps", "Suction load margin").
+  for (GraspFace& f : faces) f.static_load = side_grasp_static_load(suction_, order_.items[a.i].mass, a.size, f.normal);
+  std::stable_sort(faces.begin(), faces.end(), [&](const GraspFace& x, const GraspFace& c) {
+    const bool hx = x.static_load <= suction_.max_load, hc = c.static_load <= suction_.max_load;
+    if (hx != hc) return hx;
+    return x.access != c.access ? x.access : x.room > c.room;
+  });
+  return faces;
+}
+
+// The tool's joints for this item; the cup turns at the start of the motion, with the arm
+// at rest at q_current and no item held: checked there at intermediate pitches. Why it cannot
+// (empty: it can, or it does not turn).
+std::string MotionPlanning::tool_turn_blocked(const ItemAttempt& a) {
+  if (!a.tool_turns || !side_world_) return "";
+  std::string why;
+  bool blocked = world_.in_collision(q_current_, &why) || side_world_->in_collision(q_current_, &why);
+  for (auto& w : turn_worlds_) blocked = blocked || w->in_collision(q_current_, &why);
+  if (!blocked) return "";
+  return std::string(a.pitched ? "not graspable from above: the cup cannot turn sideways"
+                               : "the cup cannot turn back along the tube") +
+         " at the start configuration: " + why;
+}
+
+ItemMotion MotionPlanning::plan_item(int i) {
+  const auto t_item = std::chrono::steady_clock::now();
+  const long checks_item = collision_checks();
+  if (!plan_.placements[i].packed) {
+    ItemMotion m;
+    m.item = i;
+    m.item_id = order_.items[i].id;
+    m.status = MotionStatus::NotPacked;
+    m.message = "the plan leaves it out";
+    return m;
+  }
+  ItemAttempt a = start_item(i);
+  a.t_item = t_item;
+  a.checks_item = checks_item;
+  ItemMotion& m = a.m;
+  m.item = i;
+  m.item_id = order_.items[i].id;
+  const std::optional<std::uint32_t> bits = place_bits(a);
+  if (!bits) {
+    m.status = MotionStatus::Unreachable;
+    m.message = "the reachability map and IK reject the place and pre-place poses for every cup rotation";
+    m.planning_time_s = seconds_since(a.t_item);
+    return m;
+  }
+  a.thetas = rotation_order(*bits);
+  const std::vector<GraspFace> faces = grasp_faces(a);
+  a.tool_turns = (a.rc->q_tool - q_tool_current_).cwiseAbs().maxCoeff() > 1e-12;
+  if (const std::string blocked = tool_turn_blocked(a); !blocked.empty()) {
+    m.status = MotionStatus::CollisionInDescent;
+    m.message = blocked;
+    m.planning_time_s = seconds_since(a.t_item);
+    return m;
+  }
+  a.worst = MotionStatus::NoIk;
+  m.message = "no IK at the pre-place pose for any cup rotation";
+  a.gen.seed(options_.seed * 1000003ULL + static_cast<std::uint64_t>(i));
+  for (const GraspFace& face : faces) {
+    if (a.done || a.out_of_time) break;
+    try_face(a, face);
+    if (!a.from_top && !a.done) {
+      a.face_reasons += (a.face_reasons.empty() ? "" : "; ") + face.name + ": " + m.message;
+    }
+  }
+  if (!a.from_top && !a.done) {
+    m.message = "not graspable from above and no free side face (" + a.face_reasons + ")";
+  }
+  if (a.from_top && !a.done && a.rotation_reasons.size() > 1) {
+    m.message = rotations_message(a.rotation_reasons, a.out_of_time, m.theta_tried);
+  }
+  if (a.done) {
+    add_placed(placed_box(cell_, order_, plan_, i));
+    placed_boxes_.push_back(plan_.box(order_, i));
+    q_tool_current_ = m.tool_q;
+    placed_top_ = std::max(placed_top_, a.p_target.z() + a.h / 2);
+    q_current_ = m.waypoints.back().q;
+  } else {
+    m.status = a.worst;
+  }
+  m.planning_time_s = seconds_since(a.t_item);
+  return std::move(a.m);
+}
+
+// A side face the cup cannot use gets no attempt (its reason is noted, as a failed face's).
+bool MotionPlanning::face_usable(ItemAttempt& a, const GraspFace& face) const {
+  if (a.from_top) return true;
+  // The cup seals only on a face at least as large as its lip (and clears the floor
+  // below the face centre only then).
+  const double width = std::abs(face.normal.x()) > 0.5 ? a.size.y() : a.size.x();
+  if (std::min(width, a.size.z()) < suction_.cup_diameter) {
+    a.m.message = "the face is " + std::to_string(static_cast<int>(std::lround(1000 * width))) + " x " +
+                  std::to_string(static_cast<int>(std::lround(1000 * a.size.z()))) + " mm, smaller than the " +
+                  std::to_string(static_cast<int>(std::lround(1000 * suction_.cup_diameter))) + " mm cup";
+    return false;
+  }
+  if (face.static_load > suction_.max_load) {
+    a.fail(MotionStatus::Overloaded, "face " + face.name + ": the cup cannot hold the item on it: its weight alone loads the cup " +
+                                         format_ratio(face.static_load) + " × its holding force (the cup axis horizontal), over the " +
+                                         format_ratio(suction_.max_load) + " × a held motion may (suction.max_load)");
+    return false;
+  }
+  return true;
+}
+
+void MotionPlanning::try_face(ItemAttempt& a, const GraspFace& face) {
+  ItemMotion& m = a.m;
+  if (!a.from_top) {
+    a.worst = MotionStatus::NoIk;
+    m.message = "no IK at the pre-place pose for any cup rotation";
+  }
+  const Vec3 n_place = a.rc->cell.X_world_container.linear() * face.normal;  // outward, world
+  const bool usable = face_usable(a, face);
+  // With the upright transfer: first every rotation and turn with an upright transfer only,
+  // then (none found) again with the fallback planners.
+  std::vector<std::pair<int, double>> attempts;
+  for (int pass = 0; usable && pass < (options_.upright_transfer ? 2 : 1); ++pass) {
+    // The pitched cup keeps the tube vertical only at θ = π/2 (the tip's y axis down).
+    for (const double theta : a.pitched ? std::vector<double>{kPi / 2} : a.thetas) attempts.emplace_back(pass, theta);
+  }
+  int upright_failures = 0;
+  for (const auto& [pass, theta] : attempts) {
+    if (a.done) break;
+    const bool upright_pass = options_.upright_transfer && pass == 0;
+    if (upright_pass && upright_failures >= options_.upright_attempts) continue;
+    const bool over_budget = collision_checks() - a.checks_item > options_.item_collision_checks;
+    if (over_budget || seconds_since(a.t_item) > options_.item_time_limit) {
+      a.rotation = -1;
+      a.fail(MotionStatus::PlanningTimeout,
+             (over_budget ? "item budget (" + std::to_string(options_.item_collision_checks) + " collision checks)"
+                          : "item wall-time cap (" + std::to_string(options_.item_time_limit) + " s)") +
+                 " spent after " + std::to_string(m.theta_tried) + " cup rotations; last: " + m.message);
+      a.out_of_time = true;
+      break;
+    }
+    if (pass == 0) ++m.theta_tried;
+    a.rotation = static_cast<int>(std::lround(theta * 180 / kPi));
+    RotationAttempt r;
+    r.face = &face;
+    r.theta = theta;
+    r.upright_pass = upright_pass;
+    r.upright_failures = &upright_failures;
+    r.n_place = n_place;
+    try_rotation(a, r);
+  }
+}
+
+void MotionPlanning::try_rotation(ItemAttempt& a, RotationAttempt& r) {
+  const GraspFace& face = *r.face;
+  r.tag = (a.from_top ? "" : "face " + face.name + ", ") + "θz " +
+          std::to_string(static_cast<int>(std::lround(r.theta * 180 / kPi))) + "°";
+  r.X_item_tip = grasp_in_item(face, a.size, r.theta);
+  r.X_place = a.X_world_item_place * r.X_item_tip;
+  r.X_preplace = r.X_place;
+  r.X_preplace.translation() += Vec3(0, 0, a.raise);
+  r.q_preplace = VecX(7);
+  if (!ik_world(*a.rc, r.X_preplace, a.rc->cell.home, r.q_preplace)) {
+    a.fail(MotionStatus::NoIk, r.tag + ": no IK at the pre-place pose " + format_q(r.X_preplace.translation()));
+    return;
+  }
+  for (const double turn : symmetry_turns(a.size)) {
+    if (try_turn(a, r, turn)) break;
+  }
+}
+
+// The straight descent from pre-place (at q_from) to the place holding `held` (left held
+// in wd): with the full tool margin; when that collides, a top grasp again with the
+// smaller descent margin for the part with the cup lip less than `clearance` above the
+// rim (inside the box, where the walls and the placed items are known; the cup grown by
+// the full margin is wider than a 42-50 mm top face next to a wall or a taller neighbour).
+bool MotionPlanning::plan_descent(const ItemAttempt& a, const RotationAttempt& r, const VecX& q_from,
+                                  const HeldItem& held, std::vector<VecX>& path, std::string& why) const {
+  CollisionWorld& wd = *a.wd;
+  wd.set_held_item(held);
+  if (cartesian_line(*a.rc, wd, r.X_preplace, r.X_place.translation(), q_from, options_, path, why)) return true;
+  const double z_fine = rim_z_ + options_.clearance;
+  if (!a.from_top || !fine_world_ || why.find("collision") == std::string::npos ||
+      r.X_place.translation().z() >= z_fine || r.X_preplace.translation().z() <= z_fine) {
+    return false;
+  }
+  Pose X_fine = r.X_preplace;
+  X_fine.translation().z() = z_fine;
+  std::vector<VecX> upper, lower;
+  std::string why_fine;
+  bool ok = cartesian_line(*a.rc, wd, r.X_preplace, X_fine.translation(), q_from, options_, upper, why_fine);
+  if (ok) {
+    fine_world_->set_held_item(held);
+    ok = cartesian_line(*a.rc, *fine_world_, X_fine, r.X_place.translation(), upper.back(), options_, lower, why_fine);
+    fine_world_->set_held_item(std::nullopt);
+  }
+  if (!ok) {
+    why += "; with the " + format_ratio(1000 * options_.descent_tool_margin) + " mm tool margin in the box: " + why_fine;
+    return false;
+  }
+  path = std::move(upper);
+  path.insert(path.end(), lower.begin() + 1, lower.end());
+  return true;
+}
+
+// The retreat after the release, without the item: a top grasp's is its descent
+// reversed; a side grasp's backs the cup off the face.
+bool MotionPlanning::plan_retreat(const ItemAttempt& a, const RotationAttempt& r, const std::vector<VecX>& down,
+                                  std::vector<VecX>& back, std::string& why) const {
+  a.wd->set_held_item(std::nullopt);
+  if (a.from_top) {
+    back.assign(down.rbegin(), down.rend());
+    return true;
+  }
+  // The pitched cup then goes straight up beside the item, clear of the rim and the
+  // placed items (the next item's cup turn happens up there).
+  return side_retreat_either(*a.rc, *a.wd, r.X_place, down.back(), r.n_place, std::max(a.raise, options_.lift_height),
+                             a.pitched, options_, back, why);
+}
+
+// Transfer with the item (grown by its margin: it moves through free space) from the lift's
+// end to pre-place: upright first, then tilt-constrained, then unconstrained (transfer.hpp).
+// None: the upright pass found no upright transfer (this turn is given up, not failed).
+std::optional<PlanOutcome> MotionPlanning::plan_transfer(ItemAttempt& a, RotationAttempt& r, const HeldItem& held,
+                                                         const std::vector<VecX>& lift, std::vector<VecX>& retreat,
+                                                         std::vector<VecX>& transfer, std::vector<std::size_t>& stops,
+                                                         std::string& why) const {
+  CollisionWorld& wd = *a.wd;
+  ItemMotion& m = a.m;
+  wd.set_held_item(held, true);
+  MotionChecker checker{&wd, wd.travel_bound(a.size.norm() + 0.1), options_.motion_resolution, 0.05};
+  const std::uint64_t s1 = a.gen();
+  const HeldPayload payload{held.X_tip_item, order_.items[a.i].mass};
+  PlanOutcome o1 = PlanOutcome::Timeout;
+  if (r.upright_pass) {
+    TransferOptions to;
+    to.move = {options_.cartesian_step, options_.transfer_yaw_step, options_.max_joint_jump};
+    to.clearance = options_.clearance;
+    to.allow_other_end = true;
+    bool upright = upright_transfer(*a.rc, wd, lift.back(), r.q_preplace, held, to, transfer, stops, why);
+    if (upright && (transfer.back() - r.q_preplace).cwiseAbs().maxCoeff() > 0) {
+      // The way ends in another configuration at the pre-place pose: the descent (and
+      // the retreat) from there instead.
+      std::vector<VecX> other_descent, other_retreat;
+      upright = plan_descent(a, r, transfer.back(), held, other_descent, why);
+      if (!upright) why = "the way ends in another pre-place configuration, whose descent fails: " + why;
+      wd.set_held_item(std::nullopt);
+      if (upright) upright = plan_retreat(a, r, other_descent, other_retreat, why);
+      wd.set_held_item(held, true);
+      if (upright) {
+        r.q_preplace = transfer.back();
+        r.descent = std::move(other_descent);
+        retreat = std::move(other_retreat);
+      }
+    }
+    if (!upright) {
+      m.upright_failure = why;
+      ++*r.upright_failures;
+      wd.set_held_item(std::nullopt);
+      return std::nullopt;
+    }
+    o1 = PlanOutcome::Found;
+    m.transfer_method = "upright";
+    m.upright_failure.clear();
+  } else if (options_.upright_transfer) {
+    const TiltLimit tilt(*a.rc, payload, options_.max_tilt);
+    MotionChecker tilted = checker;
+    tilted.tilt = &tilt;
+    o1 = plan_rrt(*a.rc, wd, tilted, lift.back(), r.q_preplace, options_, s1, transfer, why,
+                  options_.tilt_rrt_iterations, options_.tilt_planning_time);
+    m.transfer_method = "tilt-constrained";
+  }
+  if (o1 != PlanOutcome::Found) {
+    stops.clear();
+    o1 = plan_rrt(*a.rc, wd, checker, lift.back(), r.q_preplace, options_, s1, transfer, why);
+    m.transfer_method = "unconstrained";
+  }
+  wd.set_held_item(std::nullopt);
+  return o1;
+}
+
+// One symmetry turn of the item at the pick: the pick, lift, retreat, transfer and approach
+// for the rotation's grasp, assembled and timed into a.m. Whether to stop trying turns (the
+// motion is done, or the rotation's descent is impossible).
+bool MotionPlanning::try_turn(ItemAttempt& a, RotationAttempt& r, double turn) {
+  const RobotCell& rc = *a.rc;
+  CollisionWorld& wd = *a.wd;
+  const GraspFace& face = *r.face;
+  const std::string& tag = r.tag;
+  // At the pick the item may stand turned by a symmetry turn: the same grasp on the
+  // turned item.
+  const Pose X_world_item_pick_turned = a.X_world_item_pick * Eigen::AngleAxisd(turn, Vec3::UnitZ());
+  const Pose X_pick = X_world_item_pick_turned * r.X_item_tip;
+  const Vec3 n_pick = X_world_item_pick_turned.linear() * face.normal;
+  // Top grasp: pre-pick above the pick, the straight move down; side grasp: pre-pick
+  // in front of the face, the straight move to it, then a straight lift.
+  Pose X_prepick = X_pick;
+  X_prepick.translation() += (a.from_top ? options_.lift_height : options_.side_standoff) * n_pick;
+  HeldItem held;
+  held.X_tip_item = X_pick.inverse() * a.X_world_item_pick;
+  held.size = a.size;
+  held.name = order_.items[a.i].id;
+  std::string why;
+  // Pick IK first (cheap): IK at the pre-pick.
+  VecX q_prepick(7);
+  if (!ik_world(rc, X_prepick, r.q_preplace, q_prepick)) {
+    a.fail(MotionStatus::NoIk, tag + ": no IK at the pre-pick pose");
+    return false;
+  }
+  // Descent to the place with the item, once per rotation (independent of the turn; a
+  // top grasp's retreat, without the item, is that path reversed).
+  wd.set_held_item(held);
+  if (r.descent_state == 0) {
+    r.descent_state = -1;
+    if (wd.in_collision(r.q_preplace, &why)) {
+      a.fail(MotionStatus::CollisionInDescent, tag + ": pre-place pose in collision: " + why);
+    } else if (!plan_descent(a, r, r.q_preplace, held, r.descent, why)) {
+      a.fail(MotionStatus::CollisionInDescent, tag + ": descent to the place: " + why);
+    } else {
+      r.descent_state = 1;
+    }
+  }
+  if (r.descent_state < 0) {
+    wd.set_held_item(std::nullopt);
+    return true;
+  }
+  // Pick: the straight move to the pick (checked with the item: it covers the way
+  // without it too), the lift back (top) or up (side).
+  std::vector<VecX> pick_down, lift;
+  if (wd.in_collision(q_prepick, &why) ||
+      !cartesian_line(rc, wd, X_prepick, X_pick.translation(), q_prepick, options_, pick_down, why)) {
+    wd.set_held_item(std::nullopt);
+    a.fail(MotionStatus::CollisionInDescent, tag + ": straight move at the pick: " + why);
+    return false;
+  }
+  if (a.from_top) {
+    lift.assign(pick_down.rbegin(), pick_down.rend());
+  } else if (!cartesian_line(rc, wd, X_pick, X_pick.translation() + Vec3(0, 0, options_.lift_height),
+                             pick_down.back(), options_, lift, why)) {
+    wd.set_held_item(std::nullopt);
+    a.fail(MotionStatus::CollisionInDescent, tag + ": lift at the pick: " + why);
+    return false;
+  }
+  std::vector<VecX> retreat;
+  if (!plan_retreat(a, r, r.descent, retreat, why)) {
+    a.fail(MotionStatus::CollisionInDescent, tag + ": retreat from the face: " + why);
+    return false;
+  }
+  std::vector<VecX> transfer;
+  std::vector<std::size_t> transfer_stops;
+  const std::optional<PlanOutcome> o1 = plan_transfer(a, r, held, lift, retreat, transfer, transfer_stops, why);
+  if (!o1) return false;
+  if (*o1 != PlanOutcome::Found) {
+    // A key pose in collision with the item grown by its free-space margin is a collision,
+    // not a planner timeout.
+    if (*o1 == PlanOutcome::Timeout) {
+      a.fail(MotionStatus::PlanningTimeout, tag + ": transfer: " + why);
+    } else {
+      a.fail(MotionStatus::CollisionInDescent,
+             tag + ": transfer: " + (*o1 == PlanOutcome::StartInCollision ? "lifted" : "pre-place") +
+                 " pose in collision with the held item's free-space margin: " + why);
+    }
+    return false;
+  }
+  // Approach without the item, around the item waiting at the pick station (an obstacle
+  // here: a way to a side face that crossed it knocked it off the station before the
+  // grasp, docs/execute.md "Not picked").
+  MotionChecker free_checker{&wd, wd.travel_bound(0.1), options_.motion_resolution, 0.05};
+  std::vector<VecX> approach;
+  const std::uint64_t s2 = a.gen();
+  const int boxes_before = wd.box_count();
+  wd.add_box(BoxObstacle{"the item at the pick station", X_world_item_pick_turned, a.size});
+  const PlanOutcome o2 = plan_rrt(rc, wd, free_checker, q_current_, q_prepick, options_, s2, approach, why);
+  wd.truncate_boxes(boxes_before);
+  if (o2 != PlanOutcome::Found) {
+    a.fail(o2 == PlanOutcome::Timeout ? MotionStatus::PlanningTimeout : MotionStatus::CollisionInDescent,
+           tag + ": approach: " + why);
+    return false;
+  }
+  // Assemble; a success once the cup holds the item on every held segment (finish_motion).
+  ItemMotion& m = a.m;
+  m.grasp_face = face.name;
+  m.theta_z = r.theta;
+  m.theta_z_pick = std::remainder(r.theta + turn + yaw_pick_ - yaw_container_, 2 * kPi);
+  m.X_world_tip_pick = X_pick;
+  m.X_world_tip_preplace = r.X_preplace;
+  m.X_world_tip_place = r.X_place;
+  m.segments = {make_segment("approach", false, true, approach),
+                make_segment("pick-descent", false, false, pick_down),
+                make_segment("lift", true, false, lift),
+                make_segment("transfer", true, m.transfer_method != "upright", transfer),
+                make_segment("descent", true, false, r.descent),
+                make_segment("retreat", false, false, retreat)};
+  m.waypoints = {{"start", q_current_},       {"pre-pick", q_prepick},     {"pick", pick_down.back()},
+                 {"pre-place", r.q_preplace}, {"place", r.descent.back()}, {"retreat", retreat.back()}};
+  m.segments[3].stops = transfer_stops;
+  a.done = finish_motion(a, r, held.X_tip_item);
+  return a.done;
+}
+
+// The assembled motion timed (the cup's turn first, each held segment slowed until the cup
+// holds the item) and checked for the cup's load: whether it is a success.
+bool MotionPlanning::finish_motion(ItemAttempt& a, const RotationAttempt& r, const Pose& X_tip_item) const {
+  ItemMotion& m = a.m;
+  const RobotCell& rc = *a.rc;
+  const VecX& q_tool = rc.q_tool;
+  m.tool_q = q_tool;
+  m.tool_turn_time = 0.0;
+  if (a.tool_turns) {
+    for (int k = 0; k < q_tool.size(); ++k) {
+      const double v = cell_.tool.joints[k].velocity > 0 ? cell_.tool.joints[k].velocity : 1.0;
+      m.tool_turn_time = std::max(m.tool_turn_time, 1.875 * std::abs(q_tool(k) - q_tool_current_(k)) / v);
+    }
+  }
+  const HeldPayload payload{X_tip_item, order_.items[a.i].mass};
+  m.trajectory.clear();
+  double t = 0;
+  if (m.tool_turn_time > 0) {  // the arm rests while the cup turns
+    m.trajectory.push_back(TrajectoryPoint{0.0, q_current_, VecX::Zero(q_current_.size())});
+    t = m.tool_turn_time;
+  }
+  for (Segment& seg : m.segments) {
+    if (!seg.with_item) {
+      t += time_parameterize(seg.path, v_max_, a_max_, seg.planned, t, options_.sample_dt, m.trajectory);
+      continue;
+    }
+    const HeldTiming ht = time_parameterize_held(rc.model, rc.cell.X_world_base, seg.path, seg.stops, v_max_, a_max_,
+                                                 seg.planned, t, options_.sample_dt, suction_, payload,
+                                                 options_.payload_timing ? options_.max_time_scale : 1.0, m.trajectory);
+    t += ht.duration;
+    seg.time_scale = ht.time_scale;
+    seg.peak_item_acceleration = ht.peak_acceleration;
+    seg.peak_suction_load = ht.peak_load_ratio;
+    seg.max_tilt = max_item_tilt(rc.model, rc.cell.X_world_base, seg.path, payload);
+  }
+  // A motion the cup cannot hold even at the slowest time scale with the margin for
+  // the dynamics the model leaves out (its load over suction.max_load × the holding
+  // force itself, not only over the capacity with the safety factor) could drop the
+  // item: not emitted; the next rotation or face is tried.
+  std::string overloaded;
+  for (const Segment& seg : m.segments)
+    if (seg.with_item && seg.peak_suction_load > suction_.load_limit()) {
+      overloaded = seg.name + " loads the cup " + format_ratio(seg.peak_suction_load / suction_.safety_factor) +
+                   " × its holding force at " + format_ratio(seg.time_scale) + " × the time, over the " +
+                   format_ratio(suction_.max_load) + " × it may (suction.max_load)";
+      break;
+    }
+  if (!overloaded.empty()) {
+    m.segments.clear();
+    m.waypoints.clear();
+    m.trajectory.clear();
+    a.fail(MotionStatus::Overloaded, r.tag + ": the cup would not hold the item: the " + overloaded);
+    return false;
+  }
+  m.status = MotionStatus::Success;
+  m.message.clear();
+  return true;
+}
+
+}  // namespace
+
 MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan& plan, const MotionOptions& options,
                           const ReachabilityMap* reach, const MotionProgress& progress) {
   options.validate();
@@ -444,595 +1225,19 @@ MotionResult plan_motions(const RobotCell& cell, const Order& order, const Plan&
   ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
   const auto t_start = std::chrono::steady_clock::now();
   MotionResult result;
-  CollisionWorld world(cell, options.collision);
-  world.add_container(order.container.size, order.container.wall_thickness);
-  {
-    std::string why;
-    if (world.in_collision(cell.cell.home, &why)) throw Error("cell: robot.home: in collision: " + why);
-  }
-  // The top grasps' descent inside the box with the smaller tool margin (only when the full
-  // margin collides there; MotionOptions::descent_tool_margin).
-  std::unique_ptr<CollisionWorld> fine_world;
-  if (options.descent_tool_margin < options.collision.tool_margin) {
-    CollisionOptions fine = options.collision;
-    fine.tool_margin = options.descent_tool_margin;
-    fine_world = std::make_unique<CollisionWorld>(cell, fine);
-    fine_world->add_container(order.container.size, order.container.wall_thickness);
-  }
-  const VecX v_max = cell.model.velocity_limits() * options.velocity_scale;
-  const VecX a_max = cell.model.velocity_limits() * options.acceleration_ratio;
-  SuctionModel suction = options.suction;
-  if (!(suction.cup_diameter > 0)) suction.cup_diameter = tool_cup_diameter(cell.model);
-  const double yaw_container = yaw_of(cell.cell.X_world_container);
-  const double yaw_pick = yaw_of(cell.cell.X_world_pick);
-  const double rim_z = (cell.cell.X_world_container * Vec3(0, 0, order.container.size.z())).z();
-  double placed_top = -1e9;
-  VecX q_current = cell.cell.home;
-  // The side-grasp tool (the cup pitched sideways), its collision world, and the worlds at
-  // intermediate pitches that check the cup's turn at the start of a motion: only when the
-  // order has an item not graspable from above.
-  std::optional<RobotCell> side_cell;
-  std::unique_ptr<CollisionWorld> side_world;
-  std::vector<std::unique_ptr<RobotCell>> turn_cells;  // the worlds keep references to their cells
-  std::vector<std::unique_ptr<CollisionWorld>> turn_worlds;
-  const VecX q_side = side_grasp_tool_joints(cell);
-  if (q_side.size() > 0 && std::any_of(order.items.begin(), order.items.end(),
-                                       [](const Item& it) { return !it.graspable_from_top; })) {
-    side_cell = with_tool_joints(cell, q_side);
-    side_world = std::make_unique<CollisionWorld>(*side_cell, options.collision);
-    side_world->add_container(order.container.size, order.container.wall_thickness);
-    for (const double f : {1.0 / 3.0, 2.0 / 3.0}) {
-      turn_cells.push_back(std::make_unique<RobotCell>(with_tool_joints(cell, cell.q_tool + f * (q_side - cell.q_tool))));
-      turn_worlds.push_back(std::make_unique<CollisionWorld>(*turn_cells.back(), options.collision));
-      turn_worlds.back()->add_container(order.container.size, order.container.wall_thickness);
-    }
-  }
-  VecX q_tool_current = cell.q_tool;
-  std::vector<Aabb> placed_boxes;  // container frame, for the side-grasp access
-  const auto add_placed = [&](const BoxObstacle& b) {
-    world.add_box(b);
-    if (fine_world) fine_world->add_box(b);
-    if (side_world) side_world->add_box(b);
-    for (auto& w : turn_worlds) w->add_box(b);
-  };
-
-  // Work done so far: every world's collision queries (the item budget's unit).
-  const auto collision_checks = [&] {
-    long n = world.queries() + (side_world ? side_world->queries() : 0) + (fine_world ? fine_world->queries() : 0);
-    for (const auto& w : turn_worlds) n += w->queries();
-    return n;
-  };
-
-  // Items in the plan's sequence, then any item the sequence misses (packed ones first).
-  std::vector<int> sequence = plan.sequence;
-  for (const bool packed : {true, false}) {
-    for (int i = 0; i < static_cast<int>(order.items.size()); ++i) {
-      if (plan.placements[i].packed == packed && std::find(sequence.begin(), sequence.end(), i) == sequence.end()) {
-        sequence.push_back(i);
-      }
-    }
-  }
-  for (const int i : sequence) {
+  MotionPlanning planning(cell, order, plan, options, reach);
+  for (const int i : planning.sequence()) {
     if (i < 0 || i >= static_cast<int>(order.items.size())) {
       throw Error("plan: sequence: item index " + std::to_string(i) + " out of range");
     }
-    const auto t_item = std::chrono::steady_clock::now();
-    const long checks_item = collision_checks();
-    ItemMotion m;
-    m.item = i;
-    m.item_id = order.items[i].id;
-    if (!plan.placements[i].packed) {
-      m.status = MotionStatus::NotPacked;
-      m.message = "the plan leaves it out";
-      result.items.push_back(m);
-      if (progress) progress(m);
-      continue;
-    }
-    ++result.attempted;
-    const Vec3 size = plan.placed_size(order, i);
-    const double h = size.z();
-    const bool from_top = order.items[i].graspable_from_top;
-    // Side grasps with the cup pitched sideways (tube vertical) when the tool can; else the
-    // rigid tool turned horizontal.
-    const bool pitched = !from_top && side_cell.has_value();
-    const RobotCell& rc = pitched ? *side_cell : cell;
-    CollisionWorld& wd = pitched ? *side_world : world;
-    const Vec3 p_target = cell.cell.X_world_container * plan.placements[i].position;
-    // The item's frame at the place (container axes, centre on the target plus the release gap)
-    // and at the pick (pick-station axes, bottom-face centre on the station).
-    const Pose X_world_item_place = cell.cell.X_world_container *
-                                    Eigen::Translation3d(plan.placements[i].position + Vec3(0, 0, options.release_gap));
-    const Pose X_world_item_pick = cell.cell.X_world_pick * Eigen::Translation3d(Vec3(0, 0, h / 2));
-    // Pre-place: the item's bottom `clearance` above the rim and every placed item.
-    const double raise = std::max(0.0, std::max(rim_z, placed_top) + options.clearance -
-                                           (p_target.z() - h / 2 + options.release_gap));
-    const Vec3 p_place = p_target + Vec3(0, 0, h / 2 + options.release_gap);  // the top grasp's tool point
-    const Vec3 p_preplace = p_place + Vec3(0, 0, raise);
-
-    // Reachability (top grasps; the map is of top-down poses): the map rejects quickly; an exact
-    // IK check over every rotation confirms (the map samples cell centres, so it may miss a
-    // reachable point near its border).
-    std::uint32_t place_bits = ~0U;
-    if (from_top && reach && reach->covers(p_place) && reach->covers(p_preplace)) {
-      place_bits = reach->query(p_place) & reach->query(p_preplace);
-      if (place_bits == 0) {
-        bool any = false;
-        VecX q_probe(7);
-        for (int k = 0; k < options.theta_steps && !any; ++k) {
-          const double yaw = yaw_container + 2 * kPi * k / options.theta_steps;
-          any = ik_world(cell, top_down(p_place, yaw), cell.cell.home, q_probe) &&
-                ik_world(cell, top_down(p_preplace, yaw), cell.cell.home, q_probe);
-        }
-        if (!any) {
-          m.status = MotionStatus::Unreachable;
-          m.message = "the reachability map and IK reject the place and pre-place poses for every cup rotation";
-          m.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_item).count();
-          result.items.push_back(m);
-          if (progress) progress(m);
-          continue;
-        }
-      }
-    }
-
-    // Candidate rotations, those the map calls reachable first.
-    std::vector<double> thetas;
-    for (int pass = 0; pass < 2; ++pass) {
-      for (int k = 0; k < options.theta_steps; ++k) {
-        const double theta = 2 * kPi * k / options.theta_steps;
-        const bool ok = place_bits == ~0U || ((place_bits >> (reach ? reach_step(*reach, yaw_container + theta) : 0)) & 1U);
-        if (ok == (pass == 0)) thetas.push_back(theta);
-      }
-    }
-    // Grasp faces: the top, or, for an item not graspable from above, its vertical faces, the
-    // one with the most room in front of it (to the container's wall) first.
-    std::vector<GraspFace> faces;
-    if (from_top) {
-      faces.push_back(GraspFace{"top", Vec3::UnitZ(), 0.0});
-    } else {
-      const Aabb b = plan.box(order, i);
-      const Vec3& s = order.container.size;
-      faces = {GraspFace{"+x", Vec3::UnitX(), s.x() - b.max.x()}, GraspFace{"-x", -Vec3::UnitX(), b.min.x()},
-               GraspFace{"+y", Vec3::UnitY(), s.y() - b.max.y()}, GraspFace{"-y", -Vec3::UnitY(), b.min.y()}};
-      if (pitched) {
-        // The pitched cup lowers the item with the tube beside the face: faces whose column
-        // is free of the walls and the placed items first (arrange/grasp_access.hpp).
-        for (const int f : arrange::free_side_faces(b, s, placed_boxes)) faces[static_cast<std::size_t>(f)].access = true;
-      }
-      // The cup holds the item on a face only if its weight alone, the cup axis horizontal
-      // and the centre of mass half the item's depth behind the face, is within the share
-      // suction.max_load of the cup's holding force (the capacity without the safety factor,
-      // as the executor judges it, less the margin for the dynamics the model leaves out):
-      // faces it holds first (docs/motion.md "Side grasps", "Suction load margin").
-      for (GraspFace& f : faces) f.static_load = side_grasp_static_load(suction, order.items[i].mass, size, f.normal);
-      std::stable_sort(faces.begin(), faces.end(), [&](const GraspFace& a, const GraspFace& c) {
-        const bool ha = a.static_load <= suction.max_load, hc = c.static_load <= suction.max_load;
-        if (ha != hc) return ha;
-        return a.access != c.access ? a.access : a.room > c.room;
-      });
-    }
-    // The tool's joints for this item; the cup turns at the start of the motion, with the arm
-    // at rest at q_current and no item held: checked there at intermediate pitches.
-    const VecX& q_tool = rc.q_tool;
-    const bool tool_turns = (q_tool - q_tool_current).cwiseAbs().maxCoeff() > 1e-12;
-    if (tool_turns && side_world) {
-      std::string why;
-      bool blocked = world.in_collision(q_current, &why) || side_world->in_collision(q_current, &why);
-      for (auto& w : turn_worlds) blocked = blocked || w->in_collision(q_current, &why);
-      if (blocked) {
-        m.status = MotionStatus::CollisionInDescent;
-        m.message = std::string(pitched ? "not graspable from above: the cup cannot turn sideways"
-                                        : "the cup cannot turn back along the tube") +
-                    " at the start configuration: " + why;
-        m.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_item).count();
-        result.items.push_back(m);
-        if (progress) progress(m);
-        continue;
-      }
-    }
-    MotionStatus worst = MotionStatus::NoIk;
-    m.message = "no IK at the pre-place pose for any cup rotation";
-    // Top grasps: the deepest reason of each cup rotation tried (ties: the latest), for the
-    // message when none works.
-    struct RotationReason {
-      int degrees = 0;
-      int rank = 0;
-      std::string message;
-    };
-    std::vector<RotationReason> rotation_reasons;
-    int rotation = -1;  // the rotation being tried [°]; -1: none
-    auto fail = [&](MotionStatus s, const std::string& msg) {
-      if (failure_rank(s) >= failure_rank(worst)) {
-        worst = s;
-        m.message = msg;
-      }
-      if (!from_top || rotation < 0) return;
-      auto r = std::find_if(rotation_reasons.begin(), rotation_reasons.end(),
-                            [&](const RotationReason& x) { return x.degrees == rotation; });
-      if (r == rotation_reasons.end()) {
-        rotation_reasons.push_back(RotationReason{rotation, failure_rank(s), msg});
-      } else if (failure_rank(s) >= r->rank) {
-        r->rank = failure_rank(s);
-        r->message = msg;
-      }
-    };
-    std::string face_reasons;  // side grasps: why each face failed
-    std::mt19937_64 item_gen(options.seed * 1000003ULL + static_cast<std::uint64_t>(i));
-    bool done = false, out_of_time = false;
-    for (const GraspFace& face : faces) {
-      if (done || out_of_time) break;
-      if (!from_top) {
-        worst = MotionStatus::NoIk;
-        m.message = "no IK at the pre-place pose for any cup rotation";
-      }
-      const Vec3 n_place = rc.cell.X_world_container.linear() * face.normal;  // outward, world
-      // A side face the cup cannot use gets no attempt (its reason is noted below, as a failed
-      // face's).
-      bool usable = true;
-      if (!from_top) {
-        // The cup seals only on a face at least as large as its lip (and clears the floor
-        // below the face centre only then).
-        const double width = std::abs(face.normal.x()) > 0.5 ? size.y() : size.x();
-        if (std::min(width, size.z()) < suction.cup_diameter) {
-          m.message = "the face is " + std::to_string(static_cast<int>(std::lround(1000 * width))) + " x " +
-                      std::to_string(static_cast<int>(std::lround(1000 * size.z()))) + " mm, smaller than the " +
-                      std::to_string(static_cast<int>(std::lround(1000 * suction.cup_diameter))) + " mm cup";
-          usable = false;
-        } else if (face.static_load > suction.max_load) {
-          fail(MotionStatus::Overloaded, "face " + face.name + ": the cup cannot hold the item on it: its weight alone loads the cup " +
-                                             format_ratio(face.static_load) + " × its holding force (the cup axis horizontal), over the " +
-                                             format_ratio(suction.max_load) + " × a held motion may (suction.max_load)");
-          usable = false;
-        }
-      }
-      // With the upright transfer: first every rotation and turn with an upright transfer only,
-      // then (none found) again with the fallback planners.
-      std::vector<std::pair<int, double>> attempts;
-      for (int pass = 0; usable && pass < (options.upright_transfer ? 2 : 1); ++pass) {
-        // The pitched cup keeps the tube vertical only at θ = π/2 (the tip's y axis down).
-        for (const double theta : pitched ? std::vector<double>{kPi / 2} : thetas) attempts.emplace_back(pass, theta);
-      }
-      int upright_failures = 0;
-      for (const auto& [pass, theta] : attempts) {
-        if (done) break;
-        const bool upright_pass = options.upright_transfer && pass == 0;
-        if (upright_pass && upright_failures >= options.upright_attempts) continue;
-        const bool over_budget = collision_checks() - checks_item > options.item_collision_checks;
-        if (over_budget ||
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t_item).count() > options.item_time_limit) {
-          rotation = -1;
-          fail(MotionStatus::PlanningTimeout,
-               (over_budget ? "item budget (" + std::to_string(options.item_collision_checks) + " collision checks)"
-                            : "item wall-time cap (" + std::to_string(options.item_time_limit) + " s)") +
-                   " spent after " + std::to_string(m.theta_tried) + " cup rotations; last: " + m.message);
-          out_of_time = true;
-          break;
-        }
-        if (pass == 0) ++m.theta_tried;
-        rotation = static_cast<int>(std::lround(theta * 180 / kPi));
-        const std::string tag = (from_top ? "" : "face " + face.name + ", ") + "θz " +
-                                std::to_string(static_cast<int>(std::lround(theta * 180 / kPi))) + "°";
-        const Pose X_item_tip = grasp_in_item(face, size, theta);
-        const Pose X_place = X_world_item_place * X_item_tip;
-        Pose X_preplace = X_place;
-        X_preplace.translation() += Vec3(0, 0, raise);
-        VecX q_preplace(7);
-        if (!ik_world(rc, X_preplace, rc.cell.home, q_preplace)) {
-          fail(MotionStatus::NoIk, tag + ": no IK at the pre-place pose " + format_q(X_preplace.translation()));
-          continue;
-        }
-        // The straight descent from pre-place (at q_from) to the place holding `held` (left held
-        // in wd): with the full tool margin; when that collides, a top grasp again with the
-        // smaller descent margin for the part with the cup lip less than `clearance` above the
-        // rim (inside the box, where the walls and the placed items are known; the cup grown by
-        // the full margin is wider than a 42-50 mm top face next to a wall or a taller neighbour).
-        const auto plan_descent = [&](const VecX& q_from, const HeldItem& held, std::vector<VecX>& path,
-                                      std::string& why) {
-          wd.set_held_item(held);
-          if (cartesian_line(rc, wd, X_preplace, X_place.translation(), q_from, options, path, why)) return true;
-          const double z_fine = rim_z + options.clearance;
-          if (!from_top || !fine_world || why.find("collision") == std::string::npos ||
-              X_place.translation().z() >= z_fine || X_preplace.translation().z() <= z_fine) {
-            return false;
-          }
-          Pose X_fine = X_preplace;
-          X_fine.translation().z() = z_fine;
-          std::vector<VecX> upper, lower;
-          std::string why_fine;
-          bool ok = cartesian_line(rc, wd, X_preplace, X_fine.translation(), q_from, options, upper, why_fine);
-          if (ok) {
-            fine_world->set_held_item(held);
-            ok = cartesian_line(rc, *fine_world, X_fine, X_place.translation(), upper.back(), options, lower, why_fine);
-            fine_world->set_held_item(std::nullopt);
-          }
-          if (!ok) {
-            why += "; with the " + format_ratio(1000 * options.descent_tool_margin) +
-                   " mm tool margin in the box: " + why_fine;
-            return false;
-          }
-          path = std::move(upper);
-          path.insert(path.end(), lower.begin() + 1, lower.end());
-          return true;
-        };
-        std::vector<VecX> descent;
-        int descent_state = 0;  // 0: not planned yet, 1: planned, -1: impossible
-        for (const double turn : symmetry_turns(size)) {
-          // At the pick the item may stand turned by a symmetry turn: the same grasp on the
-          // turned item.
-          const Pose X_world_item_pick_turned = X_world_item_pick * Eigen::AngleAxisd(turn, Vec3::UnitZ());
-          const Pose X_pick = X_world_item_pick_turned * X_item_tip;
-          const Vec3 n_pick = X_world_item_pick_turned.linear() * face.normal;
-          // Top grasp: pre-pick above the pick, the straight move down; side grasp: pre-pick
-          // in front of the face, the straight move to it, then a straight lift.
-          Pose X_prepick = X_pick;
-          X_prepick.translation() += (from_top ? options.lift_height : options.side_standoff) * n_pick;
-          HeldItem held;
-          held.X_tip_item = X_pick.inverse() * X_world_item_pick;
-          held.size = size;
-          held.name = order.items[i].id;
-          std::string why;
-          // Pick IK first (cheap): IK at the pre-pick.
-          VecX q_prepick(7);
-          if (!ik_world(rc, X_prepick, q_preplace, q_prepick)) {
-            fail(MotionStatus::NoIk, tag + ": no IK at the pre-pick pose");
-            continue;
-          }
-          // Descent to the place with the item, once per rotation (independent of the turn; a
-          // top grasp's retreat, without the item, is that path reversed).
-          wd.set_held_item(held);
-          if (descent_state == 0) {
-            descent_state = -1;
-            if (wd.in_collision(q_preplace, &why)) {
-              fail(MotionStatus::CollisionInDescent, tag + ": pre-place pose in collision: " + why);
-            } else if (!plan_descent(q_preplace, held, descent, why)) {
-              fail(MotionStatus::CollisionInDescent, tag + ": descent to the place: " + why);
-            } else {
-              descent_state = 1;
-            }
-          }
-          if (descent_state < 0) {
-            wd.set_held_item(std::nullopt);
-            break;
-          }
-          // Pick: the straight move to the pick (checked with the item: it covers the way
-          // without it too), the lift back (top) or up (side).
-          std::vector<VecX> pick_down, lift;
-          if (wd.in_collision(q_prepick, &why) ||
-              !cartesian_line(rc, wd, X_prepick, X_pick.translation(), q_prepick, options, pick_down, why)) {
-            wd.set_held_item(std::nullopt);
-            fail(MotionStatus::CollisionInDescent, tag + ": straight move at the pick: " + why);
-            continue;
-          }
-          if (from_top) {
-            lift.assign(pick_down.rbegin(), pick_down.rend());
-          } else if (!cartesian_line(rc, wd, X_pick, X_pick.translation() + Vec3(0, 0, options.lift_height),
-                                     pick_down.back(), options, lift, why)) {
-            wd.set_held_item(std::nullopt);
-            fail(MotionStatus::CollisionInDescent, tag + ": lift at the pick: " + why);
-            continue;
-          }
-          // The retreat after the release, without the item: a top grasp's is its descent
-          // reversed; a side grasp's backs the cup off the face.
-          const auto plan_retreat = [&](const std::vector<VecX>& down, std::vector<VecX>& back) {
-            wd.set_held_item(std::nullopt);
-            if (from_top) {
-              back.assign(down.rbegin(), down.rend());
-              return true;
-            }
-            // The pitched cup then goes straight up beside the item, clear of the rim and the
-            // placed items (the next item's cup turn happens up there).
-            return side_retreat_either(rc, wd, X_place, down.back(), n_place, std::max(raise, options.lift_height), pitched,
-                                       options, back, why);
-          };
-          std::vector<VecX> retreat;
-          if (!plan_retreat(descent, retreat)) {
-            fail(MotionStatus::CollisionInDescent, tag + ": retreat from the face: " + why);
-            continue;
-          }
-          // Transfer with the item (grown by its margin: it moves through free space).
-          wd.set_held_item(held, true);
-          MotionChecker checker{&wd, wd.travel_bound(size.norm() + 0.1), options.motion_resolution, 0.05};
-          std::vector<VecX> transfer;
-          const std::uint64_t s1 = item_gen();
-          // Upright first, then tilt-constrained, then unconstrained (transfer.hpp).
-          const HeldPayload payload{held.X_tip_item, order.items[i].mass};
-          std::vector<std::size_t> transfer_stops;
-          PlanOutcome o1 = PlanOutcome::Timeout;
-          if (upright_pass) {
-            TransferOptions to;
-            to.move = {options.cartesian_step, options.transfer_yaw_step, options.max_joint_jump};
-            to.clearance = options.clearance;
-            to.allow_other_end = true;
-            bool upright = upright_transfer(rc, wd, lift.back(), q_preplace, held, to, transfer, transfer_stops, why);
-            if (upright && (transfer.back() - q_preplace).cwiseAbs().maxCoeff() > 0) {
-              // The way ends in another configuration at the pre-place pose: the descent (and
-              // the retreat) from there instead.
-              std::vector<VecX> other_descent, other_retreat;
-              upright = plan_descent(transfer.back(), held, other_descent, why);
-              if (!upright) why = "the way ends in another pre-place configuration, whose descent fails: " + why;
-              wd.set_held_item(std::nullopt);
-              if (upright) upright = plan_retreat(other_descent, other_retreat);
-              wd.set_held_item(held, true);
-              if (upright) {
-                q_preplace = transfer.back();
-                descent = std::move(other_descent);
-                retreat = std::move(other_retreat);
-              }
-            }
-            if (!upright) {
-              m.upright_failure = why;
-              ++upright_failures;
-              wd.set_held_item(std::nullopt);
-              continue;
-            }
-            o1 = PlanOutcome::Found;
-            m.transfer_method = "upright";
-            m.upright_failure.clear();
-          } else if (options.upright_transfer) {
-            const TiltLimit tilt(rc, payload, options.max_tilt);
-            MotionChecker tilted = checker;
-            tilted.tilt = &tilt;
-            o1 = plan_rrt(rc, wd, tilted, lift.back(), q_preplace, options, s1, transfer, why,
-                          options.tilt_rrt_iterations, options.tilt_planning_time);
-            m.transfer_method = "tilt-constrained";
-          }
-          if (o1 != PlanOutcome::Found) {
-            transfer_stops.clear();
-            o1 = plan_rrt(rc, wd, checker, lift.back(), q_preplace, options, s1, transfer, why);
-            m.transfer_method = "unconstrained";
-          }
-          wd.set_held_item(std::nullopt);
-          if (o1 != PlanOutcome::Found) {
-            // A key pose in collision with the item grown by its free-space margin is a collision,
-            // not a planner timeout.
-            if (o1 == PlanOutcome::Timeout) {
-              fail(MotionStatus::PlanningTimeout, tag + ": transfer: " + why);
-            } else {
-              fail(MotionStatus::CollisionInDescent,
-                   tag + ": transfer: " + (o1 == PlanOutcome::StartInCollision ? "lifted" : "pre-place") +
-                       " pose in collision with the held item's free-space margin: " + why);
-            }
-            continue;
-          }
-          // Approach without the item, around the item waiting at the pick station (an obstacle
-          // here: a way to a side face that crossed it knocked it off the station before the
-          // grasp, docs/execute.md "Not picked").
-          MotionChecker free_checker{&wd, wd.travel_bound(0.1), options.motion_resolution, 0.05};
-          std::vector<VecX> approach;
-          const std::uint64_t s2 = item_gen();
-          const int boxes_before = wd.box_count();
-          wd.add_box(BoxObstacle{"the item at the pick station", X_world_item_pick_turned, size});
-          const PlanOutcome o2 = plan_rrt(rc, wd, free_checker, q_current, q_prepick, options, s2, approach, why);
-          wd.truncate_boxes(boxes_before);
-          if (o2 != PlanOutcome::Found) {
-            fail(o2 == PlanOutcome::Timeout ? MotionStatus::PlanningTimeout : MotionStatus::CollisionInDescent,
-                 tag + ": approach: " + why);
-            continue;
-          }
-          // Assemble; a success once the cup holds the item on every held segment (below).
-          m.grasp_face = face.name;
-          m.theta_z = theta;
-          m.theta_z_pick = std::remainder(theta + turn + yaw_pick - yaw_container, 2 * kPi);
-          m.X_world_tip_pick = X_pick;
-          m.X_world_tip_preplace = X_preplace;
-          m.X_world_tip_place = X_place;
-          m.tool_q = q_tool;
-          m.tool_turn_time = 0.0;
-          if (tool_turns) {
-            for (int k = 0; k < q_tool.size(); ++k) {
-              const double v = cell.tool.joints[k].velocity > 0 ? cell.tool.joints[k].velocity : 1.0;
-              m.tool_turn_time = std::max(m.tool_turn_time, 1.875 * std::abs(q_tool(k) - q_tool_current(k)) / v);
-            }
-          }
-          auto segment = [](const char* name, bool with_item, bool planned, std::vector<VecX> path) {
-            Segment sg;
-            sg.name = name;
-            sg.with_item = with_item;
-            sg.planned = planned;
-            sg.path = std::move(path);
-            return sg;
-          };
-          m.segments = {segment("approach", false, true, approach),   segment("pick-descent", false, false, pick_down),
-                        segment("lift", true, false, lift),            segment("transfer", true, m.transfer_method != "upright", transfer),
-                        segment("descent", true, false, descent),      segment("retreat", false, false, retreat)};
-          m.waypoints = {{"start", q_current},       {"pre-pick", q_prepick},   {"pick", pick_down.back()},
-                         {"pre-place", q_preplace},  {"place", descent.back()}, {"retreat", retreat.back()}};
-          m.segments[3].stops = transfer_stops;
-          m.trajectory.clear();
-          double t = 0;
-          if (m.tool_turn_time > 0) {  // the arm rests while the cup turns
-            m.trajectory.push_back(TrajectoryPoint{0.0, q_current, VecX::Zero(q_current.size())});
-            t = m.tool_turn_time;
-          }
-          for (Segment& seg : m.segments) {
-            if (!seg.with_item) {
-              t += time_parameterize(seg.path, v_max, a_max, seg.planned, t, options.sample_dt, m.trajectory);
-              continue;
-            }
-            const HeldTiming ht = time_parameterize_held(rc.model, rc.cell.X_world_base, seg.path, seg.stops, v_max,
-                                                         a_max, seg.planned, t, options.sample_dt, suction, payload,
-                                                         options.payload_timing ? options.max_time_scale : 1.0, m.trajectory);
-            t += ht.duration;
-            seg.time_scale = ht.time_scale;
-            seg.peak_item_acceleration = ht.peak_acceleration;
-            seg.peak_suction_load = ht.peak_load_ratio;
-            seg.max_tilt = max_item_tilt(rc.model, rc.cell.X_world_base, seg.path, payload);
-          }
-          // A motion the cup cannot hold even at the slowest time scale with the margin for
-          // the dynamics the model leaves out (its load over suction.max_load × the holding
-          // force itself, not only over the capacity with the safety factor) could drop the
-          // item: not emitted; the next rotation or face is tried.
-          std::string overloaded;
-          for (const Segment& seg : m.segments)
-            if (seg.with_item && seg.peak_suction_load > suction.load_limit()) {
-              overloaded = seg.name + " loads the cup " + format_ratio(seg.peak_suction_load / suction.safety_factor) +
-                           " × its holding force at " + format_ratio(seg.time_scale) + " × the time, over the " +
-                           format_ratio(suction.max_load) + " × it may (suction.max_load)";
-              break;
-            }
-          if (!overloaded.empty()) {
-            m.segments.clear();
-            m.waypoints.clear();
-            m.trajectory.clear();
-            fail(MotionStatus::Overloaded, tag + ": the cup would not hold the item: the " + overloaded);
-            continue;
-          }
-          m.status = MotionStatus::Success;
-          m.message.clear();
-          done = true;
-          break;
-        }
-      }
-      if (!from_top && !done) {
-        face_reasons += (face_reasons.empty() ? "" : "; ") + face.name + ": " + m.message;
-      }
-    }
-    if (!from_top && !done) {
-      m.message = "not graspable from above and no free side face (" + face_reasons + ")";
-    }
-    if (from_top && !done && rotation_reasons.size() > 1) {
-      // Every rotation's reason, the rotations with the same reason (the text after their
-      // "θz N°: ") together, the deepest first: "θz 0°, 45°: ...; θz 90°: ...".
-      struct Group {
-        int rank = 0;
-        std::string degrees, reason;
-      };
-      std::vector<Group> groups;
-      std::sort(rotation_reasons.begin(), rotation_reasons.end(),
-                [](const RotationReason& a, const RotationReason& b) { return a.degrees < b.degrees; });
-      for (const RotationReason& r : rotation_reasons) {
-        const std::size_t tag_end = r.message.find("°: ");
-        const std::string reason = tag_end == std::string::npos ? r.message : r.message.substr(tag_end + 4);
-        auto g = std::find_if(groups.begin(), groups.end(), [&](const Group& x) { return x.reason == reason; });
-        if (g == groups.end()) {
-          groups.push_back(Group{r.rank, std::to_string(r.degrees) + "°", reason});
-        } else {
-          g->rank = std::max(g->rank, r.rank);
-          g->degrees += ", " + std::to_string(r.degrees) + "°";
-        }
-      }
-      std::stable_sort(groups.begin(), groups.end(), [](const Group& a, const Group& b) { return a.rank > b.rank; });
-      m.message = out_of_time ? "item budget spent after " + std::to_string(m.theta_tried) + " cup rotations: "
-                  : groups.size() == 1 ? "every cup rotation tried, " : "";
-      for (std::size_t k = 0; k < groups.size(); ++k) {
-        m.message += (k == 0 ? "" : "; ") + ("θz " + groups[k].degrees) + ": " + groups[k].reason;
-      }
-    }
-    if (done) {
-      add_placed(placed_box(cell, order, plan, i));
-      placed_boxes.push_back(plan.box(order, i));
-      q_tool_current = m.tool_q;
-      placed_top = std::max(placed_top, p_target.z() + h / 2);
-      q_current = m.waypoints.back().q;
-      ++result.succeeded;
-    } else {
-      m.status = worst;
-    }
-    m.planning_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_item).count();
-    result.items.push_back(std::move(m));
-    if (progress) progress(result.items.back());
+    result.items.push_back(planning.plan_item(i));
+    const ItemMotion& m = result.items.back();
+    if (m.status != MotionStatus::NotPacked) ++result.attempted;
+    if (m.status == MotionStatus::Success) ++result.succeeded;
+    if (progress) progress(m);
   }
-  result.collision_checks = collision_checks();
-  result.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  result.collision_checks = planning.collision_checks();
+  result.time_s = seconds_since(t_start);
   return result;
 }
 
