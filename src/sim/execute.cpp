@@ -207,6 +207,65 @@ struct EventKey {
   }
 };
 
+/// The state of one Executor::run(): the noise streams, the joint limits, what the cell believes
+/// of the items in the box, the arm's configuration, the frames rendered, a pick to be tried again.
+struct RunState {
+  RunState(const ExecuteOptions& opt, const RobotMjcf& robot, int joints, std::vector<Image>* frames);
+  int n_joints = 0;
+  double dt = 0.0;
+  std::mt19937_64 rng;             // the items' and the servos' noise
+  std::mt19937_64 perception_rng;  // the camera's pose measurement errors
+  std::mt19937_64 size_rng;        // its size measurement errors
+  std::mt19937_64 retry_rng;       // its second looks after a failed seal
+  VectorXd q_lower, q_upper;
+  std::vector<BelievedBox> believed;
+  std::vector<char> in_box;
+  VectorXd q_now;  // the arm's configuration between motions
+  std::vector<Image>* images = nullptr;
+  double render_wall = 0.0;  // wall time spent rendering [s]
+  double next_frame = 0.0;
+  int frame = 0;
+  // Set when the cup did not seal and the pick is to be tried again: the motion stops there
+  // (at `retry_from`, the item's motion time).
+  bool retry_pick = false;
+  double retry_from = 0.0;
+};
+
+/// One try at an item's pick: where it stands, what the camera measured, the grasp and place
+/// corrections, and the trajectory played.
+struct PickAttempt {
+  Vec3 offset = Vec3::Zero();    // off its nominal pick pose: x, y [m], yaw [rad]
+  Vec3 appeared = Vec3::Zero();  // its position at the pick station before the grasp
+  VectorXd tool_from, tool_to;   // the tool's joints before and during the motion
+  Pose3 X_tool_grasp = Pose3::Identity();    // the planned tool pose at the grasp
+  Pose3 X_item_nominal = Pose3::Identity();  // the item's nominal pose at the pick station
+  bool sized = false;            // the size measured and the place corrected
+  Vec3 measured_half = Vec3::Zero();
+  GraspOnMeasuredFace on_face;
+  std::optional<CorrectedTrajectory> corrected, shifted;  // the pick and the place corrections
+  std::optional<ItemTrajectory> retimed;
+  Pose3 T_tool_item = Pose3::Identity();  // where the item sits in the cup
+  Vec3 believed_centre = Vec3::Zero(), believed_size = Vec3::Zero();
+  const ItemTrajectory& played(const ItemTrajectory& planned) const {
+    return retimed ? *retimed : shifted ? shifted->trajectory : corrected ? corrected->trajectory : planned;
+  }
+};
+
+/// The cup and the item while a motion is played.
+struct ItemPlay {
+  Cup cup = Cup::Idle;
+  double overload_since = -1.0;
+  std::string overload_phase;  // the phase the overload began in (a drop is reported there)
+  double lift_end = 0.0;
+  Vec3 planned = Vec3::Zero();
+  bool grasp_checked = false, release_done = false;
+  bool tool_turns = false;
+  // The cup's tilt is judged from its direction at the grasp: down for a top grasp, the
+  // horizontal for a sideways cup.
+  Vec3 cup_ref = Vec3(0, 0, -1);
+  Vec3 release_offset = Vec3::Zero();  // the guard's move at the release
+};
+
 class Executor {
  public:
   Executor(const Order& order, const Plan& plan, const ExecutionCell& cell, const ExecuteOptions& options)
@@ -223,6 +282,37 @@ class Executor {
 
  private:
   void build_model();
+  // The stages of run(), in order.
+  void perturb_servos(RunState& state);
+  std::map<int, const ItemTrajectory*> index_trajectories(const std::vector<ItemTrajectory>& trajectories,
+                                                          std::vector<ItemTrajectory>& scaled) const;
+  void execute_item(RunState& state, int k, const ItemTrajectory& planned_tr, ExecutionResult& result);
+  PickAttempt prepare_pick(RunState& state, int k, int attempt, const ItemTrajectory& planned_tr,
+                           std::optional<Vec3>& size_measured, ItemExecution& ex);
+  void measure_size(RunState& state, int k, PickAttempt& p, std::optional<Vec3>& size_measured, ItemExecution& ex);
+  void correct_pick(RunState& state, int k, int attempt, const ItemTrajectory& planned_tr, PickAttempt& p,
+                    ItemExecution& ex);
+  void shift_place(RunState& state, int k, const ItemTrajectory& planned_tr, PickAttempt& p, ItemExecution& ex);
+  void retime(int k, PickAttempt& p, ItemExecution& ex);
+  ItemPlay play_item(RunState& state, int k, int attempt, const PickAttempt& p, const ItemTrajectory& tr,
+                     ItemExecution& ex);
+  void item_step(RunState& state, int k, int attempt, const PickAttempt& p, const ItemTrajectory& tr,
+                 GuardedDescent& guard, ItemPlay& play, ItemExecution& ex, double t);
+  void grasp(RunState& state, int k, int attempt, const PickAttempt& p, ItemPlay& play, ItemExecution& ex, double t);
+  void held_step(int k, const ItemTrajectory& tr, const std::string& phase, ItemPlay& play, ItemExecution& ex,
+                 double t, double dt);
+  void finish_item(RunState& state, int k, const PickAttempt& p, const ItemPlay& play, ExecutionResult& result);
+  void settle_and_transport(RunState& state, ExecutionResult& result, const ExecuteProgressFn& progress);
+  void judge(ExecutionResult& result) const;
+  std::string explain_off(const ExecutionResult& result, int k) const;
+  void summarize(ExecutionResult& result, double wall);
+  // Steps and frames.
+  template <class EachStep>
+  void advance(RunState& state, double duration, Reference& ref, EachStep&& each_step);
+  void maybe_frame(RunState& state);
+  void keyframe(RunState& state, const std::string& name);
+  /// The cup axis's tilt from `cup_ref` now [rad].
+  double cup_tilt(const Vec3& cup_ref) const;
   std::string item_label(int slot) const {
     const Item& it = order_.items[scene_.items[slot].order_index];
     return "item " + std::to_string(scene_.items[slot].order_index + 1) + " (" + it.name + ")";
@@ -747,38 +837,44 @@ Image Executor::render(const std::string& name) {
   return renderer_->render(m_.get(), d_.get(), v);
 }
 
-ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, std::vector<Image>* images,
-                              const ExecuteProgressFn& progress) {
-  const int n_joints = static_cast<int>(arm_qpos_.size());
-  const double dt = opt_.physics.timestep;
-  std::mt19937_64 rng(opt_.noise.seed);
-  // The camera's measurement errors: a stream of their own, so that the noise the items get
-  // is the same with and without the camera.
-  std::seed_seq perception_seed{static_cast<std::uint32_t>(opt_.noise.seed),
-                                static_cast<std::uint32_t>(opt_.noise.seed >> 32), 0x70657263u};
-  std::mt19937_64 perception_rng(perception_seed);
-  // ... and its size measurement errors another (the pick measurements are those without it).
-  std::seed_seq size_seed{static_cast<std::uint32_t>(opt_.noise.seed), static_cast<std::uint32_t>(opt_.noise.seed >> 32),
-                          0x73697a65u};
-  std::mt19937_64 size_rng(size_seed);
-  // ... and the camera's second looks after a failed seal a third.
-  std::seed_seq retry_seed{static_cast<std::uint32_t>(opt_.noise.seed),
-                           static_cast<std::uint32_t>(opt_.noise.seed >> 32), 0x72657472u};
-  std::mt19937_64 retry_rng(retry_seed);
-  VectorXd q_lower(n_joints), q_upper(n_joints);
-  for (int j = 0; j < n_joints; ++j) q_lower(j) = robot_.joints[j].lower, q_upper(j) = robot_.joints[j].upper;
-  if (opt_.noise.enabled) {
-    std::normal_distribution<double> off(0.0, opt_.noise.joint_offset), gain(0.0, opt_.noise.gain_scale);
-    for (int j = 0; j < n_joints; ++j) {
-      q_offset_(j) = off(rng);
-      const double s = std::clamp(1.0 + gain(rng), 0.5, 1.5);
-      kp_(j) *= s * s;
-      kd_(j) *= s;
-    }
+std::mt19937_64 noise_stream(std::uint64_t seed, std::uint32_t tag) {
+  std::seed_seq s{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32), tag};
+  return std::mt19937_64(s);
+}
+
+RunState::RunState(const ExecuteOptions& opt, const RobotMjcf& robot, int joints, std::vector<Image>* frames)
+    : n_joints(joints),
+      dt(opt.physics.timestep),
+      rng(opt.noise.seed),
+      // The camera's measurement errors: a stream of their own, so that the noise the items get
+      // is the same with and without the camera.
+      perception_rng(noise_stream(opt.noise.seed, 0x70657263u)),
+      // ... and its size measurement errors another (the pick measurements are those without it).
+      size_rng(noise_stream(opt.noise.seed, 0x73697a65u)),
+      // ... and the camera's second looks after a failed seal a third.
+      retry_rng(noise_stream(opt.noise.seed, 0x72657472u)),
+      q_lower(n_joints),
+      q_upper(n_joints),
+      images(frames) {
+  for (int j = 0; j < n_joints; ++j) q_lower(j) = robot.joints[j].lower, q_upper(j) = robot.joints[j].upper;
+}
+
+void Executor::perturb_servos(RunState& state) {
+  if (!opt_.noise.enabled) return;
+  std::normal_distribution<double> off(0.0, opt_.noise.joint_offset), gain(0.0, opt_.noise.gain_scale);
+  for (int j = 0; j < state.n_joints; ++j) {
+    q_offset_(j) = off(state.rng);
+    const double s = std::clamp(1.0 + gain(state.rng), 0.5, 1.5);
+    kp_(j) *= s * s;
+    kd_(j) *= s;
   }
+}
+
+std::map<int, const ItemTrajectory*> Executor::index_trajectories(const std::vector<ItemTrajectory>& trajectories,
+                                                                  std::vector<ItemTrajectory>& scaled) const {
+  const int n_joints = static_cast<int>(arm_qpos_.size());
   // The speed override plays every trajectory slower (or faster) along the same path:
   // times / s, velocities × s (accelerations × s²).
-  std::vector<ItemTrajectory> scaled;
   if (opt_.speed_override != 1.0) {
     const double s = opt_.speed_override;
     scaled = trajectories;
@@ -817,65 +913,69 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
     if (!(tr.tool_turn >= 0.0 && tr.tool_turn < tr.t_grasp)) throw Error(who + ": needs 0 <= tool_turn < t_grasp");
     by_item[tr.item] = &tr;
   }
+  return by_item;
+}
+
+void Executor::maybe_frame(RunState& state) {
+  if (opt_.render.frame_period > 0.0 && time_ + 1e-9 >= state.next_frame) {
+    const auto r0 = std::chrono::steady_clock::now();
+    char name[32];
+    std::snprintf(name, sizeof name, "frame-%05d", state.frame++);
+    state.images->push_back(render(name));
+    state.next_frame += opt_.render.frame_period;
+    state.render_wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
+  }
+}
+
+void Executor::keyframe(RunState& state, const std::string& name) {
+  if (!opt_.render.keyframes) return;
+  const auto r0 = std::chrono::steady_clock::now();
+  state.images->push_back(render(name));
+  state.render_wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
+}
+
+template <class EachStep>
+void Executor::advance(RunState& state, double duration, Reference& ref, EachStep&& each_step) {
+  const int steps = static_cast<int>(std::ceil(duration / state.dt - 1e-9));
+  for (int s = 0; s < steps && !state.retry_pick; ++s) {
+    const double t_item = (s + 1) * state.dt;
+    step(t_item, ref);
+    time_ += state.dt;
+    each_step(t_item);
+    maybe_frame(state);
+  }
+}
+
+ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, std::vector<Image>* images,
+                              const ExecuteProgressFn& progress) {
+  RunState state(opt_, robot_, static_cast<int>(arm_qpos_.size()), images);
+  perturb_servos(state);
+  std::vector<ItemTrajectory> scaled;
+  const std::map<int, const ItemTrajectory*> by_item = index_trajectories(trajectories, scaled);
 
   ExecutionResult result;
   const int n_items = static_cast<int>(slots_.size());
   result.items.resize(static_cast<std::size_t>(n_items));
   // What the cell knows of each item: its plan, and once it has put it into the box where and
   // how large (the measured size); `in_box`: placed (released, not dropped, not set aside).
-  std::vector<BelievedBox> believed(static_cast<std::size_t>(n_items));
-  std::vector<char> in_box(static_cast<std::size_t>(n_items), 0);
+  state.believed.resize(static_cast<std::size_t>(n_items));
+  state.in_box.assign(static_cast<std::size_t>(n_items), 0);
   for (int k = 0; k < n_items; ++k) {
-    BelievedBox& b = believed[static_cast<std::size_t>(k)];
+    BelievedBox& b = state.believed[static_cast<std::size_t>(k)];
     b.planned_centre = b.centre = scene_.items[k].planned_position;
     b.planned_size = b.size = scene_.items[k].size;
   }
   // Start: the arm at the first trajectory's start, at rest.
-  VectorXd q_now = VectorXd::Zero(n_joints);
+  state.q_now = VectorXd::Zero(state.n_joints);
   for (const SceneItem& item : scene_.items)
     if (by_item.count(item.order_index)) {
-      q_now = by_item[item.order_index]->q.front();
+      state.q_now = by_item.at(item.order_index)->q.front();
       break;
     }
-  for (int j = 0; j < n_joints; ++j) d_->qpos[arm_qpos_[j]] = q_now(j);
+  for (int j = 0; j < state.n_joints; ++j) d_->qpos[arm_qpos_[j]] = state.q_now(j);
   mj_forward(m_.get(), d_.get());
 
   const auto start = std::chrono::steady_clock::now();
-  double render_wall = 0.0;
-  double next_frame = 0.0;
-  int frame = 0;
-  const auto maybe_frame = [&]() {
-    if (opt_.render.frame_period > 0.0 && time_ + 1e-9 >= next_frame) {
-      const auto r0 = std::chrono::steady_clock::now();
-      char name[32];
-      std::snprintf(name, sizeof name, "frame-%05d", frame++);
-      images->push_back(render(name));
-      next_frame += opt_.render.frame_period;
-      render_wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
-    }
-  };
-  const auto keyframe = [&](const std::string& name) {
-    if (!opt_.render.keyframes) return;
-    const auto r0 = std::chrono::steady_clock::now();
-    images->push_back(render(name));
-    render_wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
-  };
-  // Set when the cup did not seal and the pick is to be tried again: the motion stops there
-  // (at `retry_from`, the item's motion time).
-  bool retry_pick = false;
-  double retry_from = 0.0;
-  const auto advance = [&](const ItemTrajectory& tr, double duration, Reference& ref, auto&& each_step) {
-    const int steps = static_cast<int>(std::ceil(duration / dt - 1e-9));
-    for (int s = 0; s < steps && !retry_pick; ++s) {
-      const double t_item = (s + 1) * dt;
-      step(t_item, ref);
-      time_ += dt;
-      each_step(t_item);
-      maybe_frame();
-    }
-    (void)tr;
-  };
-
   for (int k = 0; k < n_items; ++k) {
     const int oi = scene_.items[k].order_index;
     ItemExecution& ex = result.items[k];
@@ -889,376 +989,435 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
       continue;
     }
     ex.has_trajectory = true;
-    const ItemTrajectory& planned_tr = *found->second;
-    // A pick the cup does not seal on is tried again (ExecuteOptions::pick_retries): the arm
-    // backs up along the approach it came down, the camera measures the item again where it
-    // now stands, and the motion, corrected anew, is played from its start.
-    std::optional<Vec3> size_measured;  // the camera measures the size once per item
-    for (int attempt = 0;; ++attempt) {
-      // Join smoothly if the arm is not where this motion starts.
-      if ((planned_tr.q.front() - q_now).cwiseAbs().maxCoeff() > 1e-3) {
-        const ItemTrajectory join = transition(q_now, planned_tr.q.front(), v_max_, 0.02);
-        Reference jr(&join);
-        advance(join, join.duration(), jr, [](double) {});
-      }
-      const Vec3 offset = attempt == 0 ? appear(k, rng) : standing_offset(k);
-      ex.pick_offset = offset.head<2>().norm();
-      ex.pick_yaw_offset = std::abs(offset.z());
-      mj_forward(m_.get(), d_.get());
-      const Vec3 appeared = body_pose(slots_[k].body).translation();
-      // The tool's kinematics below (the pick correction) with the tool's joints of this motion.
-      const VectorXd tool_from = tool_now_;
-      const VectorXd tool_to = planned_tr.tool_q.size() != 0 ? planned_tr.tool_q : VectorXd::Zero(tool_now_.size());
-      set_tool(tool_to);
-      // The planned tool pose at the grasp and the item's nominal pose at the pick station.
-      Pose3 X_tool_grasp;
-      {
-        std::size_t g = 0;
-        while (g + 1 < planned_tr.t.size() && planned_tr.t[g] < planned_tr.t_grasp - 1e-9) ++g;
-        Eigen::Matrix<double, 6, Eigen::Dynamic> J;
-        tool_kinematics(planned_tr.q[g], X_tool_grasp, J);
-      }
-      const Pose3 X_item_nominal = nominal_pick_pose(k);
-      // The camera also measures the item's size; the robot grasps at the measured face and
-      // corrects the place target (place_correction.hpp). Its own stream, drawn for every item.
-      const bool sized = opt_.noise.enabled && opt_.perception.enabled && opt_.perception.place_correction;
-      Vec3 measured_half = 0.5 * scene_.items[k].size;
-      GraspOnMeasuredFace on_face;
-      if (opt_.noise.enabled) {
-        if (!size_measured) {
-          std::normal_distribution<double> err(0.0, opt_.perception.size);
-          Vec3 m;
-          for (int a = 0; a < 3; ++a) {
-            const double truth = m_->geom_size[3 * slots_[k].geom + a];
-            m(a) = std::max(0.5 * truth, truth + 0.5 * err(size_rng));
-            ex.size_measurement_error = std::max(ex.size_measurement_error, 2.0 * std::abs(m(a) - truth));
-          }
-          size_measured = m;
-        }
-        const Vec3 m = *size_measured;
-        if (sized) {
-          measured_half = m;
-          const Vec3 cup_axis = X_item_nominal.linear().transpose() * X_tool_grasp.linear().col(2);
-          on_face = grasp_on_measured_face(cup_axis, 0.5 * scene_.items[k].size, measured_half);
-        } else {
-          ex.size_measurement_error = 0.0;
-        }
-      }
-      // The camera measures the item's pose; the robot grasps it there (pick_correction.hpp).
-      std::optional<CorrectedTrajectory> corrected;
-      if (opt_.noise.enabled) {
-        std::normal_distribution<double> pos(0.0, opt_.perception.position), ang(0.0, opt_.perception.yaw);
-        // yaw, y, x: a fixed order of the draws; a second look after a failed seal draws from a
-        // stream of its own, so that the other items' measurements stay those without retries
-        std::mt19937_64& camera = attempt == 0 ? perception_rng : retry_rng;
-        Vec3 error;
-        error.z() = ang(camera);
-        error.y() = pos(camera);
-        error.x() = pos(camera);
-        const Vec3 measured = offset + error;
-        const std::optional<CorrectionRamp> ramp = pick_correction_ramp(planned_tr);
-        if (opt_.perception.enabled && (measured != Vec3::Zero() || on_face.grasp_shift != Vec3::Zero()) && ramp) {
-          Pose3 X_item_measured = X_c_pick_;
-          X_item_measured.translate(Vec3(measured.x(), measured.y(), 0.5 * scene_.items[k].size.z() + opt_.appear_gap));
-          X_item_measured.rotate(Eigen::AngleAxisd(measured.z(), Vec3::UnitZ()));
-          X_item_measured.translate(on_face.grasp_shift);  // the cup meets the measured face
-          corrected = correct_tool_path(planned_tr, pick_correction(X_tool_grasp, X_item_nominal, X_item_measured),
-                                        *ramp,
-                                        [this](const VectorXd& q, Pose3& X, Eigen::Matrix<double, 6, Eigen::Dynamic>& J) {
-                                          tool_kinematics(q, X, J);
-                                        },
-                                        q_lower, q_upper);
-          ex.pick_corrected = true;
-          ex.measurement_error = (measured - offset).head<2>().norm();
-          ex.correction_residual = corrected->max_position_residual;
-        }
-      }
-      if (!corrected) on_face = GraspOnMeasuredFace{};  // grasped as planned
-      // Where the item sits in the cup (by the grasp, the measured size) and where the cell
-      // believes it will be at the place: the planned target plus that offset; the target is
-      // shifted to keep the gaps to what is already in the box (place_correction.hpp).
-      const Pose3 T_tool_item = X_tool_grasp.inverse() * X_item_nominal * Eigen::Translation3d(on_face.centre_offset);
-      Vec3 believed_centre = scene_.items[k].planned_position;
-      Vec3 believed_size = scene_.items[k].size;
-      std::optional<CorrectedTrajectory> shifted;
-      if (sized) {
-        std::size_t r = 0;
-        while (r + 1 < planned_tr.t.size() && planned_tr.t[r] < planned_tr.t_release - 1e-9) ++r;
-        Pose3 X_tool_release;
-        Eigen::Matrix<double, 6, Eigen::Dynamic> J_release;
-        tool_kinematics(planned_tr.q[r], X_tool_release, J_release);
-        const Pose3 X_item_release = X_tool_release * X_tool_grasp.inverse() * X_item_nominal;  // as planned
-        const Eigen::Matrix3d R = X_item_release.linear();
-        believed_centre += R * on_face.centre_offset;
-        believed_size = R.cwiseAbs() * (2.0 * measured_half);
-        std::vector<BelievedBox> placed;
-        for (int j = 0; j < k; ++j)
-          if (in_box[static_cast<std::size_t>(j)]) placed.push_back(believed[static_cast<std::size_t>(j)]);
-        BelievedBox me;
-        me.planned_centre = scene_.items[k].planned_position;
-        me.planned_size = scene_.items[k].size;
-        me.centre = believed_centre;
-        me.size = believed_size;
-        PlaceShiftOptions po;
-        po.margin = opt_.perception.place_margin;
-        po.max_shift = opt_.perception.max_place_shift;
-        const Vec2 d = place_shift(me, placed, scene_.container_size, po);
-        const double lift = planned_tr.phase_end("lift"), transfer = planned_tr.phase_end("transfer");
-        if (d.norm() > 1e-5 && lift >= 0 && transfer > lift) {
-          // In during the transfer, held through the descent, the release and the retreat (a top
-          // grasp's retreat stays the descent reversed); the next motion joins from there.
-          CorrectionRamp ramp;
-          ramp.in_start = lift, ramp.in_end = transfer;
-          ramp.out_start = ramp.out_end = planned_tr.t.back() + 1.0;
-          Pose3 X_target = X_item_release;
-          X_target.pretranslate(Vec3(d.x(), d.y(), 0.0));
-          shifted = correct_tool_path(corrected ? corrected->trajectory : planned_tr,
-                                      pick_correction(X_tool_release, X_item_release, X_target), ramp,
-                                      [this](const VectorXd& q, Pose3& X, Eigen::Matrix<double, 6, Eigen::Dynamic>& J) {
-                                        tool_kinematics(q, X, J);
-                                      },
-                                      q_lower, q_upper);
-          ex.place_shift = d;
-          believed_centre.head<2>() += d;
-          ex.correction_residual = std::max(ex.correction_residual, shifted->max_position_residual);
-        }
-      }
-      // The corrected trajectory measured again with the motion planner's load model, the item
-      // where the robot believes it holds it; a held segment over the limit is slowed down
-      // (held_retiming.hpp).
-      // With the re-timing off the corrected trajectory is measured only (a largest time scale
-      // of 1), for the report; the planned one is the planner's own, not measured again.
-      std::optional<ItemTrajectory> retimed;
-      if (shifted || corrected) {
-        const bool apply = opt_.perception.retime_held;
-        Eigen::Matrix<double, 6, Eigen::Dynamic> J;
-        const motion::ToolPoseFn X_world_tool = [&](const VectorXd& q) {
-          Pose3 X;
-          tool_kinematics(q, X, J);
-          return X;
-        };
-        std::vector<HeldSegmentTiming> timing;
-        ItemTrajectory played = retime_held_segments(
-            shifted ? shifted->trajectory : corrected->trajectory, X_world_tool, T_tool_item,
-            mass_[k], opt_.suction.capacity(), opt_.perception.retime_max_load,
-            apply ? opt_.perception.retime_max_time_scale : 1.0, opt_.physics.timestep, timing);
-        ex.held_timing = std::move(timing);
-        if (apply) retimed = std::move(played);
-      }
-      set_tool(tool_from);  // it turns during the motion's first tool_turn seconds
-      const ItemTrajectory& tr =
-          retimed ? *retimed : shifted ? shifted->trajectory : corrected ? corrected->trajectory : planned_tr;
-      Reference ref(&tr);
-      Cup cup = Cup::Idle;
-      double overload_since = -1.0;
-      std::string overload_phase;  // the phase the overload began in (a drop is reported there)
-      const double lift_end = tr.phase_end("lift", tr.t_grasp);
-      const Vec3 planned = scene_.items[k].planned_position;
-      bool grasp_checked = false, release_done = false;
-      const double dwell = 0.2;
-      // The tool's joints turn during the first tool_turn seconds (quintic blend), no item held.
-      const bool tool_turns = (tool_to - tool_from).cwiseAbs().maxCoeff() > 0;
-      // The cup's tilt is judged from its direction at the grasp: down for a top grasp, the
-      // horizontal for a sideways cup.
-      Vec3 cup_ref(0, 0, -1);
-      const auto cup_tilt = [&]() {
-        const Vec3 n(d_->xmat[9 * tcp_body_ + 2], d_->xmat[9 * tcp_body_ + 5], d_->xmat[9 * tcp_body_ + 8]);
-        return std::acos(std::clamp(n.dot(cup_ref), -1.0, 1.0));
-      };
-      // The guarded descent (guarded_descent.hpp): the item sits in the cup as the grasp planned it.
-      GuardedDescent guard(
-          opt_.guard, tr,
-          [this](const VectorXd& q, Pose3& X, Eigen::Matrix<double, 6, Eigen::Dynamic>& J) { tool_kinematics(q, X, J); }, dt,
-          q_lower, q_upper);
-      if (guard.active()) {  // where contacts may come, from the plan: the tops of the items before it and the walls
-        // (the planned boxes, not the believed ones: a neighbour the believed boxes overlap is
-        // the one most likely met, and contact_zones() takes overlapping boxes for supports)
-        std::vector<PlannedBox> before;
-        for (int j = 0; j < k; ++j) before.push_back({scene_.items[j].planned_position, scene_.items[j].size});
-        guard.set_slow_zones(contact_zones({planned, scene_.items[k].size}, before, scene_.container_size,
-                                           opt_.release_gap, opt_.guard.near));
-        guard.set_side_room(side_room({planned, scene_.items[k].size}, before, scene_.container_size));
-      }
-      Vec3 release_offset = Vec3::Zero();  // the guard's move at the release
-      const double item_start = time_;
-      const auto each_step = [&](double t) {
-        if (tool_turns && tool_now_ != tool_to) {
-          const double s = tr.tool_turn > 0 ? std::clamp(t / tr.tool_turn, 0.0, 1.0) : 1.0;
-          set_tool(s >= 1.0 ? tool_to : VectorXd(tool_from + s * s * s * (10 - 15 * s + 6 * s * s) * (tool_to - tool_from)));
-        }
-        const std::string phase =
-            guard.reversing() ? (guard.aborted() ? "lift after the guarded stop" : "retreat") : phase_at(tr, t);
-        if (!grasp_checked && t + 0.5 * dt >= tr.t_grasp) {
-          grasp_checked = true;
-          const std::string why = seal(k);
-          if (why.empty()) {
-            const Vec3 n(d_->xmat[9 * tcp_body_ + 2], d_->xmat[9 * tcp_body_ + 5], d_->xmat[9 * tcp_body_ + 8]);
-            if (std::abs(n.z()) < 0.7 && n.head<2>().norm() > 0) cup_ref = Vec3(n.x(), n.y(), 0).normalized();
-            // Weld at the current relative pose: relpos = R_tcp^T (x_item − x_tcp), relquat = q_tcp⁻¹ q_item.
-            const int eq = slots_[k].eq;
-            mjtNum* data = m_->eq_data + mjNEQDATA * eq;
-            mjtNum dp[3], rq[4], qi[4];
-            for (int a = 0; a < 3; ++a) dp[a] = d_->xpos[3 * slots_[k].body + a] - d_->xpos[3 * tcp_body_ + a];
-            for (int a = 0; a < 3; ++a) data[a] = 0.0;  // anchor
-            mju_rotVecMatT(data + 3, dp, d_->xmat + 9 * tcp_body_);
-            mju_negQuat(qi, d_->xquat + 4 * tcp_body_);
-            mju_mulQuat(rq, qi, d_->xquat + 4 * slots_[k].body);
-            for (int a = 0; a < 4; ++a) data[6 + a] = rq[a];
-            data[10] = 1.0;
-            m_->eq_active[eq] = 1;
-            cup = Cup::Held;
-            held_slot_ = k;
-            ex.picked = true;
-            // The item in the cup against the planned grasp (item frame at the pick station).
-            const Pose3 D = (X_tool_grasp.inverse() * X_item_nominal).inverse() *
-                            (body_pose(tcp_body_).inverse() * body_pose(slots_[k].body));
-            ex.grasp_offset = D.translation().head<2>().norm();
-            ex.grasp_yaw_offset = Eigen::AngleAxisd(D.linear()).angle();
-            keyframe("key-" + std::to_string(k + 1) + "-grasp");
-          } else {
-            cup = Cup::NotSealed;
-            if (attempt < opt_.pick_retries) {  // the vacuum does not build up: back up and look again
-              retry_pick = true;
-              retry_from = t;
-            } else {
-              // Knocked before the grasp (by the arm on its way to the pick, say): where it went.
-              const double pushed = (body_pose(slots_[k].body).translation() - appeared).head<2>().norm();
-              const std::string moved = pushed > 0.002 ? "; the item was pushed " + num(1000 * pushed) +
-                                                             " mm from where it stood at the pick station before the grasp"
-                                                       : "";
-              ex.explanation = item_label(k) + " was not picked: the cup did not seal (" + why + moved + ")" +
-                               (attempt > 0 ? ", at the last of " + std::to_string(attempt + 1) + " tries" : "");
-            }
-          }
-        }
-        if (cup == Cup::Held) {
-          const double load = suction_load(k);
-          ex.max_cup_tilt = std::max(ex.max_cup_tilt, cup_tilt());
-          if (t > tr.t_grasp + 0.02) {
-            const mjtNum* acc = d_->qacc + slots_[k].dof;
-            ex.peak_acceleration = std::max(ex.peak_acceleration, std::sqrt(acc[0] * acc[0] + acc[1] * acc[1] + acc[2] * acc[2]));
-          }
-          // The first steps after the switch-on settle the weld: not judged. Nor while the item
-          // still bears on the pick station: the table carries it there, and the moment the load
-          // model reads is the rigid weld's reaction to a cup pressing it flat from a fraction of
-          // a degree off its face (the study's order 68 with noise: 1.3 N m with the cup pressing
-          // 44 N, read as 1.3 x the holding force, a "drop" at the start of the lift); a real
-          // cup's bellows conform.
-          if (t > tr.t_grasp + 0.02 && !on_pick_support(k)) {
-            ex.peak_suction_load = std::max(ex.peak_suction_load, load);
-            for (HeldSegmentTiming& h : ex.held_timing)
-              if (h.phase == phase) h.simulated_load = std::max(h.simulated_load, load);
-            if (load > 1.0) {
-              if (overload_since < 0) overload_since = t, overload_phase = phase;
-              if (t - overload_since + dt >= opt_.suction.breakaway_time - 1e-12) {
-                m_->eq_active[slots_[k].eq] = 0;
-                cup = Cup::Dropped;
-                held_slot_ = -1;
-                ex.dropped = true;
-                ex.drop_time = time_;
-                ex.drop_phase = overload_phase;
-                ex.explanation = item_label(k) + " dropped from the cup during " + overload_phase + " at t = " + num(time_) +
-                                 " s: suction load " + num(load, 2) + " × the " + num(opt_.suction.holding_force(), 0) +
-                                 " N holding force, the cup axis " + num(cup_tilt() * 180 / std::numbers::pi, 0) +
-                                 "° from " + (cup_ref.z() < -0.5 ? "vertical" : "its horizontal direction at the grasp") +
-                                 held_off(ex);
-              }
-            } else {
-              overload_since = -1.0;
-            }
-          }
-        }
-        bool release_now = false;
-        if (guard.active()) release_now = guard.sense(cup == Cup::Held ? descent_sense(k, T_tool_item, measured_half) : DescentSense{});
-        if (!release_done && (release_now || (t + 0.5 * dt >= tr.t_release && !guard.aborted()))) {
-          release_done = true;
-          if (guard.active()) release_offset = guard.offset();
-          if (cup == Cup::Held) {
-            const Vec3 c(d_->xpos[3 * slots_[k].body], d_->xpos[3 * slots_[k].body + 1], d_->xpos[3 * slots_[k].body + 2]);
-            const double bottom = c.z() - m_->geom_size[3 * slots_[k].geom + 2];
-            const double intended = planned.z() - 0.5 * scene_.items[k].size.z() + opt_.release_gap;
-            ex.release_height_error = bottom - intended;
-            ex.released_at_height = std::abs(ex.release_height_error) <= opt_.release_height_tolerance;
-            m_->eq_active[slots_[k].eq] = 0;
-            cup = Cup::Released;
-            held_slot_ = -1;
-            keyframe("key-" + std::to_string(k + 1) + "-release");
-          }
-        }
-        record_contacts(k, cup, t, phase, t <= lift_end + 1e-9, t > tr.t_release + 0.3);
-      };
-      if (!guard.active()) {
-        advance(tr, tr.duration() + dwell, ref, each_step);
-      } else {
-        guard_ = &guard;
-        while (!retry_pick && !guard.finished(dwell)) {
-          const double t = guard.advance();
-          step(t, ref);
-          time_ += dt;
-          each_step(t);
-          maybe_frame();
-        }
-        guard_ = nullptr;
-        for (DescentCorrection c : guard.corrections()) {
-          c.time += item_start;
-          ex.descent_corrections.push_back(c);
-        }
-        // Given up: the item is still in the cup, lifted back to the pre-place; the operator
-        // takes it from there.
-        if (guard.aborted() && cup == Cup::Held) {
-          m_->eq_active[slots_[k].eq] = 0;
-          held_slot_ = -1;
-          cup = Cup::Idle;
-          ex.descent_aborted = true;
-          ex.explanation = describe_corrections(item_label(k), ex.descent_corrections) +
-                           ": lifted back and set aside, not placed";
-        }
-      }
-      if (retry_pick) {
-        // The cup backs up along the approach it came down (the played motion reversed from
-        // where it stopped), then the item is measured again and the motion replayed.
-        retry_pick = false;
-        ++ex.pick_retries;
-        const ItemTrajectory back = reversed_before(tr, retry_from);
-        Reference br(&back);
-        advance(back, back.duration(), br, [&](double t) {
-          record_contacts(k, Cup::NotSealed, t, "retreat from the failed pick", true, false);
-        });
-        q_now = back.q.back();
-        continue;
-      }
-      // The operator takes away an item the cup did not seal on, and an item that fell outside
-      // the box (so that it does not clutter the pick station for the next ones).
-      const Vec3 at(d_->xpos[3 * slots_[k].body], d_->xpos[3 * slots_[k].body + 1], d_->xpos[3 * slots_[k].body + 2]);
-      const bool outside = at.x() < 0 || at.y() < 0 || at.z() < 0 || at.x() > scene_.container_size.x() ||
-                           at.y() > scene_.container_size.y() || at.z() > scene_.container_size.z();
-      if (cup == Cup::Dropped && outside) ex.explanation += " and fell outside the box (taken away)";
-      if (cup == Cup::NotSealed || cup == Cup::Idle || (cup == Cup::Dropped && outside)) {
-        m_->geom_contype[slots_[k].geom] = 0;
-        m_->geom_conaffinity[slots_[k].geom] = 0;
-        parked_[k] = 1;
-      }
-      if (!parked_[k]) std::tie(ex.placed_position_error, ex.placed_orientation_error) = pose_error(k);
-      if (sized && cup == Cup::Released) {  // in the box, where the cell put it
-        BelievedBox& b = believed[static_cast<std::size_t>(k)];
-        b.centre = believed_centre + Vec3(release_offset.x(), release_offset.y(), 0.0);
-        b.size = believed_size;
-        in_box[static_cast<std::size_t>(k)] = 1;
-      }
-      if (ex.place_shift.norm() > 1e-5) {
-        ++result.place_corrections;
-        result.max_place_shift = std::max(result.max_place_shift, ex.place_shift.norm());
-      }
-      q_now = tr.q.back();
-      if (progress) progress("item", k + 1, n_items);
-      break;
+    execute_item(state, k, *found->second, result);
+    if (progress) progress("item", k + 1, n_items);
+  }
+  settle_and_transport(state, result, progress);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - state.render_wall;
+  keyframe(state, "final");
+  judge(result);
+  summarize(result, wall);
+  return result;
+}
+
+// A pick the cup does not seal on is tried again (ExecuteOptions::pick_retries): the arm
+// backs up along the approach it came down, the camera measures the item again where it
+// now stands, and the motion, corrected anew, is played from its start.
+void Executor::execute_item(RunState& state, int k, const ItemTrajectory& planned_tr, ExecutionResult& result) {
+  ItemExecution& ex = result.items[k];
+  std::optional<Vec3> size_measured;  // the camera measures the size once per item
+  for (int attempt = 0;; ++attempt) {
+    // Join smoothly if the arm is not where this motion starts.
+    if ((planned_tr.q.front() - state.q_now).cwiseAbs().maxCoeff() > 1e-3) {
+      const ItemTrajectory join = transition(state.q_now, planned_tr.q.front(), v_max_, 0.02);
+      Reference jr(&join);
+      advance(state, join.duration(), jr, [](double) {});
+    }
+    PickAttempt p = prepare_pick(state, k, attempt, planned_tr, size_measured, ex);
+    const ItemTrajectory& tr = p.played(planned_tr);
+    ItemPlay play = play_item(state, k, attempt, p, tr, ex);
+    if (state.retry_pick) {
+      // The cup backs up along the approach it came down (the played motion reversed from
+      // where it stopped), then the item is measured again and the motion replayed.
+      state.retry_pick = false;
+      ++ex.pick_retries;
+      const ItemTrajectory back = reversed_before(tr, state.retry_from);
+      Reference br(&back);
+      advance(state, back.duration(), br, [&](double t) {
+        record_contacts(k, Cup::NotSealed, t, "retreat from the failed pick", true, false);
+      });
+      state.q_now = back.q.back();
+      continue;
+    }
+    finish_item(state, k, p, play, result);
+    state.q_now = tr.q.back();
+    return;
+  }
+}
+
+PickAttempt Executor::prepare_pick(RunState& state, int k, int attempt, const ItemTrajectory& planned_tr,
+                                   std::optional<Vec3>& size_measured, ItemExecution& ex) {
+  PickAttempt p;
+  p.offset = attempt == 0 ? appear(k, state.rng) : standing_offset(k);
+  ex.pick_offset = p.offset.head<2>().norm();
+  ex.pick_yaw_offset = std::abs(p.offset.z());
+  mj_forward(m_.get(), d_.get());
+  p.appeared = body_pose(slots_[k].body).translation();
+  // The tool's kinematics below (the pick correction) with the tool's joints of this motion.
+  p.tool_from = tool_now_;
+  p.tool_to = planned_tr.tool_q.size() != 0 ? planned_tr.tool_q : VectorXd::Zero(tool_now_.size());
+  set_tool(p.tool_to);
+  // The planned tool pose at the grasp and the item's nominal pose at the pick station.
+  {
+    std::size_t g = 0;
+    while (g + 1 < planned_tr.t.size() && planned_tr.t[g] < planned_tr.t_grasp - 1e-9) ++g;
+    Eigen::Matrix<double, 6, Eigen::Dynamic> J;
+    tool_kinematics(planned_tr.q[g], p.X_tool_grasp, J);
+  }
+  p.X_item_nominal = nominal_pick_pose(k);
+  measure_size(state, k, p, size_measured, ex);
+  correct_pick(state, k, attempt, planned_tr, p, ex);
+  if (!p.corrected) p.on_face = GraspOnMeasuredFace{};  // grasped as planned
+  // Where the item sits in the cup (by the grasp, the measured size) and where the cell
+  // believes it will be at the place: the planned target plus that offset; the target is
+  // shifted to keep the gaps to what is already in the box (place_correction.hpp).
+  p.T_tool_item = p.X_tool_grasp.inverse() * p.X_item_nominal * Eigen::Translation3d(p.on_face.centre_offset);
+  p.believed_centre = scene_.items[k].planned_position;
+  p.believed_size = scene_.items[k].size;
+  if (p.sized) shift_place(state, k, planned_tr, p, ex);
+  retime(k, p, ex);
+  set_tool(p.tool_from);  // it turns during the motion's first tool_turn seconds
+  return p;
+}
+
+// The camera also measures the item's size; the robot grasps at the measured face and
+// corrects the place target (place_correction.hpp). Its own stream, drawn for every item.
+void Executor::measure_size(RunState& state, int k, PickAttempt& p, std::optional<Vec3>& size_measured,
+                            ItemExecution& ex) {
+  p.sized = opt_.noise.enabled && opt_.perception.enabled && opt_.perception.place_correction;
+  p.measured_half = 0.5 * scene_.items[k].size;
+  if (!opt_.noise.enabled) return;
+  if (!size_measured) {
+    std::normal_distribution<double> err(0.0, opt_.perception.size);
+    Vec3 m;
+    for (int a = 0; a < 3; ++a) {
+      const double truth = m_->geom_size[3 * slots_[k].geom + a];
+      m(a) = std::max(0.5 * truth, truth + 0.5 * err(state.size_rng));
+      ex.size_measurement_error = std::max(ex.size_measurement_error, 2.0 * std::abs(m(a) - truth));
+    }
+    size_measured = m;
+  }
+  const Vec3 m = *size_measured;
+  if (p.sized) {
+    p.measured_half = m;
+    const Vec3 cup_axis = p.X_item_nominal.linear().transpose() * p.X_tool_grasp.linear().col(2);
+    p.on_face = grasp_on_measured_face(cup_axis, 0.5 * scene_.items[k].size, p.measured_half);
+  } else {
+    ex.size_measurement_error = 0.0;
+  }
+}
+
+// The camera measures the item's pose; the robot grasps it there (pick_correction.hpp).
+void Executor::correct_pick(RunState& state, int k, int attempt, const ItemTrajectory& planned_tr, PickAttempt& p,
+                            ItemExecution& ex) {
+  if (!opt_.noise.enabled) return;
+  std::normal_distribution<double> pos(0.0, opt_.perception.position), ang(0.0, opt_.perception.yaw);
+  // yaw, y, x: a fixed order of the draws; a second look after a failed seal draws from a
+  // stream of its own, so that the other items' measurements stay those without retries
+  std::mt19937_64& camera = attempt == 0 ? state.perception_rng : state.retry_rng;
+  Vec3 error;
+  error.z() = ang(camera);
+  error.y() = pos(camera);
+  error.x() = pos(camera);
+  const Vec3 measured = p.offset + error;
+  const std::optional<CorrectionRamp> ramp = pick_correction_ramp(planned_tr);
+  if (opt_.perception.enabled && (measured != Vec3::Zero() || p.on_face.grasp_shift != Vec3::Zero()) && ramp) {
+    Pose3 X_item_measured = X_c_pick_;
+    X_item_measured.translate(Vec3(measured.x(), measured.y(), 0.5 * scene_.items[k].size.z() + opt_.appear_gap));
+    X_item_measured.rotate(Eigen::AngleAxisd(measured.z(), Vec3::UnitZ()));
+    X_item_measured.translate(p.on_face.grasp_shift);  // the cup meets the measured face
+    p.corrected = correct_tool_path(planned_tr, pick_correction(p.X_tool_grasp, p.X_item_nominal, X_item_measured),
+                                    *ramp,
+                                    [this](const VectorXd& q, Pose3& X, Eigen::Matrix<double, 6, Eigen::Dynamic>& J) {
+                                      tool_kinematics(q, X, J);
+                                    },
+                                    state.q_lower, state.q_upper);
+    ex.pick_corrected = true;
+    ex.measurement_error = (measured - p.offset).head<2>().norm();
+    ex.correction_residual = p.corrected->max_position_residual;
+  }
+}
+
+// The place target shifted by what the measured size leaves of the gaps to the items the cell
+// believes are in the box (place_correction.hpp).
+void Executor::shift_place(RunState& state, int k, const ItemTrajectory& planned_tr, PickAttempt& p,
+                           ItemExecution& ex) {
+  std::size_t r = 0;
+  while (r + 1 < planned_tr.t.size() && planned_tr.t[r] < planned_tr.t_release - 1e-9) ++r;
+  Pose3 X_tool_release;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J_release;
+  tool_kinematics(planned_tr.q[r], X_tool_release, J_release);
+  const Pose3 X_item_release = X_tool_release * p.X_tool_grasp.inverse() * p.X_item_nominal;  // as planned
+  const Eigen::Matrix3d R = X_item_release.linear();
+  p.believed_centre += R * p.on_face.centre_offset;
+  p.believed_size = R.cwiseAbs() * (2.0 * p.measured_half);
+  std::vector<BelievedBox> placed;
+  for (int j = 0; j < k; ++j)
+    if (state.in_box[static_cast<std::size_t>(j)]) placed.push_back(state.believed[static_cast<std::size_t>(j)]);
+  BelievedBox me;
+  me.planned_centre = scene_.items[k].planned_position;
+  me.planned_size = scene_.items[k].size;
+  me.centre = p.believed_centre;
+  me.size = p.believed_size;
+  PlaceShiftOptions po;
+  po.margin = opt_.perception.place_margin;
+  po.max_shift = opt_.perception.max_place_shift;
+  const Vec2 d = place_shift(me, placed, scene_.container_size, po);
+  const double lift = planned_tr.phase_end("lift"), transfer = planned_tr.phase_end("transfer");
+  if (d.norm() > 1e-5 && lift >= 0 && transfer > lift) {
+    // In during the transfer, held through the descent, the release and the retreat (a top
+    // grasp's retreat stays the descent reversed); the next motion joins from there.
+    CorrectionRamp ramp;
+    ramp.in_start = lift, ramp.in_end = transfer;
+    ramp.out_start = ramp.out_end = planned_tr.t.back() + 1.0;
+    Pose3 X_target = X_item_release;
+    X_target.pretranslate(Vec3(d.x(), d.y(), 0.0));
+    p.shifted = correct_tool_path(p.corrected ? p.corrected->trajectory : planned_tr,
+                                  pick_correction(X_tool_release, X_item_release, X_target), ramp,
+                                  [this](const VectorXd& q, Pose3& X, Eigen::Matrix<double, 6, Eigen::Dynamic>& J) {
+                                    tool_kinematics(q, X, J);
+                                  },
+                                  state.q_lower, state.q_upper);
+    ex.place_shift = d;
+    p.believed_centre.head<2>() += d;
+    ex.correction_residual = std::max(ex.correction_residual, p.shifted->max_position_residual);
+  }
+}
+
+// The corrected trajectory measured again with the motion planner's load model, the item
+// where the robot believes it holds it; a held segment over the limit is slowed down
+// (held_retiming.hpp).
+// With the re-timing off the corrected trajectory is measured only (a largest time scale
+// of 1), for the report; the planned one is the planner's own, not measured again.
+void Executor::retime(int k, PickAttempt& p, ItemExecution& ex) {
+  if (!p.shifted && !p.corrected) return;
+  const bool apply = opt_.perception.retime_held;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> J;
+  const motion::ToolPoseFn X_world_tool = [&](const VectorXd& q) {
+    Pose3 X;
+    tool_kinematics(q, X, J);
+    return X;
+  };
+  std::vector<HeldSegmentTiming> timing;
+  ItemTrajectory played = retime_held_segments(
+      p.shifted ? p.shifted->trajectory : p.corrected->trajectory, X_world_tool, p.T_tool_item,
+      mass_[k], opt_.suction.capacity(), opt_.perception.retime_max_load,
+      apply ? opt_.perception.retime_max_time_scale : 1.0, opt_.physics.timestep, timing);
+  ex.held_timing = std::move(timing);
+  if (apply) p.retimed = std::move(played);
+}
+
+// The motion played, with the guarded descent when it is on: the cup seals at the grasp (or a
+// retry is asked for), holds the item (or drops it), releases it at the place.
+ItemPlay Executor::play_item(RunState& state, int k, int attempt, const PickAttempt& p, const ItemTrajectory& tr,
+                             ItemExecution& ex) {
+  ItemPlay play;
+  play.lift_end = tr.phase_end("lift", tr.t_grasp);
+  play.planned = scene_.items[k].planned_position;
+  // The tool's joints turn during the first tool_turn seconds (quintic blend), no item held.
+  play.tool_turns = (p.tool_to - p.tool_from).cwiseAbs().maxCoeff() > 0;
+  Reference ref(&tr);
+  const double dwell = 0.2;
+  // The guarded descent (guarded_descent.hpp): the item sits in the cup as the grasp planned it.
+  GuardedDescent guard(
+      opt_.guard, tr,
+      [this](const VectorXd& q, Pose3& X, Eigen::Matrix<double, 6, Eigen::Dynamic>& J) { tool_kinematics(q, X, J); },
+      state.dt, state.q_lower, state.q_upper);
+  if (guard.active()) {  // where contacts may come, from the plan: the tops of the items before it and the walls
+    // (the planned boxes, not the believed ones: a neighbour the believed boxes overlap is
+    // the one most likely met, and contact_zones() takes overlapping boxes for supports)
+    std::vector<PlannedBox> before;
+    for (int j = 0; j < k; ++j) before.push_back({scene_.items[j].planned_position, scene_.items[j].size});
+    guard.set_slow_zones(contact_zones({play.planned, scene_.items[k].size}, before, scene_.container_size,
+                                       opt_.release_gap, opt_.guard.near));
+    guard.set_side_room(side_room({play.planned, scene_.items[k].size}, before, scene_.container_size));
+  }
+  const double item_start = time_;
+  const auto each_step = [&](double t) { item_step(state, k, attempt, p, tr, guard, play, ex, t); };
+  if (!guard.active()) {
+    advance(state, tr.duration() + dwell, ref, each_step);
+    return play;
+  }
+  guard_ = &guard;
+  while (!state.retry_pick && !guard.finished(dwell)) {
+    const double t = guard.advance();
+    step(t, ref);
+    time_ += state.dt;
+    each_step(t);
+    maybe_frame(state);
+  }
+  guard_ = nullptr;
+  for (DescentCorrection c : guard.corrections()) {
+    c.time += item_start;
+    ex.descent_corrections.push_back(c);
+  }
+  // Given up: the item is still in the cup, lifted back to the pre-place; the operator
+  // takes it from there.
+  if (guard.aborted() && play.cup == Cup::Held) {
+    m_->eq_active[slots_[k].eq] = 0;
+    held_slot_ = -1;
+    play.cup = Cup::Idle;
+    ex.descent_aborted = true;
+    ex.explanation = describe_corrections(item_label(k), ex.descent_corrections) + ": lifted back and set aside, not placed";
+  }
+  return play;
+}
+
+double Executor::cup_tilt(const Vec3& cup_ref) const {
+  const Vec3 n(d_->xmat[9 * tcp_body_ + 2], d_->xmat[9 * tcp_body_ + 5], d_->xmat[9 * tcp_body_ + 8]);
+  return std::acos(std::clamp(n.dot(cup_ref), -1.0, 1.0));
+}
+
+// One control step of an item's motion at its time t: the tool's turn, the grasp, the held
+// item's load, the release, the contacts.
+void Executor::item_step(RunState& state, int k, int attempt, const PickAttempt& p, const ItemTrajectory& tr,
+                         GuardedDescent& guard, ItemPlay& play, ItemExecution& ex, double t) {
+  const double dt = state.dt;
+  if (play.tool_turns && tool_now_ != p.tool_to) {
+    const double s = tr.tool_turn > 0 ? std::clamp(t / tr.tool_turn, 0.0, 1.0) : 1.0;
+    set_tool(s >= 1.0 ? p.tool_to : VectorXd(p.tool_from + s * s * s * (10 - 15 * s + 6 * s * s) * (p.tool_to - p.tool_from)));
+  }
+  const std::string phase =
+      guard.reversing() ? (guard.aborted() ? "lift after the guarded stop" : "retreat") : phase_at(tr, t);
+  if (!play.grasp_checked && t + 0.5 * dt >= tr.t_grasp) {
+    play.grasp_checked = true;
+    grasp(state, k, attempt, p, play, ex, t);
+  }
+  if (play.cup == Cup::Held) held_step(k, tr, phase, play, ex, t, dt);
+  bool release_now = false;
+  if (guard.active())
+    release_now = guard.sense(play.cup == Cup::Held ? descent_sense(k, p.T_tool_item, p.measured_half) : DescentSense{});
+  if (!play.release_done && (release_now || (t + 0.5 * dt >= tr.t_release && !guard.aborted()))) {
+    play.release_done = true;
+    if (guard.active()) play.release_offset = guard.offset();
+    if (play.cup == Cup::Held) {
+      const Vec3 c(d_->xpos[3 * slots_[k].body], d_->xpos[3 * slots_[k].body + 1], d_->xpos[3 * slots_[k].body + 2]);
+      const double bottom = c.z() - m_->geom_size[3 * slots_[k].geom + 2];
+      const double intended = play.planned.z() - 0.5 * scene_.items[k].size.z() + opt_.release_gap;
+      ex.release_height_error = bottom - intended;
+      ex.released_at_height = std::abs(ex.release_height_error) <= opt_.release_height_tolerance;
+      m_->eq_active[slots_[k].eq] = 0;
+      play.cup = Cup::Released;
+      held_slot_ = -1;
+      keyframe(state, "key-" + std::to_string(k + 1) + "-release");
     }
   }
-  // Settle, then transport (the physics check's profile, an exact discrete integration).
+  record_contacts(k, play.cup, t, phase, t <= play.lift_end + 1e-9, t > tr.t_release + 0.3);
+}
+
+// The grasp: the cup seals (the item welded to it where it sits) or not (tried again, or not
+// picked).
+void Executor::grasp(RunState& state, int k, int attempt, const PickAttempt& p, ItemPlay& play, ItemExecution& ex,
+                     double t) {
+  const std::string why = seal(k);
+  if (!why.empty()) {
+    play.cup = Cup::NotSealed;
+    if (attempt < opt_.pick_retries) {  // the vacuum does not build up: back up and look again
+      state.retry_pick = true;
+      state.retry_from = t;
+      return;
+    }
+    // Knocked before the grasp (by the arm on its way to the pick, say): where it went.
+    const double pushed = (body_pose(slots_[k].body).translation() - p.appeared).head<2>().norm();
+    const std::string moved = pushed > 0.002 ? "; the item was pushed " + num(1000 * pushed) +
+                                                   " mm from where it stood at the pick station before the grasp"
+                                             : "";
+    ex.explanation = item_label(k) + " was not picked: the cup did not seal (" + why + moved + ")" +
+                     (attempt > 0 ? ", at the last of " + std::to_string(attempt + 1) + " tries" : "");
+    return;
+  }
+  // The cup's tilt is judged from its direction at the grasp: down for a top grasp, the
+  // horizontal for a sideways cup.
+  const Vec3 n(d_->xmat[9 * tcp_body_ + 2], d_->xmat[9 * tcp_body_ + 5], d_->xmat[9 * tcp_body_ + 8]);
+  if (std::abs(n.z()) < 0.7 && n.head<2>().norm() > 0) play.cup_ref = Vec3(n.x(), n.y(), 0).normalized();
+  // Weld at the current relative pose: relpos = R_tcp^T (x_item − x_tcp), relquat = q_tcp⁻¹ q_item.
+  const int eq = slots_[k].eq;
+  mjtNum* data = m_->eq_data + mjNEQDATA * eq;
+  mjtNum dp[3], rq[4], qi[4];
+  for (int a = 0; a < 3; ++a) dp[a] = d_->xpos[3 * slots_[k].body + a] - d_->xpos[3 * tcp_body_ + a];
+  for (int a = 0; a < 3; ++a) data[a] = 0.0;  // anchor
+  mju_rotVecMatT(data + 3, dp, d_->xmat + 9 * tcp_body_);
+  mju_negQuat(qi, d_->xquat + 4 * tcp_body_);
+  mju_mulQuat(rq, qi, d_->xquat + 4 * slots_[k].body);
+  for (int a = 0; a < 4; ++a) data[6 + a] = rq[a];
+  data[10] = 1.0;
+  m_->eq_active[eq] = 1;
+  play.cup = Cup::Held;
+  held_slot_ = k;
+  ex.picked = true;
+  // The item in the cup against the planned grasp (item frame at the pick station).
+  const Pose3 D = (p.X_tool_grasp.inverse() * p.X_item_nominal).inverse() *
+                  (body_pose(tcp_body_).inverse() * body_pose(slots_[k].body));
+  ex.grasp_offset = D.translation().head<2>().norm();
+  ex.grasp_yaw_offset = Eigen::AngleAxisd(D.linear()).angle();
+  keyframe(state, "key-" + std::to_string(k + 1) + "-grasp");
+}
+
+// The held item: the cup's tilt and load, the item's acceleration; a load over the holding
+// force for the breakaway time drops it.
+void Executor::held_step(int k, const ItemTrajectory& tr, const std::string& phase, ItemPlay& play, ItemExecution& ex,
+                    double t, double dt) {
+  const double load = suction_load(k);
+  ex.max_cup_tilt = std::max(ex.max_cup_tilt, cup_tilt(play.cup_ref));
+  if (t > tr.t_grasp + 0.02) {
+    const mjtNum* acc = d_->qacc + slots_[k].dof;
+    ex.peak_acceleration = std::max(ex.peak_acceleration, std::sqrt(acc[0] * acc[0] + acc[1] * acc[1] + acc[2] * acc[2]));
+  }
+  // The first steps after the switch-on settle the weld: not judged. Nor while the item
+  // still bears on the pick station: the table carries it there, and the moment the load
+  // model reads is the rigid weld's reaction to a cup pressing it flat from a fraction of
+  // a degree off its face (the study's order 68 with noise: 1.3 N m with the cup pressing
+  // 44 N, read as 1.3 x the holding force, a "drop" at the start of the lift); a real
+  // cup's bellows conform.
+  if (!(t > tr.t_grasp + 0.02 && !on_pick_support(k))) return;
+  ex.peak_suction_load = std::max(ex.peak_suction_load, load);
+  for (HeldSegmentTiming& h : ex.held_timing)
+    if (h.phase == phase) h.simulated_load = std::max(h.simulated_load, load);
+  if (!(load > 1.0)) {
+    play.overload_since = -1.0;
+    return;
+  }
+  if (play.overload_since < 0) play.overload_since = t, play.overload_phase = phase;
+  if (t - play.overload_since + dt >= opt_.suction.breakaway_time - 1e-12) {
+    m_->eq_active[slots_[k].eq] = 0;
+    play.cup = Cup::Dropped;
+    held_slot_ = -1;
+    ex.dropped = true;
+    ex.drop_time = time_;
+    ex.drop_phase = play.overload_phase;
+    ex.explanation = item_label(k) + " dropped from the cup during " + play.overload_phase + " at t = " + num(time_) +
+                     " s: suction load " + num(load, 2) + " × the " + num(opt_.suction.holding_force(), 0) +
+                     " N holding force, the cup axis " + num(cup_tilt(play.cup_ref) * 180 / std::numbers::pi, 0) +
+                     "° from " + (play.cup_ref.z() < -0.5 ? "vertical" : "its horizontal direction at the grasp") +
+                     held_off(ex);
+  }
+}
+
+// After the item's motion: the operator takes away an item the cup did not seal on, and an
+// item that fell outside the box (so that it does not clutter the pick station for the next
+// ones); the item's pose at its placement; what the cell believes is in the box.
+void Executor::finish_item(RunState& state, int k, const PickAttempt& p, const ItemPlay& play, ExecutionResult& result) {
+  ItemExecution& ex = result.items[k];
+  const Vec3 at(d_->xpos[3 * slots_[k].body], d_->xpos[3 * slots_[k].body + 1], d_->xpos[3 * slots_[k].body + 2]);
+  const bool outside = at.x() < 0 || at.y() < 0 || at.z() < 0 || at.x() > scene_.container_size.x() ||
+                       at.y() > scene_.container_size.y() || at.z() > scene_.container_size.z();
+  if (play.cup == Cup::Dropped && outside) ex.explanation += " and fell outside the box (taken away)";
+  if (play.cup == Cup::NotSealed || play.cup == Cup::Idle || (play.cup == Cup::Dropped && outside)) {
+    m_->geom_contype[slots_[k].geom] = 0;
+    m_->geom_conaffinity[slots_[k].geom] = 0;
+    parked_[k] = 1;
+  }
+  if (!parked_[k]) std::tie(ex.placed_position_error, ex.placed_orientation_error) = pose_error(k);
+  if (p.sized && play.cup == Cup::Released) {  // in the box, where the cell put it
+    BelievedBox& b = state.believed[static_cast<std::size_t>(k)];
+    b.centre = p.believed_centre + Vec3(play.release_offset.x(), play.release_offset.y(), 0.0);
+    b.size = p.believed_size;
+    state.in_box[static_cast<std::size_t>(k)] = 1;
+  }
+  if (ex.place_shift.norm() > 1e-5) {
+    ++result.place_corrections;
+    result.max_place_shift = std::max(result.max_place_shift, ex.place_shift.norm());
+  }
+}
+
+// Settle, then transport (the physics check's profile, an exact discrete integration).
+void Executor::settle_and_transport(RunState& state, ExecutionResult& result, const ExecuteProgressFn& progress) {
+  const double dt = state.dt;
+  const int n_items = static_cast<int>(slots_.size());
   ItemTrajectory hold;
   hold.t = {0.0, 1.0};
-  hold.q = {q_now, q_now};
-  hold.qd = {VectorXd::Zero(n_joints), VectorXd::Zero(n_joints)};
+  hold.q = {state.q_now, state.q_now};
+  hold.qd = {VectorXd::Zero(state.n_joints), VectorXd::Zero(state.n_joints)};
   hold.phases = {{"settling", 1e30}};
   Reference href(&hold);
   const auto hold_steps = [&](int steps, const std::string& phase) {
@@ -1266,7 +1425,7 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
       step(1.0, href);
       time_ += dt;
       record_contacts(-1, Cup::Idle, 0.0, phase, false, true);
-      maybe_frame();
+      maybe_frame(state);
     }
   };
   result.robot_time = time_;
@@ -1291,10 +1450,11 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
   box_v_ = box_a_ = Vec2::Zero();
   hold_steps(static_cast<int>(std::lround(opt_.physics.final_settle_time / dt)), "transport");
   mj_forward(m_.get(), d_.get());
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - render_wall;
-  keyframe("final");
+}
 
-  // Judge.
+// Judge each item at the end: its pose against the plan, and why it is off.
+void Executor::judge(ExecutionResult& result) const {
+  const int n_items = static_cast<int>(slots_.size());
   const Vec3 container(d_->xpos[3 * box_.body], d_->xpos[3 * box_.body + 1], d_->xpos[3 * box_.body + 2]);
   for (int k = 0; k < n_items; ++k) {
     ItemExecution& ex = result.items[k];
@@ -1312,39 +1472,7 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
     ex.placed_ok = ex.picked && !ex.dropped &&
                    ex.position_error <= opt_.physics.position_tolerance &&
                    ex.orientation_error <= opt_.physics.orientation_tolerance;
-    if (!ex.placed_ok && ex.explanation.empty()) {
-      // When it went off: at its own placement (pushed in the descent, or released off height),
-      // while the later items were placed, or in the transport.
-      const auto off = [&](double p, double a) {
-        return p > opt_.physics.position_tolerance || a > opt_.physics.orientation_tolerance;
-      };
-      const auto deg = [](double a) { return num(a * 180 / std::numbers::pi); };
-      std::string when;
-      if (off(ex.placed_position_error, ex.placed_orientation_error))
-        when = "already at its own placement (" + num(1000 * ex.placed_position_error) + " mm, " +
-               deg(ex.placed_orientation_error) + "°" + held_off(ex) + ")";
-      else if (off(ex.settled_position_error, ex.settled_orientation_error))
-        when = "moved while later items were placed (" + num(1000 * ex.settled_position_error) + " mm, " +
-               deg(ex.settled_orientation_error) + "° before the transport)";
-      else
-        when = "moved in the transport (" + num(1000 * ex.settled_position_error) + " mm, " +
-               deg(ex.settled_orientation_error) + "° before it)";
-      // What the plan puts under it that is not there (fell from the cup, or was not handled).
-      std::string missing;
-      const Vec3 pk = scene_.items[k].planned_position, hk = 0.5 * scene_.items[k].size;
-      for (int j = 0; j < n_items; ++j) {
-        const Vec3 pj = scene_.items[j].planned_position, hj = 0.5 * scene_.items[j].size;
-        const bool under = std::abs(pj.z() + hj.z() - (pk.z() - hk.z())) < 0.002 &&
-                           std::abs(pj.x() - pk.x()) < hj.x() + hk.x() && std::abs(pj.y() - pk.y()) < hj.y() + hk.y();
-        if (j != k && under && (parked_[j] || result.items[j].dropped))
-          missing += (missing.empty() ? "" : ", ") + item_label(j);
-      }
-      ex.explanation = item_label(k) + " ends " + num(1000 * ex.position_error) + " mm and " +
-                       deg(ex.orientation_error) + "° from its planned pose after transport" +
-                       (ex.tipped ? " (tipped)" : "") + ": " + when +
-                       (ex.released_at_height ? "" : ", released " + num(1000 * ex.release_height_error) + " mm off the intended height") +
-                       (missing.empty() ? "" : "; what the plan puts under it is missing: " + missing);
-    }
+    if (!ex.placed_ok && ex.explanation.empty()) ex.explanation = explain_off(result, k);
   }
   for (int k = 0; k < n_items; ++k) {
     ItemExecution& ex = result.items[k];
@@ -1354,6 +1482,46 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
                                             : ex.placed_ok ? ", and placed" : ", yet not within tolerance at the end");
     result.descent_reports.push_back(ex.descent_report);
   }
+}
+
+// Why item k ends off its planned pose: when it went off (at its own placement, pushed in the
+// descent or released off height; while the later items were placed; in the transport), and
+// what the plan puts under it that is not there (fell from the cup, or was not handled).
+std::string Executor::explain_off(const ExecutionResult& result, int k) const {
+  const int n_items = static_cast<int>(slots_.size());
+  const ItemExecution& ex = result.items[k];
+  const auto off = [&](double p, double a) {
+    return p > opt_.physics.position_tolerance || a > opt_.physics.orientation_tolerance;
+  };
+  const auto deg = [](double a) { return num(a * 180 / std::numbers::pi); };
+  std::string when;
+  if (off(ex.placed_position_error, ex.placed_orientation_error))
+    when = "already at its own placement (" + num(1000 * ex.placed_position_error) + " mm, " +
+           deg(ex.placed_orientation_error) + "°" + held_off(ex) + ")";
+  else if (off(ex.settled_position_error, ex.settled_orientation_error))
+    when = "moved while later items were placed (" + num(1000 * ex.settled_position_error) + " mm, " +
+           deg(ex.settled_orientation_error) + "° before the transport)";
+  else
+    when = "moved in the transport (" + num(1000 * ex.settled_position_error) + " mm, " +
+           deg(ex.settled_orientation_error) + "° before it)";
+  std::string missing;
+  const Vec3 pk = scene_.items[k].planned_position, hk = 0.5 * scene_.items[k].size;
+  for (int j = 0; j < n_items; ++j) {
+    const Vec3 pj = scene_.items[j].planned_position, hj = 0.5 * scene_.items[j].size;
+    const bool under = std::abs(pj.z() + hj.z() - (pk.z() - hk.z())) < 0.002 &&
+                       std::abs(pj.x() - pk.x()) < hj.x() + hk.x() && std::abs(pj.y() - pk.y()) < hj.y() + hk.y();
+    if (j != k && under && (parked_[j] || result.items[j].dropped))
+      missing += (missing.empty() ? "" : ", ") + item_label(j);
+  }
+  return item_label(k) + " ends " + num(1000 * ex.position_error) + " mm and " + deg(ex.orientation_error) +
+         "° from its planned pose after transport" + (ex.tipped ? " (tipped)" : "") + ": " + when +
+         (ex.released_at_height ? "" : ", released " + num(1000 * ex.release_height_error) + " mm off the intended height") +
+         (missing.empty() ? "" : "; what the plan puts under it is missing: " + missing);
+}
+
+// The run's totals, contacts and message.
+void Executor::summarize(ExecutionResult& result, double wall) {
+  const int n_items = static_cast<int>(slots_.size());
   std::sort(events_.begin(), events_.end(), [](const ContactEvent& a, const ContactEvent& b) { return a.time < b.time; });
   result.contacts = events_;
   for (const ContactEvent& e : events_) {
@@ -1405,7 +1573,6 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
                    std::to_string(n_items) + " items placed within tolerance after transport, " +
                    std::to_string(result.collisions) + " unintended contacts, " + std::to_string(result.dropped) +
                    " dropped" + (result.simulation_ok ? "" : " (MuJoCo reported instability)");
-  return result;
 }
 
 }  // namespace
