@@ -9,6 +9,11 @@ robopack_add_module(serve
   SOURCES server.cpp routes.cpp job_store.cpp metrics.cpp requests.cpp jobs.cpp
   DEPS robopack::core robopack::arrange robopack::io robopack::pack nlohmann_json::nlohmann_json
   PRIVATE_DEPS PkgConfig::HTTPLIB SQLite::SQLite3 Threads::Threads)
+# httplib.h instantiates libstdc++'s <regex>, in which GCC 12 at -O1 (the sanitizer build)
+# reports -Wmaybe-uninitialized on std::function moves inside _NFA (a false positive in the
+# system header, GCC bug 105562); the warning stays on for the rest of the project.
+set(ROBOPACK_HTTPLIB_WARNING_FIX $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized> CACHE INTERNAL "")
+target_compile_options(robopack_serve PRIVATE ${ROBOPACK_HTTPLIB_WARNING_FIX})
 # What a consumer of the installed package needs for this module (cmake/RobopackInstall.cmake).
 robopack_package_dependency(
   "find_dependency(SQLite3)"

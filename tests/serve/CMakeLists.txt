@@ -4,6 +4,7 @@ file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(_src ${_tests})
   get_filename_component(_name ${_src} NAME_WE)
   robopack_add_test(serve_${_name} SOURCES ${_src} DEPS robopack::serve robopack::io PkgConfig::HTTPLIB)
+  target_compile_options(serve_${_name} PRIVATE ${ROBOPACK_HTTPLIB_WARNING_FIX})  # src/serve/CMakeLists.txt
 endforeach()
 
 # The running `robopack serve` process: every route's responses against schemas/openapi.json,
