@@ -200,7 +200,9 @@ IkPathResult ik_path(const RobotCell& cell, CollisionWorld& world, const std::ve
       // Arm angles next to the ones reached at the last pose.
       std::fill(want.begin(), want.end(), std::uint8_t{0});
       if (i == 0) {
-        want[0] = want[1] = want[static_cast<std::size_t>(M - 1)] = 1;
+        // Arm angles 0, 1 and M - 1 (M is 1 for a 6-joint arm: its one "angle" only).
+        want[0] = 1;
+        if (M > 1) want[1] = want[static_cast<std::size_t>(M - 1)] = 1;
       } else {
         for (int j = 0; j < M; ++j) {
           bool any = false;
