@@ -42,7 +42,7 @@ void add_motion_command(CLI::App& app, Io& io) {
   cmd->add_option("--item-checks", args->options.item_collision_checks,
                   "No further cup rotation is tried on an item after this many collision checks on it")
       ->capture_default_str();
-  cmd->add_option("--planning-time", args->options.planning_time, "Wall-time safety cap of one RRT-Connect query [s]")
+  cmd->add_option("--planning-time", args->options.planning_time, "Wall-time cap of one RRT-Connect query [s]; 0: none (the --rrt-iterations budget alone)")
       ->capture_default_str();
   cmd->add_option("--theta-steps", args->options.theta_steps, "Cup rotations tried per item")->capture_default_str();
   cmd->add_option("--margin", args->options.collision.link_margin, "Safety margin of the arm's links [m]")

@@ -187,9 +187,9 @@ enum class PlanOutcome { Found, Timeout, StartInCollision, GoalInCollision };
 
 PlanOutcome plan_rrt(const RobotCell& cell, CollisionWorld& world, const MotionChecker& checker, const VecX& from,
                      const VecX& to, const MotionOptions& options, std::uint64_t seed, std::vector<VecX>& path,
-                     std::string& why, int iterations = 0, double time_cap = 0.0) {
+                     std::string& why, int iterations = 0, std::optional<double> time_cap = std::nullopt) {
   if (iterations <= 0) iterations = options.rrt_iterations;
-  if (time_cap <= 0) time_cap = options.planning_time;
+  const double cap = time_cap.value_or(options.planning_time);  // 0: no wall-time cap
   if (world.in_collision(from, &why)) return PlanOutcome::StartInCollision;
   if (world.in_collision(to, &why)) return PlanOutcome::GoalInCollision;
   if (checker.free(from, to)) {
@@ -234,7 +234,7 @@ PlanOutcome plan_rrt(const RobotCell& cell, CollisionWorld& world, const MotionC
   bool capped = false;
   const ob::PlannerTerminationCondition ptc([&] {
     if (++checks > iterations) return true;
-    if ((checks & 63) == 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > time_cap) {
+    if (cap > 0 && (checks & 63) == 0 && std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() > cap) {
       capped = true;
       return true;
     }
@@ -242,7 +242,7 @@ PlanOutcome plan_rrt(const RobotCell& cell, CollisionWorld& world, const MotionC
   });
   const ob::PlannerStatus status = planner->solve(ptc);
   if (status != ob::PlannerStatus::EXACT_SOLUTION) {
-    why = capped ? "no path within the wall-time cap of " + std::to_string(time_cap) + " s"
+    why = capped ? "no path within the wall-time cap of " + std::to_string(cap) + " s"
                  : "no path within " + std::to_string(iterations) + " planner iterations";
     return PlanOutcome::Timeout;
   }
@@ -385,6 +385,9 @@ void MotionOptions::validate() const {
   auto positive = [](double v, const char* field) {
     if (!(v > 0)) throw Error(std::string("motion.") + field + ": must be > 0, got " + std::to_string(v));
   };
+  auto at_least_zero = [](double v, const char* field) {
+    if (!(v >= 0)) throw Error(std::string("motion.") + field + ": must be >= 0 (0: no cap), got " + std::to_string(v));
+  };
   if (!(release_gap >= 0)) throw Error("motion.release_gap: must be >= 0, got " + std::to_string(release_gap));
   if (!(clearance >= 0)) throw Error("motion.clearance: must be >= 0, got " + std::to_string(clearance));
   positive(lift_height, "lift_height");
@@ -392,8 +395,9 @@ void MotionOptions::validate() const {
   if (!(side_backoff > 0 && side_backoff <= side_standoff)) {
     throw Error("motion.side_backoff: must be in (0, side_standoff], got " + std::to_string(side_backoff));
   }
-  positive(planning_time, "planning_time");
-  positive(item_time_limit, "item_time_limit");
+  // The wall-time caps are off (0) unless set: the budgets count work.
+  at_least_zero(planning_time, "planning_time");
+  at_least_zero(item_time_limit, "item_time_limit");
   positive(motion_resolution, "motion_resolution");
   positive(cartesian_step, "cartesian_step");
   positive(max_joint_jump, "max_joint_jump");
@@ -408,7 +412,7 @@ void MotionOptions::validate() const {
   }
   if (shortcut_attempts < 0) throw Error("motion.shortcut_attempts: must be >= 0");
   positive(max_tilt, "max_tilt");
-  positive(tilt_planning_time, "tilt_planning_time");
+  at_least_zero(tilt_planning_time, "tilt_planning_time");
   if (rrt_iterations < 1) throw Error("motion.rrt_iterations: must be >= 1, got " + std::to_string(rrt_iterations));
   if (tilt_rrt_iterations < 1) {
     throw Error("motion.tilt_rrt_iterations: must be >= 1, got " + std::to_string(tilt_rrt_iterations));
@@ -886,7 +890,7 @@ void MotionPlanning::try_face(ItemAttempt& a, const GraspFace& face) {
     const bool upright_pass = options_.upright_transfer && pass == 0;
     if (upright_pass && upright_failures >= options_.upright_attempts) continue;
     const bool over_budget = collision_checks() - a.checks_item > options_.item_collision_checks;
-    if (over_budget || seconds_since(a.t_item) > options_.item_time_limit) {
+    if (over_budget || (options_.item_time_limit > 0 && seconds_since(a.t_item) > options_.item_time_limit)) {
       a.rotation = -1;
       a.fail(MotionStatus::PlanningTimeout,
              (over_budget ? "item budget (" + std::to_string(options_.item_collision_checks) + " collision checks)"

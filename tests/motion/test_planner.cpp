@@ -98,7 +98,7 @@ TEST(Planner, BadOptionsThrowNamingTheField) {
   Plan plan;
   testing::build({{"a", {0.10, 0.10, 0.15}, {0.16, 0.13, 0.075}}}, order, plan);
   MotionOptions o;
-  o.planning_time = 0;
+  o.planning_time = -1;  // 0 is "no cap"
   testing::expect_error_naming([&] { plan_motions(testing::default_cell(), order, plan, o); }, "planning_time");
   o = MotionOptions{};
   o.rrt_iterations = 0;
@@ -438,6 +438,16 @@ TEST(Planner, BudgetsAreCountedInWorkNotWallTime) {
   Plan plan3;
   const MotionResult r3 = plan_one_side_grasp({"boxed", {0.30, 0.25, 0.10}, {0.16, 0.135, 0.05}}, 0, {}, order3, plan3);
   EXPECT_GT(r3.collision_checks, r1.collision_checks);
+  // No wall-time cap unless one is set; one that is set ends the item and says so.
+  EXPECT_EQ(MotionOptions{}.item_time_limit, 0.0);
+  MotionOptions capped;
+  capped.item_time_limit = 1e-9;
+  Order order4;
+  Plan plan4;
+  const MotionResult r4 = plan_one_side_grasp({"boxed", {0.30, 0.25, 0.10}, {0.16, 0.135, 0.05}}, 0, capped, order4, plan4);
+  ASSERT_EQ(r4.items.size(), 1U);
+  EXPECT_EQ(r4.items[0].status, MotionStatus::PlanningTimeout) << r4.items[0].message;
+  EXPECT_NE(r4.items[0].message.find("item wall-time cap"), std::string::npos) << r4.items[0].message;
 }
 
 }  // namespace

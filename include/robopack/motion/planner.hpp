@@ -56,8 +56,8 @@ struct MotionOptions {
   int rrt_iterations = 12500;          ///< Budget of one RRT-Connect query [planner iterations].
   long item_collision_checks = 600000; ///< No further cup rotation is tried on an item after this many
                                        ///< collision checks on it (every collision world's queries).
-  double planning_time = 10.0;         ///< Wall-time safety cap of one RRT-Connect query [s].
-  double item_time_limit = 60.0;       ///< Wall-time safety cap of one item's cup rotations [s].
+  double planning_time = 0.0;          ///< Wall-time cap of one RRT-Connect query [s]; 0: none (the budget is rrt_iterations).
+  double item_time_limit = 0.0;        ///< Wall-time cap of one item's cup rotations [s]; 0: none (the budget is item_collision_checks).
   double motion_resolution = 0.01;     ///< Planner checks: no robot point moves more than this between checks [m].
   double cartesian_step = 0.005;       ///< Straight moves: tool step between IK solutions [m].
   double max_joint_jump = 0.1;         ///< Straight moves: largest joint change between steps [rad].
@@ -78,7 +78,7 @@ struct MotionOptions {
   int upright_attempts = 4;            ///< Failed upright transfers per item (or side face) before the fallbacks.
   double max_tilt = 0.0872664626;      ///< Fallback transfer planner: held item's tilt limit (5°) [rad].
   int tilt_rrt_iterations = 5000;      ///< Budget of the tilt-constrained RRT-Connect [planner iterations].
-  double tilt_planning_time = 4.0;     ///< Wall-time safety cap of the tilt-constrained RRT-Connect [s].
+  double tilt_planning_time = 0.0;     ///< Wall-time cap of the tilt-constrained RRT-Connect [s]; 0: none (the budget is tilt_rrt_iterations).
   double transfer_yaw_step = 0.035;    ///< Upright transfer: largest yaw turn between IK solutions [rad].
   bool payload_timing = true;          ///< Slow held-item segments down until the cup holds the item.
   SuctionModel suction{0.0};           ///< The cup (cup_diameter 0: the tool's cylinder named "cup", else 40 mm).
