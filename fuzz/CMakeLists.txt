@@ -20,7 +20,8 @@ add_library(robopack_readers STATIC
   ${ROOT}/src/core/orientation.cpp ${ROOT}/src/core/rule.cpp ${ROOT}/src/core/status.cpp ${ROOT}/src/rules/engine.cpp
   ${ROOT}/src/arrange/sequence.cpp ${ROOT}/src/arrange/metrics.cpp
   ${ROOT}/src/io/order_json.cpp ${ROOT}/src/io/plan_json.cpp ${ROOT}/src/io/cell_json.cpp ${ROOT}/src/io/data_dir.cpp
-  ${ROOT}/src/sim/execute_io.cpp ${ROOT}/src/sim/trajectory_check.cpp ${ROOT}/src/sim/options.cpp)
+  ${ROOT}/src/sim/execute_io.cpp ${ROOT}/src/sim/trajectory_check.cpp ${ROOT}/src/sim/options.cpp
+  ${ROOT}/src/robot/ik_solver.cpp)
 target_include_directories(robopack_readers PUBLIC ${ROOT}/include)
 target_compile_options(robopack_readers PUBLIC -O1 -g ${SANITIZE} PRIVATE -fsanitize=fuzzer-no-link)
 target_link_libraries(robopack_readers PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})

@@ -5,6 +5,7 @@
 /// solver (6 joints, three parallel axes and an offset wrist; no redundancy), or the general
 /// numerical solver (any chain). make_arm_ik() picks the first that fits unless told.
 
+#include "robopack/robot/ik_solver.hpp"
 #include "robopack/robot/model.hpp"
 #include "robopack/robot/numeric_ik.hpp"
 #include "robopack/robot/srs_ik.hpp"
@@ -14,14 +15,6 @@
 #include <string_view>
 
 namespace robopack::robot {
-
-/// The IK solvers.
-enum class IkSolver { Auto, Srs, Ur, Numeric };
-
-/// "auto", "srs", "ur", "numeric".
-std::string_view to_string(IkSolver s);
-/// The solver named `name` (to_string()'s names); throws robopack::Error listing them.
-IkSolver ik_solver_from_string(const std::string& name);
 
 /// Options of ArmIk::solve().
 struct ArmIkOptions {
