@@ -44,7 +44,10 @@ def has_duplicate_keys(text):
 @pytest.mark.parametrize("case", [c for c in CASES if c["file"] != "malformed.json"], ids=lambda c: c["file"])
 def test_bad_order_as_dict_and_text(case):
     text = (BAD_ORDERS / case["file"]).read_text()
-    if not has_duplicate_keys(text):  # as a dict the second value has replaced the first
+    if case["file"] == "overflowing-number.json":  # Python reads 1e400 as inf
+        with pytest.raises(robopack.OrderError, match=r"^order: items\[1\]\.mass: must be a finite number \(got inf\)"):
+            robopack.Order(json.loads(text))
+    elif not has_duplicate_keys(text):  # as a dict the second value has replaced the first
         with pytest.raises(robopack.OrderError) as e:
             robopack.Order(json.loads(text))
         assert str(e.value).startswith("order: " + case["expect"])

@@ -4,6 +4,7 @@
 #include "robopack/core/error.hpp"
 #include "robopack/io/limits.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -278,6 +279,26 @@ class DuplicateKeyCheck {
 
 }  // namespace
 
+namespace {
+
+// The message for nlohmann's error 406 (`what`), with where the token first stands in `text`.
+std::string number_out_of_range(const std::string& text, const std::string& what) {
+  const auto a = what.find('\'');
+  const auto b = a == std::string::npos ? a : what.find('\'', a + 1);
+  if (b == std::string::npos) return "a number out of range: " + what;
+  const std::string token = what.substr(a + 1, b - a - 1);
+  std::string where;
+  if (const auto at = token.empty() ? std::string::npos : text.find(token); at != std::string::npos) {
+    const auto line = 1 + std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n');
+    const auto line_start = text.rfind('\n', at == 0 ? 0 : at - 1);
+    const auto col = at - (line_start == std::string::npos || at == 0 ? 0 : line_start + 1) + 1;
+    where = " at line " + std::to_string(line) + ", column " + std::to_string(col);
+  }
+  return "number out of range" + where + ": " + token + " is beyond a double's range (about 1.8e308)";
+}
+
+}  // namespace
+
 json parse_json_text(const std::string& text, const std::string& source) {
   if (text.size() > limits::kMaxFileBytes)
     throw Error(source + ": " + std::to_string(text.size()) + " bytes, more than the " +
@@ -299,6 +320,9 @@ json parse_json_text(const std::string& text, const std::string& source) {
     const auto pos = what.find("parse error");
     throw Error(source + ": malformed JSON at line " + std::to_string(line) + ", column " +
                 std::to_string(col) + ": " + (pos == std::string::npos ? what : what.substr(pos)));
+  } catch (const json::out_of_range& e) {
+    // A number beyond a double's range (nlohmann's error 406 names the token, not where).
+    throw Error(source + ": " + number_out_of_range(text, e.what()));
   }
 }
 

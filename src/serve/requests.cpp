@@ -103,6 +103,8 @@ nlohmann::json parse_body(const std::string& text) {
       (void)again;
     } catch (const nlohmann::json::parse_error& e) {
       throw BadRequest(400, "", std::string("malformed JSON: ") + e.what());
+    } catch (const nlohmann::json::out_of_range& e) {  // a number beyond a double's range
+      throw BadRequest(400, "", std::string("malformed JSON: ") + e.what());
     }
     throw BadRequest(400, "", "malformed JSON");
   }

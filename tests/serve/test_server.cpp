@@ -134,6 +134,11 @@ TEST_F(ServeTest, EachErrorCode) {
   // 400: malformed JSON, a bad order with its path, a bad option, a bad plan.
   json j = error_of(post("/v1/plan", "{\"container\": "));
   EXPECT_EQ(j["path"], "");
+  // A number beyond a double's range is malformed JSON too (found by fuzz_order).
+  auto big = post("/v1/plan", "{\"units\": 1e400}");
+  ASSERT_TRUE(big);
+  EXPECT_EQ(big->status, 400);
+  EXPECT_NE(error_of(big)["error"].get<std::string>().find("number overflow"), std::string::npos);
   json bad = json::parse(order_text());
   bad["items"][3]["size"][0] = 0;
   auto r = post("/v1/plan", bad.dump());
