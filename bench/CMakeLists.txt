@@ -6,5 +6,6 @@ foreach(_src ${_benches})
   add_executable(${_name} ${_src})
   target_link_libraries(${_name} PRIVATE robopack::io benchmark::benchmark robopack::options)
   target_compile_definitions(${_name} PRIVATE ROBOPACK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  target_link_libraries(${_name} PRIVATE $<TARGET_NAME_IF_EXISTS:robopack_robot> $<TARGET_NAME_IF_EXISTS:robopack_motion> $<TARGET_NAME_IF_EXISTS:robopack_io_motion>)
+  target_link_libraries(${_name} PRIVATE $<TARGET_NAME_IF_EXISTS:robopack_robot> $<TARGET_NAME_IF_EXISTS:robopack_motion> $<TARGET_NAME_IF_EXISTS:robopack_io_motion>
+                        $<TARGET_NAME_IF_EXISTS:robopack_pack>)
 endforeach()
