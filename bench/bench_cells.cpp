@@ -10,6 +10,7 @@
 // machine's load): median, p90, max. Not a test: it prints figures.
 //
 //   bench_cells [N] [CELL ...]      (default: 30 orders; data/cells/default.json and ur10.json)
+#include "bench_common.hpp"
 #include "robopack/arrange/generate.hpp"
 #include "robopack/core/error.hpp"
 #include "robopack/io/cell_json.hpp"
@@ -29,19 +30,8 @@
 namespace {
 
 using namespace robopack;
-
-double thread_cpu_s() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
-  return v[std::min(k, v.size() - 1)];
-}
+using bench::quantile;
+using bench::thread_cpu_s;
 
 struct CellFigures {
   int items = 0, packed = 0, valid = 0, orders_all_valid = 0, revalidation_failures = 0;

@@ -5,6 +5,7 @@
 // order's CPU time per run (median, max); collision checks per item; items with valid motions
 // and the dense re-validation; transfers by method; per item of the first run its transfer
 // method, the peak acceleration of the held item and the peak cup load. Then the Google Benchmark loop of one whole-order run.
+#include "bench_common.hpp"
 #include "robopack/arrange/generate.hpp"
 #include "robopack/arrange/grasp_filter.hpp"
 #include "robopack/arrange/planner.hpp"
@@ -27,12 +28,8 @@
 namespace {
 
 using namespace robopack;
-
-double thread_cpu_s() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
+using bench::quantile;
+using bench::thread_cpu_s;
 
 std::filesystem::path g_cell = io::default_cell_path();  // the second argument, if given
 
@@ -67,13 +64,6 @@ const motion::ReachabilityMap& map() {
       cell(), motion::default_reachability_grid(cell().cell, order().container.size),
       std::filesystem::temp_directory_path() / ("robopack-bench-motion-reach-" + g_cell.stem().string() + ".bin"));
   return m;
-}
-
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const auto k = static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5);
-  return v[std::min(k, v.size() - 1)];
 }
 
 void report(int runs) {
