@@ -31,7 +31,9 @@ using namespace robopack;
 using bench::quantile;
 using bench::thread_cpu_s;
 
-std::filesystem::path g_cell = io::default_cell_path();  // the second argument, if given
+// The second argument, if given; else the bundled default cell (set in main: io::data_dir()
+// must not run during static initialisation, where its own statics may not exist yet).
+std::filesystem::path g_cell;
 
 const motion::RobotCell& cell() {
   static const motion::RobotCell c = motion::load_robot_cell(io::read_cell_file(g_cell));
@@ -143,6 +145,7 @@ int main(int argc, char** argv) {
     --argc;
     ++argv;
   }
+  if (g_cell.empty()) g_cell = io::default_cell_path();
   std::printf("cell: %s\n", g_cell.string().c_str());
   map();
   report(runs);
