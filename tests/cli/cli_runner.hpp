@@ -26,9 +26,17 @@ inline CliResult run_cli(const std::vector<std::string>& args) {
   return {code, out.str(), err.str()};
 }
 
-/// An empty scratch directory `name` under the build tree's test-tmp/.
+/// An empty scratch directory `name` under the build tree's test-tmp/, inside a folder named
+/// after the running test: CTest runs tests in parallel, and two tests sharing a helper that asks
+/// for the same name must not remove each other's files.
 inline std::filesystem::path temp_dir(const std::string& name) {
-  const std::filesystem::path d = std::filesystem::path(ROBOPACK_BINARY_DIR) / "test-tmp" / name;
+  std::string test = "no-test";
+  if (const ::testing::TestInfo* t = ::testing::UnitTest::GetInstance()->current_test_info()) {
+    test = std::string(t->test_suite_name()) + "." + t->name();
+    for (char& c : test)
+      if (c == '/') c = '_';
+  }
+  const std::filesystem::path d = std::filesystem::path(ROBOPACK_BINARY_DIR) / "test-tmp" / test / name;
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;
