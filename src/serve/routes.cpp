@@ -200,26 +200,25 @@ void Server::Impl::install_checks() {
 }
 
 void Server::Impl::install_sync_routes() {
-  // Runs `compute` in a CPU slot: 429 when too many wait, 503 when none frees in time, 400/413
-  // for bad requests.
+  // Runs `compute` on a planning thread: 429 when too many wait, 503 when none is free in time,
+  // 400/413 for bad requests.
   auto in_slot = [this](httplib::Response& res, const std::function<void()>& compute) {
-    const Slots::Got got = slots.acquire(options.plan_wait_s);
-    if (got != Slots::Got::slot) {
+    const PlanPool::Got got = planners.run(options.plan_wait_s, [&] {
+      try {
+        compute();
+      } catch (const BadRequest& e) {
+        send_error(res, e.code(), e.what(), e.path());
+      } catch (const Error& e) {
+        send_error(res, 400, e.what());
+      }
+    });
+    if (got != PlanPool::Got::done) {
       res.set_header("Retry-After", "1");
-      if (got == Slots::Got::too_many_waiting)
+      if (got == PlanPool::Got::too_many_waiting)
         send_error(res, 429, "too many requests are waiting to be planned; try again shortly");
       else
         send_error(res, 503, "no planning slot was free within " + nlohmann::json(options.plan_wait_s).dump() + " s");
-      return;
     }
-    try {
-      compute();
-    } catch (const BadRequest& e) {
-      send_error(res, e.code(), e.what(), e.path());
-    } catch (const Error& e) {
-      send_error(res, 400, e.what());
-    }
-    slots.release();
   };
 
   http.Get("/healthz", [this](const httplib::Request&, httplib::Response& res) {
@@ -247,9 +246,9 @@ void Server::Impl::install_sync_routes() {
       Metrics::Gauge states{"robopack_jobs", "Jobs in the store, by state.", {}};
       for (const auto& [state, n] : store->count_by_state()) states.values["state=\"" + state + "\""] = static_cast<double>(n);
       Metrics::Gauge plans{"robopack_plan_slots_in_use", "Synchronous plan/evaluate requests computing.", {}};
-      plans.values[""] = slots.in_use(plan_slots);
+      plans.values[""] = planners.busy();
       Metrics::Gauge waiting{"robopack_plan_requests_waiting", "Synchronous requests waiting for a slot.", {}};
-      waiting.values[""] = slots.waiting();
+      waiting.values[""] = planners.waiting();
       g = {depth, busy, states, plans, waiting};
       return g;
     });

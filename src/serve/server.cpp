@@ -16,39 +16,6 @@ bool HttpServer::bind_with_backlog(const std::string& host, int port, int backlo
   return ::listen(svr_sock_, backlog) == 0;
 }
 
-Slots::Got Slots::acquire(double wait_s) {
-  std::unique_lock<std::mutex> lock(mutex_);
-  if (free_ > 0) {
-    --free_;
-    return Got::slot;
-  }
-  if (waiting_ >= max_waiting_) return Got::too_many_waiting;
-  ++waiting_;
-  const bool got = cv_.wait_for(lock, std::chrono::duration<double>(wait_s), [&] { return free_ > 0; });
-  --waiting_;
-  if (!got) return Got::timed_out;
-  --free_;
-  return Got::slot;
-}
-
-void Slots::release() {
-  {
-    const std::lock_guard<std::mutex> lock(mutex_);
-    ++free_;
-  }
-  cv_.notify_one();
-}
-
-int Slots::in_use(int slots) const {
-  const std::lock_guard<std::mutex> lock(mutex_);
-  return slots - free_;
-}
-
-int Slots::waiting() const {
-  const std::lock_guard<std::mutex> lock(mutex_);
-  return waiting_;
-}
-
 bool is_loopback(const std::string& host) {
   return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
 }
@@ -75,7 +42,6 @@ void Server::start() {
   const int cores = static_cast<int>(std::max(1U, std::thread::hardware_concurrency()));
   s.workers = o.workers > 0 ? o.workers : std::max(1, cores - 1);
   s.plan_slots = o.plan_slots > 0 ? o.plan_slots : cores;
-  s.slots.configure(s.plan_slots, o.max_waiting_plans);
   if (!o.runner) o.runner = run_job;
 
   std::error_code ec;
@@ -93,6 +59,7 @@ void Server::start() {
   s.http.set_keep_alive_max_count(1000);
   if (!s.http.bind_with_backlog(o.host, o.port, SOMAXCONN))
     throw Error("serve: cannot listen on " + o.host + ":" + std::to_string(o.port) + " (in use, or not an address here)");
+  s.planners.start(s.plan_slots, o.max_waiting_plans);
   for (int k = 0; k < s.workers; ++k) s.pool.emplace_back([&s] { s.worker_loop(); });
   s.listener = std::thread([&s] { s.http.listen_after_bind(); });
   // httplib 0.11 has no wait_until_ready(): the listener runs once is_running() says so.
@@ -125,6 +92,7 @@ void Server::stop() {
   // 3. Close the listener.
   s.http.stop();
   if (s.listener.joinable()) s.listener.join();
+  s.planners.stop();  // after the connections: none can hand over a request any more
   {
     const std::lock_guard<std::mutex> lock(s.stop_mutex);
     s.stopped = true;

@@ -5,6 +5,8 @@
 #include "robopack/serve/metrics.hpp"
 #include "robopack/serve/server.hpp"
 
+#include "plan_pool.hpp"
+
 #include <httplib.h>
 
 #include <atomic>
@@ -30,25 +32,6 @@ class HttpServer : public httplib::Server {
   int port_ = -1;
 };
 
-/// A counting semaphore with a bounded number of waiters: the synchronous routes' CPU slots.
-class Slots {
- public:
-  enum class Got { slot, too_many_waiting, timed_out };
-  void configure(int slots, int max_waiting) {
-    free_ = slots;
-    max_waiting_ = max_waiting;
-  }
-  Got acquire(double wait_s);
-  void release();
-  int in_use(int slots) const;
-  int waiting() const;
-
- private:
-  mutable std::mutex mutex_;
-  std::condition_variable cv_;
-  int free_ = 1, max_waiting_ = 0, waiting_ = 0;
-};
-
 struct RunningJob {
   std::atomic<bool> cancel{false};
   std::atomic<bool> shutdown{false};  ///< Cancelled by stop(): queued again, not cancelled.
@@ -62,7 +45,7 @@ struct Server::Impl {
   std::unique_ptr<JobStore> store;
   Metrics metrics;
   HttpServer http;
-  Slots slots;
+  PlanPool planners;  ///< Computes /v1/plan and /v1/evaluate.
   std::thread listener;
 
   // Jobs: the queue of ids waiting for a worker, the running ones.
