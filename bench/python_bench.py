@@ -9,7 +9,8 @@ CLI's default options in (a) a Python loop over robopack.plan, (b) a ThreadPoolE
 robopack.distributed.plan_many on a LocalCluster of 1 and of 2 worker processes (cluster
 start-up timed apart, not in the rate). Then the same for the first --pack-orders M orders
 (default 10: each takes seconds) with robopack.pack(execute=False), `robopack pack
---no-execute` run once per order, and pack_many. Then the binding's overhead
+--no-execute` run once per order, and pack_many (--pack-modes to choose), with the spread of
+the orders' own times: one long order bounds what 2 workers can gain on few orders. Then the binding's overhead
 per call on the paper order: the wall time of robopack.plan() against the planner's own time
 in the same call (plan.time_s, the time `robopack plan` reports), the median over --repeat calls.
 Prints figures, not pass/fail: a benchmark, not a test. Every mode's plans are checked equal.
@@ -91,51 +92,82 @@ def bench_plan(orders, cli, threads):
           f"batch / loop: {base / rows[2][1]:.2f}x")
 
 
-def bench_pack(orders, cli, threads):
+def bench_pack(orders, cli, threads, modes):
     """pack with execute off (as `robopack pack --no-execute`), in memory (no run folder)."""
     import robopack.distributed as rd
 
     n = len(orders)
     opts = {"execute": False}
-    rows = []
+    rows = {}
+    ref = None
+    per_order = None  # each order's own time in the loop (or in pack_many with 1 worker)
+
+    def check(name, plans):
+        nonlocal ref
+        got = [canonical(p) for p in plans]
+        if ref is None:
+            ref = got
+        assert got == ref, f"pack ({name}): plans differ"
+
     robopack.pack(orders[0], **opts)  # warm: the reachability map's cache file is made once
-    t, results = timed(lambda: [robopack.pack(o, **opts) for o in orders])
-    ref = [canonical(r.plan.to_dict()) for r in results]
-    rows.append(("python loop", t))
-    with ThreadPoolExecutor(max_workers=threads) as pool:
-        t, results = timed(lambda: list(pool.map(lambda o: robopack.pack(o, **opts), orders)))
-    assert [canonical(r.plan.to_dict()) for r in results] == ref, "pack threads: plans differ"
-    rows.append((f"python threads ({threads})", t))
-    with tempfile.TemporaryDirectory() as tmp:
-        paths = []
-        for k, o in enumerate(orders):
-            paths.append(pathlib.Path(tmp) / f"o{k}.json")
-            paths[-1].write_text(o.to_json())
+    if "loop" in modes:
+        times = []
 
-        def cli_loop():
-            for k, p in enumerate(paths):
-                subprocess.run([cli, "pack", str(p), "-o", str(pathlib.Path(tmp) / f"run{k}"), "-q", "--no-execute"],
-                               capture_output=True)
+        def one(o):
+            t, r = timed(lambda: robopack.pack(o, **opts))
+            times.append(t)
+            return r
 
-        t, _ = timed(cli_loop)
-        got = [canonical(json.loads((pathlib.Path(tmp) / f"run{k}" / "plan.json").read_text())) for k in range(n)]
-    assert got == ref, "robopack pack: plans differ"
-    rows.append(("robopack pack --no-execute, one process per order", t))
-    for workers in (1, 2):
-        t_start, client = timed(lambda: rd.local_client(n_workers=workers))
-        try:
-            client.wait_for_workers(workers)
-            t, results = timed(lambda: rd.pack_many(orders, client=client, **opts))
-        finally:
-            rd._close(client)
-        assert [canonical(r.plan.to_dict()) for r in results] == ref, f"pack_many ({workers}): plans differ"
-        rows.append((f"pack_many, {workers} worker{'s' if workers > 1 else ''} (start-up {t_start:.1f} s)", t))
+        t, results = timed(lambda: [one(o) for o in orders])
+        check("loop", [r.plan.to_dict() for r in results])
+        rows["loop"] = ("python loop", t)
+        per_order = times
+    if "threads" in modes:
+        with ThreadPoolExecutor(max_workers=threads) as pool:
+            t, results = timed(lambda: list(pool.map(lambda o: robopack.pack(o, **opts), orders)))
+        check("threads", [r.plan.to_dict() for r in results])
+        rows["threads"] = (f"python threads ({threads})", t)
+    if "cli" in modes:
+        with tempfile.TemporaryDirectory() as tmp:
+            paths = []
+            for k, o in enumerate(orders):
+                paths.append(pathlib.Path(tmp) / f"o{k}.json")
+                paths[-1].write_text(o.to_json())
+
+            def cli_loop():
+                for k, p in enumerate(paths):
+                    subprocess.run([cli, "pack", str(p), "-o", str(pathlib.Path(tmp) / f"run{k}"), "-q", "--no-execute"],
+                                   capture_output=True)
+
+            t, _ = timed(cli_loop)
+            check("robopack pack", [json.loads((pathlib.Path(tmp) / f"run{k}" / "plan.json").read_text()) for k in range(n)])
+        rows["cli"] = ("robopack pack --no-execute, one process per order", t)
+    if "many" in modes:
+        for workers in (1, 2):
+            t_start, client = timed(lambda: rd.local_client(n_workers=workers))
+            try:
+                client.wait_for_workers(workers)
+                t, results = timed(lambda: rd.pack_many(orders, client=client, **opts))
+            finally:
+                rd._close(client)
+            check(f"pack_many {workers}", [r.plan.to_dict() for r in results])
+            rows[f"many{workers}"] = (f"pack_many, {workers} worker{'s' if workers > 1 else ''} (start-up {t_start:.1f} s)", t)
     print(f"\npack (execute off): {n} generated orders of 10 items, CLI defaults otherwise")
-    print(f"  {'mode':52s} {'time [s]':>9s} {'orders/s':>9s} {'vs loop':>8s}")
-    base = rows[0][1]
-    for name, t in rows:
+    print(f"  {'mode':52s} {'time [s]':>9s} {'orders/s':>9s} {'vs first':>8s}")
+    base = next(iter(rows.values()))[1]
+    for name, t in rows.values():
         print(f"  {name:52s} {t:9.2f} {n / t:9.2f} {base / t:8.2f}x")
-    print(f"  pack_many 2 workers / 1 worker: {rows[3][1] / rows[4][1]:.2f}x;  threads / loop: {base / rows[1][1]:.2f}x")
+    if "many1" in rows:
+        print(f"  pack_many 2 workers / 1 worker: {rows['many1'][1] / rows['many2'][1]:.2f}x", end="")
+    if "loop" in rows and "threads" in rows:
+        print(f";  threads / loop: {rows['loop'][1] / rows['threads'][1]:.2f}x", end="")
+    print()
+    if per_order:
+        # The best 2 workers can do: no faster than the longest order, nor than half of all.
+        total, longest = sum(per_order), max(per_order)
+        print(f"  per order (loop): median {statistics.median(per_order):.2f} s, longest {longest:.2f} s "
+              f"({100 * longest / total:.0f} % of all {total:.1f} s); with 2 workers at best "
+              f"{total / max(longest, total / 2):.2f}x")
 
 
 def bench_overhead(repeat):
@@ -164,6 +196,8 @@ def main():
     ap.add_argument("--no-plan", action="store_true", help="skip the plan figures (the pack and overhead ones only)")
     ap.add_argument("--pack-orders", type=int, default=10,
                     help="orders for the pack figures (each a few seconds; 0: skip)")
+    ap.add_argument("--pack-modes", default="loop,threads,cli,many",
+                    help="which pack modes to time, comma-separated (loop, threads, cli, many)")
     args = ap.parse_args()
     print(f"robopack {robopack.__version__} from {pathlib.Path(robopack.__file__).parent}; Python "
           f"{platform.python_version()}; {os.cpu_count()} cores; load average "
@@ -172,7 +206,7 @@ def main():
     if not args.no_plan:
         bench_plan(orders, args.cli, args.threads)
     if args.pack_orders > 0:
-        bench_pack(orders[: args.pack_orders], args.cli, args.threads)
+        bench_pack(orders[: args.pack_orders], args.cli, args.threads, set(args.pack_modes.split(",")))
     bench_overhead(args.repeat)
     print(f"load average at the end: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
     return 0

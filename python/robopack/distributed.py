@@ -82,28 +82,43 @@ def _pack_task(spec: Any, out_dir: Optional[str], options: dict) -> Any:
         return _Failed(e)
 
 
+# Dask's nanny starts its worker processes with MALLOC_TRIM_THRESHOLD_=65536 (its config
+# distributed.nanny.pre-spawn-environ) and sets it in this process's environment too. With it,
+# glibc hands freed memory back to the system at every 64 KiB and robopack.pack runs about 30 %
+# slower (docs/python.md). The LocalCluster below starts its workers without it, unless it was
+# set before this module was imported.
+_USER_TRIM_THRESHOLD = os.environ.get("MALLOC_TRIM_THRESHOLD_")
+
+
+def _worker_environ() -> dict:
+    import dask
+
+    env = dict(dask.config.get("distributed.nanny.pre-spawn-environ", default={}))
+    if _USER_TRIM_THRESHOLD is None:
+        env.pop("MALLOC_TRIM_THRESHOLD_", None)
+        os.environ.pop("MALLOC_TRIM_THRESHOLD_", None)  # left by an earlier cluster's nanny
+    return env
+
+
 def local_client(n_workers: Optional[int] = None, threads_per_worker: int = 1):
     """A dask.distributed Client on a new LocalCluster of `n_workers` processes (default: one
-    per core), no dashboard. Close it (it is a context manager) to stop the cluster."""
-    from dask.distributed import Client, LocalCluster
+    per core), no dashboard. Closing the client (it is a context manager) stops the cluster."""
+    import dask
+    from dask.distributed import Client
 
-    cluster = LocalCluster(
-        n_workers=n_workers or os.cpu_count() or 1,
-        threads_per_worker=threads_per_worker,
-        processes=True,
-        dashboard_address=":0",  # a free port: never collides with another cluster
-    )
-    client = Client(cluster)
-    # Closing the client also closes the cluster it started.
-    client._robopack_cluster = cluster  # type: ignore[attr-defined]
-    return client
+    with dask.config.set({"distributed.nanny.pre-spawn-environ": _worker_environ()}):
+        # Given the cluster's arguments, the Client starts the LocalCluster itself and so
+        # closes it with itself.
+        return Client(
+            n_workers=n_workers or os.cpu_count() or 1,
+            threads_per_worker=threads_per_worker,
+            processes=True,
+            dashboard_address=":0",  # a free port: never collides with another cluster
+        )
 
 
 def _close(client) -> None:
-    cluster = getattr(client, "_robopack_cluster", None)
     client.close()
-    if cluster is not None:
-        cluster.close()
 
 
 def _run_many(task, specs: List[Any], extra: List[Any], options: dict, client, n_workers, retries: int,

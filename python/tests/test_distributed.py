@@ -1,6 +1,7 @@
 """robopack.distributed on a real 2-worker dask.distributed LocalCluster."""
 
 import json
+import os
 
 import pytest
 
@@ -59,6 +60,17 @@ def test_plan_many_starts_its_own_local_cluster():
     results = rd.plan_many([PAPER_ORDER, "{not json"], n_workers=2)
     assert isinstance(results[0], robopack.Plan) and results[0].metrics.items_total == 11
     assert isinstance(results[1], robopack.OrderError) and "malformed JSON" in str(results[1])
+
+
+def test_local_client_starts_workers_without_dasks_malloc_trim_threshold(client):
+    # The module's `client` fixture is a plain LocalCluster: its nanny has set
+    # MALLOC_TRIM_THRESHOLD_=65536 for its workers and in this process (pack ~30 % slower).
+    assert set(client.run(lambda: os.environ.get("MALLOC_TRIM_THRESHOLD_")).values()) == {"65536"}
+    with rd.local_client(n_workers=1) as own:
+        own.wait_for_workers(1)
+        assert list(own.run(lambda: os.environ.get("MALLOC_TRIM_THRESHOLD_")).values()) == [None]
+        cluster = own.cluster
+    assert cluster.status.name == "closed"  # closing the client stopped its cluster
 
 
 def test_pack_many_equals_serial_calls(client, tmp_path):
