@@ -95,18 +95,13 @@ void check_planner_options(const pack::PlanOptions& s, const std::string& path) 
 }  // namespace
 
 nlohmann::json parse_body(const std::string& text) {
-  nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
-  if (j.is_discarded()) {
-    // Again with exceptions, for the position of the error.
-    try {
-      const nlohmann::json again = nlohmann::json::parse(text);
-      (void)again;
-    } catch (const nlohmann::json::parse_error& e) {
-      throw BadRequest(400, "", std::string("malformed JSON: ") + e.what());
-    } catch (const nlohmann::json::out_of_range& e) {  // a number beyond a double's range
-      throw BadRequest(400, "", std::string("malformed JSON: ") + e.what());
-    }
-    throw BadRequest(400, "", "malformed JSON");
+  // The files' reader: malformed JSON with its line and column, a number beyond a double's
+  // range, and a key named twice in one object (with its path) are all refused.
+  nlohmann::json j;
+  try {
+    j = io::parse_json_text(text, "body");
+  } catch (const Error& e) {
+    throw bad_request_from(e, "body", "");
   }
   if (!j.is_object()) throw BadRequest(400, "", "the body must be a JSON object (got " + type_name(j) + ")");
   return j;

@@ -29,6 +29,16 @@ TEST(ServeRequests, BodyMustBeAJsonObject) {
   EXPECT_EQ(refusal([] { parse_body("{\"a\": "); }), std::make_pair(400, std::string()));
   EXPECT_EQ(refusal([] { parse_body("[1, 2]"); }), std::make_pair(400, std::string()));
   EXPECT_TRUE(parse_body("{\"a\": 1}").is_object());
+  // As in the files: a key named twice is refused with its path, not silently the last one.
+  const auto twice = refusal([] { parse_body("{\"order\": {\"units\": \"mm\", \"units\": \"m\"}}"); });
+  EXPECT_EQ(twice.first, 400);
+  EXPECT_EQ(twice.second, "order.units");
+  try {
+    parse_body("{\n  \"a\": [1,\n  ]}");
+    ADD_FAILURE() << "malformed JSON accepted";
+  } catch (const BadRequest& e) {
+    EXPECT_NE(std::string(e.what()).find("malformed JSON at line 3, column 3"), std::string::npos) << e.what();
+  }
 }
 
 TEST(ServeRequests, OrderErrorsNameTheirPathInTheRequest) {

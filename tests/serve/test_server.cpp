@@ -138,7 +138,7 @@ TEST_F(ServeTest, EachErrorCode) {
   auto big = post("/v1/plan", "{\"units\": 1e400}");
   ASSERT_TRUE(big);
   EXPECT_EQ(big->status, 400);
-  EXPECT_NE(error_of(big)["error"].get<std::string>().find("number overflow"), std::string::npos);
+  EXPECT_NE(error_of(big)["error"].get<std::string>().find("beyond a double's range"), std::string::npos);
   json bad = json::parse(order_text());
   bad["items"][3]["size"][0] = 0;
   auto r = post("/v1/plan", bad.dump());

@@ -40,7 +40,8 @@ struct RequestLimits {
   double max_plan_time_s = 10.0;  ///< Largest planning budget a request may ask for [s].
 };
 
-/// Parse `text` as JSON; BadRequest 400 at "" if it is not, or is not an object.
+/// Parse `text` as JSON with the files' reader (io::parse_json_text: a key named twice in an
+/// object is refused too); BadRequest 400 with the path, at "" if it is not JSON or not an object.
 nlohmann::json parse_body(const std::string& text);
 
 /// The order at `path` of a request ("" for the whole body, "order" for body.order), parsed and
