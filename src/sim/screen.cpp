@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <optional>
 #include <cmath>
 #include <random>
 #include <set>
@@ -264,194 +265,247 @@ std::vector<int> feedback_items(const Order& order, const Plan& plan, const Veri
   return {items.begin(), items.end()};
 }
 
+namespace {
+
+/// One screening: the candidates planned and checked so far, and what each one's check said.
+class Screening {
+ public:
+  Screening(const Order& order, const VariantPlanner& plan, const ScreenOptions& options,
+            const ScreenProgress& progress, const CandidateExecutor& execute)
+      : order_(order), plan_(plan), options_(options), progress_(progress), execute_(execute) {}
+
+  /// The next variant only while the best so far has items off target or packs fewer items
+  /// than some candidate did.
+  bool another_variant_helps() const {
+    const ScreenedCandidate& best = result.candidates[result.chosen];
+    int most_packed = 0;
+    for (const ScreenedCandidate& c : result.candidates) most_packed = std::max(most_packed, c.items_packed);
+    return !(best.failed.empty() && best.items_packed >= most_packed);
+  }
+
+  /// The variant's seed candidates, then its feedback rounds from its best candidate.
+  void run_variant(int variant);
+
+  ScreenResult result;
+
+ private:
+  // An item within tolerance that moved more than the margin (none without one).
+  bool at_risk(const ItemCheck& ic) const {
+    return options_.rating_margin > 0 && ic.within_tolerance && ic.position_error > options_.rating_margin;
+  }
+  void take_rating(ScreenedCandidate& c, const VerifyResult& r) const;
+  std::vector<int> feedback_of(const Plan& checked, const VerifyResult& r) const;
+  std::vector<int> run(ScreenedCandidate c);
+  void add(ScreenedCandidate c);
+  std::size_t best_of(std::size_t from) const;
+  void settle();
+  /// Feedback round `round` from the variant's best candidate: the next candidate, or none
+  /// when the feedback has nothing new to try.
+  std::optional<ScreenedCandidate> feedback_candidate(int variant, int round);
+
+  const Order& order_;
+  const VariantPlanner& plan_;
+  const ScreenOptions& options_;
+  const ScreenProgress& progress_;
+  const CandidateExecutor& execute_;
+  std::vector<VerifyResult> ratings_;         // per candidate: its rating (with its executions once executed)
+  std::vector<Plan> checked_plans_;           // per candidate: placed_by_robot() of its plan
+  std::vector<std::vector<int>> feedback_;    // per candidate: feedback_items() of its check
+  std::size_t first_ = 0, vbest_ = 0;         // the variant's first candidate, and its best
+  std::set<std::pair<std::uint64_t, std::vector<int>>> tried_;  // (seed, restriction) in the variant
+  std::uint64_t next_seed_ = 0;               // the variant's next fresh seed
+};
+
+// A candidate's figures from its rating.
+void Screening::take_rating(ScreenedCandidate& c, const VerifyResult& r) const {
+  c.items_checked = r.items_checked;
+  c.items_within_tolerance = r.items_within_tolerance;
+  c.toppled_items = r.toppled_items;
+  c.max_displacement = r.max_displacement;
+  c.failed.clear();
+  c.at_risk.clear();
+  for (const ItemCheck& ic : r.items) {
+    if (!ic.within_tolerance) c.failed.push_back(ic.order_index);
+    if (at_risk(ic)) c.at_risk.push_back(ic.order_index);
+  }
+  std::sort(c.failed.begin(), c.failed.end());
+  std::sort(c.at_risk.begin(), c.at_risk.end());
+}
+
+// The items a feedback round from a candidate looks at: those off target and those at risk,
+// with what they stand on and what is beside them.
+std::vector<int> Screening::feedback_of(const Plan& checked, const VerifyResult& r) const {
+  if (!(options_.rating_margin > 0))
+    return feedback_items(order_, checked, r, options_.support_gap, options_.neighbour_gap);
+  VerifyResult marked = r;
+  for (ItemCheck& ic : marked.items)
+    if (at_risk(ic)) ic.within_tolerance = false;
+  return feedback_items(order_, checked, marked, options_.support_gap, options_.neighbour_gap);
+}
+
+// Plan candidate `c` (variant, seed, round, parent and restrictions filled in) on the order
+// with its restrictions, check it, and append it. Returns its feedback items.
+std::vector<int> Screening::run(ScreenedCandidate c) {
+  const int index = static_cast<int>(result.candidates.size());
+  if (progress_.started) progress_.started(c, index);
+  Order restricted = order_;
+  for (int i : c.restricted) {
+    Item& item = restricted.items[static_cast<std::size_t>(i)];
+    item.orientations = stable_orientations(item, options_.stable_ratio);
+  }
+  auto t0 = std::chrono::steady_clock::now();
+  c.planned = plan_(restricted, c.seed, c.variant);
+  c.plan_wall_time_s = seconds_since(t0);
+  if (c.planned.plan.placements.size() != order_.items.size())
+    throw Error("screen_candidates: the planner returned a plan of " +
+                std::to_string(c.planned.plan.placements.size()) + " placements for " +
+                std::to_string(order_.items.size()) + " items");
+  // An item the restriction left out says so: standing, the physics check saw it (or what
+  // it stands on or beside) move in the transport.
+  for (int i : c.restricted) {
+    Placement& p = c.planned.plan.placements[static_cast<std::size_t>(i)];
+    if (!p.packed)
+      p.reason += (p.reason.empty() ? "" : "; ") +
+                  std::string("the physics feedback allowed only its stable (lying) orientations, since in an earlier "
+                              "candidate it or an item it stood on or beside moved in the transport");
+  }
+  const arrange::Metrics m = arrange::evaluate(order_, c.planned.plan);
+  c.items_packed = m.items_packed;
+  c.objective = m.paper.f;
+  // The robot places only the items with a motion: the check leaves the others out, so what
+  // stands on an item whose motion failed counts as falling, as in the execution.
+  const Plan checked = placed_by_robot(c.planned);
+  c.items_without_motion = c.items_packed - checked.packed_count();
+  t0 = std::chrono::steady_clock::now();
+  const VerifyResult r = rate_candidate(order_, checked, options_);
+  c.verify_wall_time_s = seconds_since(t0);
+  take_rating(c, r);
+  // The items a feedback round from this candidate looks at, while the check is at hand.
+  std::vector<int> fb = feedback_of(checked, r);
+  if (progress_.checked) progress_.checked(c, index);
+  result.candidates.push_back(std::move(c));
+  ratings_.push_back(r);
+  checked_plans_.push_back(checked);
+  if (better(result.candidates.back(), result.candidates[result.chosen])) result.chosen = result.candidates.size() - 1;
+  return fb;
+}
+
+void Screening::add(ScreenedCandidate c) {
+  feedback_.push_back(run(std::move(c)));
+  if (result.candidates.size() - 1 > first_ && better(result.candidates.back(), result.candidates[vbest_]))
+    vbest_ = result.candidates.size() - 1;
+}
+
+// The best of candidates [from, end): the first on a tie.
+std::size_t Screening::best_of(std::size_t from) const {
+  std::size_t b = from;
+  for (std::size_t k = from + 1; k < result.candidates.size(); ++k)
+    if (better(result.candidates[k], result.candidates[b])) b = k;
+  return b;
+}
+
+// Execute the best candidate (overall, and of the variant's) until both have been executed;
+// an execution can only lower a rating (see the file comment).
+void Screening::settle() {
+  if (!execute_) return;
+  for (;;) {
+    std::size_t k = result.chosen;
+    if (result.candidates[k].executed) k = vbest_;
+    if (result.candidates[k].executed) return;
+    ScreenedCandidate& c = result.candidates[k];
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::vector<VerifyResult> runs = execute_(order_, c.planned);
+    c.execution_wall_time_s = seconds_since(t0);
+    c.executed = true;
+    const VerifyResult r = with_executions(ratings_[k], runs);
+    for (const VerifyResult& e : runs)
+      c.executions_within_tolerance.push_back(aligned_to(ratings_[k], e).items_within_tolerance);
+    ratings_[k] = r;
+    take_rating(c, r);
+    feedback_[k] = feedback_of(checked_plans_[k], r);
+    if (progress_.executed) progress_.executed(c, static_cast<int>(k));
+    result.chosen = best_of(0);
+    vbest_ = best_of(first_);
+  }
+}
+
+std::optional<ScreenedCandidate> Screening::feedback_candidate(int variant, int round) {
+  const std::size_t from = vbest_;
+  const ScreenedCandidate& best = result.candidates[from];
+  if (best.failed.empty() && best.at_risk.empty()) return std::nullopt;
+  // The wide restriction (failed items, supports, neighbours) first; if that was tried (or
+  // lost an item), only the failed items themselves (and those at risk).
+  std::set<int> wide(best.restricted.begin(), best.restricted.end()), narrow = wide;
+  std::set<int> failed(best.failed.begin(), best.failed.end());
+  failed.insert(best.at_risk.begin(), best.at_risk.end());
+  for (int i : feedback_[from]) {
+    const Item& item = order_.items[static_cast<std::size_t>(i)];
+    const Placement& p = best.planned.plan.placements[static_cast<std::size_t>(i)];
+    // Only items standing in an orientation the restriction would take away.
+    const OrientationSet stable = stable_orientations(item, options_.stable_ratio);
+    if (stable == item.orientations || stable.contains(p.orientation)) continue;
+    wide.insert(i);
+    if (failed.count(i) != 0) narrow.insert(i);
+  }
+  ScreenedCandidate c;
+  c.variant = variant;
+  c.seed = best.seed;
+  c.feedback_round = round;
+  c.parent = static_cast<int>(from);
+  const std::vector<int> w(wide.begin(), wide.end()), n(narrow.begin(), narrow.end());
+  if (w == best.restricted) {  // the feedback restricts nothing new
+    if (!options_.fresh_seeds) return std::nullopt;
+    // The failed items already stand in their stable orientations: another seed with the
+    // same restrictions is the only new thing to try.
+    c.seed = next_seed_++;
+    c.restricted = w;
+    tried_.insert({c.seed, w});
+  } else if (tried_.insert({c.seed, w}).second) {
+    c.restricted = w;
+  } else if (n != best.restricted && tried_.insert({c.seed, n}).second) {
+    c.restricted = n;
+  } else {  // both tried from this seed: the wide restriction with a seed not used yet
+    c.seed = next_seed_++;
+    c.restricted = w;
+    tried_.insert({c.seed, w});
+  }
+  return c;
+}
+
+void Screening::run_variant(int variant) {
+  first_ = result.candidates.size();
+  vbest_ = first_;
+  for (int k = 0; k < options_.seeds; ++k) {
+    ScreenedCandidate c;
+    c.variant = variant;
+    c.seed = options_.first_seed + static_cast<std::uint64_t>(k);
+    add(std::move(c));
+  }
+  settle();
+  tried_.clear();
+  for (std::size_t k = first_; k < result.candidates.size(); ++k)
+    tried_.insert({result.candidates[k].seed, result.candidates[k].restricted});
+  next_seed_ = options_.first_seed + static_cast<std::uint64_t>(options_.seeds);
+  for (int round = 1; round <= options_.feedback_rounds; ++round) {
+    std::optional<ScreenedCandidate> c = feedback_candidate(variant, round);
+    if (!c) break;
+    add(std::move(*c));
+    settle();
+  }
+}
+
+}  // namespace
+
 ScreenResult screen_candidates(const Order& order, const VariantPlanner& plan, const ScreenOptions& options,
                                const ScreenProgress& progress, const CandidateExecutor& execute) {
   options.validate();
   if (!plan) throw Error("screen_candidates: no planner given");
-  ScreenResult result;
-  std::vector<VerifyResult> ratings;  // per candidate: its rating (with its executions once executed)
-  std::vector<Plan> checked_plans;    // per candidate: placed_by_robot() of its plan
-  // A candidate's figures from its rating.
-  // An item within tolerance that moved more than the margin (none without one).
-  const auto at_risk = [&options](const ItemCheck& ic) {
-    return options.rating_margin > 0 && ic.within_tolerance && ic.position_error > options.rating_margin;
-  };
-  const auto take_rating = [&](ScreenedCandidate& c, const VerifyResult& r) {
-    c.items_checked = r.items_checked;
-    c.items_within_tolerance = r.items_within_tolerance;
-    c.toppled_items = r.toppled_items;
-    c.max_displacement = r.max_displacement;
-    c.failed.clear();
-    c.at_risk.clear();
-    for (const ItemCheck& ic : r.items) {
-      if (!ic.within_tolerance) c.failed.push_back(ic.order_index);
-      if (at_risk(ic)) c.at_risk.push_back(ic.order_index);
-    }
-    std::sort(c.failed.begin(), c.failed.end());
-    std::sort(c.at_risk.begin(), c.at_risk.end());
-  };
-  // The items a feedback round from a candidate looks at: those off target and those at risk,
-  // with what they stand on and what is beside them.
-  const auto feedback_of = [&](const Plan& checked, const VerifyResult& r) {
-    if (!(options.rating_margin > 0))
-      return feedback_items(order, checked, r, options.support_gap, options.neighbour_gap);
-    VerifyResult marked = r;
-    for (ItemCheck& ic : marked.items)
-      if (at_risk(ic)) ic.within_tolerance = false;
-    return feedback_items(order, checked, marked, options.support_gap, options.neighbour_gap);
-  };
-  // Plan candidate `c` (variant, seed, round, parent and restrictions filled in) on `order`
-  // with its restrictions, check it, and append it.
-  const auto run = [&](ScreenedCandidate c) {
-    const int index = static_cast<int>(result.candidates.size());
-    if (progress.started) progress.started(c, index);
-    Order restricted = order;
-    for (int i : c.restricted) {
-      Item& item = restricted.items[static_cast<std::size_t>(i)];
-      item.orientations = stable_orientations(item, options.stable_ratio);
-    }
-    auto t0 = std::chrono::steady_clock::now();
-    c.planned = plan(restricted, c.seed, c.variant);
-    c.plan_wall_time_s = seconds_since(t0);
-    if (c.planned.plan.placements.size() != order.items.size())
-      throw Error("screen_candidates: the planner returned a plan of " +
-                  std::to_string(c.planned.plan.placements.size()) + " placements for " +
-                  std::to_string(order.items.size()) + " items");
-    // An item the restriction left out says so: standing, the physics check saw it (or what
-    // it stands on or beside) move in the transport.
-    for (int i : c.restricted) {
-      Placement& p = c.planned.plan.placements[static_cast<std::size_t>(i)];
-      if (!p.packed)
-        p.reason += (p.reason.empty() ? "" : "; ") +
-                    std::string("the physics feedback allowed only its stable (lying) orientations, since in an earlier "
-                                "candidate it or an item it stood on or beside moved in the transport");
-    }
-    const arrange::Metrics m = arrange::evaluate(order, c.planned.plan);
-    c.items_packed = m.items_packed;
-    c.objective = m.paper.f;
-    // The robot places only the items with a motion: the check leaves the others out, so what
-    // stands on an item whose motion failed counts as falling, as in the execution.
-    const Plan checked = placed_by_robot(c.planned);
-    c.items_without_motion = c.items_packed - checked.packed_count();
-    t0 = std::chrono::steady_clock::now();
-    const VerifyResult r = rate_candidate(order, checked, options);
-    c.verify_wall_time_s = seconds_since(t0);
-    take_rating(c, r);
-    // The items a feedback round from this candidate looks at, while the check is at hand.
-    std::vector<int> fb = feedback_of(checked, r);
-    if (progress.checked) progress.checked(c, index);
-    result.candidates.push_back(std::move(c));
-    ratings.push_back(r);
-    checked_plans.push_back(checked);
-    if (better(result.candidates.back(), result.candidates[result.chosen]))
-      result.chosen = result.candidates.size() - 1;
-    return fb;
-  };
-
-  std::vector<std::vector<int>> feedback;  // per candidate: feedback_items() of its check
-  // The best of candidates [from, end): the first on a tie.
-  const auto best_of = [&](std::size_t from) {
-    std::size_t b = from;
-    for (std::size_t k = from + 1; k < result.candidates.size(); ++k)
-      if (better(result.candidates[k], result.candidates[b])) b = k;
-    return b;
-  };
-  // Execute the best candidate (overall, and of the variant's candidates from `first`) until
-  // both have been executed; an execution can only lower a rating (see the file comment).
-  const auto settle = [&](std::size_t first, std::size_t& vbest) {
-    if (!execute) return;
-    for (;;) {
-      std::size_t k = result.chosen;
-      if (result.candidates[k].executed) k = vbest;
-      if (result.candidates[k].executed) return;
-      ScreenedCandidate& c = result.candidates[k];
-      const auto t0 = std::chrono::steady_clock::now();
-      const std::vector<VerifyResult> runs = execute(order, c.planned);
-      c.execution_wall_time_s = seconds_since(t0);
-      c.executed = true;
-      const VerifyResult r = with_executions(ratings[k], runs);
-      for (const VerifyResult& e : runs)
-        c.executions_within_tolerance.push_back(aligned_to(ratings[k], e).items_within_tolerance);
-      ratings[k] = r;
-      take_rating(c, r);
-      feedback[k] = feedback_of(checked_plans[k], r);
-      if (progress.executed) progress.executed(c, static_cast<int>(k));
-      result.chosen = best_of(0);
-      vbest = best_of(first);
-    }
-  };
+  Screening screening(order, plan, options, progress, execute);
   for (int variant = 0; variant < options.variants; ++variant) {
-    if (variant > 0) {
-      // The next variant only while the best so far has items off target or packs fewer
-      // items than some candidate did.
-      const ScreenedCandidate& best = result.candidates[result.chosen];
-      int most_packed = 0;
-      for (const ScreenedCandidate& c : result.candidates) most_packed = std::max(most_packed, c.items_packed);
-      if (best.failed.empty() && best.items_packed >= most_packed) break;
-    }
-    const std::size_t first = result.candidates.size();
-    std::size_t vbest = first;  // the best candidate of this variant
-    const auto add = [&](ScreenedCandidate c) {
-      feedback.push_back(run(std::move(c)));
-      if (result.candidates.size() - 1 > first && better(result.candidates.back(), result.candidates[vbest]))
-        vbest = result.candidates.size() - 1;
-    };
-    for (int k = 0; k < options.seeds; ++k) {
-      ScreenedCandidate c;
-      c.variant = variant;
-      c.seed = options.first_seed + static_cast<std::uint64_t>(k);
-      add(std::move(c));
-    }
-    settle(first, vbest);
-    std::set<std::pair<std::uint64_t, std::vector<int>>> tried;
-    for (std::size_t k = first; k < result.candidates.size(); ++k)
-      tried.insert({result.candidates[k].seed, result.candidates[k].restricted});
-    std::uint64_t next_seed = options.first_seed + static_cast<std::uint64_t>(options.seeds);
-    for (int round = 1; round <= options.feedback_rounds; ++round) {
-      const std::size_t from = vbest;
-      const ScreenedCandidate& best = result.candidates[from];
-      if (best.failed.empty() && best.at_risk.empty()) break;
-      // The wide restriction (failed items, supports, neighbours) first; if that was tried (or
-      // lost an item), only the failed items themselves (and those at risk).
-      std::set<int> wide(best.restricted.begin(), best.restricted.end()), narrow = wide;
-      std::set<int> failed(best.failed.begin(), best.failed.end());
-      failed.insert(best.at_risk.begin(), best.at_risk.end());
-      for (int i : feedback[from]) {
-        const Item& item = order.items[static_cast<std::size_t>(i)];
-        const Placement& p = best.planned.plan.placements[static_cast<std::size_t>(i)];
-        // Only items standing in an orientation the restriction would take away.
-        const OrientationSet stable = stable_orientations(item, options.stable_ratio);
-        if (stable == item.orientations || stable.contains(p.orientation)) continue;
-        wide.insert(i);
-        if (failed.count(i) != 0) narrow.insert(i);
-      }
-      ScreenedCandidate c;
-      c.variant = variant;
-      c.seed = best.seed;
-      c.feedback_round = round;
-      c.parent = static_cast<int>(from);
-      const std::vector<int> w(wide.begin(), wide.end()), n(narrow.begin(), narrow.end());
-      if (w == best.restricted) {  // the feedback restricts nothing new
-        if (!options.fresh_seeds) break;
-        // The failed items already stand in their stable orientations: another seed with the
-        // same restrictions is the only new thing to try.
-        c.seed = next_seed++;
-        c.restricted = w;
-        tried.insert({c.seed, w});
-      } else if (tried.insert({c.seed, w}).second) {
-        c.restricted = w;
-      } else if (n != best.restricted && tried.insert({c.seed, n}).second) {
-        c.restricted = n;
-      } else {  // both tried from this seed: the wide restriction with a seed not used yet
-        c.seed = next_seed++;
-        c.restricted = w;
-        tried.insert({c.seed, w});
-      }
-      add(std::move(c));
-      settle(first, vbest);
-    }
+    if (variant > 0 && !screening.another_variant_helps()) break;
+    screening.run_variant(variant);
   }
-  return result;
+  return std::move(screening.result);
 }
 
 ScreenResult screen_candidates(const Order& order, const CandidatePlanner& plan, const ScreenOptions& options,
