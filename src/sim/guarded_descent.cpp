@@ -369,40 +369,161 @@ void GuardedDescent::modify(VectorXd& q, VectorXd& qd, VectorXd& qdd) {
   qdd += guard_dls(J, ta);
 }
 
+void GuardedDescent::give_up(const std::string& why) {
+  DescentCorrection c;
+  c.kind = DescentCorrection::Kind::Abort;
+  c.time = touch_time_, c.force = peak_, c.height = touch_height_, c.other = peak_sense_.other, c.reason = why;
+  corrections_.push_back(c);
+  aborted_ = true;
+  start_offset(offset_, opt_.move_time);  // hold the offset where it is
+  begin_retreat(State::Lift);
+}
+
+void GuardedDescent::touch(double force, const DescentSense& s) {
+  touch_time_ = clock_;
+  touch_height_ = height_at(tau_) + offset_.z();
+  peak_ = force;
+  peak_sense_ = s;
+  state_ = State::Stopping;
+  state_t0_ = clock_;
+}
+
+bool GuardedDescent::classify_stop() {
+  // Stopped: what was it? The centre of pressure: where the sensed force's line of
+  // action meets the item's bottom face, against where the item is by the grasp.
+  const Vector3d F = peak_sense_.force;
+  const Vector3d& M = peak_sense_.moment;
+  const double zb = peak_sense_.bottom;
+  const bool below = F.z() > 0.0 && F.z() >= 0.7 * F.norm();
+  Eigen::Vector2d cop = Eigen::Vector2d::Zero(), side = Eigen::Vector2d::Zero();
+  const bool vertical = F.z() > 0.2 * F.norm() && F.z() > 1e-6;
+  if (vertical) {
+    cop = Eigen::Vector2d((zb * F.x() - M.y()) / F.z(), (M.x() + zb * F.y()) / F.z());
+    for (int a = 0; a < 2; ++a) side(a) = peak_sense_.half(a) > 0 ? cop(a) / peak_sense_.half(a) : 0.0;
+  }
+  const bool inside = vertical && side.cwiseAbs().maxCoeff() <= 0.5;
+  if (below && inside && touch_height_ <= opt_.support_zone) {
+    DescentCorrection c;
+    c.kind = DescentCorrection::Kind::Support;
+    c.time = touch_time_, c.force = peak_, c.height = touch_height_, c.other = peak_sense_.other;
+    corrections_.push_back(c);
+    state_ = State::Released;
+    state_t0_ = clock_;
+    return true;
+  }
+  if (squeezing_) {  // pressed in between the contacts and stopped again
+    give_up("touched on both sides with no room, and pressed in with up to " + guard_num(opt_.squeeze_force, 0) +
+            " N it did not go down");
+    return false;
+  }
+  const bool sideways = F.head<2>().norm() >= 0.2 * F.norm();
+  if (inside && !sideways) {
+    give_up("the item rests flat on something " + guard_num(1000 * touch_height_) +
+            " mm above the planned release height");
+    return false;
+  }
+  if (++tries_ > opt_.max_tries) {
+    give_up("the contact persisted after " + std::to_string(opt_.max_tries) + " corrections");
+    return false;
+  }
+  // Away from the side the contact is on (the centre of pressure towards an edge of the
+  // footprint), or along the horizontal force of a contact on a side face. A force more
+  // horizontal than vertical is a side face's (its normal force, with the friction of the
+  // slide down it upward): its line of action says nothing about the side (a yawed item's
+  // corner against a wall puts the centre of pressure at the corner, as near the edge
+  // across the wall as the one along it), its horizontal direction says which way is free.
+  const bool side_face = F.head<2>().norm() >= std::abs(F.z());
+  int axis = 0;
+  double sign = 1.0;
+  if (vertical && !inside && !side_face) {
+    axis = std::abs(side.x()) >= std::abs(side.y()) ? 0 : 1;
+    sign = cop(axis) > 0.0 ? -1.0 : 1.0;
+  } else {
+    axis = std::abs(F.x()) >= std::abs(F.y()) ? 0 : 1;
+    sign = F(axis) >= 0.0 ? 1.0 : -1.0;
+  }
+  // The plan's word on it (set_side_room()): a contact on a side where the plan puts nothing
+  // near, while a neighbour or a wall stands close along the other axis, is that one's.
+  // (Order 89 of the study, with noise: a cookie box 2 mm from a powder pouch along y and 34
+  // and 25 mm from anything along x met the pouch's top edge with its bottom edge; the force
+  // pointed along x, and three moves along x ended at the 4 mm bound.)
+  if (side_room_) {
+    const Eigen::Matrix2d& room = *side_room_;
+    const int other = 1 - axis;
+    const int contact_side = sign > 0.0 ? 0 : 1;  // moving + means the contact is on the - side
+    if (room(axis, contact_side) > 2.0 * opt_.near && room.row(other).minCoeff() <= opt_.near) {
+      axis = other;
+      sign = room(other, 0) <= room(other, 1) ? 1.0 : -1.0;
+    }
+  }
+  move_aside(axis, sign);
+  return false;
+}
+
+void GuardedDescent::move_aside(int axis, double sign) {
+  // Bracket the room along the axis: a contact that sends the tool + at offset o says the
+  // item is blocked at o and below (lo_), one that sends it − at o, at o and above (hi_).
+  // Touched on both sides (squeezed between a wall and a neighbour, say): go to the middle
+  // of what is left, instead of stepping back and forth by a whole step.
+  const double o = offset_(axis);
+  if (sign > 0.0) {
+    lo_(axis) = std::max(lo_(axis), o);
+  } else {
+    hi_(axis) = std::min(hi_(axis), o);
+  }
+  // The room left is tried while it is at least a fifth of a step wide (the tool, at one
+  // end of it, moves half of that). Until 23 Dec 2026 a move under a quarter step gave up
+  // as well, so that a room under half a step (0.75 mm) was never tried.
+  double target = o + sign * opt_.step;
+  if (lo_(axis) > -1.0 && hi_(axis) < 1.0) {
+    target = 0.5 * (lo_(axis) + hi_(axis));
+    if (hi_(axis) - lo_(axis) < 0.2 * opt_.step) {
+      if (opt_.squeeze_force > 0.0 && !squeezing_) {
+        squeezing_ = true;  // to the middle, and down again pressing up to squeeze_force
+      } else {
+        give_up("touched on both sides along " + std::string(axis == 0 ? "x" : "y") + " " +
+                guard_num(1000 * std::max(0.0, hi_(axis) - lo_(axis))) + " mm apart: no room");
+        return;
+      }
+    }
+  }
+  Vector3d next = offset_;
+  next.z() = 0.0;
+  next(axis) = std::clamp(target, -opt_.max_offset, opt_.max_offset);
+  const double moved = next(axis) - offset_(axis);
+  if (next(axis) != target && std::abs(moved) < 0.25 * opt_.step) {
+    give_up("the correction reached its bound of " + std::to_string(opt_.max_offset * 1000).substr(0, 3) + " mm");
+    return;
+  }
+  DescentCorrection c;
+  c.kind = DescentCorrection::Kind::Touch;
+  c.time = touch_time_, c.force = peak_, c.height = touch_height_, c.other = peak_sense_.other;
+  c.move = Eigen::Vector2d::Zero();
+  c.move(axis) = moved;
+  corrections_.push_back(c);
+  side_target_ = next;
+  state_ = State::Up;
+  state_t0_ = clock_;
+  start_offset(Vector3d(offset_.x(), offset_.y(), offset_.z() + opt_.backoff), opt_.move_time);
+}
+
 bool GuardedDescent::sense(const DescentSense& s) {
   if (!active_) return false;
   const double f = s.force.norm();
   const bool window = s.held && tau_ > t_descent_ && tau_ < t_release_ - 1e-9;
   const double stop_force = squeezing_ ? opt_.squeeze_force : opt_.contact_force;
-  const auto abort = [&](const std::string& why) {
-    DescentCorrection c;
-    c.kind = DescentCorrection::Kind::Abort;
-    c.time = touch_time_, c.force = peak_, c.height = touch_height_, c.other = peak_sense_.other, c.reason = why;
-    corrections_.push_back(c);
-    aborted_ = true;
-    start_offset(offset_, opt_.move_time);  // hold the offset where it is
-    begin_retreat(State::Lift);
-  };
-  const auto touch = [&]() {
-    touch_time_ = clock_;
-    touch_height_ = height_at(tau_) + offset_.z();
-    peak_ = f;
-    peak_sense_ = s;
-    state_ = State::Stopping;
-    state_t0_ = clock_;
-  };
   switch (state_) {
     case State::Follow:
     case State::Resume:
       if (window && s.force.z() > stop_force) {
-        touch();
+        touch(f, s);
         set_rate(0.0, opt_.stop_time);
-        if (f >= opt_.force_limit) abort("the force reached " + std::to_string(f) + " N");
+        if (f >= opt_.force_limit) give_up("the force reached " + std::to_string(f) + " N");
       }
       return false;
     case State::Down:
       if (window && s.force.z() > stop_force) {
-        touch();
+        touch(f, s);
         start_offset(offset_, opt_.stop_time);  // stop the move down where it is
       }
       if (clock_ >= off_t0_ + off_T_ && state_ == State::Down) {
@@ -413,7 +534,7 @@ bool GuardedDescent::sense(const DescentSense& s) {
     case State::Stopping: {
       if (f > peak_) peak_ = f, peak_sense_ = s;
       if (peak_ >= opt_.force_limit) {
-        abort("the force reached the " + std::to_string(static_cast<int>(opt_.force_limit)) + " N limit");
+        give_up("the force reached the " + std::to_string(static_cast<int>(opt_.force_limit)) + " N limit");
         return false;
       }
       if (!s.held || tau_ >= t_release_ - 1e-9) {  // released (or dropped) meanwhile: go on
@@ -422,118 +543,7 @@ bool GuardedDescent::sense(const DescentSense& s) {
         return false;
       }
       if (clock_ < std::max(rate_t0_ + rate_T_, off_t0_ + off_T_)) return false;
-      // Stopped: what was it? The centre of pressure: where the sensed force's line of
-      // action meets the item's bottom face, against where the item is by the grasp.
-      const Vector3d F = peak_sense_.force;
-      const Vector3d& M = peak_sense_.moment;
-      const double zb = peak_sense_.bottom;
-      const bool below = F.z() > 0.0 && F.z() >= 0.7 * F.norm();
-      Eigen::Vector2d cop = Eigen::Vector2d::Zero(), side = Eigen::Vector2d::Zero();
-      const bool vertical = F.z() > 0.2 * F.norm() && F.z() > 1e-6;
-      if (vertical) {
-        cop = Eigen::Vector2d((zb * F.x() - M.y()) / F.z(), (M.x() + zb * F.y()) / F.z());
-        for (int a = 0; a < 2; ++a) side(a) = peak_sense_.half(a) > 0 ? cop(a) / peak_sense_.half(a) : 0.0;
-      }
-      const bool inside = vertical && side.cwiseAbs().maxCoeff() <= 0.5;
-      if (below && inside && touch_height_ <= opt_.support_zone) {
-        DescentCorrection c;
-        c.kind = DescentCorrection::Kind::Support;
-        c.time = touch_time_, c.force = peak_, c.height = touch_height_, c.other = peak_sense_.other;
-        corrections_.push_back(c);
-        state_ = State::Released;
-        state_t0_ = clock_;
-        return true;
-      }
-      if (squeezing_) {  // pressed in between the contacts and stopped again
-        abort("touched on both sides with no room, and pressed in with up to " + guard_num(opt_.squeeze_force, 0) +
-              " N it did not go down");
-        return false;
-      }
-      const bool sideways = F.head<2>().norm() >= 0.2 * F.norm();
-      if (inside && !sideways) {
-        abort("the item rests flat on something " + guard_num(1000 * touch_height_) +
-              " mm above the planned release height");
-        return false;
-      }
-      if (++tries_ > opt_.max_tries) {
-        abort("the contact persisted after " + std::to_string(opt_.max_tries) + " corrections");
-        return false;
-      }
-      // Away from the side the contact is on (the centre of pressure towards an edge of the
-      // footprint), or along the horizontal force of a contact on a side face. A force more
-      // horizontal than vertical is a side face's (its normal force, with the friction of the
-      // slide down it upward): its line of action says nothing about the side (a yawed item's
-      // corner against a wall puts the centre of pressure at the corner, as near the edge
-      // across the wall as the one along it), its horizontal direction says which way is free.
-      const bool side_face = F.head<2>().norm() >= std::abs(F.z());
-      int axis = 0;
-      double sign = 1.0;
-      if (vertical && !inside && !side_face) {
-        axis = std::abs(side.x()) >= std::abs(side.y()) ? 0 : 1;
-        sign = cop(axis) > 0.0 ? -1.0 : 1.0;
-      } else {
-        axis = std::abs(F.x()) >= std::abs(F.y()) ? 0 : 1;
-        sign = F(axis) >= 0.0 ? 1.0 : -1.0;
-      }
-      // The plan's word on it (set_side_room()): a contact on a side where the plan puts nothing
-      // near, while a neighbour or a wall stands close along the other axis, is that one's.
-      // (Order 89 of the study, with noise: a cookie box 2 mm from a powder pouch along y and 34
-      // and 25 mm from anything along x met the pouch's top edge with its bottom edge; the force
-      // pointed along x, and three moves along x ended at the 4 mm bound.)
-      if (side_room_) {
-        const Eigen::Matrix2d& room = *side_room_;
-        const int other = 1 - axis;
-        const int contact_side = sign > 0.0 ? 0 : 1;  // moving + means the contact is on the - side
-        if (room(axis, contact_side) > 2.0 * opt_.near && room.row(other).minCoeff() <= opt_.near) {
-          axis = other;
-          sign = room(other, 0) <= room(other, 1) ? 1.0 : -1.0;
-        }
-      }
-      // Bracket the room along the axis: a contact that sends the tool + at offset o says the
-      // item is blocked at o and below (lo_), one that sends it − at o, at o and above (hi_).
-      // Touched on both sides (squeezed between a wall and a neighbour, say): go to the middle
-      // of what is left, instead of stepping back and forth by a whole step.
-      const double o = offset_(axis);
-      if (sign > 0.0) {
-        lo_(axis) = std::max(lo_(axis), o);
-      } else {
-        hi_(axis) = std::min(hi_(axis), o);
-      }
-      // The room left is tried while it is at least a fifth of a step wide (the tool, at one
-      // end of it, moves half of that). Until 23 Dec 2026 a move under a quarter step gave up
-      // as well, so that a room under half a step (0.75 mm) was never tried.
-      double target = o + sign * opt_.step;
-      if (lo_(axis) > -1.0 && hi_(axis) < 1.0) {
-        target = 0.5 * (lo_(axis) + hi_(axis));
-        if (hi_(axis) - lo_(axis) < 0.2 * opt_.step) {
-          if (opt_.squeeze_force > 0.0 && !squeezing_) {
-            squeezing_ = true;  // to the middle, and down again pressing up to squeeze_force
-          } else {
-            abort("touched on both sides along " + std::string(axis == 0 ? "x" : "y") + " " +
-                  guard_num(1000 * std::max(0.0, hi_(axis) - lo_(axis))) + " mm apart: no room");
-            return false;
-          }
-        }
-      }
-      Vector3d next = offset_;
-      next.z() = 0.0;
-      next(axis) = std::clamp(target, -opt_.max_offset, opt_.max_offset);
-      const double moved = next(axis) - offset_(axis);
-      if (next(axis) != target && std::abs(moved) < 0.25 * opt_.step) {
-        abort("the correction reached its bound of " + std::to_string(opt_.max_offset * 1000).substr(0, 3) + " mm");
-        return false;
-      }
-      DescentCorrection c;
-      c.kind = DescentCorrection::Kind::Touch;
-      c.time = touch_time_, c.force = peak_, c.height = touch_height_, c.other = peak_sense_.other;
-      c.move = Eigen::Vector2d::Zero();
-      c.move(axis) = moved;
-      corrections_.push_back(c);
-      side_target_ = next;
-      state_ = State::Up;
-      state_t0_ = clock_;
-      start_offset(Vector3d(offset_.x(), offset_.y(), offset_.z() + opt_.backoff), opt_.move_time);
-      return false;
+      return classify_stop();
     }
     case State::Up:
       if (clock_ >= off_t0_ + off_T_) {

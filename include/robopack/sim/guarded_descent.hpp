@@ -116,6 +116,12 @@ class GuardedDescent {
   void start_offset(const Eigen::Vector3d& target, double duration);
   Eigen::Vector3d offset_at(double t, Eigen::Vector3d* v, Eigen::Vector3d* a) const;
   void begin_retreat(State s);
+  void give_up(const std::string& why);            // an Abort correction; lift away
+  void touch(double force, const DescentSense& s);  // the descent met something: stop
+  /// Stopped on a contact: released on support (true), given up, or moved aside (false).
+  bool classify_stop();
+  /// Aside along `axis` towards `sign` by a step, or to the middle of the room found so far.
+  void move_aside(int axis, double sign);
 
   GuardedDescentOptions opt_;
   const ItemTrajectory* tr_;
