@@ -163,6 +163,73 @@ void smooth_arm_angle(const RobotCell& cell, const std::vector<Pose>& X_base, co
   }
 }
 
+/// The arm angles tried at pose i: at the first pose 0, 1 and M - 1 (M is 1 for a 6-joint arm:
+/// its one "angle" only); after it, those next to the ones reached at the pose before.
+void arm_angles_to_try(int i, int M, const std::vector<double>& cost_prev, std::vector<std::uint8_t>& want) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::fill(want.begin(), want.end(), std::uint8_t{0});
+  if (i == 0) {
+    want[0] = 1;
+    if (M > 1) want[1] = want[static_cast<std::size_t>(M - 1)] = 1;
+    return;
+  }
+  for (int j = 0; j < M; ++j) {
+    bool any = false;
+    for (int b = 0; b < 8 && !any; ++b) any = cost_prev[static_cast<std::size_t>(j * 8 + b)] < kInf;
+    if (!any) continue;
+    want[static_cast<std::size_t>((j + M - 1) % M)] = want[static_cast<std::size_t>(j)] =
+        want[static_cast<std::size_t>((j + 1) % M)] = 1;
+  }
+}
+
+/// The cheapest way to reach configuration q from a node of the pose before (arm angles j - 1,
+/// j, j + 1, every branch) within the joint jump: its cost (infinite: none) and node `from`.
+double cheapest_from_previous(const std::array<double, 7>& q, int j, int M, const std::vector<double>& cost_prev,
+                              const std::vector<Solutions>& sol_prev, double jump, int nq, int& from) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  double best = kInf, l2 = 0;
+  from = -1;
+  for (int dj = -1; dj <= 1; ++dj) {
+    const int jp = (j + dj + M) % M;
+    for (int bp = 0; bp < 8; ++bp) {
+      const double c = cost_prev[static_cast<std::size_t>(jp * 8 + bp)];
+      if (!(c < best)) continue;
+      if (joint_gap(q, sol_prev[static_cast<std::size_t>(jp)][static_cast<std::size_t>(bp)].data(), jump, l2, nq) ==
+              kInf ||
+          !(c + l2 < best)) {
+        continue;
+      }
+      best = c + l2;
+      from = jp * 8 + bp;
+    }
+  }
+  return best;
+}
+
+/// The goal configuration at the last pose, from q_from (one pose) or from any node of the pose
+/// before: its cost (infinite: not reached) and that node (`parent`, -1 from q_from).
+double goal_from_previous(const VecX& q_to, const VecX& q_from, int N, int K, const std::vector<double>& cost_prev,
+                          const std::vector<Solutions>& sol_prev, double jump, int nq, int& parent) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::array<double, 7> g{};
+  for (int k = 0; k < nq; ++k) g[static_cast<std::size_t>(k)] = q_to(k);
+  double l2 = 0, cost = kInf;
+  parent = -1;
+  if (N == 1) return joint_gap(g, q_from.data(), jump, l2, nq) < kInf ? l2 : kInf;
+  for (int node = 0; node < K; ++node) {
+    const double c = cost_prev[static_cast<std::size_t>(node)];
+    if (!(c < cost)) continue;
+    if (joint_gap(g, sol_prev[static_cast<std::size_t>(node / 8)][static_cast<std::size_t>(node % 8)].data(), jump, l2,
+                  nq) == kInf ||
+        !(c + l2 < cost)) {
+      continue;
+    }
+    cost = c + l2;
+    parent = node;
+  }
+  return cost;
+}
+
 }  // namespace
 
 IkPathResult ik_path(const RobotCell& cell, CollisionWorld& world, const std::vector<Pose>& X_world_tips,
@@ -197,21 +264,7 @@ IkPathResult ik_path(const RobotCell& cell, CollisionWorld& world, const std::ve
     int goal_parent = -1;
     bool dead = false;
     for (int i = 0; i < N && !dead; ++i) {
-      // Arm angles next to the ones reached at the last pose.
-      std::fill(want.begin(), want.end(), std::uint8_t{0});
-      if (i == 0) {
-        // Arm angles 0, 1 and M - 1 (M is 1 for a 6-joint arm: its one "angle" only).
-        want[0] = 1;
-        if (M > 1) want[1] = want[static_cast<std::size_t>(M - 1)] = 1;
-      } else {
-        for (int j = 0; j < M; ++j) {
-          bool any = false;
-          for (int b = 0; b < 8 && !any; ++b) any = cost_prev[static_cast<std::size_t>(j * 8 + b)] < kInf;
-          if (!any) continue;
-          want[static_cast<std::size_t>((j + M - 1) % M)] = want[static_cast<std::size_t>(j)] =
-              want[static_cast<std::size_t>((j + 1) % M)] = 1;
-        }
-      }
+      arm_angles_to_try(i, M, cost_prev, want);
       js.clear();
       psis.clear();
       for (int j = 0; j < M; ++j) {
@@ -235,25 +288,12 @@ IkPathResult ik_path(const RobotCell& cell, CollisionWorld& world, const std::ve
               continue;
             }
             const std::array<double, 7>& q = sol_tmp[t][static_cast<std::size_t>(b)];
-            double best = kInf, l2 = 0;
             int from = -1;
+            double best = kInf, l2 = 0;
             if (i == 0) {
               if (joint_gap(q, q_from.data(), jump, l2, nq) < kInf) best = l2;
             } else {
-              for (int dj = -1; dj <= 1; ++dj) {
-                const int jp = (j + dj + M) % M;
-                for (int bp = 0; bp < 8; ++bp) {
-                  const double c = cost_prev[static_cast<std::size_t>(jp * 8 + bp)];
-                  if (!(c < best)) continue;
-                  if (joint_gap(q, sol_prev[static_cast<std::size_t>(jp)][static_cast<std::size_t>(bp)].data(), jump, l2,
-                                nq) == kInf ||
-                      !(c + l2 < best)) {
-                    continue;
-                  }
-                  best = c + l2;
-                  from = jp * 8 + bp;
-                }
-              }
+              best = cheapest_from_previous(q, j, M, cost_prev, sol_prev, jump, nq, from);
             }
             if (best < kInf) {
               cost_cur[node] = best;
@@ -264,26 +304,8 @@ IkPathResult ik_path(const RobotCell& cell, CollisionWorld& world, const std::ve
         }
       }
       // The goal configuration at the last pose, from any node of the pose before.
-      if (i == N - 1 && q_to) {
-        std::array<double, 7> g{};
-        for (int k = 0; k < nq; ++k) g[static_cast<std::size_t>(k)] = (*q_to)(k);
-        double l2 = 0;
-        if (N == 1) {
-          if (joint_gap(g, q_from.data(), jump, l2, nq) < kInf) goal_cost = l2;
-        } else {
-          for (int node = 0; node < K; ++node) {
-            const double c = cost_prev[static_cast<std::size_t>(node)];
-            if (!(c < goal_cost)) continue;
-            if (joint_gap(g, sol_prev[static_cast<std::size_t>(node / 8)][static_cast<std::size_t>(node % 8)].data(), jump,
-                          l2, nq) == kInf ||
-                !(c + l2 < goal_cost)) {
-              continue;
-            }
-            goal_cost = c + l2;
-            goal_parent = node;
-          }
-        }
-      }
+      if (i == N - 1 && q_to)
+        goal_cost = goal_from_previous(*q_to, q_from, N, K, cost_prev, sol_prev, jump, nq, goal_parent);
       if (!reached && !(goal_cost < kInf)) {
         std::ostringstream s;
         s << "no IK solution within " << jump << " rad of the step before at step " << i + 1 << " of " << N;
