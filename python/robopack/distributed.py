@@ -83,10 +83,10 @@ def _pack_task(spec: Any, out_dir: Optional[str], options: dict) -> Any:
 
 
 # Dask's nanny starts its worker processes with MALLOC_TRIM_THRESHOLD_=65536 (its config
-# distributed.nanny.pre-spawn-environ) and sets it in this process's environment too. With it,
-# glibc hands freed memory back to the system at every 64 KiB and robopack.pack runs about 30 %
-# slower (docs/python.md). The LocalCluster below starts its workers without it, unless it was
-# set before this module was imported.
+# distributed.nanny.pre-spawn-environ) and sets it in this process's environment too. Any such
+# variable fixes glibc's mmap threshold at 128 KiB, and robopack.pack runs about 30 % slower
+# (docs/python.md). The LocalCluster below starts its workers without it, unless it was set
+# before this module was imported.
 _USER_TRIM_THRESHOLD = os.environ.get("MALLOC_TRIM_THRESHOLD_")
 
 
