@@ -476,26 +476,45 @@ void try_position(const Problem& p, State& st, const ShapeCtx& c, double x, doub
   best.support_area = support;
 }
 
-/// Place item k at `best` and update the workspace (the rule check is repeated to refresh
-/// the scratch sets for this box).
-void commit(const Problem& p, State& st, int k, const Best& best) {
-  double pen = 0;
-  check_rules(p, st, k, best.box, pen);
+/// Put item k into `box` in orientation `o` with `support` of its base supported [m^2], its
+/// soft penalty `pen` and the scratch sets of check_rules() for this box.
+void commit_box(const Problem& p, State& st, int k, const Aabb& box, Orientation o, double support, double pen) {
   const int n = p.n;
   std::copy(st.cand_below.begin(), st.cand_below.end(),
             st.below.begin() + static_cast<std::ptrdiff_t>(k) * static_cast<std::ptrdiff_t>(st.words));
   for (const auto& v : st.cand_viol) st.violated[static_cast<std::size_t>(v.first) * n + v.second] = 1;
   st.penalty += pen;
-  const Vec3 sz = best.box.size();
-  st.unsupported_area += std::max(0.0, sz.x() * sz.y() - best.support_area);
-  st.box[k] = best.box;
+  const Vec3 sz = box.size();
+  st.unsupported_area += std::max(0.0, sz.x() * sz.y() - support);
+  st.box[k] = box;
   st.packed[k] = 1;
-  st.orient[k] = p.shapes[k][best.shape].orientation;
+  st.orient[k] = o;
   st.placed.push_back(k);
-  st.drops.insert(best.box.min.x(), best.box.min.y(), best.box.max.x(), best.box.max.y(), best.box.max.z(), k);
+  st.drops.insert(box.min.x(), box.min.y(), box.max.x(), box.max.y(), box.max.z(), k);
   const double m = p.order->items[k].mass;
-  st.moment += m * best.box.centre().head<2>();
+  st.moment += m * box.centre().head<2>();
   st.mass += m;
+}
+
+/// Place item k at `best` and update the workspace (the rule check is repeated to refresh
+/// the scratch sets for this box).
+void commit(const Problem& p, State& st, int k, const Best& best) {
+  double pen = 0;
+  check_rules(p, st, k, best.box, pen);
+  commit_box(p, st, k, best.box, p.shapes[k][best.shape].orientation, best.support_area, pen);
+}
+
+/// The fixed items (complete_plan()), lowest first, as they are: what lies under each, the
+/// soft rules they break. Their support is not the planner's to judge (counted as whole).
+void place_fixed(const Problem& p, State& st) {
+  for (std::size_t f = 0; f < p.fixed.size(); ++f) {
+    const int k = p.fixed[f].item;
+    const Aabb& b = p.fixed_boxes[f];
+    double pen = 0;
+    check_rules(p, st, k, b, pen);  // A hard rule broken stops its scan: what it found counts.
+    const Vec3 sz = b.size();
+    commit_box(p, st, k, b, p.fixed[f].orientation, sz.x() * sz.y(), pen);
+  }
 }
 
 }  // namespace
@@ -527,6 +546,7 @@ Vec2 centring_shift(const Problem& p, const State& st) {
 Cost decode(const Problem& p, State& st, const std::vector<double>& keys) {
   const int n = p.n;
   st.reset(p);
+  place_fixed(p, st);
   // Placement order: items not graspable from above first (the paper packs them early),
   // then the items nothing may be under (they need the floor, and anything placed later over
   // them lands above them), then by key.
@@ -540,7 +560,7 @@ Cost decode(const Problem& p, State& st, const std::vector<double>& keys) {
   const ScoreWeights sw{keys[2 * n], 3.0 * keys[2 * n + 1]};
   for (int k : st.order) {
     const auto& shapes = p.shapes[k];
-    if (shapes.empty()) continue;
+    if (shapes.empty() || p.is_fixed[k]) continue;
     if (st.failed_kind_at[p.kind[k]] == static_cast<int>(st.placed.size())) {
       st.fail[k] = st.fail[p.kind[k]];
       st.fail_rule[k] = st.fail_rule[p.kind[k]];

@@ -247,8 +247,10 @@ void local_search(Search& s, std::int64_t budget, bool polishing) {
         try_keys(std::move(k));
       }
     for (int a = 0; a < n && !improved && moves < budget; ++a) {
+      if (s.p.is_fixed[a]) continue;  // Its keys decide nothing.
       for (int b = a + 1; b <= n && !improved && moves < budget; ++b) {
         if (s.out_of_time()) break;
+        if (b < n && s.p.is_fixed[b]) continue;
         std::vector<double> k = s.best_keys;
         if (b < n) {
           std::swap(k[a], k[b]);
@@ -335,18 +337,26 @@ Plan plan_robopack(const Order& order, const PlannerOptions& options) {
   if (options.goal == PlannerGoal::MaxVolume &&
       std::none_of(p.rule_active.begin(), p.rule_active.end(), [](std::uint8_t a) { return a != 0; }))
     return plan_blocks(order, options);
+  return search_plan(order, options, p, t0);
+}
+
+namespace detail {
+
+Plan search_plan(const Order& order, const PlannerOptions& options, const Problem& p, Clock::time_point t0) {
   Search s(p, options, t0);
   initial_population(s, order);
   evolve(s);
   if (!s.perfect()) local_search(s, options.max_local_moves, false);
   if (s.perfect()) local_search(s, options.polish_moves, true);
 
-  // The best arrangement, regrouped, centred, with its reasons and packing order.
+  // The best arrangement, regrouped, centred, with its reasons and packing order. Fixed items
+  // pin the arrangement where it is.
+  const bool fixed = !p.fixed.empty();
   State& st = s.st;
   Cost final_cost = decode(p, st, s.best_keys);
-  if (options.regroup) regroup(p, st, final_cost);
-  brace(p, st, final_cost);
-  const Vec2 shift = final_shift(p, st, options);
+  if (options.regroup && !fixed) regroup(p, st, final_cost);
+  if (!fixed) brace(p, st, final_cost);
+  const Vec2 shift = fixed ? Vec2::Zero() : final_shift(p, st, options);
   Plan plan;
   plan.placements = placements(order, options, p, st, shift);
   plan.sequence = bottom_up_sequence(order, plan);
@@ -356,12 +366,15 @@ Plan plan_robopack(const Order& order, const PlannerOptions& options) {
   plan.summary.evaluations = s.evaluations;
   plan.summary.success = true;
   plan.summary.message = "packed " + std::to_string(plan.packed_count()) + " of " + std::to_string(p.n) +
-                         " items, soft-rule penalty " + std::to_string(st.penalty) + ", " +
+                         " items" + (fixed ? " (" + std::to_string(p.fixed.size()) + " fixed)" : std::string()) +
+                         ", soft-rule penalty " + std::to_string(st.penalty) + ", " +
                          std::to_string(s.generation) + " generations";
   plan.summary.time_s = s.elapsed();
   if (options.progress) options.progress(1.0);
   return plan;
 }
+
+}  // namespace detail
 
 MultiPlan plan_multi(const Order& order, const PlannerOptions& options, int max_boxes) {
   if (max_boxes < 1) throw Error("max_boxes: " + std::to_string(max_boxes) + " must be >= 1");

@@ -5,6 +5,7 @@
 /// drop placement and scoring (placement.cpp), regrouping and bracing the best arrangement
 /// (improve.cpp), and the key search with the plan (planner.cpp).
 
+#include "robopack/arrange/complete.hpp"
 #include "robopack/arrange/drop_index.hpp"
 #include "robopack/arrange/planner.hpp"
 
@@ -81,6 +82,11 @@ struct Problem {
   // last push along that axis throws items the other way (then 0). brace() weighs by it.
   std::array<double, 4> push_weight{1, 1, 1, 1};
   bool push_known = false;  // tip_last_push gives a side on some axis.
+  // complete_plan(): the items already in the box, lowest bottom first, with their boxes
+  // (fixed_box()); decode() places them before any other. Empty for plan_robopack().
+  std::vector<FixedItem> fixed;
+  std::vector<Aabb> fixed_boxes;
+  std::vector<std::uint8_t> is_fixed;  // Per item.
 };
 
 /// A set of (x, y) corners, emptied in O(1) (by generation): the extreme points already tried
@@ -217,6 +223,12 @@ Vec2 centring_shift(const Problem& p, const State& st);
 Cost decode(const Problem& p, State& st, const std::vector<double>& keys);
 /// The cost of the arrangement in st.
 Cost arrangement_cost(const Problem& p, State& st);
+
+// The search (planner.cpp).
+
+/// The key search over `p` and the plan of its best arrangement (with fixed items: not
+/// shifted, regrouped or braced; the sequence bottom-up, fixed items where it puts them).
+Plan search_plan(const Order& order, const PlannerOptions& options, const Problem& p, Clock::time_point t0);
 
 // Improving the best arrangement (improve.cpp).
 

@@ -63,6 +63,7 @@ Problem make_problem(const Order& order, const PlannerOptions& opt) {
     if (push != 0.0 && push != sign) p.push_weight[s] = 0.0;
     p.push_known = p.push_known || push != 0.0;
   }
+  p.is_fixed.assign(p.n, 0);
   p.shapes.resize(p.n);
   p.kind.assign(p.n, -1);
   for (int i = 0; i < p.n; ++i) {
