@@ -1,6 +1,7 @@
 #include "commands.hpp"
 #include "planning.hpp"
 
+#include "robopack/arrange/complete.hpp"
 #include "robopack/arrange/metrics.hpp"
 #include "robopack/arrange/planner.hpp"
 #include "robopack/core/error.hpp"
@@ -75,7 +76,7 @@ std::filesystem::path with_suffix(const std::filesystem::path& plan, const std::
 
 void add_plan_command(CLI::App& app, Io& io) {
   struct Args {
-    std::string order, output, boxes, order_output;
+    std::string order, output, boxes, order_output, keep;
     int max_boxes = 0;
     PlanningArgs planning;
   };
@@ -97,10 +98,17 @@ void add_plan_command(CLI::App& app, Io& io) {
                                 "<PLAN>-boxK.json and <PLAN>-boxK.order.json for each box K used")
                     ->check(CLI::Range(1, 1000));
   boxes->excludes(multi);
+  auto* keep = cmd->add_option("--keep", args->keep,
+                               "Complete a partly packed box: the items this plan of ORDER packs stay exactly "
+                               "where it puts them (e.g. as a camera saw them), the rest is planned around and "
+                               "on them; the plan's sequence lists the kept items first");
+  keep->excludes(boxes);
+  keep->excludes(multi);
   cmd->callback([args, &io] {
     const Order order = io::read_order_file(args->order);
     const std::filesystem::path out = args->output;
-    const std::vector<std::filesystem::path> inputs = {args->order};
+    std::vector<std::filesystem::path> inputs = {args->order};
+    if (!args->keep.empty()) inputs.emplace_back(args->keep);
     io::refuse_overwriting_inputs(out, inputs, "-o");
     if (!args->boxes.empty() || args->max_boxes > 0) {
       const std::string opt = !args->boxes.empty() ? "--boxes" : "--max-boxes";
@@ -173,11 +181,25 @@ void add_plan_command(CLI::App& app, Io& io) {
       io.out << "\n";
       return;
     }
-    const Plan plan = run_planner(order, args->planning, io.err);
+    Plan plan;
+    std::size_t kept = 0;
+    if (!args->keep.empty()) {
+      const std::vector<arrange::FixedItem> fixed = arrange::fixed_items(io::read_plan_file(args->keep, order));
+      kept = fixed.size();
+      try {
+        plan = pack::complete(order, fixed, plan_options(args->planning, io.err));
+      } catch (const Error& e) {
+        throw Error("--keep " + args->keep + ": " + e.what());
+      }
+    } else {
+      plan = run_planner(order, args->planning, io.err);
+    }
     const arrange::Metrics metrics = arrange::evaluate(order, plan);
     io::write_text_file(out, io::plan_to_json(order, plan, &metrics).dump(2) + "\n");
-    io.out << plan.summary.planner << ": packed " << metrics.items_packed << " of "
-           << metrics.items_total << " items in " << plan.summary.time_s << " s"
+    io.out << plan.summary.planner << ": packed " << metrics.items_packed << " of " << metrics.items_total
+           << " items"
+           << (args->keep.empty() ? std::string() : " (" + std::to_string(kept) + " kept)")
+           << " in " << plan.summary.time_s << " s"
            << (plan.summary.success ? "" : " (FAILED: " + plan.summary.message + ")") << "; wrote "
            << args->output << "\n";
     io.report(arrange::status_of(metrics));

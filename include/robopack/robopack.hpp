@@ -59,6 +59,12 @@ inline Order parse_order(const nlohmann::json& order, const std::string& source 
 /// Arrange the order's items in its container (robopack's planner, or the PSO baseline).
 inline Plan plan(const Order& order, const PlanOptions& options = {}) { return pack::plan(order, options); }
 
+/// Complete a partly packed box: the items `partial` packs stay exactly where it puts them (e.g.
+/// the poses a camera saw after the robot placed them), the rest is arranged around and on them;
+/// the sequence lists the kept items first. `margin` [m] is kept free around each kept item.
+inline Plan complete(const Order& order, const Plan& partial, const PlanOptions& options = {}, double margin = 0.0) {
+  return pack::complete(order, arrange::fixed_items(partial, margin), options);
+}
 /// Measure a plan: packed items, overlap, support, rules, centre of gravity, the paper's terms.
 inline Metrics evaluate(const Order& order, const Plan& plan) { return arrange::evaluate(order, plan); }
 

@@ -104,4 +104,16 @@ Plan plan(const Order& order, const PlanOptions& options, double default_cup_dia
   return arrange::plan_pso(order, o);
 }
 
+Plan complete(const Order& order, const std::vector<arrange::FixedItem>& fixed, const PlanOptions& options,
+              double default_cup_diameter) {
+  options.validate();
+  if (options.planner != Planner::robopack)
+    throw Error("planner: completing a partly packed box needs robopack's planner (got '" +
+                std::string(to_string(options.planner)) + "')");
+  const arrange::CupFilter f = cup_filter(order, options, default_cup_diameter);
+  Plan p = arrange::complete_plan(f.order, fixed, planner_options(options));
+  arrange::explain_cup_exclusions(f, p);
+  return p;
+}
+
 }  // namespace robopack::pack

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -97,6 +98,29 @@ TEST(PackRun, TheArrangementAlonePacksThePaperOrder) {
   ASSERT_EQ(p.placements.size(), r.plan.placements.size());
   for (std::size_t i = 0; i < p.placements.size(); ++i)
     EXPECT_EQ(p.placements[i].position, r.plan.placements[i].position) << i;
+}
+
+TEST(Complete, ThePublicCallKeepsThePartialPlanAndCompletesIt) {
+  const Order order = paper_order();
+  const Plan full = robopack::plan(order);
+  Plan partial = full;
+  // The robot has placed the first four; the rest is still to plan.
+  partial.sequence.resize(4);
+  for (std::size_t i = 0; i < partial.placements.size(); ++i)
+    if (std::find(partial.sequence.begin(), partial.sequence.end(), static_cast<int>(i)) == partial.sequence.end())
+      partial.placements[i] = Placement{};
+  const Plan done = robopack::complete(order, partial, {}, 0.001);
+  const Metrics m = robopack::evaluate(order, done);
+  EXPECT_EQ(m.items_packed, 11);
+  EXPECT_EQ(m.overlap_volume, 0.0);
+  EXPECT_EQ(arrange::status_of(m), Status::ok);
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_EQ(done.sequence[k], partial.sequence[k]);
+    EXPECT_EQ(done.placements[partial.sequence[k]].position, partial.placements[partial.sequence[k]].position);
+  }
+  PlanOptions pso;
+  pso.planner = Planner::pso;
+  EXPECT_THROW((void)robopack::complete(order, partial, pso), Error);
 }
 
 TEST(PackRun, ScreenedCandidatesAreCheckedInPhysicsAndTheBestKept) {

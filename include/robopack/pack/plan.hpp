@@ -9,6 +9,7 @@
 /// can hold); arrange::PlannerOptions, the algorithm's own configuration below them, keeps
 /// plain container loading's (no clearance, no tipping check), as `robopack bench` uses it.
 
+#include "robopack/arrange/complete.hpp"
 #include "robopack/arrange/grasp_filter.hpp"
 #include "robopack/arrange/planner.hpp"
 #include "robopack/core/order.hpp"
@@ -19,6 +20,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace robopack::pack {
 
@@ -88,5 +90,12 @@ arrange::CupFilter cup_filter(const Order& order, const PlanOptions& options,
 /// without an orientation are unpacked with the reason), or PSO. Throws robopack::Error on bad
 /// options.
 Plan plan(const Order& order, const PlanOptions& options = {}, double default_cup_diameter = kDefaultCupDiameter);
+
+/// Complete a partly packed box: the items `fixed` lists stay exactly where they are (e.g. what
+/// a camera saw), the others of `order` are planned around and on them by robopack's planner on
+/// the cup-filtered order (arrange::complete_plan; the sequence lists the fixed items first).
+/// Throws robopack::Error on bad options, a planner other than robopack's, or bad fixed items.
+Plan complete(const Order& order, const std::vector<arrange::FixedItem>& fixed, const PlanOptions& options = {},
+              double default_cup_diameter = kDefaultCupDiameter);
 
 }  // namespace robopack::pack
