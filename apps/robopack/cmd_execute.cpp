@@ -104,6 +104,15 @@ void add_execute_command(CLI::App& app, Io& io) {
                   "Place correction: bound of the target's shift along x and y [m]")
       ->capture_default_str()
       ->group(experiments);
+  cmd->add_flag("--box-camera", args->options.box_camera.enabled,
+                "A camera over the box sees where every placed item is before each pick, and the next place target "
+                "is moved (up to --box-camera-max-shift) to keep a gap to the items as seen (docs/execute.md, 'The "
+                "box camera'); off by default")
+      ->group(experiments);
+  cmd->add_option("--box-camera-max-shift", args->options.box_camera.max_shift,
+                  "Box camera: bound of the target's shift along x and y [m]")
+      ->capture_default_str()
+      ->group(experiments);
   cmd->add_flag("--no-held-retiming", args->no_retime,
                 "With --noise and the camera: play the corrected trajectory with the planned timing; by default "
                 "its held segments are measured again with the motion planner's load model and a segment over "
@@ -236,6 +245,13 @@ void add_execute_command(CLI::App& app, Io& io) {
                            fixed(1000 * r.max_place_shift, 1) + " mm)"
                      : std::string())
              << "\n";
+    if (options.box_camera.enabled) {
+      double seen = 0.0;
+      for (const sim::ItemExecution& e : r.items) seen = std::max(seen, e.box_seen_error);
+      io.out << "box camera: placed items seen up to " << fixed(1000 * seen, 1) << " mm from their plan; "
+             << r.place_corrections << " place targets moved (up to " << fixed(1000 * r.max_place_shift, 1)
+             << " mm)\n";
+    }
     for (const sim::ItemExecution& e : r.items)
       io.out << "  item " << e.order_index + 1 << " " << e.id << ": " << (e.placed_ok ? "ok" : "FAILED")
              << (e.picked ? "" : ", not picked")

@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -217,6 +218,7 @@ struct RunState {
   std::mt19937_64 perception_rng;  // the camera's pose measurement errors
   std::mt19937_64 size_rng;        // its size measurement errors
   std::mt19937_64 retry_rng;       // its second looks after a failed seal
+  std::mt19937_64 box_rng;         // the box camera's measurement errors
   VectorXd q_lower, q_upper;
   std::vector<BelievedBox> believed;
   std::vector<char> in_box;
@@ -293,6 +295,7 @@ class Executor {
   void correct_pick(RunState& state, int k, int attempt, const ItemTrajectory& planned_tr, PickAttempt& p,
                     ItemExecution& ex);
   void shift_place(RunState& state, int k, const ItemTrajectory& planned_tr, PickAttempt& p, ItemExecution& ex);
+  void see_box(RunState& state, int k, ItemExecution& ex);
   void retime(int k, PickAttempt& p, ItemExecution& ex);
   ItemPlay play_item(RunState& state, int k, int attempt, const PickAttempt& p, const ItemTrajectory& tr,
                      ItemExecution& ex);
@@ -853,6 +856,8 @@ RunState::RunState(const ExecuteOptions& opt, const RobotMjcf& robot, int joints
       size_rng(noise_stream(opt.noise.seed, 0x73697a65u)),
       // ... and the camera's second looks after a failed seal a third.
       retry_rng(noise_stream(opt.noise.seed, 0x72657472u)),
+      // ... and the box camera's its own (the other draws stay those without it).
+      box_rng(noise_stream(opt.noise.seed, 0x626f7863u)),
       q_lower(n_joints),
       q_upper(n_joints),
       images(frames) {
@@ -1064,7 +1069,8 @@ PickAttempt Executor::prepare_pick(RunState& state, int k, int attempt, const It
   p.T_tool_item = p.X_tool_grasp.inverse() * p.X_item_nominal * Eigen::Translation3d(p.on_face.centre_offset);
   p.believed_centre = scene_.items[k].planned_position;
   p.believed_size = scene_.items[k].size;
-  if (p.sized) shift_place(state, k, planned_tr, p, ex);
+  if (opt_.box_camera.enabled) see_box(state, k, ex);
+  if (p.sized || opt_.box_camera.enabled) shift_place(state, k, planned_tr, p, ex);
   retime(k, p, ex);
   set_tool(p.tool_from);  // it turns during the motion's first tool_turn seconds
   return p;
@@ -1152,7 +1158,13 @@ void Executor::shift_place(RunState& state, int k, const ItemTrajectory& planned
   PlaceShiftOptions po;
   po.margin = opt_.perception.place_margin;
   po.max_shift = opt_.perception.max_place_shift;
+  if (opt_.box_camera.enabled) {
+    if (!p.sized) po.margin = opt_.box_camera.margin;
+    po.max_shift = std::max(po.max_shift, opt_.box_camera.max_shift);
+  }
+  const auto cpu0 = std::clock();
   const Vec2 d = place_shift(me, placed, scene_.container_size, po);
+  if (opt_.box_camera.enabled) ex.box_replan_time += static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
   const double lift = planned_tr.phase_end("lift"), transfer = planned_tr.phase_end("transfer");
   if (d.norm() > 1e-5 && lift >= 0 && transfer > lift) {
     // In during the transfer, held through the descent, the release and the retreat (a top
@@ -1172,6 +1184,33 @@ void Executor::shift_place(RunState& state, int k, const ItemTrajectory& planned
     p.believed_centre.head<2>() += d;
     ex.correction_residual = std::max(ex.correction_residual, p.shifted->max_position_residual);
   }
+}
+
+// The box camera: where every item the cell has put into the box is now, as measured (its true
+// pose with the camera's errors), for the place target of item k (shift_place()).
+void Executor::see_box(RunState& state, int k, ItemExecution& ex) {
+  const auto cpu0 = std::clock();
+  mj_forward(m_.get(), d_.get());
+  const Vec3 box(d_->xpos[3 * box_.body], d_->xpos[3 * box_.body + 1], d_->xpos[3 * box_.body + 2]);
+  std::normal_distribution<double> pos(0.0, opt_.box_camera.position), ang(0.0, opt_.box_camera.yaw);
+  for (int j = 0; j < k; ++j) {
+    if (!state.in_box[static_cast<std::size_t>(j)] || parked_[j]) continue;
+    const Pose3 X = body_pose(slots_[j].body);
+    Vec3 err = Vec3::Zero();
+    double yaw = 0.0;
+    if (opt_.noise.enabled) {  // x, y, z, yaw: a fixed order of the draws
+      for (int a = 0; a < 3; ++a) err(a) = pos(state.box_rng);
+      yaw = ang(state.box_rng);
+    }
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix() * X.linear();
+    const Vec3 full(2.0 * m_->geom_size[3 * slots_[j].geom], 2.0 * m_->geom_size[3 * slots_[j].geom + 1],
+                    2.0 * m_->geom_size[3 * slots_[j].geom + 2]);
+    BelievedBox& b = state.believed[static_cast<std::size_t>(j)];
+    b.centre = X.translation() - box + err;
+    b.size = R.cwiseAbs() * full;
+    ex.box_seen_error = std::max(ex.box_seen_error, (b.centre - b.planned_centre).head<2>().norm());
+  }
+  ex.box_replan_time += static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
 }
 
 // The corrected trajectory measured again with the motion planner's load model, the item
@@ -1397,8 +1436,12 @@ void Executor::finish_item(RunState& state, int k, const PickAttempt& p, const I
     m_->geom_conaffinity[slots_[k].geom] = 0;
     parked_[k] = 1;
   }
-  if (!parked_[k]) std::tie(ex.placed_position_error, ex.placed_orientation_error) = pose_error(k);
-  if (p.sized && play.cup == Cup::Released) {  // in the box, where the cell put it
+  if (!parked_[k]) {
+    std::tie(ex.placed_position_error, ex.placed_orientation_error) = pose_error(k);
+    const Vec3 box(d_->xpos[3 * box_.body], d_->xpos[3 * box_.body + 1], d_->xpos[3 * box_.body + 2]);
+    ex.placed_position = at - box;
+  }
+  if ((p.sized || opt_.box_camera.enabled) && play.cup == Cup::Released) {  // in the box, where the cell put it
     BelievedBox& b = state.believed[static_cast<std::size_t>(k)];
     b.centre = p.believed_centre + Vec3(play.release_offset.x(), play.release_offset.y(), 0.0);
     b.size = p.believed_size;
@@ -1608,6 +1651,11 @@ void ExecuteOptions::validate() const {
   require(render.height >= 16 && render.height <= 4096, "render.height", render.height, "in [16, 4096]");
   require(render.frame_period >= 0, "render.frame_period", render.frame_period, ">= 0");
   require(pick_retries >= 0 && pick_retries <= 10, "pick_retries", pick_retries, "in [0, 10]");
+  require(box_camera.position >= 0 && box_camera.position <= 0.01, "box_camera.position", box_camera.position, "in [0, 0.01] m");
+  require(box_camera.yaw >= 0 && box_camera.yaw <= 0.2, "box_camera.yaw", box_camera.yaw, "in [0, 0.2] rad");
+  require(box_camera.margin >= 0 && box_camera.margin <= 0.01, "box_camera.margin", box_camera.margin, "in [0, 0.01] m");
+  require(box_camera.max_shift >= 0 && box_camera.max_shift <= 0.05, "box_camera.max_shift", box_camera.max_shift,
+          "in [0, 0.05] m");
   require(release_gap >= 0, "release_gap", release_gap, ">= 0");
   require(release_height_tolerance > 0, "release_height_tolerance", release_height_tolerance, "> 0");
   require(contact_force_threshold >= 0, "contact_force_threshold", contact_force_threshold, ">= 0");

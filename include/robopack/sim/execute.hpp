@@ -179,6 +179,21 @@ struct PerceptionOptions {
   double retime_max_time_scale = 4.0;  ///< The re-timing's largest slow-down of a segment, >= 1.
 };
 
+/// A camera over the box (closed-loop placing): before each pick it measures where every item
+/// the robot has put into the box now is (its position and yaw, with these errors: zero-mean
+/// normal per axis, a stream of its own seeded by NoiseOptions::seed; exact without the noise),
+/// and the next item's place target is moved horizontally to keep a gap to the items as seen
+/// (robopack/sim/place_correction.hpp's place_shift(), the seen boxes for the believed ones):
+/// an item that landed a few millimetres off moves the targets of the items beside it. Off by
+/// default (docs/execute.md, "The box camera").
+struct BoxCameraOptions {
+  bool enabled = false;
+  double position = 0.0005;  ///< Measurement error of an item's position, each axis [m], >= 0.
+  double yaw = 0.005236;     ///< ... of its yaw [rad] (0.3°), >= 0.
+  double margin = 0.001;     ///< The gap kept to a seen neighbour: min(this, the plan's gap) [m], >= 0.
+  double max_shift = 0.008;  ///< Bound of the target's shift along each horizontal axis [m], >= 0.
+};
+
 /// Which pictures to take. Off by default.
 struct ExecuteRenderOptions {
   bool keyframes = false;          ///< At each grasp, release and the end.
@@ -196,6 +211,7 @@ struct ExecuteOptions {
   ServoOptions servo;              ///< The joint servos.
   NoiseOptions noise;              ///< Errors of the real robot.
   PerceptionOptions perception;    ///< The camera at the pick station (with the noise on).
+  BoxCameraOptions box_camera;     ///< The camera over the box (off by default).
   ExecuteRenderOptions render;     ///< Pictures.
   GuardedDescentOptions guard;     ///< The force-guarded descent at the place (robopack/sim/guarded_descent.hpp); on by default.
   double release_gap = 0.005;      ///< Planned height of the item above its target at release [m] (the motion planner's).
@@ -264,13 +280,18 @@ struct ItemExecution {
   double measurement_error = 0.0;  ///< |measured − true| position at the pick station [m] (with the correction).
   double correction_residual = 0.0;  ///< Largest tool-pose residual of the corrected trajectory [m] (solver accuracy).
   double size_measurement_error = 0.0;  ///< Largest |measured − true| full size of the item [m] (PerceptionOptions::size).
-  Vec2 place_shift = Vec2::Zero();  ///< The place target's shift by the measured size, container x, y [m] (0: as planned).
+  Vec2 place_shift = Vec2::Zero();  ///< The place target's shift by the measured size or the box camera, container x, y [m] (0: as planned).
+  /// With the box camera: the largest horizontal distance of an item already in the box from
+  /// its planned place, as the camera saw it before this item's pick [m].
+  double box_seen_error = 0.0;
+  double box_replan_time = 0.0;  ///< With the box camera: CPU time of the observation and the new target [s].
   /// The held segments of a corrected trajectory measured with the motion planner's load
   /// model and re-timed (PerceptionOptions::retime_held; with it off, measured only), with the
   /// simulated peak load of each (empty when the planned trajectory was played).
   std::vector<HeldSegmentTiming> held_timing;
   double grasp_offset = 0.0;     ///< The item's horizontal position in the cup at the grasp, against the planned grasp [m].
   double grasp_yaw_offset = 0.0; ///< ... its rotation against the planned grasp [rad].
+  Vec3 placed_position = Vec3::Zero();    ///< Its centre at the end of its own motion, container frame [m].
   double placed_position_error = 0.0;     ///< |position − planned| at the end of its own motion [m].
   double placed_orientation_error = 0.0;  ///< ... orientation error then [rad].
   /// The guarded descent's reactions (robopack/sim/guarded_descent.hpp), in time order; times
@@ -304,7 +325,7 @@ struct ExecutionResult {
   double max_tracking_error = 0.0;     ///< Largest joint tracking error [rad].
   int corrected_picks = 0;             ///< Items grasped at their measured pose.
   double max_correction_residual = 0.0;  ///< Largest ItemExecution::correction_residual [m].
-  int place_corrections = 0;           ///< Items whose place target the measured size moved (by more than 0.01 mm).
+  int place_corrections = 0;           ///< Items whose place target the measured size or the box camera moved (by more than 0.01 mm).
   double max_place_shift = 0.0;        ///< Largest |ItemExecution::place_shift| [m].
   double max_grasp_offset = 0.0;       ///< Largest ItemExecution::grasp_offset of a picked item [m].
   int descent_touches = 0;             ///< Guarded descent: contacts stopped at and corrected.
