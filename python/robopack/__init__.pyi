@@ -130,6 +130,23 @@ def plan(
     particles: Optional[int] = None,
     iterations: Optional[int] = None,
 ) -> Plan: ...
+def complete(
+    order: OrderLike,
+    partial: PlanLike,
+    seed: int = 1,
+    *,
+    planner: str = "robopack",
+    clearance: Length = 0.002,
+    tip_acceleration: float = 3.0,
+    min_support: float = 0.75,
+    cup_diameter: Optional[Length] = None,
+    max_suction_load: float = 0.85,
+    brace: bool = False,
+    time_limit: Optional[float] = None,
+    particles: Optional[int] = None,
+    iterations: Optional[int] = None,
+    margin: float = 0.0,
+) -> Plan: ...
 def evaluate(order: OrderLike, plan: PlanLike) -> Metrics: ...
 def generate(*, items: int = 10, seed: int = 1, paper_box: bool = False, not_graspable: float = 0.1) -> Order: ...
 def report(order: OrderLike, plan: PlanLike, path: Union[str, "os.PathLike[str]"], *, title: str = "") -> str: ...

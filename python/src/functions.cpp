@@ -88,6 +88,28 @@ PlanObj plan_fn(py::handle order_in, std::uint64_t seed, const std::string& plan
   return make_plan(std::move(order), std::move(p));
 }
 
+const char* kCompleteDoc = R"doc(Complete a partly packed box, as `robopack plan --keep` does; returns a Plan.
+
+order: as for robopack.plan(). partial: a Plan (or a plan dict, as plan.json holds it) of the
+order whose packed items are already in the box (e.g. where a camera saw them): they stay
+exactly where it puts them and come first in the sequence; the other items are arranged
+around and on them. margin: room kept free around and above each kept item [m], 0..0.05
+(e.g. a camera's pose error). The other options are robopack.plan()'s (robopack's planner
+only). A kept item more than 5 mm beyond the box raises ValueError naming it.)doc";
+
+PlanObj complete_fn(py::handle order_in, py::handle partial_in, std::uint64_t seed, const std::string& planner,
+                    py::handle clearance, double tip_acceleration, double min_support, py::handle cup_diameter,
+                    double max_suction_load, bool brace, std::optional<double> time_limit,
+                    std::optional<int> particles, std::optional<int> iterations, double margin) {
+  const PlanOptions o = plan_options(seed, planner, clearance, tip_acceleration, min_support, cup_diameter,
+                                     max_suction_load, brace, time_limit, particles, iterations);
+  std::shared_ptr<const Order> order = order_arg(order_in);
+  const Plan partial = plan_arg(partial_in, *order);
+  py::gil_scoped_release release;
+  Plan p = robopack::complete(*order, partial, o, margin);
+  return make_plan(std::move(order), std::move(p));
+}
+
 MetricsObj evaluate_fn(py::handle order_in, py::handle plan_in) {
   std::shared_ptr<const Order> order = order_arg(order_in);
   const Plan p = plan_arg(plan_in, *order);
@@ -137,6 +159,8 @@ void bind_functions(py::module_& m) {
         },
         "Raise as robopack.plan() would for these options (TypeError, ValueError); else None.",
         py::arg("seed") = d.seed, ROBOPACK_PLAN_KWARGS);
+  m.def("complete", &complete_fn, kCompleteDoc, py::arg("order"), py::arg("partial"), py::arg("seed") = d.seed,
+        ROBOPACK_PLAN_KWARGS, py::arg("margin") = 0.0);
 #undef ROBOPACK_PLAN_KWARGS
   m.def("evaluate", &evaluate_fn, py::arg("order"), py::arg("plan"),
         R"doc(Measure `plan` (a Plan or a plan dict) for `order`, as `robopack evaluate` does; returns Metrics.)doc");

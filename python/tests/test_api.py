@@ -146,3 +146,34 @@ def test_docstrings():
     assert "clearance" in robopack.plan.__doc__ and "TypeError" in robopack.plan.__doc__
     stubs = pathlib.Path(robopack.__file__).with_name("__init__.pyi")
     assert stubs.exists() and "def plan(" in stubs.read_text()
+
+
+def test_complete_keeps_the_partial_plan(cli, tmp_path, paper_order):
+    full = robopack.plan(paper_order)
+    d = full.to_dict()
+    kept = d["sequence"][:4]
+    for it in d["items"]:
+        if it["id"] not in kept:
+            for k in list(it):
+                if k != "id":
+                    del it[k]
+            it["packed"] = False
+    d["sequence"] = kept
+    del d["metrics"]
+    done = robopack.complete(paper_order, d, margin=0.001)
+    assert done.metrics.items_packed == 11 and done.status == "ok"
+    assert done.sequence[:4] == kept
+    by_id = {p.id: p for p in done.items}
+    for it in d["items"]:
+        if it.get("packed", True):
+            assert list(by_id[it["id"]].position) == it["position"]
+    # The same as the CLI's plan --keep (without a margin).
+    partial = tmp_path / "partial.json"
+    partial.write_text(json.dumps(d))
+    out = tmp_path / "rest.json"
+    run_cli(cli, "plan", PAPER_ORDER, "--keep", partial, "-o", out, "-q")
+    assert without_times(json.loads(out.read_text())) == without_times(robopack.complete(paper_order, d).to_dict())
+    with pytest.raises(ValueError, match="margin"):
+        robopack.complete(paper_order, d, margin=0.5)
+    with pytest.raises(ValueError, match="robopack's planner"):
+        robopack.complete(paper_order, d, planner="pso")
