@@ -32,13 +32,12 @@ PlanPool::Got PlanPool::run(double wait_s, const std::function<void()>& task) {
   queue_.push_back(t);
   work_cv_.notify_one();
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
-  auto taken = [&] { return std::find(queue_.begin(), queue_.end(), t) == queue_.end(); };
-  if (!done_cv_.wait_until(lock, deadline, taken)) {
-    queue_.erase(std::find(queue_.begin(), queue_.end(), t));
+  if (!t->cv.wait_until(lock, deadline, [&] { return t->taken; })) {
+    queue_.erase(std::find(queue_.begin(), queue_.end(), t));  // not taken: still queued
     return Got::timed_out;
   }
   // Taken: the planner's budgets count work, so it ends; wait for it however long it takes.
-  done_cv_.wait(lock, [&] { return t->done; });
+  t->cv.wait(lock, [&] { return t->done; });
   if (t->error) std::rethrow_exception(t->error);
   return Got::done;
 }
@@ -51,7 +50,8 @@ void PlanPool::loop() {
     std::shared_ptr<Task> t = queue_.front();
     queue_.pop_front();
     ++busy_;
-    done_cv_.notify_all();  // it is taken: its connection stops counting the wait
+    t->taken = true;
+    t->cv.notify_one();  // its connection stops counting the wait
     lock.unlock();
     try {
       (*t->fn)();
@@ -61,7 +61,7 @@ void PlanPool::loop() {
     lock.lock();
     --busy_;
     t->done = true;
-    done_cv_.notify_all();
+    t->cv.notify_one();
   }
 }
 

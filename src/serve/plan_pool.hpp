@@ -41,15 +41,18 @@ class PlanPool {
   int waiting() const;  ///< Tasks waiting for a thread.
 
  private:
+  // One request: its caller waits on `cv` (under mutex_) until a thread has taken it, then
+  // until it is done.
   struct Task {
     const std::function<void()>* fn = nullptr;
-    bool done = false;
+    bool taken = false, done = false;
     std::exception_ptr error;
+    std::condition_variable cv;
   };
   void loop();
 
   mutable std::mutex mutex_;
-  std::condition_variable work_cv_, done_cv_;
+  std::condition_variable work_cv_;
   std::deque<std::shared_ptr<Task>> queue_;
   std::vector<std::thread> threads_;
   int busy_ = 0, max_waiting_ = 0;
