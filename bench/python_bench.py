@@ -78,7 +78,7 @@ def bench_plan(orders, cli, threads):
             client.wait_for_workers(workers)
             t, plans = timed(lambda: rd.plan_many(orders, client=client))
         finally:
-            rd._close(client)
+            client.close()
         assert [canonical(p.to_dict()) for p in plans] == ref, f"plan_many ({workers}): plans differ"
         rows.append((f"plan_many, {workers} worker{'s' if workers > 1 else ''} (start-up {t_start:.1f} s)", t))
 
@@ -149,7 +149,7 @@ def bench_pack(orders, cli, threads, modes):
                 client.wait_for_workers(workers)
                 t, results = timed(lambda: rd.pack_many(orders, client=client, **opts))
             finally:
-                rd._close(client)
+                client.close()
             check(f"pack_many {workers}", [r.plan.to_dict() for r in results])
             rows[f"many{workers}"] = (f"pack_many, {workers} worker{'s' if workers > 1 else ''} (start-up {t_start:.1f} s)", t)
     print(f"\npack (execute off): {n} generated orders of 10 items, CLI defaults otherwise")

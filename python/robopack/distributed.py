@@ -117,10 +117,6 @@ def local_client(n_workers: Optional[int] = None, threads_per_worker: int = 1):
         )
 
 
-def _close(client) -> None:
-    client.close()
-
-
 def _run_many(task, specs: List[Any], extra: List[Any], options: dict, client, n_workers, retries: int,
               errors: str) -> List[Any]:
     if errors not in ("return", "raise"):
@@ -151,7 +147,7 @@ def _run_many(task, specs: List[Any], extra: List[Any], options: dict, client, n
         return results
     finally:
         if own:
-            _close(client)
+            client.close()  # local_client's cluster belongs to its client: this stops it too
 
 
 def plan_many(
