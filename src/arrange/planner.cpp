@@ -112,6 +112,11 @@ struct Search {
   // The tipping risk is not part of "perfect": on the paper order it rarely reaches 0 and
   // running every generation for it costs 30x the time for no measured gain in physics.
   bool perfect() const { return best_cost.primary < 1e-12 && best_cost.penalty < 1e-12; }
+  // The best leaves out an item that fits the box in some allowed orientation (PackAll).
+  bool items_left() const {
+    return options.goal == PlannerGoal::PackAll &&
+           static_cast<int>(std::floor(best_cost.primary + 1e-9)) > p.unplaceable;
+  }
 };
 
 // Initial population: classic sort orders (with and without centre attraction), the rest
@@ -156,7 +161,10 @@ void evolve(Search& s) {
   int stall = 0;
   std::int64_t perfect_at = -1;  // The generation at whose start the best was first perfect.
   std::vector<int> rank(P);
-  while (static_cast<int>(s.pop.size()) == P && s.generation < options.max_generations && !s.out_of_time()) {
+  // Past max_generations only while an item that fits the box is left out (unpacked_generations).
+  while (static_cast<int>(s.pop.size()) == P && !s.out_of_time() &&
+         (s.generation < options.max_generations ||
+          (s.generation < options.unpacked_generations && s.items_left()))) {
     if (s.perfect() && stall >= options.stall_generations) break;
     // Once perfect, the tipping risk in the secondary cost keeps improving by small steps
     // that restart the stall counter: with the tipping check on, at most perfect_generations

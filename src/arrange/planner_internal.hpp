@@ -67,6 +67,7 @@ struct Problem {
   int n = 0, nrules = 0;
   Vec3 box = Vec3::Zero();
   std::vector<std::vector<Shape>> shapes;  // Per item: distinct allowed oriented sizes that fit.
+  int unplaceable = 0;                     // Items without a shape: never packed.
   std::vector<int> kind;                   // Identical items share a kind.
   std::vector<std::uint8_t> subj, obj;     // [r * n + i]: item i matches rule r's subject / object.
   std::vector<std::uint8_t> rule_active;   // Some item matches the subject and some the object.

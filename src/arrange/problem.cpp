@@ -41,6 +41,7 @@ void PlannerOptions::validate() const {
   if (max_local_moves < 0) bad("max_local_moves", max_local_moves, "must be >= 0");
   if (polish_moves < 0) bad("polish_moves", polish_moves, "must be >= 0");
   if (perfect_generations < 0) bad("perfect_generations", perfect_generations, "must be >= 0");
+  if (unpacked_generations < 0) bad("unpacked_generations", unpacked_generations, "must be >= 0");
   if (max_grid_candidates < 1) bad("max_grid_candidates", max_grid_candidates, "must be >= 1");
 }
 
@@ -88,6 +89,7 @@ Problem make_problem(const Order& order, const PlannerOptions& opt) {
         p.kind[i] = p.kind[j];
     }
     if (p.kind[i] < 0) p.kind[i] = i;
+    if (p.shapes[i].empty()) ++p.unplaceable;
   }
   p.subj.assign(static_cast<std::size_t>(p.nrules) * p.n, 0);
   p.obj.assign(static_cast<std::size_t>(p.nrules) * p.n, 0);

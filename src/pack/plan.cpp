@@ -49,6 +49,7 @@ arrange::PlannerOptions planner_options(const PlanOptions& options) {
   // No wall-time cap unless asked for: the generation budget bounds the work, so a seed gives
   // the same plan on a loaded machine too (the algorithm's own default caps at 1 s of wall time).
   o.time_limit_s = options.time_limit_s.value_or(0.0);
+  o.unpacked_generations = kUnpackedGenerations;
   o.min_support = options.min_support;
   o.clearance = options.clearance;
   o.tip_acceleration = options.tip_acceleration;

@@ -379,5 +379,54 @@ TEST(Blocks, RulesUseTheItemPlannerAndFilterIsHonoured) {
     }
 }
 
+TEST(Planner, SearchesOnWhileAnItemThatFitsIsLeftOut) {
+  // Tight generated orders at the CLI's settings: where 3 generations leave items out, up to 30
+  // go on, and pack more items over all (per order the local search after it can end lower).
+  int base_packed = 0, more_packed = 0, extended = 0;
+  for (std::uint64_t seed = 1; seed <= 16; ++seed) {
+    GeneratorOptions g;
+    g.seed = seed;
+    g.items = 20 + static_cast<int>(seed % 6);
+    Order order = generate_order(g);
+    order.container.size *= 0.85;  // tighter than the generator's 40-60 % fill
+    PlannerOptions o = cli_like(seed);
+    o.max_generations = 3;
+    o.population = 8;
+    const Plan base = plan_robopack(order, o);
+    o.unpacked_generations = 30;
+    const Plan more = plan_robopack(order, o);
+    expect_valid(order, more, o.min_support, "seed " + std::to_string(seed));
+    EXPECT_LE(more.summary.iterations, 30);
+    extended += more.summary.iterations > 3 ? 1 : 0;
+    base_packed += base.packed_count();
+    more_packed += more.packed_count();
+  }
+  EXPECT_GE(extended, 3);
+  EXPECT_GT(more_packed, base_packed);
+  // An order whose items all fit at once spends nothing more.
+  const Order paper = paper_order();
+  PlannerOptions o = cli_like(1);
+  const Plan a = plan_robopack(paper, o);
+  ASSERT_EQ(a.packed_count(), static_cast<int>(paper.items.size()));
+  o.unpacked_generations = 400;
+  const Plan b = plan_robopack(paper, o);
+  EXPECT_EQ(b.summary.iterations, a.summary.iterations);
+  EXPECT_EQ(b.summary.evaluations, a.summary.evaluations);
+}
+
+TEST(Planner, AnItemThatFitsNowhereDoesNotExtendTheSearch) {
+  Order order = paper_order();
+  Item huge = order.items[0];
+  huge.id = "huge";
+  huge.size = Vec3(1.0, 1.0, 1.0);  // larger than the box in every orientation
+  order.items.push_back(huge);
+  PlannerOptions o = quick(1, 8, 3);
+  o.unpacked_generations = 400;
+  const Plan p = plan_robopack(order, o);
+  EXPECT_FALSE(p.placements.back().packed);
+  EXPECT_EQ(p.packed_count(), static_cast<int>(order.items.size()) - 1);
+  EXPECT_LT(p.summary.iterations, 400);  // it stopped once every item that fits was packed
+}
+
 }  // namespace
 }  // namespace robopack::arrange

@@ -55,6 +55,12 @@ struct PlannerOptions {
                                   ///< returned. Stopping on time breaks determinism: for a
                                   ///< reproducible plan set 0 and bound max_generations.
   int max_generations = 40;       ///< Iteration budget: BRKGA generations (>= 0).
+  /// While the best arrangement leaves out an item that fits the box in some allowed
+  /// orientation (PlannerGoal::PackAll), the search goes on past max_generations up to this many
+  /// generations in all (>= 0; at most max_generations: no more). 0 here (plain container
+  /// loading's budget); the product's planning (pack::planner_options) uses
+  /// pack::kUnpackedGenerations (docs/planner.md, "Budget").
+  int unpacked_generations = 0;
   int stall_generations = 1;      ///< Stop after this many generations without improvement once
                                   ///< every item is packed with no penalty (>= 1).
   int perfect_generations = 2;    ///< With the tipping check on (tip_acceleration > 0): once every

@@ -41,6 +41,11 @@ Planner parse_planner(std::string_view name);
 /// bundled tool's 40 mm cup (data/robots/suction_tool.urdf; a test checks that they agree).
 inline constexpr double kDefaultCupDiameter = 0.040;
 
+/// The product's search budget while items that fit are left out (arrange::PlannerOptions::
+/// unpacked_generations): 160 BRKGA generations in all instead of 40. Measured on generated
+/// orders 1-200 and the 100 external orders (bench/packing_bench.py, docs/planner.md "Budget").
+inline constexpr int kUnpackedGenerations = 160;
+
 /// How to plan an arrangement. Defaults: the product's (the CLI's).
 struct PlanOptions {
   Planner planner = Planner::robopack;  ///< Which planner.
