@@ -44,7 +44,14 @@ void add_planning_options(CLI::App& cmd, PlanningArgs& args, bool hide_advanced)
       ->group(advanced);
   cmd.add_option("--min-support", args.min_support,
                  "robopack: minimum supported fraction of every item's base, 0..1 (default " +
-                     std::to_string(pack::PlanOptions{}.min_support).substr(0, 4) + ")")
+                     std::to_string(pack::PlanOptions{}.min_support).substr(0, 4) +
+                     "; deformable items: the lower of this and --deformable-min-support)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->group(advanced);
+  cmd.add_option("--deformable-min-support", args.deformable_min_support,
+                 "robopack: minimum supported fraction of a deformable item's base, 0..1; the lower of this and "
+                 "--min-support applies (default " +
+                     std::to_string(pack::PlanOptions{}.deformable_min_support).substr(0, 4) + ")")
       ->check(CLI::Range(0.0, 1.0))
       ->group(advanced);
   cmd.add_option("--clearance", args.clearance,
@@ -167,6 +174,7 @@ pack::PlanOptions plan_options(const PlanningArgs& args, std::ostream& err) {
   if (args.iterations >= 0) o.iterations = args.iterations;
   if (o.planner == pack::Planner::robopack) {
     if (args.min_support >= 0) o.min_support = args.min_support;
+    if (args.deformable_min_support >= 0) o.deformable_min_support = args.deformable_min_support;
     if (!args.clearance.empty()) o.clearance = parse_clearance(args.clearance, "--clearance");
     if (args.tip_acceleration >= 0) o.tip_acceleration = args.tip_acceleration;
     o.brace = args.brace;
@@ -175,6 +183,7 @@ pack::PlanOptions plan_options(const PlanningArgs& args, std::ostream& err) {
     if (!args.cup_diameter.empty()) throw Error("--cup-diameter: applies to --planner robopack only");
     if (args.min_support >= 0)
       throw Error("--min-support: applies to --planner robopack only (PSO minimises unsupported area instead)");
+    if (args.deformable_min_support >= 0) throw Error("--deformable-min-support: applies to --planner robopack only");
     if (!args.clearance.empty()) throw Error("--clearance: applies to --planner robopack only");
     if (args.tip_acceleration >= 0) throw Error("--tip-acceleration: applies to --planner robopack only");
     if (args.brace) throw Error("--brace: applies to --planner robopack only");

@@ -25,6 +25,7 @@ struct PlanningArgs {
   int particles = -1;                ///< PSO swarm size; < 0: default.
   int iterations = -1;               ///< PSO iterations; < 0: default.
   double min_support = -1;           ///< robopack: minimum supported base fraction; < 0: default.
+  double deformable_min_support = -1;  ///< robopack: the same for deformable items; < 0: default.
   std::string clearance;             ///< robopack: gap per side, e.g. "1mm"; empty: kDefaultClearance.
   double tip_acceleration = -1;      ///< robopack: transport acceleration for the tipping check
                                      ///< [m/s^2]; < 0: kDefaultTipAcceleration.

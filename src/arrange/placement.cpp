@@ -428,7 +428,7 @@ void try_position(const Problem& p, State& st, const ShapeCtx& c, double x, doub
     } else {
       support = union_area(st.patches);
     }
-    if (support < p.opt->min_support * w * d - 1e-12) {
+    if (support < p.min_support[k] * w * d - 1e-12) {
       furthest = std::max(furthest, Fail::Support);
       return;
     }

@@ -288,8 +288,7 @@ Vec2 final_shift(const Problem& p, const State& st, const PlannerOptions& option
 
 // The plan's placements from the arrangement in st, shifted; an item left out gets the reason
 // of the furthest check it reached.
-std::vector<Placement> placements(const Order& order, const PlannerOptions& options, const Problem& p,
-                                  const State& st, const Vec2& shift) {
+std::vector<Placement> placements(const Order& order, const Problem& p, const State& st, const Vec2& shift) {
   const int n = p.n;
   std::vector<Placement> out(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
@@ -311,7 +310,7 @@ std::vector<Placement> placements(const Order& order, const PlannerOptions& opti
         pl.reason = "no room left: every free position is too low under the container top";
         break;
       case Fail::Support:
-        pl.reason = "no free position with at least " + std::to_string(static_cast<int>(std::lround(100 * options.min_support))) +
+        pl.reason = "no free position with at least " + std::to_string(static_cast<int>(std::lround(100 * p.min_support[i]))) +
                     " % of its base supported";
         break;
       case Fail::Stability:
@@ -366,7 +365,7 @@ Plan search_plan(const Order& order, const PlannerOptions& options, const Proble
   if (!fixed) brace(p, st, final_cost);
   const Vec2 shift = fixed ? Vec2::Zero() : final_shift(p, st, options);
   Plan plan;
-  plan.placements = placements(order, options, p, st, shift);
+  plan.placements = placements(order, p, st, shift);
   plan.sequence = bottom_up_sequence(order, plan);
   plan.summary.planner = "robopack";
   plan.summary.seed = options.seed;

@@ -68,6 +68,7 @@ struct Problem {
   Vec3 box = Vec3::Zero();
   std::vector<std::vector<Shape>> shapes;  // Per item: distinct allowed oriented sizes that fit.
   int unplaceable = 0;                     // Items without a shape: never packed.
+  std::vector<double> min_support;         // Per item: the supported share its base needs.
   std::vector<int> kind;                   // Identical items share a kind.
   std::vector<std::uint8_t> subj, obj;     // [r * n + i]: item i matches rule r's subject / object.
   std::vector<std::uint8_t> rule_active;   // Some item matches the subject and some the object.

@@ -30,6 +30,8 @@ void PlannerOptions::validate() const {
     bad("mutant_fraction", mutant_fraction, "must be in [0, 1)");
   if (!(elite_bias >= 0.0 && elite_bias <= 1.0)) bad("elite_bias", elite_bias, "must be in [0, 1]");
   if (!(min_support >= 0.0 && min_support <= 1.0)) bad("min_support", min_support, "must be in [0, 1]");
+  if (!(deformable_min_support < 0.0 || deformable_min_support <= 1.0))
+    bad("deformable_min_support", deformable_min_support, "must be in [0, 1] (or < 0: min_support)");
   if (!(contact_tolerance >= 0.0 && contact_tolerance < 0.1))
     bad("contact_tolerance", contact_tolerance, "must be in [0, 0.1) m");
   if (!(clearance >= 0.0 && clearance < 0.1)) bad("clearance", clearance, "must be in [0, 0.1) m");
@@ -65,6 +67,11 @@ Problem make_problem(const Order& order, const PlannerOptions& opt) {
     p.push_known = p.push_known || push != 0.0;
   }
   p.is_fixed.assign(p.n, 0);
+  p.min_support.assign(p.n, opt.min_support);
+  if (opt.deformable_min_support >= 0)
+    for (int i = 0; i < p.n; ++i)
+      if (order.items[i].types.contains(HandlingType::Deformable))
+        p.min_support[i] = std::min(opt.min_support, opt.deformable_min_support);
   p.shapes.resize(p.n);
   p.kind.assign(p.n, -1);
   for (int i = 0; i < p.n; ++i) {

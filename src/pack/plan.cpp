@@ -36,6 +36,8 @@ void PlanOptions::validate() const {
   if (particles && *particles < 2) bad("particles", *particles, "must be >= 2");
   if (iterations && *iterations < 1) bad("iterations", *iterations, "must be >= 1");
   if (!(min_support >= 0 && min_support <= 1)) bad("min_support", min_support, "must be in [0, 1]");
+  if (!(deformable_min_support >= 0 && deformable_min_support <= 1))
+    bad("deformable_min_support", deformable_min_support, "must be in [0, 1]");
   if (!(clearance >= 0 && clearance < 0.1)) bad("clearance", clearance, "must be in [0, 0.1) m");
   if (!(tip_acceleration >= 0 && tip_acceleration <= 50)) bad("tip_acceleration", tip_acceleration, "must be in [0, 50] m/s^2");
   if (cup_diameter && !(*cup_diameter >= 0 && *cup_diameter <= 1)) bad("cup_diameter", *cup_diameter, "must be in [0, 1] m");
@@ -51,6 +53,7 @@ arrange::PlannerOptions planner_options(const PlanOptions& options) {
   o.time_limit_s = options.time_limit_s.value_or(0.0);
   o.unpacked_generations = kUnpackedGenerations;
   o.min_support = options.min_support;
+  o.deformable_min_support = options.deformable_min_support;
   o.clearance = options.clearance;
   o.tip_acceleration = options.tip_acceleration;
   o.side_grasp_access = true;

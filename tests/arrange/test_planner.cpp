@@ -1,5 +1,6 @@
 // Tests of robopack's arrangement planner: its invariants over many seeded generated
 // orders, the paper order, determinism, orientation restrictions and unpacked reasons.
+#include "robopack/arrange/complete.hpp"
 #include "robopack/arrange/generate.hpp"
 #include "robopack/arrange/metrics.hpp"
 #include "robopack/arrange/planner.hpp"
@@ -426,6 +427,49 @@ TEST(Planner, AnItemThatFitsNowhereDoesNotExtendTheSearch) {
   EXPECT_FALSE(p.placements.back().packed);
   EXPECT_EQ(p.packed_count(), static_cast<int>(order.items.size()) - 1);
   EXPECT_LT(p.summary.iterations, 400);  // it stopped once every item that fits was packed
+}
+
+TEST(Planner, ADeformableItemRestsOnLessSupportThanARigidOne) {
+  // A 300 x 200 x 50 mm bag over a 180 mm wide block and a lower 120 mm one beside it (both
+  // already in the box): it rests on the block alone, 60 % of its base.
+  Order order;
+  order.container.size = Vec3(0.30, 0.20, 0.20);
+  Item block;
+  block.id = "block";
+  block.size = Vec3(0.18, 0.20, 0.10);
+  block.mass = 1.0;
+  Item low = block;
+  low.id = "low";
+  low.size = Vec3(0.12, 0.20, 0.08);
+  Item bag;
+  bag.id = "bag";
+  bag.size = Vec3(0.30, 0.20, 0.05);
+  bag.mass = 0.3;
+  bag.types = TypeSet::of(HandlingType::Deformable);
+  bag.orientations = OrientationSet::none();
+  bag.orientations.insert(Orientation::WDH);
+  order.items = {block, low, bag};
+  const std::vector<FixedItem> floor = {{0, Vec3(0.09, 0.10, 0.05), Orientation::WDH, 0.0},
+                                        {1, Vec3(0.24, 0.10, 0.04), Orientation::WDH, 0.0}};
+  PlannerOptions o = quick(1);
+  const Plan strict = complete_plan(order, floor, o);
+  EXPECT_FALSE(strict.placements[2].packed);
+  EXPECT_NE(strict.placements[2].reason.find("at least 75 %"), std::string::npos) << strict.placements[2].reason;
+  o.deformable_min_support = 0.5;
+  const Plan soft = complete_plan(order, floor, o);
+  ASSERT_TRUE(soft.placements[2].packed) << soft.placements[2].reason;
+  const Metrics m = evaluate(order, soft);
+  EXPECT_EQ(m.unstable_items, 0);
+  EXPECT_NEAR(m.min_support_ratio, 0.6, 1e-6);
+  // A rigid item of the bag's size keeps the 75 %, with the reason saying so.
+  order.items[2].types = TypeSet::of(HandlingType::Rigid);
+  const Plan rigid = complete_plan(order, floor, o);
+  EXPECT_FALSE(rigid.placements[2].packed);
+  o.min_support = 0.4;  // the lower of the two applies
+  order.items[2].types = TypeSet::of(HandlingType::Deformable);
+  EXPECT_TRUE(complete_plan(order, floor, o).placements[2].packed);
+  o.deformable_min_support = 1.5;
+  EXPECT_THROW(o.validate(), Error);
 }
 
 }  // namespace

@@ -274,8 +274,8 @@ TEST(Cli, PlanMinSupportBoxListAndMultiBox) {
   const fs::path tmp = temp_dir("plan-boxes");
   const std::string order = (kSource / "examples/paper/order.json").string();
   const std::string plan = (tmp / "plan.json").string();
-  // --min-support: every item's base fully supported.
-  Result r = run({"plan", order, "--min-support", "1", "-o", plan, "--quiet"});
+  // --min-support with --deformable-min-support: every item's base fully supported.
+  Result r = run({"plan", order, "--min-support", "1", "--deformable-min-support", "1", "-o", plan, "--quiet"});
   ASSERT_EQ(r.code, 0) << r.err;
   json p = json::parse(robopack::io::read_text_file(plan));
   EXPECT_GE(p["metrics"]["min_support_ratio"].get<double>(), 1.0 - 1e-9);

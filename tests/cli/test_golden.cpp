@@ -1,7 +1,11 @@
 // Behaviour stays the same across restructurings: robopack plan at the CLI defaults gives, to
-// the last bit, the plans that main's binary at 206efc0 (before src/pack) wrote for the paper
-// order (seeds 1 and 3) and for a generated 19-item order (tests/data/golden/; the whole job's
-// files compared with scripts/pack-identity, docs/build.md).
+// the last bit, the plans in tests/data/golden/ for the paper order (seeds 1 and 3) and for a
+// generated 19-item order. They are the plans of the last deliberate change of the planner's
+// behaviour (25 Dec 2026: the product searches on while items that fit are left out, and
+// deformable items rest on half their base; before that, of 206efc0, before src/pack). When a
+// change means to alter plans, regenerate them with `robopack plan ORDER --seed S -o FILE` and
+// say so in the commit; the whole job's files are compared with scripts/pack-identity
+// (docs/build.md).
 #include "cli_runner.hpp"
 
 #include "robopack/io/order_json.hpp"
@@ -33,11 +37,11 @@ void expect_same_plan(const fs::path& order, const std::string& seed, const fs::
 
 }  // namespace
 
-TEST(Golden, PaperOrderPlansAreTheSameAsBeforeThePackModule) {
+TEST(Golden, PaperOrderPlansAreUnchanged) {
   expect_same_plan(kSource / "examples/paper/order.json", "1", kSource / "tests/data/golden/paper-plan-seed1.json");
   expect_same_plan(kSource / "examples/paper/order.json", "3", kSource / "tests/data/golden/paper-plan-seed3.json");
 }
 
-TEST(Golden, AGeneratedOrdersPlanIsTheSameAsBeforeThePackModule) {
+TEST(Golden, AGeneratedOrdersPlanIsUnchanged) {
   expect_same_plan(kSource / "tests/data/golden/gen2-order.json", "1", kSource / "tests/data/golden/gen2-plan.json");
 }

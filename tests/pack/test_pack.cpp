@@ -50,6 +50,12 @@ TEST(PackOptions, DefaultsAreTheProductsNotPlainContainerLoadings) {
   EXPECT_GT(algorithm.time_limit_s, 0.0);
   EXPECT_DOUBLE_EQ(mapped.time_limit_s, 0.0);
   EXPECT_GT(mapped.max_generations, 0);
+  // Searches on while items that fit are left out; deformable items rest on half their base.
+  EXPECT_EQ(algorithm.unpacked_generations, 0);
+  EXPECT_EQ(mapped.unpacked_generations, pack::kUnpackedGenerations);
+  EXPECT_LT(algorithm.deformable_min_support, 0.0);
+  EXPECT_DOUBLE_EQ(p.deformable_min_support, 0.5);
+  EXPECT_DOUBLE_EQ(mapped.deformable_min_support, 0.5);
   const PackOptions o;
   EXPECT_TRUE(o.motion && o.verify && o.execute && o.report);
   EXPECT_EQ(o.candidates, 3);

@@ -88,6 +88,12 @@ struct PlannerOptions {
   double mutant_fraction = 0.15;  ///< Share of fresh random individuals per generation, [0, 1).
   double elite_bias = 0.7;        ///< Probability a child inherits a key from its elite parent.
   double min_support = 0.75;      ///< Minimum supported fraction of every item's base, [0, 1].
+  /// Minimum supported fraction of a deformable item's base (a soft bag rests on what is under
+  /// it and drapes over the rest), [0, 1]: the lower of this and min_support applies to items
+  /// whose types include HandlingType::Deformable; its centre of mass must still lie over the
+  /// hull of its support. Negative (the library default): min_support, as for every item.
+  /// The product's planning uses pack::PlanOptions::deformable_min_support (0.5).
+  double deformable_min_support = -1.0;
   double contact_tolerance = 0.001;  ///< Gap still counted as touching [m].
   /// Horizontal gap kept between an item and every other item beside it and the container
   /// walls, per side [m], [0, 0.1): the robot lowers an item without flush faces rubbing.

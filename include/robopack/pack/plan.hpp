@@ -59,6 +59,10 @@ struct PlanOptions {
   std::optional<int> iterations;  ///< PSO: iterations, >= 1; unset: arrange::PsoOptions' 2000.
   // robopack's planner only (the PSO planners ignore these):
   double min_support = 0.75;      ///< Minimum supported fraction of every item's base, in [0, 1].
+  /// Minimum supported fraction of a deformable item's base, in [0, 1]: the lower of this and
+  /// min_support applies to it (arrange::PlannerOptions::deformable_min_support; measured in
+  /// docs/planner.md, "Support of deformable items").
+  double deformable_min_support = 0.5;
   double clearance = 0.002;       ///< Gap kept per side between items and to the walls [m], in [0, 0.1).
   double tip_acceleration = 3.0;  ///< Transport acceleration the packing must bear without tipping
                                   ///< [m/s^2], in [0, 50]; 0: no tipping check.
