@@ -341,6 +341,10 @@ class Executor {
     X.translate(Vec3(0, 0, 0.5 * scene_.items[slot].size.z() + opt_.appear_gap));
     return X;
   }
+  /// Where the container's frame is now (it moves in the transport) [m].
+  Vec3 box_position() const {
+    return Vec3(d_->xpos[3 * box_.body], d_->xpos[3 * box_.body + 1], d_->xpos[3 * box_.body + 2]);
+  }
   /// Pose of MuJoCo body `body` now.
   Pose3 body_pose(int body) const {
     Pose3 X = Pose3::Identity();
@@ -383,7 +387,7 @@ class Executor {
   std::pair<double, double> pose_error(int slot) const {
     const ItemSlot& s = slots_[slot];
     const Vec3 c(d_->xpos[3 * s.body], d_->xpos[3 * s.body + 1], d_->xpos[3 * s.body + 2]);
-    const Vec3 box(d_->xpos[3 * box_.body], d_->xpos[3 * box_.body + 1], d_->xpos[3 * box_.body + 2]);
+    const Vec3 box = box_position();
     const mjtNum* q = d_->qpos + s.qpos + 3;
     return {(c - box - scene_.items[slot].planned_position).norm(),
             cuboid_orientation_error(Eigen::Quaterniond(q[0], q[1], q[2], q[3]), scene_.items[slot].size)};
@@ -1191,7 +1195,7 @@ void Executor::shift_place(RunState& state, int k, const ItemTrajectory& planned
 void Executor::see_box(RunState& state, int k, ItemExecution& ex) {
   const auto cpu0 = std::clock();
   mj_forward(m_.get(), d_.get());
-  const Vec3 box(d_->xpos[3 * box_.body], d_->xpos[3 * box_.body + 1], d_->xpos[3 * box_.body + 2]);
+  const Vec3 box = box_position();
   std::normal_distribution<double> pos(0.0, opt_.box_camera.position), ang(0.0, opt_.box_camera.yaw);
   for (int j = 0; j < k; ++j) {
     if (!state.in_box[static_cast<std::size_t>(j)] || parked_[j]) continue;
@@ -1438,7 +1442,7 @@ void Executor::finish_item(RunState& state, int k, const PickAttempt& p, const I
   }
   if (!parked_[k]) {
     std::tie(ex.placed_position_error, ex.placed_orientation_error) = pose_error(k);
-    const Vec3 box(d_->xpos[3 * box_.body], d_->xpos[3 * box_.body + 1], d_->xpos[3 * box_.body + 2]);
+    const Vec3 box = box_position();
     ex.placed_position = at - box;
   }
   if ((p.sized || opt_.box_camera.enabled) && play.cup == Cup::Released) {  // in the box, where the cell put it
@@ -1498,7 +1502,7 @@ void Executor::settle_and_transport(RunState& state, ExecutionResult& result, co
 // Judge each item at the end: its pose against the plan, and why it is off.
 void Executor::judge(ExecutionResult& result) const {
   const int n_items = static_cast<int>(slots_.size());
-  const Vec3 container(d_->xpos[3 * box_.body], d_->xpos[3 * box_.body + 1], d_->xpos[3 * box_.body + 2]);
+  const Vec3 container = box_position();
   for (int k = 0; k < n_items; ++k) {
     ItemExecution& ex = result.items[k];
     const ItemSlot& s = slots_[k];
