@@ -71,14 +71,15 @@ Plan complete_plan(const Order& order, const std::vector<FixedItem>& fixed, cons
   const auto t0 = Clock::now();
   Problem p = make_problem(order, options);
   // Lowest bottom first: what lies under a fixed item is in place before it.
+  std::vector<Aabb> boxes;
+  for (const FixedItem& f : fixed) boxes.push_back(fixed_box(order, f));
   std::vector<int> by_height(fixed.size());
   std::iota(by_height.begin(), by_height.end(), 0);
-  std::stable_sort(by_height.begin(), by_height.end(), [&](int a, int b) {
-    return fixed_box(order, fixed[a]).min.z() < fixed_box(order, fixed[b]).min.z();
-  });
+  std::stable_sort(by_height.begin(), by_height.end(),
+                   [&](int a, int b) { return boxes[a].min.z() < boxes[b].min.z(); });
   for (int k : by_height) {
     p.fixed.push_back(fixed[k]);
-    p.fixed_boxes.push_back(fixed_box(order, fixed[k]));
+    p.fixed_boxes.push_back(boxes[k]);
     p.is_fixed[fixed[k].item] = 1;
   }
   Plan plan = search_plan(order, options, p, t0);

@@ -69,17 +69,23 @@ TEST(Complete, GeneratedOrdersKeepTheirFixedItemsAndStayValid) {
   EXPECT_GE(complete, tried * 8 / 10);
 }
 
-TEST(Complete, AnItemLandedOffMovesTheNextTargets) {
-  // Two 20 cm cubes planned side by side; the first lands 15 mm off towards the second.
+/// Two 20 cm cubes "a" and "b" of 1 kg in a 450 x 250 x 250 mm box: room for them side by side
+/// along x, not on each other.
+Order two_cubes() {
   Order order;
   order.container.size = Vec3(0.45, 0.25, 0.25);
   Item cube;
   cube.size = Vec3(0.2, 0.2, 0.2);
   cube.mass = 1.0;
-  cube.id = "a";
-  order.items.push_back(cube);
-  cube.id = "b";
-  order.items.push_back(cube);
+  order.items = {cube, cube};
+  order.items[0].id = "a";
+  order.items[1].id = "b";
+  return order;
+}
+
+TEST(Complete, AnItemLandedOffMovesTheNextTargets) {
+  // Two 20 cm cubes planned side by side; the first lands 15 mm off towards the second.
+  const Order order = two_cubes();
   PlannerOptions o = quick(1);
   o.clearance = 0.002;
   const Plan planned = plan_robopack(order, o);
@@ -100,14 +106,7 @@ TEST(Complete, AnItemLandedOffMovesTheNextTargets) {
 
 TEST(Complete, AnItemThatNoLongerFitsIsLeftOutWithTheReason) {
   // The first cube landed in the middle: the second no longer fits beside it, nor on it.
-  Order order;
-  order.container.size = Vec3(0.45, 0.25, 0.25);
-  Item cube;
-  cube.size = Vec3(0.2, 0.2, 0.2);
-  cube.mass = 1.0;
-  order.items = {cube, cube};
-  order.items[0].id = "a";
-  order.items[1].id = "b";
+  const Order order = two_cubes();
   const FixedItem middle{0, Vec3(0.225, 0.125, 0.1), Orientation::WDH, 0.0};
   const Plan rest = complete_plan(order, {middle}, quick(1));
   expect_fixed_kept(rest, {middle});
