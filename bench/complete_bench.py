@@ -15,12 +15,10 @@ against the plan's own. A benchmark that prints figures, not a test.
 import argparse
 import json
 import os
-import pathlib
 import platform
-import subprocess
-import tempfile
 import time
 
+import bench_orders
 import robopack
 
 
@@ -62,8 +60,8 @@ def run_set(name, orders):
     packed = sum(a for a, _ in kept_share)
     wanted = sum(b for _, b in kept_share)
     print(f"{name}: {len(orders)} orders, {n} re-plans: CPU per re-plan median {1e3 * cpu[n // 2]:.1f} ms, "
-          f"p90 {1e3 * cpu[min(n - 1, int(0.9 * n))]:.1f} ms, max {1e3 * cpu[-1]:.1f} ms; the rest packed "
-          f"{packed} of {wanted} items not yet placed ({100.0 * packed / max(1, wanted):.1f} %)")
+          f"p90 {1e3 * cpu[min(n - 1, int(0.9 * n))]:.1f} ms, max {1e3 * cpu[-1]:.1f} ms; beyond the kept items the "
+          f"re-plans packed {packed} items where the plan packed {wanted} ({100.0 * packed / max(1, wanted):.1f} %)")
 
 
 def main():
@@ -74,18 +72,9 @@ def main():
     a = ap.parse_args()
     print(f"# {platform.node()} {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
           f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}")
-    gen = [robopack.generate(items=5 + (7 * s) % 21, seed=s) for s in range(1, a.orders + 1)]
-    run_set("generated", gen)
+    run_set("generated", bench_orders.generated(a.orders))
     if a.external:
-        files = sorted(f for f in os.listdir(a.external) if f.startswith("order_") and f.endswith(".json"))
-        ext = []
-        with tempfile.TemporaryDirectory() as tmp:
-            for f in files[: a.orders]:
-                out = pathlib.Path(tmp) / f
-                subprocess.run([a.cli, "import-order", os.path.join(a.external, f), "-o", str(out)], check=True,
-                               stdout=subprocess.DEVNULL)
-                ext.append(robopack.Order.from_path(str(out)))
-        run_set("external", ext)
+        run_set("external", bench_orders.external(a.external, a.cli, a.orders))
 
 
 if __name__ == "__main__":

@@ -17,25 +17,20 @@ benchmark that prints figures, not a test.
 import argparse
 import collections
 import os
-import pathlib
 import platform
-import subprocess
-import tempfile
 import time
 from concurrent.futures import ThreadPoolExecutor
 
+import bench_orders
 import robopack
 
 
 def fill(order):
+    """The items' volume over the box's (both in the order file's units)."""
     d = order.to_dict()
     box = d["container"]["size"]
-    scale = {"m": 1.0, "cm": 0.01, "mm": 0.001}[d["units"]]
-    vol = 0.0
-    for it in d["items"]:
-        s = it["size"]
-        vol += it.get("quantity", 1) * s[0] * s[1] * s[2]
-    return vol / (box[0] * box[1] * box[2]) if box[0] * box[1] * box[2] > 0 else 0.0, scale
+    vol = sum(it.get("quantity", 1) * it["size"][0] * it["size"][1] * it["size"][2] for it in d["items"])
+    return vol / (box[0] * box[1] * box[2]) if box[0] * box[1] * box[2] > 0 else 0.0
 
 
 def measure(name, orders, threads):
@@ -51,7 +46,7 @@ def measure(name, orders, threads):
     cpu = []
     for order, (plan, c) in zip(orders, results):
         m = plan.metrics.to_dict()
-        f, _ = fill(order)
+        f = fill(order)
         t["orders"] += 1
         t["items"] += m["items_total"]
         t["packed"] += m["items_packed"]
@@ -89,19 +84,10 @@ def main():
     print(f"# {platform.node()} {platform.machine()}, {os.cpu_count()} cores, "
           f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}; robopack.plan at the CLI's defaults")
     if a.generated:
-        measure(f"generated 1-{a.generated}",
-                [robopack.generate(items=5 + (7 * s) % 21, seed=s) for s in range(1, a.generated + 1)], a.threads)
+        measure(f"generated 1-{a.generated}", bench_orders.generated(a.generated), a.threads)
     if a.external:
-        files = sorted(f for f in os.listdir(a.external) if f.startswith("order_") and f.endswith(".json"))
-        ext = []
-        with tempfile.TemporaryDirectory() as tmp:
-            for f in files:
-                out = pathlib.Path(tmp) / f
-                subprocess.run([a.cli, "import-order", os.path.join(a.external, f), "-o", str(out)], check=True,
-                               stdout=subprocess.DEVNULL)
-                ext.append(robopack.Order.from_path(str(out)))
+        ext = bench_orders.external(a.external, a.cli)
         measure(f"external ({len(ext)})", ext, a.threads)
-
 
 if __name__ == "__main__":
     main()
