@@ -51,7 +51,7 @@ struct StopSignals {
 struct Args {
   std::string order, output = "out";
   PlanningArgs planning;
-  std::string cell, reach_cache;
+  std::string cell, reach_cache, boxes;
   pack::PackOptions options;
   bool no_motion = false, no_verify = false, no_execute = false, no_report = false, json = false;
   bool no_fresh_seeds = false, no_brace_fallback = false;
@@ -98,6 +98,7 @@ pack::PackOptions pack_options(const Args& a, std::ostream& err) {
   planning.quiet = true;  // no planner progress bar: pack prints its own lines
   o.plan = plan_options(planning, err);
   o.cell = a.cell;
+  if (!a.boxes.empty()) o.boxes = parse_box_list(a.boxes);
   o.reach_cache = a.reach_cache;
   o.motion = !a.no_motion;
   o.verify = !a.no_verify;
@@ -181,6 +182,14 @@ void print_arrangement(const Order& order, const Args& a, const pack::PackOption
       c << ", no cup filter";
     clearance_text += c.str();
   }
+  if (r.box) {
+    if (r.box->index >= 0)
+      out << "box: " << r.box->index + 1 << " of " << o.boxes.size() << " offered (" << size_mm(r.box->size)
+          << "), the smallest that takes every item\n";
+    else
+      out << "box: none of the " << o.boxes.size() << " offered takes every item; packed into the largest ("
+          << size_mm(r.box->size) << ")\n";
+  }
   out << "order: " << (order.name.empty() ? a.order : order.name) << " (" << order.items.size() << " items)\n"
       << "planner: " << r.plan.summary.planner << ", seed " << r.plan.summary.seed << ", " << r.plan.summary.time_s
       << " s" << clearance_text << "\n\n"
@@ -230,6 +239,11 @@ void add_pack_command(CLI::App& app, Io& io) {
   cmd->add_flag("--json", a.json, "Print pack.json's summary (status, stages, files) as JSON instead of the text")
       ->group("Input and output");
   add_planning_options(*cmd, a.planning, /*hide_advanced=*/true);
+  cmd->add_option("--boxes", a.boxes,
+                  "Offered box sizes W x D x H, comma-separated, in m or with a unit suffix (e.g. "
+                  "320x270x360mm,0.4x0.3x0.3): pack into the smallest that takes every item the cup can hold, or the "
+                  "largest if none does (the run folder's order.json is the order in that box)")
+      ->group("Planner");
   a.candidates = cmd->add_option("--candidates", a.options.candidates,
                                  "Plan this many candidates (seeds --seed, --seed + 1, ...), check each in physics and "
                                  "keep the best (most items within tolerance after the transport); 1: plan once")
@@ -282,7 +296,7 @@ void add_pack_command(CLI::App& app, Io& io) {
       io.out << pack::pack_json(order, options, r, given.order, files).dump(2) << "\n";
       return;
     }
-    if (!r.screening.candidates.empty()) print_arrangement(order, given, options, r, io.out);
+    if (!r.screening.candidates.empty()) print_arrangement(pack::packed_order(order, r), given, options, r, io.out);
     print_stages(r, dir, io.out);
     io.out << "\nstatus: " << r.summary() << "\n";
     io.out << "\nrun folder: " << dir.string() << "\n";

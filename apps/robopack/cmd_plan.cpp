@@ -21,48 +21,6 @@ namespace robopack::cli {
 
 namespace {
 
-/// Parse "--boxes": comma-separated W x D x H, in metres or with a unit suffix mm, cm or m
-/// (e.g. "320x270x360mm,0.4x0.3x0.3"). Throws robopack::Error naming the option and entry.
-std::vector<Vec3> parse_box_list(const std::string& text) {
-  std::vector<Vec3> out;
-  std::stringstream ss(text);
-  std::string entry;
-  int k = 0;
-  while (std::getline(ss, entry, ',')) {
-    ++k;
-    const std::string where = "--boxes: box " + std::to_string(k) + " '" + entry + "': ";
-    std::string body = entry;
-    const double unit = strip_length_unit(body);
-    Vec3 s;
-    std::stringstream es(body);
-    std::string part;
-    int a = 0;
-    while (std::getline(es, part, 'x')) {
-      if (a >= 3) throw Error(where + "expected W x D x H (three sizes), e.g. 320x270x360mm");
-      std::size_t used = 0;
-      double v = 0;
-      try {
-        v = std::stod(part, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != part.size()) throw Error(where + "'" + part + "' is not a number");
-      if (!(v > 0) || !std::isfinite(v)) throw Error(where + "every size must be > 0");
-      s[a++] = v * unit;
-    }
-    if (a != 3) throw Error(where + "expected W x D x H (three sizes), e.g. 320x270x360mm");
-    out.push_back(s);
-  }
-  if (out.empty()) throw Error("--boxes: no box given (expected e.g. 320x270x360mm,400x300x300mm)");
-  return out;
-}
-
-std::string size_mm(const Vec3& s) {
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "%.0f x %.0f x %.0f mm", 1e3 * s.x(), 1e3 * s.y(), 1e3 * s.z());
-  return buf;
-}
-
 /// PLAN with `suffix` before its extension: plan.json -> plan<suffix>.json.
 std::filesystem::path with_suffix(const std::filesystem::path& plan, const std::string& suffix) {
   std::filesystem::path p = plan;

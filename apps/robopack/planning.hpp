@@ -4,6 +4,7 @@
 
 #include "robopack/arrange/grasp_filter.hpp"
 #include "robopack/arrange/planner.hpp"
+#include "robopack/core/geometry.hpp"
 #include "robopack/core/order.hpp"
 #include "robopack/core/plan.hpp"
 #include "robopack/pack/plan.hpp"
@@ -13,6 +14,7 @@
 #include <cstdint>
 #include <iosfwd>
 #include <string>
+#include <vector>
 
 namespace robopack::cli {
 
@@ -64,6 +66,14 @@ double parse_vacuum(const std::string& text, const std::string& option);
 /// parse_length() of a clearance per side, which must also be below 0.1 m (--clearance,
 /// --fallback-clearance); throws robopack::Error naming `option`.
 double parse_clearance(const std::string& text, const std::string& option);
+
+/// Parse a list of box sizes for `option` (--boxes): comma-separated W x D x H, in metres or
+/// with a unit suffix mm, cm or m (e.g. "320x270x360mm,0.4x0.3x0.3"). Throws robopack::Error
+/// naming the option and the entry.
+std::vector<Vec3> parse_box_list(const std::string& text, const std::string& option = "--boxes");
+
+/// A box size as "320 x 270 x 360 mm".
+std::string size_mm(const Vec3& size);
 
 /// Add --planner, --seed, --time-limit, --particles, --iterations, --min-support, --clearance,
 /// --tip-acceleration, --brace, --cup-diameter, --max-suction-load, --quiet to `cmd`, in the

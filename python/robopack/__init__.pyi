@@ -1,7 +1,7 @@
 """Type stubs of robopack (the native module robopack._robopack, re-exported)."""
 
 import os
-from typing import Any, Callable, Dict, List, Optional, Tuple, Union
+from typing import Any, Callable, Dict, List, Optional, Sequence, Tuple, Union
 
 __version__: str
 
@@ -180,6 +180,8 @@ class PackResult:
     @property
     def stages(self) -> Dict[str, str]: ...
     @property
+    def box(self) -> Optional[Dict[str, Any]]: ...
+    @property
     def files(self) -> List[str]: ...
     @property
     def verify(self) -> Optional[Dict[str, Any]]: ...
@@ -221,6 +223,7 @@ def pack(
     particles: Optional[int] = None,
     iterations: Optional[int] = None,
     cell: Optional[Union[str, "os.PathLike[str]"]] = None,
+    boxes: Optional[Sequence[Tuple[Length, Length, Length]]] = None,
     motion: bool = True,
     verify: bool = True,
     execute: bool = True,

@@ -27,7 +27,7 @@ namespace {
 /// A result unpickled in another process keeps the JSON but not the native result (write()
 /// then refuses: pass out_dir to pack()).
 struct PackResultObj {
-  std::shared_ptr<const Order> order;
+  std::shared_ptr<const Order> order;                   // the order as packed (in the chosen box, if any)
   std::string source;                                   // the order's file, as pack.json names it
   std::shared_ptr<const pack::PackOptions> options;     // null when unpickled
   std::shared_ptr<const pack::PackResult> result;       // null when unpickled
@@ -39,9 +39,11 @@ struct PackResultObj {
   std::optional<std::string> report_html;
 };
 
-PackResultObj make_result(std::shared_ptr<const Order> order, std::string source,
+PackResultObj make_result(std::shared_ptr<const Order> given, std::string source,
                           std::shared_ptr<const pack::PackOptions> options, std::shared_ptr<const pack::PackResult> r,
                           std::vector<std::string> files) {
+  // The order the plan is of: in a chosen box (PackOptions::boxes), the order in that box.
+  std::shared_ptr<const Order> order = r->box ? std::make_shared<const Order>(r->order) : std::move(given);
   PackResultObj o{order, std::move(source), options, r, PlanObj{order, r->plan, r->metrics}, std::string(to_string(r->status)),
                   r->summary(), {}, std::move(files), {}, {}, {}, {}, r->report_html};
   for (const auto& [stage, status] : r->stage_status)
@@ -97,6 +99,9 @@ written whole at the end or not at all); None: keep everything in the result onl
 Options: robopack.plan()'s (seed, clearance, ...) and `robopack pack`'s, by the same names
 and defaults:
   cell             robot cell file; None: the bundled one
+  boxes            offered box sizes, a list of (width, depth, height) lengths: pack into the
+                   smallest that takes every item the cup can hold (the largest if none does;
+                   PackResult.box says which); None: the order's container
   motion, verify, execute, report   the stages (True; execute needs motion)
   candidates       physics-screened candidates, seeds seed, seed+1, ... (None: 3; with
                    verify=False: 1)
@@ -120,6 +125,17 @@ std::pair<std::shared_ptr<pack::PackOptions>, py::object> pack_args(py::dict kwa
   pack::PackOptions& o = *options;
   o.plan = plan_options_from(kw);
   if (auto v = kw.object("cell"); !v.is_none()) o.cell = fspath(v);
+  if (auto v = kw.object("boxes"); !v.is_none()) {
+    if (!py::isinstance<py::sequence>(v) || py::isinstance<py::str>(v))
+      throw py::type_error("boxes: expected a list of (width, depth, height) lengths");
+    for (py::handle b : v) {
+      const std::string name = "boxes[" + std::to_string(o.boxes.size()) + "]";
+      if (!py::isinstance<py::sequence>(b) || py::isinstance<py::str>(b) || py::len(b) != 3)
+        throw py::type_error(name + ": expected (width, depth, height), three lengths");
+      const py::sequence side = py::reinterpret_borrow<py::sequence>(b);
+      o.boxes.emplace_back(length_arg(side[0], name), length_arg(side[1], name), length_arg(side[2], name));
+    }
+  }
   o.motion = kw.get<bool>("motion", o.motion);
   o.verify = kw.get<bool>("verify", o.verify);
   o.execute = kw.get<bool>("execute", o.execute) && o.motion;
@@ -253,6 +269,9 @@ void bind_pack(py::module_& m) {
         for (const auto& [stage, status] : r.stages) d[py::str(stage)] = status;
         return d;
       }, "Each stage that ran and its status, in order.")
+      .def_property_readonly("box", [json_or_none](const R& r) { return json_or_none(r.pack.value("box", nlohmann::json())); },
+                             "The box chosen from the offered `boxes` as pack.json holds it (chosen: its index, "
+                             "None if none takes every item and the largest was used; size_m), or None.")
       .def_readonly("files", &R::files, "The run folder's files (relative paths) when out_dir was given, else [].")
       .def_property_readonly("verify", [json_or_none](const R& r) { return json_or_none(r.verify); },
                              "The physics check as verify.json holds it, or None when it did not run.")

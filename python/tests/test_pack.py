@@ -2,6 +2,7 @@
 
 import json
 import os
+import pickle
 import signal
 import subprocess
 import sys
@@ -71,6 +72,29 @@ def test_pack_in_memory_and_write(py_run, tmp_path):
     assert without_times(again.plan.to_dict()) == without_times(result.plan.to_dict())
     files = again.write(tmp_path / "later")
     assert "pack.json" in files and (tmp_path / "later" / "plan.json").exists()
+
+
+def test_pack_chooses_the_box_as_the_cli_does(cli, tmp_path):
+    # Largest first; the 400 x 300 x 250 mm box is the smallest that takes the paper order.
+    boxes = [("600mm", "400mm", "400mm"), (0.25, 0.25, 0.25), (0.4, "30cm", 0.25)]
+    stages = {"motion": False, "verify": False, "report": False}
+    result = robopack.pack(PAPER_ORDER, tmp_path / "py", boxes=boxes, **stages)
+    assert result.box["chosen"] == 2 and result.box["size_m"] == [0.4, 0.3, 0.25]
+    assert "order.json" in result.files
+    assert load(tmp_path / "py" / "order.json")["container"]["size"] == [0.4, 0.3, 0.25]
+    again = pickle.loads(pickle.dumps(result))
+    assert again.box == result.box and again.plan.to_dict() == result.plan.to_dict()
+    r = subprocess.run([cli, "pack", str(PAPER_ORDER), "-o", str(tmp_path / "cli"), "-q", "--no-motion", "--no-verify",
+                        "--no-report", "--boxes", "600x400x400mm,0.25x0.25x0.25,400x300x250mm"],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "the smallest that takes every item" in r.stdout
+    for name in ("plan.json", "order.json"):
+        assert without_times(load(tmp_path / "py" / name)) == without_times(load(tmp_path / "cli" / name)), name
+    with pytest.raises(TypeError, match=r"boxes\[0\]"):
+        robopack.pack(PAPER_ORDER, boxes=[(0.4, 0.3)], **stages)
+    with pytest.raises(ValueError, match=r"boxes\[0\]"):
+        robopack.pack(PAPER_ORDER, boxes=[(0.4, 0.3, 30.0)], **stages)
 
 
 def test_pack_options_are_checked():

@@ -20,6 +20,8 @@ std::string_view to_string(Stage s) {
 PackResult run(const Order& order, const PackOptions& options, const Callbacks& callbacks) {
   const Setup s = prepare(order, options);
   PackResult r;
+  r.order = s.order;
+  r.box = s.box;
   using StageFn = void (*)(const Setup&, PackResult&, const Callbacks&);
   struct Step {
     Stage stage;

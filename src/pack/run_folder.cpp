@@ -14,6 +14,8 @@
 
 namespace robopack::pack {
 
+const Order& packed_order(const Order& given, const PackResult& result) { return result.box ? result.order : given; }
+
 namespace {
 
 using nlohmann::json;
@@ -73,8 +75,9 @@ void variant_fields(const PackOptions& o, const PackResult& r, json& j) {
 
 }  // namespace
 
-json pack_json(const Order& order, const PackOptions& o, const PackResult& r, const std::string& order_source,
+json pack_json(const Order& given, const PackOptions& o, const PackResult& r, const std::string& order_source,
                const std::vector<std::string>& files) {
+  const Order& order = packed_order(given, r);
   json j = {{"format", "robopack.pack/1"},
             {"status", std::string(to_string(r.status))},
             {"run", r.interrupted ? "interrupted" : "complete"},
@@ -93,6 +96,15 @@ json pack_json(const Order& order, const PackOptions& o, const PackResult& r, co
   for (const auto& [stage, t] : r.stage_wall_time_s) times[std::string(to_string(stage))] = t;
   j["stage_wall_time_s"] = times;
   variant_fields(o, r, j);
+  j["box"] = nullptr;
+  if (r.box) {
+    json offered = json::array();
+    for (const Vec3& b : o.boxes) offered.push_back({b.x(), b.y(), b.z()});
+    j["box"] = {{"offered_m", offered},
+                {"chosen", r.box->index >= 0 ? json(r.box->index) : json(nullptr)},
+                {"size_m", {r.box->size.x(), r.box->size.y(), r.box->size.z()}},
+                {"order", "order.json"}};
+  }
   j["candidates"] = r.screened ? o.candidates : 1;
   j["feedback_rounds"] = r.screened ? o.feedback_rounds : 0;
   j["fresh_seeds"] = r.screened && o.experiments.fresh_seeds;
@@ -131,8 +143,9 @@ void check_replaceable(const fs::path& dir) {
 
 }  // namespace
 
-std::vector<std::string> write_run_folder(const fs::path& dir_in, const Order& order, const PackOptions& o,
+std::vector<std::string> write_run_folder(const fs::path& dir_in, const Order& given, const PackOptions& o,
                                           const PackResult& r, const std::string& order_source) {
+  const Order& order = packed_order(given, r);
   const fs::path dir = dir_in.has_filename() ? dir_in : dir_in.parent_path();
   check_replaceable(dir);
   const fs::path tmp = sibling(dir, "tmp");
@@ -143,6 +156,8 @@ std::vector<std::string> write_run_folder(const fs::path& dir_in, const Order& o
   };
   try {
     fs::create_directories(tmp);
+    // In a chosen box, the plan is of the order in that box: the folder holds that order.
+    if (r.box) put("order.json", io::order_to_json(order).dump(2) + "\n");
     if (!r.screening.candidates.empty()) {
       put("plan.json", io::plan_to_json(order, r.plan, &r.metrics).dump(2) + "\n");
       put("metrics.json", io::metrics_to_json(order, r.metrics).dump(2) + "\n");
@@ -158,7 +173,7 @@ std::vector<std::string> write_run_folder(const fs::path& dir_in, const Order& o
     if (r.execution) put("execute.json", sim::execution_to_json(*r.execution, r.execute_options).dump(2) + "\n");
     if (r.report_html) put("report.html", *r.report_html);
     files.push_back("pack.json");
-    io::write_text_file(tmp / "pack.json", pack_json(order, o, r, order_source, files).dump(2) + "\n");
+    io::write_text_file(tmp / "pack.json", pack_json(given, o, r, order_source, files).dump(2) + "\n");
     // The new run takes DIR's place; an earlier run folder goes as a whole.
     const fs::path old = sibling(dir, "old");
     const bool had = fs::exists(dir);

@@ -1,6 +1,7 @@
 // prepare(): the job's fixed inputs, and PackOptions::validate().
 #include "robopack/core/error.hpp"
 #include "robopack/io/cell_json.hpp"
+#include "robopack/io/limits.hpp"
 #include "robopack/motion/cell_check.hpp"
 #include "robopack/motion/suction.hpp"
 #include "robopack/pack/run.hpp"
@@ -28,6 +29,14 @@ void PackOptions::validate() const {
     if (!(f >= 0 && f < 0.1)) bad("fallback_clearance", std::to_string(f), "must be in [0, 0.1) m");
     if (f == plan.clearance) bad("fallback_clearance", std::to_string(f), "is the clearance itself; give another length");
   }
+  if (!boxes.empty() && plan.planner != Planner::robopack)
+    bad("boxes", std::to_string(boxes.size()) + " offered", "work with the robopack planner only");
+  if (boxes.size() > io::limits::kMaxListEntries)
+    bad("boxes", std::to_string(boxes.size()) + " offered", "must be at most " + std::to_string(io::limits::kMaxListEntries));
+  for (std::size_t k = 0; k < boxes.size(); ++k)
+    for (int a = 0; a < 3; ++a)
+      if (!(boxes[k][a] >= io::limits::kMinContainerSide && boxes[k][a] <= io::limits::kMaxContainerSide))
+        bad("boxes[" + std::to_string(k) + "]", std::to_string(boxes[k][a]) + " m", "must be between 1 cm and 20 m");
   for (const double g : experiments.rating_release_gaps)
     if (!(std::isfinite(g) && g >= 0)) bad("experiments.rating_release_gaps", std::to_string(g), "must be finite and >= 0");
 }
@@ -63,6 +72,23 @@ std::vector<Variant> planner_variants(const PackOptions& o) {
   return variants;
 }
 
+/// The box of options.boxes the job packs into (see PackOptions::boxes): the smallest in which
+/// robopack's planner packs every item of the cup-filtered order that has an orientation left.
+ChosenBox choose_box(const Order& filtered, const PackOptions& options) {
+  PlanOptions plan = options.plan;
+  plan.progress = {};  // the trial plans are not the arrange stage's
+  const arrange::BoxChoice c = arrange::plan_smallest_box(filtered, options.boxes, planner_options(plan));
+  ChosenBox box;
+  box.index = c.box;
+  if (c.box >= 0) {
+    box.size = options.boxes[static_cast<std::size_t>(c.box)];
+  } else {  // none takes every item: the largest (the last of equal volume)
+    for (const Vec3& b : options.boxes)
+      if (b.prod() >= box.size.prod()) box.size = b;
+  }
+  return box;
+}
+
 }  // namespace
 
 Setup prepare(const Order& order, const PackOptions& options) {
@@ -73,14 +99,23 @@ Setup prepare(const Order& order, const PackOptions& options) {
   const bool robopack = options.plan.planner == Planner::robopack;
   s.cell_path = options.cell.empty() ? io::default_cell_path() : options.cell;
   if (options.motion || robopack) s.robot_cell = motion::load_robot_cell(io::read_cell_file(s.cell_path));
-  // A cell that cannot work (box or pick station out of reach, the robot colliding at home, no
-  // top-down pose over the box) is refused before any planning, saying why (motion/cell_check.hpp).
-  if (options.motion) motion::refuse_unworkable_cell(*s.robot_cell, order.container.size, s.cell_path.string());
   // The cup the arrangement leaves a face for: the cell's tool cup unless the options say
   // otherwise (then the motion planner and the executor use that cup too); 0: no cup filter.
   s.tool_cup = s.robot_cell ? motion::tool_cup_diameter(s.robot_cell->model) : kDefaultCupDiameter;
   s.cup = cup_diameter(options.plan, s.tool_cup);
   s.cup_given = options.plan.cup_diameter.has_value();
+  // robopack's planner plans the order with the cup filter applied, so that the feedback's
+  // stable orientations are chosen among those the cup can hold.
+  if (robopack) s.cup_filtered = cup_filter(order, options.plan, s.tool_cup);
+  // The box, when boxes are offered: every stage packs the order in it.
+  if (!options.boxes.empty()) {
+    s.box = choose_box(s.cup_filtered->order, options);
+    s.order.container.size = s.box->size;
+    s.cup_filtered->order.container.size = s.box->size;
+  }
+  // A cell that cannot work (box or pick station out of reach, the robot colliding at home, no
+  // top-down pose over the box) is refused before any planning, saying why (motion/cell_check.hpp).
+  if (options.motion) motion::refuse_unworkable_cell(*s.robot_cell, s.order.container.size, s.cell_path.string());
   s.variants = planner_variants(options);
   // The screening: seeds, feedback rounds, variants in turn.
   s.screen.variants = std::max<int>(1, static_cast<int>(s.variants.size()));
@@ -95,11 +130,8 @@ Setup prepare(const Order& order, const PackOptions& options) {
                                             ? std::filesystem::temp_directory_path() / "robopack-reachability.bin"
                                             : options.reach_cache;
     s.reach = motion::ReachabilityMap::load_or_compute(
-        *s.robot_cell, motion::default_reachability_grid(s.robot_cell->cell, order.container.size), cache);
+        *s.robot_cell, motion::default_reachability_grid(s.robot_cell->cell, s.order.container.size), cache);
   }
-  // robopack's planner plans the order with the cup filter applied, so that the feedback's
-  // stable orientations are chosen among those the cup can hold.
-  if (robopack) s.cup_filtered = cup_filter(order, options.plan, s.tool_cup);
   return s;
 }
 

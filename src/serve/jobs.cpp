@@ -24,7 +24,8 @@ JobOutcome run_job(const nlohmann::json& request, const JobContext& context) {
   const pack::PackResult result = pack::run(order, options, callbacks);
   if (result.interrupted) throw JobCancelled();
   pack::write_run_folder(context.folder, order, options, result, "order.json");
-  io::write_text_file(context.folder / "order.json", io::order_to_json(order).dump(2) + "\n");
+  // The folder holds the order its plan is of: in a chosen box, write_run_folder wrote it.
+  if (!result.box) io::write_text_file(context.folder / "order.json", io::order_to_json(order).dump(2) + "\n");
   return JobOutcome{std::string(to_string(result.status)), result.summary()};
 }
 

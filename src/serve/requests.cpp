@@ -2,6 +2,7 @@
 
 #include "robopack/arrange/metrics.hpp"
 #include "robopack/core/error.hpp"
+#include "robopack/io/limits.hpp"
 #include "robopack/io/order_json.hpp"
 #include "robopack/io/plan_json.hpp"
 #include "robopack/pack/plan.hpp"
@@ -150,6 +151,28 @@ pack::PlanOptions read_plan_options(const nlohmann::json& options, const std::st
   return s;
 }
 
+namespace {
+
+/// "boxes": a list of [width, depth, height] in metres, each side in [1 cm, 20 m], at most 64.
+std::vector<Vec3> box_sizes(const nlohmann::json& v, const std::string& path) {
+  if (!v.is_array() || v.empty() || v.size() > io::limits::kMaxListEntries)
+    throw BadRequest(400, path, "must be a list of 1 to " + std::to_string(io::limits::kMaxListEntries) +
+                                    " boxes [width, depth, height] in m");
+  std::vector<Vec3> sizes;
+  for (std::size_t k = 0; k < v.size(); ++k) {
+    const std::string p = path + "[" + std::to_string(k) + "]";
+    if (!v[k].is_array() || v[k].size() != 3) throw BadRequest(400, p, "must be [width, depth, height] in m");
+    Vec3 s;
+    for (int a = 0; a < 3; ++a)
+      s[a] = number(v[k][static_cast<std::size_t>(a)], p + "[" + std::to_string(a) + "]", io::limits::kMinContainerSide,
+                    io::limits::kMaxContainerSide);
+    sizes.push_back(s);
+  }
+  return sizes;
+}
+
+}  // namespace
+
 pack::PackOptions read_pack_options(const nlohmann::json& options, const std::string& path, const RequestLimits& limits) {
   if (!options.is_object()) throw BadRequest(400, path, "must be an object (got " + type_name(options) + ")");
   pack::PackOptions s;
@@ -165,6 +188,7 @@ pack::PackOptions read_pack_options(const nlohmann::json& options, const std::st
     else if (key == "replan_rounds") s.replan_rounds = static_cast<int>(integer(v, p, 1, 20));
     else if (key == "candidates") s.candidates = static_cast<int>(integer(v, p, 1, 64));
     else if (key == "feedback_rounds") s.feedback_rounds = static_cast<int>(integer(v, p, 0, 16));
+    else if (key == "boxes") s.boxes = box_sizes(v, p);
     else throw BadRequest(400, p, "unknown option");
   }
   check_planner_options(s.plan, path);

@@ -84,6 +84,13 @@ TEST(PackOptions, BadOptionsThrowNamingTheField) {
   PackOptions same;
   same.fallback_clearance = same.plan.clearance;
   expect_naming(same, "fallback_clearance");
+  PackOptions huge;
+  huge.boxes = {{0.3, 0.2, 0.2}, {30, 0.2, 0.2}};
+  expect_naming(huge, "boxes[1]");
+  PackOptions pso;
+  pso.plan.planner = Planner::pso;
+  pso.boxes = {{0.3, 0.2, 0.2}};
+  expect_naming(pso, "boxes");
 }
 
 TEST(PackRun, TheArrangementAlonePacksThePaperOrder) {
@@ -104,6 +111,53 @@ TEST(PackRun, TheArrangementAlonePacksThePaperOrder) {
   ASSERT_EQ(p.placements.size(), r.plan.placements.size());
   for (std::size_t i = 0; i < p.placements.size(); ++i)
     EXPECT_EQ(p.placements[i].position, r.plan.placements[i].position) << i;
+}
+
+/// Boxes offered largest first, so that the choice must sort them: 600 x 400 x 400 mm takes the
+/// paper order, 400 x 300 x 250 mm (smaller) too; a 250 mm cube (0.0156 m^3) and 12 x 12 x 50 cm
+/// hold less than the items' 0.0167 m^3.
+std::vector<Vec3> offered_boxes() { return {{0.6, 0.4, 0.4}, {0.25, 0.25, 0.25}, {0.4, 0.3, 0.25}, {0.12, 0.12, 0.5}}; }
+
+TEST(PackRun, OfferedBoxesPackIntoTheSmallestThatTakesEveryItem) {
+  Order order = paper_order();
+  // An item no face of which holds the 40 mm cup can go in no box; it must not make every box
+  // look too small (it did: the largest was then taken).
+  Item tiny = order.items.front();
+  tiny.id = "tiny";
+  tiny.size = {0.03, 0.03, 0.03};
+  order.items.push_back(tiny);
+  PackOptions o = arrange_only();
+  o.boxes = offered_boxes();
+  const PackResult r = pack::run(order, o);
+  ASSERT_TRUE(r.box.has_value());
+  EXPECT_EQ(r.box->index, 2);
+  EXPECT_EQ(r.box->size, Vec3(0.4, 0.3, 0.25));
+  EXPECT_EQ(r.order.container.size, Vec3(0.4, 0.3, 0.25));
+  EXPECT_EQ(r.metrics.items_packed, 11) << r.summary();
+  EXPECT_EQ(r.status, Status::partial);  // the tiny item is left out, with the cup's reason
+  EXPECT_FALSE(r.plan.placements.back().packed);
+  EXPECT_NE(r.plan.placements.back().reason.find("cup"), std::string::npos) << r.plan.placements.back().reason;
+  // Measured in the chosen box, the plan is valid: nothing outside it.
+  const Metrics m = evaluate(r.order, r.plan);
+  EXPECT_NEAR(m.outside_volume, 0.0, 1e-12);
+  EXPECT_NEAR(m.overlap_volume, 0.0, 1e-12);
+  // Without boxes the result says so and keeps the order's container.
+  const PackResult plain = pack::run(order, arrange_only());
+  EXPECT_FALSE(plain.box.has_value());
+  EXPECT_EQ(plain.order.container.size, order.container.size);
+}
+
+TEST(PackRun, WhenNoOfferedBoxTakesEveryItemTheLargestIsUsed) {
+  const Order order = paper_order();
+  PackOptions o = arrange_only();
+  o.boxes = {{0.25, 0.25, 0.25}, {0.12, 0.12, 0.5}};
+  const PackResult r = pack::run(order, o);
+  ASSERT_TRUE(r.box.has_value());
+  EXPECT_EQ(r.box->index, -1);
+  EXPECT_EQ(r.box->size, Vec3(0.25, 0.25, 0.25));
+  EXPECT_LT(r.metrics.items_packed, 11);
+  EXPECT_GT(r.metrics.items_packed, 0);
+  EXPECT_EQ(r.status, Status::partial);
 }
 
 TEST(Complete, ThePublicCallKeepsThePartialPlanAndCompletesIt) {
@@ -188,6 +242,28 @@ TEST(RunFolder, IsWrittenWholeAndReplacesAnEarlierRunAsAWhole) {
   // Nothing of the temporary or old folders is left beside it.
   for (const auto& e : fs::directory_iterator(dir.parent_path()))
     EXPECT_EQ(e.path().filename().string().find(".whole."), std::string::npos) << e.path();
+}
+
+TEST(RunFolder, InAChosenBoxHoldsTheOrderInThatBox) {
+  const Order order = paper_order();
+  PackOptions o = arrange_only();
+  o.boxes = offered_boxes();
+  const PackResult r = pack::run(order, o);
+  const fs::path dir = scratch("boxed");
+  pack::write_run_folder(dir, order, o, r, "order.json");
+  EXPECT_EQ(files_in(dir), (std::set<std::string>{"metrics.json", "order.json", "pack.json", "plan.json"}));
+  const Order boxed = read_order(dir / "order.json");
+  EXPECT_TRUE(boxed.container.size.isApprox(Vec3(0.4, 0.3, 0.25)));
+  ASSERT_EQ(boxed.items.size(), order.items.size());
+  // plan.json is a plan of order.json (its container is checked against the order's), not of
+  // the order as given.
+  const nlohmann::json plan = nlohmann::json::parse(io::read_text_file(dir / "plan.json"));
+  EXPECT_EQ(parse_plan(plan, boxed).packed_count(), 11);
+  EXPECT_THROW(parse_plan(plan, order), Error);
+  const nlohmann::json pj = nlohmann::json::parse(io::read_text_file(dir / "pack.json"));
+  EXPECT_EQ(pj.at("box").at("chosen"), 2);
+  EXPECT_EQ(pj.at("box").at("order"), "order.json");
+  EXPECT_EQ(pj.at("box").at("offered_m").size(), 4u);
 }
 
 TEST(RunFolder, AFolderOfOtherFilesIsRefusedAndLeftAlone) {

@@ -86,6 +86,16 @@ TEST(ServeRequests, PlanSettingsFromTheQueryAreTypedAndChecked) {
   EXPECT_EQ(j.plan.seed, 3U);
   EXPECT_EQ(refusal([&] { read_pack_options({{"motion", false}}, "options", limits); }),
             std::make_pair(400, std::string("options.execute")));
+  // Offered boxes: [width, depth, height] in m, each side checked with its path.
+  const pack::PackOptions b = read_pack_options({{"boxes", {{0.4, 0.3, 0.25}, {0.6, 0.4, 0.4}}}}, "options", limits);
+  ASSERT_EQ(b.boxes.size(), 2U);
+  EXPECT_DOUBLE_EQ(b.boxes[1].z(), 0.4);
+  EXPECT_EQ(refusal([&] { read_pack_options({{"boxes", {{0.4, 0.3, 0.25}, {0.6, 40, 0.4}}}}, "options", limits); }),
+            std::make_pair(400, std::string("options.boxes[1][1]")));
+  EXPECT_EQ(refusal([&] { read_pack_options({{"boxes", {{0.4, 0.3}}}}, "options", limits); }),
+            std::make_pair(400, std::string("options.boxes[0]")));
+  EXPECT_EQ(refusal([&] { read_pack_options({{"boxes", nlohmann::json::array()}}, "options", limits); }),
+            std::make_pair(400, std::string("options.boxes")));
 }
 
 TEST(ServeRequests, PlanJsonIsThePlanFileWithItsMetrics) {

@@ -188,7 +188,8 @@ struct BoxChoice {
 };
 
 /// Choose the smallest box (by volume) from `sizes` [m] in which the planner packs every item
-/// of `order`; boxes are tried in increasing volume. Throws robopack::Error if `sizes` is
+/// of `order` that has an allowed orientation (an item the cup filter left none cannot go in
+/// any box); boxes are tried in increasing volume. Throws robopack::Error if `sizes` is
 /// empty or a size is not positive.
 BoxChoice plan_smallest_box(const Order& order, const std::vector<Vec3>& sizes,
                             const PlannerOptions& options);

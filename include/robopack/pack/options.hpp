@@ -29,6 +29,12 @@ struct PackOptions {
   PlanOptions plan;                 ///< The arrangement planner (the arrange stage).
   /// Robot cell file (robopack.cell/1); empty: the bundled data/cells/default.json (io::default_cell_path()).
   std::filesystem::path cell;
+  /// Offered box sizes W x D x H [m], at most 64, each side in [1 cm, 20 m] (robopack's planner
+  /// only): the job packs into the smallest (by volume) in which the planner, at these planning
+  /// options and before any screening, packs every item the cup can hold
+  /// (arrange::plan_smallest_box), or into the largest when none does; the result's `box` says
+  /// which. Empty: the order's own container.
+  std::vector<Vec3> boxes;
   // --- the stages (arrange always runs)
   bool motion = true;   ///< Plan the robot's motions (and check them densely).
   bool verify = true;   ///< The physics check of the kept plan (pictures included).

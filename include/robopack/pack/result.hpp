@@ -4,6 +4,7 @@
 /// its status, and the record of the screened candidates.
 
 #include "robopack/arrange/metrics.hpp"
+#include "robopack/core/order.hpp"
 #include "robopack/core/plan.hpp"
 #include "robopack/core/status.hpp"
 #include "robopack/motion/planner.hpp"
@@ -58,10 +59,18 @@ struct Variant {
   bool fallback_clearance = false;  ///< The fallback clearance's variant.
 };
 
+/// The box the job packed into, chosen from PackOptions::boxes.
+struct ChosenBox {
+  int index = -1;            ///< Into PackOptions::boxes; -1: no offered box takes every item, so the largest.
+  Vec3 size = Vec3::Zero();  ///< Its inner size W x D x H [m].
+};
+
 /// The result of pack::run.
 struct PackResult {
   Status status = Status::failed;  ///< The worst of the stages' statuses that ran.
   bool interrupted = false;        ///< Callbacks::cancelled stopped the job (the stages below that ran are kept).
+  Order order;                     ///< The order as packed: as given, in the chosen box when `box` is set.
+  std::optional<ChosenBox> box;    ///< The box chosen from PackOptions::boxes; unset: none offered.
   // --- arrange
   Plan plan;                           ///< The kept arrangement.
   arrange::Metrics metrics;            ///< Its measures (arrange::evaluate).

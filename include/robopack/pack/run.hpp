@@ -30,7 +30,8 @@ namespace robopack::pack {
 
 /// A job's fixed inputs once set up (prepare()): immutable while the stages run.
 struct Setup {
-  Order order;                                 ///< The order as given.
+  Order order;                                 ///< The order as given, in the chosen box if boxes are offered.
+  std::optional<ChosenBox> box;                ///< The chosen box (PackOptions::boxes); unset: the order's container.
   PackOptions options;                         ///< The options, validated.
   std::filesystem::path cell_path;             ///< The cell file used.
   std::optional<motion::RobotCell> robot_cell; ///< The cell with its robot loaded (motion or robopack's planner).
@@ -48,8 +49,8 @@ struct Setup {
   int number(Stage stage) const;
 };
 
-/// Validate the options, load the cell and the reachability map, and set up the cup filter
-/// and the planner variants. Throws robopack::Error on bad options or a bad cell.
+/// Validate the options, load the cell, set up the cup filter, choose the box when boxes are
+/// offered (PackOptions::boxes), load the reachability map and set up the planner variants. Throws robopack::Error on bad options or a bad cell.
 Setup prepare(const Order& order, const PackOptions& options);
 
 /// Stage 1: plan the arrangement, with robopack's planner together with the robot's motions

@@ -1,7 +1,7 @@
 #pragma once
 /// @file
 /// The run folder of the whole job (`robopack pack -o DIR`, docs/formats.md): plan.json,
-/// metrics.json, pack.json, and for the stages that ran trajectories.json, verify.json with
+/// metrics.json, pack.json, order.json when the job chose a box, and for the stages that ran trajectories.json, verify.json with
 /// pictures/, execute.json and report.html.
 ///
 /// The folder is written whole or not at all: every file goes into a fresh temporary folder
@@ -21,6 +21,10 @@
 #include <vector>
 
 namespace robopack::pack {
+
+/// The order the run folder's files are of: `given` (the order given to pack::run), or
+/// result.order when the job chose a box (result.box), which the folder then holds as order.json.
+const Order& packed_order(const Order& given, const PackResult& result);
 
 /// pack.json ("robopack.pack/1"): the run's status, stages and files, the options that shape
 /// what the robot meets, and every screened candidate. `order_source` names the order (its

@@ -62,7 +62,8 @@ pack::PlanOptions read_plan_options(const nlohmann::json& options, const std::st
                                     const RequestLimits& limits);
 
 /// The whole job's options: the plan options and motion, verify, execute, report (the stages),
-/// replan_rounds, candidates, feedback_rounds.
+/// replan_rounds, candidates, feedback_rounds, boxes (offered box sizes, [[width, depth, height],
+/// ...] in m: the job packs into the smallest that takes every item, pack::PackOptions::boxes).
 pack::PackOptions read_pack_options(const nlohmann::json& options, const std::string& path,
                                     const RequestLimits& limits);
 
