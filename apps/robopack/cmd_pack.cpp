@@ -7,6 +7,7 @@
 #include "robopack/core/error.hpp"
 #include "robopack/io/order_json.hpp"
 #include "robopack/io/plan_json.hpp"
+#include "robopack/pack/boxes.hpp"
 #include "robopack/pack/run.hpp"
 #include "robopack/pack/run_folder.hpp"
 
@@ -53,6 +54,7 @@ struct Args {
   PlanningArgs planning;
   std::string cell, reach_cache, boxes;
   pack::PackOptions options;
+  int max_boxes = 1;
   bool no_motion = false, no_verify = false, no_execute = false, no_report = false, json = false;
   bool no_fresh_seeds = false, no_brace_fallback = false;
   std::string rating_release_gaps;  // empty: the default
@@ -99,6 +101,7 @@ pack::PackOptions pack_options(const Args& a, std::ostream& err) {
   o.plan = plan_options(planning, err);
   o.cell = a.cell;
   if (!a.boxes.empty()) o.boxes = parse_box_list(a.boxes);
+  o.max_boxes = a.max_boxes;
   o.reach_cache = a.reach_cache;
   o.motion = !a.no_motion;
   o.verify = !a.no_verify;
@@ -221,6 +224,22 @@ void print_stages(const pack::PackResult& r, const std::filesystem::path& dir, s
         << " dropped, " << seconds(pack::Stage::execute) << " s\n";
 }
 
+/// The lines printed for a job split over several boxes.
+void print_boxes(const Order& order, const pack::BoxesResult& r, const std::filesystem::path& dir, std::ostream& out) {
+  out << "one box does not take every item: shared out over " << r.boxes.size() << " boxes\n";
+  for (std::size_t k = 0; k < r.boxes.size(); ++k)
+    out << "box " << k + 1 << " of " << r.boxes.size() << " (" << size_mm(r.boxes[k].order.container.size) << ", "
+        << r.item_index[k].size() << " items): " << r.boxes[k].summary() << "\n";
+  if (!r.unpacked.empty()) {
+    out << "no box holds:";
+    for (const int i : r.unpacked) out << " " << order.items[static_cast<std::size_t>(i)].id;
+    out << "\n";
+  }
+  out << "\nstatus: " << r.summary() << "\n\nrun folder: " << dir.string() << "\n";
+  for (std::size_t k = 0; k < r.boxes.size(); ++k) out << "  box-" << k + 1 << "/\n";
+  out << "  pack.json\n";
+}
+
 }  // namespace
 
 // The main job: plan the order, evaluate the plan, plan the robot's motions, check the plan
@@ -243,6 +262,12 @@ void add_pack_command(CLI::App& app, Io& io) {
                   "Offered box sizes W x D x H, comma-separated, in m or with a unit suffix (e.g. "
                   "320x270x360mm,0.4x0.3x0.3): pack into the smallest that takes every item the cup can hold, or the "
                   "largest if none does (the run folder's order.json is the order in that box)")
+      ->group("Planner");
+  cmd->add_option("--max-boxes", a.max_boxes,
+                  "When one box does not take every item, share them out over at most N boxes of its size (each as "
+                  "full as it goes) and run the whole job for each, in DIR/box-1, DIR/box-2, ...")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64))
       ->group("Planner");
   a.candidates = cmd->add_option("--candidates", a.options.candidates,
                                  "Plan this many candidates (seeds --seed, --seed + 1, ...), check each in physics and "
@@ -285,13 +310,21 @@ void add_pack_command(CLI::App& app, Io& io) {
       };
     cb.cancelled = [] { return g_stop.load(); };
     StopSignals signals;
-    const pack::PackResult r = pack::run(order, options, cb);
-    const std::vector<std::string> files = pack::write_run_folder(dir, order, options, r, given.order);
-    if (r.interrupted) {
+    const pack::BoxesResult boxes = pack::run_boxes(order, options, cb);
+    const std::vector<std::string> files = pack::write_boxes_folder(dir, order, options, boxes, given.order);
+    if (boxes.interrupted) {
       io.err << "pack: interrupted; the stages done so far are in " << dir.string() << " (pack.json: run \"interrupted\")\n";
       throw Interrupted();
     }
-    io.report(r.status);
+    io.report(boxes.status);
+    if (boxes.split) {
+      if (given.json)
+        io.out << pack::boxes_json(order, options, boxes, given.order, files).dump(2) << "\n";
+      else
+        print_boxes(order, boxes, dir, io.out);
+      return;
+    }
+    const pack::PackResult& r = boxes.boxes.front();
     if (given.json) {
       io.out << pack::pack_json(order, options, r, given.order, files).dump(2) << "\n";
       return;

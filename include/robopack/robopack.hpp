@@ -25,6 +25,7 @@
 #include "robopack/io/order_json.hpp"
 #include "robopack/io/plan_json.hpp"
 #include "robopack/io/report.hpp"
+#include "robopack/pack/boxes.hpp"
 #include "robopack/pack/options.hpp"
 #include "robopack/pack/plan.hpp"
 #include "robopack/pack/result.hpp"

@@ -18,7 +18,11 @@ std::string_view to_string(Stage s) {
 }
 
 PackResult run(const Order& order, const PackOptions& options, const Callbacks& callbacks) {
-  const Setup s = prepare(order, options);
+  return run(prepare(order, options), callbacks);
+}
+
+PackResult run(const Setup& s, const Callbacks& callbacks) {
+  const PackOptions& options = s.options;
   PackResult r;
   r.order = s.order;
   r.box = s.box;

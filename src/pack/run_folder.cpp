@@ -1,6 +1,8 @@
 // The run folder: pack.json and the stages' files, written whole or not at all.
 #include "robopack/pack/run_folder.hpp"
 
+#include "robopack/pack/boxes.hpp"
+
 #include "robopack/core/error.hpp"
 #include "robopack/io/cell_json.hpp"
 #include "robopack/io/order_json.hpp"
@@ -10,11 +12,14 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <functional>
 #include <system_error>
 
 namespace robopack::pack {
 
-const Order& packed_order(const Order& given, const PackResult& result) { return result.box ? result.order : given; }
+const Order& packed_order(const Order& given, const PackResult& result) {
+  return result.order.items.empty() ? given : result.order;
+}
 
 namespace {
 
@@ -102,8 +107,7 @@ json pack_json(const Order& given, const PackOptions& o, const PackResult& r, co
     for (const Vec3& b : o.boxes) offered.push_back({b.x(), b.y(), b.z()});
     j["box"] = {{"offered_m", offered},
                 {"chosen", r.box->index >= 0 ? json(r.box->index) : json(nullptr)},
-                {"size_m", {r.box->size.x(), r.box->size.y(), r.box->size.z()}},
-                {"order", "order.json"}};
+                {"size_m", {r.box->size.x(), r.box->size.y(), r.box->size.z()}}};
   }
   j["candidates"] = r.screened ? o.candidates : 1;
   j["feedback_rounds"] = r.screened ? o.feedback_rounds : 0;
@@ -141,40 +145,49 @@ void check_replaceable(const fs::path& dir) {
               "give a new or empty folder; nothing written");
 }
 
-}  // namespace
-
-std::vector<std::string> write_run_folder(const fs::path& dir_in, const Order& given, const PackOptions& o,
-                                          const PackResult& r, const std::string& order_source) {
+/// Write a run folder's files into `into` (a fresh folder), pictures named as they will lie in
+/// `dir`; returns them relative to `into`, pack.json last.
+std::vector<std::string> fill_run_folder(const fs::path& into, const fs::path& dir, const Order& given,
+                                         const PackOptions& o, const PackResult& r, const std::string& order_source) {
   const Order& order = packed_order(given, r);
+  std::vector<std::string> files;
+  const auto put = [&](const std::string& name, const std::string& text) {
+    io::write_text_file(into / name, text);
+    files.push_back(name);
+  };
+  fs::create_directories(into);
+  // The order the plan is of (in a chosen box, or one box's share, not the order as given).
+  put("order.json", io::order_to_json(order).dump(2) + "\n");
+  if (!r.screening.candidates.empty()) {
+    put("plan.json", io::plan_to_json(order, r.plan, &r.metrics).dump(2) + "\n");
+    put("metrics.json", io::metrics_to_json(order, r.metrics).dump(2) + "\n");
+  }
+  if (r.trajectories) put("trajectories.json", r.trajectories->dump(1) + "\n");
+  if (r.verify) {
+    std::vector<std::string> pictures;  // as verify --render names them: DIR/pictures/NAME.png
+    for (const sim::Image& im : r.pictures) pictures.push_back((dir / "pictures" / (im.name + ".png")).string());
+    sim::write_pictures(into / "pictures", r.pictures);
+    for (const sim::Image& im : r.pictures) files.push_back("pictures/" + im.name + ".png");
+    put("verify.json", sim::verify_to_json(*r.verify, r.verify_options, pictures).dump(2) + "\n");
+  }
+  if (r.execution) put("execute.json", sim::execution_to_json(*r.execution, r.execute_options).dump(2) + "\n");
+  if (r.report_html) put("report.html", *r.report_html);
+  files.push_back("pack.json");
+  io::write_text_file(into / "pack.json", pack_json(given, o, r, order_source, files).dump(2) + "\n");
+  return files;
+}
+
+/// Write the folder `dir` whole: `fill` writes the files into a fresh temporary folder beside
+/// it (returning them), which then takes DIR's place; an earlier run folder goes as a whole.
+std::vector<std::string> write_whole(const fs::path& dir_in,
+                                     const std::function<std::vector<std::string>(const fs::path&, const fs::path&)>& fill) {
   const fs::path dir = dir_in.has_filename() ? dir_in : dir_in.parent_path();
   check_replaceable(dir);
   const fs::path tmp = sibling(dir, "tmp");
   std::vector<std::string> files;
-  const auto put = [&](const std::string& name, const std::string& text) {
-    io::write_text_file(tmp / name, text);
-    files.push_back(name);
-  };
   try {
     fs::create_directories(tmp);
-    // In a chosen box, the plan is of the order in that box: the folder holds that order.
-    if (r.box) put("order.json", io::order_to_json(order).dump(2) + "\n");
-    if (!r.screening.candidates.empty()) {
-      put("plan.json", io::plan_to_json(order, r.plan, &r.metrics).dump(2) + "\n");
-      put("metrics.json", io::metrics_to_json(order, r.metrics).dump(2) + "\n");
-    }
-    if (r.trajectories) put("trajectories.json", r.trajectories->dump(1) + "\n");
-    if (r.verify) {
-      std::vector<std::string> pictures;  // as verify --render names them: DIR/pictures/NAME.png
-      for (const sim::Image& im : r.pictures) pictures.push_back((dir / "pictures" / (im.name + ".png")).string());
-      sim::write_pictures(tmp / "pictures", r.pictures);
-      for (const sim::Image& im : r.pictures) files.push_back("pictures/" + im.name + ".png");
-      put("verify.json", sim::verify_to_json(*r.verify, r.verify_options, pictures).dump(2) + "\n");
-    }
-    if (r.execution) put("execute.json", sim::execution_to_json(*r.execution, r.execute_options).dump(2) + "\n");
-    if (r.report_html) put("report.html", *r.report_html);
-    files.push_back("pack.json");
-    io::write_text_file(tmp / "pack.json", pack_json(given, o, r, order_source, files).dump(2) + "\n");
-    // The new run takes DIR's place; an earlier run folder goes as a whole.
+    files = fill(tmp, dir);
     const fs::path old = sibling(dir, "old");
     const bool had = fs::exists(dir);
     if (had) fs::rename(dir, old);
@@ -190,6 +203,57 @@ std::vector<std::string> write_run_folder(const fs::path& dir_in, const Order& g
     throw;
   }
   return files;
+}
+
+}  // namespace
+
+std::vector<std::string> write_run_folder(const fs::path& dir, const Order& order, const PackOptions& o,
+                                          const PackResult& r, const std::string& order_source) {
+  return write_whole(dir, [&](const fs::path& tmp, const fs::path& final_dir) {
+    return fill_run_folder(tmp, final_dir, order, o, r, order_source);
+  });
+}
+
+std::vector<std::string> write_boxes_folder(const fs::path& dir, const Order& order, const PackOptions& o,
+                                            const BoxesResult& r, const std::string& order_source) {
+  if (!r.split) {
+    if (r.boxes.empty()) throw Error(dir.string() + ": no job to write; nothing written");
+    return write_run_folder(dir, order, o, r.boxes.front(), order_source);
+  }
+  return write_whole(dir, [&](const fs::path& tmp, const fs::path& final_dir) {
+    std::vector<std::string> files;
+    for (std::size_t k = 0; k < r.boxes.size(); ++k) {
+      const std::string sub = "box-" + std::to_string(k + 1);
+      for (const std::string& f : fill_run_folder(tmp / sub, final_dir / sub, order, o, r.boxes[k], order_source))
+        files.push_back(sub + "/" + f);
+    }
+    files.push_back("pack.json");
+    io::write_text_file(tmp / "pack.json", boxes_json(order, o, r, order_source, files).dump(2) + "\n");
+    return files;
+  });
+}
+
+json boxes_json(const Order& order, const PackOptions& o, const BoxesResult& r, const std::string& order_source,
+                const std::vector<std::string>& files) {
+  json boxes = json::array();
+  for (std::size_t k = 0; k < r.boxes.size(); ++k) {
+    const PackResult& b = r.boxes[k];
+    const Vec3 size = b.order.container.size;
+    boxes.push_back({{"folder", "box-" + std::to_string(k + 1)},
+                     {"status", std::string(to_string(b.status))},
+                     {"summary", b.summary()},
+                     {"size_m", {size.x(), size.y(), size.z()}},
+                     {"items", ids(order, r.item_index[k])}});
+  }
+  return {{"format", "robopack.boxes/1"},
+          {"status", std::string(to_string(r.status))},
+          {"run", r.interrupted ? "interrupted" : "complete"},
+          {"summary", r.summary()},
+          {"order", order_source},
+          {"max_boxes", o.max_boxes},
+          {"boxes", std::move(boxes)},
+          {"unpacked", ids(order, r.unpacked)},
+          {"files", files}};
 }
 
 }  // namespace robopack::pack

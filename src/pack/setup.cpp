@@ -33,6 +33,9 @@ void PackOptions::validate() const {
     bad("boxes", std::to_string(boxes.size()) + " offered", "work with the robopack planner only");
   if (boxes.size() > io::limits::kMaxListEntries)
     bad("boxes", std::to_string(boxes.size()) + " offered", "must be at most " + std::to_string(io::limits::kMaxListEntries));
+  if (max_boxes < 1 || max_boxes > 64) bad("max_boxes", std::to_string(max_boxes), "must be in [1, 64]");
+  if (max_boxes > 1 && plan.planner != Planner::robopack)
+    bad("max_boxes", std::to_string(max_boxes), "works with the robopack planner only");
   for (std::size_t k = 0; k < boxes.size(); ++k)
     for (int a = 0; a < 3; ++a)
       if (!(boxes[k][a] >= io::limits::kMinContainerSide && boxes[k][a] <= io::limits::kMaxContainerSide))

@@ -1,6 +1,5 @@
 #include "robopack/serve/jobs.hpp"
 
-#include "robopack/io/order_json.hpp"
 #include "robopack/pack/run.hpp"
 #include "robopack/pack/run_folder.hpp"
 #include "robopack/serve/requests.hpp"
@@ -23,9 +22,7 @@ JobOutcome run_job(const nlohmann::json& request, const JobContext& context) {
   callbacks.cancelled = context.cancelled;
   const pack::PackResult result = pack::run(order, options, callbacks);
   if (result.interrupted) throw JobCancelled();
-  pack::write_run_folder(context.folder, order, options, result, "order.json");
-  // The folder holds the order its plan is of: in a chosen box, write_run_folder wrote it.
-  if (!result.box) io::write_text_file(context.folder / "order.json", io::order_to_json(order).dump(2) + "\n");
+  pack::write_run_folder(context.folder, order, options, result, "order.json");  // with order.json
   return JobOutcome{std::string(to_string(result.status)), result.summary()};
 }
 

@@ -200,6 +200,44 @@ TEST(Cli, PackWritesTheRunFolderAndPrintsTheMetricsTable) {
   EXPECT_EQ(verify["items_checked"], 11);
 }
 
+TEST(Cli, PackChoosesTheBoxAndSplitsAnOrderOneBoxCannotTake) {
+  const fs::path tmp = temp_dir("pack-boxes");
+  const std::string paper = (kSource / "examples/paper/order.json").string();
+  const std::vector<std::string> quick = {"--no-motion", "--no-verify", "--no-report", "-q"};
+  const auto pack = [&](std::vector<std::string> args) {
+    args.insert(args.begin(), "pack");
+    args.insert(args.end(), quick.begin(), quick.end());
+    return run(args);
+  };
+  // --boxes: the smallest offered box that takes every item; the folder holds the order in it.
+  const Result chosen = pack({paper, "-o", (tmp / "chosen").string(), "--boxes", "600x400x400mm,400x300x250mm"});
+  ASSERT_EQ(chosen.code, 0) << chosen.err;
+  EXPECT_NE(chosen.out.find("box: 2 of 2 offered (400 x 300 x 250 mm), the smallest that takes every item"),
+            std::string::npos) << chosen.out;
+  const Result evaluated = run({"evaluate", (tmp / "chosen/order.json").string(), (tmp / "chosen/plan.json").string()});
+  EXPECT_EQ(evaluated.code, 0) << evaluated.err;
+  // --boxes with only a box too small, --max-boxes 3: the items are shared out over its size.
+  const Result split = pack({paper, "-o", (tmp / "split").string(), "--boxes", "250x250x250mm", "--max-boxes", "3"});
+  ASSERT_EQ(split.code, 0) << split.err;
+  EXPECT_NE(split.out.find("shared out over 2 boxes"), std::string::npos) << split.out;
+  EXPECT_NE(split.out.find("status: ok: 11 of 11 items packed in 2 boxes"), std::string::npos) << split.out;
+  const json pj = json::parse(robopack::io::read_text_file(tmp / "split/pack.json"));
+  EXPECT_EQ(pj["format"], "robopack.boxes/1");
+  EXPECT_EQ(pj["boxes"].size(), 2u);
+  for (const char* box : {"box-1", "box-2"}) {
+    const Result e = run({"evaluate", (tmp / "split" / box / "order.json").string(),
+                          (tmp / "split" / box / "plan.json").string()});
+    EXPECT_EQ(e.code, 0) << box << ": " << e.err;
+  }
+  // Without --max-boxes the small box leaves items out: exit 2 (partial).
+  EXPECT_EQ(pack({paper, "-o", (tmp / "one").string(), "--boxes", "250x250x250mm"}).code, 2);
+  // Refused before any work, naming the option.
+  const Result bad = pack({paper, "-o", (tmp / "bad").string(), "--max-boxes", "2", "--planner", "pso"});
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_NE(bad.err.find("max_boxes"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(tmp / "bad"));
+}
+
 TEST(Cli, PackCandidatesKeepsThePlanThePhysicsCheckRatesBest) {
   // --candidates 2: seeds 1 and 2 planned (arrangement only, small order: fast), each checked
   // in physics, then up to one candidate with the physics feedback (--feedback-rounds 1); the

@@ -160,6 +160,51 @@ TEST(PackRun, WhenNoOfferedBoxTakesEveryItemTheLargestIsUsed) {
   EXPECT_EQ(r.status, Status::partial);
 }
 
+TEST(PackBoxes, AnOrderOneBoxCannotTakeIsSharedOutAndEveryShareRunsTheWholeJob) {
+  Order order = paper_order();
+  order.container.size = {0.25, 0.25, 0.25};  // less than the items' volume
+  PackOptions o = arrange_only();
+  o.max_boxes = 3;
+  const pack::BoxesResult r = pack::run_boxes(order, o);
+  ASSERT_TRUE(r.split) << r.summary();
+  ASSERT_GE(r.boxes.size(), 2u);
+  ASSERT_EQ(r.item_index.size(), r.boxes.size());
+  EXPECT_EQ(r.items_total, 11);
+  // Every item is in exactly one box's share; those left out of their box are listed.
+  std::vector<int> seen(order.items.size(), 0);
+  for (std::size_t k = 0; k < r.boxes.size(); ++k) {
+    const PackResult& b = r.boxes[k];
+    ASSERT_EQ(b.order.items.size(), r.item_index[k].size());
+    EXPECT_EQ(b.order.container.size, order.container.size);
+    for (std::size_t i = 0; i < r.item_index[k].size(); ++i) {
+      const int g = r.item_index[k][i];
+      ++seen[static_cast<std::size_t>(g)];
+      EXPECT_EQ(b.order.items[i].id, order.items[static_cast<std::size_t>(g)].id);
+      const bool listed = std::count(r.unpacked.begin(), r.unpacked.end(), g) == 1;
+      EXPECT_EQ(listed, !b.plan.placements[i].packed) << b.order.items[i].id;
+    }
+    const Metrics m = evaluate(b.order, b.plan);
+    EXPECT_NEAR(m.overlap_volume, 0.0, 1e-12);
+    EXPECT_NEAR(m.outside_volume, 0.0, 1e-12);
+    EXPECT_GT(m.items_packed, 0);
+  }
+  for (std::size_t i = 0; i < seen.size(); ++i) EXPECT_EQ(seen[i], 1) << order.items[i].id;
+  EXPECT_EQ(r.status, r.unpacked.empty() ? Status::ok : Status::partial) << r.summary();
+  // One box is enough for the order in its own container: one job, not split.
+  const pack::BoxesResult one = pack::run_boxes(paper_order(), o);
+  EXPECT_FALSE(one.split);
+  ASSERT_EQ(one.boxes.size(), 1u);
+  EXPECT_EQ(one.boxes.front().metrics.items_packed, 11);
+  EXPECT_TRUE(one.unpacked.empty());
+  EXPECT_EQ(one.summary(), one.boxes.front().summary());
+  // And with max_boxes 1 the small box leaves items out, as pack::run does.
+  o.max_boxes = 1;
+  const pack::BoxesResult single = pack::run_boxes(order, o);
+  EXPECT_FALSE(single.split);
+  EXPECT_FALSE(single.unpacked.empty());
+  EXPECT_EQ(single.status, Status::partial);
+}
+
 TEST(Complete, ThePublicCallKeepsThePartialPlanAndCompletesIt) {
   const Order order = paper_order();
   const Plan full = robopack::plan(order);
@@ -229,16 +274,16 @@ TEST(RunFolder, IsWrittenWholeAndReplacesAnEarlierRunAsAWhole) {
   const fs::path dir = scratch("whole");
   const std::vector<std::string> files = pack::write_run_folder(dir, order, o, r, "order.json");
   EXPECT_EQ(files_in(dir), std::set<std::string>(files.begin(), files.end()));
-  EXPECT_EQ(files_in(dir), (std::set<std::string>{"metrics.json", "pack.json", "plan.json"}));
+  EXPECT_EQ(files_in(dir), (std::set<std::string>{"metrics.json", "order.json", "pack.json", "plan.json"}));
   const nlohmann::json pj = nlohmann::json::parse(io::read_text_file(dir / "pack.json"));
   EXPECT_EQ(pj.at("status"), "ok");
   EXPECT_EQ(pj.at("run"), "complete");
-  EXPECT_EQ(pj.at("files").size(), 3u);
+  EXPECT_EQ(pj.at("files").size(), 4u);
   // An earlier run's file that this run does not write is gone afterwards: runs never mix.
   std::ofstream(dir / "verify.json") << "{}";
   pack::write_run_folder(dir, order, o, r, "order.json");
   EXPECT_FALSE(fs::exists(dir / "verify.json"));
-  EXPECT_EQ(files_in(dir).size(), 3u);
+  EXPECT_EQ(files_in(dir).size(), 4u);
   // Nothing of the temporary or old folders is left beside it.
   for (const auto& e : fs::directory_iterator(dir.parent_path()))
     EXPECT_EQ(e.path().filename().string().find(".whole."), std::string::npos) << e.path();
@@ -262,8 +307,40 @@ TEST(RunFolder, InAChosenBoxHoldsTheOrderInThatBox) {
   EXPECT_THROW(parse_plan(plan, order), Error);
   const nlohmann::json pj = nlohmann::json::parse(io::read_text_file(dir / "pack.json"));
   EXPECT_EQ(pj.at("box").at("chosen"), 2);
-  EXPECT_EQ(pj.at("box").at("order"), "order.json");
   EXPECT_EQ(pj.at("box").at("offered_m").size(), 4u);
+}
+
+TEST(RunFolder, ASplitJobHasAFolderPerBoxAndAPackJsonListingThem) {
+  Order order = paper_order();
+  order.container.size = {0.25, 0.25, 0.25};
+  PackOptions o = arrange_only();
+  o.max_boxes = 3;
+  const pack::BoxesResult r = pack::run_boxes(order, o);
+  ASSERT_TRUE(r.split);
+  const fs::path dir = scratch("split");
+  const std::vector<std::string> files = pack::write_boxes_folder(dir, order, o, r, "order.json");
+  EXPECT_EQ(files_in(dir), std::set<std::string>(files.begin(), files.end()));
+  const nlohmann::json pj = nlohmann::json::parse(io::read_text_file(dir / "pack.json"));
+  EXPECT_EQ(pj.at("format"), "robopack.boxes/1");
+  EXPECT_EQ(pj.at("status"), std::string(to_string(r.status)));
+  ASSERT_EQ(pj.at("boxes").size(), r.boxes.size());
+  std::size_t listed = pj.at("unpacked").size();
+  for (std::size_t k = 0; k < r.boxes.size(); ++k) {
+    const fs::path box = dir / ("box-" + std::to_string(k + 1));
+    EXPECT_EQ(pj.at("boxes")[k].at("folder"), "box-" + std::to_string(k + 1));
+    listed += pj.at("boxes")[k].at("items").size();
+    // Each box's folder is a run folder of its share: its plan is of its order.json.
+    const Order share = read_order(box / "order.json");
+    EXPECT_EQ(share.items.size(), r.item_index[k].size());
+    const nlohmann::json plan = nlohmann::json::parse(io::read_text_file(box / "plan.json"));
+    EXPECT_EQ(parse_plan(plan, share).packed_count(), r.boxes[k].metrics.items_packed);
+    EXPECT_EQ(nlohmann::json::parse(io::read_text_file(box / "pack.json")).at("format"), "robopack.pack/1");
+  }
+  EXPECT_GE(listed, order.items.size());  // each item once in a box, the unpacked again
+  // A later single-box run replaces the split folder as a whole.
+  const PackOptions single = arrange_only();
+  pack::write_run_folder(dir, paper_order(), single, pack::run(paper_order(), single), "order.json");
+  EXPECT_FALSE(fs::exists(dir / "box-1"));
 }
 
 TEST(RunFolder, AFolderOfOtherFilesIsRefusedAndLeftAlone) {

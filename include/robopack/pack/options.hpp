@@ -35,6 +35,11 @@ struct PackOptions {
   /// (arrange::plan_smallest_box), or into the largest when none does; the result's `box` says
   /// which. Empty: the order's own container.
   std::vector<Vec3> boxes;
+  /// Split the order over at most this many boxes when one does not take every item the cup
+  /// can hold, in [1, 64] (robopack's planner only; pack::run_boxes(), not pack::run()): the
+  /// items are shared out box after box (arrange::plan_multi), each box of the size the job
+  /// chose (`boxes`, else the order's container), and the whole job runs for each. 1: one box.
+  int max_boxes = 1;
   // --- the stages (arrange always runs)
   bool motion = true;   ///< Plan the robot's motions (and check them densely).
   bool verify = true;   ///< The physics check of the kept plan (pictures included).

@@ -78,4 +78,7 @@ void report(const Setup& setup, PackResult& result, const Callbacks& callbacks =
 /// the result has `interrupted` set.
 PackResult run(const Order& order, const PackOptions& options = {}, const Callbacks& callbacks = {});
 
+/// The stages in order on a job already prepared (prepare()).
+PackResult run(const Setup& setup, const Callbacks& callbacks = {});
+
 }  // namespace robopack::pack

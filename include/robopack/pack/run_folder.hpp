@@ -1,7 +1,7 @@
 #pragma once
 /// @file
-/// The run folder of the whole job (`robopack pack -o DIR`, docs/formats.md): plan.json,
-/// metrics.json, pack.json, order.json when the job chose a box, and for the stages that ran trajectories.json, verify.json with
+/// The run folder of the whole job (`robopack pack -o DIR`, docs/formats.md): order.json (the
+/// order the plan is of), plan.json, metrics.json, pack.json, and for the stages that ran trajectories.json, verify.json with
 /// pictures/, execute.json and report.html.
 ///
 /// The folder is written whole or not at all: every file goes into a fresh temporary folder
@@ -22,8 +22,9 @@
 
 namespace robopack::pack {
 
-/// The order the run folder's files are of: `given` (the order given to pack::run), or
-/// result.order when the job chose a box (result.box), which the folder then holds as order.json.
+/// The order the run folder's files are of, which it holds as order.json: result.order (set by
+/// pack::run: the order as given, in the chosen box if boxes were offered, or one box's share of
+/// a split), or `given` when result.order is empty.
 const Order& packed_order(const Order& given, const PackResult& result);
 
 /// pack.json ("robopack.pack/1"): the run's status, stages and files, the options that shape

@@ -1,0 +1,115 @@
+// run_boxes(): the whole job over as few boxes as it takes.
+#include "robopack/pack/boxes.hpp"
+
+#include "robopack/arrange/planner.hpp"
+#include "robopack/pack/run.hpp"
+
+#include <algorithm>
+#include <numeric>
+#include <sstream>
+
+namespace robopack::pack {
+
+namespace {
+
+/// Items of `order` with an allowed orientation left (the cup filter leaves some none).
+int holdable(const Order& order) {
+  return static_cast<int>(std::count_if(order.items.begin(), order.items.end(),
+                                        [](const Item& it) { return !(it.orientations == OrientationSet::none()); }));
+}
+
+/// Whether one box of the prepared job takes every item the cup can hold: the box choice said
+/// so, or robopack's planner (unscreened, the product's options) packs them all in it.
+bool one_box_takes_all(const Setup& s) {
+  if (s.box) return s.box->index >= 0;
+  PlanOptions o = s.options.plan;
+  o.progress = {};
+  const Order& filtered = s.cup_filtered->order;
+  return arrange::plan_robopack(filtered, planner_options(o)).packed_count() == holdable(filtered);
+}
+
+/// `cb` with every progress line prefixed "box K of N: ".
+Callbacks for_box(const Callbacks& cb, std::size_t k, std::size_t n) {
+  Callbacks c = cb;
+  if (cb.progress) {
+    const std::string prefix = "box " + std::to_string(k + 1) + " of " + std::to_string(n) + ": ";
+    c.progress = [progress = cb.progress, prefix](const Event& e) {
+      Event shown = e;
+      shown.text = prefix + e.text;
+      progress(shown);
+    };
+  }
+  return c;
+}
+
+void finish(BoxesResult& r) {
+  r.status = r.boxes.empty() ? Status::failed : Status::ok;
+  for (const PackResult& b : r.boxes) r.status = worst(r.status, b.status);
+  if (!r.unpacked.empty()) r.status = worst(r.status, Status::partial);
+  std::sort(r.unpacked.begin(), r.unpacked.end());
+}
+
+}  // namespace
+
+BoxesResult run_boxes(const Order& order, const PackOptions& options, const Callbacks& callbacks) {
+  const Setup s = prepare(order, options);
+  BoxesResult r;
+  r.items_total = static_cast<int>(order.items.size());
+  if (options.max_boxes <= 1 || one_box_takes_all(s)) {
+    r.boxes.push_back(run(s, callbacks));
+    const PackResult& b = r.boxes.front();
+    r.interrupted = b.interrupted;
+    std::vector<int> all(order.items.size());
+    std::iota(all.begin(), all.end(), 0);
+    for (const int i : all)
+      if (b.plan.placements.size() != all.size() || !b.plan.placements[static_cast<std::size_t>(i)].packed)
+        r.unpacked.push_back(i);
+    r.item_index.push_back(std::move(all));
+    finish(r);
+    return r;
+  }
+  // Share the items out over boxes of the job's size, then the whole job for each share.
+  r.split = true;
+  PlanOptions plan = options.plan;
+  plan.progress = {};
+  const arrange::MultiPlan shares = arrange::plan_multi(s.cup_filtered->order, planner_options(plan), options.max_boxes);
+  r.unpacked = shares.unpacked;
+  PackOptions each = options;
+  each.boxes.clear();
+  each.max_boxes = 1;
+  for (std::size_t k = 0; k < shares.orders.size(); ++k) {
+    // Box k's share: the items its plan packed (plan_multi carries the others to the next box).
+    Order share = shares.orders[k];
+    share.items.clear();
+    std::vector<int> items;
+    for (std::size_t i = 0; i < shares.plans[k].placements.size(); ++i)
+      if (shares.plans[k].placements[i].packed) {
+        share.items.push_back(shares.orders[k].items[i]);
+        items.push_back(shares.item_index[k][i]);
+      }
+    if (r.interrupted || (callbacks.cancelled && callbacks.cancelled())) {  // the boxes not run hold nothing
+      r.interrupted = true;
+      r.unpacked.insert(r.unpacked.end(), items.begin(), items.end());
+      continue;
+    }
+    PackResult b = run(share, each, for_box(callbacks, k, shares.orders.size()));
+    for (std::size_t i = 0; i < items.size(); ++i)
+      if (b.plan.placements.size() != items.size() || !b.plan.placements[i].packed) r.unpacked.push_back(items[i]);
+    r.interrupted = b.interrupted;
+    r.boxes.push_back(std::move(b));
+    r.item_index.push_back(items);
+  }
+  finish(r);
+  return r;
+}
+
+std::string BoxesResult::summary() const {
+  if (!split) return boxes.empty() ? std::string("failed: no job ran") : boxes.front().summary();
+  std::ostringstream o;
+  o << to_string(status) << (interrupted ? " (interrupted)" : "") << ": "
+    << items_total - static_cast<int>(unpacked.size()) << " of " << items_total << " items packed in "
+    << boxes.size() << " box" << (boxes.size() == 1 ? "" : "es");
+  return o.str();
+}
+
+}  // namespace robopack::pack
