@@ -17,6 +17,7 @@ Reference: docs/python.md.
 """
 
 from ._robopack import (  # noqa: F401  (re-exported)
+    BoxesResult,
     Metrics,
     Order,
     OrderError,
@@ -28,6 +29,7 @@ from ._robopack import (  # noqa: F401  (re-exported)
     evaluate,
     generate,
     pack,
+    pack_boxes,
     plan,
     report,
     verify,
@@ -36,6 +38,7 @@ from ._robopack import (  # noqa: F401  (re-exported)
 __version__ = "0.1.0"
 
 __all__ = [
+    "BoxesResult",
     "Metrics",
     "Order",
     "OrderError",
@@ -47,6 +50,7 @@ __all__ = [
     "evaluate",
     "generate",
     "pack",
+    "pack_boxes",
     "plan",
     "report",
     "verify",

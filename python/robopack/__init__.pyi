@@ -236,3 +236,50 @@ def pack(
     reach_cache: Optional[Union[str, "os.PathLike[str]"]] = None,
     progress: Optional[Callable[[Dict[str, Any]], None]] = None,
 ) -> PackResult: ...
+
+class BoxesResult:
+    @property
+    def status(self) -> str: ...
+    @property
+    def summary(self) -> str: ...
+    @property
+    def split(self) -> bool: ...
+    @property
+    def boxes(self) -> List[PackResult]: ...
+    @property
+    def unpacked(self) -> List[str]: ...
+    @property
+    def files(self) -> List[str]: ...
+    def to_dict(self) -> Dict[str, Any]: ...
+    def write(self, out_dir: Union[str, "os.PathLike[str]"]) -> List[str]: ...
+
+def pack_boxes(
+    order: OrderLike,
+    out_dir: Optional[Union[str, "os.PathLike[str]"]] = None,
+    *,
+    max_boxes: int,
+    seed: int = 1,
+    planner: str = "robopack",
+    clearance: Length = 0.002,
+    tip_acceleration: float = 3.0,
+    min_support: float = 0.75,
+    cup_diameter: Optional[Length] = None,
+    max_suction_load: float = 0.85,
+    brace: bool = False,
+    time_limit: Optional[float] = None,
+    particles: Optional[int] = None,
+    iterations: Optional[int] = None,
+    cell: Optional[Union[str, "os.PathLike[str]"]] = None,
+    boxes: Optional[Sequence[Tuple[Length, Length, Length]]] = None,
+    motion: bool = True,
+    verify: bool = True,
+    execute: bool = True,
+    report: bool = True,
+    replan_rounds: int = 3,
+    candidates: Optional[int] = None,
+    feedback_rounds: Optional[int] = None,
+    fallback_clearance: Optional[Length] = None,
+    brace_fallback: bool = True,
+    reach_cache: Optional[Union[str, "os.PathLike[str]"]] = None,
+    progress: Optional[Callable[[Dict[str, Any]], None]] = None,
+) -> BoxesResult: ...

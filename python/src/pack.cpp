@@ -42,8 +42,8 @@ struct PackResultObj {
 PackResultObj make_result(std::shared_ptr<const Order> given, std::string source,
                           std::shared_ptr<const pack::PackOptions> options, std::shared_ptr<const pack::PackResult> r,
                           std::vector<std::string> files) {
-  // The order the plan is of: in a chosen box (PackOptions::boxes), the order in that box.
-  std::shared_ptr<const Order> order = r->box ? std::make_shared<const Order>(r->order) : std::move(given);
+  // The order the plan is of (pack::packed_order): in a chosen box, or one box's share.
+  std::shared_ptr<const Order> order = r->order.items.empty() ? std::move(given) : std::make_shared<const Order>(r->order);
   PackResultObj o{order, std::move(source), options, r, PlanObj{order, r->plan, r->metrics}, std::string(to_string(r->status)),
                   r->summary(), {}, std::move(files), {}, {}, {}, {}, r->report_html};
   for (const auto& [stage, status] : r->stage_status)
@@ -118,12 +118,17 @@ it the same way and is re-raised.)doc";
 
 }  // namespace
 
-/// pack()'s keywords: the job's options (checked) and the progress callable.
-std::pair<std::shared_ptr<pack::PackOptions>, py::object> pack_args(py::dict kwargs) {
-  Kwargs kw(kwargs, "pack");
+/// pack()'s keywords (pack_boxes()'s with `boxes_call`: max_boxes too, required): the job's
+/// options (checked) and the progress callable.
+std::pair<std::shared_ptr<pack::PackOptions>, py::object> pack_args(py::dict kwargs, bool boxes_call = false) {
+  Kwargs kw(kwargs, boxes_call ? "pack_boxes" : "pack");
   auto options = std::make_shared<pack::PackOptions>();
   pack::PackOptions& o = *options;
   o.plan = plan_options_from(kw);
+  if (boxes_call) {
+    if (!kw.has("max_boxes")) throw py::type_error("pack_boxes() missing the keyword argument 'max_boxes'");
+    o.max_boxes = kw.get<int>("max_boxes", 1);
+  }
   if (auto v = kw.object("cell"); !v.is_none()) o.cell = fspath(v);
   if (auto v = kw.object("boxes"); !v.is_none()) {
     if (!py::isinstance<py::sequence>(v) || py::isinstance<py::str>(v))
@@ -189,6 +194,117 @@ PackResultObj pack_fn(py::handle order_in, py::object out_dir, py::kwargs kwargs
     throw Error("pack: stopped");
   }
   return make_result(order, source, options, r, std::move(files));
+}
+
+/// robopack.BoxesResult: what pack::run_boxes returned, one PackResult per box.
+struct BoxesResultObj {
+  std::string status, summary;
+  bool split = false;
+  std::vector<PackResultObj> boxes;
+  std::vector<std::string> unpacked;  // the ids of the items no box holds
+  std::vector<std::string> files;     // the run folder's, once written
+  nlohmann::json pack;                // pack.json
+  std::shared_ptr<const Order> order; // the order as given
+  std::string source;
+  std::shared_ptr<const pack::PackOptions> options;  // null when unpickled
+  std::shared_ptr<const pack::BoxesResult> result;   // null when unpickled
+};
+
+/// The files of box k among a split run folder's ("box-K/NAME" -> "NAME").
+std::vector<std::string> box_files(const std::vector<std::string>& files, bool split, std::size_t k) {
+  if (!split) return files;
+  const std::string prefix = "box-" + std::to_string(k + 1) + "/";
+  std::vector<std::string> out;
+  for (const std::string& f : files)
+    if (f.rfind(prefix, 0) == 0) out.push_back(f.substr(prefix.size()));
+  return out;
+}
+
+void describe(BoxesResultObj& o) {
+  const pack::BoxesResult& r = *o.result;
+  o.status = std::string(to_string(r.status));
+  o.summary = r.summary();
+  o.split = r.split;
+  o.boxes.clear();
+  for (std::size_t k = 0; k < r.boxes.size(); ++k)
+    o.boxes.push_back(make_result(o.order, o.source, o.options, std::make_shared<const pack::PackResult>(r.boxes[k]),
+                                  box_files(o.files, r.split, k)));
+  o.unpacked.clear();
+  for (const int i : r.unpacked) o.unpacked.push_back(o.order->items[static_cast<std::size_t>(i)].id);
+  o.pack = r.split ? pack::boxes_json(*o.order, *o.options, r, o.source, o.files)
+                   : pack::pack_json(*o.order, *o.options, r.boxes.front(), o.source, o.files);
+}
+
+const char* kPackBoxesDoc = R"doc(The whole job over at most max_boxes boxes, as `robopack pack --max-boxes` runs it.
+
+When robopack's planner does not pack every item the cup can hold in one box (the one chosen
+from `boxes`, else the order's container), the items are shared out over boxes of that size
+and the whole job runs on each share; else the one job runs. Returns a BoxesResult: `boxes`,
+one PackResult per box; `unpacked`, the ids of the items no box holds; `split`. out_dir:
+write the run folder as the CLI does (box-1/, box-2/, ... and pack.json when split). The
+other options are pack()'s.)doc";
+
+BoxesResultObj pack_boxes_fn(py::handle order_in, py::object out_dir, py::kwargs kwargs) {
+  auto [options, progress] = pack_args(kwargs, /*boxes_call=*/true);
+  PythonCallbacks cbs{progress};
+  BoxesResultObj o;
+  o.order = order_arg(order_in);
+  o.source = order_source(order_in);
+  o.options = options;
+  const std::optional<std::string> dir = out_dir.is_none() ? std::nullopt : std::optional<std::string>(fspath(out_dir));
+  const pack::Callbacks callbacks = cbs.callbacks();
+  {
+    py::gil_scoped_release release;
+    auto r = std::make_shared<pack::BoxesResult>(pack::run_boxes(*o.order, *options, callbacks));
+    if (dir && !cbs.stop) o.files = pack::write_boxes_folder(*dir, *o.order, *options, *r, o.source);
+    o.result = std::move(r);
+  }
+  if (cbs.stop) {
+    if (PyErr_Occurred()) throw py::error_already_set();
+    throw Error("pack_boxes: stopped");
+  }
+  describe(o);
+  return o;
+}
+
+void bind_boxes(py::module_& m) {
+  using B = BoxesResultObj;
+  py::class_<B>(m, "BoxesResult", "What robopack.pack_boxes() found: one PackResult per box.")
+      .def_readonly("status", &B::status, "\"ok\", \"partial\" or \"failed\": the worst of the boxes' (partial while an item is in no box).")
+      .def_readonly("summary", &B::summary, "One line, e.g. \"ok: 11 of 11 items packed in 2 boxes\".")
+      .def_readonly("split", &B::split, "The order was shared out over several boxes.")
+      .def_readonly("boxes", &B::boxes, "One PackResult per box; each one's plan is of its box's items.")
+      .def_readonly("unpacked", &B::unpacked, "The ids of the items no box holds.")
+      .def_readonly("files", &B::files, "The run folder's files (relative paths) when out_dir was given, else [].")
+      .def("to_dict", [](const B& b) { return from_json(b.pack); }, "pack.json (robopack.boxes/1 when split).")
+      .def("write", [](B& b, py::handle dir) {
+        if (!b.result) throw Error("write: this BoxesResult came from another process; pass out_dir to pack_boxes() there");
+        const std::string d = fspath(dir);
+        {
+          py::gil_scoped_release release;
+          b.files = pack::write_boxes_folder(d, *b.order, *b.options, *b.result, b.source);
+        }
+        describe(b);
+        return b.files;
+      }, py::arg("out_dir"), "Write the run folder as `robopack pack --max-boxes` does; returns its files.")
+      .def("__repr__", [](const B& b) { return "<robopack.BoxesResult " + b.summary + ">"; })
+      .def(py::pickle(
+          [](const B& b) {
+            return py::make_tuple(b.status, b.summary, b.split, py::cast(b.boxes), b.unpacked, b.files, b.pack.dump());
+          },
+          [](const py::tuple& t) {
+            if (t.size() != 7) throw Error("BoxesResult: bad pickle");
+            B b;
+            b.status = t[0].cast<std::string>();
+            b.summary = t[1].cast<std::string>();
+            b.split = t[2].cast<bool>();
+            b.boxes = t[3].cast<std::vector<PackResultObj>>();
+            b.unpacked = t[4].cast<std::vector<std::string>>();
+            b.files = t[5].cast<std::vector<std::string>>();
+            b.pack = nlohmann::json::parse(t[6].cast<std::string>());
+            return b;
+          }));
+  m.def("pack_boxes", &pack_boxes_fn, kPackBoxesDoc, py::arg("order"), py::arg("out_dir") = py::none());
 }
 
 /// robopack.VerifyResult: the physics check of a plan.
@@ -325,6 +441,7 @@ void bind_pack(py::module_& m) {
             return r;
           }));
   m.def("pack", &pack_fn, kPackDoc, py::arg("order"), py::arg("out_dir") = py::none());
+  bind_boxes(m);
   m.def("_check_pack_options", [](py::kwargs kw) { pack_args(kw); },
         "Raise as robopack.pack() would for these options (TypeError, ValueError); else None.");
 }

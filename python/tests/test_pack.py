@@ -97,6 +97,33 @@ def test_pack_chooses_the_box_as_the_cli_does(cli, tmp_path):
         robopack.pack(PAPER_ORDER, boxes=[(0.4, 0.3, 30.0)], **stages)
 
 
+def test_pack_boxes_shares_an_order_out_as_the_cli_does(cli, tmp_path):
+    stages = {"motion": False, "verify": False, "report": False}
+    result = robopack.pack_boxes(PAPER_ORDER, tmp_path / "py", max_boxes=3, boxes=[(0.25, 0.25, 0.25)], **stages)
+    assert result.split and len(result.boxes) == 2 and result.unpacked == []
+    assert result.status == "ok" and result.summary == "ok: 11 of 11 items packed in 2 boxes"
+    assert sum(b.metrics.items_packed for b in result.boxes) == 11
+    assert result.to_dict() == load(tmp_path / "py" / "pack.json")
+    assert result.boxes[1].plan.to_dict() == load(tmp_path / "py" / "box-2" / "plan.json")
+    assert "box-1/order.json" in result.files and "order.json" in result.boxes[0].files
+    again = pickle.loads(pickle.dumps(result))
+    assert again.summary == result.summary and again.boxes[0].plan.to_dict() == result.boxes[0].plan.to_dict()
+    r = subprocess.run([cli, "pack", str(PAPER_ORDER), "-o", str(tmp_path / "cli"), "-q", "--no-motion", "--no-verify",
+                        "--no-report", "--boxes", "250x250x250mm", "--max-boxes", "3"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    for name in ("box-1/plan.json", "box-2/plan.json", "box-2/order.json"):
+        assert without_times(load(tmp_path / "py" / name)) == without_times(load(tmp_path / "cli" / name)), name
+    # One box enough: the one job, not split.
+    one = robopack.pack_boxes(PAPER_ORDER, max_boxes=3, **stages)
+    assert not one.split and len(one.boxes) == 1 and one.boxes[0].metrics.items_packed == 11
+    with pytest.raises(TypeError, match="max_boxes"):
+        robopack.pack_boxes(PAPER_ORDER, **stages)
+    with pytest.raises(ValueError, match="max_boxes"):
+        robopack.pack_boxes(PAPER_ORDER, max_boxes=0, **stages)
+    with pytest.raises(TypeError, match="unexpected keyword argument 'max_boxes'"):
+        robopack.pack(PAPER_ORDER, max_boxes=2, **stages)
+
+
 def test_pack_options_are_checked():
     with pytest.raises(TypeError, match="unexpected keyword argument 'no_execute'"):
         robopack.pack(PAPER_ORDER, no_execute=True)

@@ -1,6 +1,8 @@
 // run(): the whole job, the stages in order; the result's summary.
 #include "robopack/pack/run.hpp"
 
+#include "robopack/core/error.hpp"
+
 #include <chrono>
 #include <sstream>
 
@@ -18,6 +20,9 @@ std::string_view to_string(Stage s) {
 }
 
 PackResult run(const Order& order, const PackOptions& options, const Callbacks& callbacks) {
+  if (options.max_boxes > 1)
+    throw Error("pack options: max_boxes: " + std::to_string(options.max_boxes) +
+                " boxes need pack::run_boxes(); pack::run() packs one box");
   return run(prepare(order, options), callbacks);
 }
 

@@ -197,6 +197,8 @@ TEST(PackBoxes, AnOrderOneBoxCannotTakeIsSharedOutAndEveryShareRunsTheWholeJob) 
   EXPECT_EQ(one.boxes.front().metrics.items_packed, 11);
   EXPECT_TRUE(one.unpacked.empty());
   EXPECT_EQ(one.summary(), one.boxes.front().summary());
+  // pack::run packs one box: it refuses max_boxes rather than ignore it.
+  EXPECT_THROW(pack::run(order, o), Error);
   // And with max_boxes 1 the small box leaves items out, as pack::run does.
   o.max_boxes = 1;
   const pack::BoxesResult single = pack::run_boxes(order, o);

@@ -73,7 +73,8 @@ void execute(const Setup& setup, PackResult& result, const Callbacks& callbacks 
 /// Stage 5: the HTML report, in memory (the pictures linked as pictures/NAME.png).
 void report(const Setup& setup, PackResult& result, const Callbacks& callbacks = {});
 
-/// The whole job: prepare() then the stages in order. Throws robopack::Error on bad input.
+/// The whole job in one box: prepare() then the stages in order. Throws robopack::Error on bad
+/// input, or when options.max_boxes > 1 (pack::run_boxes() packs several boxes).
 /// When callbacks.cancelled() returns true, the stages after the current one are skipped and
 /// the result has `interrupted` set.
 PackResult run(const Order& order, const PackOptions& options = {}, const Callbacks& callbacks = {});
