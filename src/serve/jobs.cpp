@@ -1,5 +1,6 @@
 #include "robopack/serve/jobs.hpp"
 
+#include "robopack/pack/boxes.hpp"
 #include "robopack/pack/run.hpp"
 #include "robopack/pack/run_folder.hpp"
 #include "robopack/serve/requests.hpp"
@@ -20,9 +21,10 @@ JobOutcome run_job(const nlohmann::json& request, const JobContext& context) {
       context.progress(std::string(pack::to_string(e.stage)), static_cast<double>(e.stage_number - 1) / e.stages);
   };
   callbacks.cancelled = context.cancelled;
-  const pack::PackResult result = pack::run(order, options, callbacks);
+  // One box, or the order shared out over up to options.max_boxes (then box-1/, box-2/, ...).
+  const pack::BoxesResult result = pack::run_boxes(order, options, callbacks);
   if (result.interrupted) throw JobCancelled();
-  pack::write_run_folder(context.folder, order, options, result, "order.json");  // with order.json
+  pack::write_boxes_folder(context.folder, order, options, result, "order.json");  // with order.json
   return JobOutcome{std::string(to_string(result.status)), result.summary()};
 }
 

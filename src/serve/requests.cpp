@@ -189,6 +189,7 @@ pack::PackOptions read_pack_options(const nlohmann::json& options, const std::st
     else if (key == "candidates") s.candidates = static_cast<int>(integer(v, p, 1, 64));
     else if (key == "feedback_rounds") s.feedback_rounds = static_cast<int>(integer(v, p, 0, 16));
     else if (key == "boxes") s.boxes = box_sizes(v, p);
+    else if (key == "max_boxes") s.max_boxes = static_cast<int>(integer(v, p, 1, 64));
     else throw BadRequest(400, p, "unknown option");
   }
   check_planner_options(s.plan, path);

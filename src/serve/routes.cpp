@@ -35,6 +35,10 @@ const std::vector<Route>& routes() {
       {std::regex("/v1/jobs/[^/]+/trajectories"), "/v1/jobs/{id}/trajectories", {"GET"}},
       {std::regex("/v1/jobs/[^/]+/report"), "/v1/jobs/{id}/report", {"GET"}},
       {std::regex("/v1/jobs/[^/]+/pictures/[^/]+"), "/v1/jobs/{id}/pictures/{name}", {"GET"}},
+      {std::regex("/v1/jobs/[^/]+/boxes/[^/]+/plan"), "/v1/jobs/{id}/boxes/{k}/plan", {"GET"}},
+      {std::regex("/v1/jobs/[^/]+/boxes/[^/]+/trajectories"), "/v1/jobs/{id}/boxes/{k}/trajectories", {"GET"}},
+      {std::regex("/v1/jobs/[^/]+/boxes/[^/]+/report"), "/v1/jobs/{id}/boxes/{k}/report", {"GET"}},
+      {std::regex("/v1/jobs/[^/]+/boxes/[^/]+/pictures/[^/]+"), "/v1/jobs/{id}/boxes/{k}/pictures/{name}", {"GET"}},
   };
   return table;
 }
@@ -337,16 +341,28 @@ void Server::Impl::install_job_routes() {
     send_error(res, 409, "job " + r->id + " is " + now.state + "; only a queued or running job can be cancelled", "id");
   });
 
-  // A result file of a done job.
-  auto result_route = [this, find_job](const std::string& file, const std::string& what, const std::string& type) {
-    return [this, find_job, file, what, type](const httplib::Request& req, httplib::Response& res) {
+  // A result file of a done job; of box K's folder when the route has a box (a split job).
+  auto result_route = [this, find_job](const std::string& file, const std::string& what, const std::string& type,
+                                       bool of_box) {
+    return [this, find_job, file, what, type, of_box](const httplib::Request& req, httplib::Response& res) {
       const auto r = find_job(req, res);
       if (!r) return;
       if (r->state != "done") {
         send_error(res, 409, "job " + r->id + " is " + r->state + "; its " + what + " is there once it is done", "id");
         return;
       }
-      const std::filesystem::path p = job_folder(r->id) / file;
+      const std::filesystem::path folder = job_folder(r->id);
+      const std::filesystem::path dir = of_box ? folder / ("box-" + std::string(req.matches[2])) : folder;
+      if (of_box && !std::filesystem::is_directory(dir)) {
+        send_error(res, 404, "job " + r->id + " has no box " + std::string(req.matches[2]), "box");
+        return;
+      }
+      if (!of_box && std::filesystem::is_directory(folder / "box-1")) {
+        send_error(res, 404, "job " + r->id + " was shared out over several boxes: GET " + std::string(req.path.substr(0, req.path.rfind('/'))) +
+                                 "/boxes/K/" + what + " (its results list them)", "id");
+        return;
+      }
+      const std::filesystem::path p = dir / file;
       if (!std::filesystem::exists(p)) {
         send_error(res, 404, "job " + r->id + " has no " + what + " (its options left that stage out)", "id");
         return;
@@ -354,21 +370,31 @@ void Server::Impl::install_job_routes() {
       res.set_content(read_file(p), type.c_str());
     };
   };
-  http.Get(R"(/v1/jobs/([^/]+)/plan)", result_route("plan.json", "plan", kJson));
-  http.Get(R"(/v1/jobs/([^/]+)/trajectories)", result_route("trajectories.json", "trajectories", kJson));
-  http.Get(R"(/v1/jobs/([^/]+)/report)", result_route("report.html", "report", "text/html; charset=utf-8"));
+  const std::pair<const char*, const char*> results[] = {
+      {"plan", "plan.json"}, {"trajectories", "trajectories.json"}, {"report", "report.html"}};
+  for (const auto& [what, file] : results) {
+    const char* type = std::string(file).ends_with(".html") ? "text/html; charset=utf-8" : kJson;
+    http.Get(std::string(R"(/v1/jobs/([^/]+)/)") + what, result_route(file, what, type, false));
+    http.Get(std::string(R"(/v1/jobs/([^/]+)/boxes/([1-9][0-9]?)/)") + what, result_route(file, what, type, true));
+  }
   // The report's pictures (it links them as pictures/NAME.png, next to itself).
-  http.Get(R"(/v1/jobs/([^/]+)/pictures/([A-Za-z0-9_-]+\.png))",
-           [this, find_job](const httplib::Request& req, httplib::Response& res) {
-    const auto r = find_job(req, res);
-    if (!r) return;
-    const std::filesystem::path p = job_folder(r->id) / "pictures" / std::string(req.matches[2]);
-    if (r->state != "done" || !std::filesystem::exists(p)) {
-      send_error(res, 404, "job " + r->id + " has no picture " + std::string(req.matches[2]), "name");
-      return;
-    }
-    res.set_content(read_file(p), "image/png");
-  });
+  const auto picture_route = [this, find_job](bool of_box) {
+    return [this, find_job, of_box](const httplib::Request& req, httplib::Response& res) {
+      const auto r = find_job(req, res);
+      if (!r) return;
+      const std::string name = req.matches[of_box ? 3 : 2];
+      const std::filesystem::path dir =
+          of_box ? job_folder(r->id) / ("box-" + std::string(req.matches[2])) : job_folder(r->id);
+      const std::filesystem::path p = dir / "pictures" / name;
+      if (r->state != "done" || !std::filesystem::exists(p)) {
+        send_error(res, 404, "job " + r->id + " has no picture " + name, "name");
+        return;
+      }
+      res.set_content(read_file(p), "image/png");
+    };
+  };
+  http.Get(R"(/v1/jobs/([^/]+)/pictures/([A-Za-z0-9_-]+\.png))", picture_route(false));
+  http.Get(R"(/v1/jobs/([^/]+)/boxes/([1-9][0-9]?)/pictures/([A-Za-z0-9_-]+\.png))", picture_route(true));
 }
 
 nlohmann::json job_json(const JobRecord& r, const std::filesystem::path& folder) {
@@ -391,8 +417,19 @@ nlohmann::json job_json(const JobRecord& r, const std::filesystem::path& folder)
   if (r.state == "done") {
     const std::pair<const char*, const char*> files[] = {
         {"plan", "plan.json"}, {"trajectories", "trajectories.json"}, {"report", "report.html"}};
-    for (const auto& [name, file] : files)
-      if (std::filesystem::exists(folder / file)) results[name] = url + "/" + name;
+    const auto list = [&](const std::filesystem::path& dir, const std::string& base) {
+      nlohmann::json l = nlohmann::json::object();
+      for (const auto& [name, file] : files)
+        if (std::filesystem::exists(dir / file)) l[name] = base + "/" + name;
+      return l;
+    };
+    if (std::filesystem::is_directory(folder / "box-1")) {  // a split job: per box
+      results["boxes"] = nlohmann::json::array();
+      for (int k = 1; std::filesystem::is_directory(folder / ("box-" + std::to_string(k))); ++k)
+        results["boxes"].push_back(list(folder / ("box-" + std::to_string(k)), url + "/boxes/" + std::to_string(k)));
+    } else {
+      results = list(folder, url);
+    }
   }
   j["results"] = results;
   return j;

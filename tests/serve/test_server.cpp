@@ -268,6 +268,32 @@ TEST_F(ServeTest, AJobRunsToDoneWithItsPlanAndReport) {
   EXPECT_EQ(client->Delete(("/v1/jobs/" + id).c_str())->status, 409);
 }
 
+TEST_F(ServeTest, AJobSplitOverBoxesListsEachBoxsResults) {
+  start(options("boxes"));
+  const json opts = {{"motion", false}, {"execute", false}, {"verify", false}, {"candidates", 1},
+                     {"feedback_rounds", 0}, {"boxes", {{0.25, 0.25, 0.25}}}, {"max_boxes", 3}};
+  auto r = post("/v1/jobs", json{{"order", json::parse(order_text("order.json"))}, {"options", opts}}.dump());
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 202) << r->body;
+  const std::string id = json::parse(r->body)["id"];
+  const json done = wait_for(id, {"done", "failed"});
+  ASSERT_EQ(done["state"], "done") << done.dump();
+  EXPECT_EQ(done["status"], "ok");
+  EXPECT_EQ(done["summary"], "ok: 11 of 11 items packed in 2 boxes");
+  ASSERT_EQ(done["results"]["boxes"].size(), 2U) << done.dump();
+  std::size_t items = 0;
+  for (const json& box : done["results"]["boxes"]) {
+    auto plan = client->Get(box["plan"].get<std::string>().c_str());
+    ASSERT_EQ(plan->status, 200);
+    items += json::parse(plan->body)["items"].size();
+  }
+  EXPECT_EQ(items, 11U);
+  // The job's own plan route says where the plans are; a box it does not have is 404.
+  const json whole = error_of(client->Get(("/v1/jobs/" + id + "/plan").c_str()));
+  EXPECT_NE(whole["error"].get<std::string>().find("/boxes/K/plan"), std::string::npos) << whole.dump();
+  EXPECT_EQ(client->Get(("/v1/jobs/" + id + "/boxes/3/plan").c_str())->status, 404);
+}
+
 TEST_F(ServeTest, CancelARunningAndAQueuedJob) {
   ServerOptions o = options("cancel");
   BlockingRunner blocking;

@@ -63,7 +63,8 @@ pack::PlanOptions read_plan_options(const nlohmann::json& options, const std::st
 
 /// The whole job's options: the plan options and motion, verify, execute, report (the stages),
 /// replan_rounds, candidates, feedback_rounds, boxes (offered box sizes, [[width, depth, height],
-/// ...] in m: the job packs into the smallest that takes every item, pack::PackOptions::boxes).
+/// ...] in m: the job packs into the smallest that takes every item, pack::PackOptions::boxes),
+/// max_boxes (1 to 64: an order one box cannot take is shared out, pack::run_boxes).
 pack::PackOptions read_pack_options(const nlohmann::json& options, const std::string& path,
                                     const RequestLimits& limits);
 
