@@ -2,7 +2,8 @@
 # own with clang and libFuzzer (Debian's clang-15, libfuzzer-15-dev), the code under test
 # compiled with clang too, under AddressSanitizer + UndefinedBehaviorSanitizer. It builds only
 # what the readers need (core, rules, two files of arrange, the io readers, the trajectory
-# reader and its checks): no MuJoCo, OMPL or FCL. Driven by scripts/fuzz [SECONDS].
+# reader and its checks, the options' checks and the service's request reader): no MuJoCo,
+# OMPL, FCL or HTTP server. Driven by scripts/fuzz [SECONDS].
 cmake_minimum_required(VERSION 3.20)
 project(robopack_fuzz CXX)
 set(CMAKE_CXX_STANDARD 20)
@@ -21,12 +22,12 @@ add_library(robopack_readers STATIC
   ${ROOT}/src/arrange/sequence.cpp ${ROOT}/src/arrange/metrics.cpp
   ${ROOT}/src/io/order_json.cpp ${ROOT}/src/io/plan_json.cpp ${ROOT}/src/io/cell_json.cpp ${ROOT}/src/io/data_dir.cpp
   ${ROOT}/src/sim/execute_io.cpp ${ROOT}/src/sim/trajectory_check.cpp ${ROOT}/src/sim/options.cpp
-  ${ROOT}/src/robot/ik_solver.cpp)
+  ${ROOT}/src/robot/ik_solver.cpp ${ROOT}/src/pack/options.cpp ${ROOT}/src/serve/requests.cpp)
 target_include_directories(robopack_readers PUBLIC ${ROOT}/include)
 target_compile_options(robopack_readers PUBLIC -O1 -g ${SANITIZE} PRIVATE -fsanitize=fuzzer-no-link)
 target_link_libraries(robopack_readers PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json ${CMAKE_DL_LIBS})
 
-foreach(target order plan cell trajectory batch)
+foreach(target order plan cell trajectory batch request)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
   target_compile_definitions(fuzz_${target} PRIVATE ROBOPACK_SOURCE_DIR="${ROOT}")
   target_compile_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)

@@ -10,40 +10,6 @@
 
 namespace robopack::pack {
 
-std::string_view to_string(Planner p) {
-  switch (p) {
-    case Planner::robopack: return "robopack";
-    case Planner::pso: return "pso";
-    case Planner::pso_compared: return "pso-compared";
-  }
-  return "robopack";
-}
-
-Planner parse_planner(std::string_view name) {
-  for (const Planner p : {Planner::robopack, Planner::pso, Planner::pso_compared})
-    if (to_string(p) == name) return p;
-  throw Error("planner: unknown planner '" + std::string(name) + "' (use robopack, pso or pso-compared)");
-}
-
-namespace {
-[[noreturn]] void bad(const std::string& field, double value, const std::string& want) {
-  throw Error("plan options: " + field + ": " + std::to_string(value) + " " + want);
-}
-}  // namespace
-
-void PlanOptions::validate() const {
-  if (time_limit_s && !(std::isfinite(*time_limit_s) && *time_limit_s >= 0)) bad("time_limit_s", *time_limit_s, "must be a finite number >= 0");
-  if (particles && *particles < 2) bad("particles", *particles, "must be >= 2");
-  if (iterations && *iterations < 1) bad("iterations", *iterations, "must be >= 1");
-  if (!(min_support >= 0 && min_support <= 1)) bad("min_support", min_support, "must be in [0, 1]");
-  if (!(deformable_min_support >= 0 && deformable_min_support <= 1))
-    bad("deformable_min_support", deformable_min_support, "must be in [0, 1]");
-  if (!(clearance >= 0 && clearance < 0.1)) bad("clearance", clearance, "must be in [0, 0.1) m");
-  if (!(tip_acceleration >= 0 && tip_acceleration <= 50)) bad("tip_acceleration", tip_acceleration, "must be in [0, 50] m/s^2");
-  if (cup_diameter && !(*cup_diameter >= 0 && *cup_diameter <= 1)) bad("cup_diameter", *cup_diameter, "must be in [0, 1] m");
-  if (!(max_suction_load > 0 && max_suction_load <= 1)) bad("max_suction_load", max_suction_load, "must be in (0, 1]");
-}
-
 arrange::PlannerOptions planner_options(const PlanOptions& options) {
   options.validate();
   arrange::PlannerOptions o;

@@ -1,7 +1,6 @@
-// prepare(): the job's fixed inputs, and PackOptions::validate().
+// prepare(): the job's fixed inputs.
 #include "robopack/core/error.hpp"
 #include "robopack/io/cell_json.hpp"
-#include "robopack/io/limits.hpp"
 #include "robopack/motion/cell_check.hpp"
 #include "robopack/motion/suction.hpp"
 #include "robopack/pack/run.hpp"
@@ -10,39 +9,6 @@
 #include <string>
 
 namespace robopack::pack {
-
-namespace {
-[[noreturn]] void bad(const std::string& field, const std::string& value, const std::string& want) {
-  throw Error("pack options: " + field + ": " + value + " " + want);
-}
-}  // namespace
-
-void PackOptions::validate() const {
-  plan.validate();
-  if (replan_rounds < 1) bad("replan_rounds", std::to_string(replan_rounds), "must be >= 1");
-  if (candidates < 1 || candidates > 64) bad("candidates", std::to_string(candidates), "must be in [1, 64]");
-  if (feedback_rounds < 0 || feedback_rounds > 16)
-    bad("feedback_rounds", std::to_string(feedback_rounds), "must be in [0, 16]");
-  if (execute && !motion) bad("execute", "true", "needs the motion stage (motion is false)");
-  if (fallback_clearance) {
-    const double f = *fallback_clearance;
-    if (!(f >= 0 && f < 0.1)) bad("fallback_clearance", std::to_string(f), "must be in [0, 0.1) m");
-    if (f == plan.clearance) bad("fallback_clearance", std::to_string(f), "is the clearance itself; give another length");
-  }
-  if (!boxes.empty() && plan.planner != Planner::robopack)
-    bad("boxes", std::to_string(boxes.size()) + " offered", "work with the robopack planner only");
-  if (boxes.size() > io::limits::kMaxListEntries)
-    bad("boxes", std::to_string(boxes.size()) + " offered", "must be at most " + std::to_string(io::limits::kMaxListEntries));
-  if (max_boxes < 1 || max_boxes > 64) bad("max_boxes", std::to_string(max_boxes), "must be in [1, 64]");
-  if (max_boxes > 1 && plan.planner != Planner::robopack)
-    bad("max_boxes", std::to_string(max_boxes), "works with the robopack planner only");
-  for (std::size_t k = 0; k < boxes.size(); ++k)
-    for (int a = 0; a < 3; ++a)
-      if (!(boxes[k][a] >= io::limits::kMinContainerSide && boxes[k][a] <= io::limits::kMaxContainerSide))
-        bad("boxes[" + std::to_string(k) + "]", std::to_string(boxes[k][a]) + " m", "must be between 1 cm and 20 m");
-  for (const double g : experiments.rating_release_gaps)
-    if (!(std::isfinite(g) && g >= 0)) bad("experiments.rating_release_gaps", std::to_string(g), "must be finite and >= 0");
-}
 
 int Setup::stages() const {
   return 1 + (options.motion ? 1 : 0) + (options.verify ? 1 : 0) + (options.execute ? 1 : 0) + (options.report ? 1 : 0);

@@ -6,7 +6,7 @@ find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
 
 robopack_add_module(serve
-  SOURCES server.cpp plan_pool.cpp routes.cpp job_store.cpp metrics.cpp requests.cpp jobs.cpp
+  SOURCES server.cpp plan_pool.cpp routes.cpp job_store.cpp metrics.cpp requests.cpp calls.cpp jobs.cpp
   DEPS robopack::core robopack::arrange robopack::io robopack::pack nlohmann_json::nlohmann_json
   PRIVATE_DEPS PkgConfig::HTTPLIB SQLite::SQLite3 Threads::Threads)
 # httplib.h instantiates libstdc++'s <regex>, in which GCC 12 at -O1 (the sanitizer build)

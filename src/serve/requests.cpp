@@ -1,10 +1,8 @@
 #include "robopack/serve/requests.hpp"
 
-#include "robopack/arrange/metrics.hpp"
 #include "robopack/core/error.hpp"
 #include "robopack/io/limits.hpp"
 #include "robopack/io/order_json.hpp"
-#include "robopack/io/plan_json.hpp"
 #include "robopack/pack/plan.hpp"
 
 #include <cmath>
@@ -111,9 +109,9 @@ nlohmann::json parse_body(const std::string& text) {
 Order read_order(const nlohmann::json& value, const std::string& path, const RequestLimits& limits) {
   if (!value.is_object()) throw BadRequest(400, path, "must be an order object (got " + type_name(value) + ")");
   // Count the items before the library parses them: a huge order is refused cheaply.
-  if (auto it = value.find("items"); it != value.end() && it->is_array()) {
+  if (value.contains("items") && value.at("items").is_array()) {
     long long n = 0;
-    for (const auto& item : *it) {
+    for (const auto& item : value.at("items")) {
       const auto q = item.is_object() ? item.find("quantity") : item.end();
       n += (item.is_object() && q != item.end() && q->is_number_integer()) ? std::max<long long>(1, q->get<long long>()) : 1;
     }
@@ -129,8 +127,22 @@ Order read_order(const nlohmann::json& value, const std::string& path, const Req
 }
 
 nlohmann::json query_to_json(const std::multimap<std::string, std::string>& params) {
+  // Text that is not UTF-8 (a decoded %E3, say) cannot be a JSON string: refused here, before an
+  // error message quoting it could fail to be written (the route then answered 500).
+  const auto utf8 = [](const std::string& text) {
+    try {
+      (void)nlohmann::json(text).dump();
+      return true;
+    } catch (const nlohmann::json::type_error&) {
+      return false;
+    }
+  };
   nlohmann::json j = nlohmann::json::object();
   for (const auto& [key, text] : params) {
+    if (!utf8(key)) throw BadRequest(400, "query", "a parameter name is not valid UTF-8");
+    const std::string path = child("query", key);
+    if (!utf8(text)) throw BadRequest(400, path, "is not valid UTF-8");
+    if (j.contains(key)) throw BadRequest(400, path, "is given twice");
     if (text == "true" || text == "false") {
       j[key] = text == "true";
       continue;
@@ -200,16 +212,6 @@ pack::PackOptions read_pack_options(const nlohmann::json& options, const std::st
     throw BadRequest(400, path, e.what());
   }
   return s;
-}
-
-nlohmann::json plan_json(const Order& order, const pack::PlanOptions& options) {
-  const Plan plan = pack::plan(order, options);
-  const arrange::Metrics metrics = arrange::evaluate(order, plan);
-  return io::plan_to_json(order, plan, &metrics);
-}
-
-nlohmann::json evaluate_json(const Order& order, const Plan& plan) {
-  return io::metrics_to_json(order, arrange::evaluate(order, plan));
 }
 
 BadRequest bad_request_from(const std::exception& e, const std::string& source, const std::string& prefix) {

@@ -70,6 +70,13 @@ TEST(ServeRequests, PlanSettingsFromTheQueryAreTypedAndChecked) {
   EXPECT_TRUE(s.brace);
   EXPECT_DOUBLE_EQ(s.clearance, 0.001);
   EXPECT_EQ(s.planner, pack::Planner::pso);
+  // Found by the request fuzz target: a parameter that is not UTF-8 (a decoded %E3) made the
+  // refusal's message unwritable (500); a parameter given twice silently took the last value.
+  EXPECT_EQ(refusal([&] { read_plan_options(query_to_json({{"planner", "robopa\xe3k"}}), "query", limits); }),
+            std::make_pair(400, std::string("query.planner")));
+  EXPECT_EQ(refusal([&] { query_to_json({{"s\xe3", "1"}}); }), std::make_pair(400, std::string("query")));
+  EXPECT_EQ(refusal([&] { query_to_json({{"seed", "1"}, {"seed", "2"}}); }),
+            std::make_pair(400, std::string("query.seed")));
   EXPECT_EQ(refusal([&] { read_plan_options({{"sead", 1}}, "query", limits); }),
             std::make_pair(400, std::string("query.sead")));
   EXPECT_EQ(refusal([&] { read_plan_options({{"clearance", "2mm"}}, "options", limits); }),

@@ -133,6 +133,12 @@ TEST_F(ServeTest, EachErrorCode) {
   start(options("errors"));
   // 400: malformed JSON, a bad order with its path, a bad option, a bad plan.
   json j = error_of(post("/v1/plan", "{\"container\": "));
+  // A query parameter that decodes to bytes that are not UTF-8 (the request fuzz target's
+  // first finding: the refusal could not be written, 500).
+  auto q = post("/v1/plan?planner=robopa%E3k", order_text());
+  ASSERT_TRUE(q);
+  EXPECT_EQ(q->status, 400) << q->body;
+  EXPECT_EQ(error_of(q)["path"], "query.planner");
   EXPECT_EQ(j["path"], "");
   // A number beyond a double's range is malformed JSON too (found by fuzz_order).
   auto big = post("/v1/plan", "{\"units\": 1e400}");

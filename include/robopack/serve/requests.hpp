@@ -50,7 +50,7 @@ nlohmann::json parse_body(const std::string& text);
 Order read_order(const nlohmann::json& value, const std::string& path, const RequestLimits& limits);
 
 /// Query parameters as JSON values: "true"/"false" as booleans, numbers as numbers, the rest as
-/// strings.
+/// strings. BadRequest 400 at "query.NAME" for a parameter given twice or not valid UTF-8.
 nlohmann::json query_to_json(const std::multimap<std::string, std::string>& params);
 
 /// The plan options of a request, from the object `options` at `path` (a request's "options", or
