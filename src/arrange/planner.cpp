@@ -426,15 +426,14 @@ BoxChoice plan_smallest_box(const Order& order, const std::vector<Vec3>& sizes, 
   std::iota(idx.begin(), idx.end(), 0);
   std::stable_sort(idx.begin(), idx.end(), [&](int a, int b) { return sizes[a].prod() < sizes[b].prod(); });
   // Items left without an allowed orientation (e.g. by the cup filter) no box can take.
-  const auto wanted = std::count_if(order.items.begin(), order.items.end(),
-                                    [](const Item& it) { return !(it.orientations == OrientationSet::none()); });
+  const int wanted = order.orientable_count();
   BoxChoice choice;
   for (int k : idx) {
     if (sizes[k].prod() < order.items_volume()) continue;
     Order o = order;
     o.container.size = sizes[k];
     Plan plan = plan_robopack(o, options);
-    if (plan.packed_count() == static_cast<int>(wanted)) {
+    if (plan.packed_count() == wanted) {
       choice.box = k;
       choice.plan = std::move(plan);
       return choice;

@@ -1,6 +1,8 @@
 #include "robopack/core/order.hpp"
 #include "robopack/core/plan.hpp"
 
+#include <algorithm>
+
 namespace robopack {
 
 double Order::items_volume() const {
@@ -13,6 +15,11 @@ double Order::items_mass() const {
   double m = 0.0;
   for (const Item& it : items) m += it.mass;
   return m;
+}
+
+int Order::orientable_count() const {
+  return static_cast<int>(std::count_if(items.begin(), items.end(),
+                                        [](const Item& it) { return !(it.orientations == OrientationSet::none()); }));
 }
 
 std::optional<int> Order::find_item(const std::string& id) const {

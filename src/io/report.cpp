@@ -47,7 +47,8 @@ std::string escape_script_ends(std::string_view text) {
   return out;
 }
 
-/// `text` safe inside HTML element content and attribute values.
+}  // namespace
+
 std::string html_escape(std::string_view text) {
   std::string out;
   for (char c : text) {
@@ -70,8 +71,6 @@ std::string html_escape(std::string_view text) {
   }
   return out;
 }
-
-}  // namespace
 
 nlohmann::json report_data(const Order& order, const Plan& plan, const arrange::Metrics& metrics,
                            const ReportOptions& options) {

@@ -12,12 +12,6 @@ namespace robopack::pack {
 
 namespace {
 
-/// Items of `order` with an allowed orientation left (the cup filter leaves some none).
-int holdable(const Order& order) {
-  return static_cast<int>(std::count_if(order.items.begin(), order.items.end(),
-                                        [](const Item& it) { return !(it.orientations == OrientationSet::none()); }));
-}
-
 /// Whether one box of the prepared job takes every item the cup can hold: the box choice said
 /// so, or robopack's planner (unscreened, the product's options) packs them all in it.
 bool one_box_takes_all(const Setup& s) {
@@ -25,7 +19,7 @@ bool one_box_takes_all(const Setup& s) {
   PlanOptions o = s.options.plan;
   o.progress = {};
   const Order& filtered = s.cup_filtered->order;
-  return arrange::plan_robopack(filtered, planner_options(o)).packed_count() == holdable(filtered);
+  return arrange::plan_robopack(filtered, planner_options(o)).packed_count() == filtered.orientable_count();
 }
 
 /// `cb` with every progress line prefixed "box K of N: ".
@@ -42,11 +36,48 @@ Callbacks for_box(const Callbacks& cb, std::size_t k, std::size_t n) {
   return c;
 }
 
-void finish(BoxesResult& r) {
+/// Adds to `unpacked` the order indices (`index[i]` for the box's item i) of the items the
+/// box's plan does not pack (all of them when it has no plan).
+void add_unpacked(const PackResult& box, const std::vector<int>& index, std::vector<int>& unpacked) {
+  const std::vector<Placement>& p = box.plan.placements;
+  for (std::size_t i = 0; i < index.size(); ++i)
+    if (p.size() != index.size() || !p[i].packed) unpacked.push_back(index[i]);
+}
+
+/// Why no box holds item `g` of the given order: its box's reason, else the cup filter's, else
+/// that it fits no box of the job's size (or that its box did not run).
+std::string unpacked_reason(const BoxesResult& r, const Setup& s, int g) {
+  for (std::size_t k = 0; k < r.boxes.size(); ++k)
+    for (std::size_t i = 0; i < r.item_index[k].size(); ++i)
+      if (r.item_index[k][i] == g) {
+        const std::vector<Placement>& p = r.boxes[k].plan.placements;
+        const std::string why = i < p.size() ? p[i].reason : std::string();
+        return why.empty() ? "box " + std::to_string(k + 1) + " did not pack it" : why;
+      }
+  const auto gi = static_cast<std::size_t>(g);
+  if (s.cup_filtered && gi < s.cup_filtered->reasons.size() && !s.cup_filtered->reasons[gi].empty())
+    return s.cup_filtered->reasons[gi];
+  if (r.interrupted) return "not packed: the job was interrupted before its box";
+  const Order& o = s.cup_filtered ? s.cup_filtered->order : s.order;
+  if (fits_somehow(o.items[gi], o.container)) {
+    if (static_cast<int>(r.boxes.size()) >= s.options.max_boxes)
+      return "no room left in the " + std::to_string(r.boxes.size()) + " boxes allowed (max_boxes)";
+    return "an empty box of the job's size took none of the items left, this one among them";
+  }
+  const Vec3 b = 1000.0 * o.container.size;
+  std::ostringstream text;
+  text << "it fits no box of the job's size (" << b.x() << " x " << b.y() << " x " << b.z()
+       << " mm) in an allowed orientation";
+  return text.str();
+}
+
+void finish(BoxesResult& r, const Setup& s) {
   r.status = r.boxes.empty() ? Status::failed : Status::ok;
   for (const PackResult& b : r.boxes) r.status = worst(r.status, b.status);
   if (!r.unpacked.empty()) r.status = worst(r.status, Status::partial);
   std::sort(r.unpacked.begin(), r.unpacked.end());
+  r.unpacked_reasons.clear();
+  for (const int g : r.unpacked) r.unpacked_reasons.push_back(unpacked_reason(r, s, g));
 }
 
 }  // namespace
@@ -61,11 +92,9 @@ BoxesResult run_boxes(const Order& order, const PackOptions& options, const Call
     r.interrupted = b.interrupted;
     std::vector<int> all(order.items.size());
     std::iota(all.begin(), all.end(), 0);
-    for (const int i : all)
-      if (b.plan.placements.size() != all.size() || !b.plan.placements[static_cast<std::size_t>(i)].packed)
-        r.unpacked.push_back(i);
+    add_unpacked(b, all, r.unpacked);
     r.item_index.push_back(std::move(all));
-    finish(r);
+    finish(r, s);
     return r;
   }
   // Share the items out over boxes of the job's size, then the whole job for each share.
@@ -93,13 +122,12 @@ BoxesResult run_boxes(const Order& order, const PackOptions& options, const Call
       continue;
     }
     PackResult b = run(share, each, for_box(callbacks, k, shares.orders.size()));
-    for (std::size_t i = 0; i < items.size(); ++i)
-      if (b.plan.placements.size() != items.size() || !b.plan.placements[i].packed) r.unpacked.push_back(items[i]);
+    add_unpacked(b, items, r.unpacked);
     r.interrupted = b.interrupted;
     r.boxes.push_back(std::move(b));
     r.item_index.push_back(items);
   }
-  finish(r);
+  finish(r, s);
   return r;
 }
 

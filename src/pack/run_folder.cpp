@@ -11,6 +11,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <functional>
 #include <system_error>
@@ -227,6 +228,10 @@ std::vector<std::string> write_boxes_folder(const fs::path& dir, const Order& or
       for (const std::string& f : fill_run_folder(tmp / sub, final_dir / sub, order, o, r.boxes[k], order_source))
         files.push_back(sub + "/" + f);
     }
+    if (std::any_of(r.boxes.begin(), r.boxes.end(), [](const PackResult& b) { return b.report_html.has_value(); })) {
+      io::write_text_file(tmp / "report.html", boxes_report_html(order, r));
+      files.push_back("report.html");
+    }
     files.push_back("pack.json");
     io::write_text_file(tmp / "pack.json", boxes_json(order, o, r, order_source, files).dump(2) + "\n");
     return files;
@@ -253,6 +258,7 @@ json boxes_json(const Order& order, const PackOptions& o, const BoxesResult& r, 
           {"max_boxes", o.max_boxes},
           {"boxes", std::move(boxes)},
           {"unpacked", ids(order, r.unpacked)},
+          {"unpacked_reasons", r.unpacked_reasons},
           {"files", files}};
 }
 

@@ -345,6 +345,48 @@ TEST(RunFolder, ASplitJobHasAFolderPerBoxAndAPackJsonListingThem) {
   EXPECT_FALSE(fs::exists(dir / "box-1"));
 }
 
+TEST(RunFolder, ASplitJobHasAPageLinkingEachBoxsReportAndSayingWhatNoBoxHolds) {
+  if (io::embedded_viewer_js().empty()) GTEST_SKIP() << "built without the viewer: no reports";
+  Order order = paper_order();
+  order.name = "split <test> & co";
+  order.container.size = {0.25, 0.25, 0.25};
+  Item tiny = order.items.front();  // no face of it holds the 40 mm cup: no box takes it
+  tiny.id = "tiny";
+  tiny.size = {0.03, 0.03, 0.03};
+  order.items.push_back(tiny);
+  PackOptions o = arrange_only();
+  o.report = true;
+  o.max_boxes = 3;
+  const pack::BoxesResult r = pack::run_boxes(order, o);
+  ASSERT_TRUE(r.split) << r.summary();
+  // Every item no box holds has its reason; the tiny one the cup's.
+  ASSERT_EQ(r.unpacked_reasons.size(), r.unpacked.size());
+  for (const std::string& why : r.unpacked_reasons) EXPECT_FALSE(why.empty());
+  const auto t = std::find(r.unpacked.begin(), r.unpacked.end(), 11);
+  ASSERT_NE(t, r.unpacked.end());
+  EXPECT_NE(r.unpacked_reasons[static_cast<std::size_t>(t - r.unpacked.begin())].find("cup"), std::string::npos);
+
+  const fs::path dir = scratch("split-page");
+  const std::vector<std::string> files = pack::write_boxes_folder(dir, order, o, r, "order.json");
+  EXPECT_NE(std::find(files.begin(), files.end(), "report.html"), files.end());
+  EXPECT_EQ(files_in(dir), std::set<std::string>(files.begin(), files.end()));
+  const std::string page = io::read_text_file(dir / "report.html");
+  EXPECT_NE(page.find("split &lt;test&gt; &amp; co"), std::string::npos);
+  EXPECT_EQ(page.find("<test>"), std::string::npos);  // the order's name is escaped
+  for (std::size_t k = 0; k < r.boxes.size(); ++k) {
+    const std::string box = "box-" + std::to_string(k + 1);
+    EXPECT_NE(page.find("href=\"" + box + "/report.html\""), std::string::npos) << box;
+    EXPECT_TRUE(fs::exists(dir / box / "report.html")) << box;
+    for (const int g : r.item_index[k])
+      EXPECT_NE(page.find(order.items[static_cast<std::size_t>(g)].id), std::string::npos);
+  }
+  EXPECT_NE(page.find("Not packed"), std::string::npos);
+  EXPECT_NE(page.find(io::html_escape(r.unpacked_reasons.front())), std::string::npos);
+  const nlohmann::json pj = nlohmann::json::parse(io::read_text_file(dir / "pack.json"));
+  ASSERT_EQ(pj.at("unpacked_reasons").size(), r.unpacked.size());
+  EXPECT_EQ(pj.at("unpacked_reasons").front(), r.unpacked_reasons.front());
+}
+
 TEST(RunFolder, AFolderOfOtherFilesIsRefusedAndLeftAlone) {
   const Order order = paper_order();
   const PackOptions o = arrange_only();

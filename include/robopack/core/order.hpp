@@ -19,6 +19,9 @@ struct Order {
 
   double items_volume() const;
   double items_mass() const;
+  /// Items with at least one allowed orientation (the cup filter can leave an item none: no
+  /// box holds it).
+  int orientable_count() const;
   /// Index of the item with `id`, if any.
   std::optional<int> find_item(const std::string& id) const;
 };

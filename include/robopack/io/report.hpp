@@ -43,6 +43,9 @@ nlohmann::json report_data(const Order& order, const Plan& plan, const arrange::
 /// element early is escaped. Throws robopack::Error if `viewer_js` is empty.
 std::string report_html(const nlohmann::json& data, std::string_view viewer_js);
 
+/// `text` safe inside HTML element content and attribute values (& < > " escaped).
+std::string html_escape(std::string_view text);
+
 /// The viewer script embedded in this library at build time; empty when robopack was
 /// built with ROBOPACK_BUILD_VIEWER=OFF.
 std::string_view embedded_viewer_js();

@@ -30,6 +30,7 @@ struct BoxesResult {
   std::vector<PackResult> boxes;   ///< One whole job per box; each PackResult::order holds that box's items.
   std::vector<std::vector<int>> item_index;  ///< Per box, the index in the given order of each of its items.
   std::vector<int> unpacked;       ///< Items of the given order that no box holds, ascending.
+  std::vector<std::string> unpacked_reasons;  ///< Per entry of `unpacked`: why no box holds it.
   int items_total = 0;             ///< Items of the given order.
 
   /// One line a person can read, e.g. "ok: 14 of 14 items packed in 2 boxes".
@@ -44,13 +45,18 @@ struct BoxesResult {
 BoxesResult run_boxes(const Order& order, const PackOptions& options, const Callbacks& callbacks = {});
 
 /// pack.json of a split run ("robopack.boxes/1"): status, run, summary, the boxes (folder,
-/// status, summary, item ids), the items no box holds, and the files.
+/// status, summary, item ids), the items no box holds and why, and the files.
 nlohmann::json boxes_json(const Order& order, const PackOptions& options, const BoxesResult& result,
                           const std::string& order_source, const std::vector<std::string>& files = {});
 
+/// The page of a split run, report.html beside box-1/, box-2/, ...: the order, the status, per
+/// box its size, items, status, first picture and a link to its own report
+/// (box-K/report.html), and the items no box holds with the reason. Plain HTML, no script.
+std::string boxes_report_html(const Order& order, const BoxesResult& result);
+
 /// Write the run folder of run_boxes(): when one job ran, write_run_folder(); when the order was
-/// split, box-1/, box-2/, ... (each a run folder of its box) and pack.json (boxes_json()),
-/// written whole or not at all as write_run_folder() writes. Returns the files written,
+/// split, box-1/, box-2/, ... (each a run folder of its box), report.html (boxes_report_html(),
+/// when the boxes have reports) and pack.json (boxes_json()), written whole or not at all as write_run_folder() writes. Returns the files written,
 /// relative to `dir`.
 std::vector<std::string> write_boxes_folder(const std::filesystem::path& dir, const Order& order,
                                             const PackOptions& options, const BoxesResult& result,
