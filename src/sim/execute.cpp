@@ -31,16 +31,16 @@ namespace robopack::sim {
 
 using Eigen::VectorXd;
 
-motion::SuctionModel SuctionOptions::capacity() const {
+motion::SuctionModel SuctionOptions::capacity(double diameter) const {
   motion::SuctionModel m;
-  m.cup_diameter = cup_diameter;
+  m.cup_diameter = diameter;
   m.vacuum = vacuum;
   m.friction = shear_friction;
   m.safety_factor = 1.0;  // the simulated cup fails at its physical capacity
   return m;
 }
 
-double SuctionOptions::holding_force() const { return capacity().holding_force(); }
+double SuctionOptions::holding_force(double diameter) const { return capacity(diameter).holding_force(); }
 
 double cuboid_orientation_error(const Eigen::Quaterniond& q) {
   const auto angle = [](double w, double x, double y, double z) {
@@ -63,6 +63,12 @@ std::string num(double v, int decimals = 1) {
   char b[48];
   std::snprintf(b, sizeof b, "%.*f", decimals, v);
   return b;
+}
+
+/// "the 20 mm cup" of a lip diameter [m] (a tenth of a millimetre where it is not whole).
+std::string cup_name(double diameter) {
+  const double mm = 1000.0 * diameter;
+  return "the " + num(mm, std::abs(mm - std::round(mm)) < 0.05 ? 0 : 1) + " mm cup";
 }
 
 /// ", held 2.3 mm and 0.8° off the planned grasp (...)" when the item sat in the cup more
@@ -450,6 +456,18 @@ class Executor {
     }
     tool_now_ = q;
   }
+  // The cup on the tool now: its lip diameter [m] (the seal and the load use it), and the
+  // tool's "cup" cylinder in the model (-1: none) with its radius and bounding sphere as built.
+  double cup_ = 0.0;
+  int cup_geom_ = -1;
+  double tool_cup_radius_ = 0.0, tool_cup_rbound_ = 0.0;
+  /// Find the tool's cup cylinder in the model (build_model()).
+  void find_cup_geom();
+  /// Put the cup of lip diameter `diameter` [m] on the tool, as a rack swaps it before an
+  /// item's approach (nothing held): the seal and the load use it, and the tool's cup cylinder
+  /// takes its radius (0: the run's cup, SuctionOptions::cup_diameter, with the cylinder as the
+  /// tool URDF has it).
+  void fit_cup(double diameter);
   detail::ContainerIds box_;
   Pose3 X_c_pick_ = Pose3::Identity();
   std::int64_t steps_ = 0;
@@ -484,6 +502,7 @@ void Executor::build_model() {
                       cell_.tool_urdf.empty() ? std::string() : read_file(cell_.tool_urdf, "tool URDF"),
                       X_c_w * cell_.X_world_base, ro, cell_.robot_urdf.filename().string());
   if (!(opt_.suction.cup_diameter > 0.0)) opt_.suction.cup_diameter = robot_.cup_diameter > 0.0 ? robot_.cup_diameter : 0.040;
+  cup_ = opt_.suction.cup_diameter;
   X_c_pick_ = X_c_w * cell_.X_world_pick;
   if (X_c_pick_.linear().col(2).z() < 1.0 - 1e-6) throw Error("execute: cell pick station: its z axis must point up");
 
@@ -542,6 +561,7 @@ void Executor::build_model() {
     owner_[g] = {tool ? GeomOwner::Kind::Tool : GeomOwner::Kind::Robot, -1,
                  std::string(tool ? "the tool (" : "the arm (") + name.substr(0, name.find('/')) + ")"};
   }
+  find_cup_geom();
   // The fixed box under the pick frame supports the items there.
   const Vec3 pick = X_c_pick_.translation();
   double best = 0.05;
@@ -596,6 +616,33 @@ void Executor::build_model() {
   kin_jacp_.assign(static_cast<std::size_t>(3 * m->nv), 0.0);
   kin_jacr_.assign(static_cast<std::size_t>(3 * m->nv), 0.0);
   kin_d_.reset(mj_makeData(m));
+}
+
+// The tool's cup: its collision cylinder named "cup" (robot_mjcf() names the geom
+// "<link>/cup"), the first, as motion::tool_cup_diameter() finds it.
+void Executor::find_cup_geom() {
+  const mjModel* m = m_.get();
+  const std::string_view suffix = "/cup";
+  for (const std::string& name : robot_.tool_geoms) {
+    if (name.size() <= suffix.size() || name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0) continue;
+    const int g = detail::object_id(m, mjOBJ_GEOM, name);
+    if (m->geom_type[g] != mjGEOM_CYLINDER) continue;
+    cup_geom_ = g;
+    tool_cup_radius_ = m->geom_size[3 * g];
+    tool_cup_rbound_ = m->geom_rbound[g];
+    return;
+  }
+}
+
+void Executor::fit_cup(double diameter) {
+  cup_ = diameter > 0.0 ? diameter : opt_.suction.cup_diameter;
+  if (cup_geom_ < 0) return;
+  // MuJoCo 2.2's cylinder: size = (radius, half length); its bounding sphere (rbound) is
+  // sqrt(r² + h²), what the compiler gives it (no geom_aabb in this version).
+  const double r = diameter > 0.0 ? 0.5 * diameter : tool_cup_radius_;
+  const double h = m_->geom_size[3 * cup_geom_ + 1];
+  m_->geom_size[3 * cup_geom_] = r;
+  m_->geom_rbound[cup_geom_] = diameter > 0.0 ? std::sqrt(r * r + h * h) : tool_cup_rbound_;
 }
 
 void Executor::tool_kinematics(const VectorXd& q, Pose3& X, Eigen::Matrix<double, 6, Eigen::Dynamic>& J) {
@@ -702,7 +749,7 @@ std::string Executor::seal(int slot) const {
   const Vec3 local = Ri.transpose() * (p - c);
   const double gap = local(axis) * sign - half(axis);
   const double tilt = std::acos(std::clamp(-normal.dot(n), -1.0, 1.0));
-  const double r = 0.5 * opt_.suction.cup_diameter;
+  const double r = 0.5 * cup_;
   double outside = 0;
   for (int a = 0; a < 3; ++a)
     if (a != axis) outside = std::max(outside, std::abs(local(a)) + r - half(a));
@@ -712,7 +759,7 @@ std::string Executor::seal(int slot) const {
   if (tilt > opt_.suction.seal_tilt)
     why += (why.empty() ? "" : ", ") + std::string("the cup is tilted ") + num(tilt * 180 / std::numbers::pi) + "°";
   if (outside > 1e-4)
-    why += (why.empty() ? "" : ", ") + std::string("the cup overhangs the face edge by ") + num(1000 * outside) + " mm";
+    why += (why.empty() ? "" : ", ") + cup_name(cup_) + " overhangs the face edge by " + num(1000 * outside) + " mm";
   return why;
 }
 
@@ -754,8 +801,8 @@ double Executor::suction_load(int slot) const {
   const Vec3 p(d->xpos[3 * tcp_body_], d->xpos[3 * tcp_body_ + 1], d->xpos[3 * tcp_body_ + 2]);
   const Vec3 n = Rt.col(2);
   M -= (p - c).cross(F);  // the cup's moment about its lip centre
-  const double hold = opt_.suction.holding_force();
-  const double r = 0.5 * opt_.suction.cup_diameter;
+  const double hold = opt_.suction.holding_force(cup_);
+  const double r = 0.5 * cup_;
   const double pull = -F.dot(n);
   const double shear = (F - F.dot(n) * n).norm();
   const double bend = (M - M.dot(n) * n).norm();
@@ -920,6 +967,8 @@ std::map<int, const ItemTrajectory*> Executor::index_trajectories(const std::vec
       }
     }
     if (!(tr.tool_turn >= 0.0 && tr.tool_turn < tr.t_grasp)) throw Error(who + ": needs 0 <= tool_turn < t_grasp");
+    if (!(tr.cup_diameter >= 0.0 && std::isfinite(tr.cup_diameter)))
+      throw Error(who + ": cup_diameter = " + std::to_string(tr.cup_diameter) + ": must be >= 0 m (0: the run's cup)");
     by_item[tr.item] = &tr;
   }
   return by_item;
@@ -1014,6 +1063,9 @@ ExecutionResult Executor::run(const std::vector<ItemTrajectory>& trajectories, s
 // now stands, and the motion, corrected anew, is played from its start.
 void Executor::execute_item(RunState& state, int k, const ItemTrajectory& planned_tr, ExecutionResult& result) {
   ItemExecution& ex = result.items[k];
+  // The cup this motion was planned with, swapped at the rack before the approach.
+  fit_cup(planned_tr.cup_diameter);
+  ex.cup_diameter = cup_;
   std::optional<Vec3> size_measured;  // the camera measures the size once per item
   for (int attempt = 0;; ++attempt) {
     // Join smoothly if the arm is not where this motion starts.
@@ -1234,7 +1286,7 @@ void Executor::retime(int k, PickAttempt& p, ItemExecution& ex) {
   std::vector<HeldSegmentTiming> timing;
   ItemTrajectory played = retime_held_segments(
       p.shifted ? p.shifted->trajectory : p.corrected->trajectory, X_world_tool, p.T_tool_item,
-      mass_[k], opt_.suction.capacity(), opt_.perception.retime_max_load,
+      mass_[k], opt_.suction.capacity(cup_), opt_.perception.retime_max_load,
       apply ? opt_.perception.retime_max_time_scale : 1.0, opt_.physics.timestep, timing);
   ex.held_timing = std::move(timing);
   if (apply) p.retimed = std::move(played);
@@ -1419,8 +1471,8 @@ void Executor::held_step(int k, const ItemTrajectory& tr, const std::string& pha
     ex.drop_time = time_;
     ex.drop_phase = play.overload_phase;
     ex.explanation = item_label(k) + " dropped from the cup during " + play.overload_phase + " at t = " + num(time_) +
-                     " s: suction load " + num(load, 2) + " × the " + num(opt_.suction.holding_force(), 0) +
-                     " N holding force, the cup axis " + num(cup_tilt(play.cup_ref) * 180 / std::numbers::pi, 0) +
+                     " s: suction load " + num(load, 2) + " × the " + num(opt_.suction.holding_force(cup_), 0) +
+                     " N holding force of " + cup_name(cup_) + ", the cup axis " + num(cup_tilt(play.cup_ref) * 180 / std::numbers::pi, 0) +
                      "° from " + (play.cup_ref.z() < -0.5 ? "vertical" : "its horizontal direction at the grasp") +
                      held_off(ex);
   }

@@ -20,6 +20,9 @@ namespace {
 using nlohmann::json;
 namespace lim = io::limits;
 
+/// The largest lip diameter an item's "cup_m" may give [m]: --cup-diameter's bound (pack::PlanOptions).
+constexpr double kMaxCupDiameter = 1.0;
+
 std::string read_text(const std::filesystem::path& path) { return io::read_text_file(path); }
 
 /// The JSON reader of orders and plans (duplicate keys refused, input size capped).
@@ -178,6 +181,12 @@ std::vector<ItemTrajectory> trajectories_from_json(const json& j, const Order& o
     if (it.contains("tool_turn_s")) {
       tr.tool_turn = number(it["tool_turn_s"], where + ".tool_turn_s", source);
       if (!(tr.tool_turn >= 0)) fail(source, where + ".tool_turn_s", "must be >= 0");
+    }
+    // The cup the motion was planned with (absent in older files: the executor's cup).
+    if (it.contains("cup_m")) {
+      tr.cup_diameter = number(it["cup_m"], where + ".cup_m", source);
+      if (!(tr.cup_diameter > 0 && tr.cup_diameter <= kMaxCupDiameter))
+        fail(source, where + ".cup_m", "must be in (0, 1] m, got " + it["cup_m"].dump());
     }
     const std::vector<Eigen::VectorXd> keys = key_configurations(it, where, source);
     for (const Eigen::VectorXd& key : keys)

@@ -135,6 +135,7 @@ nlohmann::json execution_to_json(const ExecutionResult& r, const ExecuteOptions&
                      {"index", e.order_index},
                      {"name", e.name},
                      {"has_trajectory", e.has_trajectory},
+                     {"cup_m", e.cup_diameter > 0 ? nlohmann::json(e.cup_diameter) : nlohmann::json(nullptr)},
                      {"picked", e.picked},
                      {"dropped", e.dropped},
                      {"released_at_height", e.released_at_height},

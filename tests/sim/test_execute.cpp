@@ -6,6 +6,7 @@
 #include "robopack/sim/execute_io.hpp"
 #include "robopack/sim/execute_robot.hpp"
 #include "robopack/sim/pick_correction.hpp"
+#include "robopack/sim/result_json.hpp"
 
 #include "execute_support.hpp"
 
@@ -415,6 +416,65 @@ TEST(Execute, ItemOffTheExpectedPickPoseIsNotPicked) {
   EXPECT_EQ(r0.items[0].pick_retries, 0);
   EXPECT_EQ(r0.items[0].explanation.find("tries"), std::string::npos) << r0.items[0].explanation;
   EXPECT_GT(r.robot_time, r0.robot_time + 3.0);  // three retreats and approaches
+}
+
+// Each item is held with the cup its motion was planned with (ItemTrajectory::cup_diameter, a
+// tool rack's): a 10 mm cup (4.7 N) drops a 1 kg item the run's 40 mm cup places, its message
+// naming the cup, and a 200 mm cup overhangs the item's 100 x 80 mm top face and does not seal.
+TEST(Execute, EachItemIsHeldWithTheCupItsMotionWasPlannedWith) {
+  auto [cell, order, plan, m] = one_item_run();
+  order.items[0].mass = 1.0;
+  ExecuteOptions o = quick_options();
+  const double small = 0.010;
+  ASSERT_LT(o.suction.holding_force(small), order.items[0].mass * 9.81);
+  ASSERT_GT(o.suction.holding_force(), 4 * order.items[0].mass * 9.81);
+
+  const ExecutionResult run_cup = execute(order, plan, cell, {m.tr}, o);  // no cup of its own
+  EXPECT_NEAR(run_cup.items[0].cup_diameter, o.suction.cup_diameter, 1e-15);
+  EXPECT_FALSE(run_cup.items[0].dropped) << run_cup.items[0].explanation;
+  EXPECT_TRUE(run_cup.items[0].placed_ok) << run_cup.items[0].explanation;
+
+  ItemTrajectory tr = m.tr;
+  tr.cup_diameter = small;
+  const ExecutionResult r = execute(order, plan, cell, {tr}, o);
+  ASSERT_EQ(r.items.size(), 1U);
+  const ItemExecution& it = r.items[0];
+  EXPECT_NEAR(it.cup_diameter, small, 1e-15);
+  EXPECT_TRUE(it.picked);
+  EXPECT_TRUE(it.dropped);
+  EXPECT_EQ(it.drop_phase, "lift");
+  EXPECT_FALSE(it.placed_ok);
+  EXPECT_EQ(r.dropped, 1);
+  const std::string named = "× the " + std::to_string(std::lround(o.suction.holding_force(small))) +
+                            " N holding force of the " + std::to_string(std::lround(1000 * small)) + " mm cup";
+  EXPECT_NE(it.explanation.find("dropped from the cup during lift"), std::string::npos) << it.explanation;
+  EXPECT_NE(it.explanation.find(named), std::string::npos) << it.explanation;
+  // The run's cup stays the run's; the item's is in its JSON.
+  EXPECT_NEAR(r.cup_diameter, o.suction.cup_diameter, 1e-15);
+  EXPECT_NEAR(r.holding_force, o.suction.holding_force(), 1e-9);
+  const nlohmann::json j = execution_to_json(r, o, {});
+  EXPECT_NEAR(j.at("items").at(0).at("cup_m").get<double>(), small, 1e-15);
+  EXPECT_NEAR(j.at("cup_diameter_m").get<double>(), o.suction.cup_diameter, 1e-15);
+
+  tr.cup_diameter = 0.200;
+  o.pick_retries = 0;  // without the noise a second try fails the same way
+  const ExecutionResult wide = execute(order, plan, cell, {tr}, o);
+  EXPECT_NEAR(wide.items[0].cup_diameter, tr.cup_diameter, 1e-15);
+  EXPECT_FALSE(wide.items[0].picked);
+  EXPECT_EQ(wide.not_picked, 1);
+  char overhang[96];
+  std::snprintf(overhang, sizeof overhang, "the 200 mm cup overhangs the face edge by %.1f mm",
+                1000 * (0.5 * tr.cup_diameter - 0.5 * order.items[0].size.y()));
+  EXPECT_NE(wide.items[0].explanation.find("did not seal"), std::string::npos) << wide.items[0].explanation;
+  EXPECT_NE(wide.items[0].explanation.find(overhang), std::string::npos) << wide.items[0].explanation;
+
+  tr.cup_diameter = -0.01;
+  try {
+    execute(order, plan, cell, {tr}, o);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("cup_diameter"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Execute, APickTheCupDoesNotSealOnIsMeasuredAgainAndTriedAgain) {
@@ -856,6 +916,37 @@ TEST(ExecuteIo, ReadsTrajectoriesAndCells) {
   ASSERT_EQ(c.obstacles.size(), 1U);
   EXPECT_EQ(c.obstacles[0].name, "table");
   EXPECT_THROW(parse_execution_cell(R"({"format": "robopack.cell/1", "robot": {}})", "/"), Error);
+}
+
+// The cup an item's motion was planned with ("cup_m", optional): read, and a bad one refused
+// naming the file, the item's JSON path and the problem.
+TEST(ExecuteIo, ReadsEachItemsCupAndRefusesABadOne) {
+  const Order order = one_item_order(0.3);
+  const auto file = [](const std::string& cup) {
+    return std::string(R"({"format": "robopack.trajectory/1", "items": [
+      {"id": "box", "index": 0, "success": false},
+      {"id": "box", "index": 0, "success": true)") +
+           (cup.empty() ? "" : ", \"cup_m\": " + cup) + R"(,
+       "waypoints": [{"name": "pre-pick", "q": [1]}, {"name": "pick", "q": [0.5]},
+                     {"name": "pre-place", "q": [2]}, {"name": "place", "q": [1.5]}, {"name": "retreat", "q": [2]}],
+       "trajectory": {"t": [0, 1, 2, 3, 4, 5], "q": [[1], [0.5], [1], [2], [1.5], [2]],
+                      "qd": [[0], [0], [0], [0], [0], [0]]}}]})";
+  };
+  const auto cup_of = [&](const std::string& cup) {
+    const std::vector<ItemTrajectory> trs = parse_trajectories(file(cup), order, "t.json");
+    return trs.size() == 1 ? trs[0].cup_diameter : -1.0;
+  };
+  EXPECT_EQ(cup_of(""), 0.0);  // older files: the executor's cup
+  EXPECT_EQ(cup_of("0.02"), 0.02);
+  EXPECT_EQ(cup_of("1"), 1.0);
+  for (const std::string bad : {"0", "-0.02", "\"0.02\"", "1.01", "null", "[0.02]"}) {
+    try {
+      cup_of(bad);
+      ADD_FAILURE() << "cup_m " << bad << " was read";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("t.json: items[1].cup_m: must be"), std::string::npos) << e.what();
+    }
+  }
 }
 
 // A uniform box turned 180° about its vertical axis fills the same space, so it counts as

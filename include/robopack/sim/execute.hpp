@@ -5,7 +5,8 @@
 /// joint servos (computed-torque feed-forward plus PD feedback, torques saturated at the
 /// URDF effort limits); the suction cup is a weld constraint switched on when the cup seals
 /// on the item's top face and broken when the load exceeds the cup's holding force
-/// (cup area × vacuum at −60 kPa; the cup's diameter is the tool URDF's, else 40 mm). Items appear one at a
+/// (cup area × vacuum at −60 kPa; the cup's diameter is the item trajectory's, the one its
+/// motion was planned with, else the run's: the tool URDF's, else 40 mm). Items appear one at a
 /// time at the pick station as in the paper (Tanaka et al., method.md: the robot picks each
 /// item at a fixed station and places it in the packing order); after the last item the
 /// container is moved with the physics check's transport profile (robopack/sim/verify.hpp)
@@ -78,6 +79,9 @@ struct ItemTrajectory {
   /// (no item held) and are held there.
   Eigen::VectorXd tool_q;
   double tool_turn = 0.0;        ///< [s]
+  /// Lip diameter of the cup this motion holds the item with [m]; 0: the executor's cup
+  /// (SuctionOptions::cup_diameter resolved).
+  double cup_diameter = 0.0;
   double t_grasp = 0.0;          ///< Vacuum on (the cup is at the pick) [s].
   double t_release = 0.0;        ///< Vacuum off (the item is at its place pose) [s], > t_grasp.
   /// Named phases, each ending at `end` [s], in order ("approach", "pick-descent", "lift",
@@ -116,10 +120,16 @@ struct SuctionOptions {
 
   /// The motion planner's capacity model of this cup (robopack/motion/suction.hpp) without a
   /// safety factor: the simulated cup fails at its physical capacity.
-  motion::SuctionModel capacity() const;
+  motion::SuctionModel capacity() const { return capacity(cup_diameter); }
+  /// The same of a cup of lip diameter `diameter` [m] with this vacuum and lip friction (an
+  /// item's own cup, ItemTrajectory::cup_diameter).
+  motion::SuctionModel capacity(double diameter) const;
   /// Holding force: vacuum × cup area [N], capacity().holding_force() (0 while cup_diameter
   /// is 0, i.e. not yet resolved).
-  double holding_force() const;
+  double holding_force() const { return holding_force(cup_diameter); }
+  /// Holding force of a cup of lip diameter `diameter` [m]: vacuum × π d² / 4 [N],
+  /// capacity(diameter).holding_force().
+  double holding_force(double diameter) const;
 };
 
 /// The joint servos.
@@ -262,6 +272,9 @@ struct ItemExecution {
   std::string id;                ///< Item id.
   std::string name;              ///< Item name.
   bool has_trajectory = false;   ///< The motion planner gave it a trajectory.
+  /// Lip diameter of the cup it was handled with [m]: its trajectory's (ItemTrajectory::
+  /// cup_diameter), else the run's (ExecutionResult::cup_diameter); 0 without a trajectory.
+  double cup_diameter = 0.0;
   bool picked = false;           ///< The cup sealed and the item left the pick station.
   bool dropped = false;          ///< The seal broke before the release.
   double drop_time = 0.0;        ///< When it dropped [s].
@@ -342,7 +355,9 @@ struct ExecutionResult {
   double simulated_time = 0.0;         ///< [s]
   double robot_time = 0.0;             ///< Duration of the robot's motions [s].
   double wall_time = 0.0;              ///< [s], pictures excluded.
-  double cup_diameter = 0.0;           ///< The cup diameter used [m] (SuctionOptions::cup_diameter resolved).
+  /// The run's cup diameter [m] (SuctionOptions::cup_diameter resolved): the cup of the items
+  /// whose trajectory names none (each item's: ItemExecution::cup_diameter).
+  double cup_diameter = 0.0;
   double holding_force = 0.0;          ///< Its holding force [N].
   double real_time_factor = 0.0;       ///< simulated_time / wall_time.
   std::int64_t steps = 0;              ///< Simulation steps.
