@@ -79,10 +79,7 @@ CellFigures study(const std::filesystem::path& cell, int orders) {
     f.orders_all_valid += valid == packed ? 1 : 0;
     // The motion planner's CPU per item on the kept plan, with the kept candidate's options
     // (as check_motions rebuilds them); the same motions as the arrange stage found.
-    motion::MotionOptions mo;
-    mo.seed = r.screening.candidates[r.screening.chosen].seed;
-    if (s.cup_given) mo.suction.cup_diameter = s.cup;
-    mo.suction.max_load = s.options.plan.max_suction_load;
+    const motion::MotionOptions mo = pack::motion_options(s, r.screening.candidates[r.screening.chosen].seed);
     double last = thread_cpu_s();
     const motion::MotionResult again =
         motion::plan_motions(*s.robot_cell, s.order, r.plan, mo, s.reach ? &*s.reach : nullptr,

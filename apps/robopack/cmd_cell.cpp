@@ -49,6 +49,12 @@ void add_cell_command(CLI::App& app, Io& io) {
     io.out << "container " << std::setprecision(0) << size.x() * 1000 << " x " << size.y() * 1000 << " x "
            << size.z() * 1000 << " mm: " << std::setprecision(1) << 100.0 * r.box_share
            << " % of its grid points reachable top-down\n";
+    if (!rc.cell.rack.cups.empty()) {
+      io.out << "tool rack: cups";
+      for (const double d : rc.cell.rack.cups) io.out << " " << std::setprecision(0) << d * 1000;
+      io.out << " mm, " << std::setprecision(1) << rc.cell.rack.change_time << " s per change, the cup at ("
+             << std::setprecision(3) << r.rack_tip.x() << ", " << r.rack_tip.y() << ", " << r.rack_tip.z() << ") m\n";
+    }
     for (const std::string& w : r.warnings) io.out << "warning: " << w << "\n";
     if (r.problems.empty()) {
       io.out << "the cell can work\n";

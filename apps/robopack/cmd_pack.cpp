@@ -178,10 +178,13 @@ void print_arrangement(const Order& order, const Args& a, const pack::PackOption
                      (kept.fallback_clearance ? " (the fallback)" : "") +
                      (kept.brace ? (best.variant > 0 ? ", braced (the brace fallback)" : ", braced") : "");
     std::ostringstream c;
-    if (r.cup_diameter > 0)
-      c << ", faces for a " << 1000.0 * r.cup_diameter << " mm cup ("
-        << (o.plan.cup_diameter ? "--cup-diameter" : "the cell's tool") << ")";
-    else
+    if (!r.cups.empty()) {
+      c << ", faces for the ";
+      for (std::size_t k = 0; k < r.cups.size(); ++k)
+        c << (k == 0 ? "" : k + 1 == r.cups.size() ? " or " : ", ") << 1000.0 * r.cups[k];
+      c << " mm cup (" << (o.plan.cup_diameter ? "--cup-diameter" : r.cups.size() > 1 ? "the cell's tool rack" : "the cell's tool")
+        << ")";
+    } else
       c << ", no cup filter";
     clearance_text += c.str();
   }

@@ -84,8 +84,10 @@ void add_plan_command(CLI::App& app, Io& io) {
       if (std::filesystem::weakly_canonical(order_out) == std::filesystem::weakly_canonical(out))
         throw Error("--order-output: '" + order_out.string() + "' is the plan's own file (-o)");
       const arrange::CupFilter cup = cup_filter(order, args->planning);
-      arrange::BoxChoice c = arrange::plan_smallest_box(cup.order, sizes, robopack_options(args->planning, io.err));
-      arrange::explain_cup_exclusions(cup, c.plan);
+      arrange::PlannerOptions po = robopack_options(args->planning, io.err);
+      po.cups = cup.cups;
+      arrange::BoxChoice c = arrange::plan_smallest_box(cup.order, sizes, po);
+      arrange::apply_cup_filter(cup, order, c.plan);
       Order chosen = order;
       if (c.box >= 0) {
         chosen.container.size = sizes[static_cast<std::size_t>(c.box)];
@@ -116,8 +118,11 @@ void add_plan_command(CLI::App& app, Io& io) {
                                       "--max-boxes: box " + std::to_string(k) + "'s order");
       }
       // The boxes' orders carry the orientations the cup filter leaves.
-      const arrange::MultiPlan mp = arrange::plan_multi(cup_filter(order, args->planning).order,
-                                                        robopack_options(args->planning, io.err), args->max_boxes);
+      const arrange::CupFilter cup = cup_filter(order, args->planning);
+      arrange::PlannerOptions po = robopack_options(args->planning, io.err);
+      po.cups = cup.cups;
+      arrange::MultiPlan mp = arrange::plan_multi(cup.order, po, args->max_boxes);
+      for (std::size_t k = 0; k < mp.plans.size(); ++k) arrange::assign_cups(mp.orders[k], cup.cups, mp.plans[k]);
       for (std::size_t k = 0; k < mp.plans.size(); ++k) {
         const std::string suffix = "-box" + std::to_string(k + 1);
         const std::filesystem::path plan_out = with_suffix(out, suffix), order_out = with_suffix(out, suffix + ".order");

@@ -202,26 +202,20 @@ arrange::PlannerOptions robopack_options(const PlanningArgs& args, std::ostream&
   return pack::planner_options(plan_options(args, err));
 }
 
-double cup_diameter(const PlanningArgs& args, double default_diameter) {
-  if (!args.cup_diameter.empty() && args.planner != "robopack")
-    throw Error("--cup-diameter: applies to --planner robopack only");
-  return !args.cup_diameter.empty() ? parse_cup_diameter(args.cup_diameter, "--cup-diameter") : default_diameter;
-}
-
 double max_suction_load(const PlanningArgs& args) {
   if (args.max_suction_load < 0) return pack::PlanOptions{}.max_suction_load;
   if (!(args.max_suction_load > 0)) throw Error("--max-suction-load: must be in (0, 1], got 0");
   return args.max_suction_load;
 }
 
-arrange::CupFilter cup_filter(const Order& order, const PlanningArgs& args, double default_diameter) {
+arrange::CupFilter cup_filter(const Order& order, const PlanningArgs& args) {
   PlanningArgs quiet = args;
   quiet.quiet = true;
-  return pack::cup_filter(order, plan_options(quiet, std::cerr), default_diameter);
+  return pack::cup_filter(order, plan_options(quiet, std::cerr));
 }
 
-Plan run_planner(const Order& order, const PlanningArgs& args, std::ostream& err, double default_diameter) {
-  return pack::plan(order, plan_options(args, err), default_diameter);
+Plan run_planner(const Order& order, const PlanningArgs& args, std::ostream& err) {
+  return pack::plan(order, plan_options(args, err));
 }
 
 std::vector<Vec3> parse_box_list(const std::string& text, const std::string& option) {

@@ -42,8 +42,6 @@ struct PlanningArgs {
   bool quiet = false;                ///< No progress on stderr.
 };
 
-/// The bundled tool's cup (pack::kDefaultCupDiameter), for the commands that know no cell.
-inline constexpr double kDefaultCupDiameter = pack::kDefaultCupDiameter;
 
 /// Remove a trailing unit suffix "mm", "cm" or "m" from `body`; returns its factor to metres
 /// (1 without a suffix).
@@ -96,20 +94,14 @@ arrange::PlannerOptions robopack_options(const PlanningArgs& args, std::ostream&
 /// else motion::SuctionModel's default. Throws robopack::Error naming the option if it is 0.
 double max_suction_load(const PlanningArgs& args);
 
-/// The cup filter's diameter [m]: --cup-diameter if given, else `default_diameter`; 0 when the
-/// filter is off (--cup-diameter 0). Throws robopack::Error naming the option if it is given
-/// with a planner other than robopack.
-double cup_diameter(const PlanningArgs& args, double default_diameter = kDefaultCupDiameter);
+/// `order` restricted to the orientations that leave some cup of pack::cups() (--cup-diameter,
+/// else the default cell's cups) a face to hold (arrange::filter_for_cups, 1 mm margin per
+/// side); the order unchanged when the filter is off.
+arrange::CupFilter cup_filter(const Order& order, const PlanningArgs& args);
 
-/// `order` restricted to the orientations that leave the cup of cup_diameter() a face to hold
-/// (arrange::filter_for_cup, 1 mm margin per side); the order unchanged when the filter is off.
-arrange::CupFilter cup_filter(const Order& order, const PlanningArgs& args,
-                              double default_diameter = kDefaultCupDiameter);
-
-/// Run the chosen planner on `order`, showing progress on `err` unless quiet. robopack's planner
-/// plans cup_filter(order, args, default_diameter).order and gives the items the filter left
-/// without an orientation its reason.
-Plan run_planner(const Order& order, const PlanningArgs& args, std::ostream& err,
-                 double default_diameter = kDefaultCupDiameter);
+/// Run the chosen planner on `order`, showing progress on `err` unless quiet (pack::plan:
+/// robopack's planner plans cup_filter(order, args).order and gives each item its cup, and the
+/// items the filter left without an orientation their reason).
+Plan run_planner(const Order& order, const PlanningArgs& args, std::ostream& err);
 
 }  // namespace robopack::cli

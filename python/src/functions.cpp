@@ -30,8 +30,9 @@ The options are `robopack plan`'s, by the same names and with the same defaults:
   tip_acceleration transport acceleration the packing must bear without items tipping
                    [m/s^2], default 3; 0: no tipping check
   min_support      minimum supported fraction of every item's base, 0..1 (default 0.75)
-  cup_diameter     the suction cup the arrangement leaves a face for: a length as clearance
-                   (default None: 40 mm, the bundled tool's; 0: no cup filter)
+  cup_diameter     one suction cup the arrangement leaves a face for: a length as clearance
+                   (default None: the default cell's cups, 20, 30, 40 and 60 mm, each item
+                   held by the largest its orientation leaves a face for; 0: no cup filter)
   max_suction_load the share of the cup's holding force a held motion may reach, (0, 1]
                    (default 0.85)
   brace            brace the arrangement against the transport's last push (default False)

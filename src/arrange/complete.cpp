@@ -61,12 +61,7 @@ Aabb fixed_box(const Order& order, const FixedItem& f) {
 
 Plan complete_plan(const Order& order, const std::vector<FixedItem>& fixed, const PlannerOptions& options) {
   options.validate();
-  if (options.side_grasp_access) {
-    PlannerOptions o = options;
-    o.side_grasp_access = false;
-    add_side_grasp_access(o, order);
-    return complete_plan(order, fixed, o);
-  }
+  if (options.side_grasp_access) return complete_plan(order, fixed, with_side_grasp_access(options, order));
   check_fixed(order, fixed);
   const auto t0 = Clock::now();
   Problem p = make_problem(order, options);

@@ -2,6 +2,7 @@
 
 #include "robopack/core/error.hpp"
 
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <utility>
@@ -82,7 +83,23 @@ std::vector<int> free_side_faces(const Aabb& box, const Vec3& container, const s
   return out;
 }
 
-void add_side_grasp_access(PlannerOptions& options, const Order& order, const GraspAccessOptions& access) {
+PlannerOptions with_side_grasp_access(const PlannerOptions& options, const Order& order) {
+  PlannerOptions o = options;
+  o.side_grasp_access = false;
+  add_side_grasp_access(o, order, {}, options.cups);
+  return o;
+}
+
+GraspAccessOptions access_for_cup(double diameter, GraspAccessOptions options) {
+  if (!(diameter > 0)) throw Error("access_for_cup: the cup's diameter must be > 0, got " + std::to_string(diameter));
+  options.cup_radius = diameter / 2;
+  options.half_width = std::max(diameter / 2, 0.010) + 0.010;
+  options.below = options.half_width;
+  return options;
+}
+
+void add_side_grasp_access(PlannerOptions& options, const Order& order, const GraspAccessOptions& access,
+                           const std::vector<CupOptions>& cups) {
   access.validate();
   auto side = std::make_shared<std::vector<char>>();
   for (const Item& it : order.items) side->push_back(it.graspable_from_top ? 0 : 1);
@@ -90,31 +107,40 @@ void add_side_grasp_access(PlannerOptions& options, const Order& order, const Gr
   const auto needs = [side](int item) {
     return item >= 0 && item < static_cast<int>(side->size()) && (*side)[static_cast<std::size_t>(item)];
   };
-  PlacementFilter walls = [needs, container, access](int item, const Aabb& box) {
+  // The column of item `item` placed as `box`: for the cup it gets, with the cell's cups.
+  auto items = std::make_shared<std::vector<Item>>(order.items);
+  const auto column = [items, access, cups](int item, const Aabb& box) {
+    if (cups.empty()) return access;
+    const double d = cup_for_size((*items)[static_cast<std::size_t>(item)], box.size(), cups);
+    return d > 0 ? access_for_cup(d, access) : access;
+  };
+  PlacementFilter walls = [needs, container, column](int item, const Aabb& box) {
     if (!needs(item)) return true;
+    const GraspAccessOptions a = column(item, box);
     for (int f = 0; f < 4; ++f)
-      if (side_access_free(box, f, container, {}, access)) return true;
+      if (side_access_free(box, f, container, {}, a)) return true;
     return false;
   };
-  PlacedFilter among = [needs, container, access](int item, const Aabb& box, const std::vector<int>& placed,
+  PlacedFilter among = [needs, container, column](int item, const Aabb& box, const std::vector<int>& placed,
                                                    const std::vector<Aabb>& boxes) {
     if (!needs(item)) return true;
     std::vector<Aabb> others;
     others.reserve(placed.size() + 1);
     for (const int j : placed) others.push_back(boxes[static_cast<std::size_t>(j)]);
-    if (free_side_faces(box, container, others, access).empty()) return false;
+    if (free_side_faces(box, container, others, column(item, box)).empty()) return false;
     // The robot's packing sequence may place this item before another side-grasp item placed
     // before it here (both are sequenced early): it must not close that one's last free column.
     for (std::size_t a = 0; a < placed.size(); ++a) {
       const int j = placed[a];
       if (!needs(j)) continue;
+      const GraspAccessOptions aj = column(j, others[a]);
       std::vector<Aabb> around;
       around.reserve(placed.size());
       for (std::size_t c = 0; c < placed.size(); ++c)
         if (c != a) around.push_back(others[c]);
-      if (free_side_faces(others[a], container, around, access).empty()) continue;  // already closed
+      if (free_side_faces(others[a], container, around, aj).empty()) continue;  // already closed
       around.push_back(box);
-      if (free_side_faces(others[a], container, around, access).empty()) return false;
+      if (free_side_faces(others[a], container, around, aj).empty()) return false;
     }
     return true;
   };

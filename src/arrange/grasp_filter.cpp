@@ -71,6 +71,12 @@ bool side_face_holds(const Item& item, Orientation o, const CupOptions& cup, boo
   return holds;
 }
 
+// Whether the cup, vertical on the top face, holds the item's weight: m g <= max_load x F_hold
+// (not checked without a holding force).
+bool top_holds(const Item& item, const CupOptions& cup) {
+  return !(cup.holding_force > 0) || item.mass * kGravity <= cup.max_load * cup.holding_force;
+}
+
 std::string mm(double metres) {
   std::ostringstream o;
   o << std::round(metres * 1e4) / 10.0;  // 0.1 mm
@@ -92,7 +98,7 @@ OrientationSet cup_orientations(const Item& item, const CupOptions& cup) {
     }
     double shorter = 0, longer = 0;
     grasp_face(item, o, shorter, longer);
-    if (shorter >= need) out.insert(o);
+    if (shorter >= need && top_holds(item, cup)) out.insert(o);
   }
   return out;
 }
@@ -102,6 +108,7 @@ CupFilter filter_for_cup(const Order& order, const CupOptions& cup) {
   CupFilter f;
   f.order = order;
   f.reasons.assign(order.items.size(), std::string());
+  f.cups = {cup};
   for (std::size_t i = 0; i < order.items.size(); ++i) {
     Item& it = f.order.items[i];
     const OrientationSet kept = cup_orientations(it, cup);
@@ -123,6 +130,16 @@ CupFilter filter_for_cup(const Order& order, const CupOptions& cup) {
           side_face_holds(it, o, cup, fits, lightest);
           any_fits = any_fits || fits;
         }
+      }
+      if (it.graspable_from_top && best_short >= cup.min_face() - kEps) {  // fits, too heavy
+        std::ostringstream load;
+        load.setf(std::ios::fixed);
+        load.precision(2);
+        load << it.mass * kGravity / cup.holding_force << " x its holding force (a held motion may load it up to "
+             << cup.max_load << " x)";
+        f.reasons[i] = "the " + mm(cup.diameter) + " mm suction cup cannot hold its weight from above: " + load.str();
+        it.orientations = kept;
+        continue;
       }
       if (any_fits) {  // faces the lip fits on, none that holds the weight
         std::ostringstream load;
@@ -150,11 +167,75 @@ CupFilter filter_for_cup(const Order& order, const CupOptions& cup) {
   return f;
 }
 
-void explain_cup_exclusions(const CupFilter& filter, Plan& plan) {
-  const std::size_t n = std::min(plan.placements.size(), filter.reasons.size());
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!filter.reasons[i].empty() && !plan.placements[i].packed) plan.placements[i].reason = filter.reasons[i];
+CupFilter filter_for_cups(const Order& order, std::vector<CupOptions> cups) {
+  if (cups.empty()) throw Error("cups: the list is empty (no cup filter: do not filter)");
+  for (const CupOptions& c : cups) c.validate();
+  std::stable_sort(cups.begin(), cups.end(), [](const CupOptions& a, const CupOptions& b) { return a.diameter < b.diameter; });
+  if (cups.size() == 1) return filter_for_cup(order, cups.front());
+  // Each cup on its own, then per item the union of the orientations they leave.
+  std::vector<CupFilter> each;
+  for (const CupOptions& c : cups) each.push_back(filter_for_cup(order, c));
+  CupFilter f;
+  f.order = order;
+  f.reasons.assign(order.items.size(), std::string());
+  std::string list;
+  for (std::size_t k = 0; k < cups.size(); ++k)
+    list += (k == 0 ? "" : k + 1 == cups.size() ? " and " : ", ") + mm(cups[k].diameter);
+  for (std::size_t i = 0; i < order.items.size(); ++i) {
+    OrientationSet kept = OrientationSet::none();
+    for (const CupFilter& e : each) kept.bits = static_cast<std::uint8_t>(kept.bits | e.order.items[i].orientations.bits);
+    Item& it = f.order.items[i];
+    if (kept == it.orientations) continue;
+    ++f.restricted;
+    it.orientations = kept;
+    if (!kept.empty()) continue;
+    ++f.excluded;
+    // The smallest cup needs the smallest face, the largest holds the most weight.
+    const std::string& small = each.front().reasons[i];
+    const std::string& large = each.back().reasons[i];
+    f.reasons[i] = "none of the cell's cups (" + list + " mm) can hold it: " + small +
+                   (large.find("weight") != std::string::npos && large != small ? "; and " + large : "");
   }
+  f.cups = std::move(cups);
+  return f;
+}
+
+double cup_for(const Item& item, Orientation o, const std::vector<CupOptions>& cups) {
+  // Top grasps: the largest that fits; side grasps: the smallest that holds (its column is
+  // the narrowest).
+  const bool top = item.graspable_from_top;
+  double best = 0;
+  for (const CupOptions& c : cups)
+    if (best == 0 || (top ? c.diameter > best : c.diameter < best)) {
+      Item one = item;
+      one.orientations = OrientationSet::none();
+      one.orientations.insert(o);
+      if (!cup_orientations(one, c).empty()) best = c.diameter;
+    }
+  return best;
+}
+
+double cup_for_size(const Item& item, const Vec3& placed_size, const std::vector<CupOptions>& cups) {
+  for (Orientation o : kAllOrientations)
+    if (item.orientations.contains(o) && (oriented_size(item.size, o) - placed_size).cwiseAbs().maxCoeff() < 1e-9)
+      return cup_for(item, o, cups);
+  return 0.0;
+}
+
+void assign_cups(const Order& order, const std::vector<CupOptions>& cups, Plan& plan) {
+  if (cups.empty()) return;
+  const std::size_t n = std::min(plan.placements.size(), order.items.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    Placement& p = plan.placements[i];
+    if (p.packed) p.cup = cup_for(order.items[i], p.orientation, cups);
+  }
+}
+
+void apply_cup_filter(const CupFilter& filter, const Order& order, Plan& plan) {
+  const std::size_t n = std::min(plan.placements.size(), filter.reasons.size());
+  for (std::size_t i = 0; i < n; ++i)
+    if (!filter.reasons[i].empty() && !plan.placements[i].packed) plan.placements[i].reason = filter.reasons[i];
+  assign_cups(order, filter.cups, plan);
 }
 
 }  // namespace robopack::arrange

@@ -333,12 +333,7 @@ std::vector<Placement> placements(const Order& order, const Problem& p, const St
 
 Plan plan_robopack(const Order& order, const PlannerOptions& options) {
   options.validate();
-  if (options.side_grasp_access) {
-    PlannerOptions o = options;
-    o.side_grasp_access = false;
-    add_side_grasp_access(o, order);
-    return plan_robopack(order, o);
-  }
+  if (options.side_grasp_access) return plan_robopack(order, with_side_grasp_access(options, order));
   const auto t0 = Clock::now();
   const Problem p = make_problem(order, options);
   if (options.goal == PlannerGoal::MaxVolume &&

@@ -5,6 +5,7 @@
 #include "robopack/io/limits.hpp"
 #include "robopack/io/order_json.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <initializer_list>
 #include <numbers>
@@ -71,12 +72,40 @@ struct Reader {
   }
 };
 
+/// "tool_rack": {"cups": [m, ...], "q_deg": [deg, ...], "change_s": s}.
+motion::ToolRack parse_rack(const Reader& r, const nlohmann::json& j) {
+  r.allow_only(j, "tool_rack", {"cups", "q_deg", "change_s"});
+  motion::ToolRack rack;
+  const auto& cups = r.member(j, "tool_rack", "cups");
+  if (!cups.is_array() || cups.empty()) r.fail("tool_rack.cups", "must be a non-empty array of lip diameters [m]");
+  if (cups.size() > 16) r.fail("tool_rack.cups", "lists more than 16 cups");
+  for (std::size_t k = 0; k < cups.size(); ++k) {
+    const std::string path = "tool_rack.cups[" + std::to_string(k) + "]";
+    const double d = r.number(cups[k], path);
+    if (!(d >= 0.005 && d <= 0.3)) r.fail(path, "must be a lip diameter between 0.005 and 0.3 m (got " + std::to_string(d) + ")");
+    for (const double e : rack.cups)
+      if (std::abs(e - d) < 1e-9) r.fail(path, "lists the same cup twice");
+    rack.cups.push_back(d);
+  }
+  std::sort(rack.cups.begin(), rack.cups.end());
+  const auto& q = r.member(j, "tool_rack", "q_deg");
+  if (!q.is_array() || q.empty()) r.fail("tool_rack.q_deg", "must be an array of numbers (the arm's joints at the rack)");
+  if (q.size() > limits::kMaxJoints) r.fail("tool_rack.q_deg", "lists more than 64 joints");
+  rack.q.resize(static_cast<Eigen::Index>(q.size()));
+  for (std::size_t k = 0; k < q.size(); ++k)
+    rack.q(static_cast<Eigen::Index>(k)) = r.number(q[k], "tool_rack.q_deg[" + std::to_string(k) + "]") * std::numbers::pi / 180.0;
+  rack.change_time = r.number(r.member(j, "tool_rack", "change_s"), "tool_rack.change_s");
+  if (!(rack.change_time >= 0 && rack.change_time <= 600)) r.fail("tool_rack.change_s", "must be between 0 and 600 s");
+  return rack;
+}
+
 }  // namespace
 
 motion::Cell parse_cell(const nlohmann::json& j, const std::filesystem::path& base_dir, const std::string& source) {
   const Reader r{source};
   if (!j.is_object()) r.fail("(root)", "must be an object");
-  r.allow_only(j, "", {"format", "description", "units", "angle_units", "robot", "container", "pick_station", "obstacles"});
+  r.allow_only(j, "", {"format", "description", "units", "angle_units", "robot", "container", "pick_station", "obstacles",
+                      "tool_rack"});
   if (j.contains("format") && j.at("format") != "robopack.cell/1") r.fail("format", "must be \"robopack.cell/1\"");
   if (j.contains("units") && j.at("units") != "m") r.fail("units", "must be \"m\"");
   if (j.contains("angle_units") && j.at("angle_units") != "deg") r.fail("angle_units", "must be \"deg\"");
@@ -145,6 +174,7 @@ motion::Cell parse_cell(const nlohmann::json& j, const std::filesystem::path& ba
       cell.obstacles.push_back(b);
     }
   }
+  if (j.contains("tool_rack")) cell.rack = parse_rack(r, j.at("tool_rack"));
   return cell;
 }
 

@@ -62,6 +62,7 @@ json plan_to_json(const Order& order, const Plan& plan, const arrange::Metrics* 
       ji["position"] = vec(p.position);
       ji["orientation"] = std::string(to_string(p.orientation));
       ji["size"] = vec(plan.placed_size(order, static_cast<int>(i)));
+      if (p.cup > 0) ji["cup"] = p.cup;
     } else {
       ji["reason"] = p.reason;
     }
@@ -108,7 +109,7 @@ Plan parse_plan(const json& j, const Order& order, const std::string& source) {
   items.require_array(order.items.size(), "items (the order's count)");
   for (std::size_t k = 0; k < items.value().size(); ++k) {
     const Node n = items.at(k);
-    n.allow_only({"id", "packed", "position", "orientation", "size", "reason"});
+    n.allow_only({"id", "packed", "position", "orientation", "size", "cup", "reason"});
     const Node idn = n.member("id");
     const auto idx = order.find_item(idn.string());
     if (!idx) idn.fail("no item '" + idn.string() + "' in the order");
@@ -133,6 +134,8 @@ Plan parse_plan(const json& j, const Order& order, const std::string& source) {
           n.member("size").fail("item '" + item.id + "' stands " + mm3(placed) + " in " + on.string() +
                                 " by its order, the plan says " + mm3(size));
       }
+      // The cup's lip diameter [m] (the plan's units): between 5 mm and 1 m (PlanOptions::cup_diameter's bound).
+      if (n.has("cup")) p.cup = n.member("cup").bounded(1.0, 0.005, 1.0, "m", "0.005 and 1 m");
     } else if (n.has("reason")) {
       p.reason = n.member("reason").string(limits::kMaxTextLength);
     }

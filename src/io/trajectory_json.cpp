@@ -56,6 +56,8 @@ nlohmann::json motion_to_json(const Order& order, const motion::RobotCell& cell,
       it["theta_z_pick_deg"] = round6(m.theta_z_pick * 180 / std::numbers::pi);
       it["tool_q"] = vec(m.tool_q);
       it["tool_turn_s"] = round6(m.tool_turn_time);
+      if (m.cup_diameter > 0) it["cup_m"] = round6(m.cup_diameter);
+      it["tool_change_s"] = round6(m.tool_change_time);
       it["tool_poses"] = {{"pick", pose(m.X_world_tip_pick)},
                           {"pre_place", pose(m.X_world_tip_preplace)},
                           {"place", pose(m.X_world_tip_place)}};

@@ -55,6 +55,16 @@ RobotCell load_robot_cell(const Cell& cell) {
     s << "cell: robot.home: outside the joint limits: " << out.cell.home.transpose();
     throw Error(s.str());
   }
+  if (!out.cell.rack.cups.empty()) {
+    if (out.cell.rack.q.size() != out.model.nq())
+      throw Error("cell: tool_rack.q_deg: has " + std::to_string(out.cell.rack.q.size()) + " values, the robot has " +
+                  std::to_string(out.model.nq()) + " joints");
+    if (!out.model.within_limits(out.cell.rack.q)) {
+      std::ostringstream s;
+      s << "cell: tool_rack.q_deg: outside the joint limits: " << out.cell.rack.q.transpose();
+      throw Error(s.str());
+    }
+  }
   const auto z_up = [](const Pose& X, const char* field) {
     if (!X.linear().col(2).isApprox(Vec3::UnitZ(), 1e-9)) {
       throw Error(std::string("cell: ") + field + ": its z axis must point up (only a rotation about z is allowed)");

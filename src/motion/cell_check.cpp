@@ -131,6 +131,12 @@ CellReport check_cell(const RobotCell& cell, const Vec3& s, const CollisionOptio
     CollisionWorld world(cell, collision);
     std::string what;
     if (world.in_collision(cell.cell.home, &what)) r.problems.push_back("the robot at home collides: " + what);
+    // The tool rack: the arm there free of collision too, and where the cup then is.
+    if (!cell.cell.rack.cups.empty()) {
+      if (world.in_collision(cell.cell.rack.q, &what)) r.problems.push_back("the robot at the tool rack collides: " + what);
+      robot::Data data = robot::make_data(cell.model);
+      r.rack_tip = (cell.cell.X_world_base * robot::forward_kinematics(cell.model, data, cell.cell.rack.q)).translation();
+    }
   }
   // Reachable share of the box.
   int total = 0, ok = 0;

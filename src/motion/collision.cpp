@@ -30,6 +30,7 @@ struct ObjectInfo {
 
 struct RobotObject {
   int link = 0;
+  int shape = -1;  // index among the link's shapes (-1: a held item)
   Pose X_link_shape = Pose::Identity();
   std::unique_ptr<fcl::CollisionObjectd> object;
   std::unique_ptr<ObjectInfo> info;
@@ -207,6 +208,7 @@ CollisionWorld::CollisionWorld(const RobotCell& cell, const CollisionOptions& op
       const bool tool = link.shapes[s].from_tool;
       RobotObject r;
       r.link = l;
+      r.shape = static_cast<int>(s);
       r.X_link_shape = link.shapes[s].X_link_shape;
       r.object = std::make_unique<fcl::CollisionObjectd>(
           make_geometry(link.shapes[s], tool ? options.tool_margin : options.link_margin));
@@ -259,6 +261,22 @@ void CollisionWorld::add_container(const Vec3& s, double t) {
   box("container wall x+", {s.x() + t / 2, s.y() / 2, s.z() / 2}, {t, s.y() + 2 * t, s.z()});
   box("container wall y-", {s.x() / 2, -t / 2, s.z() / 2}, {s.x(), t, s.z()});
   box("container wall y+", {s.x() / 2, s.y() + t / 2, s.z() / 2}, {s.x(), t, s.z()});
+}
+
+double CollisionWorld::set_cup_diameter(double diameter) {
+  if (!(diameter > 0 && diameter <= 1.0)) throw Error("cup diameter: must be in (0, 1] m, got " + std::to_string(diameter));
+  double before = 0;
+  for (RobotObject& r : impl_->robot) {
+    const robot::Shape& s = impl_->cell->model.links[r.link].shapes[r.shape];
+    if (!s.from_tool || s.name != "cup" || s.kind != robot::Shape::Kind::Cylinder) continue;
+    const auto* cyl = static_cast<const fcl::Cylinderd*>(r.object->collisionGeometry().get());
+    before = 2.0 * (cyl->radius - impl_->options.tool_margin);
+    r.object = std::make_unique<fcl::CollisionObjectd>(
+        std::make_shared<fcl::Cylinderd>(0.5 * diameter + impl_->options.tool_margin, cyl->lz));
+    r.object->setUserData(r.info.get());
+  }
+  impl_->rebuild_pairs();
+  return before;
 }
 
 void CollisionWorld::set_held_item(const std::optional<HeldItem>& item, bool free_space) {

@@ -457,6 +457,9 @@ struct RotationReason {
 struct ItemAttempt {
   int i = -1;
   ItemMotion m;
+  double cup = 0;                 // the cup's lip diameter [m] (Placement::cup, else the tool's)
+  VecX q_start;                   // where the approach starts: q_current, or the rack after a cup change
+  std::vector<VecX> to_rack;      // the way to the rack (empty: no cup change)
   std::chrono::steady_clock::time_point t_item;
   long checks_item = 0;          // collision checks before the item
   Vec3 size = Vec3::Zero();      // placed size
@@ -591,6 +594,8 @@ class MotionPlanning {
                                            std::string& why) const;
   bool finish_motion(ItemAttempt& a, const RotationAttempt& r, const Pose& X_tip_item) const;
   void add_placed(const BoxObstacle& b);
+  void set_cup(double diameter);
+  bool plan_cup_change(ItemAttempt& a);
 
   const RobotCell& cell_;
   const Order& order_;
@@ -603,6 +608,8 @@ class MotionPlanning {
   std::unique_ptr<CollisionWorld> fine_world_;
   VecX v_max_, a_max_;
   SuctionModel suction_;
+  double tool_cup_ = 0;     // the tool's own cup [m]
+  double cup_current_ = 0;  // the cup on the tool after the items planned so far [m]
   double yaw_container_ = 0, yaw_pick_ = 0, rim_z_ = 0;
   double placed_top_ = -1e9;
   VecX q_current_;
@@ -635,6 +642,12 @@ MotionPlanning::MotionPlanning(const RobotCell& cell, const Order& order, const 
   a_max_ = cell.model.velocity_limits() * options.acceleration_ratio;
   suction_ = options.suction;
   if (!(suction_.cup_diameter > 0)) suction_.cup_diameter = tool_cup_diameter(cell.model);
+  tool_cup_ = tool_cup_diameter(cell.model);
+  cup_current_ = tool_cup_;
+  if (!cell.cell.rack.cups.empty()) {
+    std::string why;
+    if (world_.in_collision(cell.cell.rack.q, &why)) throw Error("cell: tool_rack.q_deg: in collision: " + why);
+  }
   yaw_container_ = yaw_of(cell.cell.X_world_container);
   yaw_pick_ = yaw_of(cell.cell.X_world_pick);
   rim_z_ = (cell.cell.X_world_container * Vec3(0, 0, order.container.size.z())).z();
@@ -659,6 +672,35 @@ void MotionPlanning::add_placed(const BoxObstacle& b) {
   if (fine_world_) fine_world_->add_box(b);
   if (side_world_) side_world_->add_box(b);
   for (auto& w : turn_worlds_) w->add_box(b);
+}
+
+// The cup every world's tool carries and the suction model holds with.
+void MotionPlanning::set_cup(double diameter) {
+  suction_.cup_diameter = diameter;
+  world_.set_cup_diameter(diameter);
+  if (fine_world_) fine_world_->set_cup_diameter(diameter);
+  if (side_world_) side_world_->set_cup_diameter(diameter);
+  for (auto& w : turn_worlds_) w->set_cup_diameter(diameter);
+}
+
+// A cup other than the one on the tool: the way from q_current to the rack (RRT-Connect, no
+// item held), where the arm rests while the cup is swapped; the approach starts there.
+bool MotionPlanning::plan_cup_change(ItemAttempt& a) {
+  a.q_start = q_current_;
+  a.to_rack.clear();
+  const ToolRack& rack = cell_.cell.rack;
+  if (rack.cups.empty() || std::abs(a.cup - cup_current_) < 1e-9) return true;
+  CollisionWorld& wd = *a.wd;
+  MotionChecker free_checker{&wd, wd.travel_bound(0.1), options_.motion_resolution, 0.05};
+  std::string why;
+  const PlanOutcome o = plan_rrt(*a.rc, wd, free_checker, q_current_, rack.q, options_, a.gen(), a.to_rack, why);
+  if (o != PlanOutcome::Found) {
+    a.m.status = o == PlanOutcome::Timeout ? MotionStatus::PlanningTimeout : MotionStatus::CollisionInDescent;
+    a.m.message = "the way to the tool rack (to change to the " + format_ratio(1000 * a.cup) + " mm cup): " + why;
+    return false;
+  }
+  a.q_start = rack.q;
+  return true;
 }
 
 long MotionPlanning::collision_checks() const {
@@ -803,6 +845,11 @@ ItemMotion MotionPlanning::plan_item(int i) {
   ItemMotion& m = a.m;
   m.item = i;
   m.item_id = order_.items[i].id;
+  // The item's cup: the plan's (Placement::cup), else the one the options name, else the tool's.
+  a.cup = plan_.placements[i].cup > 0 ? plan_.placements[i].cup
+          : options_.suction.cup_diameter > 0 ? options_.suction.cup_diameter : tool_cup_;
+  set_cup(a.cup);
+  m.cup_diameter = a.cup;
   const std::optional<std::uint32_t> bits = place_bits(a);
   if (!bits) {
     m.status = MotionStatus::Unreachable;
@@ -822,6 +869,10 @@ ItemMotion MotionPlanning::plan_item(int i) {
   a.worst = MotionStatus::NoIk;
   m.message = "no IK at the pre-place pose for any cup rotation";
   a.gen.seed(options_.seed * 1000003ULL + static_cast<std::uint64_t>(i));
+  if (!plan_cup_change(a)) {
+    m.planning_time_s = seconds_since(a.t_item);
+    return m;
+  }
   for (const GraspFace& face : faces) {
     if (a.done || a.out_of_time) break;
     try_face(a, face);
@@ -841,6 +892,7 @@ ItemMotion MotionPlanning::plan_item(int i) {
     q_tool_current_ = m.tool_q;
     placed_top_ = std::max(placed_top_, a.p_target.z() + a.h / 2);
     q_current_ = m.waypoints.back().q;
+    cup_current_ = a.cup;
   } else {
     m.status = a.worst;
   }
@@ -1130,7 +1182,7 @@ bool MotionPlanning::try_turn(ItemAttempt& a, RotationAttempt& r, double turn) {
   const std::uint64_t s2 = a.gen();
   const int boxes_before = wd.box_count();
   wd.add_box(BoxObstacle{"the item at the pick station", X_world_item_pick_turned, a.size});
-  const PlanOutcome o2 = plan_rrt(rc, wd, free_checker, q_current_, q_prepick, options_, s2, approach, why);
+  const PlanOutcome o2 = plan_rrt(rc, wd, free_checker, a.q_start, q_prepick, options_, s2, approach, why);
   wd.truncate_boxes(boxes_before);
   if (o2 != PlanOutcome::Found) {
     a.fail(o2 == PlanOutcome::Timeout ? MotionStatus::PlanningTimeout : MotionStatus::CollisionInDescent,
@@ -1154,6 +1206,7 @@ bool MotionPlanning::try_turn(ItemAttempt& a, RotationAttempt& r, double turn) {
   m.waypoints = {{"start", q_current_},       {"pre-pick", q_prepick},     {"pick", pick_down.back()},
                  {"pre-place", r.q_preplace}, {"place", r.descent.back()}, {"retreat", retreat.back()}};
   m.segments[3].stops = transfer_stops;
+  if (!a.to_rack.empty()) m.segments.insert(m.segments.begin(), make_segment("tool-change", false, true, a.to_rack));
   a.done = finish_motion(a, r, held.X_tip_item);
   return a.done;
 }
@@ -1179,9 +1232,14 @@ bool MotionPlanning::finish_motion(ItemAttempt& a, const RotationAttempt& r, con
     m.trajectory.push_back(TrajectoryPoint{0.0, q_current_, VecX::Zero(q_current_.size())});
     t = m.tool_turn_time;
   }
+  m.tool_change_time = 0.0;
   for (Segment& seg : m.segments) {
     if (!seg.with_item) {
       t += time_parameterize(seg.path, v_max_, a_max_, seg.planned, t, options_.sample_dt, m.trajectory);
+      if (seg.name == "tool-change") {  // the arm rests at the rack while the cup is swapped
+        m.tool_change_time = cell_.cell.rack.change_time;
+        t += m.tool_change_time;
+      }
       continue;
     }
     const HeldTiming ht = time_parameterize_held(rc.model, rc.cell.X_world_base, seg.path, seg.stops, v_max_, a_max_,
@@ -1266,6 +1324,7 @@ std::string validate_item_motion(const RobotCell& cell, const Order& order, cons
   exact.link_margin = 0;
   exact.tool_margin = 0;
   CollisionWorld world(rc, exact);
+  if (m.cup_diameter > 0) world.set_cup_diameter(m.cup_diameter);
   world.add_container(order.container.size, order.container.wall_thickness);
   for (int j : placed_before) world.add_box(placed_box(rc, order, plan, j));
   const Vec3 size = plan.placed_size(order, m.item);

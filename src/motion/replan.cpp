@@ -120,6 +120,14 @@ RobotPlan plan_with_robot(const Order& order, const arrange::PlannerOptions& pla
   const auto failed = [](const ItemMotion& m) {
     return m.status != MotionStatus::Success && m.status != MotionStatus::NotPacked;
   };
+  // Each packed item's cup, as the arrangement's cup filter gives it (pack::plan): the planner
+  // options' cups (the filter's), else the one the motion options name, else the cell's.
+  const std::vector<arrange::CupOptions> cups =
+      !planner_options.cups.empty()
+          ? planner_options.cups
+          : cup_options(motion_options.suction.cup_diameter > 0 ? std::vector<double>{motion_options.suction.cup_diameter}
+                                                                : cell_cups(cell),
+                        motion_options.suction);
   std::vector<int> left_out;        // the last round's: items whose motion failed in the best round
   std::vector<std::string> left_why;
   for (int round = 1; round <= options.max_rounds + (options.leave_out_failed ? 1 : 0); ++round) {
@@ -174,6 +182,7 @@ RobotPlan plan_with_robot(const Order& order, const arrange::PlannerOptions& pla
     }
     const auto t0 = clock::now();
     Plan plan = arrange::plan_robopack(order, po);
+    arrange::assign_cups(order, cups, plan);
     const auto t1 = clock::now();
     MotionResult motion = plan_motions(cell, order, plan, motion_options, reach, motion_progress);
     log.arrange_time_s = std::chrono::duration<double>(t1 - t0).count();

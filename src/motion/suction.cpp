@@ -24,6 +24,27 @@ void SuctionModel::validate() const {
     throw Error("suction.max_load: must be in (0, 1], got " + std::to_string(max_load));
 }
 
+std::vector<double> cell_cups(const RobotCell& cell) {
+  if (!cell.cell.rack.cups.empty()) return cell.cell.rack.cups;
+  return {tool_cup_diameter(cell.model)};
+}
+
+std::vector<arrange::CupOptions> cup_options(const std::vector<double>& diameters, const SuctionModel& suction) {
+  std::vector<arrange::CupOptions> out;
+  for (const double d : diameters) {
+    SuctionModel s = suction;
+    s.cup_diameter = d;
+    s.validate();
+    arrange::CupOptions c;
+    c.diameter = d;
+    c.holding_force = s.holding_force();
+    c.friction = s.friction;
+    c.max_load = s.max_load;
+    out.push_back(c);
+  }
+  return out;
+}
+
 double tool_cup_diameter(const robot::Model& model, double fallback) {
   for (const robot::Link& link : model.links) {
     for (const robot::Shape& s : link.shapes) {

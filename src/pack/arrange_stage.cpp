@@ -83,15 +83,6 @@ void show_round(const Order& order, const motion::ReplanRound& r, const Say& say
              "; kept away from there in the next round");
 }
 
-/// The motion options of a candidate planned with `seed`.
-motion::MotionOptions motion_options(const Setup& s, std::uint64_t seed) {
-  motion::MotionOptions mo;
-  mo.seed = seed;
-  if (s.cup_given) mo.suction.cup_diameter = s.cup;
-  mo.suction.max_load = s.options.plan.max_suction_load;
-  return mo;
-}
-
 /// Plans one candidate of `o` (the order, some orientation sets restricted) with `seed` and
 /// `variant`. `say` gets the progress lines, `tag` empty: the plan is announced as the stage.
 sim::PlannedCandidate plan_candidate(const Setup& s, const Order& o, std::uint64_t seed, int variant,
@@ -113,13 +104,13 @@ sim::PlannedCandidate plan_candidate(const Setup& s, const Order& o, std::uint64
   if (!s.options.motion) {
     announce("planning the arrangement (" + planner + ")");
     // `o` is cup-filtered already for robopack's planner (see below).
-    c.plan = robopack ? arrange::plan_robopack(o, planner_options(po)) : plan(o, po, s.tool_cup);
+    c.plan = robopack ? arrange::plan_robopack(o, planner_options(po, s.cup_filtered->cups)) : plan(o, po, s.cell_cups);
   } else if (robopack) {
     announce("planning the arrangement and the robot's motions (robopack, up to " +
              std::to_string(s.options.replan_rounds) + " rounds)");
     motion::ReplanOptions ro;
     ro.max_rounds = s.options.replan_rounds;
-    motion::RobotPlan rp = motion::plan_with_robot(o, planner_options(po), *s.robot_cell, motion_options(s, seed),
+    motion::RobotPlan rp = motion::plan_with_robot(o, planner_options(po, s.cup_filtered->cups), *s.robot_cell, motion_options(s, seed),
                                                    &*s.reach, ro,
                                                    [&](const motion::ReplanRound& r) { show_round(s.order, r, say); });
     c.plan = std::move(rp.plan);
@@ -130,12 +121,12 @@ sim::PlannedCandidate plan_candidate(const Setup& s, const Order& o, std::uint64
     c.note = line.str();
   } else {
     announce("planning the arrangement (" + planner + ") and the robot's motions");
-    c.plan = plan(o, po, s.tool_cup);
+    c.plan = plan(o, po, s.cell_cups);
     c.motions = motion::plan_motions(*s.robot_cell, s.order, c.plan, motion_options(s, seed), &*s.reach);
   }
   // Robopack plans an order that is already cup-filtered: plan() found nothing to exclude,
   // so the items the filter left without an orientation get their reason here.
-  if (s.cup_filtered) arrange::explain_cup_exclusions(*s.cup_filtered, c.plan);
+  if (s.cup_filtered) arrange::apply_cup_filter(*s.cup_filtered, s.order, c.plan);
   return c;
 }
 
@@ -185,11 +176,19 @@ sim::ScreenResult screen(const Setup& s, const Callbacks& cb, const Say& say) {
 
 }  // namespace
 
+motion::MotionOptions motion_options(const Setup& s, std::uint64_t seed) {
+  motion::MotionOptions mo;
+  mo.seed = seed;
+  if (s.options.plan.cup_diameter) mo.suction.cup_diameter = *s.options.plan.cup_diameter;
+  mo.suction.max_load = s.options.plan.max_suction_load;
+  return mo;
+}
+
 void arrange(const Setup& s, PackResult& r, const Callbacks& cb) {
   const Say say{s, cb, Stage::arrange};
   r.variants = s.variants;
   r.screened = s.options.screening();
-  r.cup_diameter = s.options.plan.planner == Planner::robopack ? s.cup : 0.0;
+  r.cups = s.cups;
   if (!r.screened) {
     const Order& base = s.cup_filtered ? s.cup_filtered->order : s.order;
     sim::ScreenedCandidate c;

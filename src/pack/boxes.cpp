@@ -19,7 +19,8 @@ bool one_box_takes_all(const Setup& s) {
   PlanOptions o = s.options.plan;
   o.progress = {};
   const Order& filtered = s.cup_filtered->order;
-  return arrange::plan_robopack(filtered, planner_options(o)).packed_count() == filtered.orientable_count();
+  return arrange::plan_robopack(filtered, planner_options(o, s.cup_filtered->cups)).packed_count() ==
+         filtered.orientable_count();
 }
 
 /// `cb` with every progress line prefixed "box K of N: ".
@@ -101,7 +102,8 @@ BoxesResult run_boxes(const Order& order, const PackOptions& options, const Call
   r.split = true;
   PlanOptions plan = options.plan;
   plan.progress = {};
-  const arrange::MultiPlan shares = arrange::plan_multi(s.cup_filtered->order, planner_options(plan), options.max_boxes);
+  const arrange::MultiPlan shares = arrange::plan_multi(s.cup_filtered->order, planner_options(plan, s.cup_filtered->cups),
+                                                              options.max_boxes);
   r.unpacked = shares.unpacked;
   PackOptions each = options;
   each.boxes.clear();

@@ -10,7 +10,7 @@
 
 namespace robopack::pack {
 
-arrange::PlannerOptions planner_options(const PlanOptions& options) {
+arrange::PlannerOptions planner_options(const PlanOptions& options, const std::vector<arrange::CupOptions>& cups) {
   options.validate();
   arrange::PlannerOptions o;
   o.seed = options.seed;
@@ -23,44 +23,43 @@ arrange::PlannerOptions planner_options(const PlanOptions& options) {
   o.clearance = options.clearance;
   o.tip_acceleration = options.tip_acceleration;
   o.side_grasp_access = true;
+  o.cups = cups;
   if (options.brace) o.tip_last_push = sim::last_push(sim::default_transport());
   o.progress = options.progress;
   o.validate();
   return o;
 }
 
-double cup_diameter(const PlanOptions& options, double default_diameter) {
-  return options.cup_diameter ? *options.cup_diameter : default_diameter;
+std::vector<double> default_cups() { return {0.020, 0.030, 0.040, 0.060}; }
+
+std::vector<double> cups(const PlanOptions& options, const std::vector<double>& cell_cups) {
+  if (!options.cup_diameter) return cell_cups;
+  if (!(*options.cup_diameter > 0)) return {};
+  return {*options.cup_diameter};
 }
 
-arrange::CupFilter cup_filter(const Order& order, const PlanOptions& options, double default_diameter) {
+arrange::CupFilter cup_filter(const Order& order, const PlanOptions& options, const std::vector<double>& cell_cups) {
   options.validate();
-  const double d = cup_diameter(options, default_diameter);
-  if (!(d > 0) || options.planner != Planner::robopack) {
+  const std::vector<double> ds = cups(options, cell_cups);
+  if (ds.empty() || options.planner != Planner::robopack) {
     arrange::CupFilter off;
     off.order = order;
     off.reasons.assign(order.items.size(), std::string());
     return off;
   }
-  arrange::CupOptions cup;
-  cup.diameter = d;
-  // Side faces must hold the item's weight: the cup of the motion planner and the executor at
+  // Grasp faces must hold the item's weight: the cup of the motion planner and the executor at
   // their default vacuum, within the motion planner's load limit (its margin).
   motion::SuctionModel suction;
-  suction.cup_diameter = d;
   suction.max_load = options.max_suction_load;
-  cup.holding_force = suction.holding_force();
-  cup.friction = suction.friction;
-  cup.max_load = suction.max_load;
-  return arrange::filter_for_cup(order, cup);
+  return arrange::filter_for_cups(order, motion::cup_options(ds, suction));
 }
 
-Plan plan(const Order& order, const PlanOptions& options, double default_cup_diameter) {
+Plan plan(const Order& order, const PlanOptions& options, const std::vector<double>& cell_cups) {
   options.validate();
   if (options.planner == Planner::robopack) {
-    const arrange::CupFilter f = cup_filter(order, options, default_cup_diameter);
-    Plan p = arrange::plan_robopack(f.order, planner_options(options));
-    arrange::explain_cup_exclusions(f, p);
+    const arrange::CupFilter f = cup_filter(order, options, cell_cups);
+    Plan p = arrange::plan_robopack(f.order, planner_options(options, f.cups));
+    arrange::apply_cup_filter(f, order, p);
     return p;
   }
   arrange::PsoOptions o;
@@ -75,14 +74,14 @@ Plan plan(const Order& order, const PlanOptions& options, double default_cup_dia
 }
 
 Plan complete(const Order& order, const std::vector<arrange::FixedItem>& fixed, const PlanOptions& options,
-              double default_cup_diameter) {
+              const std::vector<double>& cell_cups) {
   options.validate();
   if (options.planner != Planner::robopack)
     throw Error("planner: completing a partly packed box needs robopack's planner (got '" +
                 std::string(to_string(options.planner)) + "')");
-  const arrange::CupFilter f = cup_filter(order, options, default_cup_diameter);
-  Plan p = arrange::complete_plan(f.order, fixed, planner_options(options));
-  arrange::explain_cup_exclusions(f, p);
+  const arrange::CupFilter f = cup_filter(order, options, cell_cups);
+  Plan p = arrange::complete_plan(f.order, fixed, planner_options(options, f.cups));
+  arrange::apply_cup_filter(f, order, p);
   return p;
 }
 

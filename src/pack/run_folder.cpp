@@ -64,14 +64,14 @@ void variant_fields(const PackOptions& o, const PackResult& r, json& j) {
   j["fallback_clearance_m"] = nullptr;
   j["brace_fallback"] = false;
   j["clearance_m"] = nullptr;  // the PSO planners keep none
-  j["cup_diameter_m"] = nullptr;  // nor filter orientations for the cup
+  j["cups_m"] = json::array();  // nor filter orientations for the cups
   j["braced"] = false;
   if (!robopack) return;
   for (const Variant& v : r.variants) {
     if (v.fallback_clearance && r.screened) j["fallback_clearance_m"] = v.clearance;
     if (v.brace && !o.plan.brace && r.screened) j["brace_fallback"] = true;
   }
-  j["cup_diameter_m"] = r.cup_diameter > 0 ? json(r.cup_diameter) : json(nullptr);
+  j["cups_m"] = r.cups;
   if (!r.screening.candidates.empty() && !r.variants.empty()) {
     const Variant& kept = r.variants[static_cast<std::size_t>(r.screening.candidates[r.screening.chosen].variant)];
     j["clearance_m"] = kept.clearance;

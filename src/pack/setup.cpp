@@ -43,10 +43,10 @@ std::vector<Variant> planner_variants(const PackOptions& o) {
 
 /// The box of options.boxes the job packs into (see PackOptions::boxes): the smallest in which
 /// robopack's planner packs every item of the cup-filtered order that has an orientation left.
-ChosenBox choose_box(const Order& filtered, const PackOptions& options) {
+ChosenBox choose_box(const arrange::CupFilter& filtered, const PackOptions& options) {
   PlanOptions plan = options.plan;
   plan.progress = {};  // the trial plans are not the arrange stage's
-  const arrange::BoxChoice c = arrange::plan_smallest_box(filtered, options.boxes, planner_options(plan));
+  const arrange::BoxChoice c = arrange::plan_smallest_box(filtered.order, options.boxes, planner_options(plan, filtered.cups));
   ChosenBox box;
   box.index = c.box;
   if (c.box >= 0) {
@@ -68,17 +68,17 @@ Setup prepare(const Order& order, const PackOptions& options) {
   const bool robopack = options.plan.planner == Planner::robopack;
   s.cell_path = options.cell.empty() ? io::default_cell_path() : options.cell;
   if (options.motion || robopack) s.robot_cell = motion::load_robot_cell(io::read_cell_file(s.cell_path));
-  // The cup the arrangement leaves a face for: the cell's tool cup unless the options say
-  // otherwise (then the motion planner and the executor use that cup too); 0: no cup filter.
-  s.tool_cup = s.robot_cell ? motion::tool_cup_diameter(s.robot_cell->model) : kDefaultCupDiameter;
-  s.cup = cup_diameter(options.plan, s.tool_cup);
-  s.cup_given = options.plan.cup_diameter.has_value();
+  // The cups the arrangement leaves a face for: the cell's (its tool rack's, or its tool's own)
+  // unless the options name one; none: no cup filter. Each packed item gets its cup
+  // (Placement::cup), which the motion planner and the executor then use.
+  s.cell_cups = s.robot_cell ? motion::cell_cups(*s.robot_cell) : default_cups();
+  s.cups = robopack ? cups(options.plan, s.cell_cups) : std::vector<double>{};
   // robopack's planner plans the order with the cup filter applied, so that the feedback's
   // stable orientations are chosen among those the cup can hold.
-  if (robopack) s.cup_filtered = cup_filter(order, options.plan, s.tool_cup);
+  if (robopack) s.cup_filtered = cup_filter(order, options.plan, s.cell_cups);
   // The box, when boxes are offered: every stage packs the order in it.
   if (!options.boxes.empty()) {
-    s.box = choose_box(s.cup_filtered->order, options);
+    s.box = choose_box(*s.cup_filtered, options);
     s.order.container.size = s.box->size;
     s.cup_filtered->order.container.size = s.box->size;
   }

@@ -30,10 +30,7 @@ void check_motions(const Setup& s, PackResult& r, const Callbacks& cb) {
   if (!r.motions) throw Error("pack: the motion stage needs the arrange stage's motions");
   emit(s, cb, Stage::motion, true, "checking the robot's motions (dense re-validation)");
   // The kept candidate's motion options (its seed), as the motion planner used them.
-  motion::MotionOptions mo;
-  mo.seed = r.screening.candidates[r.screening.chosen].seed;
-  if (s.cup_given) mo.suction.cup_diameter = s.cup;
-  mo.suction.max_load = s.options.plan.max_suction_load;
+  const motion::MotionOptions mo = motion_options(s, r.screening.candidates[r.screening.chosen].seed);
   r.motion_problems = motion::validate_motions(*s.robot_cell, s.order, r.plan, *r.motions, mo);
   if (!r.motion_problems.empty()) throw Error("pack: motion validation failed: " + r.motion_problems);
   r.stage_status.emplace_back(Stage::motion, motion::status_of(*r.motions));
@@ -57,7 +54,7 @@ void execute(const Setup& s, PackResult& r, const Callbacks& cb) {
   // The motions exactly as trajectories.json holds them (see sim::trajectories_from_json).
   const std::vector<sim::ItemTrajectory> trajectories = sim::trajectories_from_json(*r.trajectories, s.order);
   sim::ExecuteOptions o;  // the execute command's defaults
-  if (s.cup_given) o.suction.cup_diameter = s.cup;
+  if (s.options.plan.cup_diameter) o.suction.cup_diameter = *s.options.plan.cup_diameter;
   r.execute_options = o;
   r.execution = sim::execute(s.order, r.plan, cell, trajectories, o, nullptr,
                              sim_progress(s, cb, Stage::execute, "execute"));

@@ -94,7 +94,7 @@ TEST(GraspFilter, ItemsWithNoOrientationLeftAreExplainedAndLeftUnpacked) {
   for (std::size_t i = 0; i < order.items.size(); ++i) EXPECT_EQ(f.order.items[i].id, order.items[i].id);
 
   Plan plan = plan_robopack(f.order, quick(1));
-  explain_cup_exclusions(f, plan);
+  apply_cup_filter(f, order, plan);
   EXPECT_FALSE(plan.placements[0].packed);
   EXPECT_EQ(plan.placements[0].reason, f.reasons[0]);
   EXPECT_FALSE(plan.placements[2].packed);
@@ -131,7 +131,7 @@ TEST(GraspFilter, PlansOfFilteredOrdersGiveEveryPackedItemAFaceForTheCup) {
     const Order order = generate_order(g);
     const CupFilter f = filter_for_cup(order, cup);
     Plan plan = plan_robopack(f.order, quick(seed));
-    explain_cup_exclusions(f, plan);
+    apply_cup_filter(f, order, plan);
     items += static_cast<int>(order.items.size());
     excluded += f.excluded;
     for (std::size_t i = 0; i < order.items.size(); ++i) {
@@ -247,6 +247,53 @@ TEST(GraspFilter, InvalidCupNamesTheField) {
   c = CupOptions{};
   c.margin = -0.001;
   EXPECT_THROW(filter_for_cup(paper_order(), c), Error);
+}
+
+// A rack of cups (20, 30, 40, 60 mm, each with its holding force): an orientation stays when
+// some cup holds its grasp face; each packed item gets the largest cup its orientation leaves
+// a face for; an item no cup holds is explained with the smallest cup's reason.
+TEST(GraspFilter, ARackOfCupsKeepsWhatSomeCupHoldsAndGivesEachItemTheLargest) {
+  const auto cup = [](double d) {
+    CupOptions c;
+    c.diameter = d;
+    c.holding_force = 60e3 * 3.14159265358979 * d * d / 4;  // vacuum x lip area
+    return c;
+  };
+  const std::vector<CupOptions> rack{cup(0.060), cup(0.020), cup(0.040), cup(0.030)};  // any order
+  Order order;
+  order.container.size = Vec3(0.3, 0.3, 0.3);
+  order.items.push_back(item("toothpaste", {36, 190, 45}, true, OrientationSet::keeping_vertical(2)));
+  order.items.push_back(item("box", {100, 80, 70}, true, OrientationSet::keeping_vertical(2)));
+  order.items.push_back(item("pin", {15, 15, 100}, true, OrientationSet::keeping_vertical(2)));
+  order.items.push_back(item("weight", {25, 25, 40}, true, OrientationSet::keeping_vertical(2)));
+  order.items[3].mass = 2.0;  // 19.6 N: over 0.85 x the 20 mm cup's 18.8 N
+  const CupFilter f = filter_for_cups(order, rack);
+  ASSERT_EQ(f.cups.size(), 4U);
+  EXPECT_DOUBLE_EQ(f.cups.front().diameter, 0.020);  // smallest first
+  EXPECT_DOUBLE_EQ(f.cups.back().diameter, 0.060);
+  // The 36 mm wide top face: too narrow for the 40 mm cup alone, held by the 30 mm one.
+  EXPECT_TRUE(filter_for_cup(order, cup(0.040)).order.items[0].orientations.empty());
+  EXPECT_FALSE(f.order.items[0].orientations.empty());
+  EXPECT_EQ(f.excluded, 2);
+  EXPECT_TRUE(f.order.items[2].orientations.empty());
+  EXPECT_NE(f.reasons[2].find("none of the cell's cups (20, 30, 40 and 60 mm)"), std::string::npos) << f.reasons[2];
+  EXPECT_NE(f.reasons[2].find("20 mm suction cup needs a face of at least 22 mm"), std::string::npos) << f.reasons[2];
+  EXPECT_TRUE(f.order.items[3].orientations.empty());  // fits the 20 mm cup, too heavy for it
+  EXPECT_NE(f.reasons[3].find("cannot hold its weight from above"), std::string::npos) << f.reasons[3];
+  // Each packed item's cup: the largest whose face the placed orientation leaves.
+  EXPECT_DOUBLE_EQ(cup_for(order.items[0], Orientation::WDH, rack), 0.030);
+  EXPECT_DOUBLE_EQ(cup_for(order.items[1], Orientation::WDH, rack), 0.060);  // 100 x 80 mm top
+  EXPECT_DOUBLE_EQ(cup_for(order.items[2], Orientation::WDH, rack), 0.0);
+  Plan plan = plan_robopack(f.order, quick(1));
+  apply_cup_filter(f, order, plan);
+  ASSERT_TRUE(plan.placements[0].packed);
+  ASSERT_TRUE(plan.placements[1].packed);
+  EXPECT_DOUBLE_EQ(plan.placements[0].cup, 0.030);
+  EXPECT_DOUBLE_EQ(plan.placements[1].cup, 0.060);
+  EXPECT_FALSE(plan.placements[2].packed);
+  EXPECT_EQ(plan.placements[2].reason, f.reasons[2]);
+  EXPECT_DOUBLE_EQ(plan.placements[2].cup, 0.0);
+  EXPECT_THROW(filter_for_cups(order, {}), Error);
 }
 
 }  // namespace

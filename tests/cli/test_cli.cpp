@@ -84,11 +84,13 @@ TEST(Cli, PackScreensBracedCandidatesLastWhenItemsStayOffTarget) {
   // Order 37 of the 100-order study (docs/execute.md): the wine glass box and the glass jar,
   // upright only, leave items off target at 2 mm and at the 1.5 mm fallback; then the same
   // seeds are planned braced at 2 mm. --no-brace-fallback stops before them; --brace braces
-  // every candidate (and so has no brace fallback).
+  // every candidate (and so has no brace fallback). With the 40 mm cup alone (the study's; the
+  // default rack's cups give other plans, the 1.5 mm fallback's within tolerance).
   const fs::path tmp = temp_dir("pack-brace-fallback");
   const std::string order = (kSource / "tests/cli/data/order-037.json").string();
   const std::vector<std::string> quick = {"--no-motion", "--no-report", "--no-verify", "--candidates", "2",
-                                          "--feedback-rounds", "0", "--rating-release-gaps", "none"};
+                                          "--feedback-rounds", "0", "--rating-release-gaps", "none",
+                                          "--cup-diameter", "40mm"};
   const auto pack = [&](const std::string& name, const std::vector<std::string>& extra) {
     std::vector<std::string> a = {"pack", order, "-o", (tmp / name).string()};
     a.insert(a.end(), quick.begin(), quick.end());

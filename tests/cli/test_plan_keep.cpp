@@ -40,9 +40,19 @@ TEST(PlanKeep, TheKeptItemsStayAndTheRestIsPlanned) {
   auto r = run_cli({"plan", order, "-o", full.string(), "--quiet"});
   ASSERT_EQ(r.code, 0) << r.err;
   json part = first_of(json::parse(robopack::io::read_text_file(full)), 5);
-  // The kept items are not where the full plan has them: 4 mm further along x (as if seen).
+  // The kept items are not where the full plan has them: all 2 mm along x (as if seen), towards
+  // the side of the 320 mm wide box with room for it.
+  double lo = 1, hi = 0;
+  for (const json& it : part["items"])
+    if (it.value("packed", true)) {
+      const double x = it["position"][0].get<double>(), half = it["size"][0].get<double>() / 2;
+      lo = std::min(lo, x - half);
+      hi = std::max(hi, x + half);
+    }
+  const double shift = hi + 0.002 <= 0.320 + 1e-9 ? 0.002 : -0.002;
+  ASSERT_GE(lo + shift, 0.0);
   for (json& it : part["items"])
-    if (it.value("packed", true)) it["position"][0] = it["position"][0].get<double>() + 0.004;
+    if (it.value("packed", true)) it["position"][0] = it["position"][0].get<double>() + shift;
   robopack::io::write_text_file(partial, part.dump(2));
   const std::string before = robopack::io::read_text_file(partial);
   r = run_cli({"plan", order, "--keep", partial.string(), "-o", rest.string(), "--quiet"});

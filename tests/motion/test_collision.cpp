@@ -19,7 +19,7 @@ constexpr double kDeg = std::numbers::pi / 180;
 TEST(Collision, HomeIsFreeAndSwingingIntoTheContainerCollides) {
   CollisionWorld world(default_cell());
   const int fixed = world.box_count();
-  EXPECT_EQ(fixed, 4);  // pedestal, two tables, floor
+  EXPECT_EQ(fixed, 5);  // pedestal, two tables, tool rack, floor
   world.add_container({0.32, 0.27, 0.36}, 0.005);
   EXPECT_EQ(world.box_count(), fixed + 5);
   std::string what;
@@ -111,4 +111,33 @@ TEST(Collision, TravelBoundCoversTheTool) {
 }
 
 }  // namespace
+// The tool's cup cylinder takes the diameter of the cup the next motions use (a tool rack):
+// a box 25 mm from the cup's axis, beside its lip, is clear of the 40 mm cup and meets the
+// 60 mm one.
+TEST(Collision, TheCupCylinderTakesTheCupsDiameter) {
+  const RobotCell& cell = default_cell();
+  CollisionOptions exact;
+  exact.tool_margin = 0;
+  exact.link_margin = 0;
+  CollisionWorld world(cell, exact);
+  Pose X_tcp = Pose::Identity();
+  X_tcp.linear() = Eigen::AngleAxisd(std::numbers::pi, Vec3::UnitX()).toRotationMatrix();  // pointing down
+  X_tcp.translation() = cell.cell.X_world_container * Vec3(0.16, 0.135, 0.2);
+  VecX q(7);
+  ASSERT_TRUE(robot::srs_ik(cell.kin, cell.cell.X_world_base.inverse() * X_tcp, cell.cell.home, q));
+  BoxObstacle beside;
+  beside.name = "beside the cup";
+  beside.X_world_box = Eigen::Translation3d(X_tcp.translation() + Vec3(0.025 + 0.0375, 0, 0.015)) * Pose::Identity();
+  beside.size = Vec3(0.075, 0.1, 0.02);
+  world.add_box(beside);
+  std::string what;
+  EXPECT_FALSE(world.in_collision(q, &what)) << what;
+  EXPECT_NEAR(world.set_cup_diameter(0.060), 0.040, 1e-12);
+  EXPECT_TRUE(world.in_collision(q, &what));
+  EXPECT_NE(what.find("cup"), std::string::npos) << what;
+  EXPECT_NEAR(world.set_cup_diameter(0.040), 0.060, 1e-12);
+  EXPECT_FALSE(world.in_collision(q, &what)) << what;
+  EXPECT_THROW(world.set_cup_diameter(0.0), Error);
+}
+
 }  // namespace robopack::motion

@@ -45,6 +45,52 @@ TEST(Planner, ThreeItemsSucceedAndValidate) {
   EXPECT_EQ(j["items"][0]["status"], "success");
 }
 
+// A cup other than the one on the tool: the motion starts with the way to the cell's tool rack,
+// rests there while the cup is swapped, and approaches from there; the next item with the same
+// cup goes straight to the pick; the cup's diameter holds each item in the motion.
+TEST(Planner, ACupChangeGoesToTheRackFirst) {
+  const RobotCell& cell = default_cell();
+  ASSERT_FALSE(cell.cell.rack.cups.empty());
+  Order order;
+  Plan plan;
+  build({{"a", {0.10, 0.10, 0.15}, {0.06, 0.06, 0.075}},
+         {"b", {0.15, 0.08, 0.20}, {0.20, 0.05, 0.10}},
+         {"c", {0.20, 0.12, 0.05}, {0.16, 0.20, 0.025}}},
+        order, plan);
+  plan.placements[0].cup = 0.060;  // a change from the tool's 40 mm cup
+  plan.placements[1].cup = 0.060;  // the same cup: no change
+  plan.placements[2].cup = 0.040;  // back to the 40 mm one
+  const MotionResult r = plan_motions(cell, order, plan, fast_options());
+  ASSERT_EQ(r.succeeded, 3);
+  const std::vector<bool> change{true, false, true};
+  for (std::size_t k = 0; k < r.items.size(); ++k) {
+    const ItemMotion& m = r.items[k];
+    EXPECT_DOUBLE_EQ(m.cup_diameter, plan.placements[static_cast<std::size_t>(m.item)].cup) << m.item_id;
+    ASSERT_FALSE(m.segments.empty());
+    EXPECT_EQ(m.segments.front().name == "tool-change", change[k]) << m.item_id;
+    EXPECT_DOUBLE_EQ(m.tool_change_time, change[k] ? cell.cell.rack.change_time : 0.0) << m.item_id;
+    if (!change[k]) continue;
+    const Segment& to_rack = m.segments.front();
+    EXPECT_TRUE(to_rack.path.front().isApprox(m.waypoints.front().q)) << m.item_id;
+    EXPECT_TRUE(to_rack.path.back().isApprox(cell.cell.rack.q)) << m.item_id;
+    EXPECT_FALSE(to_rack.with_item);
+    // The arm rests at the rack for the change: the samples there span change_s.
+    double first = -1, last = -1;
+    for (const TrajectoryPoint& p : m.trajectory)
+      if ((p.q - cell.cell.rack.q).cwiseAbs().maxCoeff() < 1e-9) {
+        if (first < 0) first = p.t;
+        last = p.t;
+        EXPECT_LT(p.qd.cwiseAbs().maxCoeff(), 1e-9);
+      }
+    EXPECT_GE(last - first, cell.cell.rack.change_time - 1e-9) << m.item_id;
+  }
+  EXPECT_EQ(validate_motions(cell, order, plan, r, fast_options()), "");
+  const auto j = io::motion_to_json(order, cell, r);
+  EXPECT_DOUBLE_EQ(j["items"][0]["cup_m"].get<double>(), 0.060);
+  EXPECT_DOUBLE_EQ(j["items"][0]["tool_change_s"].get<double>(), cell.cell.rack.change_time);
+  EXPECT_DOUBLE_EQ(j["items"][1]["tool_change_s"].get<double>(), 0.0);
+}
+
 }  // namespace
 }  // namespace robopack::motion
 

@@ -203,6 +203,7 @@ TEST(Replan, SideGraspFilterKeepsSideGraspsReachable) {
   for (const Item& it : four_items().items) order.items.push_back(it);
   MotionOptions mo;
   mo.item_collision_checks = 400000;
+  mo.suction.cup_diameter = 0.040;  // the tool's own cup for every item (the rack's larger one reaches further)
   ReplanOptions ro;
   ro.max_rounds = 1;
   ro.leave_out_failed = false;

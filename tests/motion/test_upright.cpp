@@ -43,6 +43,7 @@ TEST(Upright, PaperOrderHeldSegmentsStayUprightAndWithinTheCupsCapacity) {
   for (const ItemMotion& m : r.items) {
     if (m.status != MotionStatus::Success) continue;
     upright += m.transfer_method == "upright";
+    suction.cup_diameter = m.cup_diameter;  // the item's cup (the rack's, Placement::cup)
     const Vec3 size = plan.placed_size(order, m.item);
     const Pose X_pick = cell.cell.X_world_base * robot::forward_kinematics(cell.model, data, m.waypoints.at(2).q);
     const Pose X_item = cell.cell.X_world_pick * Eigen::Translation3d(Vec3(0, 0, size.z() / 2));

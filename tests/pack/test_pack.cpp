@@ -120,11 +120,11 @@ std::vector<Vec3> offered_boxes() { return {{0.6, 0.4, 0.4}, {0.25, 0.25, 0.25},
 
 TEST(PackRun, OfferedBoxesPackIntoTheSmallestThatTakesEveryItem) {
   Order order = paper_order();
-  // An item no face of which holds the 40 mm cup can go in no box; it must not make every box
+  // An item no face of which holds a cup of the cell's can go in no box; it must not make every box
   // look too small (it did: the largest was then taken).
   Item tiny = order.items.front();
   tiny.id = "tiny";
-  tiny.size = {0.03, 0.03, 0.03};
+  tiny.size = {0.015, 0.015, 0.015};  // no face of it holds a cup of the cell's (the 20 mm one needs 22 mm)
   order.items.push_back(tiny);
   PackOptions o = arrange_only();
   o.boxes = offered_boxes();
@@ -350,9 +350,9 @@ TEST(RunFolder, ASplitJobHasAPageLinkingEachBoxsReportAndSayingWhatNoBoxHolds) {
   Order order = paper_order();
   order.name = "split <test> & co";
   order.container.size = {0.25, 0.25, 0.25};
-  Item tiny = order.items.front();  // no face of it holds the 40 mm cup: no box takes it
+  Item tiny = order.items.front();  // no face of it holds a cup of the cell's: no box takes it
   tiny.id = "tiny";
-  tiny.size = {0.03, 0.03, 0.03};
+  tiny.size = {0.015, 0.015, 0.015};  // no face of it holds a cup of the cell's (the 20 mm one needs 22 mm)
   order.items.push_back(tiny);
   PackOptions o = arrange_only();
   o.report = true;

@@ -38,6 +38,11 @@ struct GraspAccessOptions {
   void validate() const;
 };
 
+/// `options` with the parts sized for the cup set for a cup of lip diameter `diameter` [m] > 0:
+/// cup_radius d/2, half_width and below max(d/2, the tube's 0.01) + 0.01 (the defaults are
+/// those of d = 0.040).
+GraspAccessOptions access_for_cup(double diameter, GraspAccessOptions options = {});
+
 /// The vertical faces, in the motion planner's names: "+x", "-x", "+y", "-y" (container axes).
 inline constexpr std::array<const char*, 4> kSideFaces{"+x", "-x", "+y", "-y"};
 /// The outward normal of side face `face` (index into kSideFaces), container frame.
@@ -68,6 +73,13 @@ std::vector<int> free_side_faces(const Aabb& box, const Vec3& container, const s
 /// bottom-up sequence puts side-grasp items early and may swap the two), and
 /// `accept` gets the walls-only part (the final centring shift keeps relative positions). Any
 /// veto already there is kept (both must pass). Items graspable from above always pass.
-void add_side_grasp_access(PlannerOptions& options, const Order& order, const GraspAccessOptions& access = {});
+/// With `cups` (the cell's), each side-grasp item's column is that of access_for_cup() of the
+/// cup cup_for_size() gives it as placed.
+void add_side_grasp_access(PlannerOptions& options, const Order& order, const GraspAccessOptions& access = {},
+                           const std::vector<CupOptions>& cups = {});
+
+/// `options` with side_grasp_access carried out: off, and add_side_grasp_access() added for
+/// `order` with options.cups (what plan_robopack() and complete_plan() plan with).
+PlannerOptions with_side_grasp_access(const PlannerOptions& options, const Order& order);
 
 }  // namespace robopack::arrange

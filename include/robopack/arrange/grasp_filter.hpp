@@ -11,12 +11,17 @@
 /// horizontal sides at least d + 2 m); otherwise at least one vertical face (its horizontal
 /// side and its height at least d + 2 m). An item left with none gets an empty orientation
 /// set, which every planner of this library leaves unpacked, and a reason the caller puts on
-/// its placement (explain_cup_exclusions()).
+/// its placement (apply_cup_filter()).
 ///
 /// With CupOptions::holding_force set, a vertical face must also hold the item's weight (a
 /// heavy item deep behind the face peels the horizontal cup off): an item not graspable from
 /// above keeps the orientations with such a face; with none it is left unpacked with the
 /// reason (before, the motion planner lifted it and the cup dropped it, docs/execute.md).
+///
+/// A cell may offer several cups (a tool rack: motion::Cell::cups): filter_for_cups() keeps
+/// the orientations some cup can hold, and apply_cup_filter() gives each packed item the
+/// largest cup its placed orientation leaves a face for (Placement::cup), which the motion
+/// planner and the executor then use.
 ///
 /// Every generated product's second-smallest dimension is at least 40 mm, so with free
 /// orientations some orientation's top face holds a 40 mm lip with up to 0 mm margin; the
@@ -67,16 +72,39 @@ struct CupFilter {
   std::vector<std::string> reasons;  ///< Per item: why no orientation is left; empty if some is.
   int restricted = 0;                ///< Items that lost at least one orientation.
   int excluded = 0;                  ///< Items with no orientation left.
+  std::vector<CupOptions> cups;      ///< The cups filtered for, smallest first (filter_for_cups()).
 };
 
 /// Restrict every item of `order` to cup_orientations(). Throws robopack::Error if `cup` is
 /// invalid. Pure.
 CupFilter filter_for_cup(const Order& order, const CupOptions& cup);
 
-/// Set the reason of every item `filter` left without an orientation and `plan` leaves
-/// unpacked to the filter's reason (the planner's own reason for an empty orientation set is
-/// the generic "does not fit the container in any allowed orientation"). `plan` must be a
-/// plan of filter.order (or of the order it was made from: same items).
-void explain_cup_exclusions(const CupFilter& filter, Plan& plan);
+/// The cell's cups (a tool rack): every item of `order` restricted to the orientations that
+/// leave a face for at least one of `cups` (the union of cup_orientations()); an item no cup
+/// can hold gets the reasons of the smallest cup (the smallest face) and, when it is the
+/// weight, of the largest (the most force). `cups` must not be empty; the filter keeps them
+/// smallest first. With one cup, filter_for_cup(). Throws robopack::Error if a cup is invalid.
+CupFilter filter_for_cups(const Order& order, std::vector<CupOptions> cups);
+
+/// The lip diameter of the cup of `cups` that holds `item` in orientation `o` [m], among those
+/// whose cup_orientations() keep `o`: for an item graspable from above the largest (it holds
+/// the most force and seals over the most face), for a side grasp the smallest (the narrowest
+/// column beside the face: arrange/grasp_access.hpp); 0 when none does. Pure.
+double cup_for(const Item& item, Orientation o, const std::vector<CupOptions>& cups);
+
+/// cup_for() of the allowed orientation of `item` whose oriented size is `placed_size` [m]
+/// (orientations of the same size get the same cup); 0 if none has that size. Pure.
+double cup_for_size(const Item& item, const Vec3& placed_size, const std::vector<CupOptions>& cups);
+
+/// Every packed item of `plan` (a plan of `order`) gets its cup: Placement::cup = cup_for()
+/// (nothing changes when `cups` is empty).
+void assign_cups(const Order& order, const std::vector<CupOptions>& cups, Plan& plan);
+
+/// Give a plan of filter.order (or of `order`, the order it was made from: same items) what
+/// the filter knows: every item it left without an orientation and `plan` leaves unpacked gets
+/// the filter's reason (the planner's own for an empty orientation set is the generic "does
+/// not fit the container in any allowed orientation"), and every packed item its cup
+/// (Placement::cup = cup_for(); unchanged when filter.cups is empty).
+void apply_cup_filter(const CupFilter& filter, const Order& order, Plan& plan);
 
 }  // namespace robopack::arrange

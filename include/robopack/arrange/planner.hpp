@@ -24,6 +24,7 @@
 ///   and the weight of the centre attraction; the population is seeded with classic sort
 ///   orders (volume, base area, height, rule-driven).
 
+#include "robopack/arrange/grasp_filter.hpp"
 #include "robopack/arrange/pso.hpp"
 #include "robopack/core/order.hpp"
 #include "robopack/core/plan.hpp"
@@ -144,6 +145,10 @@ struct PlannerOptions {
   /// veto (default GraspAccessOptions) for the order it plans, so the veto follows the container
   /// of each box plan_multi() and plan_smallest_box() try. Off by default; the CLI turns it on.
   bool side_grasp_access = false;
+  /// The cell's cups (filter_for_cups(): CupFilter::cups). With side_grasp_access, each side
+  /// grasp's column is sized for the cup cup_for() gives the item as placed (access_for_cup());
+  /// empty: for the default tool's 40 mm cup (GraspAccessOptions' defaults).
+  std::vector<CupOptions> cups;
 
   /// Throws robopack::Error naming the bad field.
   void validate() const;

@@ -18,6 +18,10 @@ struct Placement {
   Vec3 position = Vec3::Zero();               ///< Item centre in the container frame [m].
   Orientation orientation = Orientation::WDH; ///< One of the 6 axis permutations.
   std::string reason;                         ///< Why it is unpacked (empty when packed).
+  /// Lip diameter of the suction cup that holds the item [m] (the largest of the cell's cups
+  /// whose grasp face the orientation leaves: arrange::assign_cups()); 0: the tool's own cup
+  /// (no cup filter, or a planner that chooses none).
+  double cup = 0.0;
 };
 
 /// How a planner found the plan: the summary a person can read.

@@ -29,6 +29,16 @@ struct BoxObstacle {
   Vec3 size = Vec3::Zero();          ///< Full sizes [m].
 };
 
+/// A tool rack: the suction cups the cell offers and where the arm changes them. The tool
+/// starts with its own cup (the tool URDF's cylinder named "cup"); before an item whose cup
+/// (Placement::cup) is another, the arm moves to `q`, rests `change_time` while the coupling
+/// swaps the cup, and approaches the item from there.
+struct ToolRack {
+  std::vector<double> cups;  ///< Lip diameters [m], smallest first, each in [0.005, 0.3]; empty: no rack.
+  VecX q;                    ///< The arm's configuration at the rack [rad] (size: the arm's joints).
+  double change_time = 0.0;  ///< The rest at the rack per change [s], in [0, 600].
+};
+
 /// The fixed description of the cell.
 struct Cell {
   std::filesystem::path robot_urdf;  ///< The arm's URDF.
@@ -43,6 +53,7 @@ struct Cell {
   Pose X_world_pick = Pose::Identity();       ///< Pick station frame in the world (z must be up).
   VecX home;                          ///< Start configuration of the arm [rad].
   std::vector<BoxObstacle> obstacles; ///< Tables and other fixed obstacles.
+  ToolRack rack;                      ///< The cups the cell offers (empty: the tool's own only).
 };
 
 /// The name of the tool joint that sets the cup's direction (the paper's "joint motor to

@@ -35,6 +35,7 @@ struct CellReport {
   double reach_tool = 0.0;         ///< ... of the tool centre point [m].
   double box_share = 0.0;          ///< Share of the box's grid points (tool centre from low_item above the floor to
                                    ///< high_item above the rim) with a top-down IK solution at some yaw.
+  Vec3 rack_tip = Vec3::Zero();    ///< The cup's lip centre (the tool centre point) with the arm at the tool rack, world [m].
   std::vector<std::string> problems;  ///< Why the cell cannot work (empty: it can).
   std::vector<std::string> warnings;  ///< What loading noticed, and box corners out of reach while others are not.
 };

@@ -59,6 +59,12 @@ class CollisionWorld {
   /// height) at the cell's container pose.
   void add_container(const Vec3& inner_size, double wall_thickness);
 
+  /// Give the tool's collision cylinder named "cup" (motion::tool_cup_diameter()) the lip
+  /// diameter `diameter` [m], in (0, 1] (its length and place unchanged; the tool margin
+  /// still grows it): the cup the next motions hold their item with (motion::Cell::rack).
+  /// Returns the diameter it had, or 0 if the tool has no such cylinder (then nothing changes).
+  double set_cup_diameter(double diameter);
+
   /// Attach an item to the tool, or detach it (nullopt). The item is checked shrunk by
   /// held_item_shrink, or, with `free_space` (moves far from other items), grown by held_item_margin.
   void set_held_item(const std::optional<HeldItem>& item, bool free_space = false);

@@ -81,7 +81,9 @@ struct MotionOptions {
   double tilt_planning_time = 0.0;     ///< Wall-time cap of the tilt-constrained RRT-Connect [s]; 0: none (the budget is tilt_rrt_iterations).
   double transfer_yaw_step = 0.035;    ///< Upright transfer: largest yaw turn between IK solutions [rad].
   bool payload_timing = true;          ///< Slow held-item segments down until the cup holds the item.
-  SuctionModel suction{0.0};           ///< The cup (cup_diameter 0: the tool's cylinder named "cup", else 40 mm).
+  SuctionModel suction{0.0};           ///< The cup: its vacuum, friction, margins; its cup_diameter holds the
+                                       ///< items whose placement names no cup (Placement::cup 0); 0: the
+                                       ///< tool's cylinder named "cup", else 40 mm.
   double max_time_scale = 20.0;        ///< Payload timing: largest slow-down of a segment.
 
   /// Throws robopack::Error naming the bad field.
@@ -112,7 +114,7 @@ struct Waypoint {
 
 /// One piece of the motion: a joint-space polyline.
 struct Segment {
-  std::string name;          ///< "approach", "pick-descent", "lift", "transfer", "descent", "retreat".
+  std::string name;          ///< ("tool-change",) "approach", "pick-descent", "lift", "transfer", "descent", "retreat".
   bool with_item = false;    ///< Whether the item is held.
   bool planned = false;      ///< Planned by RRT-Connect (else a straight Cartesian move).
   std::vector<VecX> path;    ///< Vertices [rad].
@@ -143,6 +145,11 @@ struct ItemMotion {
                                   ///< for a side grasp); they change only at its start, before the approach.
   double tool_turn_time = 0.0;    ///< The trajectory starts with the arm at rest this long while the tool's
                                   ///< joints turn from the previous item's values (0: no turn) [s].
+  double cup_diameter = 0.0;      ///< The cup that holds the item [m] (Placement::cup, else
+                                  ///< suction.cup_diameter, else the tool's own cup).
+  double tool_change_time = 0.0;  ///< A cup change: the motion starts with the segment "tool-change" to
+                                  ///< the cell's tool rack (Cell::rack), where the arm rests this long
+                                  ///< while the cup is swapped, then approaches from there (0: no change) [s].
   std::vector<Waypoint> waypoints;             ///< Key configurations.
   std::vector<Segment> segments;               ///< The geometric motion.
   std::vector<TrajectoryPoint> trajectory;     ///< Timed, from t = 0.

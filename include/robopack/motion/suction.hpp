@@ -16,6 +16,8 @@
 /// lateral acceleration is a = min((F_hold/k − m g) r / (2 m L), μ (F_hold/k − m g) / m).
 /// A tilt θ at rest loads the cup with S = m g sin θ and B = m g L sin θ.
 
+#include "robopack/arrange/grasp_filter.hpp"
+#include "robopack/motion/cell.hpp"
 #include "robopack/motion/timing.hpp"
 #include "robopack/robot/model.hpp"
 
@@ -59,6 +61,16 @@ struct SuctionModel {
 /// The diameter of the tool's collision cylinder named "cup" (2 r) in `model`, or `fallback`
 /// when there is none [m].
 double tool_cup_diameter(const robot::Model& model, double fallback = 0.040);
+
+/// The cups `cell` offers, smallest first [m]: its tool rack's (Cell::rack), or the tool's own
+/// cup (tool_cup_diameter()) when it has no rack.
+std::vector<double> cell_cups(const RobotCell& cell);
+
+/// The arrangement's cup filter options (arrange::CupOptions) of each lip diameter of
+/// `diameters` [m], with the holding force `suction` gives at that diameter: the vertical faces
+/// and the top faces must hold the item's weight within suction.max_load of it, as
+/// plan_motions() and the executor judge it.
+std::vector<arrange::CupOptions> cup_options(const std::vector<double>& diameters, const SuctionModel& suction);
 
 /// The cup's load as a share of its capacity F_hold / safety_factor (≤ 1 holds) for an item of
 /// `mass` [kg] whose centre of mass lies `lever` [m] from the lip along the cup axis `axis`

@@ -37,9 +37,14 @@ std::string_view to_string(Planner p);
 /// The planner named `name` ("robopack", "pso", "pso-compared"); throws robopack::Error.
 Planner parse_planner(std::string_view name);
 
-/// The suction cup the arrangement leaves a face for when no cell says otherwise [m]: the
-/// bundled tool's 40 mm cup (data/robots/suction_tool.urdf; a test checks that they agree).
+/// The bundled tool's own cup [m]: 40 mm (data/robots/suction_tool.urdf; a test checks that
+/// they agree).
 inline constexpr double kDefaultCupDiameter = 0.040;
+
+/// The suction cups the arrangement leaves a face for when no cell says otherwise [m],
+/// smallest first: the default cell's tool rack (data/cells/default.json, "tool_rack"; a test
+/// checks that they agree): 20, 30, 40 and 60 mm.
+std::vector<double> default_cups();
 
 /// The product's search budget while items that fit are left out (arrange::PlannerOptions::
 /// unpacked_generations): 160 BRKGA generations in all instead of 40. Measured on generated
@@ -67,9 +72,9 @@ struct PlanOptions {
   double tip_acceleration = 3.0;  ///< Transport acceleration the packing must bear without tipping
                                   ///< [m/s^2], in [0, 50]; 0: no tipping check.
   bool brace = false;             ///< Brace tippable items against the transport's last push.
-  /// Suction cup lip diameter the orientations must leave a face for [m], in [0, 1]: a grasp
-  /// face at least this plus 1 mm per side; 0: no cup filter; unset: the cell's tool cup in
-  /// `pack`, kDefaultCupDiameter in plan().
+  /// One suction cup lip diameter the orientations must leave a face for [m], in [0, 1],
+  /// instead of the cell's cups: a grasp face at least this plus 1 mm per side; 0: no cup
+  /// filter; unset: the cell's cups (motion::cell_cups()) in `pack`, default_cups() in plan().
   std::optional<double> cup_diameter;
   /// Largest load a held motion may put on the cup, as a share of its holding force, in (0, 1]
   /// (motion::SuctionModel::max_load; side faces whose static load is over it are not used).
@@ -83,28 +88,31 @@ struct PlanOptions {
 
 /// robopack's planner options for `options` (seed, budget, support, clearance, tipping check,
 /// bracing against sim::default_transport()'s last push, side-grasp access on). Validates.
-arrange::PlannerOptions planner_options(const PlanOptions& options);
+/// `cups`: the cup filter's (arrange::CupFilter::cups), which size each side grasp's column
+/// (arrange::PlannerOptions::cups).
+arrange::PlannerOptions planner_options(const PlanOptions& options, const std::vector<arrange::CupOptions>& cups = {});
 
-/// The cup diameter the filter uses [m]: options.cup_diameter if set, else `default_diameter`.
-double cup_diameter(const PlanOptions& options, double default_diameter = kDefaultCupDiameter);
+/// The cups the filter uses [m], smallest first: {options.cup_diameter} if set (none if it is
+/// 0), else `cell_cups`.
+std::vector<double> cups(const PlanOptions& options, const std::vector<double>& cell_cups = default_cups());
 
-/// `order` with each item's orientations restricted to those whose grasp face holds the cup
-/// (arrange::filter_for_cup; side faces must hold the item's weight at the motion planner's and
-/// the executor's default vacuum within options.max_suction_load); unchanged when the cup
-/// diameter is 0 or the planner is not robopack's.
+/// `order` with each item's orientations restricted to those whose grasp face some cup of
+/// cups() holds (arrange::filter_for_cups; top and side faces must hold the item's weight at
+/// the motion planner's and the executor's default vacuum within options.max_suction_load);
+/// unchanged, with no cups, when cups() is empty or the planner is not robopack's.
 arrange::CupFilter cup_filter(const Order& order, const PlanOptions& options,
-                              double default_diameter = kDefaultCupDiameter);
+                              const std::vector<double>& cell_cups = default_cups());
 
 /// Plan `order`: robopack's planner on the cup-filtered order (the items the filter leaves
-/// without an orientation are unpacked with the reason), or PSO. Throws robopack::Error on bad
-/// options.
-Plan plan(const Order& order, const PlanOptions& options = {}, double default_cup_diameter = kDefaultCupDiameter);
+/// without an orientation are unpacked with the reason; each packed item gets its cup,
+/// arrange::apply_cup_filter), or PSO. Throws robopack::Error on bad options.
+Plan plan(const Order& order, const PlanOptions& options = {}, const std::vector<double>& cell_cups = default_cups());
 
 /// Complete a partly packed box: the items `fixed` lists stay exactly where they are (e.g. what
 /// a camera saw), the others of `order` are planned around and on them by robopack's planner on
 /// the cup-filtered order (arrange::complete_plan; the sequence lists the fixed items first).
 /// Throws robopack::Error on bad options, a planner other than robopack's, or bad fixed items.
 Plan complete(const Order& order, const std::vector<arrange::FixedItem>& fixed, const PlanOptions& options = {},
-              double default_cup_diameter = kDefaultCupDiameter);
+              const std::vector<double>& cell_cups = default_cups());
 
 }  // namespace robopack::pack

@@ -78,7 +78,7 @@ struct PackResult {
   sim::ScreenResult screening;         ///< Every candidate (the kept one's plan and motions moved out).
   bool screened = false;               ///< Candidates were screened in physics.
   std::vector<std::string> candidate_names;  ///< Per candidate, what it is ("candidate 2 of 3 (seed 2)", ...).
-  double cup_diameter = 0;             ///< The cup the arrangement left faces for [m]; 0: no cup filter.
+  std::vector<double> cups;            ///< The cups the arrangement left faces for [m], smallest first; empty: no cup filter.
   std::string note;                    ///< The re-planning's one-line log of the kept candidate.
   // --- motion
   std::optional<motion::MotionResult> motions;  ///< The kept plan's motions (when the motion stage ran).

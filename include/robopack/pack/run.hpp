@@ -18,6 +18,7 @@
 #include "robopack/arrange/grasp_filter.hpp"
 #include "robopack/core/order.hpp"
 #include "robopack/motion/cell.hpp"
+#include "robopack/motion/planner.hpp"
 #include "robopack/motion/reachability.hpp"
 #include "robopack/pack/options.hpp"
 #include "robopack/pack/result.hpp"
@@ -36,10 +37,9 @@ struct Setup {
   std::filesystem::path cell_path;             ///< The cell file used.
   std::optional<motion::RobotCell> robot_cell; ///< The cell with its robot loaded (motion or robopack's planner).
   std::optional<motion::ReachabilityMap> reach;  ///< The reachability map (motion stage).
-  double tool_cup = kDefaultCupDiameter;       ///< The cell's tool cup diameter [m].
-  double cup = kDefaultCupDiameter;            ///< The cup the arrangement leaves faces for [m]; 0: none.
-  bool cup_given = false;                      ///< options.plan.cup_diameter was set (the motion planner
-                                               ///< and the executor then use that cup too).
+  std::vector<double> cell_cups = default_cups();  ///< The cell's cups [m] (motion::cell_cups()).
+  std::vector<double> cups = default_cups();   ///< The cups the arrangement leaves faces for [m]
+                                               ///< (pack::cups(); empty: no cup filter).
   std::optional<arrange::CupFilter> cup_filtered;  ///< robopack: the order restricted to cup-holdable orientations.
   std::vector<Variant> variants;               ///< robopack: the planner variants the screening may try.
   sim::ScreenOptions screen;                   ///< The screening's options.
@@ -52,6 +52,10 @@ struct Setup {
 /// Validate the options, load the cell, set up the cup filter, choose the box when boxes are
 /// offered (PackOptions::boxes), load the reachability map and set up the planner variants. Throws robopack::Error on bad options or a bad cell.
 Setup prepare(const Order& order, const PackOptions& options);
+
+/// The motion planner's options of a candidate planned with `seed`: the options' cup (if they
+/// name one: it holds the items whose placement names none) and suction load limit.
+motion::MotionOptions motion_options(const Setup& setup, std::uint64_t seed);
 
 /// Stage 1: plan the arrangement, with robopack's planner together with the robot's motions
 /// (motion::plan_with_robot), screening candidates in physics when options.screening(); sets
