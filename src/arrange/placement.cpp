@@ -607,6 +607,15 @@ Cost decode(const Problem& p, State& st, const std::vector<double>& keys) {
         tryp(x_hi, c);
         tryp(c, y_hi);
         tryp(x_hi, y_hi);
+        // A side grasp needs a free column beside a face, with head room for the tool's housing
+        // and camera on either side along it (arrange/grasp_access.hpp): a corner leaves none
+        // towards its walls, so the middles of the walls are tried too.
+        if (!p.order->items[static_cast<std::size_t>(k)].graspable_from_top) {
+          tryp(0.5 * (W - w), c);
+          tryp(0.5 * (W - w), y_hi);
+          tryp(c, 0.5 * (D - d));
+          tryp(x_hi, 0.5 * (D - d));
+        }
         for (int j : st.placed) {
           const Aabb& a = st.box[j];
           tryp(a.max.x() + c, a.min.y());

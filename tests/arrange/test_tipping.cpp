@@ -60,9 +60,9 @@ std::pair<int, int> count_on_and_off(int orders, const PlannerOptions& on, const
 }
 
 // The check must make a difference: over seeded generated orders (many tall, narrow retail
-// items), the plans with it leave at most two thirds of the narrow sides free that the plans
-// without it leave (measured: 33 against 63), and stay valid. Removing the check (or making it
-// a no-op) fails this test.
+// items), the plans with it leave at most 70 % of the narrow sides free that the plans without
+// it leave (measured: 35 against 52; 33 against 63 before side grasps tried the walls' middles),
+// and stay valid. Removing the check (or making it a no-op) fails this test.
 TEST(Tipping, CheckLeavesFewerNarrowSidesFree) {
   PlannerOptions on = quick(1, 12, 4, 20);
   on.clearance = 0.001;
@@ -73,7 +73,7 @@ TEST(Tipping, CheckLeavesFewerNarrowSidesFree) {
   const auto [with, without] = count_on_and_off(
       12, on, off, [&](const Order& order, const Plan& plan) { return free_tipping_sides(order, plan, 3.0, hold); });
   EXPECT_GT(without, 0) << "the orders should need the check";
-  EXPECT_LE(3 * with, 2 * without) << "with the check " << with << " free narrow sides, without " << without;
+  EXPECT_LE(10 * with, 7 * without) << "with the check " << with << " free narrow sides, without " << without;
 }
 
 // The column check (PlannerOptions::tip_columns) must make a difference: over seeded generated

@@ -1,8 +1,9 @@
 // Behaviour stays the same across restructurings: robopack plan at the CLI defaults gives, to
 // the last bit, the plans in tests/data/golden/ for the paper order (seeds 1 and 3) and for a
 // generated 19-item order. They are the plans of the last deliberate change of the planner's
-// behaviour (25 Dec 2026: the product searches on while items that fit are left out, and
-// deformable items rest on half their base; before that, of 206efc0, before src/pack). When a
+// behaviour (25 Dec 2026: the default cell's rack of four cups, each item's orientations those
+// some cup holds, and the wall middles tried for side grasps; before that the search on while
+// items that fit are left out, deformable items on half their base, and 206efc0). When a
 // change means to alter plans, regenerate them with `robopack plan ORDER --seed S -o FILE` and
 // say so in the commit; the whole job's files are compared with scripts/pack-identity
 // (docs/build.md).
