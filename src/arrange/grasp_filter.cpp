@@ -225,25 +225,9 @@ double cup_for_size(const Item& item, const Vec3& placed_size, const std::vector
 void assign_cups(const Order& order, const std::vector<CupOptions>& cups, Plan& plan) {
   if (cups.empty()) return;
   const std::size_t n = std::min(plan.placements.size(), order.items.size());
-  // In the packing sequence (then any packed item it misses): a top grasp keeps the cup the
-  // item before it was held with when that cup holds it too (no tool change), else takes
-  // cup_for()'s; a side grasp takes cup_for()'s (its access column was sized for it).
-  std::vector<int> seq;
-  for (const int i : plan.sequence)
-    if (i >= 0 && static_cast<std::size_t>(i) < n) seq.push_back(i);
-  for (std::size_t i = 0; i < n; ++i)
-    if (std::find(seq.begin(), seq.end(), static_cast<int>(i)) == seq.end()) seq.push_back(static_cast<int>(i));
-  double current = 0;
-  for (const int i : seq) {
-    Placement& p = plan.placements[static_cast<std::size_t>(i)];
-    if (!p.packed) continue;
-    const Item& it = order.items[static_cast<std::size_t>(i)];
-    bool keep = false;
-    if (it.graspable_from_top && current > 0)
-      for (const CupOptions& c : cups)
-        if (std::abs(c.diameter - current) < 1e-12 && cup_for(it, p.orientation, {c}) > 0) keep = true;
-    p.cup = keep ? current : cup_for(it, p.orientation, cups);
-    if (p.cup > 0) current = p.cup;
+  for (std::size_t i = 0; i < n; ++i) {
+    Placement& p = plan.placements[i];
+    if (p.packed) p.cup = cup_for(order.items[i], p.orientation, cups);
   }
 }
 

@@ -289,15 +289,7 @@ TEST(GraspFilter, ARackOfCupsKeepsWhatSomeCupHoldsAndGivesEachItemTheLargest) {
   ASSERT_TRUE(plan.placements[0].packed);
   ASSERT_TRUE(plan.placements[1].packed);
   EXPECT_DOUBLE_EQ(plan.placements[0].cup, 0.030);
-  // The box takes the 60 mm cup, unless the toothpaste is packed before it: then it keeps the
-  // 30 mm cup, which holds it too (no tool change).
-  const auto at = [&](int i) { return std::find(plan.sequence.begin(), plan.sequence.end(), i) - plan.sequence.begin(); };
-  EXPECT_DOUBLE_EQ(plan.placements[1].cup, at(0) < at(1) ? 0.030 : 0.060) << at(0) << " " << at(1);
-  // And so, in the other order too.
-  std::swap(plan.sequence[static_cast<std::size_t>(at(0))], plan.sequence[static_cast<std::size_t>(at(1))]);
-  assign_cups(order, f.cups, plan);
-  EXPECT_DOUBLE_EQ(plan.placements[0].cup, 0.030);
-  EXPECT_DOUBLE_EQ(plan.placements[1].cup, at(0) < at(1) ? 0.030 : 0.060);
+  EXPECT_DOUBLE_EQ(plan.placements[1].cup, 0.060);
   EXPECT_FALSE(plan.placements[2].packed);
   EXPECT_EQ(plan.placements[2].reason, f.reasons[2]);
   EXPECT_DOUBLE_EQ(plan.placements[2].cup, 0.0);

@@ -63,9 +63,7 @@ TEST(CliPlanCup, ItemsWithoutAFaceForTheCupAreLeftOutWithAReason) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_TRUE(item(plan, "stick").at("packed").get<bool>());
   EXPECT_NEAR(item(plan, "stick").at("cup").get<double>(), 0.030, 1e-12);
-  // The box takes a cup that holds it: the 30 mm one kept from the stick (packed first), or a
-  // larger one.
-  EXPECT_GE(item(plan, "box").at("cup").get<double>(), 0.030 - 1e-12);
+  EXPECT_GE(item(plan, "box").at("cup").get<double>(), 0.040 - 1e-12);
   // The 40 mm cup alone: the stick is left out with the reason.
   r = run_cli({"plan", order, "-o", plan, "--quiet", "--cup-diameter", "40mm"});
   ASSERT_EQ(r.code, 2) << r.err;  // partial: the stick is left out

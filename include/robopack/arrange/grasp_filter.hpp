@@ -96,10 +96,8 @@ double cup_for(const Item& item, Orientation o, const std::vector<CupOptions>& c
 /// (orientations of the same size get the same cup); 0 if none has that size. Pure.
 double cup_for_size(const Item& item, const Vec3& placed_size, const std::vector<CupOptions>& cups);
 
-/// Every packed item of `plan` (a plan of `order`) gets its cup (Placement::cup; nothing
-/// changes when `cups` is empty): in the packing sequence, an item graspable from above keeps
-/// the cup the item before it was held with when that cup holds it too (no tool change), else
-/// it, and every side grasp, takes cup_for()'s.
+/// Every packed item of `plan` (a plan of `order`) gets its cup: Placement::cup = cup_for()
+/// (nothing changes when `cups` is empty).
 void assign_cups(const Order& order, const std::vector<CupOptions>& cups, Plan& plan);
 
 /// Give a plan of filter.order (or of `order`, the order it was made from: same items) what
