@@ -57,8 +57,8 @@ void add_execute_command(CLI::App& app, Io& io) {
       ->capture_default_str()
       ->check(CLI::Range(1, 60000));
   cmd->add_option("--cup-diameter", args->cup,
-                  "Suction cup diameter, a length with a unit suffix (e.g. 40mm); default: the tool URDF's cup (40 mm "
-                  "in the default cell), else 40mm");
+                  "Suction cup diameter, a length with a unit suffix (e.g. 40mm), for the items whose motion names no "
+                  "cup (cup_m); default: the tool URDF's cup (40 mm in the default cell), else 40mm");
   cmd->add_option("--vacuum", args->vacuum, "Vacuum below ambient, a pressure with a unit suffix (Pa or kPa)")
       ->capture_default_str();
   cmd->add_option("--servo-bandwidth", args->options.servo.bandwidth_hz, "Joint servo bandwidth [Hz]")

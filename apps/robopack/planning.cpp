@@ -76,7 +76,8 @@ void add_planning_options(CLI::App& cmd, PlanningArgs& args, bool hide_advanced)
   cmd.add_option("--cup-diameter", args.cup_diameter,
                  "robopack: suction cup lip diameter, a length with a unit suffix (e.g. 40mm); only orientations whose grasp face (top, or for items "
                  "not graspable from above a vertical face) is at least this plus 1 mm per side are used "
-                 "(default: pack: the cell's tool cup; plan, batch: 40mm, the bundled tool's; 0: no cup filter)")
+                 "(default: the cell's cups, each item held by the largest its face takes; plan, batch: the default "
+                 "cell's 20, 30, 40 and 60 mm; this option names one cup instead; 0: no cup filter)")
       ->group(main);
   cmd.add_option("--max-suction-load", args.max_suction_load,
                  "The largest load a held motion may put on the suction cup, as a share of its holding force, (0, 1] "
