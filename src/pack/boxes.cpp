@@ -133,6 +133,8 @@ BoxesResult run_boxes(const Order& order, const PackOptions& options, const Call
   return r;
 }
 
+std::string box_folder(std::size_t k) { return "box-" + std::to_string(k + 1); }
+
 std::string BoxesResult::summary() const {
   if (!split) return boxes.empty() ? std::string("failed: no job ran") : boxes.front().summary();
   std::ostringstream o;

@@ -46,7 +46,7 @@ std::string boxes_report_html(const Order& order, const BoxesResult& r) {
   h += "<table>\n<tr><th>box</th><th>size [mm]</th><th>items</th><th>status</th><th>picture</th></tr>\n";
   for (std::size_t k = 0; k < r.boxes.size(); ++k) {
     const PackResult& b = r.boxes[k];
-    const std::string folder = "box-" + std::to_string(k + 1);
+    const std::string folder = box_folder(k);
     const Vec3 size = b.order.container.size;
     const std::string bs(to_string(b.status));
     h += "<tr><td>";

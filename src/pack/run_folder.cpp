@@ -224,7 +224,7 @@ std::vector<std::string> write_boxes_folder(const fs::path& dir, const Order& or
   return write_whole(dir, [&](const fs::path& tmp, const fs::path& final_dir) {
     std::vector<std::string> files;
     for (std::size_t k = 0; k < r.boxes.size(); ++k) {
-      const std::string sub = "box-" + std::to_string(k + 1);
+      const std::string sub = box_folder(k);
       for (const std::string& f : fill_run_folder(tmp / sub, final_dir / sub, order, o, r.boxes[k], order_source))
         files.push_back(sub + "/" + f);
     }
@@ -244,7 +244,7 @@ json boxes_json(const Order& order, const PackOptions& o, const BoxesResult& r, 
   for (std::size_t k = 0; k < r.boxes.size(); ++k) {
     const PackResult& b = r.boxes[k];
     const Vec3 size = b.order.container.size;
-    boxes.push_back({{"folder", "box-" + std::to_string(k + 1)},
+    boxes.push_back({{"folder", box_folder(k)},
                      {"status", std::string(to_string(b.status))},
                      {"summary", b.summary()},
                      {"size_m", {size.x(), size.y(), size.z()}},

@@ -4,6 +4,7 @@
 #include "robopack/core/error.hpp"
 #include "robopack/io/order_json.hpp"
 #include "robopack/io/plan_json.hpp"
+#include "robopack/pack/boxes.hpp"
 
 #include <chrono>
 #include <fstream>
@@ -425,8 +426,8 @@ nlohmann::json job_json(const JobRecord& r, const std::filesystem::path& folder)
     };
     if (std::filesystem::is_directory(folder / "box-1")) {  // a split job: per box
       results["boxes"] = nlohmann::json::array();
-      for (int k = 1; std::filesystem::is_directory(folder / ("box-" + std::to_string(k))); ++k)
-        results["boxes"].push_back(list(folder / ("box-" + std::to_string(k)), url + "/boxes/" + std::to_string(k)));
+      for (std::size_t k = 0; std::filesystem::is_directory(folder / pack::box_folder(k)); ++k)
+        results["boxes"].push_back(list(folder / pack::box_folder(k), url + "/boxes/" + std::to_string(k + 1)));
     } else {
       results = list(folder, url);
     }

@@ -54,6 +54,9 @@ nlohmann::json boxes_json(const Order& order, const PackOptions& options, const 
 /// (box-K/report.html), and the items no box holds with the reason. Plain HTML, no script.
 std::string boxes_report_html(const Order& order, const BoxesResult& result);
 
+/// The folder of box k (0-based) in a split run's folder: "box-1", "box-2", ...
+std::string box_folder(std::size_t k);
+
 /// Write the run folder of run_boxes(): when one job ran, write_run_folder(); when the order was
 /// split, box-1/, box-2/, ... (each a run folder of its box), report.html (boxes_report_html(),
 /// when the boxes have reports) and pack.json (boxes_json()), written whole or not at all as write_run_folder() writes. Returns the files written,
