@@ -107,12 +107,23 @@ void add_side_grasp_access(PlannerOptions& options, const Order& order, const Gr
   const auto needs = [side](int item) {
     return item >= 0 && item < static_cast<int>(side->size()) && (*side)[static_cast<std::size_t>(item)];
   };
-  // The column of item `item` placed as `box`: for the cup it gets, with the cell's cups.
-  auto items = std::make_shared<std::vector<Item>>(order.items);
-  const auto column = [items, access, cups](int item, const Aabb& box) {
-    if (cups.empty()) return access;
-    const double d = cup_for_size((*items)[static_cast<std::size_t>(item)], box.size(), cups);
-    return d > 0 ? access_for_cup(d, access) : access;
+  // The column of item `item` placed as `box`: for the cup it gets, with the cell's cups (found
+  // once per side-grasp item and allowed orientation: its oriented size and its column).
+  using Sized = std::pair<Vec3, GraspAccessOptions>;
+  auto columns = std::make_shared<std::vector<std::vector<Sized>>>(order.items.size());
+  for (std::size_t i = 0; i < order.items.size() && !cups.empty(); ++i) {
+    const Item& it = order.items[i];
+    if (it.graspable_from_top) continue;
+    for (Orientation o : kAllOrientations) {
+      if (!it.orientations.contains(o)) continue;
+      const double d = cup_for(it, o, cups);
+      (*columns)[i].emplace_back(oriented_size(it.size, o), d > 0 ? access_for_cup(d, access) : access);
+    }
+  }
+  const auto column = [columns, access](int item, const Aabb& box) {
+    for (const auto& [size, a] : (*columns)[static_cast<std::size_t>(item)])
+      if ((size - box.size()).cwiseAbs().maxCoeff() < 1e-9) return a;
+    return access;
   };
   PlacementFilter walls = [needs, container, column](int item, const Aabb& box) {
     if (!needs(item)) return true;

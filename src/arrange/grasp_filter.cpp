@@ -83,6 +83,15 @@ std::string mm(double metres) {
   return o.str();
 }
 
+// "0.91 x the cup's holding force (a held motion may load it up to 0.85 x)".
+std::string load_text(double share, double max_load) {
+  std::ostringstream load;
+  load.setf(std::ios::fixed);
+  load.precision(2);
+  load << share << " x the cup's holding force (a held motion may load it up to " << max_load << " x)";
+  return load.str();
+}
+
 }  // namespace
 
 OrientationSet cup_orientations(const Item& item, const CupOptions& cup) {
@@ -132,23 +141,15 @@ CupFilter filter_for_cup(const Order& order, const CupOptions& cup) {
         }
       }
       if (it.graspable_from_top && best_short >= cup.min_face() - kEps) {  // fits, too heavy
-        std::ostringstream load;
-        load.setf(std::ios::fixed);
-        load.precision(2);
-        load << it.mass * kGravity / cup.holding_force << " x its holding force (a held motion may load it up to "
-             << cup.max_load << " x)";
-        f.reasons[i] = "the " + mm(cup.diameter) + " mm suction cup cannot hold its weight from above: " + load.str();
+        f.reasons[i] = "the " + mm(cup.diameter) + " mm suction cup cannot hold its weight from above: " +
+                       load_text(it.mass * kGravity / cup.holding_force, cup.max_load);
         it.orientations = kept;
         continue;
       }
       if (any_fits) {  // faces the lip fits on, none that holds the weight
-        std::ostringstream load;
-        load.setf(std::ios::fixed);
-        load.precision(2);
-        load << lightest << " x the cup's holding force (a held motion may load it up to " << cup.max_load << " x)";
         f.reasons[i] = "not graspable from above, and the " + mm(cup.diameter) +
                        " mm suction cup cannot hold its weight on a vertical face of any allowed orientation: "
-                       "hanging from the horizontal cup, the lightest load is " + load.str();
+                       "hanging from the horizontal cup, the lightest load is " + load_text(lightest, cup.max_load);
         it.orientations = kept;
         continue;
       }
@@ -206,20 +207,9 @@ double cup_for(const Item& item, Orientation o, const std::vector<CupOptions>& c
   const bool top = item.graspable_from_top;
   double best = 0;
   for (const CupOptions& c : cups)
-    if (best == 0 || (top ? c.diameter > best : c.diameter < best)) {
-      Item one = item;
-      one.orientations = OrientationSet::none();
-      one.orientations.insert(o);
-      if (!cup_orientations(one, c).empty()) best = c.diameter;
-    }
+    if ((best == 0 || (top ? c.diameter > best : c.diameter < best)) && cup_orientations(item, c).contains(o))
+      best = c.diameter;
   return best;
-}
-
-double cup_for_size(const Item& item, const Vec3& placed_size, const std::vector<CupOptions>& cups) {
-  for (Orientation o : kAllOrientations)
-    if (item.orientations.contains(o) && (oriented_size(item.size, o) - placed_size).cwiseAbs().maxCoeff() < 1e-9)
-      return cup_for(item, o, cups);
-  return 0.0;
 }
 
 void assign_cups(const Order& order, const std::vector<CupOptions>& cups, Plan& plan) {

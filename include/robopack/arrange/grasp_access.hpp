@@ -74,7 +74,7 @@ std::vector<int> free_side_faces(const Aabb& box, const Vec3& container, const s
 /// `accept` gets the walls-only part (the final centring shift keeps relative positions). Any
 /// veto already there is kept (both must pass). Items graspable from above always pass.
 /// With `cups` (the cell's), each side-grasp item's column is that of access_for_cup() of the
-/// cup cup_for_size() gives it as placed.
+/// cup cup_for() gives it in the orientation it is placed in.
 void add_side_grasp_access(PlannerOptions& options, const Order& order, const GraspAccessOptions& access = {},
                            const std::vector<CupOptions>& cups = {});
 

@@ -87,14 +87,11 @@ CupFilter filter_for_cup(const Order& order, const CupOptions& cup);
 CupFilter filter_for_cups(const Order& order, std::vector<CupOptions> cups);
 
 /// The lip diameter of the cup of `cups` that holds `item` in orientation `o` [m], among those
-/// whose cup_orientations() keep `o`: for an item graspable from above the largest (it holds
+/// whose cup_orientations() keep `o` (one of the item's allowed orientations): for an item graspable from above the largest (it holds
 /// the most force and seals over the most face), for a side grasp the smallest (the narrowest
 /// column beside the face: arrange/grasp_access.hpp); 0 when none does. Pure.
 double cup_for(const Item& item, Orientation o, const std::vector<CupOptions>& cups);
 
-/// cup_for() of the allowed orientation of `item` whose oriented size is `placed_size` [m]
-/// (orientations of the same size get the same cup); 0 if none has that size. Pure.
-double cup_for_size(const Item& item, const Vec3& placed_size, const std::vector<CupOptions>& cups);
 
 /// Every packed item of `plan` (a plan of `order`) gets its cup: Placement::cup = cup_for()
 /// (nothing changes when `cups` is empty).
