@@ -640,10 +640,9 @@ MotionPlanning::MotionPlanning(const RobotCell& cell, const Order& order, const 
   }
   v_max_ = cell.model.velocity_limits() * options.velocity_scale;
   a_max_ = cell.model.velocity_limits() * options.acceleration_ratio;
-  suction_ = options.suction;
-  if (!(suction_.cup_diameter > 0)) suction_.cup_diameter = tool_cup_diameter(cell.model);
   tool_cup_ = tool_cup_diameter(cell.model);
   cup_current_ = tool_cup_;
+  suction_ = options.suction;  // its cup_diameter is each item's (set_cup)
   if (!cell.cell.rack.cups.empty()) {
     std::string why;
     if (world_.in_collision(cell.cell.rack.q, &why)) throw Error("cell: tool_rack.q_deg: in collision: " + why);

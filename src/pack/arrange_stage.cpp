@@ -188,7 +188,9 @@ void arrange(const Setup& s, PackResult& r, const Callbacks& cb) {
   const Say say{s, cb, Stage::arrange};
   r.variants = s.variants;
   r.screened = s.options.screening();
-  r.cups = s.cups;
+  r.cups.clear();  // the cup filter's (none: no filter)
+  if (s.cup_filtered)
+    for (const arrange::CupOptions& c : s.cup_filtered->cups) r.cups.push_back(c.diameter);
   if (!r.screened) {
     const Order& base = s.cup_filtered ? s.cup_filtered->order : s.order;
     sim::ScreenedCandidate c;

@@ -72,7 +72,6 @@ Setup prepare(const Order& order, const PackOptions& options) {
   // unless the options name one; none: no cup filter. Each packed item gets its cup
   // (Placement::cup), which the motion planner and the executor then use.
   s.cell_cups = s.robot_cell ? motion::cell_cups(*s.robot_cell) : default_cups();
-  s.cups = robopack ? cups(options.plan, s.cell_cups) : std::vector<double>{};
   // robopack's planner plans the order with the cup filter applied, so that the feedback's
   // stable orientations are chosen among those the cup can hold.
   if (robopack) s.cup_filtered = cup_filter(order, options.plan, s.cell_cups);

@@ -38,8 +38,6 @@ struct Setup {
   std::optional<motion::RobotCell> robot_cell; ///< The cell with its robot loaded (motion or robopack's planner).
   std::optional<motion::ReachabilityMap> reach;  ///< The reachability map (motion stage).
   std::vector<double> cell_cups = default_cups();  ///< The cell's cups [m] (motion::cell_cups()).
-  std::vector<double> cups = default_cups();   ///< The cups the arrangement leaves faces for [m]
-                                               ///< (pack::cups(); empty: no cup filter).
   std::optional<arrange::CupFilter> cup_filtered;  ///< robopack: the order restricted to cup-holdable orientations.
   std::vector<Variant> variants;               ///< robopack: the planner variants the screening may try.
   sim::ScreenOptions screen;                   ///< The screening's options.
