@@ -24,13 +24,18 @@ MotionOptions fast_options() {
   return o;
 }
 
-TEST(Planner, ThreeItemsSucceedAndValidate) {
-  Order order;
-  Plan plan;
+// Three items side by side on the paper box's floor.
+void three_items(Order& order, Plan& plan) {
   build({{"a", {0.10, 0.10, 0.15}, {0.06, 0.06, 0.075}},
          {"b", {0.15, 0.08, 0.20}, {0.20, 0.05, 0.10}},
          {"c", {0.20, 0.12, 0.05}, {0.16, 0.20, 0.025}}},
         order, plan);
+}
+
+TEST(Planner, ThreeItemsSucceedAndValidate) {
+  Order order;
+  Plan plan;
+  three_items(order, plan);
   const MotionResult r = plan_motions(default_cell(), order, plan, fast_options());
   ASSERT_EQ(r.items.size(), 3U);
   for (const ItemMotion& m : r.items) {
@@ -53,10 +58,7 @@ TEST(Planner, ACupChangeGoesToTheRackFirst) {
   ASSERT_FALSE(cell.cell.rack.cups.empty());
   Order order;
   Plan plan;
-  build({{"a", {0.10, 0.10, 0.15}, {0.06, 0.06, 0.075}},
-         {"b", {0.15, 0.08, 0.20}, {0.20, 0.05, 0.10}},
-         {"c", {0.20, 0.12, 0.05}, {0.16, 0.20, 0.025}}},
-        order, plan);
+  three_items(order, plan);
   plan.placements[0].cup = 0.060;  // a change from the tool's 40 mm cup
   plan.placements[1].cup = 0.060;  // the same cup: no change
   plan.placements[2].cup = 0.040;  // back to the 40 mm one
